@@ -1,0 +1,6 @@
+find_package(benchmark REQUIRED)
+
+add_executable(mirror_bench mirror_bench.cpp)
+target_link_libraries(mirror_bench PRIVATE omnipitch::mirror benchmark::benchmark)
+target_compile_definitions(mirror_bench PRIVATE OMNIPITCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+omnipitch_configure_target(mirror_bench)

@@ -1,0 +1,109 @@
+#include "omnipitch/common/json_reader.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace omnipitch {
+
+nlohmann::json readJsonFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw SpecError(path + ": cannot open file");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw SpecError(path + ": malformed JSON (" + e.what() + ")");
+  }
+}
+
+JsonObjectReader::JsonObjectReader(const nlohmann::json& object, std::string source,
+                                   std::string path)
+    : object_(object), source_(std::move(source)), path_(std::move(path)) {
+  if (!object_.is_object()) {
+    throw SpecError(source_ + ": " +
+                    (path_.empty() ? std::string("the document") : "field '" + path_ + "'") +
+                    " must be a JSON object, got " + object_.type_name());
+  }
+}
+
+bool JsonObjectReader::has(const std::string& key) const { return object_.contains(key); }
+
+std::string JsonObjectReader::where(const std::string& key) const {
+  return source_ + ": field '" + (path_.empty() ? key : path_ + "." + key) + "'";
+}
+
+void JsonObjectReader::fail(const std::string& key, const std::string& what) const {
+  throw SpecError(where(key) + ": " + what);
+}
+
+const nlohmann::json& JsonObjectReader::require(const std::string& key) {
+  read_.insert(key);
+  auto it = object_.find(key);
+  if (it == object_.end()) fail(key, "missing");
+  return *it;
+}
+
+double JsonObjectReader::number(const std::string& key) {
+  const nlohmann::json& v = require(key);
+  if (!v.is_number()) fail(key, std::string("expected a number, got ") + v.type_name());
+  const double x = v.get<double>();
+  if (!std::isfinite(x)) fail(key, "expected a finite number");
+  return x;
+}
+
+double JsonObjectReader::number(const std::string& key, double fallback) {
+  return has(key) ? number(key) : (read_.insert(key), fallback);
+}
+
+int JsonObjectReader::integer(const std::string& key) {
+  const nlohmann::json& v = require(key);
+  if (!v.is_number_integer()) fail(key, std::string("expected an integer, got ") + v.dump());
+  const auto x = v.get<long long>();
+  if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max()) {
+    fail(key, "integer out of range: " + v.dump());
+  }
+  return static_cast<int>(x);
+}
+
+int JsonObjectReader::integer(const std::string& key, int fallback) {
+  return has(key) ? integer(key) : (read_.insert(key), fallback);
+}
+
+std::string JsonObjectReader::string(const std::string& key) {
+  const nlohmann::json& v = require(key);
+  if (!v.is_string()) fail(key, std::string("expected a string, got ") + v.type_name());
+  return v.get<std::string>();
+}
+
+std::string JsonObjectReader::string(const std::string& key, const std::string& fallback) {
+  return has(key) ? string(key) : (read_.insert(key), fallback);
+}
+
+std::vector<double> JsonObjectReader::numbers(const std::string& key) {
+  const nlohmann::json& v = require(key);
+  if (!v.is_array()) fail(key, std::string("expected an array of numbers, got ") + v.type_name());
+  std::vector<double> out;
+  out.reserve(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!v[i].is_number() || !std::isfinite(v[i].get<double>())) {
+      fail(key, "element " + std::to_string(i) + " is not a finite number: " + v[i].dump());
+    }
+    out.push_back(v[i].get<double>());
+  }
+  return out;
+}
+
+JsonObjectReader JsonObjectReader::object(const std::string& key) {
+  const nlohmann::json& v = require(key);
+  if (!v.is_object()) fail(key, std::string("expected an object, got ") + v.type_name());
+  return JsonObjectReader(v, source_, path_.empty() ? key : path_ + "." + key);
+}
+
+void JsonObjectReader::finish() const {
+  for (auto it = object_.begin(); it != object_.end(); ++it) {
+    if (read_.count(it.key()) == 0) fail(it.key(), "unknown key");
+  }
+}
+
+}  // namespace omnipitch

@@ -1,0 +1,27 @@
+#pragma once
+// What a mirror designer wants to know about a camera at a glance: its parameters, the
+// equivalent unified model, where the image stops showing the floor, the ground
+// resolution at the distances a localizer cares about, and how well the paper's radial
+// polynomial calibration fits it.
+
+#include <nlohmann/json.hpp>
+
+#include <iosfwd>
+
+#include "omnipitch/mirror/omni_camera.hpp"
+
+namespace omnipitch {
+
+struct MirrorInfoOptions {
+  int calib_degree = 8;              // degree of the radial polynomial fitted
+  double calib_max_distance_m = 10;  // the fit covers floor distances 0 .. this, metres
+};
+
+/// The report as JSON; the keys `a_m`, `b_m`, `viewpoint_height_m`, `focal_px`, `cx`,
+/// `cy`, `width`, `height`, `xi`, `gamma_px`, `horizon_radius_px` are a contract.
+nlohmann::json mirrorInfo(const OmniCamera& camera, const MirrorInfoOptions& options);
+
+/// The same report as aligned text.
+void printMirrorInfo(const nlohmann::json& info, std::ostream& out);
+
+}  // namespace omnipitch

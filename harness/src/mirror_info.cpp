@@ -1,0 +1,122 @@
+#include "omnipitch/harness/mirror_info.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <ostream>
+#include <string>
+
+#include "omnipitch/mirror/radial_calibration.hpp"
+
+namespace omnipitch {
+namespace {
+
+constexpr double kResolutionDistancesM[] = {1, 2, 4, 6, 8, 10};
+constexpr double kResidualBandsM[] = {0, 1, 2, 4, 6, 8, 10};
+
+nlohmann::json numberOrNull(std::optional<double> v) {
+  return v && std::isfinite(*v) ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+std::string format(const char* fmt, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+std::string padLeft(const std::string& s, std::size_t width) {
+  return s.size() >= width ? s : std::string(width - s.size(), ' ') + s;
+}
+
+std::string cell(const nlohmann::json& v, const char* fmt) {
+  return v.is_number() ? format(fmt, v.get<double>()) : std::string("-");
+}
+
+}  // namespace
+
+nlohmann::json mirrorInfo(const OmniCamera& camera, const MirrorInfoOptions& options) {
+  const MirrorSpec& s = camera.spec();
+  nlohmann::json info = toJson(s);
+  info["ideal_mounting"] = s.mounting.isIdeal();
+  info["xi"] = camera.xi();
+  info["gamma_px"] = camera.gammaPx();
+  info["horizon_radius_px"] = camera.horizonRadiusPx();
+  info["rim_radius_px"] = camera.rimRadiusPx();
+  const double range = camera.floorRangeM();
+  info["floor_range_m"] = numberOrNull(range);
+
+  nlohmann::json resolution = nlohmann::json::array();
+  for (double d : kResolutionDistancesM) {
+    const std::optional<GroundResolution> r = camera.groundResolution(d);
+    resolution.push_back(
+        {{"distance_m", d},
+         {"radial_cm_per_px", numberOrNull(r ? std::optional(r->radial_cm_per_px) : std::nullopt)},
+         {"tangential_cm_per_px",
+          numberOrNull(r ? std::optional(r->tangential_cm_per_px) : std::nullopt)}});
+  }
+  info["ground_resolution"] = resolution;
+
+  const double fit_range = std::min(options.calib_max_distance_m, range);
+  const CalibrationFit fit = calibrateCamera(camera, options.calib_degree, fit_range);
+  nlohmann::json bands = nlohmann::json::array();
+  for (std::size_t i = 0; i + 1 < std::size(kResidualBandsM); ++i) {
+    const double from = kResidualBandsM[i], to = kResidualBandsM[i + 1];
+    bands.push_back({{"from_m", from},
+                     {"to_m", to},
+                     {"max_abs_m", numberOrNull(fit.maxAbsResidual(from, to))}});
+  }
+  info["calibration"] = {{"degree", options.calib_degree},
+                         {"max_distance_m", fit_range},
+                         {"max_radius_px", fit.calibration.maxRadiusPx()},
+                         {"samples", fit.samples.size()},
+                         {"rms_m", fit.rms_m},
+                         {"max_abs_m", fit.max_abs_m},
+                         {"residual_by_distance", bands}};
+  return info;
+}
+
+void printMirrorInfo(const nlohmann::json& info, std::ostream& out) {
+  const auto num = [&](const char* key, const char* fmt) { return cell(info.at(key), fmt); };
+  out << "mirror            " << info.at("name").get<std::string>() << "\n"
+      << "hyperboloid       a = " << num("a_m", "%.6g") << " m, b = " << num("b_m", "%.6g")
+      << " m, rim radius " << num("rim_radius_m", "%.4g") << " m\n"
+      << "viewpoint height  " << num("viewpoint_height_m", "%.4g") << " m\n"
+      << "camera            f = " << num("focal_px", "%.6g") << " px, axis at ("
+      << num("cx", "%.2f") << ", " << num("cy", "%.2f") << "), image "
+      << info.at("width").get<int>() << " x " << info.at("height").get<int>() << "\n"
+      << "mounting          " << (info.at("ideal_mounting").get<bool>() ? "ideal" : "non-ideal")
+      << " (tilt " << num("tilt_deg", "%.4g") << " deg toward " << num("tilt_azimuth_deg", "%.4g")
+      << " deg, camera offset (" << num("camera_offset_x_m", "%.4g") << ", "
+      << num("camera_offset_y_m", "%.4g") << ", " << num("camera_offset_z_m", "%.4g")
+      << ") m, principal offset (" << num("principal_offset_u_px", "%.4g") << ", "
+      << num("principal_offset_v_px", "%.4g") << ") px)\n"
+      << "unified model     xi = " << num("xi", "%.6f") << ", gamma = " << num("gamma_px", "%.4f")
+      << " px\n"
+      << "horizon radius    " << num("horizon_radius_px", "%.2f") << " px (ideal mounting)\n"
+      << "rim radius        " << num("rim_radius_px", "%.2f") << " px (ideal mounting)\n"
+      << "floor seen        all around out to " << num("floor_range_m", "%.2f") << " m\n\n";
+
+  out << "ground resolution (cm per pixel, mean over azimuths)\n"
+      << "  distance_m  radial  tangential\n";
+  for (const auto& r : info.at("ground_resolution")) {
+    out << "  " << format("%10.1f", r.at("distance_m").get<double>()) << "  "
+        << padLeft(cell(r.at("radial_cm_per_px"), "%.2f"), 6) << "  "
+        << padLeft(cell(r.at("tangential_cm_per_px"), "%.2f"), 10) << "\n";
+  }
+
+  const auto& c = info.at("calibration");
+  out << "\nradial polynomial calibration: degree " << c.at("degree").get<int>() << ", fitted 0 .. "
+      << cell(c.at("max_distance_m"), "%.1f") << " m (" << c.at("samples").get<std::size_t>()
+      << " samples), rms " << cell(c.at("rms_m"), "%.4f") << " m\n"
+      << "  floor distance_m   max |residual| cm\n";
+  for (const auto& b : c.at("residual_by_distance")) {
+    const std::string band = format("%.0f", b.at("from_m").get<double>()) + " .. " +
+                             format("%.0f", b.at("to_m").get<double>());
+    const std::string value = b.at("max_abs_m").is_number()
+                                  ? format("%.3f", 100.0 * b.at("max_abs_m").get<double>())
+                                  : std::string("- (not fitted)");
+    out << "  " << padLeft(band, 16) << "   " << value << "\n";
+  }
+}
+
+}  // namespace omnipitch

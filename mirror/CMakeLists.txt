@@ -1,0 +1,3 @@
+omnipitch_library(mirror
+  SOURCES src/mirror_spec.cpp src/omni_camera.cpp src/radial_calibration.cpp
+  PUBLIC_DEPS Eigen3::Eigen omnipitch::common)

@@ -1,0 +1,89 @@
+#pragma once
+// The radial polynomial calibration of the reference paper (Nakaguro, Sec. III-C): the
+// floor distance seen at a pixel depends only on the pixel's distance rho from the image
+// center, and a polynomial of degree n (8 in the paper) fitted by least squares maps one
+// to the other:
+//
+//   D(rho) = sum_k c_k (rho / rho_max)^k,   rho in [0, rho_max],
+//   floor point = D(rho) (pixel - center) / rho   (robot frame, see omni_camera.hpp).
+//
+// The radius is scaled by rho_max so that the normal equations stay well conditioned at
+// degree 8 and above (a raw Vandermonde matrix in pixels spans 1 ... 350^8). The fit uses
+// a column-pivoting QR, not the normal equations. The calibration is valid only on the
+// radii it was fitted over and says none elsewhere.
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace omnipitch {
+
+class OmniCamera;
+
+struct RadialSample {
+  double radius_px;   // distance from the calibration center, pixels
+  double distance_m;  // floor distance from the robot, metres
+};
+
+class RadialCalibration {
+ public:
+  /// Coefficients of the polynomial in rho / max_radius_px, lowest power first.
+  RadialCalibration(Eigen::Vector2d center_px, double max_radius_px,
+                    std::vector<double> coefficients);
+
+  const Eigen::Vector2d& center() const { return center_px_; }
+  double maxRadiusPx() const { return max_radius_px_; }
+  int degree() const { return static_cast<int>(coefficients_.size()) - 1; }
+  const std::vector<double>& coefficients() const { return coefficients_; }
+
+  /// D(rho), metres; none outside [0, maxRadiusPx()].
+  std::optional<double> distance(double radius_px) const;
+  /// Floor point (robot frame, metres) at a pixel; none outside the fitted radii.
+  std::optional<Eigen::Vector2d> pixelToFloor(const Eigen::Vector2d& pixel) const;
+
+  nlohmann::json toJson() const;
+  /// Throws SpecError naming `source` and the field.
+  static RadialCalibration fromJson(const nlohmann::json& json, const std::string& source);
+  /// Writes the file whole or not at all.
+  void save(const std::string& path) const;
+  static RadialCalibration load(const std::string& path);
+
+ private:
+  Eigen::Vector2d center_px_;
+  double max_radius_px_;
+  std::vector<double> coefficients_;
+};
+
+struct CalibrationFit {
+  RadialCalibration calibration;
+  std::vector<RadialSample> samples;
+  std::vector<double> residual_m;  // fitted minus sampled distance, one per sample
+  double rms_m;
+  double max_abs_m;
+
+  /// Largest |residual| among samples with distance in [from_m, to_m]; none if no sample.
+  std::optional<double> maxAbsResidual(double from_m, double to_m) const;
+};
+
+/// Least-squares fit of a degree-`degree` polynomial. Throws std::invalid_argument when
+/// the degree is below 1 or the samples have fewer distinct radii than degree + 1.
+CalibrationFit fitRadialCalibration(const std::vector<RadialSample>& samples, int degree,
+                                    const Eigen::Vector2d& center_px);
+
+/// Samples of the camera's radial profile, as a calibration carpet would give them:
+/// `radii` radii evenly from the center out to the radius where the floor is
+/// `max_distance_m` away, on `azimuths` directions each, floor distances from the
+/// camera model in force (exact reflection for non-ideal mountings). Throws
+/// std::invalid_argument if the floor at `max_distance_m` is not seen in every direction.
+std::vector<RadialSample> sampleRadialProfile(const OmniCamera& camera, double max_distance_m,
+                                              int radii, int azimuths);
+
+/// The calibration the localizer uses by default for a camera: degree `degree`, fitted
+/// on sampleRadialProfile(camera, max_distance_m, 400, azimuths).
+CalibrationFit calibrateCamera(const OmniCamera& camera, int degree = 8,
+                               double max_distance_m = 10.0);
+
+}  // namespace omnipitch

@@ -1,0 +1,180 @@
+#include "omnipitch/mirror/radial_calibration.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "omnipitch/common/file_io.hpp"
+#include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/mirror/omni_camera.hpp"
+
+namespace omnipitch {
+namespace {
+
+double horner(const std::vector<double>& c, double x) {
+  double y = 0.0;
+  for (auto it = c.rbegin(); it != c.rend(); ++it) y = y * x + *it;
+  return y;
+}
+
+// Slack on the fitted range, so that the outermost sample evaluates.
+constexpr double kRangeSlackPx = 1e-9;
+
+}  // namespace
+
+RadialCalibration::RadialCalibration(Eigen::Vector2d center_px, double max_radius_px,
+                                     std::vector<double> coefficients)
+    : center_px_(std::move(center_px)),
+      max_radius_px_(max_radius_px),
+      coefficients_(std::move(coefficients)) {
+  if (!(max_radius_px_ > 0.0) || !std::isfinite(max_radius_px_)) {
+    throw std::invalid_argument("calibration max_radius_px must be > 0, got " +
+                                std::to_string(max_radius_px_));
+  }
+  if (coefficients_.size() < 2) throw std::invalid_argument("calibration needs degree >= 1");
+  for (double c : coefficients_) {
+    if (!std::isfinite(c)) throw std::invalid_argument("calibration coefficient is not finite");
+  }
+  if (!center_px_.allFinite()) throw std::invalid_argument("calibration center is not finite");
+}
+
+std::optional<double> RadialCalibration::distance(double radius_px) const {
+  if (!(radius_px >= 0.0 && radius_px <= max_radius_px_ + kRangeSlackPx)) return std::nullopt;
+  return horner(coefficients_, radius_px / max_radius_px_);
+}
+
+std::optional<Eigen::Vector2d> RadialCalibration::pixelToFloor(const Eigen::Vector2d& pixel) const {
+  const Eigen::Vector2d offset = pixel - center_px_;
+  const double rho = offset.norm();
+  const std::optional<double> d = distance(rho);
+  if (!d) return std::nullopt;
+  if (rho == 0.0) return Eigen::Vector2d::Zero();
+  return *d / rho * offset;
+}
+
+nlohmann::json RadialCalibration::toJson() const {
+  return {{"type", "radial_polynomial"},
+          {"center_px", {center_px_.x(), center_px_.y()}},
+          {"max_radius_px", max_radius_px_},
+          {"degree", degree()},
+          {"coefficients_m", coefficients_}};
+}
+
+RadialCalibration RadialCalibration::fromJson(const nlohmann::json& json,
+                                              const std::string& source) {
+  JsonObjectReader r(json, source);
+  if (r.string("type") != "radial_polynomial") r.fail("type", "expected \"radial_polynomial\"");
+  const std::vector<double> center = r.numbers("center_px");
+  if (center.size() != 2) r.fail("center_px", "expected [u, v]");
+  const double max_radius = r.number("max_radius_px");
+  const int degree = r.integer("degree");
+  std::vector<double> coefficients = r.numbers("coefficients_m");
+  if (degree < 1 || static_cast<int>(coefficients.size()) != degree + 1) {
+    r.fail("coefficients_m", "expected degree + 1 = " + std::to_string(degree + 1) +
+                                 " coefficients, got " + std::to_string(coefficients.size()));
+  }
+  if (!(max_radius > 0.0)) r.fail("max_radius_px", "expected a radius > 0");
+  r.finish();
+  return RadialCalibration({center[0], center[1]}, max_radius, std::move(coefficients));
+}
+
+void RadialCalibration::save(const std::string& path) const {
+  writeFileAtomically(path, toJson().dump(2) + "\n");
+}
+
+RadialCalibration RadialCalibration::load(const std::string& path) {
+  return fromJson(readJsonFile(path), path);
+}
+
+std::optional<double> CalibrationFit::maxAbsResidual(double from_m, double to_m) const {
+  std::optional<double> worst;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const double d = samples[i].distance_m;
+    if (d < from_m || d > to_m) continue;
+    worst = std::max(worst.value_or(0.0), std::abs(residual_m[i]));
+  }
+  return worst;
+}
+
+CalibrationFit fitRadialCalibration(const std::vector<RadialSample>& samples, int degree,
+                                    const Eigen::Vector2d& center_px) {
+  if (degree < 1)
+    throw std::invalid_argument("calibration degree must be >= 1, got " + std::to_string(degree));
+  std::set<double> radii;
+  double max_radius = 0.0;
+  for (const RadialSample& s : samples) {
+    if (!std::isfinite(s.radius_px) || !std::isfinite(s.distance_m) || s.radius_px < 0.0) {
+      throw std::invalid_argument(
+          "calibration sample is not a finite (radius >= 0, distance) pair");
+    }
+    radii.insert(s.radius_px);
+    max_radius = std::max(max_radius, s.radius_px);
+  }
+  if (static_cast<int>(radii.size()) < degree + 1) {
+    std::ostringstream msg;
+    msg << "calibration degree " << degree << " needs samples at >= " << degree + 1
+        << " distinct radii, got " << radii.size();
+    throw std::invalid_argument(msg.str());
+  }
+
+  const int n = static_cast<int>(samples.size());
+  Eigen::MatrixXd vander(n, degree + 1);
+  Eigen::VectorXd target(n);
+  for (int i = 0; i < n; ++i) {
+    const double x = samples[i].radius_px / max_radius;
+    double power = 1.0;
+    for (int k = 0; k <= degree; ++k, power *= x) vander(i, k) = power;
+    target[i] = samples[i].distance_m;
+  }
+  const Eigen::VectorXd coeffs = vander.colPivHouseholderQr().solve(target);
+  const Eigen::VectorXd residual = vander * coeffs - target;
+
+  return CalibrationFit{
+      RadialCalibration(center_px, max_radius,
+                        std::vector<double>(coeffs.data(), coeffs.data() + coeffs.size())),
+      samples, std::vector<double>(residual.data(), residual.data() + residual.size()),
+      std::sqrt(residual.squaredNorm() / n), residual.cwiseAbs().maxCoeff()};
+}
+
+std::vector<RadialSample> sampleRadialProfile(const OmniCamera& camera, double max_distance_m,
+                                              int radii, int azimuths) {
+  if (radii < 2 || azimuths < 1)
+    throw std::invalid_argument("sampleRadialProfile: radii >= 2, azimuths >= 1");
+  if (!(max_distance_m > 0.0) || !(max_distance_m <= camera.floorRangeM())) {
+    std::ostringstream msg;
+    msg << "calibration range " << max_distance_m << " m: the floor is seen all around only out to "
+        << camera.floorRangeM() << " m";
+    throw std::invalid_argument(msg.str());
+  }
+  // The radius where the floor is max_distance_m away, along each azimuth.
+  std::vector<RadialSample> samples;
+  samples.reserve(static_cast<std::size_t>(radii) * azimuths);
+  for (int a = 0; a < azimuths; ++a) {
+    const double phi = 2.0 * M_PI * a / azimuths;
+    const Eigen::Vector2d dir(std::cos(phi), std::sin(phi));
+    const std::optional<Eigen::Vector2d> far = camera.floorToPixel(max_distance_m * dir);
+    if (!far) throw std::invalid_argument("sampleRadialProfile: the far floor point is not seen");
+    const double rho_max = (*far - camera.center()).norm();
+    const Eigen::Vector2d pixel_dir = (*far - camera.center()) / rho_max;
+    for (int i = 0; i < radii; ++i) {
+      const double rho = rho_max * i / (radii - 1);
+      const std::optional<Eigen::Vector2d> floor =
+          camera.pixelToFloor(camera.center() + rho * pixel_dir);
+      if (!floor) continue;
+      samples.push_back({rho, floor->norm()});
+    }
+  }
+  return samples;
+}
+
+CalibrationFit calibrateCamera(const OmniCamera& camera, int degree, double max_distance_m) {
+  const int azimuths = camera.spec().mounting.isIdeal() ? 1 : 16;
+  return fitRadialCalibration(sampleRadialProfile(camera, max_distance_m, 400, azimuths), degree,
+                              camera.center());
+}
+
+}  // namespace omnipitch

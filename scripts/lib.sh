@@ -1,0 +1,44 @@
+# Shared by scripts/demo and scripts/test: install what is missing, configure, build.
+# Sourced, not run.
+
+# Debian packages the build and the tests need. Keep this list the single source.
+OMNIPITCH_PACKAGES=(
+  cmake g++ make pkg-config
+  libeigen3-dev nlohmann-json3-dev libcli11-dev
+  catch2 libbenchmark-dev
+  libopencv-dev
+)
+
+log() { printf '== %s\n' "$*" >&2; }
+
+# Installs the packages of OMNIPITCH_PACKAGES that are not installed yet; nothing when all are.
+ensure_packages() {
+  local missing=() p
+  for p in "${OMNIPITCH_PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  local sudo=()
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "missing packages (${missing[*]}) and no root to install them" >&2; exit 1; }
+    sudo=(sudo)
+  fi
+  log "installing ${missing[*]}"
+  "${sudo[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+# build_tree DIR CMAKE_ARGS...: configures DIR when it is new or its options changed,
+# then builds it incrementally with two jobs.
+build_tree() {
+  local dir=$1; shift
+  local stamp="$dir/.omnipitch-configure-args"
+  local args="$*"
+  if [ ! -f "$dir/CMakeCache.txt" ] || [ "$(cat "$stamp" 2>/dev/null)" != "$args" ]; then
+    log "configuring $dir ($args)"
+    cmake -S . -B "$dir" "$@" >/dev/null
+    printf '%s' "$args" >"$stamp"
+  fi
+  log "building $dir"
+  cmake --build "$dir" -j2
+}

@@ -1,0 +1,70 @@
+#include "omnipitch/field/field_spec.hpp"
+
+#include <catch2/catch.hpp>
+
+#include "omnipitch/common/json_reader.hpp"
+#include "test_paths.hpp"
+
+using Catch::Matchers::Contains;
+using omnipitch::fieldSpecFromJson;
+using omnipitch::loadFieldSpec;
+
+TEST_CASE("the shipped field specs load with the rulebook numbers") {
+  const auto msl = loadFieldSpec(omnipitch::test::sourcePath("scenes/fields/msl2023.json"));
+  CHECK(msl.length_m == 22.0);
+  CHECK(msl.width_m == 14.0);
+  CHECK(msl.center_circle_radius_m == 2.0);
+  CHECK(msl.penalty_area.width_m == 6.9);
+  CHECK(msl.penalty_area.depth_m == 2.25);
+  CHECK(msl.goal_area.width_m == 3.9);
+  CHECK(msl.goal_area.depth_m == 0.75);
+  CHECK(msl.corner_arc_radius_m == 0.75);
+  CHECK(msl.penalty_mark_distance_m == 3.6);
+  CHECK(msl.line_width_m == 0.125);
+
+  const auto small =
+      loadFieldSpec(omnipitch::test::sourcePath("scenes/fields/tournament18x12.json"));
+  CHECK(small.length_m == 18.0);
+  CHECK(small.width_m == 12.0);
+
+  const auto paper = loadFieldSpec(omnipitch::test::sourcePath("scenes/fields/paper12x8.json"));
+  CHECK(paper.length_m == 12.0);
+  CHECK(paper.width_m == 8.0);
+  CHECK(paper.center_circle_radius_m == 1.0);
+}
+
+TEST_CASE("bad field specs name the file and the field") {
+  nlohmann::json j =
+      omnipitch::toJson(loadFieldSpec(omnipitch::test::sourcePath("scenes/fields/msl2023.json")));
+  REQUIRE_NOTHROW(fieldSpecFromJson(j, "f.json"));
+
+  SECTION("unknown key") {
+    j["center_circle_radius"] = 2.0;
+    REQUIRE_THROWS_WITH(fieldSpecFromJson(j, "f.json"), Contains("f.json") &&
+                                                            Contains("'center_circle_radius'") &&
+                                                            Contains("unknown"));
+  }
+  SECTION("negative size") {
+    j["penalty_area"]["depth_m"] = -1.0;
+    REQUIRE_THROWS_WITH(fieldSpecFromJson(j, "f.json"),
+                        Contains("f.json") && Contains("penalty_area.depth_m"));
+  }
+  SECTION("missing field") {
+    j.erase("width_m");
+    REQUIRE_THROWS_WITH(fieldSpecFromJson(j, "f.json"),
+                        Contains("'width_m'") && Contains("missing"));
+  }
+  SECTION("wrong type") {
+    j["length_m"] = "22";
+    REQUIRE_THROWS_WITH(fieldSpecFromJson(j, "f.json"),
+                        Contains("'length_m'") && Contains("number"));
+  }
+  SECTION("inconsistent sizes") {
+    j["center_circle_radius_m"] = 8.0;
+    REQUIRE_THROWS_WITH(fieldSpecFromJson(j, "f.json"), Contains("center_circle_radius_m"));
+  }
+  SECTION("error type") {
+    j["width_m"] = 0.0;
+    REQUIRE_THROWS_AS(fieldSpecFromJson(j, "f.json"), omnipitch::SpecError);
+  }
+}

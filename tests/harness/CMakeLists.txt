@@ -1,0 +1,1 @@
+omnipitch_test(harness SOURCES cli_test.cpp DEPS omnipitch::harness)

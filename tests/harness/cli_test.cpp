@@ -1,0 +1,121 @@
+#include "omnipitch/harness/cli.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <sstream>
+
+#include "omnipitch/mirror/omni_camera.hpp"
+#include "omnipitch/mirror/radial_calibration.hpp"
+#include "test_paths.hpp"
+
+using namespace omnipitch;
+using Catch::Matchers::Contains;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+Result run(const std::vector<std::string>& args, const std::string& input = "") {
+  std::istringstream in(input);
+  std::ostringstream out, err;
+  const int code = runCli(args, in, out, err);
+  return {code, out.str(), err.str()};
+}
+
+const std::string kMirror = test::sourcePath("scenes/mirrors/default.json");
+
+}  // namespace
+
+TEST_CASE("mirror info --json carries the contract keys with the model's values") {
+  const Result r = run({"mirror", "info", kMirror, "--json"});
+  REQUIRE(r.code == kExitOk);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* key : {"a_m", "b_m", "viewpoint_height_m", "focal_px", "cx", "cy", "width",
+                          "height", "xi", "gamma_px", "horizon_radius_px"}) {
+    INFO(key);
+    CHECK(j.contains(key));
+  }
+  const OmniCamera cam(loadMirrorSpec(kMirror));
+  CHECK(j["xi"].get<double>() == Approx(cam.xi()).epsilon(1e-15));
+  CHECK(j["horizon_radius_px"].get<double>() == Approx(cam.horizonRadiusPx()).epsilon(1e-15));
+  CHECK(j["ground_resolution"].size() == 6);
+  CHECK(j["ground_resolution"][5]["distance_m"].get<double>() == 10.0);
+  const auto& bands = j["calibration"]["residual_by_distance"];
+  REQUIRE(bands.size() == 6);
+  CHECK(bands[5]["to_m"].get<double>() == 10.0);
+  // The 4 .. 6 m band is within the centimetre the calibration test holds it to.
+  CHECK(bands[3]["max_abs_m"].get<double>() <= 0.01);
+}
+
+TEST_CASE("mirror info prints a readable report") {
+  const Result r = run({"mirror", "info", kMirror});
+  REQUIRE(r.code == kExitOk);
+  CHECK_THAT(r.out, Contains("unified model") && Contains("horizon radius") &&
+                        Contains("ground resolution") && Contains("max |residual| cm"));
+}
+
+TEST_CASE("mirror project and ground answer line by line, none where not seen") {
+  const OmniCamera cam(loadMirrorSpec(kMirror));
+  const Result p = run({"mirror", "project", kMirror}, "2 0 0\n# comment\n0 0 5\n");
+  REQUIRE(p.code == kExitOk);
+  std::istringstream lines(p.out);
+  double u = 0, v = 0;
+  lines >> u >> v;
+  const auto expected = cam.floorToPixel({2.0, 0.0});
+  REQUIRE(expected);
+  CHECK(std::abs(u - expected->x()) < 1e-8);
+  CHECK(std::abs(v - expected->y()) < 1e-8);
+  CHECK_THAT(p.out, Contains("# comment\nnone\n"));
+
+  std::ostringstream query;
+  query.precision(17);
+  query << u << " " << v << "\n5000 5000\n";
+  const Result g = run({"mirror", "ground", kMirror}, query.str());
+  REQUIRE(g.code == kExitOk);
+  std::istringstream back(g.out);
+  double x = 0, y = 0;
+  back >> x >> y;
+  CHECK(std::abs(x - 2.0) < 1e-8);
+  CHECK(std::abs(y) < 1e-8);
+  CHECK_THAT(g.out, Contains("\nnone\n"));
+}
+
+TEST_CASE("mirror calibrate writes a calibration the library loads") {
+  const std::string path = (test::scratchDir("cli_calibrate") / "calib.json").string();
+  const Result r = run({"mirror", "calibrate", kMirror, "--out", path, "--degree", "6"});
+  REQUIRE(r.code == kExitOk);
+  CHECK_THAT(r.out, Contains("degree 6"));
+  CHECK(RadialCalibration::load(path).degree() == 6);
+}
+
+TEST_CASE("exit codes: 0 help, 2 usage, 1 failure with one clear message") {
+  const Result help = run({"mirror", "info", "--help"});
+  CHECK(help.code == kExitOk);
+  CHECK_THAT(help.out, Contains("--json"));
+  CHECK(run({"--help"}).code == kExitOk);
+
+  CHECK(run({}).code == kExitUsage);
+  CHECK(run({"mirror", "frobnicate"}).code == kExitUsage);
+  CHECK(run({"mirror", "info"}).code == kExitUsage);  // MIRROR missing
+  CHECK(run({"mirror", "info", kMirror, "--degree", "x"}).code == kExitUsage);
+
+  const Result missing = run({"mirror", "info", "/no/such/mirror.json"});
+  CHECK(missing.code == kExitFailure);
+  CHECK_THAT(missing.err, Contains("/no/such/mirror.json") && Contains("cannot open"));
+
+  const Result bad_line = run({"mirror", "project", kMirror}, "1 2 3\n1 two 3\n");
+  CHECK(bad_line.code == kExitFailure);
+  CHECK_THAT(bad_line.err, Contains("stdin line 2") && Contains("x y z"));
+
+  // A failed calibrate leaves no file behind.
+  const auto dir = test::scratchDir("cli_calibrate_fail");
+  const Result far = run({"mirror", "calibrate", kMirror, "--out", (dir / "c.json").string(),
+                          "--max-distance", "5000"});
+  CHECK(far.code == kExitFailure);
+  CHECK_FALSE(std::filesystem::exists(dir / "c.json"));
+}

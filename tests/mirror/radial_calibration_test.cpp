@@ -1,0 +1,113 @@
+#include "omnipitch/mirror/radial_calibration.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+#include "mirror_test_util.hpp"
+#include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/mirror/omni_camera.hpp"
+
+using namespace omnipitch;
+using Catch::Matchers::Contains;
+
+namespace {
+// The paper's degree-8 polynomial must rectify the near field (where the center circle
+// and most lines are seen) to a centimetre: a twelfth of a line's width.
+constexpr double kNearResidualM = 0.01;
+constexpr double kNearRangeM = 6.0;
+// Out to 10 m the radial pixel footprint is ~19 cm; 2.5 cm keeps a rectified far line
+// within a fifth of its 12.5 cm width.
+constexpr double kFarResidualM = 0.025;
+constexpr double kFarRangeM = 10.0;
+
+// Largest |calibrated - true| floor distance on a dense grid of distances, independent
+// of the samples the fit used.
+double maxError(const OmniCamera& cam, const RadialCalibration& calib, double to_m) {
+  double worst = 0.0;
+  for (int i = 0; i <= 2000; ++i) {
+    const double d = to_m * i / 2000;
+    const std::optional<double> fitted = calib.distance(cam.floorRadiusIdeal(d));
+    REQUIRE(fitted);
+    worst = std::max(worst, std::abs(*fitted - d));
+  }
+  return worst;
+}
+}  // namespace
+
+TEST_CASE("degree-8 calibration of the default mirror rectifies to a centimetre") {
+  const OmniCamera cam(test::defaultMirror());
+  const CalibrationFit fit = calibrateCamera(cam, 8, kFarRangeM);
+  const double near = maxError(cam, fit.calibration, kNearRangeM);
+  const double far = maxError(cam, fit.calibration, kFarRangeM);
+  std::printf("degree 8: max error %.2f cm out to %.0f m, %.2f cm out to %.0f m, rms %.2f cm\n",
+              100 * near, kNearRangeM, 100 * far, kFarRangeM, 100 * fit.rms_m);
+  CHECK(near <= kNearResidualM);
+  CHECK(far <= kFarResidualM);
+  // The fit's own residuals tell the same story.
+  CHECK(*fit.maxAbsResidual(0, kNearRangeM) <= kNearResidualM);
+}
+
+TEST_CASE("lower polynomial degrees rectify worse") {
+  const OmniCamera cam(test::defaultMirror());
+  double previous = INFINITY;
+  for (const int degree : {2, 4, 6, 8, 10}) {
+    const double err =
+        maxError(cam, calibrateCamera(cam, degree, kFarRangeM).calibration, kFarRangeM);
+    std::printf("degree %2d: max error %.2f cm out to %.0f m\n", degree, 100 * err, kFarRangeM);
+    CHECK(err < previous);
+    previous = err;
+  }
+}
+
+TEST_CASE("the calibration maps pixels in the camera's own azimuth") {
+  const OmniCamera cam(test::defaultMirror());
+  const RadialCalibration calib = calibrateCamera(cam).calibration;
+  for (const Eigen::Vector2d& px : test::ringPixels(cam)) {
+    const auto exact = cam.pixelToFloor(px);
+    const auto fitted = calib.pixelToFloor(px);
+    if (!fitted) continue;  // beyond the fitted radius
+    REQUIRE(exact);
+    if (exact->norm() < 1e-6) continue;
+    CHECK(exact->normalized().dot(fitted->normalized()) > 1 - 1e-12);
+  }
+  CHECK_FALSE(calib.distance(calib.maxRadiusPx() + 1.0));
+  CHECK_FALSE(calib.distance(-1.0));
+}
+
+TEST_CASE("calibration save/load round trip") {
+  const OmniCamera cam(test::defaultMirror());
+  const RadialCalibration calib = calibrateCamera(cam).calibration;
+  const std::string path = (test::scratchDir("calibration") / "calib.json").string();
+  calib.save(path);
+  const RadialCalibration back = RadialCalibration::load(path);
+  CHECK(back.degree() == calib.degree());
+  CHECK((back.center() - calib.center()).norm() == 0.0);
+  for (double rho = 0; rho <= calib.maxRadiusPx(); rho += 7.3) {
+    CHECK(*back.distance(rho) == Approx(*calib.distance(rho)).epsilon(1e-15).margin(1e-15));
+  }
+}
+
+TEST_CASE("bad calibration input is an error that says what is wrong") {
+  std::vector<RadialSample> few{{0, 0}, {10, 0.1}, {20, 0.2}, {30, 0.35}, {40, 0.5}};
+  REQUIRE_THROWS_WITH(fitRadialCalibration(few, 8, {0, 0}),
+                      Contains("degree 8") && Contains(">= 9 distinct radii") && Contains("got 5"));
+  REQUIRE_THROWS_WITH(fitRadialCalibration(few, 0, {0, 0}), Contains("degree"));
+  REQUIRE_NOTHROW(fitRadialCalibration(few, 4, {0, 0}));
+
+  nlohmann::json j = calibrateCamera(OmniCamera(test::defaultMirror())).calibration.toJson();
+  j["coefficients_m"].erase(0);
+  REQUIRE_THROWS_WITH(
+      RadialCalibration::fromJson(j, "c.json"),
+      Contains("c.json") && Contains("coefficients_m") && Contains("expected degree + 1"));
+  REQUIRE_THROWS_AS(
+      RadialCalibration::fromJson(nlohmann::json::parse(R"({"type": "ocam"})"), "c.json"),
+      SpecError);
+}
+
+TEST_CASE("sampling beyond the floor range is refused") {
+  const OmniCamera cam(test::defaultMirror());
+  REQUIRE_THROWS_WITH(sampleRadialProfile(cam, 1e3, 100, 1),
+                      Contains("seen all around only out to"));
+}
