@@ -1,7 +1,7 @@
 omnipitch_library(harness
-  SOURCES src/cli.cpp src/mirror_commands.cpp src/mirror_info.cpp
-  PUBLIC_DEPS omnipitch::field omnipitch::mirror nlohmann_json::nlohmann_json
-  PRIVATE_DEPS CLI11::CLI11)
+  SOURCES src/cli.cpp src/mirror_commands.cpp src/mirror_info.cpp src/pose_csv.cpp src/render_command.cpp
+  PUBLIC_DEPS omnipitch::field omnipitch::mirror omnipitch::sim nlohmann_json::nlohmann_json
+  PRIVATE_DEPS CLI11::CLI11 opencv_imgcodecs)
 
 add_executable(omnipitch app/main.cpp)
 target_link_libraries(omnipitch PRIVATE omnipitch::harness)

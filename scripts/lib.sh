@@ -7,6 +7,7 @@ OMNIPITCH_PACKAGES=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev
   catch2 libbenchmark-dev
   libopencv-dev
+  libosmesa6-dev libglm-dev libtinygltf-dev
 )
 
 log() { printf '== %s\n' "$*" >&2; }

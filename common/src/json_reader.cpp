@@ -100,6 +100,8 @@ JsonObjectReader JsonObjectReader::object(const std::string& key) {
   return JsonObjectReader(v, source_, path_.empty() ? key : path_ + "." + key);
 }
 
+const nlohmann::json& JsonObjectReader::raw(const std::string& key) { return require(key); }
+
 void JsonObjectReader::finish() const {
   for (auto it = object_.begin(); it != object_.end(); ++it) {
     if (read_.count(it.key()) == 0) fail(it.key(), "unknown key");

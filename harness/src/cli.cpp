@@ -17,6 +17,7 @@ int runCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   const CliIo io{in, out, err};
   CliAction action;
   addMirrorCommands(app, io, action);
+  addRenderCommand(app, io, action);
 
   try {
     std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 wants them reversed

@@ -19,5 +19,6 @@ struct CliIo {
 using CliAction = std::function<int()>;
 
 void addMirrorCommands(CLI::App& app, const CliIo& io, CliAction& action);
+void addRenderCommand(CLI::App& app, const CliIo& io, CliAction& action);
 
 }  // namespace omnipitch

@@ -38,6 +38,8 @@ class JsonObjectReader {
   std::string string(const std::string& key, const std::string& fallback);
   std::vector<double> numbers(const std::string& key);
   JsonObjectReader object(const std::string& key);
+  /// The value as it is (marked as read), for shapes the typed getters do not cover.
+  const nlohmann::json& raw(const std::string& key);
 
   /// Throws SpecError for the first key that was never read.
   void finish() const;

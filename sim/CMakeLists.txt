@@ -1,0 +1,4 @@
+omnipitch_library(sim
+  SOURCES src/gl.cpp src/gl_context.cpp src/mesh.cpp src/scene.cpp src/omni_renderer.cpp
+  PUBLIC_DEPS omnipitch::field omnipitch::mirror opencv_core
+  PRIVATE_DEPS PkgConfig::OSMESA glm::glm TinyGLTF::TinyGLTF opencv_imgproc)

@@ -1,0 +1,76 @@
+#pragma once
+// A scene file (scenes/*.json, documented in scenes/README.md): which field and camera,
+// where the camera robot goes, what else stands on and around the field, how it looks,
+// and the sensor's imperfections. Paths inside are relative to the scene file.
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "omnipitch/field/field_spec.hpp"
+#include "omnipitch/field/pose2.hpp"
+#include "omnipitch/mirror/mirror_spec.hpp"
+
+namespace omnipitch {
+
+/// A glTF asset placed on the field (its frame's origin on the floor, z up).
+struct PlacedAsset {
+  std::string asset_path;  // resolved, absolute or relative to the working directory
+  Pose2 field_from_asset;
+};
+
+/// A box of clutter: a wall, a table, a person-sized block (field frame).
+struct ClutterBox {
+  Eigen::Vector2d center_m;
+  Eigen::Vector3d size_m;  // x, y before the yaw; z is the height above the floor
+  double yaw_rad = 0.0;
+  Eigen::Vector3d color;  // linear RGB in [0, 1]
+};
+
+struct SceneColors {
+  Eigen::Vector3d carpet{0.10, 0.42, 0.12};
+  double carpet_texture = 0.08;  // relative brightness variation of the carpet's texture
+  Eigen::Vector3d lines{0.92, 0.92, 0.90};
+  Eigen::Vector3d outside_mirror{0.03, 0.03, 0.03};  // pixels that do not see the mirror
+  Eigen::Vector3d sky{0.55, 0.55, 0.58};             // rays that hit nothing (hall walls)
+};
+
+struct SensorEffects {
+  double exposure = 1.0;       // gain on the linear image
+  double vignetting = 0.2;     // brightness lost at the mirror rim (0: none)
+  double blur_sigma_px = 0.5;  // Gaussian blur after the warp (0: none)
+  double noise_sigma = 2.0;    // Gaussian noise, 8-bit levels (0: none)
+};
+
+struct Scene {
+  std::string source;  // the scene file, for messages
+  std::string field_path;
+  std::string mirror_path;
+  FieldSpec field;
+  MirrorSpec mirror;
+  std::vector<Pose2> trajectory;  // field_from_robot of the camera robot, one per frame
+  std::string body_asset;         // the camera robot's own body (robot frame)
+  std::vector<PlacedAsset> robots;
+  std::string goal_asset;  // drawn behind both goal lines, empty for none
+  std::optional<Eigen::Vector2d> ball_m;
+  double ball_radius_m = 0.11;
+  std::vector<ClutterBox> clutter;
+  SceneColors colors;
+  SensorEffects sensor;
+  int supersample = 2;   // rays per pixel along each axis
+  int cube_face_px = 0;  // 0: chosen from the mirror
+  std::uint64_t seed = 1;
+};
+
+/// Loads and checks a scene; throws SpecError naming the file and the field.
+Scene loadScene(const std::string& path);
+
+/// Poses at `fps` along straight legs between waypoints, each leg taking as long as the
+/// slower of its translation (`speed_m_s`) and its rotation (`turn_rad_s`).
+std::vector<Pose2> trajectoryFromWaypoints(const std::vector<Pose2>& waypoints, double speed_m_s,
+                                           double turn_rad_s, double fps);
+
+}  // namespace omnipitch

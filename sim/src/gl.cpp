@@ -1,0 +1,94 @@
+#include "gl.hpp"
+
+#include <cstdio>
+#include <stdexcept>
+#include <vector>
+
+namespace omnipitch::gl {
+
+void check(const char* where) {
+  const GLenum e = glGetError();
+  if (e != GL_NO_ERROR) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "0x%04x", e);
+    throw std::runtime_error(std::string(where) + ": GL error " + buf);
+  }
+}
+
+namespace {
+GLuint compile(const char* name, GLenum type, const std::string& src) {
+  const GLuint s = glCreateShader(type);
+  const char* text = src.c_str();
+  glShaderSource(s, 1, &text, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    GLint len = 0;
+    glGetShaderiv(s, GL_INFO_LOG_LENGTH, &len);
+    std::vector<char> log(static_cast<std::size_t>(len) + 1);
+    glGetShaderInfoLog(s, len, nullptr, log.data());
+    glDeleteShader(s);
+    throw std::runtime_error(std::string("shader '") + name + "' does not compile: " + log.data());
+  }
+  return s;
+}
+}  // namespace
+
+GLuint buildProgram(const char* name, const std::string& vertex_src,
+                    const std::string& fragment_src) {
+  const GLuint vs = compile(name, GL_VERTEX_SHADER, vertex_src);
+  const GLuint fs = compile(name, GL_FRAGMENT_SHADER, fragment_src);
+  const GLuint p = glCreateProgram();
+  glAttachShader(p, vs);
+  glAttachShader(p, fs);
+  glLinkProgram(p);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    GLint len = 0;
+    glGetProgramiv(p, GL_INFO_LOG_LENGTH, &len);
+    std::vector<char> log(static_cast<std::size_t>(len) + 1);
+    glGetProgramInfoLog(p, len, nullptr, log.data());
+    glDeleteProgram(p);
+    throw std::runtime_error(std::string("program '") + name + "' does not link: " + log.data());
+  }
+  return p;
+}
+
+void deleteTexture(GLuint id) { glDeleteTextures(1, &id); }
+void deleteBuffer(GLuint id) { glDeleteBuffers(1, &id); }
+void deleteFramebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
+void deleteRenderbuffer(GLuint id) { glDeleteRenderbuffers(1, &id); }
+void deleteVertexArray(GLuint id) { glDeleteVertexArrays(1, &id); }
+void deleteProgram(GLuint id) { glDeleteProgram(id); }
+
+Texture makeTexture() {
+  GLuint id = 0;
+  glGenTextures(1, &id);
+  return Texture(id);
+}
+Buffer makeBuffer() {
+  GLuint id = 0;
+  glGenBuffers(1, &id);
+  return Buffer(id);
+}
+Framebuffer makeFramebuffer() {
+  GLuint id = 0;
+  glGenFramebuffers(1, &id);
+  return Framebuffer(id);
+}
+Renderbuffer makeRenderbuffer() {
+  GLuint id = 0;
+  glGenRenderbuffers(1, &id);
+  return Renderbuffer(id);
+}
+VertexArray makeVertexArray() {
+  GLuint id = 0;
+  glGenVertexArrays(1, &id);
+  return VertexArray(id);
+}
+
+}  // namespace omnipitch::gl

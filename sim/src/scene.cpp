@@ -1,0 +1,220 @@
+#include "omnipitch/sim/scene.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "omnipitch/common/json_reader.hpp"
+
+namespace omnipitch {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kRadPerDeg = M_PI / 180.0;
+
+std::string resolve(const fs::path& base_dir, const std::string& p) {
+  const fs::path path(p);
+  return (path.is_absolute() ? path : base_dir / path).lexically_normal().string();
+}
+
+Eigen::Vector3d color3(JsonObjectReader& r, const std::string& key,
+                       const Eigen::Vector3d& fallback) {
+  if (!r.has(key)) return fallback;
+  const std::vector<double> v = r.numbers(key);
+  if (v.size() != 3) r.fail(key, "expected [r, g, b]");
+  for (double c : v) {
+    if (c < 0.0 || c > 1.0) r.fail(key, "color components must be in [0, 1]");
+  }
+  return {v[0], v[1], v[2]};
+}
+
+Pose2 pose3(JsonObjectReader& r, const std::string& key, const std::vector<double>& v) {
+  if (v.size() != 3) r.fail(key, "expected a pose [x_m, y_m, theta_deg]");
+  return Pose2(v[0], v[1], v[2] * kRadPerDeg);
+}
+
+// Poses are lists of [x, y, theta_deg]; returns them with their index for messages.
+std::vector<Pose2> poseList(JsonObjectReader& r, const std::string& key,
+                            const nlohmann::json& array) {
+  if (!array.is_array() || array.empty())
+    r.fail(key, "expected a non-empty list of [x_m, y_m, theta_deg]");
+  std::vector<Pose2> out;
+  for (std::size_t i = 0; i < array.size(); ++i) {
+    const auto& p = array[i];
+    if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() ||
+        !p[2].is_number()) {
+      r.fail(key, "element " + std::to_string(i) + " is not [x_m, y_m, theta_deg]: " + p.dump());
+    }
+    out.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>() * kRadPerDeg);
+  }
+  return out;
+}
+
+double positive(JsonObjectReader& r, const std::string& key, double fallback) {
+  const double v = r.number(key, fallback);
+  if (!(v > 0.0)) r.fail(key, "expected a number > 0, got " + std::to_string(v));
+  return v;
+}
+
+double nonNegative(JsonObjectReader& r, const std::string& key, double fallback) {
+  const double v = r.number(key, fallback);
+  if (!(v >= 0.0)) r.fail(key, "expected a number >= 0, got " + std::to_string(v));
+  return v;
+}
+
+void requireAsset(JsonObjectReader& r, const std::string& key, const std::string& path) {
+  if (!fs::is_regular_file(path)) r.fail(key, "asset not found: " + path);
+}
+
+}  // namespace
+
+std::vector<Pose2> trajectoryFromWaypoints(const std::vector<Pose2>& waypoints, double speed_m_s,
+                                           double turn_rad_s, double fps) {
+  std::vector<Pose2> out;
+  if (waypoints.empty()) return out;
+  out.push_back(waypoints.front());
+  for (std::size_t i = 1; i < waypoints.size(); ++i) {
+    const Pose2& a = waypoints[i - 1];
+    const Pose2& b = waypoints[i];
+    const double dtheta = wrapAngle(b.theta - a.theta);
+    const double seconds = std::max((b.t - a.t).norm() / speed_m_s, std::abs(dtheta) / turn_rad_s);
+    const int steps = std::max(1, static_cast<int>(std::ceil(seconds * fps)));
+    for (int k = 1; k <= steps; ++k) {
+      const double u = static_cast<double>(k) / steps;
+      Pose2 p;
+      p.t = a.t + u * (b.t - a.t);
+      p.theta = wrapAngle(a.theta + u * dtheta);
+      out.push_back(p);
+    }
+  }
+  return out;
+}
+
+Scene loadScene(const std::string& path) {
+  const nlohmann::json json = readJsonFile(path);
+  JsonObjectReader r(json, path);
+  const fs::path base = fs::path(path).parent_path();
+  Scene s;
+  s.source = path;
+  s.field_path = resolve(base, r.string("field"));
+  s.mirror_path = resolve(base, r.string("mirror"));
+  s.field = loadFieldSpec(s.field_path);
+  s.mirror = loadMirrorSpec(s.mirror_path);
+  const int seed = r.integer("seed", 1);
+  if (seed < 0) r.fail("seed", "expected an integer >= 0");
+  s.seed = static_cast<std::uint64_t>(seed);
+  s.supersample = r.integer("supersample", s.supersample);
+  if (s.supersample < 1 || s.supersample > 4)
+    r.fail("supersample", "expected 1 .. 4 rays per pixel and axis");
+  s.cube_face_px = r.integer("cube_face_px", 0);
+  if (s.cube_face_px != 0 && (s.cube_face_px < 64 || s.cube_face_px > 4096)) {
+    r.fail("cube_face_px", "expected 0 (automatic) or 64 .. 4096");
+  }
+
+  // The camera robot: its own body and where it goes.
+  {
+    JsonObjectReader cam = r.object("camera_robot");
+    s.body_asset = resolve(base, cam.string("body_asset"));
+    requireAsset(cam, "body_asset", s.body_asset);
+    if (cam.has("poses") == cam.has("waypoints")) {
+      cam.fail("poses", "give exactly one of 'poses' and 'waypoints'");
+    }
+    if (cam.has("poses")) {
+      s.trajectory = poseList(cam, "poses", cam.raw("poses"));
+    } else {
+      JsonObjectReader w = cam.object("waypoints");
+      const std::vector<Pose2> points = poseList(w, "points", w.raw("points"));
+      const double speed = positive(w, "speed_m_s", 1.5);
+      const double turn = positive(w, "turn_deg_s", 90.0) * kRadPerDeg;
+      const double fps = positive(w, "fps", 30.0);
+      w.finish();
+      s.trajectory = trajectoryFromWaypoints(points, speed, turn, fps);
+    }
+    cam.finish();
+  }
+  // Poses must stay on the field's surroundings: the lines plus the border.
+  const double max_x = s.field.length_m / 2 + s.field.border_m;
+  const double max_y = s.field.width_m / 2 + s.field.border_m;
+  const auto onSurroundings = [&](const Pose2& p) {
+    return std::abs(p.x()) <= max_x && std::abs(p.y()) <= max_y;
+  };
+  for (std::size_t i = 0; i < s.trajectory.size(); ++i) {
+    if (!onSurroundings(s.trajectory[i])) {
+      std::ostringstream msg;
+      msg << "pose " << i << " (" << s.trajectory[i].x() << ", " << s.trajectory[i].y()
+          << ") is outside the field's surroundings |x| <= " << max_x << ", |y| <= " << max_y;
+      r.fail("camera_robot", msg.str());
+    }
+  }
+
+  if (r.has("robots")) {
+    const nlohmann::json& robots = r.raw("robots");
+    if (!robots.is_array()) r.fail("robots", "expected a list of {asset, pose}");
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      JsonObjectReader rr(robots[i], path, "robots[" + std::to_string(i) + "]");
+      PlacedAsset a;
+      a.asset_path = resolve(base, rr.string("asset"));
+      requireAsset(rr, "asset", a.asset_path);
+      a.field_from_asset = pose3(rr, "pose", rr.numbers("pose"));
+      if (!onSurroundings(a.field_from_asset)) rr.fail("pose", "outside the field's surroundings");
+      rr.finish();
+      s.robots.push_back(a);
+    }
+  }
+  if (r.has("goal_asset")) {
+    s.goal_asset = resolve(base, r.string("goal_asset"));
+    requireAsset(r, "goal_asset", s.goal_asset);
+  }
+  if (r.has("ball")) {
+    JsonObjectReader b = r.object("ball");
+    const std::vector<double> p = b.numbers("position_m");
+    if (p.size() != 2) b.fail("position_m", "expected [x, y]");
+    s.ball_m = Eigen::Vector2d(p[0], p[1]);
+    s.ball_radius_m = positive(b, "radius_m", s.ball_radius_m);
+    b.finish();
+  }
+  if (r.has("clutter")) {
+    const nlohmann::json& clutter = r.raw("clutter");
+    if (!clutter.is_array()) r.fail("clutter", "expected a list of boxes");
+    for (std::size_t i = 0; i < clutter.size(); ++i) {
+      JsonObjectReader c(clutter[i], path, "clutter[" + std::to_string(i) + "]");
+      ClutterBox box;
+      const std::vector<double> center = c.numbers("center_m");
+      const std::vector<double> size = c.numbers("size_m");
+      if (center.size() != 2) c.fail("center_m", "expected [x, y]");
+      if (size.size() != 3) c.fail("size_m", "expected [length, width, height]");
+      for (double v : size) {
+        if (!(v > 0.0)) c.fail("size_m", "sizes must be > 0");
+      }
+      box.center_m = {center[0], center[1]};
+      box.size_m = {size[0], size[1], size[2]};
+      box.yaw_rad = c.number("yaw_deg", 0.0) * kRadPerDeg;
+      box.color = color3(c, "color", {0.5, 0.5, 0.5});
+      c.finish();
+      s.clutter.push_back(box);
+    }
+  }
+  if (r.has("colors")) {
+    JsonObjectReader c = r.object("colors");
+    s.colors.carpet = color3(c, "carpet", s.colors.carpet);
+    s.colors.carpet_texture = nonNegative(c, "carpet_texture", s.colors.carpet_texture);
+    s.colors.lines = color3(c, "lines", s.colors.lines);
+    s.colors.outside_mirror = color3(c, "outside_mirror", s.colors.outside_mirror);
+    s.colors.sky = color3(c, "sky", s.colors.sky);
+    c.finish();
+  }
+  if (r.has("sensor")) {
+    JsonObjectReader c = r.object("sensor");
+    s.sensor.exposure = positive(c, "exposure", s.sensor.exposure);
+    s.sensor.vignetting = nonNegative(c, "vignetting", s.sensor.vignetting);
+    if (s.sensor.vignetting >= 1.0) c.fail("vignetting", "expected a fraction below 1");
+    s.sensor.blur_sigma_px = nonNegative(c, "blur_sigma_px", s.sensor.blur_sigma_px);
+    s.sensor.noise_sigma = nonNegative(c, "noise_sigma", s.sensor.noise_sigma);
+    c.finish();
+  }
+  r.finish();
+  return s;
+}
+
+}  // namespace omnipitch
