@@ -65,6 +65,18 @@ double distanceToPaint(const LineElement& element, const Eigen::Vector2d& p, dou
   if (const auto* disk = std::get_if<Disk>(&element.shape)) {
     return std::max(0.0, (disk->center - p).norm() - disk->radius_m);
   }
+  if (const auto* s = std::get_if<Segment>(&element.shape)) {
+    // A straight line is painted as a rectangle reaching half a width past its ends, so
+    // that lines meeting at a corner fill it square, as on a real field.
+    const double len = (s->b - s->a).norm();
+    const Eigen::Vector2d dir =
+        len > 0.0 ? Eigen::Vector2d((s->b - s->a) / len) : Eigen::Vector2d::UnitX();
+    const Eigen::Vector2d d = p - 0.5 * (s->a + s->b);
+    const double along = std::max(0.0, std::abs(d.dot(dir)) - 0.5 * (len + line_width_m));
+    const double across =
+        std::max(0.0, std::abs(d.x() * dir.y() - d.y() * dir.x()) - 0.5 * line_width_m);
+    return std::hypot(along, across);
+  }
   return std::max(0.0, distanceToCenterline(element, p) - 0.5 * line_width_m);
 }
 

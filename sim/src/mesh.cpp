@@ -83,6 +83,36 @@ std::vector<Mesh> fieldLineMeshes(const FieldModel& field, const Eigen::Vector3d
   return out;
 }
 
+std::vector<Mesh> fieldCenterlineSegments(const FieldModel& field, double max_chord_m) {
+  std::vector<Mesh> out;
+  const std::array<float, 3> up{0, 0, 1}, white{1, 1, 1};
+  for (const LineElement& e : field.elements()) {
+    Mesh m;
+    const auto segment = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+      m.vertices.push_back({f3(onFloor(a)), up, white});
+      m.vertices.push_back({f3(onFloor(b)), up, white});
+    };
+    if (const auto* s = std::get_if<Segment>(&e.shape)) {
+      segment(s->a, s->b);
+    } else if (const auto* arc = std::get_if<Arc>(&e.shape)) {
+      const int n =
+          std::max(8, static_cast<int>(std::ceil(arc->sweep_rad * arc->radius_m / max_chord_m)));
+      for (int i = 0; i < n; ++i) {
+        const double p0 = arc->start_rad + arc->sweep_rad * i / n;
+        const double p1 = arc->start_rad + arc->sweep_rad * (i + 1) / n;
+        segment(arc->center + arc->radius_m * Eigen::Vector2d(std::cos(p0), std::sin(p0)),
+                arc->center + arc->radius_m * Eigen::Vector2d(std::cos(p1), std::sin(p1)));
+      }
+    } else {
+      const Disk& d = std::get<Disk>(e.shape);
+      segment(d.center - Eigen::Vector2d(d.radius_m, 0), d.center + Eigen::Vector2d(d.radius_m, 0));
+      segment(d.center - Eigen::Vector2d(0, d.radius_m), d.center + Eigen::Vector2d(0, d.radius_m));
+    }
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
 namespace {
 
 // Reads element i of a float VEC3 accessor.

@@ -105,6 +105,8 @@ struct DrawItem {
   Shading shading = kLitSolid;
   bool floor = false;              // drawn flat, before everything, without depth
   bool moves_with_camera = false;  // the camera robot's body: model frame = robot frame
+  GLenum primitive = GL_TRIANGLES;
+  bool ids_only = false;  // writes the id attachment, not the color
   Eigen::Matrix4d field_from_model = Eigen::Matrix4d::Identity();
 };
 
@@ -136,6 +138,8 @@ struct OmniRenderer::Impl {
   gl::Framebuffer cube_fbo, warp_fbo;
   gl::VertexArray empty_vao;
   std::array<FaceUse, 6> faces{};
+  cv::Mat gain;  // sensorGain(), computed once
+  cv::Mat work_bgr_ss, work_bgr8, work_bgr, work_noise;
   std::vector<std::uint8_t> color_readback;
   std::vector<std::uint16_t> id_readback;
   RenderTiming timing;
@@ -156,6 +160,7 @@ struct OmniRenderer::Impl {
     buildGeometry();
     buildCube();
     buildWarp();
+    gain = sensorGain();
     gl::check("renderer setup");
   }
 
@@ -188,18 +193,34 @@ struct OmniRenderer::Impl {
 
   void buildGeometry() {
     const FieldSpec& f = scene.field;
-    // The hall floor far around, then the carpet: field plus border.
+    // The carpet (field plus border) and the hall floor around it, as a ring so that
+    // no floor texel is drawn twice.
     Mesh hall, carpet;
-    appendBox(hall, {-150, -150, -0.01}, {150, 150, 0}, {0.35, 0.35, 0.33});
     const double cx = f.length_m / 2 + f.border_m, cy = f.width_m / 2 + f.border_m;
+    constexpr double kHall = 150.0;
+    const Eigen::Vector3d concrete(0.35, 0.35, 0.33);
+    appendBox(hall, {-kHall, cy, -0.01}, {kHall, kHall, 0}, concrete);
+    appendBox(hall, {-kHall, -kHall, -0.01}, {kHall, -cy, 0}, concrete);
+    appendBox(hall, {cx, -cy, -0.01}, {kHall, cy, 0}, concrete);
+    appendBox(hall, {-kHall, -cy, -0.01}, {-cx, cy, 0}, concrete);
     appendBox(carpet, {-cx, -cy, -0.01}, {cx, cy, 0}, scene.colors.carpet);
     add(hall, surface_id::kNone, kFlatPaint, true, Eigen::Matrix4d::Identity());
     add(carpet, surface_id::kCarpet, kCarpet, true, Eigen::Matrix4d::Identity());
     const std::vector<Mesh> lines = fieldLineMeshes(field, scene.colors.lines);
+    const std::vector<Mesh> centerlines = fieldCenterlineSegments(field);
     for (std::size_t i = 0; i < lines.size(); ++i) {
       const auto id = static_cast<std::uint16_t>(surface_id::kFirstLine + i);
       if (field.elements()[i].kind == LineKind::kCenterCircle) circle_id = id;
       add(lines[i], id, kFlatPaint, true, Eigen::Matrix4d::Identity());
+    }
+    // Far away a line is narrower than a cube texel and its triangles cover no texel
+    // center; its centerline drawn as 1-texel GL lines keeps it in the id image (not in
+    // the color, which shows what the triangles cover).
+    for (std::size_t i = 0; i < centerlines.size(); ++i) {
+      add(centerlines[i], static_cast<std::uint16_t>(surface_id::kFirstLine + i), kFlatPaint, true,
+          Eigen::Matrix4d::Identity());
+      items.back().primitive = GL_LINES;
+      items.back().ids_only = true;
     }
 
     add(loadGltfMesh(scene.body_asset), surface_id::kOwnBody, kLitSolid, false,
@@ -397,11 +418,13 @@ struct OmniRenderer::Impl {
           glUniformMatrix4fv(loc_field, 1, GL_FALSE, model.data());
           glUniform1ui(loc_id, item.id);
           glUniform1i(loc_shading, item.shading);
+          glColorMaski(0, !item.ids_only, !item.ids_only, !item.ids_only, !item.ids_only);
           glBindVertexArray(item.vao.get());
-          glDrawArrays(GL_TRIANGLES, 0, item.count);
+          glDrawArrays(item.primitive, 0, item.count);
         }
       }
     }
+    glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glDisable(GL_SCISSOR_TEST);
     glBindTexture(GL_TEXTURE_CUBE_MAP, cube_color.get());
     glGenerateMipmap(GL_TEXTURE_CUBE_MAP);
@@ -454,7 +477,7 @@ struct OmniRenderer::Impl {
     return false;
   }
 
-  RenderedFrame finish(const Pose2& field_from_robot, int frame_index) {
+  RenderedFrame finish(const Pose2& field_from_robot, int frame_index, bool keep_sample_ids) {
     const int sw = width * ss, sh = height * ss;
     RenderedFrame out;
     out.field_from_robot = field_from_robot;
@@ -487,35 +510,46 @@ struct OmniRenderer::Impl {
       if (sampleBlockHas(u, v, circle_id)) ++seen;
     }
     out.circle_visible = static_cast<double>(seen) / kCirclePoints;
-    out.sample_ids = cv::Mat(sh, sw, CV_16U, id_readback.data()).clone();
+    if (keep_sample_ids) out.sample_ids = cv::Mat(sh, sw, CV_16U, id_readback.data()).clone();
 
-    // Color: average the samples, then the sensor.
-    cv::Mat rgba(sh, sw, CV_8UC4, color_readback.data());
-    cv::Mat bgr_ss, bgr;
-    cv::cvtColor(rgba, bgr_ss, cv::COLOR_RGBA2BGR);
-    bgr_ss.convertTo(bgr_ss, CV_32FC3, 1.0 / 255.0);
-    cv::resize(bgr_ss, bgr, cv::Size(width, height), 0, 0, cv::INTER_AREA);
-    applySensor(bgr, frame_index);
-    bgr.convertTo(out.image, CV_8UC3, 255.0);
+    // Color: average the samples (in 8 bits, exact to rounding), then the sensor.
+    // The work images are members: reusing them saves the page faults of ~30 MB of fresh
+    // buffers per frame, which cost more than the arithmetic.
+    const cv::Mat rgba(sh, sw, CV_8UC4, color_readback.data());
+    cv::cvtColor(rgba, work_bgr_ss, cv::COLOR_RGBA2BGR);
+    cv::resize(work_bgr_ss, work_bgr8, cv::Size(width, height), 0, 0, cv::INTER_AREA);
+    work_bgr8.convertTo(work_bgr, CV_32FC3, 1.0 / 255.0);
+    applySensor(work_bgr, frame_index);
+    work_bgr.convertTo(out.image, CV_8UC3, 255.0);
     return out;
   }
 
-  void applySensor(cv::Mat& bgr, int frame_index) const {
+  // Exposure times vignetting, per pixel: brightness falls with the squared radius
+  // towards the mirror rim.
+  cv::Mat sensorGain() const {
     const SensorEffects& s = scene.sensor;
     const double rim = camera.rimRadiusPx();
-    for (int v = 0; v < bgr.rows; ++v) {
-      cv::Vec3f* row = bgr.ptr<cv::Vec3f>(v);
-      for (int u = 0; u < bgr.cols; ++u) {
+    cv::Mat gain(height, width, CV_32FC3);
+    for (int v = 0; v < height; ++v) {
+      cv::Vec3f* row = gain.ptr<cv::Vec3f>(v);
+      for (int u = 0; u < width; ++u) {
         const double r2 = (Eigen::Vector2d(u, v) - camera.center()).squaredNorm() / (rim * rim);
-        row[u] *= static_cast<float>(s.exposure * (1.0 - s.vignetting * std::min(1.0, r2)));
+        const auto g = static_cast<float>(s.exposure * (1.0 - s.vignetting * std::min(1.0, r2)));
+        row[u] = cv::Vec3f(g, g, g);
       }
     }
+    return gain;
+  }
+
+  void applySensor(cv::Mat& bgr, int frame_index) {
+    const SensorEffects& s = scene.sensor;
+    cv::multiply(bgr, gain, bgr);
     if (s.blur_sigma_px > 0) cv::GaussianBlur(bgr, bgr, cv::Size(0, 0), s.blur_sigma_px);
     if (s.noise_sigma > 0) {
       cv::RNG rng(scene.seed * 1000003ull + static_cast<std::uint64_t>(frame_index));
-      cv::Mat noise(bgr.size(), CV_32FC3);
-      rng.fill(noise, cv::RNG::NORMAL, 0.0, s.noise_sigma / 255.0);
-      bgr += noise;
+      work_noise.create(bgr.size(), CV_32FC3);
+      rng.fill(work_noise, cv::RNG::NORMAL, 0.0, s.noise_sigma / 255.0);
+      bgr += work_noise;
     }
   }
 };
@@ -523,7 +557,8 @@ struct OmniRenderer::Impl {
 OmniRenderer::OmniRenderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
 OmniRenderer::~OmniRenderer() = default;
 
-RenderedFrame OmniRenderer::render(const Pose2& field_from_robot, int frame_index) {
+RenderedFrame OmniRenderer::render(const Pose2& field_from_robot, int frame_index,
+                                   bool keep_sample_ids) {
   Impl& r = *impl_;
   r.context.makeCurrent();
   auto t0 = Clock::now();
@@ -538,7 +573,7 @@ RenderedFrame OmniRenderer::render(const Pose2& field_from_robot, int frame_inde
   r.readBack();
   r.timing.readback_ms = msSince(t0);
   t0 = Clock::now();
-  RenderedFrame frame = r.finish(field_from_robot, frame_index);
+  RenderedFrame frame = r.finish(field_from_robot, frame_index, keep_sample_ids);
   r.timing.post_ms = msSince(t0);
   return frame;
 }

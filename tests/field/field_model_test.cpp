@@ -75,6 +75,10 @@ TEST_CASE("paint distance is zero on the line's width and grows beyond it") {
   // The penalty mark is a disk of the mark diameter.
   CHECK(field.distanceToNearestPaint({7.4 + 0.05, 0.0}) == 0.0);
   CHECK(field.distanceToNearestPaint({7.4 + 0.2, 0.0}) == Approx(0.2 - 0.075).margin(kTol));
+  // Lines meet in square corners: the outer corner of the penalty area is painted.
+  CHECK(field.distanceToNearestPaint({11.0 - 2.25 - 0.06, 3.45 + 0.06}) == 0.0);
+  CHECK(field.distanceToNearestLine({11.0 - 2.25 - 0.06, 3.45 + 0.06}) ==
+        Approx(0.06 * std::sqrt(2.0)).margin(kTol));
   CHECK(omnipitch::lineKindName(field.elements()[field.nearestElement({7.45, 0.0})].kind) ==
         std::string("penalty_mark"));
 }

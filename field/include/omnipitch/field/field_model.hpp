@@ -54,7 +54,9 @@ struct LineElement {
 
 /// Distance (metres) from `p` to the element's centerline; for a disk, to its center.
 double distanceToCenterline(const LineElement& element, const Eigen::Vector2d& p);
-/// Distance (metres) from `p` to the element's painted area; 0 on the paint.
+/// Distance (metres) from `p` to the element's painted area; 0 on the paint. Straight
+/// lines are painted half a width past their ends (square corners), arcs around their
+/// centerline, disks filled.
 double distanceToPaint(const LineElement& element, const Eigen::Vector2d& p, double line_width_m);
 
 class FieldModel {

@@ -47,6 +47,10 @@ void appendBox(Mesh& mesh, const Eigen::Vector3d& min_corner, const Eigen::Vecto
 std::vector<Mesh> fieldLineMeshes(const FieldModel& field, const Eigen::Vector3d& color,
                                   double max_chord_m = 0.02);
 
+/// The centerlines of the same elements as line segments (vertex pairs, for GL_LINES),
+/// arcs cut as above, disks as a cross through their center.
+std::vector<Mesh> fieldCenterlineSegments(const FieldModel& field, double max_chord_m = 0.02);
+
 /// Loads the triangles of a glTF 2.0 file (its default scene, node transforms applied,
 /// base color factors as vertex colors). Throws SpecError naming the file and what is
 /// wrong (missing file, no triangles, an accessor of an unsupported type).

@@ -56,7 +56,8 @@ class OmniRenderer {
   OmniRenderer& operator=(const OmniRenderer&) = delete;
 
   /// One frame with the camera robot at `field_from_robot`; `frame_index` seeds the noise.
-  RenderedFrame render(const Pose2& field_from_robot, int frame_index);
+  RenderedFrame render(const Pose2& field_from_robot, int frame_index,
+                       bool keep_sample_ids = false);
 
   const RenderTiming& lastTiming() const;
   int cubeFacePx() const;

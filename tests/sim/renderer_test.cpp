@@ -1,0 +1,227 @@
+// The renderer against the models it is built from: every line pixel it marks lies on a
+// painted line of the field model, the lines the mirror model projects are marked, robots
+// hide what they stand on, and the same scene gives the same bytes.
+
+#include "omnipitch/sim/omni_renderer.hpp"
+
+#include <catch2/catch.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+#include "omnipitch/field/field_model.hpp"
+#include "omnipitch/mirror/omni_camera.hpp"
+#include "omnipitch/sim/mesh.hpp"
+#include "test_paths.hpp"
+
+using namespace omnipitch;
+
+namespace {
+
+// The standard scene with nothing on the field but the camera robot: no occluders but its
+// own body, no sensor noise, so that the mask is the field model's alone.
+Scene bareScene() {
+  Scene s = loadScene(test::sourcePath("scenes/standard.json"));
+  s.robots.clear();
+  s.clutter.clear();
+  s.ball_m.reset();
+  s.goal_asset.clear();
+  s.sensor = SensorEffects{1.0, 0.0, 0.0, 0.0};
+  return s;
+}
+
+const Pose2 kPoses[] = {Pose2(0.5, 0.3, 0.17), Pose2(-6.0, -4.0, 2.1), Pose2(8.0, 5.0, -1.0)};
+
+// The floor distance one pixel spans around (u, v): the larger step to its right and
+// lower neighbours. Zero where a neighbour sees no floor.
+double footprintM(const OmniCamera& cam, int u, int v) {
+  const auto p = cam.pixelToFloor({double(u), double(v)});
+  const auto pu = cam.pixelToFloor({u + 1.0, double(v)});
+  const auto pv = cam.pixelToFloor({double(u), v + 1.0});
+  if (!p || !pu || !pv) return 0.0;
+  return std::max((*pu - *p).norm(), (*pv - *p).norm());
+}
+
+bool blockHas(const cv::Mat& ids, int ss, int u, int v, std::uint16_t lo, std::uint16_t hi) {
+  for (int j = v * ss; j < (v + 1) * ss; ++j) {
+    for (int i = u * ss; i < (u + 1) * ss; ++i) {
+      const std::uint16_t id = ids.at<std::uint16_t>(j, i);
+      if (id >= lo && id < hi) return true;
+    }
+  }
+  return false;
+}
+
+void saveOnFailure(bool ok, const RenderedFrame& f, const std::string& name) {
+  if (ok) return;
+  const auto dir = test::scratchDir("renderer_failure_" + name);
+  cv::imwrite((dir / "frame.png").string(), f.image);
+  cv::imwrite((dir / "mask.png").string(), f.line_mask);
+  std::printf("wrote the failing frame to %s\n", dir.string().c_str());
+}
+
+}  // namespace
+
+TEST_CASE("line mask pixels back-project onto painted lines") {
+  // The issue's bound: within half a line width plus one pixel's footprint of a field
+  // line, i.e. a paint distance of at most one footprint. Ids are looked up in the
+  // cubemap by nearest texel, which adds up to half a texel: every pixel must be within
+  // that, and all but a rare few within the bound itself.
+  constexpr double kMinShareWithinFootprint = 0.999;
+  const Scene scene = bareScene();
+  OmniRenderer renderer(scene);
+  const OmniCamera cam(scene.mirror);
+  const FieldModel field(scene.field);
+  const double h = scene.mirror.viewpoint_height_m;
+  const double half_texel_rad = 1.0 / renderer.cubeFacePx();  // a face spans 2 in tangent units
+  for (const Pose2& pose : kPoses) {
+    const RenderedFrame f = renderer.render(pose, 0);
+    int marked = 0, within_footprint = 0, within_texel = 0;
+    double worst_excess = 0.0;
+    for (int v = 0; v < f.line_mask.rows; ++v) {
+      for (int u = 0; u < f.line_mask.cols; ++u) {
+        if (!f.line_mask.at<std::uint8_t>(v, u)) continue;
+        // A pixel astride the rim is marked by its samples inside; its center is off the mirror.
+        if ((Eigen::Vector2d(u, v) - cam.center()).norm() > cam.rimRadiusPx()) continue;
+        const auto floor = cam.pixelToFloor({double(u), double(v)});
+        REQUIRE(floor);
+        ++marked;
+        const double d = floor->norm();
+        const double paint = field.distanceToNearestPaint(pose * *floor);
+        const double footprint = footprintM(cam, u, v);
+        const double texel = half_texel_rad * (d * d + h * h) / h;  // radial floor extent
+        worst_excess = std::max(worst_excess, paint - footprint);
+        if (paint <= footprint + 1e-9) ++within_footprint;
+        if (paint <= footprint + texel + 1e-9) ++within_texel;
+      }
+    }
+    const double share = double(within_footprint) / marked;
+    std::printf(
+        "pose (%.1f, %.1f): %d mask pixels, %.3f%% within a footprint of a line (worst %.1f mm "
+        "over), "
+        "%d beyond footprint + half a cube texel\n",
+        pose.x(), pose.y(), marked, 100 * share, 1000 * worst_excess, marked - within_texel);
+    CHECK(marked > 2000);
+    CHECK(share >= kMinShareWithinFootprint);
+    CHECK(within_texel == marked);
+    saveOnFailure(share >= kMinShareWithinFootprint && within_texel == marked, f, "precision");
+  }
+}
+
+TEST_CASE("field-line points the mirror model projects land on mask pixels") {
+  const Scene scene = bareScene();
+  OmniRenderer renderer(scene);
+  const OmniCamera cam(scene.mirror);
+  const FieldModel field(scene.field);
+  // Points every 2 cm along every centerline (disks: their centers).
+  std::vector<Eigen::Vector2d> points;
+  for (const LineElement& e : field.elements()) {
+    if (const auto* s = std::get_if<Segment>(&e.shape)) {
+      const int n = static_cast<int>((s->b - s->a).norm() / 0.02);
+      for (int i = 0; i <= n; ++i) points.push_back(s->a + (s->b - s->a) * i / n);
+    } else if (const auto* a = std::get_if<Arc>(&e.shape)) {
+      const int n = static_cast<int>(a->sweep_rad * a->radius_m / 0.02);
+      for (int i = 0; i <= n; ++i) {
+        const double phi = a->start_rad + a->sweep_rad * i / n;
+        points.push_back(a->center + a->radius_m * Eigen::Vector2d(std::cos(phi), std::sin(phi)));
+      }
+    } else {
+      points.push_back(std::get<Disk>(e.shape).center);
+    }
+  }
+  for (const Pose2& pose : kPoses) {
+    const RenderedFrame f = renderer.render(pose, 0, true);
+    const Pose2 robot_from_field = pose.inverse();
+    int projected = 0, hit = 0;
+    for (const Eigen::Vector2d& p : points) {
+      const auto px = cam.floorToPixel(robot_from_field * p);
+      if (!px) continue;
+      const int u = int(std::lround(px->x())), v = int(std::lround(px->y()));
+      // Not occluded: no sample of the pixel shows the camera robot's own body.
+      if (blockHas(f.sample_ids, scene.supersample, u, v, surface_id::kOwnBody,
+                   surface_id::kOwnBody + 1))
+        continue;
+      ++projected;
+      if (f.line_mask.at<std::uint8_t>(v, u)) ++hit;
+    }
+    const double recall = double(hit) / projected;
+    std::printf("pose (%.1f, %.1f): %d line points seen, %.2f%% on mask pixels\n", pose.x(),
+                pose.y(), projected, 100 * recall);
+    CHECK(projected > 1000);
+    CHECK(recall >= 0.95);
+    saveOnFailure(recall >= 0.95, f, "recall");
+  }
+}
+
+TEST_CASE("a robot standing on a line removes its pixels from the mask") {
+  Scene scene = bareScene();
+  const Pose2 camera_pose(-3.0, 1.0, 0.3);
+  const Eigen::Vector2d on_center_line(0.0, 3.0);
+  OmniRenderer without(scene);
+  scene.robots.push_back({test::sourcePath("scenes/assets/msl_robot.gltf"),
+                          Pose2(on_center_line.x(), on_center_line.y(), 0.4)});
+  OmniRenderer with(scene);
+  const OmniCamera cam(scene.mirror);
+  const RenderedFrame a = without.render(camera_pose, 0);
+  const RenderedFrame b = with.render(camera_pose, 0);
+  // Center-line points under the robot's 0.5 m footprint.
+  int visible_before = 0, visible_after = 0;
+  for (double y = on_center_line.y() - 0.2; y <= on_center_line.y() + 0.2; y += 0.01) {
+    const auto px = cam.floorToPixel(camera_pose.inverse() * Eigen::Vector2d(0.0, y));
+    REQUIRE(px);
+    const int u = int(std::lround(px->x())), v = int(std::lround(px->y()));
+    visible_before += a.line_mask.at<std::uint8_t>(v, u) ? 1 : 0;
+    visible_after += b.line_mask.at<std::uint8_t>(v, u) ? 1 : 0;
+  }
+  CHECK(visible_before >= 38);  // of 41 points
+  CHECK(visible_after == 0);
+  CHECK(cv::countNonZero(b.line_mask) < cv::countNonZero(a.line_mask));
+}
+
+TEST_CASE("robots on the center circle lower its visibility") {
+  Scene scene = bareScene();
+  const Pose2 camera_pose(-4.0, 0.0, 0.0);
+  OmniRenderer open(scene);
+  const double free_view = open.render(camera_pose, 0).circle_visible;
+  for (const double phi : {M_PI / 2, M_PI, -M_PI / 2}) {
+    const double r = scene.field.center_circle_radius_m;
+    scene.robots.push_back({test::sourcePath("scenes/assets/msl_robot.gltf"),
+                            Pose2(r * std::cos(phi), r * std::sin(phi), phi)});
+  }
+  OmniRenderer blocked(scene);
+  const double hidden_view = blocked.render(camera_pose, 0).circle_visible;
+  std::printf("circle visible: %.3f free, %.3f with three robots on it\n", free_view, hidden_view);
+  CHECK(free_view > 0.9);
+  CHECK(hidden_view < free_view - 0.1);
+}
+
+TEST_CASE("same scene, seed and frame give the same bytes") {
+  const Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
+  OmniRenderer first(scene);
+  OmniRenderer second(scene);
+  const Pose2 pose = scene.trajectory.at(100);
+  const RenderedFrame a = first.render(pose, 100);
+  const RenderedFrame b = second.render(pose, 100);
+  std::vector<unsigned char> pa, pb;
+  REQUIRE(cv::imencode(".png", a.image, pa));
+  REQUIRE(cv::imencode(".png", b.image, pb));
+  CHECK(pa == pb);
+  CHECK(cv::countNonZero(a.line_mask != b.line_mask) == 0);
+  CHECK(a.circle_visible == b.circle_visible);
+  // Another frame index draws other noise.
+  const RenderedFrame c = first.render(pose, 101);
+  CHECK(cv::norm(a.image, c.image, cv::NORM_INF) > 0);
+}
+
+TEST_CASE("a broken asset fails the renderer with the file's name") {
+  Scene scene = bareScene();
+  const auto dir = test::scratchDir("renderer_broken_asset");
+  const std::string asset = (dir / "empty.gltf").string();
+  std::FILE* f = std::fopen(asset.c_str(), "w");
+  std::fputs(R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": []}]})", f);
+  std::fclose(f);
+  scene.goal_asset = asset;
+  REQUIRE_THROWS_WITH(OmniRenderer(scene), Catch::Matchers::Contains(asset) &&
+                                               Catch::Matchers::Contains("no triangles"));
+}

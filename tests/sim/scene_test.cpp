@@ -1,0 +1,132 @@
+#include "omnipitch/sim/scene.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+
+#include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/sim/mesh.hpp"
+#include "test_paths.hpp"
+
+using namespace omnipitch;
+using Catch::Matchers::Contains;
+
+namespace {
+
+// Writes a variant of scenes/standard.json (edited by `edit`) next to the original so that
+// its relative paths still resolve, and returns its path.
+std::string variant(const std::string& name, const std::function<void(nlohmann::json&)>& edit) {
+  nlohmann::json j = readJsonFile(test::sourcePath("scenes/standard.json"));
+  edit(j);
+  const auto dir = test::scratchDir("scene_" + name);
+  // The variant lives outside scenes/: make its relative paths absolute.
+  const auto absolute = [](nlohmann::json& value) {
+    if (value.is_string() && !value.get<std::string>().empty() &&
+        value.get<std::string>()[0] != '/') {
+      value = test::sourcePath("scenes/" + value.get<std::string>());
+    }
+  };
+  absolute(j["field"]);
+  absolute(j["mirror"]);
+  if (j.contains("goal_asset")) absolute(j["goal_asset"]);
+  if (j["camera_robot"].contains("body_asset")) absolute(j["camera_robot"]["body_asset"]);
+  if (j.contains("robots")) {
+    for (auto& r : j["robots"]) {
+      if (r.contains("asset")) absolute(r["asset"]);
+    }
+  }
+  const std::string path = (dir / "scene.json").string();
+  std::ofstream(path) << j.dump(2);
+  return path;
+}
+
+}  // namespace
+
+TEST_CASE("the standard scene loads with a trajectory that covers the field") {
+  const Scene s = loadScene(test::sourcePath("scenes/standard.json"));
+  CHECK(s.field.length_m == 22.0);
+  CHECK(s.mirror.width == 1024);
+  CHECK(s.robots.size() == 4);
+  REQUIRE(s.trajectory.size() > 600);
+  double min_x = 1e9, max_x = -1e9, min_y = 1e9, max_y = -1e9;
+  for (const Pose2& p : s.trajectory) {
+    min_x = std::min(min_x, p.x());
+    max_x = std::max(max_x, p.x());
+    min_y = std::min(min_y, p.y());
+    max_y = std::max(max_y, p.y());
+  }
+  CHECK(max_x - min_x >= 18.0);
+  CHECK(max_y - min_y >= 10.0);
+}
+
+TEST_CASE("waypoints become 30 fps poses limited by speed and turn rate") {
+  const std::vector<Pose2> way{Pose2(0, 0, 0), Pose2(3, 0, 0), Pose2(3, 0, M_PI / 2)};
+  const std::vector<Pose2> poses = trajectoryFromWaypoints(way, 1.5, M_PI / 2, 30.0);
+  // 3 m at 1.5 m/s = 2 s = 60 frames, then 90 degrees at 90 deg/s = 30 frames.
+  REQUIRE(poses.size() == 1 + 60 + 30);
+  CHECK(poses[30].x() == Approx(1.5));
+  CHECK(poses[60].x() == Approx(3.0));
+  CHECK(poses.back().theta == Approx(M_PI / 2));
+  // Consecutive frames never move faster than the limits.
+  for (std::size_t i = 1; i < poses.size(); ++i) {
+    CHECK((poses[i].t - poses[i - 1].t).norm() <= 1.5 / 30 + 1e-12);
+    CHECK(std::abs(wrapAngle(poses[i].theta - poses[i - 1].theta)) <= M_PI / 2 / 30 + 1e-12);
+  }
+}
+
+TEST_CASE("bad scene files get one error naming the file and the field") {
+  SECTION("malformed JSON") {
+    const auto dir = test::scratchDir("scene_malformed");
+    const std::string path = (dir / "bad.json").string();
+    std::ofstream(path) << "{\"field\": ";
+    REQUIRE_THROWS_WITH(loadScene(path), Contains("bad.json") && Contains("malformed JSON"));
+  }
+  SECTION("unknown key") {
+    const std::string path =
+        variant("unknown", [](nlohmann::json& j) { j["robot"] = nlohmann::json::array(); });
+    REQUIRE_THROWS_WITH(loadScene(path),
+                        Contains(path) && Contains("'robot'") && Contains("unknown key"));
+  }
+  SECTION("missing asset") {
+    const std::string path =
+        variant("asset", [](nlohmann::json& j) { j["robots"][1]["asset"] = "assets/nope.gltf"; });
+    REQUIRE_THROWS_WITH(loadScene(path), Contains("robots[1].asset") && Contains("not found"));
+  }
+  SECTION("broken asset") {
+    const auto dir = test::scratchDir("scene_broken_asset");
+    const std::string asset = (dir / "broken.gltf").string();
+    std::ofstream(asset) << "{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [";
+    const std::string path = variant("broken", [&](nlohmann::json& j) { j["goal_asset"] = asset; });
+    // The scene itself loads (the file exists); the mesh loader names the file.
+    REQUIRE_NOTHROW(loadScene(path));
+    REQUIRE_THROWS_WITH(loadGltfMesh(asset), Contains(asset) && Contains("cannot load glTF"));
+  }
+  SECTION("negative size") {
+    const std::string path =
+        variant("negative", [](nlohmann::json& j) { j["clutter"][0]["size_m"][2] = -1.0; });
+    REQUIRE_THROWS_WITH(loadScene(path), Contains("clutter[0].size_m") && Contains("> 0"));
+  }
+  SECTION("a pose outside the field's surroundings") {
+    const std::string path = variant("outside", [](nlohmann::json& j) {
+      j["robots"][0]["pose"] = {40.0, 0.0, 0.0};
+    });
+    REQUIRE_THROWS_WITH(loadScene(path), Contains("robots[0].pose") && Contains("outside"));
+  }
+  SECTION("both poses and waypoints") {
+    const std::string path = variant("both", [](nlohmann::json& j) {
+      j["camera_robot"]["poses"] = {{0, 0, 0}};
+    });
+    REQUIRE_THROWS_WITH(loadScene(path), Contains("exactly one of"));
+  }
+  SECTION("a broken field spec it refers to") {
+    const std::string path =
+        variant("field", [](nlohmann::json& j) { j["field"] = "fields/none.json"; });
+    REQUIRE_THROWS_WITH(loadScene(path), Contains("none.json") && Contains("cannot open"));
+  }
+  SECTION("errors are SpecErrors") {
+    const std::string path = variant("type", [](nlohmann::json& j) { j["seed"] = "one"; });
+    REQUIRE_THROWS_AS(loadScene(path), SpecError);
+  }
+}
