@@ -4,3 +4,8 @@ add_executable(mirror_bench mirror_bench.cpp)
 target_link_libraries(mirror_bench PRIVATE omnipitch::mirror benchmark::benchmark)
 target_compile_definitions(mirror_bench PRIVATE OMNIPITCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 omnipitch_configure_target(mirror_bench)
+
+add_executable(render_bench render_bench.cpp)
+target_link_libraries(render_bench PRIVATE omnipitch::sim)
+target_compile_definitions(render_bench PRIVATE OMNIPITCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+omnipitch_configure_target(render_bench)

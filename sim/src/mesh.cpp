@@ -28,8 +28,6 @@ void appendQuad(Mesh& mesh, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
   appendTriangle(mesh, a, c, d, color);
 }
 
-Eigen::Vector3d onFloor(const Eigen::Vector2d& p) { return {p.x(), p.y(), 0.0}; }
-
 }  // namespace
 
 void appendBox(Mesh& mesh, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
@@ -43,74 +41,6 @@ void appendBox(Mesh& mesh, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
                            {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   for (const auto& f : faces)
     appendQuad(mesh, corner(f[0]), corner(f[1]), corner(f[2]), corner(f[3]), color);
-}
-
-std::vector<Mesh> fieldLineMeshes(const FieldModel& field, const Eigen::Vector3d& color,
-                                  double max_chord_m) {
-  const double half = field.lineWidth() / 2;
-  std::vector<Mesh> out;
-  for (const LineElement& e : field.elements()) {
-    Mesh m;
-    if (const auto* s = std::get_if<Segment>(&e.shape)) {
-      const Eigen::Vector2d dir = (s->b - s->a).normalized();
-      const Eigen::Vector2d nrm(-dir.y(), dir.x());
-      const Eigen::Vector2d a = s->a - half * dir, b = s->b + half * dir;
-      appendQuad(m, onFloor(a - half * nrm), onFloor(b - half * nrm), onFloor(b + half * nrm),
-                 onFloor(a + half * nrm), color);
-    } else if (const auto* arc = std::get_if<Arc>(&e.shape)) {
-      const double r_out = arc->radius_m + half, r_in = arc->radius_m - half;
-      const int n = std::max(8, static_cast<int>(std::ceil(arc->sweep_rad * r_out / max_chord_m)));
-      for (int i = 0; i < n; ++i) {
-        const double p0 = arc->start_rad + arc->sweep_rad * i / n;
-        const double p1 = arc->start_rad + arc->sweep_rad * (i + 1) / n;
-        const Eigen::Vector2d u0(std::cos(p0), std::sin(p0)), u1(std::cos(p1), std::sin(p1));
-        appendQuad(m, onFloor(arc->center + r_in * u0), onFloor(arc->center + r_out * u0),
-                   onFloor(arc->center + r_out * u1), onFloor(arc->center + r_in * u1), color);
-      }
-    } else {
-      const Disk& d = std::get<Disk>(e.shape);
-      const int n = std::max(12, static_cast<int>(std::ceil(2 * M_PI * d.radius_m / max_chord_m)));
-      for (int i = 0; i < n; ++i) {
-        const double p0 = 2 * M_PI * i / n, p1 = 2 * M_PI * (i + 1) / n;
-        appendTriangle(m, onFloor(d.center),
-                       onFloor(d.center + d.radius_m * Eigen::Vector2d(std::cos(p0), std::sin(p0))),
-                       onFloor(d.center + d.radius_m * Eigen::Vector2d(std::cos(p1), std::sin(p1))),
-                       color);
-      }
-    }
-    out.push_back(std::move(m));
-  }
-  return out;
-}
-
-std::vector<Mesh> fieldCenterlineSegments(const FieldModel& field, double max_chord_m) {
-  std::vector<Mesh> out;
-  const std::array<float, 3> up{0, 0, 1}, white{1, 1, 1};
-  for (const LineElement& e : field.elements()) {
-    Mesh m;
-    const auto segment = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-      m.vertices.push_back({f3(onFloor(a)), up, white});
-      m.vertices.push_back({f3(onFloor(b)), up, white});
-    };
-    if (const auto* s = std::get_if<Segment>(&e.shape)) {
-      segment(s->a, s->b);
-    } else if (const auto* arc = std::get_if<Arc>(&e.shape)) {
-      const int n =
-          std::max(8, static_cast<int>(std::ceil(arc->sweep_rad * arc->radius_m / max_chord_m)));
-      for (int i = 0; i < n; ++i) {
-        const double p0 = arc->start_rad + arc->sweep_rad * i / n;
-        const double p1 = arc->start_rad + arc->sweep_rad * (i + 1) / n;
-        segment(arc->center + arc->radius_m * Eigen::Vector2d(std::cos(p0), std::sin(p0)),
-                arc->center + arc->radius_m * Eigen::Vector2d(std::cos(p1), std::sin(p1)));
-      }
-    } else {
-      const Disk& d = std::get<Disk>(e.shape);
-      segment(d.center - Eigen::Vector2d(d.radius_m, 0), d.center + Eigen::Vector2d(d.radius_m, 0));
-      segment(d.center - Eigen::Vector2d(0, d.radius_m), d.center + Eigen::Vector2d(0, d.radius_m));
-    }
-    out.push_back(std::move(m));
-  }
-  return out;
 }
 
 namespace {

@@ -95,20 +95,23 @@ Eigen::Matrix4d fromGlm(const glm::mat4& g) {
   return f.cast<double>();
 }
 
-enum Shading { kFlatPaint = 0, kCarpet = 1, kLitSolid = 2 };
-
 struct DrawItem {
   gl::VertexArray vao;
   gl::Buffer vbo;
   GLsizei count = 0;
   std::uint16_t id = surface_id::kNone;
-  Shading shading = kLitSolid;
-  bool floor = false;              // drawn flat, before everything, without depth
   bool moves_with_camera = false;  // the camera robot's body: model frame = robot frame
-  GLenum primitive = GL_TRIANGLES;
-  bool ids_only = false;  // writes the id attachment, not the color
   Eigen::Matrix4d field_from_model = Eigen::Matrix4d::Identity();
 };
+
+// Cube projection planes, metres.
+constexpr float kNear = 0.02f;
+constexpr float kFar = 400.0f;
+
+// Element counts the warp shader's uniform arrays hold (shaders.hpp).
+constexpr int kMaxSegments = 48;
+constexpr int kMaxArcs = 16;
+constexpr int kMaxDisks = 8;
 
 // Face rectangle actually sampled by the warp, in texels, and whether at all.
 struct FaceUse {
@@ -131,10 +134,12 @@ struct OmniRenderer::Impl {
   int width, height, ss, face_px;
   std::uint16_t circle_id = 0;
 
-  gl::Program scene_program, warp_program;
+  gl::Program object_program, warp_program, bake_program;
+  gl::Texture body_color, body_ids, body_distance;
   std::vector<DrawItem> items;
-  gl::Texture cube_color, cube_ids, rays, out_color, out_ids;
-  gl::Renderbuffer cube_depth;
+  gl::Texture cube_color, cube_ids, cube_depth, rays, floor_table_texture, out_color, out_ids;
+  gl::Texture grid;
+  GLint loc_field_t = -1, loc_field_r = -1;
   gl::Framebuffer cube_fbo, warp_fbo;
   gl::VertexArray empty_vao;
   std::array<FaceUse, 6> faces{};
@@ -153,13 +158,16 @@ struct OmniRenderer::Impl {
         ss(s.supersample),
         face_px(s.cube_face_px > 0 ? s.cube_face_px
                                    : cubeFaceSizeFor(camera.xi(), camera.gammaPx())) {
-    scene_program =
-        gl::Program(gl::buildProgram("scene", shaders::kSceneVertex, shaders::kSceneFragment));
+    object_program =
+        gl::Program(gl::buildProgram("objects", shaders::kObjectVertex, shaders::kObjectFragment));
     warp_program =
-        gl::Program(gl::buildProgram("warp", shaders::kWarpVertex, shaders::kWarpFragment));
+        gl::Program(gl::buildProgram("warp", shaders::kWarpVertex, shaders::warpFragment()));
+    bake_program =
+        gl::Program(gl::buildProgram("bake", shaders::kWarpVertex, shaders::kBakeFragment));
     buildGeometry();
     buildCube();
     buildWarp();
+    bakeBody();
     gain = sensorGain();
     gl::check("renderer setup");
   }
@@ -179,13 +187,11 @@ struct OmniRenderer::Impl {
     item.count = static_cast<GLsizei>(mesh.vertices.size());
   }
 
-  void add(const Mesh& mesh, std::uint16_t id, Shading shading, bool floor,
-           const Eigen::Matrix4d& field_from_model, bool moves_with_camera = false) {
+  void add(const Mesh& mesh, std::uint16_t id, const Eigen::Matrix4d& field_from_model,
+           bool moves_with_camera = false) {
     DrawItem item;
     upload(mesh, item);
     item.id = id;
-    item.shading = shading;
-    item.floor = floor;
     item.field_from_model = field_from_model;
     item.moves_with_camera = moves_with_camera;
     items.push_back(std::move(item));
@@ -193,49 +199,24 @@ struct OmniRenderer::Impl {
 
   void buildGeometry() {
     const FieldSpec& f = scene.field;
-    // The carpet (field plus border) and the hall floor around it, as a ring so that
-    // no floor texel is drawn twice.
-    Mesh hall, carpet;
-    const double cx = f.length_m / 2 + f.border_m, cy = f.width_m / 2 + f.border_m;
-    constexpr double kHall = 150.0;
-    const Eigen::Vector3d concrete(0.35, 0.35, 0.33);
-    appendBox(hall, {-kHall, cy, -0.01}, {kHall, kHall, 0}, concrete);
-    appendBox(hall, {-kHall, -kHall, -0.01}, {kHall, -cy, 0}, concrete);
-    appendBox(hall, {cx, -cy, -0.01}, {kHall, cy, 0}, concrete);
-    appendBox(hall, {-kHall, -cy, -0.01}, {-cx, cy, 0}, concrete);
-    appendBox(carpet, {-cx, -cy, -0.01}, {cx, cy, 0}, scene.colors.carpet);
-    add(hall, surface_id::kNone, kFlatPaint, true, Eigen::Matrix4d::Identity());
-    add(carpet, surface_id::kCarpet, kCarpet, true, Eigen::Matrix4d::Identity());
-    const std::vector<Mesh> lines = fieldLineMeshes(field, scene.colors.lines);
-    const std::vector<Mesh> centerlines = fieldCenterlineSegments(field);
-    for (std::size_t i = 0; i < lines.size(); ++i) {
-      const auto id = static_cast<std::uint16_t>(surface_id::kFirstLine + i);
-      if (field.elements()[i].kind == LineKind::kCenterCircle) circle_id = id;
-      add(lines[i], id, kFlatPaint, true, Eigen::Matrix4d::Identity());
+    for (const LineElement& e : field.elements()) {
+      if (e.kind == LineKind::kCenterCircle) {
+        circle_id =
+            static_cast<std::uint16_t>(surface_id::kFirstLine + (&e - field.elements().data()));
+      }
     }
-    // Far away a line is narrower than a cube texel and its triangles cover no texel
-    // center; its centerline drawn as 1-texel GL lines keeps it in the id image (not in
-    // the color, which shows what the triangles cover).
-    for (std::size_t i = 0; i < centerlines.size(); ++i) {
-      add(centerlines[i], static_cast<std::uint16_t>(surface_id::kFirstLine + i), kFlatPaint, true,
-          Eigen::Matrix4d::Identity());
-      items.back().primitive = GL_LINES;
-      items.back().ids_only = true;
-    }
-
-    add(loadGltfMesh(scene.body_asset), surface_id::kOwnBody, kLitSolid, false,
-        Eigen::Matrix4d::Identity(), true);
+    add(loadGltfMesh(scene.body_asset), surface_id::kOwnBody, Eigen::Matrix4d::Identity(), true);
     for (std::size_t i = 0; i < scene.robots.size(); ++i) {
       add(loadGltfMesh(scene.robots[i].asset_path),
-          static_cast<std::uint16_t>(surface_id::kFirstRobot + i), kLitSolid, false,
+          static_cast<std::uint16_t>(surface_id::kFirstRobot + i),
           liftPose(scene.robots[i].field_from_asset));
     }
     if (!scene.goal_asset.empty()) {
       const Mesh goal = loadGltfMesh(scene.goal_asset);
       for (const double side : {1.0, -1.0}) {
-        // The asset's goal mouth faces +x from its origin on the goal line; the far goal is turned.
-        const Pose2 pose(side * f.length_m / 2, 0.0, side > 0 ? M_PI : 0.0);
-        add(goal, surface_id::kGoal, kLitSolid, false, liftPose(pose));
+        // The asset's mouth faces +x from its origin on the goal line; the far goal is turned.
+        add(goal, surface_id::kGoal,
+            liftPose(Pose2(side * f.length_m / 2, 0.0, side > 0 ? M_PI : 0.0)));
       }
     }
     if (scene.ball_m) {
@@ -244,14 +225,14 @@ struct OmniRenderer::Impl {
       appendSphere(ball, r, {0.95, 0.75, 0.10});
       Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
       m.block<3, 1>(0, 3) = Eigen::Vector3d(scene.ball_m->x(), scene.ball_m->y(), r);
-      add(ball, surface_id::kBall, kLitSolid, false, m);
+      add(ball, surface_id::kBall, m);
     }
     for (std::size_t i = 0; i < scene.clutter.size(); ++i) {
       const ClutterBox& c = scene.clutter[i];
       Mesh box;
       appendBox(box, {-c.size_m.x() / 2, -c.size_m.y() / 2, 0},
                 {c.size_m.x() / 2, c.size_m.y() / 2, c.size_m.z()}, c.color);
-      add(box, static_cast<std::uint16_t>(surface_id::kFirstClutter + i), kLitSolid, false,
+      add(box, static_cast<std::uint16_t>(surface_id::kFirstClutter + i),
           liftPose(Pose2(c.center_m.x(), c.center_m.y(), c.yaw_rad)));
     }
   }
@@ -282,48 +263,84 @@ struct OmniRenderer::Impl {
 
   void buildCube() {
     glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
-    cube_color = gl::makeTexture();
-    glBindTexture(GL_TEXTURE_CUBE_MAP, cube_color.get());
-    const int levels = 1 + static_cast<int>(std::floor(std::log2(face_px)));
-    glTexStorage2D(GL_TEXTURE_CUBE_MAP, levels, GL_RGBA8, face_px, face_px);
-    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    cube_ids = gl::makeTexture();
-    glBindTexture(GL_TEXTURE_CUBE_MAP, cube_ids.get());
-    glTexStorage2D(GL_TEXTURE_CUBE_MAP, 1, GL_R16UI, face_px, face_px);
-    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    cube_depth = gl::makeRenderbuffer();
-    glBindRenderbuffer(GL_RENDERBUFFER, cube_depth.get());
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, face_px, face_px);
+    const auto cubeTexture = [&](gl::Texture& tex, GLenum format, GLint filter) {
+      tex = gl::makeTexture();
+      glBindTexture(GL_TEXTURE_CUBE_MAP, tex.get());
+      glTexStorage2D(GL_TEXTURE_CUBE_MAP, 1, format, face_px, face_px);
+      glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, filter);
+      glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, filter);
+    };
+    // Objects are flat-shaded solids: supersampling anti-aliases their edges, so the cube
+    // needs no mipmaps (which cost more than drawing it).
+    cubeTexture(cube_color, GL_RGBA8, GL_LINEAR);
+    cubeTexture(cube_ids, GL_R16UI, GL_NEAREST);
+    cubeTexture(cube_depth, GL_DEPTH_COMPONENT32F, GL_NEAREST);
     cube_fbo = gl::makeFramebuffer();
-    glBindFramebuffer(GL_FRAMEBUFFER, cube_fbo.get());
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
-                              cube_depth.get());
     gl::check("cube targets");
+  }
+
+  static gl::Texture floatTexture(int w, int h, const std::vector<float>& rgba) {
+    gl::Texture tex = gl::makeTexture();
+    glBindTexture(GL_TEXTURE_2D, tex.get());
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, w, h);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, GL_FLOAT, rgba.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    return tex;
   }
 
   void buildWarp() {
     const int sw = width * ss, sh = height * ss;
-    // The ray of every sample, rows in OpenCV order; the faces and face areas they use.
-    std::vector<float> table(static_cast<std::size_t>(sw) * sh * 4, 0.0f);
-    constexpr int kMarginTexels = 16;  // mip filtering and seams reach past the sampled area
+    // Per sample, rows in OpenCV order: its ray, and where the ray meets the floor.
+    std::vector<float> ray_table(static_cast<std::size_t>(sw) * sh * 4, 0.0f);
+    std::vector<Eigen::Vector2d> floor_points(static_cast<std::size_t>(sw) * sh);
+    std::vector<float> floor_dist(static_cast<std::size_t>(sw) * sh, -1.0f);
+    constexpr int kMarginTexels = 4;  // linear filtering and seams reach past the sampled area
     std::array<std::array<float, 4>, 6> box;
     for (auto& b : box) b = {1e9f, 1e9f, -1e9f, -1e9f};
+    const Eigen::Vector3d viewpoint = camera.viewpoint();
     for (int j = 0; j < sh; ++j) {
       for (int i = 0; i < sw; ++i) {
+        const std::size_t k = static_cast<std::size_t>(j) * sw + i;
         const Eigen::Vector2d px((i + 0.5) / ss - 0.5, (j + 0.5) / ss - 0.5);
         const std::optional<Ray> ray = camera.backProject(px);
         if (!ray) continue;
         const Eigen::Vector3f d = ray->direction.cast<float>();
-        float* t = &table[(static_cast<std::size_t>(j) * sw + i) * 4];
-        t[0] = d.x();
-        t[1] = d.y();
-        t[2] = d.z();
-        t[3] = 1.0f;
-        float s = 0, tt = 0;
-        auto& b = box[static_cast<std::size_t>(cubeFace(d, &s, &tt))];
-        b = {std::min(b[0], s), std::min(b[1], tt), std::max(b[2], s), std::max(b[3], tt)};
+        ray_table[4 * k + 0] = d.x();
+        ray_table[4 * k + 1] = d.y();
+        ray_table[4 * k + 2] = d.z();
+        ray_table[4 * k + 3] = 1.0f;
+        if (ray->direction.z() < 0.0) {  // exact floor hit, also for a non-ideal mounting
+          const Eigen::Vector3d hit =
+              ray->origin - ray->origin.z() / ray->direction.z() * ray->direction;
+          floor_points[k] = hit.head<2>();
+          floor_dist[k] = static_cast<float>((hit - viewpoint).norm());
+        }
+        float s = 0, t = 0;
+        auto& b = box[static_cast<std::size_t>(cubeFace(d, &s, &t))];
+        b = {std::min(b[0], s), std::min(b[1], t), std::max(b[2], s), std::max(b[3], t)};
+      }
+    }
+    // The floor table: point, distance, and the sample's footprint on the floor (the
+    // largest step to a neighbouring sample that also sees the floor).
+    std::vector<float> floor_table(static_cast<std::size_t>(sw) * sh * 4, 0.0f);
+    for (int j = 0; j < sh; ++j) {
+      for (int i = 0; i < sw; ++i) {
+        const std::size_t k = static_cast<std::size_t>(j) * sw + i;
+        if (floor_dist[k] < 0) continue;
+        double footprint = 0.0;
+        for (const auto& [di, dj] :
+             {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+          const int ni = i + di, nj = j + dj;
+          if (ni < 0 || nj < 0 || ni >= sw || nj >= sh) continue;
+          const std::size_t n = static_cast<std::size_t>(nj) * sw + ni;
+          if (floor_dist[n] >= 0)
+            footprint = std::max(footprint, (floor_points[n] - floor_points[k]).norm());
+        }
+        floor_table[4 * k + 0] = static_cast<float>(floor_points[k].x());
+        floor_table[4 * k + 1] = static_cast<float>(floor_points[k].y());
+        floor_table[4 * k + 2] = floor_dist[k];
+        floor_table[4 * k + 3] = static_cast<float>(footprint);
       }
     }
     for (int f = 0; f < 6; ++f) {
@@ -336,13 +353,8 @@ struct OmniRenderer::Impl {
       u.x1 = std::min(face_px, static_cast<int>(std::ceil(b[2] * face_px)) + kMarginTexels);
       u.y1 = std::min(face_px, static_cast<int>(std::ceil(b[3] * face_px)) + kMarginTexels);
     }
-
-    rays = gl::makeTexture();
-    glBindTexture(GL_TEXTURE_2D, rays.get());
-    glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, sw, sh);
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, sw, sh, GL_RGBA, GL_FLOAT, table.data());
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    rays = floatTexture(sw, sh, ray_table);
+    floor_table_texture = floatTexture(sw, sh, floor_table);
 
     out_color = gl::makeTexture();
     glBindTexture(GL_TEXTURE_2D, out_color.get());
@@ -360,97 +372,249 @@ struct OmniRenderer::Impl {
     empty_vao = gl::makeVertexArray();
     color_readback.resize(static_cast<std::size_t>(sw) * sh * 4);
     id_readback.resize(static_cast<std::size_t>(sw) * sh);
+    setStaticWarpUniforms();
   }
 
-  void drawCube(const Pose2& field_from_robot) {
+  // The field's lines and colors do not change between frames.
+  void setStaticWarpUniforms() {
+    const GLuint prog = warp_program.get();
+    glUseProgram(prog);
+    const auto loc = [&](const std::string& name) {
+      return glGetUniformLocation(prog, name.c_str());
+    };
+    const auto vec3 = [&](const char* name, const Eigen::Vector3d& v) {
+      glUniform3f(loc(name), float(v.x()), float(v.y()), float(v.z()));
+    };
+    glUniform1i(loc("u_rays"), 0);
+    glUniform1i(loc("u_floor"), 1);
+    glUniform1i(loc("u_color"), 2);
+    glUniform1i(loc("u_ids"), 3);
+    glUniform1i(loc("u_depth"), 4);
+    glUniform2f(loc("u_near_far"), kNear, kFar);
+    glUniform1i(loc("u_grid"), 5);
+    glUniform1i(loc("u_body_color"), 6);
+    glUniform1i(loc("u_body_ids"), 7);
+    glUniform1i(loc("u_body_distance"), 8);
+    const FieldSpec& f = scene.field;
+    glUniform2f(loc("u_carpet_half"), float(f.length_m / 2 + f.border_m),
+                float(f.width_m / 2 + f.border_m));
+    glUniform1f(loc("u_half_width"), float(f.line_width_m / 2));
+    int segments = 0, arcs = 0, disks = 0;
+    for (std::size_t i = 0; i < field.elements().size(); ++i) {
+      const LineElement& e = field.elements()[i];
+      const auto id = static_cast<GLuint>(surface_id::kFirstLine + i);
+      if (const auto* s = std::get_if<Segment>(&e.shape)) {
+        if (segments == kMaxSegments)
+          throw std::runtime_error("field has more straight lines than the renderer draws");
+        const std::string at = "[" + std::to_string(segments++) + "]";
+        glUniform4f(loc("u_segments" + at), float(s->a.x()), float(s->a.y()), float(s->b.x()),
+                    float(s->b.y()));
+        glUniform1ui(loc("u_segment_ids" + at), id);
+      } else if (const auto* a = std::get_if<Arc>(&e.shape)) {
+        if (arcs == kMaxArcs)
+          throw std::runtime_error("field has more arcs than the renderer draws");
+        const std::string at = "[" + std::to_string(arcs++) + "]";
+        glUniform4f(loc("u_arcs" + at), float(a->center.x()), float(a->center.y()),
+                    float(a->radius_m), 0.0f);
+        glUniform2f(loc("u_arc_angles" + at), float(a->start_rad), float(a->sweep_rad));
+        glUniform1ui(loc("u_arc_ids" + at), id);
+      } else {
+        const Disk& d = std::get<Disk>(e.shape);
+        if (disks == kMaxDisks)
+          throw std::runtime_error("field has more marks than the renderer draws");
+        const std::string at = "[" + std::to_string(disks++) + "]";
+        glUniform3f(loc("u_disks" + at), float(d.center.x()), float(d.center.y()),
+                    float(d.radius_m));
+        glUniform1ui(loc("u_disk_ids" + at), id);
+      }
+    }
+    if (segments + arcs + disks > 64)
+      throw std::runtime_error("field has more than 64 line elements");
+    buildGrid(loc);
+    glUniform1i(loc("u_num_segments"), segments);
+    glUniform1i(loc("u_num_arcs"), arcs);
+    glUniform1i(loc("u_num_disks"), disks);
+    vec3("u_carpet_color", scene.colors.carpet);
+    vec3("u_hall_color", {0.35, 0.35, 0.33});
+    vec3("u_line_color", scene.colors.lines);
+    vec3("u_outside_color", scene.colors.outside_mirror);
+    vec3("u_sky_color", scene.colors.sky);
+    glUniform1f(loc("u_texture_amount"), float(scene.colors.carpet_texture));
+    glUniform1ui(loc("u_seed"), static_cast<GLuint>(scene.seed));
+    glUniform1ui(loc("u_carpet_id"), surface_id::kCarpet);
+    loc_field_t = loc("u_field_t");
+    loc_field_r = loc("u_field_r");
+    gl::check("warp uniforms");
+  }
+
+  // The candidate grid of the warp shader (see shaders.hpp): for every cell, the elements
+  // whose paint comes within the margin of it, in the shader's element order.
+  template <typename Loc>
+  void buildGrid(const Loc& loc) {
+    constexpr double kCell = 0.25, kMargin = 0.5;  // metres
+    const double hx = scene.field.length_m / 2 + scene.field.border_m + 1.0;
+    const double hy = scene.field.width_m / 2 + scene.field.border_m + 1.0;
+    const int nx = static_cast<int>(std::ceil(2 * hx / kCell)),
+              ny = static_cast<int>(std::ceil(2 * hy / kCell));
+    std::vector<const LineElement*> order;
+    for (const auto kind : {0, 1, 2}) {
+      for (const LineElement& e : field.elements()) {
+        if (static_cast<int>(e.shape.index()) == kind) order.push_back(&e);
+      }
+    }
+    const double reach = kMargin + std::sqrt(2.0) * kCell / 2;
+    std::vector<std::uint32_t> bits(static_cast<std::size_t>(nx) * ny * 2, 0u);
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        const Eigen::Vector2d center(-hx + (i + 0.5) * kCell, -hy + (j + 0.5) * kCell);
+        for (std::size_t k = 0; k < order.size(); ++k) {
+          if (distanceToPaint(*order[k], center, scene.field.line_width_m) <= reach) {
+            bits[(static_cast<std::size_t>(j) * nx + i) * 2 + k / 32] |= 1u << (k % 32);
+          }
+        }
+      }
+    }
+    grid = gl::makeTexture();
+    glBindTexture(GL_TEXTURE_2D, grid.get());
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_RG32UI, nx, ny);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, nx, ny, GL_RG_INTEGER, GL_UNSIGNED_INT, bits.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glUniform2f(loc("u_grid_origin"), float(-hx), float(-hy));
+    glUniform1f(loc("u_grid_cell"), float(kCell));
+    glUniform1f(loc("u_grid_margin"), float(kMargin));
+  }
+
+  static gl::Texture sampleTexture(int w, int h, GLenum format) {
+    gl::Texture tex = gl::makeTexture();
+    glBindTexture(GL_TEXTURE_2D, tex.get());
+    glTexStorage2D(GL_TEXTURE_2D, 1, format, w, h);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    return tex;
+  }
+
+  // Draws the camera robot's body alone into the cube (it does not move in the robot
+  // frame, so any pose will do) and keeps what each sample sees of it.
+  void bakeBody() {
+    const int sw = width * ss, sh = height * ss;
+    body_color = sampleTexture(sw, sh, GL_RGBA8);
+    body_ids = sampleTexture(sw, sh, GL_R16UI);
+    body_distance = sampleTexture(sw, sh, GL_R32F);
+    drawCube(Pose2(), /*camera_body=*/true);
+    gl::Framebuffer fbo = gl::makeFramebuffer();
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo.get());
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, body_color.get(),
+                           0);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, body_ids.get(), 0);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, GL_TEXTURE_2D, body_distance.get(),
+                           0);
+    const GLenum buffers[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+    glDrawBuffers(3, buffers);
+    glViewport(0, 0, sw, sh);
+    const GLuint prog = bake_program.get();
+    glUseProgram(prog);
+    glUniform1i(glGetUniformLocation(prog, "u_rays"), 0);
+    glUniform1i(glGetUniformLocation(prog, "u_color"), 2);
+    glUniform1i(glGetUniformLocation(prog, "u_ids"), 3);
+    glUniform1i(glGetUniformLocation(prog, "u_depth"), 4);
+    glUniform2f(glGetUniformLocation(prog, "u_near_far"), kNear, kFar);
+    bindWarpInputs();
+    glBindVertexArray(empty_vao.get());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glFinish();
+    gl::check("baking the camera robot's body");
+  }
+
+  void bindWarpInputs() {
+    const std::pair<GLenum, GLuint> inputs[] = {{GL_TEXTURE_2D, rays.get()},
+                                                {GL_TEXTURE_2D, floor_table_texture.get()},
+                                                {GL_TEXTURE_CUBE_MAP, cube_color.get()},
+                                                {GL_TEXTURE_CUBE_MAP, cube_ids.get()},
+                                                {GL_TEXTURE_CUBE_MAP, cube_depth.get()},
+                                                {GL_TEXTURE_2D, grid.get()},
+                                                {GL_TEXTURE_2D, body_color.get()},
+                                                {GL_TEXTURE_2D, body_ids.get()},
+                                                {GL_TEXTURE_2D, body_distance.get()}};
+    for (std::size_t unit = 0; unit < std::size(inputs); ++unit) {
+      glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(unit));
+      glBindTexture(inputs[unit].first, inputs[unit].second);
+    }
+  }
+
+  /// Draws the objects into the cube: those that move with the camera robot when
+  /// `camera_body`, the others otherwise.
+  void drawCube(const Pose2& field_from_robot, bool camera_body = false) {
     const GLenum buffers[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
     glBindFramebuffer(GL_FRAMEBUFFER, cube_fbo.get());
     glViewport(0, 0, face_px, face_px);
-    glUseProgram(scene_program.get());
-    const GLuint prog = scene_program.get();
+    const GLuint prog = object_program.get();
+    glUseProgram(prog);
     const GLint loc_clip = glGetUniformLocation(prog, "u_clip_from_model");
-    const GLint loc_field = glGetUniformLocation(prog, "u_field_from_model");
+    const GLint loc_view = glGetUniformLocation(prog, "u_viewpoint_from_model");
     const GLint loc_id = glGetUniformLocation(prog, "u_id");
-    const GLint loc_shading = glGetUniformLocation(prog, "u_shading");
-    glUniform1f(glGetUniformLocation(prog, "u_texture_amount"),
-                static_cast<float>(scene.colors.carpet_texture));
-    glUniform1ui(glGetUniformLocation(prog, "u_seed"), static_cast<GLuint>(scene.seed));
+    // The light: high above the field, a little off the vertical, in robot axes.
+    const Eigen::Vector2d light_xy =
+        field_from_robot.inverse().rotation() * Eigen::Vector2d(0.3, 0.2);
+    const Eigen::Vector3f light =
+        Eigen::Vector3d(light_xy.x(), light_xy.y(), 1.0).normalized().cast<float>();
+    glUniform3f(glGetUniformLocation(prog, "u_light"), light.x(), light.y(), light.z());
 
     const Eigen::Matrix4d field_from_robot4 = liftPose(field_from_robot);
     Eigen::Matrix4d viewpoint_from_field = field_from_robot4.inverse();
     viewpoint_from_field(2, 3) -= scene.mirror.viewpoint_height_m;
-    const glm::mat4 proj = glm::perspective(glm::radians(90.0f), 1.0f, 0.02f, 400.0f);
+    const glm::mat4 proj = glm::perspective(glm::radians(90.0f), 1.0f, kNear, kFar);
     glEnable(GL_SCISSOR_TEST);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
     for (int f = 0; f < 6; ++f) {
       const FaceUse& use = faces[static_cast<std::size_t>(f)];
       if (!use.used) continue;
-      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0,
-                             GL_TEXTURE_CUBE_MAP_POSITIVE_X + f, cube_color.get(), 0);
-      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1,
-                             GL_TEXTURE_CUBE_MAP_POSITIVE_X + f, cube_ids.get(), 0);
+      const GLenum face = GL_TEXTURE_CUBE_MAP_POSITIVE_X + static_cast<GLenum>(f);
+      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, face, cube_color.get(), 0);
+      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, face, cube_ids.get(), 0);
+      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, face, cube_depth.get(), 0);
       glDrawBuffers(2, buffers);
-      glScissor(use.x0, use.y0, use.x1 - use.x0, use.y1 - use.y0);
-      const float sky[4] = {float(scene.colors.sky.x()), float(scene.colors.sky.y()),
-                            float(scene.colors.sky.z()), 1};
-      const GLuint none[4] = {0, 0, 0, 0};
-      glClearBufferfv(GL_COLOR, 0, sky);
-      glClearBufferuiv(GL_COLOR, 1, none);
+      // Only the depth is cleared: the warp reads color and id only where the depth says
+      // something was drawn. The clear is whole-face: llvmpipe clears a full surface by
+      // marking its tiles, a scissored one pixel by pixel.
+      glDisable(GL_SCISSOR_TEST);
       glClear(GL_DEPTH_BUFFER_BIT);
+      glEnable(GL_SCISSOR_TEST);
+      glScissor(use.x0, use.y0, use.x1 - use.x0, use.y1 - use.y0);
       const auto& [dir, up] = kFaces[static_cast<std::size_t>(f)];
       const Eigen::Matrix4d clip_from_viewpoint =
           fromGlm(proj * glm::lookAt(glm::vec3(0), dir, up));
-      for (const bool floor_pass : {true, false}) {
-        if (floor_pass) {
-          glDisable(GL_DEPTH_TEST);
-        } else {
-          glEnable(GL_DEPTH_TEST);
-          glDepthFunc(GL_LESS);
-        }
-        for (const DrawItem& item : items) {
-          if (item.floor != floor_pass) continue;
-          const Eigen::Matrix4d field_from_model =
-              item.moves_with_camera ? Eigen::Matrix4d(field_from_robot4 * item.field_from_model)
-                                     : item.field_from_model;
-          const Eigen::Matrix4f clip =
-              (clip_from_viewpoint * viewpoint_from_field * field_from_model).cast<float>();
-          const Eigen::Matrix4f model = field_from_model.cast<float>();
-          glUniformMatrix4fv(loc_clip, 1, GL_FALSE, clip.data());
-          glUniformMatrix4fv(loc_field, 1, GL_FALSE, model.data());
-          glUniform1ui(loc_id, item.id);
-          glUniform1i(loc_shading, item.shading);
-          glColorMaski(0, !item.ids_only, !item.ids_only, !item.ids_only, !item.ids_only);
-          glBindVertexArray(item.vao.get());
-          glDrawArrays(item.primitive, 0, item.count);
-        }
+      for (const DrawItem& item : items) {
+        if (item.moves_with_camera != camera_body) continue;
+        const Eigen::Matrix4d field_from_model =
+            item.moves_with_camera ? Eigen::Matrix4d(field_from_robot4 * item.field_from_model)
+                                   : item.field_from_model;
+        const Eigen::Matrix4d viewpoint_from_model = viewpoint_from_field * field_from_model;
+        const Eigen::Matrix4f clip = (clip_from_viewpoint * viewpoint_from_model).cast<float>();
+        const Eigen::Matrix4f view = viewpoint_from_model.cast<float>();
+        glUniformMatrix4fv(loc_clip, 1, GL_FALSE, clip.data());
+        glUniformMatrix4fv(loc_view, 1, GL_FALSE, view.data());
+        glUniform1ui(loc_id, item.id);
+        glBindVertexArray(item.vao.get());
+        glDrawArrays(GL_TRIANGLES, 0, item.count);
       }
     }
-    glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glDisable(GL_SCISSOR_TEST);
-    glBindTexture(GL_TEXTURE_CUBE_MAP, cube_color.get());
-    glGenerateMipmap(GL_TEXTURE_CUBE_MAP);
+    glDisable(GL_DEPTH_TEST);
     gl::check("cube pass");
   }
 
-  void drawWarp() {
+  void drawWarp(const Pose2& field_from_robot) {
     const GLenum buffers[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
     glBindFramebuffer(GL_FRAMEBUFFER, warp_fbo.get());
     glDrawBuffers(2, buffers);
     glViewport(0, 0, width * ss, height * ss);
-    glDisable(GL_DEPTH_TEST);
-    const GLuint prog = warp_program.get();
-    glUseProgram(prog);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, rays.get());
-    glActiveTexture(GL_TEXTURE1);
-    glBindTexture(GL_TEXTURE_CUBE_MAP, cube_color.get());
-    glActiveTexture(GL_TEXTURE2);
-    glBindTexture(GL_TEXTURE_CUBE_MAP, cube_ids.get());
-    glUniform1i(glGetUniformLocation(prog, "u_rays"), 0);
-    glUniform1i(glGetUniformLocation(prog, "u_color"), 1);
-    glUniform1i(glGetUniformLocation(prog, "u_ids"), 2);
-    const Eigen::Vector3f outside = scene.colors.outside_mirror.cast<float>();
-    glUniform3f(glGetUniformLocation(prog, "u_outside_color"), outside.x(), outside.y(),
-                outside.z());
+    glUseProgram(warp_program.get());
+    glUniform2f(loc_field_t, float(field_from_robot.x()), float(field_from_robot.y()));
+    glUniform2f(loc_field_r, float(std::cos(field_from_robot.theta)),
+                float(std::sin(field_from_robot.theta)));
+    bindWarpInputs();
     glBindVertexArray(empty_vao.get());
     glDrawArrays(GL_TRIANGLES, 0, 3);
     gl::check("warp pass");
@@ -566,7 +730,7 @@ RenderedFrame OmniRenderer::render(const Pose2& field_from_robot, int frame_inde
   glFinish();
   r.timing.cube_ms = msSince(t0);
   t0 = Clock::now();
-  r.drawWarp();
+  r.drawWarp(field_from_robot);
   glFinish();
   r.timing.warp_ms = msSince(t0);
   t0 = Clock::now();

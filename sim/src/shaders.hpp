@@ -1,38 +1,133 @@
 #pragma once
 // Private: GLSL sources of the renderer (GLSL 4.50 core).
 
+#include <string>
+
 namespace omnipitch::shaders {
 
-// Scene geometry into one cube face: color and surface id.
-inline constexpr const char* kSceneVertex = R"(#version 450 core
+// Robots, goals, ball, clutter and the camera robot's body into one cube face: color and
+// surface id (the depth attachment gives the distance).
+inline constexpr const char* kObjectVertex = R"(#version 450 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec3 a_color;
 uniform mat4 u_clip_from_model;
-uniform mat4 u_field_from_model;
-out vec3 v_field_position;
+uniform mat4 u_viewpoint_from_model;  // robot axes, origin at the viewpoint
 out vec3 v_normal;
 out vec3 v_color;
 void main() {
   gl_Position = u_clip_from_model * vec4(a_position, 1.0);
-  v_field_position = (u_field_from_model * vec4(a_position, 1.0)).xyz;
-  v_normal = mat3(u_field_from_model) * a_normal;
+  v_normal = mat3(u_viewpoint_from_model) * a_normal;
   v_color = a_color;
 }
 )";
 
-inline constexpr const char* kSceneFragment = R"(#version 450 core
-in vec3 v_field_position;
+inline constexpr const char* kObjectFragment = R"(#version 450 core
 in vec3 v_normal;
 in vec3 v_color;
 uniform uint u_id;
-uniform int u_shading;        // 0 flat floor paint, 1 carpet texture, 2 lit solid
+uniform vec3 u_light;  // unit vector towards the light, robot axes
+layout(location = 0) out vec4 o_color;
+layout(location = 1) out uint o_id;
+void main() {
+  o_color = vec4(v_color * (0.55 + 0.45 * abs(dot(normalize(v_normal), u_light))), 1.0);
+  o_id = u_id;
+}
+)";
+
+// Distance from the viewpoint along unit direction `dir` of what the cube's depth holds,
+// or 1e9 where nothing was drawn (only the depth is cleared per frame, so color and id
+// count only where the depth says something is there).
+#define DEPTH_TO_DISTANCE                                                \
+  "uniform samplerCube u_depth;\n"                                       \
+  "uniform vec2 u_near_far;\n"                                           \
+  "float objectDistance(vec3 dir) {\n"                                   \
+  "  float d = texture(u_depth, dir).r;\n"                               \
+  "  if (d >= 1.0) return 1e9;\n"                                        \
+  "  float n = u_near_far.x, f = u_near_far.y;\n"                        \
+  "  float z_eye = 2.0 * n * f / (f + n - (2.0 * d - 1.0) * (f - n));\n" \
+  "  vec3 a = abs(dir);\n"                                               \
+  "  return z_eye / max(a.x, max(a.y, a.z));\n"                          \
+  "}\n"
+
+// Once per renderer: the camera robot's own body is fixed in the robot frame, so its
+// color, id and distance along every sample's ray are baked into textures the warp reads.
+inline constexpr const char* kBakeFragment = "#version 450 core\n" DEPTH_TO_DISTANCE R"(
+uniform sampler2D u_rays;
+uniform samplerCube u_color;
+uniform usamplerCube u_ids;
+layout(location = 0) out vec4 o_color;
+layout(location = 1) out uint o_id;
+layout(location = 2) out float o_distance;
+void main() {
+  vec4 ray = texelFetch(u_rays, ivec2(gl_FragCoord.xy), 0);
+  vec3 dir = ray.w > 0.5 ? ray.xyz : vec3(0.0, 0.0, -1.0);
+  o_color = texture(u_color, dir);
+  o_id = ray.w > 0.5 ? texture(u_ids, dir).r : 0u;
+  o_distance = ray.w > 0.5 ? objectDistance(dir) : 1e9;
+}
+)";
+
+// A full-screen triangle.
+inline constexpr const char* kWarpVertex = R"(#version 450 core
+void main() {
+  vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);
+  gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}
+)";
+
+// Each output sample. The floor is shaded here, exactly: the sample's floor point (fixed
+// in the robot frame, precomputed from the mirror model) is moved into the field frame
+// and the paint distance of the field's lines is evaluated there, anti-aliased over the
+// sample's footprint. Objects come from the cubemap and win where they are nearer than
+// the floor along the ray.
+// The element count limits below are checked on the CPU.
+inline std::string warpFragment() {
+  return "#version 450 core\n" DEPTH_TO_DISTANCE R"(
+#define MAX_SEGMENTS 48
+#define MAX_ARCS 16
+#define MAX_DISKS 8
+uniform sampler2D u_rays;    // xyz: ray direction (robot frame); w: 1 where the mirror is seen
+uniform sampler2D u_floor;   // xy: floor point (robot frame); z: its distance from the viewpoint;
+                             // w: the sample's footprint on the floor (metres), 0: no floor
+uniform samplerCube u_color;
+uniform usamplerCube u_ids;
+uniform sampler2D u_body_color;   // the baked own body (kBakeFragment)
+uniform usampler2D u_body_ids;
+uniform sampler2D u_body_distance;
+uniform vec2 u_field_t;      // field_from_robot
+uniform vec2 u_field_r;      // (cos theta, sin theta)
+uniform vec2 u_carpet_half;  // half extent of the carpet (field plus border)
+uniform float u_half_width;  // half the line width
+uniform int u_num_segments;
+uniform vec4 u_segments[MAX_SEGMENTS];  // a.xy, b.xy
+uniform uint u_segment_ids[MAX_SEGMENTS];
+uniform int u_num_arcs;
+uniform vec4 u_arcs[MAX_ARCS];          // center.xy, radius, unused
+uniform vec2 u_arc_angles[MAX_ARCS];    // start, sweep
+uniform uint u_arc_ids[MAX_ARCS];
+uniform int u_num_disks;
+uniform vec3 u_disks[MAX_DISKS];        // center.xy, radius
+uniform uint u_disk_ids[MAX_DISKS];
+uniform vec3 u_carpet_color;
+uniform vec3 u_hall_color;
+uniform vec3 u_line_color;
+uniform vec3 u_outside_color;
+uniform vec3 u_sky_color;
 uniform float u_texture_amount;
 uniform uint u_seed;
+uniform uint u_carpet_id;
+// Which elements can touch each 0.25 m cell of the floor (bit i: element i, counting the
+// segments, then the arcs, then the disks): samples whose footprint is at most twice
+// u_grid_margin only evaluate those. The grid covers the paint plus the margin.
+uniform usampler2D u_grid;
+uniform vec2 u_grid_origin;
+uniform float u_grid_cell;
+uniform float u_grid_margin;
 layout(location = 0) out vec4 o_color;
 layout(location = 1) out uint o_id;
 
-// Integer hash (a few rounds of xorshift-multiply): the same bits on every platform.
+// Integer hash: the same bits on every platform.
 uint hash(uvec3 v) {
   uint h = v.x * 0x8da6b343u ^ v.y * 0xd8163841u ^ v.z * 0xcb1ab31fu;
   h ^= h >> 16; h *= 0x7feb352du; h ^= h >> 15; h *= 0x846ca68bu; h ^= h >> 16;
@@ -54,44 +149,108 @@ float carpetNoise(vec2 p) {
   }
   return n;
 }
-void main() {
-  vec3 c = v_color;
-  if (u_shading == 1) {
-    c *= 1.0 + u_texture_amount * carpetNoise(v_field_position.xy);
-  } else if (u_shading == 2) {
-    vec3 light = normalize(vec3(0.3, 0.2, 1.0));
-    c *= 0.55 + 0.45 * abs(dot(normalize(v_normal), light));
+
+// Signed paint distances (negative on the paint), as in field/field_model.cpp: straight
+// lines are rectangles reaching half a width past their ends, arcs bands around their
+// centerline.
+float segmentPaint(vec2 p, vec4 s) {
+  vec2 ab = s.zw - s.xy;
+  float len = length(ab);
+  vec2 dir = ab / len;
+  vec2 d = p - 0.5 * (s.xy + s.zw);
+  vec2 q = vec2(abs(dot(d, dir)) - 0.5 * len - u_half_width, abs(d.x * dir.y - d.y * dir.x) - u_half_width);
+  return length(max(q, 0.0)) + min(max(q.x, q.y), 0.0);
+}
+float arcPaint(vec2 p, vec4 arc, vec2 angles) {
+  vec2 d = p - arc.xy;
+  float phi = atan(d.y, d.x) - angles.x;
+  phi -= 6.283185307179586 * floor(phi / 6.283185307179586);
+  float centerline;
+  if (angles.y >= 6.2831853 || phi <= angles.y) {
+    centerline = abs(length(d) - arc.z);
+  } else {
+    vec2 e0 = arc.xy + arc.z * vec2(cos(angles.x), sin(angles.x));
+    vec2 e1 = arc.xy + arc.z * vec2(cos(angles.x + angles.y), sin(angles.x + angles.y));
+    centerline = min(length(p - e0), length(p - e1));
   }
-  o_color = vec4(c, 1.0);
-  o_id = u_id;
+  return centerline - u_half_width;
 }
-)";
+// The share of a cell `cell` wide, centred `signed_distance` from the paint, that a band
+// of half-width `half_width` covers (box filter across the band): 1 deep inside, 1/2 on
+// the edge, width / cell for a band thinner than the cell.
+float coverage(float signed_distance, float half_width, float cell) {
+  float c = max(signed_distance + half_width, 0.0);  // distance from the band's middle
+  return clamp((min(c + 0.5 * cell, half_width) - max(c - 0.5 * cell, -half_width)) / cell, 0.0, 1.0);
+}
 
-// A full-screen triangle.
-inline constexpr const char* kWarpVertex = R"(#version 450 core
 void main() {
-  vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);
-  gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+  ivec2 px = ivec2(gl_FragCoord.xy);
+  vec4 ray = texelFetch(u_rays, px, 0);
+  if (ray.w < 0.5) {
+    o_color = vec4(u_outside_color, 1.0);
+    o_id = 0u;
+    return;
+  }
+  // Color and id are fetched only where the depth holds an object (no mipmaps: level 0).
+  float object_distance = objectDistance(ray.xyz);
+  bool object = object_distance < 1e8;
+  vec4 object_color = object ? textureLod(u_color, ray.xyz, 0.0) : vec4(0.0);
+  uint object_id = object ? textureLod(u_ids, ray.xyz, 0.0).r : 0u;
+  float body_distance = texelFetch(u_body_distance, px, 0).r;
+  if (body_distance < object_distance) {
+    object_color = texelFetch(u_body_color, px, 0);
+    object_id = texelFetch(u_body_ids, px, 0).r;
+    object_distance = body_distance;
+  }
+  vec4 fl = texelFetch(u_floor, px, 0);
+  if (fl.w <= 0.0 || object_distance < fl.z) {
+    // An object, or nothing (the hall's walls are clutter; the clear color is the sky).
+    o_color = object_id != 0u ? object_color : vec4(u_sky_color, 1.0);
+    o_id = object_id;
+    return;
+  }
+  vec2 p = vec2(u_field_r.x * fl.x - u_field_r.y * fl.y, u_field_r.y * fl.x + u_field_r.x * fl.y) + u_field_t;
+  float covered = 0.0;
+  uint line_id = 0u;
+  uvec2 candidates = uvec2(0xffffffffu);
+  if (0.5 * fl.w <= u_grid_margin) {
+    ivec2 cell = ivec2(floor((p - u_grid_origin) / u_grid_cell));
+    ivec2 size = textureSize(u_grid, 0);
+    candidates = all(greaterThanEqual(cell, ivec2(0))) && all(lessThan(cell, size))
+                     ? texelFetch(u_grid, cell, 0).rg : uvec2(0u);
+  }
+  int num_arc_end = u_num_segments + u_num_arcs;
+  int num_end = num_arc_end + u_num_disks;
+  for (int word = 0; word < 2; ++word) {
+    uint bits = candidates[word];
+    while (bits != 0u) {
+      int i = 32 * word + findLSB(bits);
+      bits &= bits - 1u;
+      if (i >= num_end) break;
+      float c;
+      uint id;
+      if (i < u_num_segments) {
+        c = coverage(segmentPaint(p, u_segments[i]), u_half_width, fl.w);
+        id = u_segment_ids[i];
+      } else if (i < num_arc_end) {
+        int k = i - u_num_segments;
+        c = coverage(arcPaint(p, u_arcs[k], u_arc_angles[k]), u_half_width, fl.w);
+        id = u_arc_ids[k];
+      } else {
+        int k = i - num_arc_end;
+        c = coverage(length(p - u_disks[k].xy) - u_disks[k].z, u_disks[k].z, fl.w);
+        id = u_disk_ids[k];
+      }
+      if (c > covered) { covered = c; line_id = id; }
+    }
+  }
+  bool on_carpet = abs(p.x) <= u_carpet_half.x && abs(p.y) <= u_carpet_half.y;
+  vec3 base = on_carpet ? u_carpet_color * (1.0 + u_texture_amount * carpetNoise(p)) : u_hall_color;
+  o_color = vec4(mix(base, u_line_color, covered), 1.0);
+  // A sample shows a line when paint reaches into its cell.
+  o_id = covered > 0.0 ? line_id : (on_carpet ? u_carpet_id : 0u);
 }
 )";
-
-// Each output sample: its ray from the table, the cubemap's color and id along it.
-inline constexpr const char* kWarpFragment = R"(#version 450 core
-uniform sampler2D u_rays;       // xyz: ray direction (robot frame), w: 1 where the mirror is seen
-uniform samplerCube u_color;
-uniform usamplerCube u_ids;
-uniform vec3 u_outside_color;
-layout(location = 0) out vec4 o_color;
-layout(location = 1) out uint o_id;
-void main() {
-  vec4 ray = texelFetch(u_rays, ivec2(gl_FragCoord.xy), 0);
-  // Sample unconditionally so that the implicit derivatives (mip level) stay defined.
-  vec3 dir = ray.w > 0.5 ? ray.xyz : vec3(0.0, 0.0, -1.0);
-  vec4 c = texture(u_color, dir);
-  uint id = texture(u_ids, dir).r;
-  o_color = ray.w > 0.5 ? c : vec4(u_outside_color, 1.0);
-  o_id = ray.w > 0.5 ? id : 0u;
 }
-)";
 
 }  // namespace omnipitch::shaders

@@ -225,3 +225,19 @@ TEST_CASE("a broken asset fails the renderer with the file's name") {
   REQUIRE_THROWS_WITH(OmniRenderer(scene), Catch::Matchers::Contains(asset) &&
                                                Catch::Matchers::Contains("no triangles"));
 }
+
+TEST_CASE("the occlusion scenes hide about the fraction of the circle they are named for") {
+  // Robots were placed by hand to hide about 25, 50, 75 and 100 %: within 5 points.
+  constexpr double kTolerance = 0.05;
+  double previous = 1.0;
+  for (const int hidden_pct : {25, 50, 75, 100}) {
+    const Scene scene = loadScene(
+        test::sourcePath("scenes/occlusion/circle_" + std::to_string(hidden_pct) + ".json"));
+    OmniRenderer renderer(scene);
+    const double visible = renderer.render(scene.trajectory.at(0), 0).circle_visible;
+    std::printf("circle_%d.json: %.1f %% of the circle visible\n", hidden_pct, 100 * visible);
+    CHECK(std::abs((1.0 - visible) - hidden_pct / 100.0) <= kTolerance);
+    CHECK(visible < previous);
+    previous = visible;
+  }
+}

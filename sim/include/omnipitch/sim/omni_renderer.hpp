@@ -1,24 +1,35 @@
 #pragma once
 // Renders a scene as the omnidirectional camera sees it, with exact ground truth.
 //
-// 1. A cubemap at the mirror's viewpoint (robot frame): the floor (carpet, then the
-//    painted lines) is drawn flat without depth, since nothing lies below it; robots,
-//    goals, the ball, clutter and the camera robot's own body are drawn over it with the
-//    depth test. A second color attachment holds a surface id per texel.
-// 2. A warp pass looks up each output sample's ray in a table computed once from the
-//    mirror model (OmniCamera::backProject: closed form or exact reflection), samples the
-//    cubemap (mipmapped color, nearest id) and writes color and id.
-//    With a non-ideal mounting the rays do not meet in one point; sampling them from the
-//    viewpoint's cubemap leaves a parallax of at most the rays' distance from the
-//    viewpoint (sub-millimetre for the mountings a what-if study sweeps).
-// 3. `supersample`^2 samples per pixel are averaged (anti-aliasing); the line mask marks
-//    a pixel when any of its samples shows a field line.
-// The ray table and the read-back buffers are both in OpenCV row order, so the GL's
+// Per output sample (`supersample`^2 per pixel) the mirror model gives, once, the ray
+// and, where the ray goes down, its exact floor point in the robot frame (closed form or
+// exact reflection on the hyperboloid: `OmniCamera::backProject`).
+// 1. Objects (robots, goals, ball, clutter) are drawn into a cubemap at the mirror's
+//    viewpoint: color, surface id, depth. Only the cube faces and face areas the rays use
+//    are drawn. The camera robot's own body does not move in the robot frame: it is drawn
+//    once and baked into per-sample textures.
+// 2. A warp pass shades each sample. Where the floor is nearer than any object along the
+//    ray, the floor point is moved into the field frame by the pose and the field's lines
+//    are evaluated there analytically (paint distance of every nearby line element,
+//    box-filtered over the sample's footprint on the floor): lines are exact and
+//    anti-aliased at any distance, and a sample shows a line when paint reaches into its
+//    cell. Otherwise the sample shows the object (or the own body).
+//    With a non-ideal mounting the floor is still exact; objects are sampled from the
+//    viewpoint's cubemap, a parallax of at most the rays' distance from the viewpoint
+//    (sub-millimetre for the mountings a what-if study sweeps).
+// 3. Samples are averaged into pixels; the line mask marks a pixel when any of its
+//    samples shows a line.
+// The ray tables and the read-back buffers are both in OpenCV row order, so the GL's
 // bottom-up row numbering never reaches an image: that is the one flip.
 //
 // Sensor effects (exposure, vignetting, blur, noise) follow on the CPU with OpenCV,
 // seeded by the scene's seed and the frame index: the same scene, seed and frame give
 // the same bytes.
+//
+// Departure from DESIGN.md, which draws the floor into the cubemap too: a cubemap texel
+// at the rim spans a pixel, so far lines thinner than a texel vanished from it and the
+// mask had to be patched; mipmapping the 1920-px faces cost more than drawing them. The
+// analytic floor is exact, anti-aliased, and 3x faster (render_bench).
 
 #include <opencv2/core.hpp>
 
@@ -71,7 +82,7 @@ class OmniRenderer {
 
 /// Cube face size that keeps the mirror's rim from being undersampled: a face texel must
 /// not span more than one output pixel radially at the rim, N >= 2 gamma / xi^2, rounded
-/// up to a multiple of 64 and capped at 2048.
+/// up to a multiple of 64 and capped at 2048. (Only objects are drawn into the cube.)
 int cubeFaceSizeFor(double xi, double gamma_px);
 
 }  // namespace omnipitch

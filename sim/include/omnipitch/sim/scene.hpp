@@ -60,7 +60,7 @@ struct Scene {
   std::vector<ClutterBox> clutter;
   SceneColors colors;
   SensorEffects sensor;
-  int supersample = 2;   // rays per pixel along each axis
+  int supersample = 1;   // rays per pixel along each axis (lines are anti-aliased analytically)
   int cube_face_px = 0;  // 0: chosen from the mirror
   std::uint64_t seed = 1;
 };

@@ -1,0 +1,64 @@
+// Frames per second of the renderer at the scene's image size, with the time split into
+// cube pass, warp pass, read-back and post-processing (sensor effects, mask, truth).
+//
+//   build/bin/render_bench [SCENE.json] [FRAMES]      (default scenes/standard.json, 60)
+//
+// Prints medians over the frames (the first two are warm-up and not counted).
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "omnipitch/sim/omni_renderer.hpp"
+
+namespace {
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string path = argc > 1 ? argv[1] : OMNIPITCH_SOURCE_DIR "/scenes/standard.json";
+  const int frames = argc > 2 ? std::atoi(argv[2]) : 60;
+  try {
+    const omnipitch::Scene scene = omnipitch::loadScene(path);
+    const auto t0 = std::chrono::steady_clock::now();
+    omnipitch::OmniRenderer renderer(scene);
+    const double setup_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    std::vector<double> cube, warp, readback, post, total;
+    const int n = std::min<int>(frames + 2, static_cast<int>(scene.trajectory.size()));
+    for (int i = 0; i < n; ++i) {
+      const auto s = std::chrono::steady_clock::now();
+      renderer.render(scene.trajectory[static_cast<std::size_t>(i * (scene.trajectory.size() / n))],
+                      i);
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s).count();
+      if (i < 2) continue;
+      const auto& t = renderer.lastTiming();
+      cube.push_back(t.cube_ms);
+      warp.push_back(t.warp_ms);
+      readback.push_back(t.readback_ms);
+      post.push_back(t.post_ms);
+      total.push_back(ms);
+    }
+    std::printf("scene %s: %d x %d, supersample %d, cube face %d px, %s\n", path.c_str(),
+                scene.mirror.width, scene.mirror.height, scene.supersample, renderer.cubeFacePx(),
+                renderer.glDescription().c_str());
+    std::printf("setup %.0f ms (ray table, geometry, shaders)\n", setup_ms);
+    std::printf(
+        "median over %zu frames: cube %.1f ms, warp %.1f ms, read-back %.1f ms, post %.1f ms, "
+        "total %.1f ms "
+        "= %.1f frames/s\n",
+        total.size(), median(cube), median(warp), median(readback), median(post), median(total),
+        1000.0 / median(total));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "render_bench: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
