@@ -247,8 +247,10 @@ void main() {
   bool on_carpet = abs(p.x) <= u_carpet_half.x && abs(p.y) <= u_carpet_half.y;
   vec3 base = on_carpet ? u_carpet_color * (1.0 + u_texture_amount * carpetNoise(p)) : u_hall_color;
   o_color = vec4(mix(base, u_line_color, covered), 1.0);
-  // A sample shows a line when paint reaches into its cell.
-  o_id = covered > 0.0 ? line_id : (on_carpet ? u_carpet_id : 0u);
+  // A sample shows a line when paint covers a visible share of its cell: 2 % is 2-3 grey
+  // levels of contrast. (Near the horizon a cell spans hundreds of metres and holds some
+  // paint, but none of it shows.)
+  o_id = covered >= 0.02 ? line_id : (on_carpet ? u_carpet_id : 0u);
 }
 )";
 }

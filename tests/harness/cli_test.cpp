@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "omnipitch/mirror/omni_camera.hpp"
@@ -118,4 +119,52 @@ TEST_CASE("exit codes: 0 help, 2 usage, 1 failure with one clear message") {
                           "--max-distance", "5000"});
   CHECK(far.code == kExitFailure);
   CHECK_FALSE(std::filesystem::exists(dir / "c.json"));
+}
+
+TEST_CASE("render writes frames, masks and truth for exact poses") {
+  const auto dir = test::scratchDir("cli_render");
+  const auto poses = dir / "poses.csv";
+  {
+    std::ofstream csv(poses);
+    csv << "x_m,y_m,theta_deg\n1.5,-2.0,45\n";
+  }
+  const Result r = run({"render", test::sourcePath("scenes/standard.json"), "--out",
+                        (dir / "out").string(), "--poses", poses.string(), "--pose", "-3,1,-90"});
+  REQUIRE(r.code == kExitOk);
+  CHECK_THAT(r.err, Contains("2/2 frames"));
+  for (const char* f : {"frame_000000.png", "frame_000001.png", "mask_000000.png",
+                        "mask_000001.png", "truth.csv"}) {
+    INFO(f);
+    CHECK(std::filesystem::exists(dir / "out" / f));
+  }
+  std::ifstream truth(dir / "out" / "truth.csv");
+  std::string header, first, second;
+  std::getline(truth, header);
+  std::getline(truth, first);
+  std::getline(truth, second);
+  CHECK(header == "frame,x_m,y_m,theta_deg,circle_visible");
+  CHECK_THAT(first, Catch::Matchers::StartsWith("0,1.500000,-2.000000,45.000000,"));
+  CHECK_THAT(second, Catch::Matchers::StartsWith("1,-3.000000,1.000000,-90.000000,"));
+}
+
+TEST_CASE("render refuses bad poses and frame counts before writing anything") {
+  const auto dir = test::scratchDir("cli_render_bad");
+  const std::string scene = test::sourcePath("scenes/standard.json");
+  const Result pose = run({"render", scene, "--out", (dir / "a").string(), "--pose", "1,2"});
+  CHECK(pose.code == kExitFailure);
+  CHECK_THAT(pose.err, Contains("--pose") && Contains("X,Y,THETA_DEG"));
+  const Result frames =
+      run({"render", scene, "--out", (dir / "b").string(), "--pose", "1,2,3", "--frames", "5"});
+  CHECK(frames.code == kExitFailure);
+  CHECK_THAT(frames.err, Contains("--frames 5") && Contains("only 1 poses"));
+  const auto csv = dir / "bad.csv";
+  {
+    std::ofstream out(csv);
+    out << "x_m,y_m,theta_deg\n1,2,3\n4,five,6\n";
+  }
+  const Result bad_csv =
+      run({"render", scene, "--out", (dir / "c").string(), "--poses", csv.string()});
+  CHECK(bad_csv.code == kExitFailure);
+  CHECK_THAT(bad_csv.err, Contains("bad.csv: line 3"));
+  for (const char* sub : {"a", "b", "c"}) CHECK_FALSE(std::filesystem::exists(dir / sub));
 }

@@ -64,21 +64,22 @@ void saveOnFailure(bool ok, const RenderedFrame& f, const std::string& name) {
 }  // namespace
 
 TEST_CASE("line mask pixels back-project onto painted lines") {
-  // The bound: within half a line width plus one pixel's footprint of a field
-  // line, i.e. a paint distance of at most one footprint. Ids are looked up in the
-  // cubemap by nearest texel, which adds up to half a texel: every pixel must be within
-  // that, and all but a rare few within the bound itself.
-  constexpr double kMinShareWithinFootprint = 0.999;
-  const Scene scene = bareScene();
+  // Within half a line width plus one pixel's footprint of a field line, i.e. a paint
+  // distance of at most one footprint; for the ideal mounting and a misaligned one
+  // (exact reflection, no single viewpoint).
+  const bool misaligned = GENERATE(false, true);
+  Scene scene = bareScene();
+  if (misaligned) {
+    scene.mirror.mounting.tilt_rad = 1.0 * M_PI / 180;
+    scene.mirror.mounting.tilt_azimuth_rad = 0.6;
+    scene.mirror.mounting.camera_offset_m = {0.002, -0.001, 0.0};
+  }
   OmniRenderer renderer(scene);
   const OmniCamera cam(scene.mirror);
   const FieldModel field(scene.field);
-  const double h = scene.mirror.viewpoint_height_m;
-  const double half_texel_rad = 1.0 / renderer.cubeFacePx();  // a face spans 2 in tangent units
   for (const Pose2& pose : kPoses) {
     const RenderedFrame f = renderer.render(pose, 0);
-    int marked = 0, within_footprint = 0, within_texel = 0;
-    double worst_excess = 0.0;
+    int marked = 0, on_paint = 0;
     for (int v = 0; v < f.line_mask.rows; ++v) {
       for (int u = 0; u < f.line_mask.cols; ++u) {
         if (!f.line_mask.at<std::uint8_t>(v, u)) continue;
@@ -87,25 +88,15 @@ TEST_CASE("line mask pixels back-project onto painted lines") {
         const auto floor = cam.pixelToFloor({double(u), double(v)});
         REQUIRE(floor);
         ++marked;
-        const double d = floor->norm();
-        const double paint = field.distanceToNearestPaint(pose * *floor);
-        const double footprint = footprintM(cam, u, v);
-        const double texel = half_texel_rad * (d * d + h * h) / h;  // radial floor extent
-        worst_excess = std::max(worst_excess, paint - footprint);
-        if (paint <= footprint + 1e-9) ++within_footprint;
-        if (paint <= footprint + texel + 1e-9) ++within_texel;
+        if (field.distanceToNearestPaint(pose * *floor) <= footprintM(cam, u, v) + 1e-9) ++on_paint;
       }
     }
-    const double share = double(within_footprint) / marked;
     std::printf(
-        "pose (%.1f, %.1f): %d mask pixels, %.3f%% within a footprint of a line (worst %.1f mm "
-        "over), "
-        "%d beyond footprint + half a cube texel\n",
-        pose.x(), pose.y(), marked, 100 * share, 1000 * worst_excess, marked - within_texel);
+        "%s mounting, pose (%.1f, %.1f): %d mask pixels, %.3f%% within a footprint of paint\n",
+        misaligned ? "misaligned" : "ideal", pose.x(), pose.y(), marked, 100.0 * on_paint / marked);
     CHECK(marked > 2000);
-    CHECK(share >= kMinShareWithinFootprint);
-    CHECK(within_texel == marked);
-    saveOnFailure(share >= kMinShareWithinFootprint && within_texel == marked, f, "precision");
+    CHECK(on_paint == marked);
+    saveOnFailure(on_paint == marked, f, "precision");
   }
 }
 
