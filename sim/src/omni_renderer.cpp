@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <random>
 #include <stdexcept>
 
 #include "gl.hpp"
@@ -138,7 +139,7 @@ struct OmniRenderer::Impl {
   gl::Texture body_color, body_ids, body_distance;
   std::vector<DrawItem> items;
   gl::Texture cube_color, cube_ids, cube_depth, rays, floor_table_texture, out_color, out_ids;
-  gl::Texture grid;
+  gl::Texture grid, carpet_texture;
   GLint loc_field_t = -1, loc_field_r = -1;
   gl::Framebuffer cube_fbo, warp_fbo;
   gl::VertexArray empty_vao;
@@ -439,12 +440,66 @@ struct OmniRenderer::Impl {
     vec3("u_line_color", scene.colors.lines);
     vec3("u_outside_color", scene.colors.outside_mirror);
     vec3("u_sky_color", scene.colors.sky);
-    glUniform1f(loc("u_texture_amount"), float(scene.colors.carpet_texture));
-    glUniform1ui(loc("u_seed"), static_cast<GLuint>(scene.seed));
+    buildCarpetTexture();
+    glUniform1i(loc("u_carpet_texture"), 9);
     glUniform1ui(loc("u_carpet_id"), surface_id::kCarpet);
     loc_field_t = loc("u_field_t");
     loc_field_r = loc("u_field_r");
     gl::check("warp uniforms");
+  }
+
+  // The carpet's texture: value noise on a 3 cm lattice plus a 20 cm one, from the
+  // scene's seed, stored at 1.5 cm per texel over the whole carpet as a brightness
+  // factor around 1 (sampled bilinearly; one texture fetch per sample instead of eight
+  // hashes, a fifth of the warp pass).
+  void buildCarpetTexture() {
+    constexpr double kTexel = 0.015;  // metres
+    const double hx = scene.field.length_m / 2 + scene.field.border_m;
+    const double hy = scene.field.width_m / 2 + scene.field.border_m;
+    const int nx = static_cast<int>(std::ceil(2 * hx / kTexel)),
+              ny = static_cast<int>(std::ceil(2 * hy / kTexel));
+    std::mt19937_64 rng(scene.seed);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    struct Octave {
+      double cell, weight;
+      int nx, ny;
+      std::vector<double> values;
+    };
+    std::vector<Octave> octaves{{0.03, 0.6, 0, 0, {}}, {0.2, 0.4, 0, 0, {}}};
+    for (Octave& o : octaves) {
+      o.nx = static_cast<int>(std::ceil(2 * hx / o.cell)) + 2;
+      o.ny = static_cast<int>(std::ceil(2 * hy / o.cell)) + 2;
+      o.values.resize(static_cast<std::size_t>(o.nx) * o.ny);
+      for (double& v : o.values) v = unit(rng);
+    }
+    const auto smooth = [](double f) { return f * f * (3 - 2 * f); };
+    std::vector<float> texels(static_cast<std::size_t>(nx) * ny);
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        double n = 0.0;
+        for (const Octave& o : octaves) {
+          const double qx = (i + 0.5) * kTexel / o.cell, qy = (j + 0.5) * kTexel / o.cell;
+          const int ix = static_cast<int>(qx), iy = static_cast<int>(qy);
+          const double fx = smooth(qx - ix), fy = smooth(qy - iy);
+          const auto at = [&](int x, int y) {
+            return o.values[static_cast<std::size_t>(y) * o.nx + x];
+          };
+          const double a = at(ix, iy) + fx * (at(ix + 1, iy) - at(ix, iy));
+          const double b = at(ix, iy + 1) + fx * (at(ix + 1, iy + 1) - at(ix, iy + 1));
+          n += o.weight * (a + fy * (b - a));
+        }
+        texels[static_cast<std::size_t>(j) * nx + i] =
+            static_cast<float>(1.0 + scene.colors.carpet_texture * n);
+      }
+    }
+    carpet_texture = gl::makeTexture();
+    glBindTexture(GL_TEXTURE_2D, carpet_texture.get());
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_R16F, nx, ny);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, nx, ny, GL_RED, GL_FLOAT, texels.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   }
 
   // The candidate grid of the warp shader (see shaders.hpp): for every cell, the elements
@@ -535,7 +590,8 @@ struct OmniRenderer::Impl {
                                                 {GL_TEXTURE_2D, grid.get()},
                                                 {GL_TEXTURE_2D, body_color.get()},
                                                 {GL_TEXTURE_2D, body_ids.get()},
-                                                {GL_TEXTURE_2D, body_distance.get()}};
+                                                {GL_TEXTURE_2D, body_distance.get()},
+                                                {GL_TEXTURE_2D, carpet_texture.get()}};
     for (std::size_t unit = 0; unit < std::size(inputs); ++unit) {
       glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(unit));
       glBindTexture(inputs[unit].first, inputs[unit].second);

@@ -114,8 +114,7 @@ uniform vec3 u_hall_color;
 uniform vec3 u_line_color;
 uniform vec3 u_outside_color;
 uniform vec3 u_sky_color;
-uniform float u_texture_amount;
-uniform uint u_seed;
+uniform sampler2D u_carpet_texture;  // relative brightness of the carpet, over the carpet
 uniform uint u_carpet_id;
 // Which elements can touch each 0.25 m cell of the floor (bit i: element i, counting the
 // segments, then the arcs, then the disks): samples whose footprint is at most twice
@@ -126,29 +125,6 @@ uniform float u_grid_cell;
 uniform float u_grid_margin;
 layout(location = 0) out vec4 o_color;
 layout(location = 1) out uint o_id;
-
-// Integer hash: the same bits on every platform.
-uint hash(uvec3 v) {
-  uint h = v.x * 0x8da6b343u ^ v.y * 0xd8163841u ^ v.z * 0xcb1ab31fu;
-  h ^= h >> 16; h *= 0x7feb352du; h ^= h >> 15; h *= 0x846ca68bu; h ^= h >> 16;
-  return h;
-}
-float lattice(ivec2 c) { return float(hash(uvec3(uvec2(c), u_seed)) & 0xffffu) / 65535.0; }
-// Value noise on a 3 cm lattice plus a 20 cm one: the carpet's texture.
-float carpetNoise(vec2 p) {
-  float n = 0.0;
-  for (int octave = 0; octave < 2; ++octave) {
-    float cell = octave == 0 ? 0.03 : 0.2;
-    vec2 q = p / cell;
-    ivec2 i = ivec2(floor(q));
-    vec2 f = q - vec2(i);
-    f = f * f * (3.0 - 2.0 * f);
-    float a = mix(lattice(i), lattice(i + ivec2(1, 0)), f.x);
-    float b = mix(lattice(i + ivec2(0, 1)), lattice(i + ivec2(1, 1)), f.x);
-    n += (octave == 0 ? 0.6 : 0.4) * (mix(a, b, f.y) - 0.5) * 2.0;
-  }
-  return n;
-}
 
 // Signed paint distances (negative on the paint), as in field/field_model.cpp: straight
 // lines are rectangles reaching half a width past their ends, arcs bands around their
@@ -245,7 +221,8 @@ void main() {
     }
   }
   bool on_carpet = abs(p.x) <= u_carpet_half.x && abs(p.y) <= u_carpet_half.y;
-  vec3 base = on_carpet ? u_carpet_color * (1.0 + u_texture_amount * carpetNoise(p)) : u_hall_color;
+  vec3 base = on_carpet ? u_carpet_color * texture(u_carpet_texture, 0.5 + 0.5 * p / u_carpet_half).r
+                        : u_hall_color;
   o_color = vec4(mix(base, u_line_color, covered), 1.0);
   // A sample shows a line when paint covers a visible share of its cell: 2 % is 2-3 grey
   // levels of contrast. (Near the horizon a cell spans hundreds of metres and holds some
