@@ -609,12 +609,18 @@ struct OmniRenderer::Impl {
     const GLint loc_clip = glGetUniformLocation(prog, "u_clip_from_model");
     const GLint loc_view = glGetUniformLocation(prog, "u_viewpoint_from_model");
     const GLint loc_id = glGetUniformLocation(prog, "u_id");
-    // The light: high above the field, a little off the vertical, in robot axes.
+    // The light's direction, turned into robot axes.
+    const Lighting& lit = scene.lighting;
     const Eigen::Vector2d light_xy =
-        field_from_robot.inverse().rotation() * Eigen::Vector2d(0.3, 0.2);
+        field_from_robot.inverse().rotation() *
+        Eigen::Vector2d(std::cos(lit.azimuth_rad), std::sin(lit.azimuth_rad)) *
+        std::cos(lit.elevation_rad);
     const Eigen::Vector3f light =
-        Eigen::Vector3d(light_xy.x(), light_xy.y(), 1.0).normalized().cast<float>();
+        Eigen::Vector3d(light_xy.x(), light_xy.y(), std::sin(lit.elevation_rad))
+            .normalized()
+            .cast<float>();
     glUniform3f(glGetUniformLocation(prog, "u_light"), light.x(), light.y(), light.z());
+    glUniform1f(glGetUniformLocation(prog, "u_ambient"), static_cast<float>(lit.ambient));
 
     const Eigen::Matrix4d field_from_robot4 = liftPose(field_from_robot);
     Eigen::Matrix4d viewpoint_from_field = field_from_robot4.inverse();

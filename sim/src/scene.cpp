@@ -204,6 +204,19 @@ Scene loadScene(const std::string& path) {
     s.colors.sky = color3(c, "sky", s.colors.sky);
     c.finish();
   }
+  if (r.has("lighting")) {
+    JsonObjectReader l = r.object("lighting");
+    s.lighting.azimuth_rad =
+        l.number("azimuth_deg", s.lighting.azimuth_rad / kRadPerDeg) * kRadPerDeg;
+    s.lighting.elevation_rad =
+        l.number("elevation_deg", s.lighting.elevation_rad / kRadPerDeg) * kRadPerDeg;
+    if (!(s.lighting.elevation_rad > 0.0 && s.lighting.elevation_rad <= M_PI / 2)) {
+      l.fail("elevation_deg", "expected an angle in (0, 90]");
+    }
+    s.lighting.ambient = nonNegative(l, "ambient", s.lighting.ambient);
+    if (s.lighting.ambient > 1.0) l.fail("ambient", "expected a share in [0, 1]");
+    l.finish();
+  }
   if (r.has("sensor")) {
     JsonObjectReader c = r.object("sensor");
     s.sensor.exposure = positive(c, "exposure", s.sensor.exposure);

@@ -27,10 +27,11 @@ in vec3 v_normal;
 in vec3 v_color;
 uniform uint u_id;
 uniform vec3 u_light;  // unit vector towards the light, robot axes
+uniform float u_ambient;
 layout(location = 0) out vec4 o_color;
 layout(location = 1) out uint o_id;
 void main() {
-  o_color = vec4(v_color * (0.55 + 0.45 * abs(dot(normalize(v_normal), u_light))), 1.0);
+  o_color = vec4(v_color * (u_ambient + (1.0 - u_ambient) * abs(dot(normalize(v_normal), u_light))), 1.0);
   o_id = u_id;
 }
 )";

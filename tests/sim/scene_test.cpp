@@ -114,6 +114,11 @@ TEST_CASE("bad scene files get one error naming the file and the field") {
     });
     REQUIRE_THROWS_WITH(loadScene(path), Contains("robots[0].pose") && Contains("outside"));
   }
+  SECTION("a light below the horizon") {
+    const std::string path =
+        variant("light", [](nlohmann::json& j) { j["lighting"] = {{"elevation_deg", -10.0}}; });
+    REQUIRE_THROWS_WITH(loadScene(path), Contains("lighting.elevation_deg"));
+  }
   SECTION("both poses and waypoints") {
     const std::string path = variant("both", [](nlohmann::json& j) {
       j["camera_robot"]["poses"] = {{0, 0, 0}};

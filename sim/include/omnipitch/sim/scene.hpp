@@ -38,6 +38,14 @@ struct SceneColors {
   Eigen::Vector3d sky{0.55, 0.55, 0.58};             // rays that hit nothing (hall walls)
 };
 
+/// One distant light over the hall plus ambient light; shades the objects (the floor is
+/// flat and evenly lit).
+struct Lighting {
+  double azimuth_rad = 0.59;    // direction towards the light, field frame
+  double elevation_rad = 1.21;  // above the horizon
+  double ambient = 0.55;        // share of the light that reaches every face
+};
+
 struct SensorEffects {
   double exposure = 1.0;       // gain on the linear image
   double vignetting = 0.2;     // brightness lost at the mirror rim (0: none)
@@ -59,6 +67,7 @@ struct Scene {
   double ball_radius_m = 0.11;
   std::vector<ClutterBox> clutter;
   SceneColors colors;
+  Lighting lighting;
   SensorEffects sensor;
   int supersample = 1;   // rays per pixel along each axis (lines are anti-aliased analytically)
   int cube_face_px = 0;  // 0: chosen from the mirror
