@@ -88,11 +88,7 @@ FieldSpec fieldSpecFromJson(const nlohmann::json& json, const std::string& sourc
   }
   s.border_m = r.number("border_m", s.border_m);
   r.finish();
-  try {
-    s.check();
-  } catch (const std::invalid_argument& e) {
-    throw SpecError(source + ": " + e.what());
-  }
+  checkSpec(s, source);
   return s;
 }
 

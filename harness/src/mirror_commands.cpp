@@ -93,44 +93,33 @@ void addMirrorCommands(CLI::App& app, const CliIo& io, CliAction& action) {
     });
   }
 
-  // mirror project
-  {
+  // mirror project, mirror ground: a camera query per stdin line.
+  const auto addLineCommand = [&](const char* name, const char* help, int count, const char* what,
+                                  auto query) {
     auto opts = std::make_shared<FileArg>();
-    CLI::App* cmd = mirror->add_subcommand(
-        "project",
-        "Read 'x y z' lines (metres, robot frame, z up) from stdin; print 'u v' or 'none'");
+    CLI::App* cmd = mirror->add_subcommand(name, help);
     cmd->add_option("MIRROR", opts->mirror_path, "mirror spec (JSON)")->required();
-    cmd->callback([&action, &io, opts] {
-      action = [&io, opts] {
+    cmd->callback([&action, &io, opts, count, what, query] {
+      action = [&io, opts, count, what, query] {
         const OmniCamera camera(loadMirrorSpec(opts->mirror_path));
-        forEachNumberLine(
-            io.in, io.out, 3, "three numbers 'x y z'", [&](const std::vector<double>& p) {
-              const auto px = camera.project({p[0], p[1], p[2]});
-              io.out << (px ? formatNumber(px->x()) + " " + formatNumber(px->y()) : "none") << "\n";
-            });
-        return kExitOk;
-      };
-    });
-  }
-
-  // mirror ground
-  {
-    auto opts = std::make_shared<FileArg>();
-    CLI::App* cmd = mirror->add_subcommand(
-        "ground",
-        "Read 'u v' pixel lines from stdin; print the floor point 'x y' (metres) or 'none'");
-    cmd->add_option("MIRROR", opts->mirror_path, "mirror spec (JSON)")->required();
-    cmd->callback([&action, &io, opts] {
-      action = [&io, opts] {
-        const OmniCamera camera(loadMirrorSpec(opts->mirror_path));
-        forEachNumberLine(io.in, io.out, 2, "two numbers 'u v'", [&](const std::vector<double>& q) {
-          const auto p = camera.pixelToFloor({q[0], q[1]});
-          io.out << (p ? formatNumber(p->x()) + " " + formatNumber(p->y()) : "none") << "\n";
+        forEachNumberLine(io.in, io.out, count, what, [&](const std::vector<double>& v) {
+          const std::optional<Eigen::Vector2d> r = query(camera, v);
+          io.out << (r ? formatNumber(r->x()) + " " + formatNumber(r->y()) : "none") << "\n";
         });
         return kExitOk;
       };
     });
-  }
+  };
+  addLineCommand(
+      "project", "Read 'x y z' lines (metres, robot frame, z up) from stdin; print 'u v' or 'none'",
+      3, "three numbers 'x y z'", [](const OmniCamera& camera, const std::vector<double>& p) {
+        return camera.project({p[0], p[1], p[2]});
+      });
+  addLineCommand(
+      "ground", "Read 'u v' pixel lines from stdin; print the floor point 'x y' (metres) or 'none'",
+      2, "two numbers 'u v'", [](const OmniCamera& camera, const std::vector<double>& q) {
+        return camera.pixelToFloor({q[0], q[1]});
+      });
 
   // mirror calibrate
   {

@@ -79,11 +79,7 @@ MirrorSpec mirrorSpecFromJson(const nlohmann::json& json, const std::string& sou
   m.principal_offset_px = {r.number("principal_offset_u_px", 0.0),
                            r.number("principal_offset_v_px", 0.0)};
   r.finish();
-  try {
-    s.check();
-  } catch (const std::invalid_argument& e) {
-    throw SpecError(source + ": " + e.what());
-  }
+  checkSpec(s, source);
   return s;
 }
 

@@ -17,6 +17,17 @@ class SpecError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Runs `spec.check()` and turns its std::invalid_argument into a SpecError that names
+/// `source`: how every spec loader reports a value that is out of range.
+template <typename Spec>
+void checkSpec(const Spec& spec, const std::string& source) {
+  try {
+    spec.check();
+  } catch (const std::invalid_argument& e) {
+    throw SpecError(source + ": " + e.what());
+  }
+}
+
 /// Parses a JSON file; throws SpecError naming the file (and the parse position) on failure.
 nlohmann::json readJsonFile(const std::string& path);
 
