@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/sim/mesh.hpp"
 
 namespace omnipitch {
 namespace {
@@ -63,8 +64,14 @@ double nonNegative(JsonObjectReader& r, const std::string& key, double fallback)
   return v;
 }
 
+// The asset must exist and hold triangles; a broken one is reported at the scene's field.
 void requireAsset(JsonObjectReader& r, const std::string& key, const std::string& path) {
   if (!fs::is_regular_file(path)) r.fail(key, "asset not found: " + path);
+  try {
+    loadGltfMesh(path);
+  } catch (const SpecError& e) {
+    r.fail(key, e.what());
+  }
 }
 
 }  // namespace

@@ -99,9 +99,8 @@ TEST_CASE("bad scene files get one error naming the file and the field") {
     const std::string asset = (dir / "broken.gltf").string();
     std::ofstream(asset) << "{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [";
     const std::string path = variant("broken", [&](nlohmann::json& j) { j["goal_asset"] = asset; });
-    // The scene itself loads (the file exists); the mesh loader names the file.
-    REQUIRE_NOTHROW(loadScene(path));
-    REQUIRE_THROWS_WITH(loadGltfMesh(asset), Contains(asset) && Contains("cannot load glTF"));
+    REQUIRE_THROWS_WITH(loadScene(path), Contains(path) && Contains("'goal_asset'") &&
+                                             Contains(asset) && Contains("cannot load glTF"));
   }
   SECTION("negative size") {
     const std::string path =
@@ -115,8 +114,9 @@ TEST_CASE("bad scene files get one error naming the file and the field") {
     REQUIRE_THROWS_WITH(loadScene(path), Contains("robots[0].pose") && Contains("outside"));
   }
   SECTION("a light below the horizon") {
-    const std::string path =
-        variant("light", [](nlohmann::json& j) { j["lighting"] = {{"elevation_deg", -10.0}}; });
+    const std::string path = variant("light", [](nlohmann::json& j) {
+      j["lighting"] = {{"elevation_deg", -10.0}};
+    });
     REQUIRE_THROWS_WITH(loadScene(path), Contains("lighting.elevation_deg"));
   }
   SECTION("both poses and waypoints") {
