@@ -27,6 +27,7 @@ add_subdirectory(common)
 add_subdirectory(field)
 add_subdirectory(mirror)
 add_subdirectory(sim)
+add_subdirectory(localizer)
 add_subdirectory(harness)
 add_subdirectory(tools)
 

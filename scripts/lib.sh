@@ -8,6 +8,7 @@ OMNIPITCH_PACKAGES=(
   catch2 libbenchmark-dev
   libopencv-dev
   libosmesa6-dev libglm-dev libtinygltf-dev
+  pocl-opencl-icd
 )
 
 log() { printf '== %s\n' "$*" >&2; }
