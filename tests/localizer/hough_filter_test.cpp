@@ -32,7 +32,7 @@ TEST_CASE("Hough parameters of known lines") {
 TEST_CASE("the noise filter drops what the paper drops, and says why") {
   RectifiedSegments in;
   in.segments = {seg(2, -0.5, 2, 0.5),      // a field line piece: kept
-                 seg(9.5, 0, 9.5, 0.5),     // beyond range
+                 seg(15, 0, 15, 0.5),       // beyond range
                  seg(2, 0, 2, 0.03),        // too short
                  seg(3, -2, 3, 2),          // too long
                  seg(0.5, 0.5, 2.0, 2.0)};  // radial streak through the robot

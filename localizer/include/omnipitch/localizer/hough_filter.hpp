@@ -22,7 +22,7 @@
 namespace omnipitch {
 
 struct HoughFilterOptions {
-  double max_range_m = 9.0;          // both end points within this distance of the robot
+  double max_range_m = 14.0;         // both end points within this distance of the robot
   double min_length_m = 0.08;        // shorter segments carry no direction
   double max_length_m = 2.5;         // longer ones are radial streaks of off-floor edges
   double min_line_distance_m = 0.3;  // lines passing nearer the robot are radial streaks

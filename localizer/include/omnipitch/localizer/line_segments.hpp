@@ -14,7 +14,7 @@
 namespace omnipitch {
 
 struct LineSegmentOptions {
-  double max_deviation_px = 1.0;  // largest distance of a chain point from its segment
+  double max_deviation_px = 1.5;  // largest distance of a chain point from its segment
   double min_length_px = 6.0;     // shorter segments are dropped
 
   void check() const;

@@ -1,0 +1,53 @@
+#pragma once
+// Stage 6 (paper Sec. III-E): the center circle. Two segments that follow each other on
+// one edge chain and both lie on an arc of the circle have normals (through their
+// midpoints) that meet at the circle's center. Every such pair whose normals meet about
+// one circle radius (from the field spec) from both midpoints gives a candidate; the
+// candidate with the most candidates near it wins, and the mean of those is the center.
+//
+//        ___               m1, m2: midpoints of neighbouring segments
+//      /  m1 \  <- s1      n1, n2: their normals, meeting at c
+//     | n1 \  |            |c - m1| ~ |c - m2| ~ R  ->  c is a candidate
+//     m2 -- c |
+//      \ ___ /
+//
+// Departure from the paper: the winning cluster's center is refined by a least-squares
+// fit of a circle of the known radius to the end points of the segments that voted for
+// it (Gauss-Newton, a few steps), which averages over all of them instead of over the
+// candidates only.
+
+#include <Eigen/Core>
+
+#include <vector>
+
+#include "omnipitch/localizer/hough_filter.hpp"
+#include "omnipitch/localizer/line_segments.hpp"
+
+namespace omnipitch {
+
+struct CenterCircleOptions {
+  double radius_m = 2.0;            // the circle's radius (from the field spec)
+  double radius_tolerance_m = 0.6;  // |c - m| may differ this much from the radius (far
+                                    // arcs rectify coarsely: 13 cm per pixel at 8 m)
+  double min_normal_angle_deg = 2;  // normals closer to parallel meet too far off to trust
+  double vote_radius_m = 0.5;       // candidates this close support each other
+  int min_votes = 4;                // fewer: no circle
+  bool refine = true;               // the least-squares refinement above
+
+  void check() const;
+};
+
+struct CenterCircle {
+  bool ok = false;
+  Eigen::Vector2d center_m = Eigen::Vector2d::Zero();  // robot frame
+  int votes = 0;                                       // candidates in the winning cluster
+  std::vector<Eigen::Vector2d> candidates;             // all of them (diagnostics, plots)
+  double fit_rms_m = 0.0;                              // of the refined circle, if refined
+};
+
+/// `kept` are the Hough segments that passed the noise filter, `image` the segments they
+/// came from (for chain neighbourhood).
+CenterCircle findCenterCircle(const std::vector<HoughSegment>& kept, const LineSegments& image,
+                              const CenterCircleOptions& options);
+
+}  // namespace omnipitch

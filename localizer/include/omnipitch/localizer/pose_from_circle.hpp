@@ -1,0 +1,38 @@
+#pragma once
+// Stages 7 and 8 (paper Sec. III-F). The center line runs through the circle's center:
+// the principal orientation that the segments through the center follow is the field's
+// y axis. With the center's position in the robot frame that fixes the pose, up to the
+// field's symmetry about its center spot: the pose and its twin (-x, -y, theta + pi).
+//
+// Robot frame: the field's +y axis points at angle phi = pi/2 - theta, the center spot
+// is at c = robot_from_field * 0 = -R(-theta) t, so t = -R(theta) c.
+
+#include <string>
+
+#include "omnipitch/field/pose2.hpp"
+#include "omnipitch/localizer/center_circle.hpp"
+#include "omnipitch/localizer/principal_angles.hpp"
+
+namespace omnipitch {
+
+struct PoseOptions {
+  double center_line_distance_m = 0.15;  // a center-line segment's line passes this near the center
+  double angle_tolerance_deg = 3.0;      // and follows a principal orientation this closely
+  double min_center_line_m = 0.2;        // supporting length needed to decide
+
+  void check() const;
+};
+
+struct PoseEstimate {
+  bool ok = false;
+  std::string reason;  // why not, when !ok
+  Pose2 field_from_robot;
+  Pose2 twin;  // field_from_robot.centerTwin()
+  double center_line_support_m = 0.0;
+  double other_support_m = 0.0;  // along the other principal orientation, through the center
+};
+
+PoseEstimate poseFromCircle(const std::vector<HoughSegment>& kept, const PrincipalAngles& principal,
+                            const CenterCircle& circle, const PoseOptions& options);
+
+}  // namespace omnipitch

@@ -1,0 +1,68 @@
+#include "omnipitch/localizer/pose_from_circle.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace omnipitch {
+
+void PoseOptions::check() const {
+  std::ostringstream s;
+  if (!(center_line_distance_m > 0))
+    s << "'center_line_distance_m' = " << center_line_distance_m << ": expected > 0";
+  else if (!(angle_tolerance_deg > 0 && angle_tolerance_deg < 45))
+    s << "'angle_tolerance_deg' = " << angle_tolerance_deg << ": expected (0, 45)";
+  else if (!(min_center_line_m >= 0))
+    s << "'min_center_line_m' = " << min_center_line_m << ": expected >= 0";
+  if (!s.str().empty()) throw std::invalid_argument("pose option " + s.str());
+}
+
+PoseEstimate poseFromCircle(const std::vector<HoughSegment>& kept, const PrincipalAngles& principal,
+                            const CenterCircle& circle, const PoseOptions& options) {
+  options.check();
+  PoseEstimate out;
+  if (!principal.ok) {
+    out.reason = "no principal angle";
+    return out;
+  }
+  if (!circle.ok) {
+    out.reason = "no circle";
+    return out;
+  }
+  const double tol = options.angle_tolerance_deg * M_PI / 180.0;
+  // Angle difference of two line directions, modulo pi.
+  const auto lineAngleDiff = [](double a, double b) {
+    double d = std::fmod(std::abs(a - b), M_PI);
+    return std::min(d, M_PI - d);
+  };
+  const double family[2] = {principal.angle_rad, principal.angle_rad + M_PI / 2};
+  double support[2] = {0.0, 0.0};
+  for (const HoughSegment& s : kept) {
+    const Eigen::Vector2d d = s.floor.b_m - s.floor.a_m;
+    const Eigen::Vector2d ac = circle.center_m - s.floor.a_m;
+    const double line_distance = std::abs(d.x() * ac.y() - d.y() * ac.x()) / s.length_m;
+    if (line_distance > options.center_line_distance_m) continue;
+    for (int f = 0; f < 2; ++f) {
+      if (lineAngleDiff(s.angle_rad, family[f]) <= tol) support[f] += s.length_m;
+    }
+  }
+  const int winner = support[1] > support[0] ? 1 : 0;
+  out.center_line_support_m = support[winner];
+  out.other_support_m = support[1 - winner];
+  if (out.center_line_support_m < options.min_center_line_m) {
+    out.reason = "no center line";
+    return out;
+  }
+  // The field's y axis at phi in the robot frame: theta = pi/2 - phi, modulo pi.
+  double theta = wrapAngle(M_PI / 2 - family[winner]);
+  if (theta > M_PI / 2) theta -= M_PI;
+  if (theta <= -M_PI / 2) theta += M_PI;
+  Pose2 pose(0.0, 0.0, theta);
+  pose.t = -(pose.rotation() * circle.center_m);
+  out.ok = true;
+  out.field_from_robot = pose;
+  out.twin = pose.centerTwin();
+  return out;
+}
+
+}  // namespace omnipitch
