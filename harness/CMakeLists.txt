@@ -1,6 +1,8 @@
 omnipitch_library(harness
   SOURCES src/cli.cpp src/mirror_commands.cpp src/mirror_info.cpp src/pose_csv.cpp src/render_command.cpp
-  PUBLIC_DEPS omnipitch::field omnipitch::mirror omnipitch::sim nlohmann_json::nlohmann_json
+          src/localize_command.cpp
+  PUBLIC_DEPS omnipitch::field omnipitch::mirror omnipitch::sim omnipitch::localizer
+              nlohmann_json::nlohmann_json
   PRIVATE_DEPS CLI11::CLI11 opencv_imgcodecs)
 
 add_executable(omnipitch app/main.cpp)

@@ -18,6 +18,7 @@ int runCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   CliAction action;
   addMirrorCommands(app, io, action);
   addRenderCommand(app, io, action);
+  addLocalizeCommand(app, io, action);
 
   try {
     std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 wants them reversed

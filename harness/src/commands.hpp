@@ -20,5 +20,6 @@ using CliAction = std::function<int()>;
 
 void addMirrorCommands(CLI::App& app, const CliIo& io, CliAction& action);
 void addRenderCommand(CLI::App& app, const CliIo& io, CliAction& action);
+void addLocalizeCommand(CLI::App& app, const CliIo& io, CliAction& action);
 
 }  // namespace omnipitch

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -167,4 +168,45 @@ TEST_CASE("render refuses bad poses and frame counts before writing anything") {
   CHECK(bad_csv.code == kExitFailure);
   CHECK_THAT(bad_csv.err, Contains("bad.csv: line 3"));
   for (const char* sub : {"a", "b", "c"}) CHECK_FALSE(std::filesystem::exists(dir / sub));
+}
+
+TEST_CASE("localize finds a rendered frame's pose (or its twin) and reports every stage's time") {
+  // One frame near the circle: the paper's method at its best is centimetre-accurate.
+  constexpr double kPositionM = 0.10;
+  constexpr double kHeadingDeg = 1.0;
+  const auto dir = test::scratchDir("cli_localize");
+  REQUIRE(run({"render", test::sourcePath("scenes/standard.json"), "--out", dir.string(), "--pose",
+               "1.5,-2,40"})
+              .code == kExitOk);
+  const Result r = run({"localize", "--mirror", kMirror, "--field",
+                        test::sourcePath("scenes/fields/msl2023.json"), "--format", "jsonl",
+                        (dir / "frame_000000.png").string()});
+  REQUIRE(r.code == kExitOk);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  REQUIRE(j["ok"].get<bool>());
+  for (const char* stage :
+       {"canny", "chains", "segments", "rectify", "hough", "principal", "circle", "pose"}) {
+    CHECK(j["ms"].contains(stage));
+  }
+  // Folded over the center-line symmetry.
+  const auto error = [&](const nlohmann::json& p) {
+    return std::hypot(p["x_m"].get<double>() - 1.5, p["y_m"].get<double>() + 2.0);
+  };
+  const bool direct = error(j) < error(j["twin"]);
+  const nlohmann::json& best = direct ? j : j["twin"];
+  CHECK(error(best) < kPositionM);
+  CHECK(std::abs(std::remainder(best["theta_deg"].get<double>() - 40.0, 360.0)) < kHeadingDeg);
+}
+
+TEST_CASE("localize refuses contradictory options and unreadable images") {
+  const std::string field = test::sourcePath("scenes/fields/msl2023.json");
+  const Result both =
+      run({"localize", "--mirror", kMirror, "--calib", "c.json", "--field", field, "x.png"});
+  CHECK(both.code == kExitFailure);
+  CHECK_THAT(both.err, Contains("exactly one of --mirror and --calib"));
+  const Result image = run({"localize", "--mirror", kMirror, "--field", field, "/no/such.png"});
+  CHECK(image.code == kExitFailure);
+  CHECK_THAT(image.err, Contains("/no/such.png") && Contains("cannot read"));
+  CHECK(run({"localize", "--mirror", kMirror, "--field", field, "--canny", "cuda", "x.png"}).code ==
+        kExitUsage);
 }
