@@ -9,3 +9,8 @@ add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE omnipitch::sim)
 target_compile_definitions(render_bench PRIVATE OMNIPITCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 omnipitch_configure_target(render_bench)
+
+add_executable(localizer_bench localizer_bench.cpp)
+target_link_libraries(localizer_bench PRIVATE omnipitch::localizer omnipitch::sim opencv_imgproc)
+target_compile_definitions(localizer_bench PRIVATE OMNIPITCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+omnipitch_configure_target(localizer_bench)

@@ -20,34 +20,43 @@ void EdgeChainOptions::check() const {
 EdgeChains parseEdgeChains(const cv::Mat& edges, const EdgeChainOptions& options) {
   options.check();
   if (edges.type() != CV_8U) throw std::invalid_argument("edge image must be CV_8U");
-  // A one-pixel frame of zeros spares every neighbour lookup a bounds check.
-  cv::Mat on;
-  cv::copyMakeBorder(edges != 0, on, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
-  const auto isOn = [&](cv::Point p) { return on.at<std::uint8_t>(p.y, p.x) != 0; };
-  const auto neighbours = [&](cv::Point p) {
-    int n = 0;
-    for (const cv::Point& s : kSteps) n += isOn(p + s) ? 1 : 0;
-    return n;
-  };
+  // A flat copy with a one-pixel frame of zeros: neighbours are fixed offsets and need no
+  // bounds check (this stage is most of the localizer's time after Canny).
+  const int w = edges.cols + 2, h = edges.rows + 2;
+  std::vector<std::uint8_t> on(static_cast<std::size_t>(w) * h, 0);
+  // The edge pixels in raster order (cv::findNonZero is vectorised); the passes below
+  // visit only these.
+  std::vector<cv::Point> nonzero;
+  cv::findNonZero(edges, nonzero);
+  std::vector<int> edge_pixels;
+  edge_pixels.reserve(nonzero.size());
+  for (const cv::Point& q : nonzero) {
+    const int i = (q.y + 1) * w + q.x + 1;
+    on[static_cast<std::size_t>(i)] = 1;
+    edge_pixels.push_back(i);
+  }
+  int offset[8];
+  for (int k = 0; k < 8; ++k) offset[k] = kSteps[k].y * w + kSteps[k].x;
+  const auto toPoint = [w](int i) { return cv::Point(i % w - 1, i / w - 1); };
 
   EdgeChains out;
-  const auto trace = [&](cv::Point start) {
+  const auto trace = [&](int start) {
     EdgeChain chain;
-    cv::Point p = start;
-    on.at<std::uint8_t>(p.y, p.x) = 0;
-    chain.points.push_back(p - cv::Point(1, 1));
+    int p = start;
+    on[static_cast<std::size_t>(p)] = 0;
+    chain.points.push_back(toPoint(p));
     for (;;) {
-      bool moved = false;
-      for (const cv::Point& s : kSteps) {
-        if (isOn(p + s)) {
-          p += s;
-          on.at<std::uint8_t>(p.y, p.x) = 0;
-          chain.points.push_back(p - cv::Point(1, 1));
-          moved = true;
+      int next = -1;
+      for (const int o : offset) {
+        if (on[static_cast<std::size_t>(p + o)]) {
+          next = p + o;
           break;
         }
       }
-      if (!moved) break;
+      if (next < 0) break;
+      p = next;
+      on[static_cast<std::size_t>(p)] = 0;
+      chain.points.push_back(toPoint(p));
     }
     const cv::Point gap = chain.points.back() - chain.points.front();
     chain.closed = chain.points.size() > 2 && std::abs(gap.x) <= 1 && std::abs(gap.y) <= 1;
@@ -58,16 +67,16 @@ EdgeChains parseEdgeChains(const cv::Mat& edges, const EdgeChainOptions& options
     }
   };
 
-  // Chain ends first, so that open curves are traced end to end.
-  for (int pass = 0; pass < 2; ++pass) {
-    for (int v = 1; v < on.rows - 1; ++v) {
-      for (int u = 1; u < on.cols - 1; ++u) {
-        const cv::Point p(u, v);
-        if (!isOn(p)) continue;
-        if (pass == 0 && neighbours(p) != 1) continue;
-        trace(p);
-      }
-    }
+  // Chain ends first, so that open curves are traced end to end; then what is left
+  // (closed curves).
+  for (const int i : edge_pixels) {
+    if (!on[static_cast<std::size_t>(i)]) continue;
+    int n = 0;
+    for (const int o : offset) n += on[static_cast<std::size_t>(i + o)];
+    if (n == 1) trace(i);
+  }
+  for (const int i : edge_pixels) {
+    if (on[static_cast<std::size_t>(i)]) trace(i);
   }
   return out;
 }

@@ -1,0 +1,105 @@
+// The localizer's cost per stage on rendered 1024x768 frames, next to single-threaded
+// cv::Canny on the same frames in the same run, and the quality of the Canny edges
+// against the renderer's line mask.
+//
+//   build/bin/localizer_bench [SCENE.json] [FRAMES]     (default scenes/standard.json, 30)
+//
+// Edge precision: the share of edge pixels within 2 px of a line-mask pixel. Edge recall:
+// the share of line-mask boundary pixels (a line pixel next to a non-line pixel) within
+// 2 px of an edge pixel. Medians over the frames.
+
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include "omnipitch/localizer/localizer.hpp"
+#include "omnipitch/sim/omni_renderer.hpp"
+
+namespace {
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace omnipitch;
+  const std::string path = argc > 1 ? argv[1] : OMNIPITCH_SOURCE_DIR "/scenes/standard.json";
+  const int frames = argc > 2 ? std::atoi(argv[2]) : 30;
+  try {
+    cv::setNumThreads(1);  // single-threaded: the figure the localizer is measured against
+    const Scene scene = loadScene(path);
+    OmniRenderer renderer(scene);
+    const OmniCamera camera(scene.mirror);
+    const RadialCalibration calib = calibrateCamera(camera).calibration;
+    const double outer = std::min(calib.maxRadiusPx(), camera.rimRadiusPx() - 3.0);
+    const cv::Mat mask =
+        annulusMask({scene.mirror.width, scene.mirror.height}, calib.center(), 0.25 * outer, outer);
+    const Localizer localizer(Rectifier::fromCalibration(calib), scene.field, mask);
+    std::vector<double> canny_ref, canny, chains, segments, rectify, hough, principal, circle, pose,
+        after, precision, recall;
+    int ok = 0;
+    const cv::Mat near_kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5});
+    for (int i = 0; i < frames; ++i) {
+      const std::size_t k =
+          static_cast<std::size_t>(i) * scene.trajectory.size() / static_cast<std::size_t>(frames);
+      const RenderedFrame f = renderer.render(scene.trajectory[k], static_cast<int>(k));
+      // Plain cv::Canny on the grey frame, the reference cost.
+      cv::Mat grey, edges;
+      cv::cvtColor(f.image, grey, cv::COLOR_BGR2GRAY);
+      const auto t0 = std::chrono::steady_clock::now();
+      cv::Canny(grey, edges, 40, 100, 3, true);
+      canny_ref.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+
+      const Localization r = localizer.localize(f.image);
+      ok += r.estimate.ok ? 1 : 0;
+      canny.push_back(r.ms.canny);
+      chains.push_back(r.ms.chains);
+      segments.push_back(r.ms.segments);
+      rectify.push_back(r.ms.rectify);
+      hough.push_back(r.ms.hough);
+      principal.push_back(r.ms.principal);
+      circle.push_back(r.ms.circle);
+      pose.push_back(r.ms.pose);
+      after.push_back(r.ms.afterCanny());
+
+      // Edge quality against the line mask, inside the search annulus.
+      cv::Mat lines = f.line_mask & mask, near_lines, boundary, near_edges;
+      cv::dilate(lines, near_lines, near_kernel);
+      cv::Mat eroded;
+      cv::erode(lines, eroded, cv::Mat());
+      boundary = lines & ~eroded;
+      cv::dilate(r.edges.edges, near_edges, near_kernel);
+      const int n_edges = cv::countNonZero(r.edges.edges), n_boundary = cv::countNonZero(boundary);
+      if (n_edges > 0)
+        precision.push_back(double(cv::countNonZero(r.edges.edges & near_lines)) / n_edges);
+      if (n_boundary > 0)
+        recall.push_back(double(cv::countNonZero(boundary & near_edges)) / n_boundary);
+    }
+    std::printf("scene %s, %d frames of %d x %d, one thread\n", path.c_str(), frames,
+                scene.mirror.width, scene.mirror.height);
+    std::printf(
+        "median ms: cv::Canny alone %.2f | localizer: canny %.2f (blur + Canny + mask), chains "
+        "%.2f, "
+        "segments %.2f, rectify %.2f, hough %.2f, principal %.2f, circle %.2f, pose %.2f\n",
+        median(canny_ref), median(canny), median(chains), median(segments), median(rectify),
+        median(hough), median(principal), median(circle), median(pose));
+    std::printf(
+        "localizer after Canny: %.2f ms = %.2f x the cv::Canny time (target <= 0.5); poses found "
+        "%d/%d\n",
+        median(after), median(after) / median(canny_ref), ok, frames);
+    std::printf("edges vs line mask (2 px): precision %.1f %%, recall %.1f %%\n",
+                100 * median(precision), 100 * median(recall));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "localizer_bench: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
