@@ -61,34 +61,21 @@ GLuint buildProgram(const char* name, const std::string& vertex_src,
 void deleteTexture(GLuint id) { glDeleteTextures(1, &id); }
 void deleteBuffer(GLuint id) { glDeleteBuffers(1, &id); }
 void deleteFramebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
-void deleteRenderbuffer(GLuint id) { glDeleteRenderbuffers(1, &id); }
 void deleteVertexArray(GLuint id) { glDeleteVertexArrays(1, &id); }
 void deleteProgram(GLuint id) { glDeleteProgram(id); }
 
-Texture makeTexture() {
+namespace {
+template <typename H>
+H generate(void (*gen)(GLsizei, GLuint*)) {
   GLuint id = 0;
-  glGenTextures(1, &id);
-  return Texture(id);
+  gen(1, &id);
+  return H(id);
 }
-Buffer makeBuffer() {
-  GLuint id = 0;
-  glGenBuffers(1, &id);
-  return Buffer(id);
-}
-Framebuffer makeFramebuffer() {
-  GLuint id = 0;
-  glGenFramebuffers(1, &id);
-  return Framebuffer(id);
-}
-Renderbuffer makeRenderbuffer() {
-  GLuint id = 0;
-  glGenRenderbuffers(1, &id);
-  return Renderbuffer(id);
-}
-VertexArray makeVertexArray() {
-  GLuint id = 0;
-  glGenVertexArrays(1, &id);
-  return VertexArray(id);
-}
+}  // namespace
+
+Texture makeTexture() { return generate<Texture>(glGenTextures); }
+Buffer makeBuffer() { return generate<Buffer>(glGenBuffers); }
+Framebuffer makeFramebuffer() { return generate<Framebuffer>(glGenFramebuffers); }
+VertexArray makeVertexArray() { return generate<VertexArray>(glGenVertexArrays); }
 
 }  // namespace omnipitch::gl

@@ -47,21 +47,18 @@ class Handle {
 void deleteTexture(GLuint id);
 void deleteBuffer(GLuint id);
 void deleteFramebuffer(GLuint id);
-void deleteRenderbuffer(GLuint id);
 void deleteVertexArray(GLuint id);
 void deleteProgram(GLuint id);
 
 using Texture = Handle<deleteTexture>;
 using Buffer = Handle<deleteBuffer>;
 using Framebuffer = Handle<deleteFramebuffer>;
-using Renderbuffer = Handle<deleteRenderbuffer>;
 using VertexArray = Handle<deleteVertexArray>;
 using Program = Handle<deleteProgram>;
 
 Texture makeTexture();
 Buffer makeBuffer();
 Framebuffer makeFramebuffer();
-Renderbuffer makeRenderbuffer();
 VertexArray makeVertexArray();
 
 }  // namespace omnipitch::gl
