@@ -31,26 +31,32 @@ CenterCircle findCenterCircle(const std::vector<HoughSegment>& kept, const LineS
   // Candidates and the pair of kept segments that made each.
   std::vector<std::pair<std::size_t, std::size_t>> makers;
   for (std::size_t i = 0; i + 1 < kept.size(); ++i) {
-    const ImageSegment& s1 = image.segments[static_cast<std::size_t>(kept[i].floor.image_segment)];
-    const ImageSegment& s2 =
-        image.segments[static_cast<std::size_t>(kept[i + 1].floor.image_segment)];
-    // Neighbours: consecutive pieces of one chain (kept segments stay in chain order).
-    if (s1.chain != s2.chain || s1.last != s2.first) continue;
-    const FloorSegment& f1 = kept[i].floor;
-    const FloorSegment& f2 = kept[i + 1].floor;
-    const Eigen::Vector2d m1 = 0.5 * (f1.a_m + f1.b_m), m2 = 0.5 * (f2.a_m + f2.b_m);
-    const Eigen::Vector2d d1 = (f1.b_m - f1.a_m).normalized(), d2 = (f2.b_m - f2.a_m).normalized();
-    // Normals n = (-d.y, d.x); solve m1 + t1 n1 = m2 + t2 n2.
-    const Eigen::Vector2d n1(-d1.y(), d1.x()), n2(-d2.y(), d2.x());
-    const double cross = n1.x() * n2.y() - n1.y() * n2.x();
-    if (std::abs(cross) < min_sin) continue;
-    const Eigen::Vector2d dm = m2 - m1;
-    const double t1 = (dm.x() * n2.y() - dm.y() * n2.x()) / cross;
-    const Eigen::Vector2d c = m1 + t1 * n1;
-    if (std::abs((c - m1).norm() - options.radius_m) > options.radius_tolerance_m) continue;
-    if (std::abs((c - m2).norm() - options.radius_m) > options.radius_tolerance_m) continue;
-    out.candidates.push_back(c);
-    makers.emplace_back(i, i + 1);
+    for (std::size_t j = i + 1;
+         j < kept.size() && j <= i + static_cast<std::size_t>(options.max_pair_gap); ++j) {
+      const ImageSegment& s1 =
+          image.segments[static_cast<std::size_t>(kept[i].floor.image_segment)];
+      const ImageSegment& s2 =
+          image.segments[static_cast<std::size_t>(kept[j].floor.image_segment)];
+      // Neighbours: pieces of one chain that follow each other (kept segments stay in
+      // chain order; a piece the noise filter dropped may lie between them).
+      if (s1.chain != s2.chain || s2.first < s1.last) break;
+      const FloorSegment& f1 = kept[i].floor;
+      const FloorSegment& f2 = kept[j].floor;
+      const Eigen::Vector2d m1 = 0.5 * (f1.a_m + f1.b_m), m2 = 0.5 * (f2.a_m + f2.b_m);
+      const Eigen::Vector2d d1 = (f1.b_m - f1.a_m).normalized(),
+                            d2 = (f2.b_m - f2.a_m).normalized();
+      // Normals n = (-d.y, d.x); solve m1 + t1 n1 = m2 + t2 n2.
+      const Eigen::Vector2d n1(-d1.y(), d1.x()), n2(-d2.y(), d2.x());
+      const double cross = n1.x() * n2.y() - n1.y() * n2.x();
+      if (std::abs(cross) < min_sin) continue;
+      const Eigen::Vector2d dm = m2 - m1;
+      const double t1 = (dm.x() * n2.y() - dm.y() * n2.x()) / cross;
+      const Eigen::Vector2d c = m1 + t1 * n1;
+      if (std::abs((c - m1).norm() - options.radius_m) > options.radius_tolerance_m) continue;
+      if (std::abs((c - m2).norm() - options.radius_m) > options.radius_tolerance_m) continue;
+      out.candidates.push_back(c);
+      makers.emplace_back(i, j);
+    }
   }
 
   // Voting: the candidate with the most candidates within the vote radius.

@@ -48,9 +48,8 @@ Localization Localizer::localize(const cv::Mat& frame) const {
       timed(&r.ms.principal, [&] { return findPrincipalAngles(r.hough.kept, options_.principal); });
   r.circle = timed(&r.ms.circle,
                    [&] { return findCenterCircle(r.hough.kept, r.segments, options_.circle); });
-  r.estimate = timed(&r.ms.pose, [&] {
-    return poseFromCircle(r.hough.kept, r.principal, r.circle, options_.pose);
-  });
+  r.estimate = timed(&r.ms.pose,
+                     [&] { return poseFromCircle(r.hough, r.principal, r.circle, options_.pose); });
   if (!r.estimate.ok && r.hough.kept.size() < 4) r.estimate.reason = "too few segments";
   return r;
 }

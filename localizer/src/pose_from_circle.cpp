@@ -17,7 +17,7 @@ void PoseOptions::check() const {
   if (!s.str().empty()) throw std::invalid_argument("pose option " + s.str());
 }
 
-PoseEstimate poseFromCircle(const std::vector<HoughSegment>& kept, const PrincipalAngles& principal,
+PoseEstimate poseFromCircle(const HoughSegments& segments, const PrincipalAngles& principal,
                             const CenterCircle& circle, const PoseOptions& options) {
   options.check();
   PoseEstimate out;
@@ -37,7 +37,13 @@ PoseEstimate poseFromCircle(const std::vector<HoughSegment>& kept, const Princip
   };
   const double family[2] = {principal.angle_rad, principal.angle_rad + M_PI / 2};
   double support[2] = {0.0, 0.0};
-  for (const HoughSegment& s : kept) {
+  std::vector<const HoughSegment*> candidates;
+  for (const HoughSegment& s : segments.kept) candidates.push_back(&s);
+  for (const auto& [s, why] : segments.rejected) {
+    if (why == HoughRejection::kThroughRobot) candidates.push_back(&s);
+  }
+  for (const HoughSegment* c : candidates) {
+    const HoughSegment& s = *c;
     const Eigen::Vector2d d = s.floor.b_m - s.floor.a_m;
     const Eigen::Vector2d ac = circle.center_m - s.floor.a_m;
     const double line_distance = std::abs(d.x() * ac.y() - d.y() * ac.x()) / s.length_m;

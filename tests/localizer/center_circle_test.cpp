@@ -92,7 +92,9 @@ TEST_CASE("the pose follows from the circle center and the center line, up to th
   CenterCircle circle;
   circle.ok = true;
   circle.center_m = robot_from_field * Eigen::Vector2d(0, 0);
-  const PoseEstimate p = poseFromCircle(kept, principal, circle, {});
+  HoughSegments hough;
+  hough.kept = kept;
+  const PoseEstimate p = poseFromCircle(hough, principal, circle, {});
   REQUIRE(p.ok);
   const Pose2& near = (p.field_from_robot.t - truth.t).norm() < (p.twin.t - truth.t).norm()
                           ? p.field_from_robot
@@ -103,9 +105,38 @@ TEST_CASE("the pose follows from the circle center and the center line, up to th
   CHECK(p.other_support_m < kExact + 0.3);  // only the touch line's stray pieces, if any
 
   // Without the center line there is no decision.
-  std::vector<HoughSegment> touch_only(kept.begin() + 10, kept.end());
+  HoughSegments touch_only;
+  touch_only.kept.assign(kept.begin() + 10, kept.end());
   const PoseEstimate q =
-      poseFromCircle(touch_only, findPrincipalAngles(touch_only, {}), circle, {});
+      poseFromCircle(touch_only, findPrincipalAngles(touch_only.kept, {}), circle, {});
   CHECK_FALSE(q.ok);
   CHECK(q.reason == "no center line");
+}
+
+TEST_CASE("a robot standing on the center line still finds it") {
+  const Pose2 truth(0.05, 3.0, 0.7);  // on the center line, 3 m from the center spot
+  const Pose2 robot_from_field = truth.inverse();
+  RectifiedSegments rectified;
+  for (int i = -8; i < 8; ++i) {  // center line pieces, through the robot
+    rectified.segments.push_back({robot_from_field * Eigen::Vector2d(0, 0.3 * i),
+                                  robot_from_field * Eigen::Vector2d(0, 0.3 * i + 0.25), 0});
+  }
+  for (int i = 0; i < 8; ++i) {  // a touch line
+    rectified.segments.push_back({robot_from_field * Eigen::Vector2d(-4 + 0.5 * i, 7),
+                                  robot_from_field * Eigen::Vector2d(-3.6 + 0.5 * i, 7), 0});
+  }
+  const HoughSegments hough = filterSegments(rectified, {});
+  REQUIRE_FALSE(hough.rejected.empty());  // the pieces through the robot
+  CenterCircle circle;
+  circle.ok = true;
+  circle.center_m = robot_from_field * Eigen::Vector2d(0, 0);
+  PrincipalAngles principal = findPrincipalAngles(hough.kept, {});
+  REQUIRE(principal.ok);
+  const PoseEstimate p = poseFromCircle(hough, principal, circle, {});
+  REQUIRE(p.ok);
+  const Pose2& near = (p.field_from_robot.t - truth.t).norm() < (p.twin.t - truth.t).norm()
+                          ? p.field_from_robot
+                          : p.twin;
+  CHECK((near.t - truth.t).norm() < 1e-6);
+  CHECK(std::abs(wrapAngle(near.theta - truth.theta)) < 1e-6);
 }

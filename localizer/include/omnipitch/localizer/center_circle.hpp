@@ -11,7 +11,8 @@
 //     m2 -- c |
 //      \ ___ /
 //
-// Departure from the paper: the winning cluster's center is refined by a least-squares
+// Departures from the paper: a segment is paired not only with the next one on its chain
+// but with the next few, and the winning cluster's center is refined by a least-squares
 // fit of a circle of the known radius to the end points of the segments that voted for
 // it (Gauss-Newton, a few steps), which averages over all of them instead of over the
 // candidates only.
@@ -31,6 +32,8 @@ struct CenterCircleOptions {
                                     // arcs rectify coarsely: 13 cm per pixel at 8 m)
   double min_normal_angle_deg = 2;  // normals closer to parallel meet too far off to trust
   double vote_radius_m = 0.5;       // candidates this close support each other
+  int max_pair_gap = 5;             // pair each segment with the next this many on its chain
+                                    // (longer baselines steady the far circles)
   int min_votes = 4;                // fewer: no circle
   bool refine = true;               // the least-squares refinement above
 

@@ -32,7 +32,10 @@ struct PoseEstimate {
   double other_support_m = 0.0;  // along the other principal orientation, through the center
 };
 
-PoseEstimate poseFromCircle(const std::vector<HoughSegment>& kept, const PrincipalAngles& principal,
+/// The center line is looked for among the kept segments and those the noise filter
+/// dropped only for passing near the robot: a robot standing on the center line sees it
+/// through itself.
+PoseEstimate poseFromCircle(const HoughSegments& segments, const PrincipalAngles& principal,
                             const CenterCircle& circle, const PoseOptions& options);
 
 }  // namespace omnipitch
