@@ -3,12 +3,14 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <ostream>
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "localize_debug.hpp"
 #include "omnipitch/harness/cli.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 
@@ -16,7 +18,7 @@ namespace omnipitch {
 namespace {
 
 struct LocalizeOptions {
-  std::string mirror_path, calib_path, field_path, canny = "cpu", format = "csv";
+  std::string mirror_path, calib_path, field_path, canny = "cpu", format = "csv", debug_dir;
   double inner_radius_px = 0.0;
   std::vector<std::string> images;
 };
@@ -32,24 +34,22 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
     throw std::invalid_argument("give exactly one of --mirror and --calib");
   }
   const FieldSpec field = loadFieldSpec(o.field_path);
-  // The rectifier, the image center and the outer edge of the useful annulus.
-  std::optional<Rectifier> rectifier;
+  // The calibration, the image center and the outer edge of the useful annulus.
+  std::optional<RadialCalibration> calibration;
   Eigen::Vector2d center;
   double outer_px = 0.0;
   cv::Size size;
   if (!o.mirror_path.empty()) {
     const OmniCamera camera(loadMirrorSpec(o.mirror_path));
-    const RadialCalibration calib = calibrateCamera(camera).calibration;
-    rectifier = Rectifier::fromCalibration(calib);
-    center = calib.center();
-    outer_px = std::min(calib.maxRadiusPx(), camera.rimRadiusPx() - 3.0);
+    calibration = calibrateCamera(camera).calibration;
+    outer_px = std::min(calibration->maxRadiusPx(), camera.rimRadiusPx() - 3.0);
     size = {camera.spec().width, camera.spec().height};
   } else {
-    const RadialCalibration calib = RadialCalibration::load(o.calib_path);
-    rectifier = Rectifier::fromCalibration(calib);
-    center = calib.center();
-    outer_px = calib.maxRadiusPx();
+    calibration = RadialCalibration::load(o.calib_path);
+    outer_px = calibration->maxRadiusPx();
   }
+  center = calibration->center();
+  const FieldModel field_model(field);
   // The robot's own body hides the middle: by default the inner quarter of the radius.
   const double inner_px = o.inner_radius_px > 0 ? o.inner_radius_px : 0.25 * outer_px;
   LocalizerOptions options;
@@ -73,12 +73,17 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
                                  std::to_string(size.width) + "x" + std::to_string(size.height));
       }
       size = frame.size();
-      localizer = std::make_unique<Localizer>(
-          *rectifier, field, annulusMask(size, center, inner_px, outer_px), options);
+      localizer =
+          std::make_unique<Localizer>(Rectifier::fromCalibration(*calibration), field,
+                                      annulusMask(size, center, inner_px, outer_px), options);
     } else if (frame.size() != size) {
       throw std::runtime_error(path + ": image size differs from the first image's");
     }
     const Localization r = localizer->localize(frame);
+    if (!o.debug_dir.empty()) {
+      writeLocalizationDebug(o.debug_dir, std::filesystem::path(path).stem().string(), frame, r,
+                             *calibration, field_model);
+    }
     const PoseEstimate& e = r.estimate;
     // Confidence: the share of center-circle candidates that voted for the winner.
     const double confidence =
@@ -146,6 +151,10 @@ void addLocalizeCommand(CLI::App& app, const CliIo& io, CliAction& action) {
                   "pixels around the center hidden by the robot's own body (default: a quarter of "
                   "the radius)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option(
+      "--debug-dir", o->debug_dir,
+      "write <image>_omni.png (segments, circle candidates, center over the frame) and "
+      "<image>_top.png (the field model and the rectified segments at the estimated pose)");
   cmd->add_option("IMAGE", o->images, "omni frames (PNG or JPEG)")->required();
   cmd->callback([&action, &io, o] { action = [&io, o] { return runLocalize(*o, io); }; });
 }

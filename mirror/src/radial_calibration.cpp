@@ -56,6 +56,19 @@ std::optional<Eigen::Vector2d> RadialCalibration::pixelToFloor(const Eigen::Vect
   return *d / rho * offset;
 }
 
+std::optional<Eigen::Vector2d> RadialCalibration::floorToPixel(
+    const Eigen::Vector2d& p_on_floor) const {
+  const double d = p_on_floor.norm();
+  if (d == 0.0) return center_px_;
+  double lo = 0.0, hi = max_radius_px_;
+  if (!(d >= *distance(lo) && d <= *distance(hi))) return std::nullopt;
+  for (int it = 0; it < 60 && hi - lo > 1e-9; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (*distance(mid) < d ? lo : hi) = mid;
+  }
+  return center_px_ + 0.5 * (lo + hi) / d * p_on_floor;
+}
+
 nlohmann::json RadialCalibration::toJson() const {
   return {{"type", "radial_polynomial"},
           {"center_px", {center_px_.x(), center_px_.y()}},

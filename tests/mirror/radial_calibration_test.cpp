@@ -72,6 +72,15 @@ TEST_CASE("the calibration maps pixels in the camera's own azimuth") {
     if (exact->norm() < 1e-6) continue;
     CHECK(exact->normalized().dot(fitted->normalized()) > 1 - 1e-12);
   }
+  // floorToPixel inverts pixelToFloor.
+  for (const Eigen::Vector2d& px : test::ringPixels(cam)) {
+    const auto floor = calib.pixelToFloor(px);
+    if (!floor || floor->norm() < 0.05) continue;  // D(rho) is flat only at the very center
+    const auto back = calib.floorToPixel(*floor);
+    REQUIRE(back);
+    CHECK((*back - px).norm() < 1e-6);
+  }
+  CHECK_FALSE(calib.floorToPixel({50.0, 0.0}));
   CHECK_FALSE(calib.distance(calib.maxRadiusPx() + 1.0));
   CHECK_FALSE(calib.distance(-1.0));
 }

@@ -43,6 +43,9 @@ class RadialCalibration {
   std::optional<double> distance(double radius_px) const;
   /// Floor point (robot frame, metres) at a pixel; none outside the fitted radii.
   std::optional<Eigen::Vector2d> pixelToFloor(const Eigen::Vector2d& pixel) const;
+  /// The inverse: the pixel that sees a floor point, by bisection on the radius (D(rho)
+  /// rises over the fitted range for any sane calibration); none beyond the fitted range.
+  std::optional<Eigen::Vector2d> floorToPixel(const Eigen::Vector2d& p_on_floor) const;
 
   nlohmann::json toJson() const;
   /// Throws SpecError naming `source` and the field.
