@@ -22,6 +22,16 @@ void addArc(const Eigen::Vector2d& center, double radius, double from, double to
   }
 }
 
+// The estimate or its twin equals the truth (exact inputs: only rounding error).
+void checkPoseOrTwin(const PoseEstimate& p, const Pose2& truth) {
+  constexpr double kExact = 1e-6;
+  const Pose2& near = (p.field_from_robot.t - truth.t).norm() < (p.twin.t - truth.t).norm()
+                          ? p.field_from_robot
+                          : p.twin;
+  CHECK((near.t - truth.t).norm() < kExact);
+  CHECK(std::abs(wrapAngle(near.theta - truth.theta)) < kExact);
+}
+
 void addLine(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int chain, LineSegments& image,
              std::vector<HoughSegment>& kept) {
   image.segments.push_back({{0, 0}, {0, 0}, chain, 0, 10});
@@ -96,11 +106,7 @@ TEST_CASE("the pose follows from the circle center and the center line, up to th
   hough.kept = kept;
   const PoseEstimate p = poseFromCircle(hough, principal, circle, {});
   REQUIRE(p.ok);
-  const Pose2& near = (p.field_from_robot.t - truth.t).norm() < (p.twin.t - truth.t).norm()
-                          ? p.field_from_robot
-                          : p.twin;
-  CHECK((near.t - truth.t).norm() < 1e-6);
-  CHECK(std::abs(wrapAngle(near.theta - truth.theta)) < 1e-6);
+  checkPoseOrTwin(p, truth);
   CHECK(p.center_line_support_m > 2.0);
   CHECK(p.other_support_m < kExact + 0.3);  // only the touch line's stray pieces, if any
 
@@ -134,9 +140,5 @@ TEST_CASE("a robot standing on the center line still finds it") {
   REQUIRE(principal.ok);
   const PoseEstimate p = poseFromCircle(hough, principal, circle, {});
   REQUIRE(p.ok);
-  const Pose2& near = (p.field_from_robot.t - truth.t).norm() < (p.twin.t - truth.t).norm()
-                          ? p.field_from_robot
-                          : p.twin;
-  CHECK((near.t - truth.t).norm() < 1e-6);
-  CHECK(std::abs(wrapAngle(near.theta - truth.theta)) < 1e-6);
+  checkPoseOrTwin(p, truth);
 }
