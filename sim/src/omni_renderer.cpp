@@ -109,11 +109,6 @@ struct DrawItem {
 constexpr float kNear = 0.02f;
 constexpr float kFar = 400.0f;
 
-// Element counts the warp shader's uniform arrays hold (shaders.hpp).
-constexpr int kMaxSegments = 48;
-constexpr int kMaxArcs = 16;
-constexpr int kMaxDisks = 8;
-
 // Face rectangle actually sampled by the warp, in texels, and whether at all.
 struct FaceUse {
   bool used = false;
@@ -405,14 +400,14 @@ struct OmniRenderer::Impl {
       const LineElement& e = field.elements()[i];
       const auto id = static_cast<GLuint>(surface_id::kFirstLine + i);
       if (const auto* s = std::get_if<Segment>(&e.shape)) {
-        if (segments == kMaxSegments)
+        if (segments == shaders::kMaxSegments)
           throw std::runtime_error("field has more straight lines than the renderer draws");
         const std::string at = "[" + std::to_string(segments++) + "]";
         glUniform4f(loc("u_segments" + at), float(s->a.x()), float(s->a.y()), float(s->b.x()),
                     float(s->b.y()));
         glUniform1ui(loc("u_segment_ids" + at), id);
       } else if (const auto* a = std::get_if<Arc>(&e.shape)) {
-        if (arcs == kMaxArcs)
+        if (arcs == shaders::kMaxArcs)
           throw std::runtime_error("field has more arcs than the renderer draws");
         const std::string at = "[" + std::to_string(arcs++) + "]";
         glUniform4f(loc("u_arcs" + at), float(a->center.x()), float(a->center.y()),
@@ -421,7 +416,7 @@ struct OmniRenderer::Impl {
         glUniform1ui(loc("u_arc_ids" + at), id);
       } else {
         const Disk& d = std::get<Disk>(e.shape);
-        if (disks == kMaxDisks)
+        if (disks == shaders::kMaxDisks)
           throw std::runtime_error("field has more marks than the renderer draws");
         const std::string at = "[" + std::to_string(disks++) + "]";
         glUniform3f(loc("u_disks" + at), float(d.center.x()), float(d.center.y()),

@@ -82,12 +82,20 @@ void main() {
 // and the paint distance of the field's lines is evaluated there, anti-aliased over the
 // sample's footprint. Objects come from the cubemap and win where they are nearer than
 // the floor along the ray.
-// The element count limits below are checked on the CPU.
+// Element counts the warp shader's uniform arrays hold; the renderer checks the field
+// against them.
+inline constexpr int kMaxSegments = 48;
+inline constexpr int kMaxArcs = 16;
+inline constexpr int kMaxDisks = 8;
+
 inline std::string warpFragment() {
   return "#version 450 core\n" DEPTH_TO_DISTANCE R"(
-#define MAX_SEGMENTS 48
-#define MAX_ARCS 16
-#define MAX_DISKS 8
+#define MAX_SEGMENTS )" +
+         std::to_string(kMaxSegments) + R"(
+#define MAX_ARCS )" +
+         std::to_string(kMaxArcs) + R"(
+#define MAX_DISKS )" +
+         std::to_string(kMaxDisks) + R"(
 uniform sampler2D u_rays;    // xyz: ray direction (robot frame); w: 1 where the mirror is seen
 uniform sampler2D u_floor;   // xy: floor point (robot frame); z: its distance from the viewpoint;
                              // w: the sample's footprint on the floor (metres), 0: no floor
