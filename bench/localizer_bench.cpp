@@ -40,10 +40,10 @@ int main(int argc, char** argv) {
     const RadialCalibration calib = calibrateCamera(camera).calibration;
     const double outer = std::min(calib.maxRadiusPx(), camera.rimRadiusPx() - 3.0);
     const cv::Mat mask =
-        annulusMask({scene.mirror.width, scene.mirror.height}, calib.center(), 0.25 * outer, outer);
+        annulusMask({scene.mirror.width, scene.mirror.height}, calib.center(), kDefaultInnerRadiusFraction * outer, outer);
     const Localizer localizer(Rectifier::fromCalibration(calib), scene.field, mask);
     std::vector<double> canny_ref, canny, chains, segments, rectify, hough, principal, circle, pose,
-        after, precision, recall;
+        lines, fit, after, precision, recall;
     int ok = 0;
     const cv::Mat near_kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5});
     for (int i = 0; i < frames; ++i) {
@@ -68,6 +68,8 @@ int main(int argc, char** argv) {
       principal.push_back(r.ms.principal);
       circle.push_back(r.ms.circle);
       pose.push_back(r.ms.pose);
+      lines.push_back(r.ms.lines);
+      fit.push_back(r.ms.fit);
       after.push_back(r.ms.afterCanny());
 
       // Edge quality against the line mask, inside the search annulus.
@@ -88,9 +90,11 @@ int main(int argc, char** argv) {
     std::printf(
         "median ms: cv::Canny alone %.2f | localizer: canny %.2f (blur + Canny + mask), chains "
         "%.2f, "
-        "segments %.2f, rectify %.2f, hough %.2f, principal %.2f, circle %.2f, pose %.2f\n",
+        "segments %.2f, rectify %.2f, hough %.2f, principal %.2f, circle %.2f, pose %.2f, line "
+        "hypotheses %.2f, model fit %.2f\n",
         median(canny_ref), median(canny), median(chains), median(segments), median(rectify),
-        median(hough), median(principal), median(circle), median(pose));
+        median(hough), median(principal), median(circle), median(pose), median(lines),
+        median(fit));
     std::printf(
         "localizer after Canny: %.2f ms = %.2f x the cv::Canny time (target <= 0.5); poses found "
         "%d/%d\n",

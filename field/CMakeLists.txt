@@ -1,3 +1,3 @@
 omnipitch_library(field
-  SOURCES src/pose2.cpp src/field_spec.cpp src/field_model.cpp
+  SOURCES src/pose2.cpp src/field_spec.cpp src/field_model.cpp src/nearest_line_grid.cpp
   PUBLIC_DEPS Eigen3::Eigen omnipitch::common)

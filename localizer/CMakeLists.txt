@@ -1,7 +1,7 @@
 # The localizer depends on field and mirror only, never on sim: it must run on real frames.
 omnipitch_library(localizer
   SOURCES src/edge_detector.cpp src/edge_chains.cpp src/line_segments.cpp src/rectification.cpp
-          src/hough_filter.cpp src/principal_angles.cpp src/center_circle.cpp src/pose_from_circle.cpp
+          src/hough_filter.cpp src/principal_angles.cpp src/center_circle.cpp src/pose_from_circle.cpp src/model_fit.cpp src/line_hypotheses.cpp
           src/localizer.cpp
   PUBLIC_DEPS omnipitch::field omnipitch::mirror opencv_core
   PRIVATE_DEPS opencv_imgproc)

@@ -9,24 +9,27 @@
 namespace omnipitch {
 namespace {
 
-double distanceToSegment(const Segment& s, const Eigen::Vector2d& p) {
+Eigen::Vector2d closestOnSegment(const Segment& s, const Eigen::Vector2d& p) {
   const Eigen::Vector2d ab = s.b - s.a;
   const double len2 = ab.squaredNorm();
   const double u = len2 > 0.0 ? std::clamp((p - s.a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (s.a + u * ab - p).norm();
+  return s.a + u * ab;
 }
 
-double distanceToArc(const Arc& arc, const Eigen::Vector2d& p) {
+Eigen::Vector2d closestOnArc(const Arc& arc, const Eigen::Vector2d& p) {
   const Eigen::Vector2d d = p - arc.center;
-  if (arc.sweep_rad >= 2.0 * M_PI) return std::abs(d.norm() - arc.radius_m);
+  const auto at = [&](double angle) -> Eigen::Vector2d {
+    return arc.center + arc.radius_m * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+  };
+  // At the center every point of a full circle is nearest; take the one at angle 0.
+  if (d.norm() == 0.0) return at(arc.start_rad);
+  if (arc.sweep_rad >= 2.0 * M_PI) return arc.center + arc.radius_m * d.normalized();
   // Angle of p measured from the arc's start, in [0, 2 pi).
   double phi = std::atan2(d.y(), d.x()) - arc.start_rad;
   phi -= 2.0 * M_PI * std::floor(phi / (2.0 * M_PI));
-  if (phi <= arc.sweep_rad && d.norm() > 0.0) return std::abs(d.norm() - arc.radius_m);
-  const auto end = [&](double angle) -> Eigen::Vector2d {
-    return arc.center + arc.radius_m * Eigen::Vector2d(std::cos(angle), std::sin(angle));
-  };
-  return std::min((end(arc.start_rad) - p).norm(), (end(arc.start_rad + arc.sweep_rad) - p).norm());
+  if (phi <= arc.sweep_rad) return arc.center + arc.radius_m * d.normalized();
+  const Eigen::Vector2d first = at(arc.start_rad), last = at(arc.start_rad + arc.sweep_rad);
+  return (first - p).squaredNorm() <= (last - p).squaredNorm() ? first : last;
 }
 
 }  // namespace
@@ -55,10 +58,14 @@ const char* lineKindName(LineKind kind) {
   return "unknown";
 }
 
+Eigen::Vector2d closestCenterlinePoint(const LineElement& element, const Eigen::Vector2d& p) {
+  if (const auto* s = std::get_if<Segment>(&element.shape)) return closestOnSegment(*s, p);
+  if (const auto* a = std::get_if<Arc>(&element.shape)) return closestOnArc(*a, p);
+  return std::get<Disk>(element.shape).center;
+}
+
 double distanceToCenterline(const LineElement& element, const Eigen::Vector2d& p) {
-  if (const auto* s = std::get_if<Segment>(&element.shape)) return distanceToSegment(*s, p);
-  if (const auto* a = std::get_if<Arc>(&element.shape)) return distanceToArc(*a, p);
-  return (std::get<Disk>(element.shape).center - p).norm();
+  return (closestCenterlinePoint(element, p) - p).norm();
 }
 
 double distanceToPaint(const LineElement& element, const Eigen::Vector2d& p, double line_width_m) {
@@ -131,8 +138,20 @@ FieldModel::FieldModel(const FieldSpec& spec) : spec_(spec) {
 }
 
 double FieldModel::distanceToNearestLine(const Eigen::Vector2d& p_in_field) const {
-  double best = std::numeric_limits<double>::infinity();
-  for (const LineElement& e : elements_) best = std::min(best, distanceToCenterline(e, p_in_field));
+  return (nearestCenterlinePoint(p_in_field) - p_in_field).norm();
+}
+
+Eigen::Vector2d FieldModel::nearestCenterlinePoint(const Eigen::Vector2d& p_in_field) const {
+  Eigen::Vector2d best = p_in_field;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (const LineElement& e : elements_) {
+    const Eigen::Vector2d q = closestCenterlinePoint(e, p_in_field);
+    const double d2 = (q - p_in_field).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = q;
+    }
+  }
   return best;
 }
 

@@ -50,17 +50,17 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
   }
   center = calibration->center();
   const FieldModel field_model(field);
-  // The robot's own body hides the middle: by default the inner quarter of the radius.
-  const double inner_px = o.inner_radius_px > 0 ? o.inner_radius_px : 0.25 * outer_px;
+  const double inner_px =
+      o.inner_radius_px > 0 ? o.inner_radius_px : kDefaultInnerRadiusFraction * outer_px;
   LocalizerOptions options;
   options.canny.backend = parseCannyBackend(o.canny);
 
   std::unique_ptr<Localizer> localizer;
   const bool csv = o.format == "csv";
   if (csv) {
-    io.out << "image,ok,x_m,y_m,theta_deg,twin_x_m,twin_y_m,twin_theta_deg,confidence,reason,canny_"
-              "device,"
-              "canny_ms,chains_ms,segments_ms,rectify_ms,hough_ms,principal_ms,circle_ms,pose_ms\n";
+    io.out << "image,ok,x_m,y_m,theta_deg,twin_x_m,twin_y_m,twin_theta_deg,confidence,fit_median_m,"
+              "reason,canny_device,canny_ms,chains_ms,segments_ms,rectify_ms,hough_ms,principal_ms,"
+              "circle_ms,pose_ms,fit_ms\n";
   }
   for (const std::string& path : o.images) {
     const cv::Mat frame = cv::imread(path, cv::IMREAD_COLOR);
@@ -85,10 +85,7 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
                              *calibration, field_model);
     }
     const PoseEstimate& e = r.estimate;
-    // Confidence: the share of center-circle candidates that voted for the winner.
-    const double confidence =
-        e.ok ? static_cast<double>(r.circle.votes) / static_cast<double>(r.circle.candidates.size())
-             : 0.0;
+    const double confidence = e.ok ? e.confidence : 0.0;
     const double deg = 180.0 / M_PI;
     const StageTimes& t = r.ms;
     if (csv) {
@@ -100,10 +97,12 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
       } else {
         io.out << ",,,,,,";
       }
-      io.out << fixed(confidence, 3) << "," << e.reason << "," << r.device << ","
+      io.out << fixed(confidence, 3) << ",";
+      if (e.ok && r.fit.points > 0) io.out << fixed(r.fit.median_distance_m, 4);
+      io.out << "," << e.reason << "," << r.device << ","
              << fixed(t.canny, 2) << "," << fixed(t.chains, 2) << "," << fixed(t.segments, 2) << ","
              << fixed(t.rectify, 2) << "," << fixed(t.hough, 2) << "," << fixed(t.principal, 2)
-             << "," << fixed(t.circle, 2) << "," << fixed(t.pose, 2) << "\n";
+             << "," << fixed(t.circle, 2) << "," << fixed(t.pose, 2) << "," << fixed(t.fit, 2) << "\n";
     } else {
       nlohmann::json j = {{"image", path},
                           {"ok", e.ok},
@@ -118,11 +117,13 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
                             {"hough", t.hough},
                             {"principal", t.principal},
                             {"circle", t.circle},
-                            {"pose", t.pose}}}};
+                            {"pose", t.pose},
+                            {"fit", t.fit}}}};
       if (e.ok) {
         j["x_m"] = e.field_from_robot.x();
         j["y_m"] = e.field_from_robot.y();
         j["theta_deg"] = e.field_from_robot.theta * deg;
+        if (r.fit.points > 0) j["fit_median_m"] = r.fit.median_distance_m;
         j["twin"] = {{"x_m", e.twin.x()}, {"y_m", e.twin.y()}, {"theta_deg", e.twin.theta * deg}};
       }
       io.out << j.dump() << "\n";

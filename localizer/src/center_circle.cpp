@@ -20,8 +20,43 @@ void CenterCircleOptions::check() const {
     s << "'vote_radius_m' = " << vote_radius_m << ": expected > 0";
   else if (min_votes < 1)
     s << "'min_votes' = " << min_votes << ": expected >= 1";
+  else if (min_cluster_votes < 1 || min_cluster_votes > min_votes)
+    s << "'min_cluster_votes' = " << min_cluster_votes << ": expected [1, min_votes]";
+  else if (max_clusters < 1)
+    s << "'max_clusters' = " << max_clusters << ": expected >= 1";
   if (!s.str().empty()) throw std::invalid_argument("center circle option " + s.str());
 }
+
+namespace {
+
+// Gauss-Newton on sum (|p - c| - R)^2 over the voters' end points, kept only if it stays
+// within the cluster it came from.
+void refineCenter(const std::vector<Eigen::Vector2d>& points, const CenterCircleOptions& options,
+                  CircleCluster* cluster) {
+  Eigen::Vector2d c = cluster->center_m;
+  for (int it = 0; it < 10; ++it) {
+    Eigen::Matrix2d jtj = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d jtr = Eigen::Vector2d::Zero();
+    for (const Eigen::Vector2d& p : points) {
+      const Eigen::Vector2d d = c - p;
+      const double n = d.norm();
+      if (n < 1e-9) continue;
+      const Eigen::Vector2d j = d / n;
+      jtj += j * j.transpose();
+      jtr += j * (n - options.radius_m);
+    }
+    const Eigen::Vector2d step = jtj.ldlt().solve(-jtr);
+    if (!step.allFinite()) break;
+    c += step;
+    if (step.norm() < 1e-9) break;
+  }
+  double ss = 0.0;
+  for (const Eigen::Vector2d& p : points) ss += std::pow((p - c).norm() - options.radius_m, 2);
+  cluster->fit_rms_m = std::sqrt(ss / static_cast<double>(points.size()));
+  if ((c - cluster->center_m).norm() <= options.vote_radius_m) cluster->center_m = c;
+}
+
+}  // namespace
 
 CenterCircle findCenterCircle(const std::vector<HoughSegment>& kept, const LineSegments& image,
                               const CenterCircleOptions& options) {
@@ -59,59 +94,47 @@ CenterCircle findCenterCircle(const std::vector<HoughSegment>& kept, const LineS
     }
   }
 
-  // Voting: the candidate with the most candidates within the vote radius.
-  int best = -1, best_votes = 0;
+  // Voting: the candidate with the most candidates within the vote radius wins; its
+  // cluster is set aside and the vote repeats on the rest for the next hypothesis.
   const double r2 = options.vote_radius_m * options.vote_radius_m;
-  for (std::size_t i = 0; i < out.candidates.size(); ++i) {
-    int votes = 0;
-    for (const Eigen::Vector2d& c : out.candidates)
-      votes += (c - out.candidates[i]).squaredNorm() <= r2 ? 1 : 0;
-    if (votes > best_votes) {
-      best_votes = votes;
-      best = static_cast<int>(i);
-    }
-  }
-  if (best < 0) return out;
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  std::vector<Eigen::Vector2d> points;
-  for (std::size_t i = 0; i < out.candidates.size(); ++i) {
-    if ((out.candidates[i] - out.candidates[static_cast<std::size_t>(best)]).squaredNorm() > r2)
-      continue;
-    mean += out.candidates[i];
-    for (const std::size_t k : {makers[i].first, makers[i].second}) {
-      points.push_back(kept[k].floor.a_m);
-      points.push_back(kept[k].floor.b_m);
-    }
-  }
-  out.votes = best_votes;
-  out.center_m = mean / best_votes;
-  out.ok = best_votes >= options.min_votes;
-
-  if (options.refine && out.ok) {
-    // Gauss-Newton on sum (|p - c| - R)^2 over the voters' end points.
-    Eigen::Vector2d c = out.center_m;
-    for (int it = 0; it < 10; ++it) {
-      Eigen::Matrix2d jtj = Eigen::Matrix2d::Zero();
-      Eigen::Vector2d jtr = Eigen::Vector2d::Zero();
-      for (const Eigen::Vector2d& p : points) {
-        const Eigen::Vector2d d = c - p;
-        const double n = d.norm();
-        if (n < 1e-9) continue;
-        const Eigen::Vector2d j = d / n;
-        jtj += j * j.transpose();
-        jtr += j * (n - options.radius_m);
+  std::vector<bool> used(out.candidates.size(), false);
+  while (static_cast<int>(out.clusters.size()) < options.max_clusters) {
+    int best = -1, best_votes = 0;
+    for (std::size_t i = 0; i < out.candidates.size(); ++i) {
+      if (used[i]) continue;
+      int votes = 0;
+      for (std::size_t k = 0; k < out.candidates.size(); ++k)
+        votes += !used[k] && (out.candidates[k] - out.candidates[i]).squaredNorm() <= r2 ? 1 : 0;
+      if (votes > best_votes) {
+        best_votes = votes;
+        best = static_cast<int>(i);
       }
-      const Eigen::Vector2d step = jtj.ldlt().solve(-jtr);
-      if (!step.allFinite()) break;
-      c += step;
-      if (step.norm() < 1e-9) break;
     }
-    double ss = 0.0;
-    for (const Eigen::Vector2d& p : points) ss += std::pow((p - c).norm() - options.radius_m, 2);
-    out.fit_rms_m = std::sqrt(ss / static_cast<double>(points.size()));
-    // Keep the refinement only if it stays within the cluster it came from.
-    if ((c - out.center_m).norm() <= options.vote_radius_m) out.center_m = c;
+    if (best < 0 || best_votes < options.min_cluster_votes) break;
+    const Eigen::Vector2d seed = out.candidates[static_cast<std::size_t>(best)];
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    std::vector<Eigen::Vector2d> points;
+    for (std::size_t i = 0; i < out.candidates.size(); ++i) {
+      if (used[i] || (out.candidates[i] - seed).squaredNorm() > r2) continue;
+      used[i] = true;
+      mean += out.candidates[i];
+      for (const std::size_t k : {makers[i].first, makers[i].second}) {
+        points.push_back(kept[k].floor.a_m);
+        points.push_back(kept[k].floor.b_m);
+      }
+    }
+    CircleCluster cluster;
+    cluster.votes = best_votes;
+    cluster.center_m = mean / best_votes;
+    if (options.refine) refineCenter(points, options, &cluster);
+    out.clusters.push_back(cluster);
   }
+  if (!out.clusters.empty()) {
+    out.center_m = out.clusters.front().center_m;
+    out.votes = out.clusters.front().votes;
+    out.fit_rms_m = out.clusters.front().fit_rms_m;
+  }
+  out.ok = out.votes >= options.min_votes;
   return out;
 }
 

@@ -1,6 +1,8 @@
 #include "omnipitch/localizer/localizer.hpp"
 
 #include <chrono>
+#include <stdexcept>
+#include <string>
 
 namespace omnipitch {
 namespace {
@@ -27,6 +29,8 @@ Localizer::Localizer(Rectifier rectifier, const FieldSpec& field, cv::Mat search
                      LocalizerOptions options)
     : rectifier_(std::move(rectifier)),
       options_(withField(std::move(options), field)),
+      model_(field),
+      grid_(model_),
       detector_(options_.canny, std::move(search_mask)) {
   options_.chains.check();
   options_.segments.check();
@@ -34,6 +38,12 @@ Localizer::Localizer(Rectifier rectifier, const FieldSpec& field, cv::Mat search
   options_.principal.check();
   options_.circle.check();
   options_.pose.check();
+  options_.lines.check();
+  options_.fit.check();
+  if (!(options_.min_inlier_fraction >= 0 && options_.min_inlier_fraction <= 1))
+    throw std::invalid_argument("localizer option 'min_inlier_fraction' = " +
+                                std::to_string(options_.min_inlier_fraction) +
+                                ": expected [0, 1]");
 }
 
 Localization Localizer::localize(const cv::Mat& frame) const {
@@ -48,10 +58,73 @@ Localization Localizer::localize(const cv::Mat& frame) const {
       timed(&r.ms.principal, [&] { return findPrincipalAngles(r.hough.kept, options_.principal); });
   r.circle = timed(&r.ms.circle,
                    [&] { return findCenterCircle(r.hough.kept, r.segments, options_.circle); });
-  r.estimate = timed(&r.ms.pose,
-                     [&] { return poseFromCircle(r.hough, r.principal, r.circle, options_.pose); });
+  if (options_.model_fit) {
+    chooseByModelFit(&r);
+  } else {
+    r.estimate = timed(&r.ms.pose, [&] {
+      return poseFromCircle(r.hough, r.principal, r.circle, options_.pose);
+    });
+  }
   if (!r.estimate.ok && r.hough.kept.size() < 4) r.estimate.reason = "too few segments";
   return r;
+}
+
+void Localizer::chooseByModelFit(Localization* r) const {
+  PoseEstimate& best = r->estimate;
+  if (!r->principal.ok) {
+    best.reason = "no principal angle";
+    return;
+  }
+  // Each circle hypothesis with either principal orientation as the field's y axis: the
+  // model tells them apart (the field is longer than wide), so the center line (stage 7)
+  // need not be found, which a far circle's few coarse segments rarely allow.
+  std::vector<Pose2> poses;
+  timed(&r->ms.pose, [&] {
+    for (const CircleCluster& c : r->circle.clusters) {
+      for (const double axis : {r->principal.angle_rad, r->principal.angle_rad + M_PI / 2})
+        poses.push_back(poseFromCenterAndAxis(c.center_m, axis));
+    }
+    return 0;
+  });
+  const std::size_t from_circle = poses.size();
+  const std::vector<Pose2> from_lines = timed(&r->ms.lines, [&] {
+    return lineHypotheses(r->hough.kept, r->principal, model_, options_.lines);
+  });
+  poses.insert(poses.end(), from_lines.begin(), from_lines.end());
+
+  const auto t0 = Clock::now();
+  // Score them all on a coarse sampling, refine the best few on the fine one.
+  const std::vector<Eigen::Vector2d> coarse_points =
+      samplePoints(r->hough.kept, options_.fit.coarse_sample_step_m);
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    r->hypotheses.push_back(
+        {poses[i], i < from_circle, countInliers(coarse_points, grid_, poses[i], options_.fit)});
+  }
+  std::stable_sort(r->hypotheses.begin(), r->hypotheses.end(),
+                   [](const auto& a, const auto& b) { return a.coarse_inliers > b.coarse_inliers; });
+  const std::vector<Eigen::Vector2d> points =
+      samplePoints(r->hough.kept, options_.fit.sample_step_m);
+  const std::size_t refined =
+      std::min(r->hypotheses.size(), static_cast<std::size_t>(options_.fit.refined_hypotheses));
+  for (std::size_t k = 0; k < refined; ++k) {
+    // A runner-up far behind on the coarse score is not worth refining.
+    if (k > 0 && r->hypotheses[k].coarse_inliers <
+                     options_.fit.runner_up_share * r->hypotheses[0].coarse_inliers)
+      break;
+    const ModelFit fit = fitFieldModel(points, grid_, r->hypotheses[k].field_from_robot, options_.fit);
+    if (k > 0 && fit.inliers <= r->fit.inliers) continue;
+    r->fit = fit;
+  }
+  r->ms.fit = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  if (refined == 0) {
+    best.reason = "no circle and no line hypothesis";
+    return;
+  }
+  best.ok = r->fit.inlier_fraction >= options_.min_inlier_fraction;
+  best.reason = best.ok ? "" : "poor model fit";
+  best.field_from_robot = r->fit.field_from_robot;
+  best.twin = best.field_from_robot.centerTwin();
+  best.confidence = r->fit.inlier_fraction;
 }
 
 }  // namespace omnipitch

@@ -19,14 +19,23 @@ void PoseOptions::check() const {
 
 PoseEstimate poseFromCircle(const HoughSegments& segments, const PrincipalAngles& principal,
                             const CenterCircle& circle, const PoseOptions& options) {
+  if (principal.ok && !circle.ok) {
+    PoseEstimate out;
+    out.reason = "no circle";
+    return out;
+  }
+  PoseEstimate out = poseFromCenter(segments, principal, circle.center_m, options);
+  if (out.ok && !circle.candidates.empty())
+    out.confidence = static_cast<double>(circle.votes) / circle.candidates.size();
+  return out;
+}
+
+PoseEstimate poseFromCenter(const HoughSegments& segments, const PrincipalAngles& principal,
+                            const Eigen::Vector2d& center_m, const PoseOptions& options) {
   options.check();
   PoseEstimate out;
   if (!principal.ok) {
     out.reason = "no principal angle";
-    return out;
-  }
-  if (!circle.ok) {
-    out.reason = "no circle";
     return out;
   }
   const double tol = options.angle_tolerance_deg * M_PI / 180.0;
@@ -45,7 +54,7 @@ PoseEstimate poseFromCircle(const HoughSegments& segments, const PrincipalAngles
   for (const HoughSegment* c : candidates) {
     const HoughSegment& s = *c;
     const Eigen::Vector2d d = s.floor.b_m - s.floor.a_m;
-    const Eigen::Vector2d ac = circle.center_m - s.floor.a_m;
+    const Eigen::Vector2d ac = center_m - s.floor.a_m;
     const double line_distance = std::abs(d.x() * ac.y() - d.y() * ac.x()) / s.length_m;
     if (line_distance > options.center_line_distance_m) continue;
     for (int f = 0; f < 2; ++f) {
@@ -59,16 +68,20 @@ PoseEstimate poseFromCircle(const HoughSegments& segments, const PrincipalAngles
     out.reason = "no center line";
     return out;
   }
+  out.ok = true;
+  out.field_from_robot = poseFromCenterAndAxis(center_m, family[winner]);
+  out.twin = out.field_from_robot.centerTwin();
+  return out;
+}
+
+Pose2 poseFromCenterAndAxis(const Eigen::Vector2d& center_m, double y_axis_rad) {
   // The field's y axis at phi in the robot frame: theta = pi/2 - phi, modulo pi.
-  double theta = wrapAngle(M_PI / 2 - family[winner]);
+  double theta = wrapAngle(M_PI / 2 - y_axis_rad);
   if (theta > M_PI / 2) theta -= M_PI;
   if (theta <= -M_PI / 2) theta += M_PI;
   Pose2 pose(0.0, 0.0, theta);
-  pose.t = -(pose.rotation() * circle.center_m);
-  out.ok = true;
-  out.field_from_robot = pose;
-  out.twin = pose.centerTwin();
-  return out;
+  pose.t = -(pose.rotation() * center_m);
+  return pose;
 }
 
 }  // namespace omnipitch

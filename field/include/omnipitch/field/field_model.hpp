@@ -52,6 +52,8 @@ struct LineElement {
   std::variant<Segment, Arc, Disk> shape;
 };
 
+/// The point of the element's centerline nearest to `p`; for a disk, its center.
+Eigen::Vector2d closestCenterlinePoint(const LineElement& element, const Eigen::Vector2d& p);
 /// Distance (metres) from `p` to the element's centerline; for a disk, to its center.
 double distanceToCenterline(const LineElement& element, const Eigen::Vector2d& p);
 /// Distance (metres) from `p` to the element's painted area; 0 on the paint. Straight
@@ -71,6 +73,8 @@ class FieldModel {
   /// Distance (metres) from `p_in_field` to the nearest line centerline (marks count as
   /// their center points). This is the distance that a localizer's model fit scores.
   double distanceToNearestLine(const Eigen::Vector2d& p_in_field) const;
+  /// The nearest point of any line's centerline (a mark's center point for the marks).
+  Eigen::Vector2d nearestCenterlinePoint(const Eigen::Vector2d& p_in_field) const;
   /// Distance (metres) from `p_in_field` to the nearest paint; 0 on a line.
   double distanceToNearestPaint(const Eigen::Vector2d& p_in_field) const;
   /// Index into elements() of the element whose paint is nearest (ties: the lower index).

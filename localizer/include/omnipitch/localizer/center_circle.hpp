@@ -15,7 +15,8 @@
 // but with the next few, and the winning cluster's center is refined by a least-squares
 // fit of a circle of the known radius to the end points of the segments that voted for
 // it (Gauss-Newton, a few steps), which averages over all of them instead of over the
-// candidates only.
+// candidates only. The vote also yields runners-up (each cluster set aside in turn), for
+// the model fit (model_fit.hpp) to choose among.
 
 #include <Eigen/Core>
 
@@ -35,17 +36,26 @@ struct CenterCircleOptions {
   int max_pair_gap = 5;             // pair each segment with the next this many on its chain
                                     // (longer baselines steady the far circles)
   int min_votes = 4;                // fewer: no circle
+  int max_clusters = 4;             // hypotheses kept for the model fit (best first)
+  int min_cluster_votes = 2;        // a weaker cluster is no hypothesis
   bool refine = true;               // the least-squares refinement above
 
   void check() const;
 };
 
-struct CenterCircle {
-  bool ok = false;
+struct CircleCluster {
   Eigen::Vector2d center_m = Eigen::Vector2d::Zero();  // robot frame
-  int votes = 0;                                       // candidates in the winning cluster
-  std::vector<Eigen::Vector2d> candidates;             // all of them (diagnostics, plots)
+  int votes = 0;                                       // candidates in the cluster
   double fit_rms_m = 0.0;                              // of the refined circle, if refined
+};
+
+struct CenterCircle {
+  bool ok = false;                                     // the winner has min_votes
+  Eigen::Vector2d center_m = Eigen::Vector2d::Zero();  // the winner's (robot frame)
+  int votes = 0;
+  double fit_rms_m = 0.0;
+  std::vector<CircleCluster> clusters;      // winner first, then the runners-up
+  std::vector<Eigen::Vector2d> candidates;  // all of them (diagnostics, plots)
 };
 
 /// `kept` are the Hough segments that passed the noise filter, `image` the segments they

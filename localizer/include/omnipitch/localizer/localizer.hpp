@@ -1,7 +1,10 @@
 #pragma once
 // The reference paper's self-localization, stage by stage (see each stage's header):
 //   Canny edges -> edge chains -> line segments -> rectification -> Hough parameters and
-//   noise filter -> principal orientations -> center circle -> center line -> pose pair.
+//   noise filter -> principal orientations -> center circle -> center line -> pose pair,
+// and then (extensions) the pose checked against and refined on the whole field model
+// (model_fit.hpp), choosing among the circle's hypotheses and those of the straight
+// lines alone (line_hypotheses.hpp), which hold where the circle is too far or hidden.
 // Depends on field and mirror only, so it runs on rendered and on real frames alike.
 
 #include <opencv2/core.hpp>
@@ -14,7 +17,9 @@
 #include "omnipitch/localizer/edge_chains.hpp"
 #include "omnipitch/localizer/edge_detector.hpp"
 #include "omnipitch/localizer/hough_filter.hpp"
+#include "omnipitch/localizer/line_hypotheses.hpp"
 #include "omnipitch/localizer/line_segments.hpp"
+#include "omnipitch/localizer/model_fit.hpp"
 #include "omnipitch/localizer/pose_from_circle.hpp"
 #include "omnipitch/localizer/principal_angles.hpp"
 #include "omnipitch/localizer/rectification.hpp"
@@ -29,14 +34,25 @@ struct LocalizerOptions {
   PrincipalAngleOptions principal;
   CenterCircleOptions circle;  // radius_m is taken from the field spec
   PoseOptions pose;
+  LineHypothesisOptions lines;
+  ModelFitOptions fit;
+  bool model_fit = true;             // false: the paper's pipeline alone
+  double min_inlier_fraction = 0.5;  // with the model fit: less, and the pose is refused
+};
+
+/// A pose tried by the model fit.
+struct PoseHypothesis {
+  Pose2 field_from_robot;
+  bool from_circle;    // else from the straight lines
+  int coarse_inliers;  // its score on the coarse sampling
 };
 
 /// Milliseconds per stage of one localize() call.
 struct StageTimes {
   double canny = 0, chains = 0, segments = 0, rectify = 0, hough = 0, principal = 0, circle = 0,
-         pose = 0;
+         pose = 0, lines = 0, fit = 0;
   double afterCanny() const {
-    return chains + segments + rectify + hough + principal + circle + pose;
+    return chains + segments + rectify + hough + principal + circle + pose + lines + fit;
   }
 };
 
@@ -51,6 +67,8 @@ struct Localization {
   HoughSegments hough;
   PrincipalAngles principal;
   CenterCircle circle;
+  std::vector<PoseHypothesis> hypotheses;  // with the model fit: all tried, best first
+  ModelFit fit;  // of the chosen pose (empty without the model fit or without a pose)
   StageTimes ms;
 };
 
@@ -63,8 +81,13 @@ class Localizer {
   Localization localize(const cv::Mat& frame) const;
 
  private:
+  // Every hypothesis scored and the best refined by the model fit.
+  void chooseByModelFit(Localization* r) const;
+
   Rectifier rectifier_;
   LocalizerOptions options_;
+  FieldModel model_;
+  NearestLineGrid grid_;
   EdgeDetector detector_;
 };
 

@@ -28,6 +28,8 @@ struct PoseEstimate {
   std::string reason;  // why not, when !ok
   Pose2 field_from_robot;
   Pose2 twin;  // field_from_robot.centerTwin()
+  double confidence = 0.0;  // in [0, 1]: the circle's share of the votes, or the model
+                            // fit's share of inliers where the localizer checks the pose
   double center_line_support_m = 0.0;
   double other_support_m = 0.0;  // along the other principal orientation, through the center
 };
@@ -37,5 +39,11 @@ struct PoseEstimate {
 /// through itself.
 PoseEstimate poseFromCircle(const HoughSegments& segments, const PrincipalAngles& principal,
                             const CenterCircle& circle, const PoseOptions& options);
+/// The pose (heading in (-pi/2, pi/2]; the twin is the other) whose center spot is at
+/// `center_m` and whose field y axis runs along the direction `y_axis_rad` (robot frame).
+Pose2 poseFromCenterAndAxis(const Eigen::Vector2d& center_m, double y_axis_rad);
+/// The same for a given center (robot frame), e.g. one of the circle's runners-up.
+PoseEstimate poseFromCenter(const HoughSegments& segments, const PrincipalAngles& principal,
+                            const Eigen::Vector2d& center_m, const PoseOptions& options);
 
 }  // namespace omnipitch

@@ -1,0 +1,135 @@
+#include "omnipitch/localizer/model_fit.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace omnipitch {
+namespace {
+
+struct Score {
+  int inliers = 0;
+  double inlier_ss = 0.0;  // sum of the inliers' squared distances
+};
+
+bool better(const Score& a, const Score& b) {
+  return a.inliers > b.inliers || (a.inliers == b.inliers && a.inlier_ss < b.inlier_ss);
+}
+
+// One pass over the points at `pose`: its score and, if asked, the Gauss-Newton normal
+// equations of the inliers' distances to their nearest centerline, each weighted by
+// 1 / tolerance^2. The distance's gradient is the unit vector n from the nearest
+// centerline point to q = R p + t, so d dist / d(t, theta) = (n, n . perp(q - t)).
+Score evaluate(const std::vector<Eigen::Vector2d>& points, const NearestLineGrid& model,
+               const Pose2& pose, const ModelFitOptions& o, Eigen::Matrix3d* jtj,
+               Eigen::Vector3d* jtr) {
+  Score s;
+  const Eigen::Matrix2d rotation = pose.rotation();
+  for (const Eigen::Vector2d& p : points) {
+    const Eigen::Vector2d q = rotation * p + pose.t;
+    // Off the grid a point is metres from every line: an outlier, not worth the search.
+    if (!model.covers(q)) continue;
+    const Eigen::Vector2d v = q - model.nearestCenterlinePoint(q);
+    const double d2 = v.squaredNorm();
+    const double tol = o.inlier_base_m + o.inlier_per_m * p.norm();
+    if (d2 > tol * tol) continue;
+    ++s.inliers;
+    s.inlier_ss += d2;
+    if (jtj == nullptr || d2 < 1e-24) continue;
+    const double d = std::sqrt(d2);
+    const Eigen::Vector2d n = v / d;
+    const Eigen::Vector2d r = q - pose.t;
+    const Eigen::Vector3d j(n.x(), n.y(), n.y() * r.x() - n.x() * r.y());
+    const double w = 1.0 / (tol * tol);
+    *jtj += w * j * j.transpose();
+    *jtr += w * j * d;
+  }
+  return s;
+}
+
+}  // namespace
+
+void ModelFitOptions::check() const {
+  std::ostringstream s;
+  if (!(sample_step_m > 0))
+    s << "'sample_step_m' = " << sample_step_m << ": expected > 0";
+  else if (!(inlier_base_m > 0))
+    s << "'inlier_base_m' = " << inlier_base_m << ": expected > 0";
+  else if (!(inlier_per_m >= 0))
+    s << "'inlier_per_m' = " << inlier_per_m << ": expected >= 0";
+  else if (!(coarse_sample_step_m > 0))
+    s << "'coarse_sample_step_m' = " << coarse_sample_step_m << ": expected > 0";
+  else if (refined_hypotheses < 1)
+    s << "'refined_hypotheses' = " << refined_hypotheses << ": expected >= 1";
+  else if (!(runner_up_share >= 0 && runner_up_share <= 1))
+    s << "'runner_up_share' = " << runner_up_share << ": expected [0, 1]";
+  else if (iterations < 0)
+    s << "'iterations' = " << iterations << ": expected >= 0";
+  if (!s.str().empty()) throw std::invalid_argument("model fit option " + s.str());
+}
+
+std::vector<Eigen::Vector2d> samplePoints(const std::vector<HoughSegment>& kept,
+                                          double sample_step_m) {
+  std::vector<Eigen::Vector2d> points;
+  for (const HoughSegment& s : kept) {
+    const int n = std::max(1, static_cast<int>(std::ceil(s.length_m / sample_step_m)));
+    for (int i = 0; i < n; ++i) {
+      const double u = (i + 0.5) / n;
+      points.push_back((1.0 - u) * s.floor.a_m + u * s.floor.b_m);
+    }
+  }
+  return points;
+}
+
+int countInliers(const std::vector<Eigen::Vector2d>& points, const NearestLineGrid& model,
+                 const Pose2& pose, const ModelFitOptions& options) {
+  return evaluate(points, model, pose, options, nullptr, nullptr).inliers;
+}
+
+ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const NearestLineGrid& model,
+                       const Pose2& initial, const ModelFitOptions& options) {
+  options.check();
+  Pose2 best = initial;
+  Score best_score;
+  Pose2 pose = initial;
+  const int passes = options.refine ? options.iterations + 1 : 1;
+  for (int it = 0; it < passes; ++it) {
+    Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
+    const bool last = it + 1 == passes;
+    const Score s = evaluate(points, model, pose, options, last ? nullptr : &jtj,
+                             last ? nullptr : &jtr);
+    if (it == 0 || better(s, best_score)) {
+      best = pose;
+      best_score = s;
+    }
+    if (last) break;
+    // A lone direction of lines (all parallel) leaves the fit free along them: the
+    // damping keeps the step there at zero instead of at noise.
+    jtj += 1e-6 * jtj.trace() * Eigen::Matrix3d::Identity();
+    const Eigen::Vector3d step = jtj.ldlt().solve(-jtr);
+    if (!step.allFinite()) break;
+    pose = Pose2(pose.x() + step.x(), pose.y() + step.y(), pose.theta + step.z());
+    // Converged: a tenth of a millimetre and a thousandth of a degree; one more pass scores it.
+    if (step.head<2>().norm() < 1e-4 && std::abs(step.z()) < 2e-5) it = passes - 2;
+  }
+  ModelFit fit;
+  fit.field_from_robot = Pose2(best.x(), best.y(), wrapAngle(best.theta));
+  fit.points = static_cast<int>(points.size());
+  fit.inliers = best_score.inliers;
+  fit.inlier_fraction = points.empty() ? 0.0 : static_cast<double>(fit.inliers) / fit.points;
+  fit.inlier_rms_m = fit.inliers > 0 ? std::sqrt(best_score.inlier_ss / fit.inliers) : 0.0;
+  std::vector<double> d;
+  d.reserve(points.size());
+  for (const Eigen::Vector2d& p : points) d.push_back(model.distanceToNearestLine(best * p));
+  if (!d.empty()) {
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+    fit.median_distance_m = d[d.size() / 2];
+  }
+  return fit;
+}
+
+}  // namespace omnipitch

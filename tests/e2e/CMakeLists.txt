@@ -1,0 +1,1 @@
+omnipitch_test(e2e SOURCES localizer_accuracy_test.cpp DEPS omnipitch::localizer omnipitch::sim)

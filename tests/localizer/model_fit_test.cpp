@@ -1,0 +1,133 @@
+#include "omnipitch/localizer/model_fit.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+#include <variant>
+
+#include "omnipitch/localizer/line_hypotheses.hpp"
+#include "omnipitch/localizer/principal_angles.hpp"
+#include "test_paths.hpp"
+
+using namespace omnipitch;
+
+namespace {
+
+FieldModel mslField() {
+  return FieldModel(loadFieldSpec(test::sourcePath("scenes/fields/msl2023.json")));
+}
+
+// What a robot at `truth` sees of the field's lines within `range_m`: pieces of about half
+// a metre of every line and arc, in the robot frame.
+std::vector<HoughSegment> seenLines(const FieldModel& field, const Pose2& truth, double range_m) {
+  const Pose2 robot_from_field = truth.inverse();
+  std::vector<HoughSegment> out;
+  const auto add = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    if ((a - truth.t).norm() > range_m || (b - truth.t).norm() > range_m) return;
+    out.push_back(houghParameters({robot_from_field * a, robot_from_field * b, 0}));
+  };
+  for (const LineElement& e : field.elements()) {
+    if (const auto* s = std::get_if<Segment>(&e.shape)) {
+      const int n = static_cast<int>(std::ceil((s->b - s->a).norm() / 0.5));
+      for (int i = 0; i < n; ++i)
+        add(s->a + (s->b - s->a) * i / n, s->a + (s->b - s->a) * (i + 1.0) / n);
+    } else if (const auto* arc = std::get_if<Arc>(&e.shape)) {
+      const int n = static_cast<int>(std::ceil(arc->sweep_rad * arc->radius_m / 0.5));
+      for (int i = 0; i < n; ++i) {
+        const double p0 = arc->start_rad + arc->sweep_rad * i / n;
+        const double p1 = arc->start_rad + arc->sweep_rad * (i + 1.0) / n;
+        add(arc->center + arc->radius_m * Eigen::Vector2d(std::cos(p0), std::sin(p0)),
+            arc->center + arc->radius_m * Eigen::Vector2d(std::cos(p1), std::sin(p1)));
+      }
+    }
+  }
+  return out;
+}
+
+// Distance of `p` from the truth or from the truth's twin, whichever is nearer, and the
+// heading error against that one.
+std::pair<double, double> foldedError(const Pose2& p, const Pose2& truth) {
+  Pose2 near = truth;
+  if ((p.t - truth.centerTwin().t).norm() < (p.t - truth.t).norm()) near = truth.centerTwin();
+  return {(p.t - near.t).norm(), std::abs(wrapAngle(p.theta - near.theta))};
+}
+
+}  // namespace
+
+TEST_CASE("the model fit pulls a perturbed pose back onto the field's lines") {
+  const FieldModel field = mslField();
+  const NearestLineGrid grid(field);
+  const Pose2 truth(-6.3, 2.1, 0.7);
+  const std::vector<Eigen::Vector2d> points = samplePoints(seenLines(field, truth, 7.0), 0.25);
+  REQUIRE(points.size() > 100);
+  const ModelFitOptions o;
+  const Pose2 start(truth.x() + 0.08, truth.y() - 0.06, truth.theta + 1.5 * M_PI / 180);
+  const ModelFit fit = fitFieldModel(points, grid, start, o);
+  // Chords of the arcs are off the arcs by up to 1.6 cm (corner arc, 0.5 m pieces); the
+  // straight lines are exact, so the pose comes back to well under that.
+  CHECK((fit.field_from_robot.t - truth.t).norm() < 0.005);
+  CHECK(std::abs(wrapAngle(fit.field_from_robot.theta - truth.theta)) < 0.1 * M_PI / 180);
+  CHECK(fit.inlier_fraction == 1.0);
+  CHECK(fit.median_distance_m < 0.005);
+
+  // Scored only, the perturbed pose stays where it is and fits worse.
+  ModelFitOptions score_only = o;
+  score_only.refine = false;
+  const ModelFit scored = fitFieldModel(points, grid, start, score_only);
+  CHECK((scored.field_from_robot.t - start.t).norm() < 1e-12);
+  CHECK(scored.median_distance_m > 0.03);
+  CHECK(countInliers(points, grid, truth, o) == fit.points);
+}
+
+TEST_CASE("the model fit keeps its pose among outliers and scores a wrong pose low") {
+  const FieldModel field = mslField();
+  const NearestLineGrid grid(field);
+  const Pose2 truth(4.0, -3.0, -2.0);
+  std::vector<Eigen::Vector2d> points = samplePoints(seenLines(field, truth, 7.0), 0.25);
+  const std::size_t on_lines = points.size();
+  // A third more points strewn anywhere within 7 m: robots, goals, shadows.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-7.0, 7.0);
+  while (points.size() < on_lines * 4 / 3) points.emplace_back(u(rng), u(rng));
+  const ModelFitOptions o;
+  const ModelFit fit =
+      fitFieldModel(points, grid, Pose2(truth.x() - 0.1, truth.y() + 0.1, truth.theta + 0.02), o);
+  CHECK((fit.field_from_robot.t - truth.t).norm() < 0.01);
+  CHECK(std::abs(wrapAngle(fit.field_from_robot.theta - truth.theta)) < 0.2 * M_PI / 180);
+  CHECK(fit.inlier_fraction > 0.7);
+  // A metre off, most points miss the lines.
+  const int wrong = countInliers(points, grid, Pose2(truth.x() + 1.0, truth.y(), truth.theta), o);
+  CHECK(wrong < fit.inliers / 2);
+}
+
+TEST_CASE("the straight lines alone give a hypothesis at the pose") {
+  const FieldModel field = mslField();
+  // Far from the center circle: near a goal, in a corner, on a touch line.
+  for (const Pose2& truth : {Pose2(9.5, 1.0, 2.5), Pose2(-9.8, -5.7, -0.4), Pose2(3.0, 6.0, 1.2)}) {
+    const std::vector<HoughSegment> kept = seenLines(field, truth, 6.0);
+    const PrincipalAngles principal = findPrincipalAngles(kept, PrincipalAngleOptions{});
+    REQUIRE(principal.ok);
+    const std::vector<Pose2> hypotheses =
+        lineHypotheses(kept, principal, field, LineHypothesisOptions{});
+    CHECK(hypotheses.size() == 8);  // 2 headings x 4 peaks
+    double best_m = 1e9, best_rad = 1e9;
+    for (const Pose2& h : hypotheses) {
+      const auto [m, rad] = foldedError(h, truth);
+      if (m < best_m) std::tie(best_m, best_rad) = std::tie(m, rad);
+    }
+    INFO("truth " << truth.x() << ", " << truth.y() << ", " << truth.theta);
+    // Within a vote cell of the truth (exact lines: the cells are the only error).
+    CHECK(best_m < 0.2);
+    CHECK(best_rad < 1e-6);
+  }
+}
+
+TEST_CASE("bad model fit and line hypothesis options say what is wrong") {
+  ModelFitOptions o;
+  o.inlier_base_m = 0;
+  CHECK_THROWS_WITH(o.check(), Catch::Contains("'inlier_base_m' = 0"));
+  LineHypothesisOptions l;
+  l.peaks_per_heading = 0;
+  CHECK_THROWS_WITH(l.check(), Catch::Contains("'peaks_per_heading' = 0"));
+}
