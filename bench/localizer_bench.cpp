@@ -40,8 +40,13 @@ int main(int argc, char** argv) {
     const RadialCalibration calib = calibrateCamera(camera).calibration;
     const double outer = std::min(calib.maxRadiusPx(), camera.rimRadiusPx() - 3.0);
     const cv::Mat mask =
-        annulusMask({scene.mirror.width, scene.mirror.height}, calib.center(), kDefaultInnerRadiusFraction * outer, outer);
+        annulusMask({scene.mirror.width, scene.mirror.height}, calib.center(), kDefaultInnerRadiusFraction * camera.rimRadiusPx(), outer);
     const Localizer localizer(Rectifier::fromCalibration(calib), scene.field, mask);
+    LocalizerOptions paper_options;
+    paper_options.model_fit = false;
+    const Localizer paper(Rectifier::fromCalibration(calib), scene.field, mask, paper_options);
+    std::vector<double> paper_after;
+    int paper_ok = 0;
     std::vector<double> canny_ref, canny, chains, segments, rectify, hough, principal, circle, pose,
         lines, fit, after, precision, recall;
     int ok = 0;
@@ -71,6 +76,9 @@ int main(int argc, char** argv) {
       lines.push_back(r.ms.lines);
       fit.push_back(r.ms.fit);
       after.push_back(r.ms.afterCanny());
+      const Localization p = paper.localize(f.image);
+      paper_after.push_back(p.ms.afterCanny());
+      paper_ok += p.estimate.ok ? 1 : 0;
 
       // Edge quality against the line mask, inside the search annulus.
       cv::Mat lines = f.line_mask & mask, near_lines, boundary, near_edges;
@@ -99,6 +107,10 @@ int main(int argc, char** argv) {
         "localizer after Canny: %.2f ms = %.2f x the cv::Canny time (target <= 0.5); poses found "
         "%d/%d\n",
         median(after), median(after) / median(canny_ref), ok, frames);
+    std::printf(
+        "the paper's pipeline alone (no line hypotheses, no model fit) after Canny: %.2f ms = "
+        "%.2f x the cv::Canny time; poses found %d/%d\n",
+        median(paper_after), median(paper_after) / median(canny_ref), paper_ok, frames);
     std::printf("edges vs line mask (2 px): precision %.1f %%, recall %.1f %%\n",
                 100 * median(precision), 100 * median(recall));
   } catch (const std::exception& e) {

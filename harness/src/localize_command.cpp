@@ -38,20 +38,23 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
   std::optional<RadialCalibration> calibration;
   Eigen::Vector2d center;
   double outer_px = 0.0;
+  double rim_px = 0.0;  // the mirror's rim, or the calibration's reach without a mirror
   cv::Size size;
   if (!o.mirror_path.empty()) {
     const OmniCamera camera(loadMirrorSpec(o.mirror_path));
     calibration = calibrateCamera(camera).calibration;
     outer_px = std::min(calibration->maxRadiusPx(), camera.rimRadiusPx() - 3.0);
+    rim_px = camera.rimRadiusPx();
     size = {camera.spec().width, camera.spec().height};
   } else {
     calibration = RadialCalibration::load(o.calib_path);
     outer_px = calibration->maxRadiusPx();
+    rim_px = outer_px;
   }
   center = calibration->center();
   const FieldModel field_model(field);
   const double inner_px =
-      o.inner_radius_px > 0 ? o.inner_radius_px : kDefaultInnerRadiusFraction * outer_px;
+      o.inner_radius_px > 0 ? o.inner_radius_px : kDefaultInnerRadiusFraction * rim_px;
   LocalizerOptions options;
   options.canny.backend = parseCannyBackend(o.canny);
 
@@ -150,7 +153,7 @@ void addLocalizeCommand(CLI::App& app, const CliIo& io, CliAction& action) {
       ->check(CLI::IsMember({"csv", "jsonl"}));
   cmd->add_option("--inner-radius", o->inner_radius_px,
                   "pixels around the center hidden by the robot's own body (default: a quarter of "
-                  "the radius)")
+                  "the mirror rim's radius, or of the calibration's reach with --calib)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option(
       "--debug-dir", o->debug_dir,

@@ -59,7 +59,7 @@ TEST_CASE("the localizer finds the pose on rendered frames all over the field") 
   const Localizer localizer(
       Rectifier::fromCalibration(calibration), scene.field,
       annulusMask({scene.mirror.width, scene.mirror.height}, calibration.center(),
-                  kDefaultInnerRadiusFraction * outer_px, outer_px));
+                  kDefaultInnerRadiusFraction * camera.rimRadiusPx(), outer_px));
 
   // One pose in each cell of a 12 x 10 grid over the field, at a random spot of the cell
   // and a random heading.
