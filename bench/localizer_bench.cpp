@@ -38,9 +38,8 @@ int main(int argc, char** argv) {
     OmniRenderer renderer(scene);
     const OmniCamera camera(scene.mirror);
     const RadialCalibration calib = calibrateCamera(camera).calibration;
-    const double outer = std::min(calib.maxRadiusPx(), camera.rimRadiusPx() - 3.0);
     const cv::Mat mask =
-        annulusMask({scene.mirror.width, scene.mirror.height}, calib.center(), kDefaultInnerRadiusFraction * camera.rimRadiusPx(), outer);
+        searchMask(calib, {scene.mirror.width, scene.mirror.height}, camera.rimRadiusPx());
     const Localizer localizer(Rectifier::fromCalibration(calib), scene.field, mask);
     LocalizerOptions paper_options;
     paper_options.model_fit = false;

@@ -19,6 +19,7 @@ int runCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   addMirrorCommands(app, io, action);
   addRenderCommand(app, io, action);
   addLocalizeCommand(app, io, action);
+  addEvalCommands(app, io, action);
 
   try {
     std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 wants them reversed

@@ -21,5 +21,6 @@ using CliAction = std::function<int()>;
 void addMirrorCommands(CLI::App& app, const CliIo& io, CliAction& action);
 void addRenderCommand(CLI::App& app, const CliIo& io, CliAction& action);
 void addLocalizeCommand(CLI::App& app, const CliIo& io, CliAction& action);
+void addEvalCommands(CLI::App& app, const CliIo& io, CliAction& action);
 
 }  // namespace omnipitch

@@ -34,27 +34,18 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
     throw std::invalid_argument("give exactly one of --mirror and --calib");
   }
   const FieldSpec field = loadFieldSpec(o.field_path);
-  // The calibration, the image center and the outer edge of the useful annulus.
   std::optional<RadialCalibration> calibration;
-  Eigen::Vector2d center;
-  double outer_px = 0.0;
-  double rim_px = 0.0;  // the mirror's rim, or the calibration's reach without a mirror
+  double rim_px = 0.0;  // the mirror's rim; 0 without a mirror
   cv::Size size;
   if (!o.mirror_path.empty()) {
     const OmniCamera camera(loadMirrorSpec(o.mirror_path));
     calibration = calibrateCamera(camera).calibration;
-    outer_px = std::min(calibration->maxRadiusPx(), camera.rimRadiusPx() - 3.0);
     rim_px = camera.rimRadiusPx();
     size = {camera.spec().width, camera.spec().height};
   } else {
     calibration = RadialCalibration::load(o.calib_path);
-    outer_px = calibration->maxRadiusPx();
-    rim_px = outer_px;
   }
-  center = calibration->center();
   const FieldModel field_model(field);
-  const double inner_px =
-      o.inner_radius_px > 0 ? o.inner_radius_px : kDefaultInnerRadiusFraction * rim_px;
   LocalizerOptions options;
   options.canny.backend = parseCannyBackend(o.canny);
 
@@ -78,7 +69,8 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
       size = frame.size();
       localizer =
           std::make_unique<Localizer>(Rectifier::fromCalibration(*calibration), field,
-                                      annulusMask(size, center, inner_px, outer_px), options);
+                                      searchMask(*calibration, size, rim_px, o.inner_radius_px),
+                                      options);
     } else if (frame.size() != size) {
       throw std::runtime_error(path + ": image size differs from the first image's");
     }

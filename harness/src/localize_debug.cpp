@@ -1,13 +1,12 @@
 #include "localize_debug.hpp"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
-#include "omnipitch/common/file_io.hpp"
+#include "omnipitch/harness/plot.hpp"
 
 namespace omnipitch {
 namespace {
@@ -17,13 +16,6 @@ const cv::Scalar kKept(60, 220, 60), kRejected(40, 40, 230), kCandidate(0, 230, 
 
 cv::Point px(const Eigen::Vector2d& p) {
   return {int(std::lround(p.x())), int(std::lround(p.y()))};
-}
-
-void writePng(const std::filesystem::path& path, const cv::Mat& image) {
-  std::vector<unsigned char> bytes;
-  if (!cv::imencode(".png", image, bytes))
-    throw std::runtime_error(path.string() + ": PNG encoding failed");
-  writeFileAtomically(path.string(), std::string(bytes.begin(), bytes.end()));
 }
 
 }  // namespace
@@ -97,8 +89,8 @@ void writeLocalizationDebug(const std::string& dir, const std::string& stem, con
       {12, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
 
   std::filesystem::create_directories(dir);
-  writePng(std::filesystem::path(dir) / (stem + "_omni.png"), omni);
-  writePng(std::filesystem::path(dir) / (stem + "_top.png"), top);
+  writePng((std::filesystem::path(dir) / (stem + "_omni.png")).string(), omni);
+  writePng((std::filesystem::path(dir) / (stem + "_top.png")).string(), top);
 }
 
 }  // namespace omnipitch

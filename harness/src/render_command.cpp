@@ -1,6 +1,5 @@
 // `omnipitch render`: a scene's frames with their ground truth.
 
-#include <opencv2/imgcodecs.hpp>
 
 #include <chrono>
 #include <cstdio>
@@ -13,6 +12,7 @@
 #include "commands.hpp"
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/harness/cli.hpp"
+#include "omnipitch/harness/plot.hpp"
 #include "omnipitch/harness/pose_csv.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
 
@@ -29,13 +29,6 @@ std::string numbered(const std::string& stem, int i) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%s_%06d.png", stem.c_str(), i);
   return buf;
-}
-
-void writePng(const std::filesystem::path& path, const cv::Mat& image) {
-  std::vector<unsigned char> bytes;
-  if (!cv::imencode(".png", image, bytes))
-    throw std::runtime_error(path.string() + ": PNG encoding failed");
-  writeFileAtomically(path.string(), std::string(bytes.begin(), bytes.end()));
 }
 
 int runRender(const RenderOptions& o, const CliIo& io) {
@@ -63,8 +56,8 @@ int runRender(const RenderOptions& o, const CliIo& io) {
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const int index = static_cast<int>(i);
     const RenderedFrame frame = renderer.render(poses[i], index);
-    writePng(std::filesystem::path(o.out_dir) / numbered("frame", index), frame.image);
-    writePng(std::filesystem::path(o.out_dir) / numbered("mask", index), frame.line_mask);
+    writePng((std::filesystem::path(o.out_dir) / numbered("frame", index)).string(), frame.image);
+    writePng((std::filesystem::path(o.out_dir) / numbered("mask", index)).string(), frame.line_mask);
     char row[160];
     std::snprintf(row, sizeof row, "%d,%.6f,%.6f,%.6f,%.4f\n", index, poses[i].x(), poses[i].y(),
                   poses[i].theta * 180.0 / M_PI, frame.circle_visible);

@@ -1,5 +1,6 @@
 #include "omnipitch/localizer/localizer.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <string>
@@ -24,6 +25,15 @@ LocalizerOptions withField(LocalizerOptions o, const FieldSpec& field) {
 }
 
 }  // namespace
+
+cv::Mat searchMask(const RadialCalibration& calibration, cv::Size size, double rim_px,
+                   double inner_px) {
+  const double reach = calibration.maxRadiusPx();
+  const double outer = rim_px > 0 ? std::min(reach, rim_px - 3.0) : reach;
+  const double inner =
+      inner_px > 0 ? inner_px : kDefaultInnerRadiusFraction * (rim_px > 0 ? rim_px : reach);
+  return annulusMask(size, calibration.center(), inner, outer);
+}
 
 Localizer::Localizer(Rectifier rectifier, const FieldSpec& field, cv::Mat search_mask,
                      LocalizerOptions options)

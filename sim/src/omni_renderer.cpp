@@ -103,6 +103,7 @@ struct DrawItem {
   std::uint16_t id = surface_id::kNone;
   bool moves_with_camera = false;  // the camera robot's body: model frame = robot frame
   Eigen::Matrix4d field_from_model = Eigen::Matrix4d::Identity();
+  std::vector<Eigen::Matrix4d> per_frame;  // a moving object: field_from_model of each frame
 };
 
 // Cube projection planes, metres.
@@ -206,6 +207,8 @@ struct OmniRenderer::Impl {
       add(loadGltfMesh(scene.robots[i].asset_path),
           static_cast<std::uint16_t>(surface_id::kFirstRobot + i),
           liftPose(scene.robots[i].field_from_asset));
+      for (const Pose2& p : scene.robots[i].poses_per_frame)
+        items.back().per_frame.push_back(liftPose(p));
     }
     if (!scene.goal_asset.empty()) {
       const Mesh goal = loadGltfMesh(scene.goal_asset);
@@ -551,7 +554,7 @@ struct OmniRenderer::Impl {
     body_color = sampleTexture(sw, sh, GL_RGBA8);
     body_ids = sampleTexture(sw, sh, GL_R16UI);
     body_distance = sampleTexture(sw, sh, GL_R32F);
-    drawCube(Pose2(), /*camera_body=*/true);
+    drawCube(Pose2(), 0, /*camera_body=*/true);
     gl::Framebuffer fbo = gl::makeFramebuffer();
     glBindFramebuffer(GL_FRAMEBUFFER, fbo.get());
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, body_color.get(),
@@ -595,7 +598,7 @@ struct OmniRenderer::Impl {
 
   /// Draws the objects into the cube: those that move with the camera robot when
   /// `camera_body`, the others otherwise.
-  void drawCube(const Pose2& field_from_robot, bool camera_body = false) {
+  void drawCube(const Pose2& field_from_robot, int frame_index, bool camera_body = false) {
     const GLenum buffers[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
     glBindFramebuffer(GL_FRAMEBUFFER, cube_fbo.get());
     glViewport(0, 0, face_px, face_px);
@@ -644,9 +647,12 @@ struct OmniRenderer::Impl {
           fromGlm(proj * glm::lookAt(glm::vec3(0), dir, up));
       for (const DrawItem& item : items) {
         if (item.moves_with_camera != camera_body) continue;
+        const Eigen::Matrix4d& placed =
+            item.per_frame.empty()
+                ? item.field_from_model
+                : item.per_frame[static_cast<std::size_t>(frame_index) % item.per_frame.size()];
         const Eigen::Matrix4d field_from_model =
-            item.moves_with_camera ? Eigen::Matrix4d(field_from_robot4 * item.field_from_model)
-                                   : item.field_from_model;
+            item.moves_with_camera ? Eigen::Matrix4d(field_from_robot4 * placed) : placed;
         const Eigen::Matrix4d viewpoint_from_model = viewpoint_from_field * field_from_model;
         const Eigen::Matrix4f clip = (clip_from_viewpoint * viewpoint_from_model).cast<float>();
         const Eigen::Matrix4f view = viewpoint_from_model.cast<float>();
@@ -783,7 +789,7 @@ RenderedFrame OmniRenderer::render(const Pose2& field_from_robot, int frame_inde
   Impl& r = *impl_;
   r.context.makeCurrent();
   auto t0 = Clock::now();
-  r.drawCube(field_from_robot);
+  r.drawCube(field_from_robot, frame_index);
   glFinish();
   r.timing.cube_ms = msSince(t0);
   t0 = Clock::now();

@@ -163,8 +163,24 @@ Scene loadScene(const std::string& path) {
       PlacedAsset a;
       a.asset_path = resolve(base, rr.string("asset"));
       requireAsset(rr, "asset", a.asset_path);
-      a.field_from_asset = pose3(rr, "pose", rr.numbers("pose"));
-      if (!onSurroundings(a.field_from_asset)) rr.fail("pose", "outside the field's surroundings");
+      if (rr.has("pose") == rr.has("poses")) rr.fail("pose", "give exactly one of 'pose' and 'poses'");
+      if (rr.has("pose")) {
+        a.field_from_asset = pose3(rr, "pose", rr.numbers("pose"));
+        if (!onSurroundings(a.field_from_asset))
+          rr.fail("pose", "outside the field's surroundings");
+      } else {
+        a.poses_per_frame = poseList(rr, "poses", rr.raw("poses"));
+        if (a.poses_per_frame.size() != s.trajectory.size()) {
+          rr.fail("poses", "expected one pose per frame of the camera robot (" +
+                               std::to_string(s.trajectory.size()) + "), got " +
+                               std::to_string(a.poses_per_frame.size()));
+        }
+        for (std::size_t k = 0; k < a.poses_per_frame.size(); ++k) {
+          if (!onSurroundings(a.poses_per_frame[k]))
+            rr.fail("poses", "pose " + std::to_string(k) + " is outside the field's surroundings");
+        }
+        a.field_from_asset = a.poses_per_frame.front();
+      }
       rr.finish();
       s.robots.push_back(a);
     }

@@ -55,11 +55,9 @@ TEST_CASE("the localizer finds the pose on rendered frames all over the field") 
   OmniRenderer renderer(scene);
   const OmniCamera camera(scene.mirror);
   const RadialCalibration calibration = calibrateCamera(camera).calibration;
-  const double outer_px = std::min(calibration.maxRadiusPx(), camera.rimRadiusPx() - 3.0);
-  const Localizer localizer(
-      Rectifier::fromCalibration(calibration), scene.field,
-      annulusMask({scene.mirror.width, scene.mirror.height}, calibration.center(),
-                  kDefaultInnerRadiusFraction * camera.rimRadiusPx(), outer_px));
+  const Localizer localizer(Rectifier::fromCalibration(calibration), scene.field,
+                            searchMask(calibration, {scene.mirror.width, scene.mirror.height},
+                                       camera.rimRadiusPx()));
 
   // One pose in each cell of a 12 x 10 grid over the field, at a random spot of the cell
   // and a random heading.

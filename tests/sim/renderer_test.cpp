@@ -151,7 +151,7 @@ TEST_CASE("a robot standing on a line removes its pixels from the mask") {
   const Eigen::Vector2d on_center_line(0.0, 3.0);
   OmniRenderer without(scene);
   scene.robots.push_back({test::sourcePath("scenes/assets/msl_robot.gltf"),
-                          Pose2(on_center_line.x(), on_center_line.y(), 0.4)});
+                          Pose2(on_center_line.x(), on_center_line.y(), 0.4), {}});
   OmniRenderer with(scene);
   const OmniCamera cam(scene.mirror);
   const RenderedFrame a = without.render(camera_pose, 0);
@@ -178,13 +178,31 @@ TEST_CASE("robots on the center circle lower its visibility") {
   for (const double phi : {M_PI / 2, M_PI, -M_PI / 2}) {
     const double r = scene.field.center_circle_radius_m;
     scene.robots.push_back({test::sourcePath("scenes/assets/msl_robot.gltf"),
-                            Pose2(r * std::cos(phi), r * std::sin(phi), phi)});
+                            Pose2(r * std::cos(phi), r * std::sin(phi), phi), {}});
   }
   OmniRenderer blocked(scene);
   const double hidden_view = blocked.render(camera_pose, 0).circle_visible;
   std::printf("circle visible: %.3f free, %.3f with three robots on it\n", free_view, hidden_view);
   CHECK(free_view > 0.9);
   CHECK(hidden_view < free_view - 0.1);
+}
+
+TEST_CASE("a moving robot stands at its pose of each frame") {
+  Scene scene = bareScene();
+  const Pose2 camera_pose(-4.0, 0.0, 0.0);
+  // Frame 0: on the circle between the camera and the center; frame 1: behind the camera.
+  PlacedAsset robot{test::sourcePath("scenes/assets/msl_robot.gltf"), Pose2(), {}};
+  robot.poses_per_frame = {Pose2(-2.0, 0.0, 0.0), Pose2(-6.0, 0.0, 0.0)};
+  scene.robots.push_back(robot);
+  OmniRenderer renderer(scene);
+  const double on_circle = renderer.render(camera_pose, 0).circle_visible;
+  const double away = renderer.render(camera_pose, 1).circle_visible;
+  // Frame 2 wraps around to the first pose.
+  const double wrapped = renderer.render(camera_pose, 2).circle_visible;
+  std::printf("circle visible: %.3f robot on it, %.3f robot away\n", on_circle, away);
+  CHECK(away > 0.9);
+  CHECK(on_circle < away - 0.05);
+  CHECK(wrapped == on_circle);
 }
 
 TEST_CASE("same scene, seed and frame give the same bytes") {

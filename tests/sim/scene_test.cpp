@@ -113,6 +113,20 @@ TEST_CASE("bad scene files get one error naming the file and the field") {
     });
     REQUIRE_THROWS_WITH(loadScene(path), Contains("robots[0].pose") && Contains("outside"));
   }
+  SECTION("a moving robot with too few poses") {
+    const std::string path = variant("moving", [](nlohmann::json& j) {
+      j["robots"][0].erase("pose");
+      j["robots"][0]["poses"] = {{0.0, 3.0, 0.0}, {0.0, 3.1, 0.0}};
+    });
+    REQUIRE_THROWS_WITH(loadScene(path), Contains("robots[0].poses") &&
+                                             Contains("one pose per frame") && Contains("got 2"));
+  }
+  SECTION("a robot with both a pose and poses") {
+    const std::string path = variant("pose_and_poses", [](nlohmann::json& j) {
+      j["robots"][0]["poses"] = {{0.0, 3.0, 0.0}};
+    });
+    REQUIRE_THROWS_WITH(loadScene(path), Contains("robots[0].pose") && Contains("exactly one"));
+  }
   SECTION("a light below the horizon") {
     const std::string path = variant("light", [](nlohmann::json& j) {
       j["lighting"] = {{"elevation_deg", -10.0}};

@@ -72,6 +72,12 @@ struct Localization {
   StageTimes ms;
 };
 
+/// The search annulus of a frame: from the robot's own body (`inner_px`, or by default
+/// kDefaultInnerRadiusFraction of `rim_px`) out to the calibration's reach or 3 px inside
+/// the mirror's rim, whichever is nearer. `rim_px` 0: the calibration's reach stands in.
+cv::Mat searchMask(const RadialCalibration& calibration, cv::Size size, double rim_px,
+                   double inner_px = 0);
+
 class Localizer {
  public:
   /// `search_mask`: CV_8U, non-zero in the mirror's useful annulus (empty: everywhere).

@@ -66,7 +66,8 @@ class OmniRenderer {
   OmniRenderer(const OmniRenderer&) = delete;
   OmniRenderer& operator=(const OmniRenderer&) = delete;
 
-  /// One frame with the camera robot at `field_from_robot`; `frame_index` seeds the noise.
+  /// One frame with the camera robot at `field_from_robot`; `frame_index` seeds the noise
+  /// and places the moving robots (their pose of that frame, modulo their count).
   RenderedFrame render(const Pose2& field_from_robot, int frame_index,
                        bool keep_sample_ids = false);
 

@@ -20,6 +20,9 @@ namespace omnipitch {
 struct PlacedAsset {
   std::string asset_path;  // resolved, absolute or relative to the working directory
   Pose2 field_from_asset;
+  // A moving asset: one pose per frame of the trajectory (frame i stands at pose i);
+  // empty for one standing still at field_from_asset.
+  std::vector<Pose2> poses_per_frame;
 };
 
 /// A box of clutter: a wall, a table, a person-sized block (field frame).

@@ -1,0 +1,84 @@
+#pragma once
+// End-to-end evaluation of one scene: render every frame, localize it, score it against
+// the renderer's ground truth.
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "omnipitch/field/pose2.hpp"
+#include "omnipitch/harness/scoring.hpp"
+#include "omnipitch/localizer/edge_detector.hpp"
+
+namespace omnipitch {
+
+struct EvalOptions {
+  int frames = 0;                     // 0: every frame; else this many, evenly spread
+  std::optional<std::uint64_t> seed;  // replaces the scene's (sensor noise, carpet)
+  CannyBackend canny = CannyBackend::kCpu;
+  std::string calib_path;  // a calibration file; empty: fitted to the scene's mirror
+  int threads = 1;         // localizer threads beside the renderer; 0: all on one thread
+  SuccessThresholds right;
+  bool model_fit = true;  // false: the reference paper's pipeline alone
+  // Called after each frame from the rendering thread: frames done, of total, seconds so far.
+  std::function<void(int, int, double)> progress;
+
+  void check() const;
+};
+
+struct FrameRecord {
+  int frame = 0;  // index into the scene's trajectory
+  Pose2 truth;
+  double circle_visible = 0;  // share of the center circle's centerline in view
+  bool ok = false;
+  std::string reason;  // why no pose
+  Pose2 estimate, twin;
+  double confidence = 0;
+  FrameScore score;
+  Eigen::Vector2d true_center_m{0, 0};  // the center spot in the robot frame
+  Eigen::Vector2d estimated_center_m{0, 0};  // where the estimate puts it (when ok)
+  double render_ms = 0, canny_ms = 0, localize_ms = 0;  // localize: the stages after Canny
+};
+
+/// Frames whose circle visibility lies in [min, max) (the last bin includes 1).
+struct VisibilityBin {
+  double min = 0, max = 0;
+  ScoreSummary summary;
+};
+
+struct EvalResult {
+  std::string scene_path;
+  std::string scene_name;  // the file's stem
+  std::string canny_backend;  // "cpu" or "opencl"
+  std::string canny_device;   // what ran Canny, as the localizer reports it
+  std::string opencl_device;  // the OpenCL device, empty when none
+  std::uint64_t seed = 0;
+  SuccessThresholds right;
+  std::vector<FrameRecord> records;
+  ScoreSummary summary;
+  ScoreSummary visible;  // frames with at least kVisibleCircle of the circle in view
+  std::vector<VisibilityBin> by_visibility;
+  double render_ms = 0, canny_ms = 0, localize_ms = 0;  // medians
+  double wall_s = 0;                                    // the whole run
+};
+
+/// The visibility above which the paper's method is expected to work (the end-to-end
+/// test's 70 %).
+constexpr double kVisibleCircle = 0.7;
+/// Edges of the visibility bins.
+inline const std::vector<double> kVisibilityEdges = {0.0, 0.1, 0.3, 0.5, 0.7, 0.9, 1.0};
+
+/// Throws SpecError (scene, calibration) or std::runtime_error (rendering).
+EvalResult evaluateScene(const std::string& scene_path, const EvalOptions& options);
+
+/// The summary.json contract (see README).
+nlohmann::json summaryJson(const EvalResult& result);
+/// frames.csv: one row per frame.
+std::string framesCsv(const EvalResult& result);
+
+}  // namespace omnipitch

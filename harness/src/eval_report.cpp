@@ -1,0 +1,240 @@
+#include "omnipitch/harness/eval_report.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <stdexcept>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+#include <variant>
+
+#include "omnipitch/common/file_io.hpp"
+#include "omnipitch/field/field_model.hpp"
+#include "omnipitch/harness/plot.hpp"
+
+namespace omnipitch {
+namespace {
+
+namespace fs = std::filesystem;
+using Style = PlotSeries::Style;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string fmt(double v, int decimals) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+std::string pct(const ScoreSummary& s) {
+  return s.frames > 0 ? fmt(100.0 * s.success_rate, 1) + " %" : "–";
+}
+
+std::string stat(const ErrorStats& s, double scale, int decimals) {
+  return s.count > 0 ? fmt(s.median * scale, decimals) + " / " + fmt(s.p95 * scale, decimals) +
+                           " / " + fmt(s.max * scale, decimals)
+                     : "–";
+}
+
+// The field's lines, drawn under a top view.
+Plot::Painter fieldPainter(const FieldSpec& spec) {
+  return [spec](cv::Mat& img, const Plot::ToPixel& to) {
+    const FieldModel model(spec);
+    const cv::Scalar paint(150, 200, 150);
+    for (const LineElement& e : model.elements()) {
+      if (const auto* s = std::get_if<Segment>(&e.shape)) {
+        cv::line(img, to(s->a), to(s->b), paint, 2, cv::LINE_AA);
+      } else if (const auto* a = std::get_if<Arc>(&e.shape)) {
+        const int n = 64;
+        for (int i = 0; i < n; ++i) {
+          const double p0 = a->start_rad + a->sweep_rad * i / n;
+          const double p1 = a->start_rad + a->sweep_rad * (i + 1) / n;
+          cv::line(img, to(a->center + a->radius_m * Eigen::Vector2d(std::cos(p0), std::sin(p0))),
+                   to(a->center + a->radius_m * Eigen::Vector2d(std::cos(p1), std::sin(p1))), paint,
+                   2, cv::LINE_AA);
+        }
+      } else {
+        cv::circle(img, to(std::get<Disk>(e.shape).center), 3, paint, cv::FILLED, cv::LINE_AA);
+      }
+    }
+  };
+}
+
+// The pose of the pair nearer the truth: what the folded errors score.
+const Pose2& nearerOfPair(const FrameRecord& f) {
+  return f.score.twin_nearer ? f.twin : f.estimate;
+}
+
+void writePlots(const EvalResult& r, const FieldSpec& field, const fs::path& dir) {
+  const std::string name = r.scene_name;
+  // The field from above: true path, estimates, frames without a pose.
+  {
+    PlotSeries truth{"true path", {}, plot_colors::kBlack, Style::kLine, 2};
+    PlotSeries est{"estimate (nearer of the pair)", {}, plot_colors::kBlue, Style::kDots, 2};
+    PlotSeries miss{"no pose (at the true pose)", {}, plot_colors::kRed, Style::kDots, 3};
+    int last = -2;
+    for (const FrameRecord& f : r.records) {
+      // Break the path where frames were skipped or the trajectory jumps.
+      if (!truth.points.empty() && (f.frame != last + 1 || (f.truth.t - truth.points.back()).norm() > 0.5) &&
+          f.frame - last > 30)
+        truth.points.emplace_back(kNaN, kNaN);
+      truth.points.push_back(f.truth.t);
+      last = f.frame;
+      if (f.ok) est.points.push_back(nearerOfPair(f).t);
+      else miss.points.push_back(f.truth.t);
+    }
+    const double hx = field.length_m / 2 + field.border_m, hy = field.width_m / 2 + field.border_m;
+    Plot p(name + ": paths on the field", "x (m)", "y (m)");
+    p.xRange(-hx, hx).yRange(-hy, hy).equalAspect().backdrop(fieldPainter(field));
+    p.add(truth).add(est).add(miss);
+    writePlot((dir / "paths.png").string(), p, 1100, 760);
+  }
+  // The center spot in the robot frame over time (the reference paper's Fig. 4).
+  {
+    PlotSeries tx{"true x", {}, plot_colors::kBlue, Style::kLine, 2};
+    PlotSeries ty{"true y", {}, plot_colors::kOrange, Style::kLine, 2};
+    PlotSeries ex{"estimated x", {}, plot_colors::kPurple, Style::kDots, 2};
+    PlotSeries ey{"estimated y", {}, plot_colors::kRed, Style::kDots, 2};
+    for (const FrameRecord& f : r.records) {
+      tx.points.emplace_back(f.frame, f.true_center_m.x());
+      ty.points.emplace_back(f.frame, f.true_center_m.y());
+      if (!f.ok) continue;
+      ex.points.emplace_back(f.frame, f.estimated_center_m.x());
+      ey.points.emplace_back(f.frame, f.estimated_center_m.y());
+    }
+    Plot p(name + ": the center spot seen from the robot", "frame", "robot frame (m)");
+    p.add(tx).add(ty).add(ex).add(ey);
+    writePlot((dir / "center.png").string(), p);
+  }
+  // Errors against frame: position above, heading below; off-scale values at the top.
+  {
+    const double pos_top = std::max(0.1, std::min(1.0, r.summary.position_m.count ? 1.5 * r.summary.position_m.p95 : 1.0));
+    const double head_top = std::max(1.0, std::min(20.0, r.summary.heading_deg.count ? 1.5 * r.summary.heading_deg.p95 : 20.0));
+    PlotSeries pos{"folded position error", {}, plot_colors::kBlue, Style::kDots, 2};
+    PlotSeries head{"folded heading error", {}, plot_colors::kOrange, Style::kDots, 2};
+    PlotSeries miss_p{"no pose", {}, plot_colors::kRed, Style::kDots, 3};
+    PlotSeries miss_h = miss_p;
+    for (const FrameRecord& f : r.records) {
+      if (f.ok) {
+        pos.points.emplace_back(f.frame, std::min(pos_top, f.score.folded.position_m));
+        head.points.emplace_back(f.frame, std::min(head_top, f.score.folded.heading_deg));
+      } else {
+        miss_p.points.emplace_back(f.frame, pos_top);
+        miss_h.points.emplace_back(f.frame, head_top);
+      }
+    }
+    Plot a(name + ": position error per frame (clipped at " + fmt(pos_top, 2) + " m)", "frame", "m");
+    a.add(pos).add(miss_p).yRange(0, pos_top * 1.05);
+    Plot b(name + ": heading error per frame (clipped at " + fmt(head_top, 1) + " deg)", "frame", "deg");
+    b.add(head).add(miss_h).yRange(0, head_top * 1.05);
+    writeStackedPlots((dir / "errors.png").string(), {a, b});
+  }
+  // Against the circle's visibility: errors above, success rate per bin below.
+  {
+    const double pos_top = 0.5;
+    PlotSeries pos{"folded position error (clipped at 0.5 m)", {}, plot_colors::kBlue, Style::kDots, 2};
+    PlotSeries miss{"no pose", {}, plot_colors::kRed, Style::kDots, 3};
+    for (const FrameRecord& f : r.records) {
+      if (f.ok) pos.points.emplace_back(100 * f.circle_visible, std::min(pos_top, f.score.folded.position_m));
+      else miss.points.emplace_back(100 * f.circle_visible, pos_top);
+    }
+    Plot a(name + ": position error against center-circle visibility", "circle visible (%)", "m");
+    a.add(pos).add(miss).xRange(-2, 102).yRange(0, pos_top * 1.05);
+    PlotSeries rate{"success rate per visibility bin", {}, plot_colors::kGreen, Style::kLine, 2};
+    PlotSeries dots{"", {}, plot_colors::kGreen, Style::kDots, 4};
+    for (const VisibilityBin& bin : r.by_visibility) {
+      if (bin.summary.frames == 0) continue;
+      const Eigen::Vector2d p(50 * (bin.min + bin.max), 100 * bin.summary.success_rate);
+      rate.points.push_back(p);
+      dots.points.push_back(p);
+    }
+    Plot b(name + ": success rate against center-circle visibility", "circle visible (%)", "success (%)");
+    b.add(rate).add(dots).xRange(-2, 102).yRange(0, 105).legendBottom();
+    b.horizontalLine(50, "50 %", plot_colors::kGrey);
+    writeStackedPlots((dir / "visibility.png").string(), {a, b});
+  }
+}
+
+std::string summaryRows(const ScoreSummary& s, const std::string& what) {
+  std::ostringstream m;
+  m << "| " << what << " | " << s.frames << " | " << s.with_pose << " | " << pct(s) << " | "
+    << stat(s.position_m, 100, 1) << " | " << stat(s.heading_deg, 1, 2) << " |\n";
+  return m.str();
+}
+
+}  // namespace
+
+void writeEvalReport(const EvalResult& r, const FieldSpec& field, const std::string& dir_name) {
+  const fs::path dir(dir_name);
+  fs::create_directories(dir);
+  writeFileAtomically((dir / "summary.json").string(), summaryJson(r).dump(2) + "\n");
+  writeFileAtomically((dir / "frames.csv").string(), framesCsv(r));
+  writePlots(r, field, dir);
+
+  std::ostringstream m;
+  m << "# Evaluation of `" << r.scene_path << "`\n\n"
+    << r.summary.frames << " frames, seed " << r.seed << ", Canny on " << r.canny_device
+    << ". A frame is a success when the localizer gives a pose within "
+    << fmt(r.right.position_m, 2) << " m and " << fmt(r.right.heading_deg, 1)
+    << "° of the truth; a frame without a pose is a failure. Errors are folded over the "
+       "field's center symmetry (the nearer of the pose and its twin) and given as median / "
+       "95th percentile / max over the frames with a pose.\n\n"
+    << "| frames | count | with a pose | success | position error (cm) | heading error (°) |\n"
+    << "|---|---|---|---|---|---|\n"
+    << summaryRows(r.summary, "all")
+    << summaryRows(r.visible, "circle ≥ " + fmt(100 * kVisibleCircle, 0) + " % visible");
+  m << "\nAbsolute errors (the pose ranked first, not folded): position "
+    << stat(r.summary.absolute_position_m, 100, 1) << " cm, heading "
+    << stat(r.summary.absolute_heading_deg, 1, 2) << "°.\n\n";
+  m << "## By center-circle visibility\n\n"
+    << "| visible | frames | with a pose | success | position error (cm) | heading error (°) |\n"
+    << "|---|---|---|---|---|---|\n";
+  for (const VisibilityBin& b : r.by_visibility) {
+    m << summaryRows(b.summary, fmt(100 * b.min, 0) + " – " + fmt(100 * b.max, 0) + " %");
+  }
+  m << "\n## Time per frame (medians)\n\n"
+    << "render " << fmt(r.render_ms, 1) << " ms, Canny " << fmt(r.canny_ms, 2)
+    << " ms, localizer after Canny " << fmt(r.localize_ms, 2) << " ms; the whole run "
+    << fmt(r.wall_s, 1) << " s (" << fmt(r.summary.frames / std::max(1e-9, r.wall_s), 1)
+    << " frames/s, rendering and localization overlapping).\n\n"
+    << "## Plots\n\n"
+    << "![paths](paths.png)\n\n![center](center.png)\n\n![errors](errors.png)\n\n"
+    << "![visibility](visibility.png)\n";
+  writeFileAtomically((dir / "report.md").string(), m.str());
+}
+
+std::string comparisonMarkdown(const std::vector<EvalResult>& results) {
+  std::ostringstream m;
+  m << "# Evaluation of " << results.size() << " scenes\n\n"
+    << "Success: a pose within the thresholds of each scene's report; errors folded, median / "
+       "p95 / max over the frames with a pose.\n\n"
+    << "| scene | frames | success | position error (cm) | heading error (°) | success, circle ≥ "
+    << fmt(100 * kVisibleCircle, 0) << " % visible | report |\n|---|---|---|---|---|---|---|\n";
+  for (const EvalResult& r : results) {
+    m << "| " << r.scene_name << " | " << r.summary.frames << " | " << pct(r.summary) << " | "
+      << stat(r.summary.position_m, 100, 1) << " | " << stat(r.summary.heading_deg, 1, 2)
+      << " | " << pct(r.visible) << " (" << r.visible.frames << " frames) | [report]("
+      << r.scene_name << "/report.md) |\n";
+  }
+  return m.str();
+}
+
+std::string summaryTable(const std::vector<EvalResult>& results) {
+  std::ostringstream t;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%-20s %7s %9s %22s %22s %9s\n", "scene", "frames", "success",
+                "pos cm med/p95/max", "head deg med/p95/max", "frames/s");
+  t << buf;
+  for (const EvalResult& r : results) {
+    std::snprintf(buf, sizeof buf, "%-20s %7d %9s %22s %22s %9.1f\n", r.scene_name.c_str(),
+                  r.summary.frames, pct(r.summary).c_str(), stat(r.summary.position_m, 100, 1).c_str(),
+                  stat(r.summary.heading_deg, 1, 2).c_str(),
+                  r.summary.frames / std::max(1e-9, r.wall_s));
+    t << buf;
+  }
+  return t.str();
+}
+
+}  // namespace omnipitch

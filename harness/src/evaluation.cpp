@@ -1,0 +1,313 @@
+#include "omnipitch/harness/evaluation.hpp"
+
+#include <opencv2/core.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <deque>
+#include <exception>
+#include <filesystem>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "omnipitch/localizer/localizer.hpp"
+#include "omnipitch/mirror/radial_calibration.hpp"
+#include "omnipitch/sim/omni_renderer.hpp"
+
+namespace omnipitch {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double median(std::vector<double> v) { return v.empty() ? 0.0 : percentile(std::move(v), 0.5); }
+
+// Frames rendered and waiting for a localizer thread, at most `capacity` at once.
+class FrameQueue {
+ public:
+  explicit FrameQueue(std::size_t capacity) : capacity_(capacity) {}
+
+  void push(std::size_t k, cv::Mat image) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    not_full_.wait(lock, [&] { return queue_.size() < capacity_ || closed_; });
+    if (closed_) return;
+    queue_.emplace_back(k, std::move(image));
+    not_empty_.notify_one();
+  }
+  // False when closed and drained.
+  bool pop(std::size_t* k, cv::Mat* image) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    not_empty_.wait(lock, [&] { return !queue_.empty() || closed_; });
+    if (queue_.empty()) return false;
+    *k = queue_.front().first;
+    *image = std::move(queue_.front().second);
+    queue_.pop_front();
+    not_full_.notify_one();
+    return true;
+  }
+  void close() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    closed_ = true;
+    not_empty_.notify_all();
+    not_full_.notify_all();
+  }
+
+ private:
+  std::size_t capacity_;
+  std::deque<std::pair<std::size_t, cv::Mat>> queue_;
+  bool closed_ = false;
+  std::mutex mutex_;
+  std::condition_variable not_empty_, not_full_;
+};
+
+void localizeInto(const Localizer& localizer, const cv::Mat& image, FrameRecord* r,
+                  std::string* device) {
+  const Localization l = localizer.localize(image);
+  *device = l.device;
+  r->canny_ms = l.ms.canny;
+  r->localize_ms = l.ms.afterCanny();
+  r->ok = l.estimate.ok;
+  r->reason = l.estimate.reason;
+  r->confidence = l.estimate.confidence;
+  if (r->ok) {
+    r->estimate = l.estimate.field_from_robot;
+    r->twin = l.estimate.twin;
+    r->estimated_center_m = r->estimate.inverse() * Eigen::Vector2d::Zero();
+  }
+  r->score = scoreFrame(r->truth, r->ok ? std::optional<Pose2>(r->estimate) : std::nullopt);
+}
+
+ScoreSummary summarizeWhere(const std::vector<FrameRecord>& records,
+                            const SuccessThresholds& right,
+                            const std::function<bool(const FrameRecord&)>& keep) {
+  std::vector<FrameScore> scores;
+  for (const FrameRecord& r : records) {
+    if (keep(r)) scores.push_back(r.score);
+  }
+  return summarize(scores, right);
+}
+
+}  // namespace
+
+void EvalOptions::check() const {
+  if (frames < 0) throw std::invalid_argument("frames must be >= 0 (0: every frame)");
+  if (threads < 0 || threads > 64) throw std::invalid_argument("threads must be 0 .. 64");
+  if (!(right.position_m > 0) || !(right.heading_deg > 0))
+    throw std::invalid_argument("success thresholds must be > 0");
+}
+
+EvalResult evaluateScene(const std::string& scene_path, const EvalOptions& options) {
+  options.check();
+  const auto start = Clock::now();
+  Scene scene = loadScene(scene_path);
+  if (options.seed) scene.seed = *options.seed;
+  const OmniCamera camera(scene.mirror);
+  const RadialCalibration calibration = options.calib_path.empty()
+                                            ? calibrateCamera(camera).calibration
+                                            : RadialCalibration::load(options.calib_path);
+  LocalizerOptions lo;
+  lo.canny.backend = options.canny;
+  lo.model_fit = options.model_fit;
+  const cv::Size size(scene.mirror.width, scene.mirror.height);
+  const Localizer localizer(Rectifier::fromCalibration(calibration), scene.field,
+                            searchMask(calibration, size, camera.rimRadiusPx()), lo);
+
+  EvalResult result;
+  result.scene_path = scene_path;
+  result.scene_name = std::filesystem::path(scene_path).stem().string();
+  result.canny_backend = cannyBackendName(options.canny);
+  result.opencl_device = options.canny == CannyBackend::kOpenCl ? openClDeviceName() : "";
+  result.seed = scene.seed;
+  result.right = options.right;
+
+  const std::size_t total = scene.trajectory.size();
+  const std::size_t n = options.frames > 0
+                            ? std::min(total, static_cast<std::size_t>(options.frames))
+                            : total;
+  result.records.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    FrameRecord& r = result.records[k];
+    r.frame = static_cast<int>(k * total / n);
+    r.truth = scene.trajectory[static_cast<std::size_t>(r.frame)];
+    r.true_center_m = r.truth.inverse() * Eigen::Vector2d::Zero();
+  }
+
+  OmniRenderer renderer(scene);
+  std::vector<std::string> devices(n);
+  const auto renderFrame = [&](std::size_t k) {
+    FrameRecord& r = result.records[k];
+    const auto t0 = Clock::now();
+    RenderedFrame f = renderer.render(r.truth, r.frame);
+    r.render_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    r.circle_visible = f.circle_visible;
+    return std::move(f.image);
+  };
+  const auto report = [&](std::size_t done) {
+    if (options.progress)
+      options.progress(static_cast<int>(done), static_cast<int>(n),
+                       std::chrono::duration<double>(Clock::now() - start).count());
+  };
+
+  if (options.threads == 0) {
+    for (std::size_t k = 0; k < n; ++k) {
+      localizeInto(localizer, renderFrame(k), &result.records[k], &devices[k]);
+      report(k + 1);
+    }
+  } else {
+    // The renderer (one GL context) on this thread, localizers on the others.
+    FrameQueue queue(2 * static_cast<std::size_t>(options.threads));
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    std::vector<std::thread> workers;
+    for (int t = 0; t < options.threads; ++t) {
+      workers.emplace_back([&] {
+        std::size_t k;
+        cv::Mat image;
+        while (queue.pop(&k, &image)) {
+          try {
+            localizeInto(localizer, image, &result.records[k], &devices[k]);
+          } catch (...) {
+            std::lock_guard<std::mutex> lock(failure_mutex);
+            if (!failure) failure = std::current_exception();
+            queue.close();
+          }
+        }
+      });
+    }
+    try {
+      for (std::size_t k = 0; k < n; ++k) {
+        queue.push(k, renderFrame(k));
+        report(k + 1);
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+    }
+    queue.close();
+    for (std::thread& w : workers) w.join();
+    if (failure) std::rethrow_exception(failure);
+  }
+  if (!devices.empty()) result.canny_device = devices.front();
+
+  result.summary = summarizeWhere(result.records, options.right, [](const FrameRecord&) { return true; });
+  result.visible = summarizeWhere(result.records, options.right, [](const FrameRecord& r) {
+    return r.circle_visible >= kVisibleCircle;
+  });
+  for (std::size_t b = 0; b + 1 < kVisibilityEdges.size(); ++b) {
+    const double lo_v = kVisibilityEdges[b], hi_v = kVisibilityEdges[b + 1];
+    const bool last = b + 2 == kVisibilityEdges.size();
+    result.by_visibility.push_back(
+        {lo_v, hi_v, summarizeWhere(result.records, options.right, [&](const FrameRecord& r) {
+           return r.circle_visible >= lo_v && (r.circle_visible < hi_v || last);
+         })});
+  }
+  std::vector<double> render, canny, loc;
+  for (const FrameRecord& r : result.records) {
+    render.push_back(r.render_ms);
+    canny.push_back(r.canny_ms);
+    loc.push_back(r.localize_ms);
+  }
+  result.render_ms = median(render);
+  result.canny_ms = median(canny);
+  result.localize_ms = median(loc);
+  result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  return result;
+}
+
+namespace {
+
+nlohmann::json statsJson(const ErrorStats& s) {
+  if (s.count == 0) return nullptr;
+  return {{"median", s.median}, {"p95", s.p95}, {"max", s.max}};
+}
+
+nlohmann::json rateJson(const ScoreSummary& s) {
+  return s.frames > 0 ? nlohmann::json(s.success_rate) : nlohmann::json(nullptr);
+}
+
+nlohmann::json summaryBody(const ScoreSummary& s) {
+  return {{"frames", s.frames},
+          {"with_pose", s.with_pose},
+          {"success_rate", rateJson(s)},
+          {"position_error_m", statsJson(s.position_m)},
+          {"heading_error_deg", statsJson(s.heading_deg)}};
+}
+
+}  // namespace
+
+nlohmann::json summaryJson(const EvalResult& r) {
+  nlohmann::json j = {
+      {"scene", r.scene_path},
+      {"frames", r.summary.frames},
+      {"seed", r.seed},
+      {"canny_backend", r.canny_backend},
+      {"canny_device", r.canny_device},
+      {"opencl_device", r.opencl_device.empty() ? nlohmann::json(nullptr)
+                                                : nlohmann::json(r.opencl_device)},
+      {"success_thresholds",
+       {{"position_m", r.right.position_m}, {"heading_deg", r.right.heading_deg}}},
+      {"with_pose", r.summary.with_pose},
+      {"success_rate", rateJson(r.summary)},
+      {"folded", true},
+      {"position_error_m", statsJson(r.summary.position_m)},
+      {"heading_error_deg", statsJson(r.summary.heading_deg)},
+      {"absolute_position_error_m", statsJson(r.summary.absolute_position_m)},
+      {"absolute_heading_error_deg", statsJson(r.summary.absolute_heading_deg)},
+      {"circle_visible", summaryBody(r.visible)},
+      {"timing_ms", {{"render", r.render_ms}, {"canny", r.canny_ms}, {"localize", r.localize_ms}}},
+      {"wall_s", r.wall_s}};
+  j["circle_visible"]["min_visibility"] = kVisibleCircle;
+  j["by_visibility"] = nlohmann::json::array();
+  for (const VisibilityBin& b : r.by_visibility) {
+    nlohmann::json e = summaryBody(b.summary);
+    e["min"] = b.min;
+    e["max"] = b.max;
+    j["by_visibility"].push_back(e);
+  }
+  return j;
+}
+
+std::string framesCsv(const EvalResult& r) {
+  std::ostringstream s;
+  s << "frame,true_x_m,true_y_m,true_theta_deg,circle_visible,ok,reason,x_m,y_m,theta_deg,"
+       "twin_x_m,twin_y_m,twin_theta_deg,confidence,position_error_m,heading_error_deg,"
+       "absolute_position_error_m,absolute_heading_error_deg,success,true_center_x_m,"
+       "true_center_y_m,estimated_center_x_m,estimated_center_y_m,render_ms,canny_ms,"
+       "localize_ms\n";
+  const double deg = 180.0 / M_PI;
+  char buf[512];
+  for (const FrameRecord& f : r.records) {
+    std::snprintf(buf, sizeof buf, "%d,%.4f,%.4f,%.3f,%.4f,%d,%s,", f.frame, f.truth.x(),
+                  f.truth.y(), wrapAngle(f.truth.theta) * deg, f.circle_visible, f.ok ? 1 : 0,
+                  f.reason.c_str());
+    s << buf;
+    if (f.ok) {
+      std::snprintf(buf, sizeof buf,
+                    "%.4f,%.4f,%.3f,%.4f,%.4f,%.3f,%.3f,%.4f,%.3f,%.4f,%.3f,%d,", f.estimate.x(),
+                    f.estimate.y(), f.estimate.theta * deg, f.twin.x(), f.twin.y(),
+                    f.twin.theta * deg, f.confidence, f.score.folded.position_m,
+                    f.score.folded.heading_deg, f.score.absolute.position_m,
+                    f.score.absolute.heading_deg, isSuccess(f.score, r.right) ? 1 : 0);
+    } else {
+      std::snprintf(buf, sizeof buf, ",,,,,,,,,,,0,");
+    }
+    s << buf;
+    std::snprintf(buf, sizeof buf, "%.4f,%.4f,", f.true_center_m.x(), f.true_center_m.y());
+    s << buf;
+    if (f.ok) {
+      std::snprintf(buf, sizeof buf, "%.4f,%.4f,", f.estimated_center_m.x(),
+                    f.estimated_center_m.y());
+      s << buf;
+    } else {
+      s << ",,";
+    }
+    std::snprintf(buf, sizeof buf, "%.2f,%.2f,%.2f\n", f.render_ms, f.canny_ms, f.localize_ms);
+    s << buf;
+  }
+  return s.str();
+}
+
+}  // namespace omnipitch

@@ -1,0 +1,221 @@
+#include "omnipitch/harness/plot.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+#include "omnipitch/common/file_io.hpp"
+
+namespace omnipitch {
+namespace {
+
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+const cv::Scalar kInk(40, 40, 40), kGrid(225, 225, 225), kPaper(255, 255, 255);
+
+// A round step (1, 2 or 5 times a power of ten) giving about `target` ticks over `span`.
+double niceStep(double span, int target) {
+  const double raw = span / target;
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (const double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * p >= raw) return m * p;
+  }
+  return 10 * p;
+}
+
+std::string tickLabel(double v, double step) {
+  char buf[32];
+  const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, std::abs(v) < step * 1e-6 ? 0.0 : v);
+  return buf;
+}
+
+void text(cv::Mat& img, const std::string& s, cv::Point at, double scale, cv::Scalar color,
+          int align_x = -1, int align_y = 1) {
+  int base = 0;
+  const cv::Size size = cv::getTextSize(s, kFont, scale, 1, &base);
+  const int x = align_x < 0 ? at.x : align_x == 0 ? at.x - size.width / 2 : at.x - size.width;
+  const int y = align_y > 0 ? at.y + size.height : align_y == 0 ? at.y + size.height / 2 : at.y;
+  cv::putText(img, s, {x, y}, kFont, scale, color, 1, cv::LINE_AA);
+}
+
+std::pair<double, double> padded(double lo, double hi) {
+  if (!(hi > lo)) return {lo - 1.0, hi + 1.0};
+  const double pad = 0.04 * (hi - lo);
+  return {lo - pad, hi + pad};
+}
+
+}  // namespace
+
+Plot::Plot(std::string title, std::string x_label, std::string y_label)
+    : title_(std::move(title)), x_label_(std::move(x_label)), y_label_(std::move(y_label)) {}
+
+Plot& Plot::add(PlotSeries series) {
+  series_.push_back(std::move(series));
+  return *this;
+}
+Plot& Plot::xRange(double lo, double hi) {
+  x_range_ = {lo, hi};
+  return *this;
+}
+Plot& Plot::yRange(double lo, double hi) {
+  y_range_ = {lo, hi};
+  return *this;
+}
+Plot& Plot::equalAspect() {
+  equal_aspect_ = true;
+  return *this;
+}
+Plot& Plot::backdrop(Painter painter) {
+  backdrop_ = std::move(painter);
+  return *this;
+}
+Plot& Plot::legendBottom() {
+  legend_bottom_ = true;
+  return *this;
+}
+Plot& Plot::horizontalLine(double y, const std::string& label, cv::Scalar color) {
+  PlotSeries s{label, {}, color, PlotSeries::Style::kLine, 1};
+  // Spans the x range once it is known: infinite x, resolved in render().
+  s.points = {{-std::numeric_limits<double>::infinity(), y},
+              {std::numeric_limits<double>::infinity(), y}};
+  series_.push_back(std::move(s));
+  return *this;
+}
+
+cv::Mat Plot::render(int width, int height) const {
+  cv::Mat img(height, width, CV_8UC3, kPaper);
+  const int left = 80, right = 20, top = 44, bottom = 60;
+  cv::Rect area(left, top, width - left - right, height - top - bottom);
+
+  // Data ranges: given, or from the finite points.
+  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+  for (const PlotSeries& s : series_) {
+    for (const Eigen::Vector2d& p : s.points) {
+      if (std::isfinite(p.x())) x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x());
+      if (std::isfinite(p.y())) y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
+    }
+  }
+  if (!std::isfinite(x0)) x0 = 0, x1 = 1;
+  if (!std::isfinite(y0)) y0 = 0, y1 = 1;
+  std::tie(x0, x1) = x_range_ ? *x_range_ : padded(x0, x1);
+  std::tie(y0, y1) = y_range_ ? *y_range_ : padded(y0, y1);
+  if (equal_aspect_) {
+    // Widen whichever range is short so that a metre has one length on both axes.
+    const double sx = area.width / (x1 - x0), sy = area.height / (y1 - y0);
+    if (sx > sy) {
+      const double extra = area.width / sy - (x1 - x0);
+      x0 -= extra / 2, x1 += extra / 2;
+    } else {
+      const double extra = area.height / sx - (y1 - y0);
+      y0 -= extra / 2, y1 += extra / 2;
+    }
+  }
+  const ToPixel to = [&](const Eigen::Vector2d& p) {
+    return cv::Point(
+        static_cast<int>(std::lround(area.x + (p.x() - x0) / (x1 - x0) * area.width)),
+        static_cast<int>(std::lround(area.y + area.height - (p.y() - y0) / (y1 - y0) * area.height)));
+  };
+
+  // Grid and ticks.
+  const double xs = niceStep(x1 - x0, 8), ys = niceStep(y1 - y0, 6);
+  for (double v = std::ceil(x0 / xs) * xs; v <= x1 + 1e-9 * xs; v += xs) {
+    const int u = to({v, y0}).x;
+    cv::line(img, {u, area.y}, {u, area.y + area.height}, kGrid, 1);
+    text(img, tickLabel(v, xs), {u, area.y + area.height + 6}, 0.45, kInk, 0, 1);
+  }
+  for (double v = std::ceil(y0 / ys) * ys; v <= y1 + 1e-9 * ys; v += ys) {
+    const int w = to({x0, v}).y;
+    cv::line(img, {area.x, w}, {area.x + area.width, w}, kGrid, 1);
+    text(img, tickLabel(v, ys), {area.x - 6, w}, 0.45, kInk, 1, 0);
+  }
+  if (backdrop_) {
+    cv::Mat inner = img.clone();
+    backdrop_(inner, to);
+    inner(area).copyTo(img(area));
+  }
+
+  // Series, clipped to the plot area.
+  cv::Mat plot_area = img.clone();
+  for (const PlotSeries& s : series_) {
+    if (s.style == PlotSeries::Style::kDots) {
+      for (const Eigen::Vector2d& p : s.points) {
+        if (p.allFinite()) cv::circle(plot_area, to(p), s.thickness, s.color, cv::FILLED, cv::LINE_AA);
+      }
+      continue;
+    }
+    std::optional<cv::Point> last;
+    for (Eigen::Vector2d p : s.points) {
+      if (std::isinf(p.x())) p.x() = p.x() < 0 ? x0 : x1;
+      if (!p.allFinite()) {
+        last.reset();
+        continue;
+      }
+      const cv::Point q = to(p);
+      if (last) cv::line(plot_area, *last, q, s.color, s.thickness, cv::LINE_AA);
+      last = q;
+    }
+  }
+  plot_area(area).copyTo(img(area));
+  cv::rectangle(img, area, kInk, 1);
+
+  // Labels, title and legend.
+  text(img, title_, {width / 2, 12}, 0.6, kInk, 0, 1);
+  text(img, x_label_, {area.x + area.width / 2, height - 26}, 0.5, kInk, 0, 1);
+  {
+    int base = 0;
+    const cv::Size size = cv::getTextSize(y_label_, kFont, 0.5, 1, &base);
+    cv::Mat label(size.height + base + 4, size.width + 4, CV_8UC3, kPaper);
+    cv::putText(label, y_label_, {2, size.height + 1}, kFont, 0.5, kInk, 1, cv::LINE_AA);
+    cv::rotate(label, label, cv::ROTATE_90_COUNTERCLOCKWISE);
+    const int y = std::max(0, area.y + area.height / 2 - label.rows / 2);
+    if (label.rows <= height - y && label.cols <= left)
+      label.copyTo(img(cv::Rect(8, y, label.cols, label.rows)));
+  }
+  int entries = 0;
+  for (const PlotSeries& s : series_) entries += s.label.empty() ? 0 : 1;
+  int row = legend_bottom_ ? area.y + area.height - 8 - entries * 24 : area.y + 8;
+  for (const PlotSeries& s : series_) {
+    if (s.label.empty()) continue;
+    int base = 0;
+    const cv::Size size = cv::getTextSize(s.label, kFont, 0.45, 1, &base);
+    const int x = area.x + area.width - size.width - 44;
+    cv::rectangle(img, {x - 6, row - 3}, {area.x + area.width - 6, row + size.height + 5}, kPaper,
+                  cv::FILLED);
+    if (s.style == PlotSeries::Style::kDots) {
+      cv::circle(img, {x + 12, row + size.height / 2 + 1}, std::max(3, s.thickness), s.color,
+                 cv::FILLED, cv::LINE_AA);
+    } else {
+      cv::line(img, {x, row + size.height / 2 + 1}, {x + 24, row + size.height / 2 + 1}, s.color,
+               std::max(2, s.thickness), cv::LINE_AA);
+    }
+    text(img, s.label, {x + 32, row}, 0.45, kInk, -1, 1);
+    row += size.height + 10;
+  }
+  return img;
+}
+
+void writePng(const std::string& path, const cv::Mat& image) {
+  std::vector<unsigned char> bytes;
+  if (!cv::imencode(".png", image, bytes)) throw std::runtime_error(path + ": PNG encoding failed");
+  writeFileAtomically(path, std::string(bytes.begin(), bytes.end()));
+}
+
+void writePlot(const std::string& path, const Plot& plot, int width, int height) {
+  writePng(path, plot.render(width, height));
+}
+
+void writeStackedPlots(const std::string& path, const std::vector<Plot>& plots, int width,
+                       int height) {
+  std::vector<cv::Mat> images;
+  for (const Plot& p : plots) images.push_back(p.render(width, height));
+  cv::Mat all;
+  cv::vconcat(images, all);
+  writePng(path, all);
+}
+
+}  // namespace omnipitch

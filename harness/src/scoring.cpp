@@ -1,0 +1,71 @@
+#include "omnipitch/harness/scoring.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace omnipitch {
+
+PoseErrors poseErrors(const Pose2& estimate, const Pose2& truth) {
+  return {(estimate.t - truth.t).norm(),
+          std::abs(wrapAngle(estimate.theta - truth.theta)) * 180.0 / M_PI};
+}
+
+FrameScore scoreFrame(const Pose2& truth, const std::optional<Pose2>& estimate) {
+  FrameScore s;
+  if (!estimate) return s;
+  s.ok = true;
+  s.absolute = poseErrors(*estimate, truth);
+  const PoseErrors twin = poseErrors(estimate->centerTwin(), truth);
+  s.twin_nearer = twin.position_m < s.absolute.position_m;
+  s.folded = s.twin_nearer ? twin : s.absolute;
+  return s;
+}
+
+double percentile(std::vector<double> values, double q) {
+  if (values.empty()) throw std::invalid_argument("percentile of an empty list");
+  if (!(q >= 0 && q <= 1)) throw std::invalid_argument("percentile: q must be in [0, 1]");
+  std::sort(values.begin(), values.end());
+  const double k = q * static_cast<double>(values.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(k));
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (k - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
+ErrorStats errorStats(const std::vector<double>& values) {
+  ErrorStats s;
+  s.count = static_cast<int>(values.size());
+  if (values.empty()) return s;
+  s.median = percentile(values, 0.5);
+  s.p95 = percentile(values, 0.95);
+  s.max = *std::max_element(values.begin(), values.end());
+  return s;
+}
+
+bool isSuccess(const FrameScore& frame, const SuccessThresholds& right) {
+  return frame.ok && frame.folded.position_m <= right.position_m &&
+         frame.folded.heading_deg <= right.heading_deg;
+}
+
+ScoreSummary summarize(const std::vector<FrameScore>& frames, const SuccessThresholds& right) {
+  ScoreSummary s;
+  s.frames = static_cast<int>(frames.size());
+  std::vector<double> pos, head, abs_pos, abs_head;
+  for (const FrameScore& f : frames) {
+    if (!f.ok) continue;
+    ++s.with_pose;
+    s.successes += isSuccess(f, right) ? 1 : 0;
+    pos.push_back(f.folded.position_m);
+    head.push_back(f.folded.heading_deg);
+    abs_pos.push_back(f.absolute.position_m);
+    abs_head.push_back(f.absolute.heading_deg);
+  }
+  s.success_rate = s.frames > 0 ? static_cast<double>(s.successes) / s.frames : 0.0;
+  s.position_m = errorStats(pos);
+  s.heading_deg = errorStats(head);
+  s.absolute_position_m = errorStats(abs_pos);
+  s.absolute_heading_deg = errorStats(abs_head);
+  return s;
+}
+
+}  // namespace omnipitch
