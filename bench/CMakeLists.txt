@@ -14,3 +14,8 @@ add_executable(localizer_bench localizer_bench.cpp)
 target_link_libraries(localizer_bench PRIVATE omnipitch::localizer omnipitch::sim opencv_imgproc)
 target_compile_definitions(localizer_bench PRIVATE OMNIPITCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 omnipitch_configure_target(localizer_bench)
+
+add_executable(eval_bench eval_bench.cpp)
+target_link_libraries(eval_bench PRIVATE omnipitch::harness)
+target_compile_definitions(eval_bench PRIVATE OMNIPITCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+omnipitch_configure_target(eval_bench)

@@ -1,1 +1,2 @@
-omnipitch_test(e2e SOURCES localizer_accuracy_test.cpp DEPS omnipitch::localizer omnipitch::sim)
+omnipitch_test(e2e SOURCES localizer_accuracy_test.cpp eval_gates_test.cpp
+  DEPS omnipitch::localizer omnipitch::sim omnipitch::harness)

@@ -10,6 +10,7 @@
 
 #include "omnipitch/mirror/omni_camera.hpp"
 #include "omnipitch/mirror/radial_calibration.hpp"
+#include "omnipitch/sim/scene.hpp"
 #include "test_paths.hpp"
 
 using namespace omnipitch;
@@ -209,4 +210,85 @@ TEST_CASE("localize refuses contradictory options and unreadable images") {
   CHECK_THAT(image.err, Contains("/no/such.png") && Contains("cannot read"));
   CHECK(run({"localize", "--mirror", kMirror, "--field", field, "--canny", "cuda", "x.png"}).code ==
         kExitUsage);
+}
+
+TEST_CASE("eval writes the report files and a summary.json with the contract keys") {
+  const std::filesystem::path dir = test::scratchDir("eval");
+  const Result r = run({"eval", test::sourcePath("scenes/standard.json"), "--out", dir.string(),
+                        "--frames", "3", "--threads", "1"});
+  INFO(r.err);
+  REQUIRE(r.code == kExitOk);
+  CHECK_THAT(r.out, Contains("standard") && Contains("report.md"));
+  CHECK_THAT(r.err, Contains("3/3 frames"));
+  for (const char* f : {"summary.json", "frames.csv", "report.md", "paths.png", "center.png",
+                        "errors.png", "visibility.png"}) {
+    INFO(f);
+    CHECK(std::filesystem::file_size(dir / f) > 100);
+  }
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  for (const char* key : {"scene", "frames", "canny_backend", "opencl_device", "success_rate",
+                          "position_error_m", "heading_error_deg", "folded", "by_visibility",
+                          "timing_ms"}) {
+    INFO(key);
+    CHECK(j.contains(key));
+  }
+  CHECK(j["frames"] == 3);
+  CHECK(j["folded"] == true);
+  CHECK(j["canny_backend"] == "cpu");
+  for (const char* key : {"render", "canny", "localize"}) CHECK(j["timing_ms"][key] > 0);
+  int binned = 0;
+  for (const auto& bin : j["by_visibility"]) binned += bin["frames"].get<int>();
+  CHECK(binned == 3);
+  // One header line and one line per frame.
+  std::ifstream csv(dir / "frames.csv");
+  int lines = 0;
+  for (std::string line; std::getline(csv, line);) ++lines;
+  CHECK(lines == 4);
+}
+
+TEST_CASE("eval refuses a bad scene before it runs any") {
+  const std::filesystem::path dir = test::scratchDir("eval_bad");
+  const Result r = run({"eval", test::sourcePath("scenes/standard.json"), "/nonexistent/x.json",
+                        "--out", (dir / "out").string()});
+  CHECK(r.code == kExitFailure);
+  CHECK_THAT(r.err, Contains("/nonexistent/x.json"));
+  CHECK_FALSE(std::filesystem::exists(dir / "out"));
+  CHECK(run({"eval", test::sourcePath("scenes/standard.json"), "--out", dir.string(), "--frames",
+             "0"})
+            .code == kExitUsage);
+  CHECK(run({"eval", test::sourcePath("scenes/standard.json"), "--out", dir.string(), "--canny",
+             "gpu"})
+            .code == kExitUsage);
+}
+
+TEST_CASE("stress-scene writes a loadable scene, the same bytes for the same seed") {
+  const std::filesystem::path dir = test::scratchDir("stress");
+  const std::string base = test::sourcePath("scenes/standard.json");
+  for (const char* mode : {"ring", "drive"}) {
+    const std::string a = (dir / (std::string(mode) + "_a.json")).string();
+    const std::string b = (dir / (std::string(mode) + "_b.json")).string();
+    for (const std::string& out : {a, b}) {
+      const Result r = run({"stress-scene", "--base", base, "--out", out, "--mode", mode,
+                            "--robots", "5", "--frames", "40", "--seed", "3"});
+      INFO(r.err);
+      REQUIRE(r.code == kExitOk);
+    }
+    std::ifstream fa(a), fb(b);
+    const std::string ta((std::istreambuf_iterator<char>(fa)), {});
+    const std::string tb((std::istreambuf_iterator<char>(fb)), {});
+    CHECK(ta == tb);
+    const Scene s = loadScene(a);
+    CHECK(s.trajectory.size() == 40);
+    REQUIRE(s.robots.size() == 5);
+    for (const PlacedAsset& robot : s.robots) {
+      REQUIRE(robot.poses_per_frame.size() == 40);
+      for (std::size_t f = 0; f < 40; ++f) {
+        // No robot stands on the camera robot.
+        CHECK((robot.poses_per_frame[f].t - s.trajectory[f].t).norm() >= 0.9);
+      }
+    }
+  }
+  CHECK(run({"stress-scene", "--base", base, "--out", (dir / "x.json").string(), "--robots", "0"})
+            .code == kExitUsage);
 }

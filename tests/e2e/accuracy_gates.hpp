@@ -1,0 +1,29 @@
+#pragma once
+// The accuracy gates of CI, in one place. Each is a physical threshold with the reason it
+// sits where it does; a change that breaks one has made the localizer worse.
+
+namespace omnipitch::gates {
+
+// With at least 70 % of the center circle in view (the reference paper's working case).
+// The target: at least 95 % of frames get the right pose.
+constexpr double kMinSuccessRate = 0.95;
+// Folded position error: the median pixel at 4 m covers about 4.6 cm of floor radially
+// (default mirror), so a median under 5 cm means the fit works at pixel level.
+constexpr double kMaxPositionMedianM = 0.05;
+// The 95th percentile includes far views where a pixel covers 10 cm and more.
+constexpr double kMaxPositionP95M = 0.15;
+// Heading: lines several metres long fix it to a tenth of a degree; 1 degree moves a line
+// 10 m away by 17 cm, which the model fit would not accept.
+constexpr double kMaxHeadingMedianDeg = 1.0;
+constexpr double kMaxHeadingP95Deg = 2.0;
+
+// The paper's pipeline alone where the circle is mostly hidden (under 30 % in view): it
+// must be seen to fail there, or the stress scene no longer stresses it. Measured 38 %
+// success on the full ring scene; anything at 80 % or more means the occlusion is gone.
+constexpr double kPaperMaxSuccessHidden = 0.8;
+// The two Canny backends give the same edges up to a few pixels: poses from them agree
+// to a centimetre and a tenth of a degree.
+constexpr double kBackendAgreementM = 0.01;
+constexpr double kBackendAgreementDeg = 0.1;
+
+}  // namespace omnipitch::gates

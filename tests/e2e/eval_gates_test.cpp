@@ -1,0 +1,107 @@
+// CI accuracy gates: the harness on short fixed-seed scenes, both Canny backends.
+
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "accuracy_gates.hpp"
+#include "omnipitch/harness/evaluation.hpp"
+#include "test_paths.hpp"
+
+using namespace omnipitch;
+
+namespace {
+
+void print(const char* what, const ScoreSummary& s) {
+  std::printf("%s: %d frames, success %.1f %%, position median %.3f m p95 %.3f m, heading median "
+              "%.3f deg p95 %.3f deg\n",
+              what, s.frames, 100 * s.success_rate, s.position_m.median, s.position_m.p95,
+              s.heading_deg.median, s.heading_deg.p95);
+}
+
+void checkGates(const ScoreSummary& s) {
+  REQUIRE(s.frames >= 20);
+  REQUIRE(s.position_m.count > 0);
+  CHECK(s.success_rate >= gates::kMinSuccessRate);
+  CHECK(s.position_m.median <= gates::kMaxPositionMedianM);
+  CHECK(s.position_m.p95 <= gates::kMaxPositionP95M);
+  CHECK(s.heading_deg.median <= gates::kMaxHeadingMedianDeg);
+  CHECK(s.heading_deg.p95 <= gates::kMaxHeadingP95Deg);
+}
+
+// OpenCL must really run where CI asks for it (PoCL), not fall back silently.
+bool openClRequired() {
+  const char* v = std::getenv("OMNIPITCH_REQUIRE_OPENCL");
+  return v != nullptr && std::string(v) == "1";
+}
+
+}  // namespace
+
+TEST_CASE("standard scene: accuracy gates with CPU and OpenCL Canny") {
+  EvalOptions o;
+  o.frames = 40;
+  const EvalResult cpu = evaluateScene(test::sourcePath("scenes/standard.json"), o);
+  print("standard, cpu, circle >= 70 % visible", cpu.visible);
+  checkGates(cpu.visible);
+
+  o.canny = CannyBackend::kOpenCl;
+  const EvalResult ocl = evaluateScene(test::sourcePath("scenes/standard.json"), o);
+  std::printf("OpenCL Canny ran on: %s\n", ocl.canny_device.c_str());
+  if (openClRequired()) CHECK(ocl.canny_device.rfind("opencl", 0) == 0);
+  print("standard, opencl, circle >= 70 % visible", ocl.visible);
+  checkGates(ocl.visible);
+  REQUIRE(ocl.records.size() == cpu.records.size());
+  int compared = 0;
+  for (std::size_t k = 0; k < cpu.records.size(); ++k) {
+    const FrameRecord &a = cpu.records[k], &b = ocl.records[k];
+    if (!a.ok || !b.ok) continue;
+    ++compared;
+    // The same pose or its twin.
+    const PoseErrors same = poseErrors(a.estimate, b.estimate);
+    const PoseErrors twin = poseErrors(a.estimate, b.twin);
+    const PoseErrors& d = same.position_m < twin.position_m ? same : twin;
+    INFO("frame " << a.frame);
+    CHECK(d.position_m <= gates::kBackendAgreementM);
+    CHECK(d.heading_deg <= gates::kBackendAgreementDeg);
+  }
+  CHECK(compared >= 35);
+}
+
+TEST_CASE("occlusion stress: the paper's pipeline fails as the circle disappears") {
+  EvalOptions o;
+  o.frames = 60;
+  o.model_fit = false;
+  const EvalResult paper = evaluateScene(test::sourcePath("scenes/occlusion/stress_ring.json"), o);
+  const auto where = [&](double lo, double hi) {
+    std::vector<FrameScore> scores;
+    for (const FrameRecord& r : paper.records) {
+      if (r.circle_visible >= lo && r.circle_visible < hi) scores.push_back(r.score);
+    }
+    return summarize(scores, paper.right);
+  };
+  const ScoreSummary hidden = where(0.0, 0.3), seen = where(0.7, 1.01);
+  print("paper only, circle < 30 % visible", hidden);
+  print("paper only, circle >= 70 % visible", seen);
+  REQUIRE(hidden.frames >= 5);
+  REQUIRE(seen.frames >= 5);
+  CHECK(hidden.success_rate <= gates::kPaperMaxSuccessHidden);
+  CHECK(seen.success_rate >= gates::kMinSuccessRate);
+  CHECK(hidden.success_rate < seen.success_rate);
+
+  // The whole localizer on the same frames: the straight lines carry it through.
+  o.model_fit = true;
+  const EvalResult full = evaluateScene(test::sourcePath("scenes/occlusion/stress_ring.json"), o);
+  print("full localizer, all frames", full.summary);
+  checkGates(full.summary);
+}
+
+TEST_CASE("a fully hidden circle is no crash: every frame is scored with a reason") {
+  EvalOptions o;
+  o.model_fit = false;
+  const EvalResult r = evaluateScene(test::sourcePath("scenes/occlusion/circle_100.json"), o);
+  REQUIRE(r.records.size() == 1);
+  CHECK(r.records[0].circle_visible < 0.01);
+  if (!r.records[0].ok) CHECK_FALSE(r.records[0].reason.empty());
+  CHECK(r.summary.frames == 1);
+}
