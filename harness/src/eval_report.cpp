@@ -179,7 +179,7 @@ void writeEvalReport(const EvalResult& r, const FieldSpec& field, const std::str
     << ". A frame is a success when the localizer gives a pose within "
     << fmt(r.right.position_m, 2) << " m and " << fmt(r.right.heading_deg, 1)
     << "° of the truth; a frame without a pose is a failure. Errors are folded over the "
-       "field's center symmetry (the nearer of the pose and its twin) and given as median / "
+       "field's center symmetry (of the pose and its twin, the one nearer the true heading) and given as median / "
        "95th percentile / max over the frames with a pose.\n\n"
     << "| frames | count | with a pose | success | position error (cm) | heading error (°) |\n"
     << "|---|---|---|---|---|---|\n"

@@ -17,7 +17,11 @@ FrameScore scoreFrame(const Pose2& truth, const std::optional<Pose2>& estimate) 
   s.ok = true;
   s.absolute = poseErrors(*estimate, truth);
   const PoseErrors twin = poseErrors(estimate->centerTwin(), truth);
-  s.twin_nearer = twin.position_m < s.absolute.position_m;
+  // A pose and its twin differ by half a turn in heading, and by twice the distance from
+  // the center spot in position: near the center only the heading tells them apart.
+  s.twin_nearer = twin.heading_deg < s.absolute.heading_deg ||
+                  (twin.heading_deg == s.absolute.heading_deg &&
+                   twin.position_m < s.absolute.position_m);
   s.folded = s.twin_nearer ? twin : s.absolute;
   return s;
 }

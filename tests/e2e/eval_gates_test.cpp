@@ -57,10 +57,8 @@ TEST_CASE("standard scene: accuracy gates with CPU and OpenCL Canny") {
     const FrameRecord &a = cpu.records[k], &b = ocl.records[k];
     if (!a.ok || !b.ok) continue;
     ++compared;
-    // The same pose or its twin.
-    const PoseErrors same = poseErrors(a.estimate, b.estimate);
-    const PoseErrors twin = poseErrors(a.estimate, b.twin);
-    const PoseErrors& d = same.position_m < twin.position_m ? same : twin;
+    // The same pose or its twin: b scored with a as the truth.
+    const PoseErrors d = scoreFrame(a.estimate, b.estimate).folded;
     INFO("frame " << a.frame);
     CHECK(d.position_m <= gates::kBackendAgreementM);
     CHECK(d.heading_deg <= gates::kBackendAgreementDeg);

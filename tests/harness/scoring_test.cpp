@@ -37,6 +37,15 @@ TEST_CASE("the folded error is the twin's when the twin is nearer the truth") {
   CHECK(direct.folded.position_m == Approx(direct.absolute.position_m));
 }
 
+TEST_CASE("at the center spot the heading decides between a pose and its twin") {
+  const Pose2 truth(0.0, 0.0, 10 * kDeg);
+  // 1 cm off, and the pose ranked first is the turned one: both are 1 cm from the truth.
+  const FrameScore s = scoreFrame(truth, Pose2(0.01, 0.0, 190 * kDeg));
+  CHECK(s.twin_nearer);
+  CHECK(s.folded.position_m == Approx(0.01));
+  CHECK(s.folded.heading_deg == Approx(0.0).margin(1e-9));
+}
+
 TEST_CASE("percentiles interpolate between order statistics") {
   CHECK(percentile({3, 1, 2}, 0.5) == Approx(2.0));
   CHECK(percentile({1, 2, 3, 4}, 0.5) == Approx(2.5));

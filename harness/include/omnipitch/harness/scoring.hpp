@@ -3,8 +3,9 @@
 //
 // The localizer returns a pose and its center-symmetric twin (x, y, theta) ~ (-x, -y,
 // theta + pi); on a symmetric field it cannot tell them apart. The folded error is that
-// of whichever of the two is nearer the truth, the absolute error that of the pose it
-// ranked first. A frame without a pose is a failure: it has no error and counts against
+// of whichever of the two is nearer the truth in heading (they differ by half a turn;
+// near the center spot their positions nearly coincide), the absolute error that of the
+// pose it ranked first. A frame without a pose is a failure: it has no error and counts against
 // the success rate.
 
 #include <optional>
@@ -25,7 +26,7 @@ PoseErrors poseErrors(const Pose2& estimate, const Pose2& truth);
 
 struct FrameScore {
   bool ok = false;
-  PoseErrors folded{0, 0};    // the nearer of estimate and twin (valid when ok)
+  PoseErrors folded{0, 0};    // the nearer of estimate and twin, by heading (valid when ok)
   PoseErrors absolute{0, 0};  // the estimate itself (valid when ok)
   bool twin_nearer = false;   // the folded error is the twin's
 };
