@@ -20,6 +20,7 @@ int runCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   addRenderCommand(app, io, action);
   addLocalizeCommand(app, io, action);
   addEvalCommands(app, io, action);
+  addSweepCommands(app, io, action);
 
   try {
     std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 wants them reversed

@@ -22,5 +22,6 @@ void addMirrorCommands(CLI::App& app, const CliIo& io, CliAction& action);
 void addRenderCommand(CLI::App& app, const CliIo& io, CliAction& action);
 void addLocalizeCommand(CLI::App& app, const CliIo& io, CliAction& action);
 void addEvalCommands(CLI::App& app, const CliIo& io, CliAction& action);
+void addSweepCommands(CLI::App& app, const CliIo& io, CliAction& action);
 
 }  // namespace omnipitch

@@ -29,10 +29,10 @@ int runEval(const EvalCliOptions& o, const CliIo& io) {
   EvalOptions eo;
   eo.frames = o.frames;
   if (o.seed >= 0) eo.seed = static_cast<std::uint64_t>(o.seed);
-  eo.canny = parseCannyBackend(o.canny);
+  eo.localizer.canny.backend = parseCannyBackend(o.canny);
+  eo.localizer.model_fit = !o.paper_only;
   eo.calib_path = o.calib;
   eo.threads = o.threads;
-  eo.model_fit = !o.paper_only;
   // Every scene is checked before the first is run: a typo in the last does not cost
   // the minutes of the others.
   std::vector<Scene> scenes;
@@ -50,7 +50,6 @@ int runEval(const EvalCliOptions& o, const CliIo& io) {
 
   std::vector<EvalResult> results;
   for (std::size_t i = 0; i < o.scenes.size(); ++i) {
-    const std::string& path = o.scenes[i];
     double last_report = -10.0;
     eo.progress = [&](int done, int total, double seconds) {
       if (seconds - last_report < 2.0 && done != total) return;
@@ -61,7 +60,7 @@ int runEval(const EvalCliOptions& o, const CliIo& io) {
                     stems[i].c_str(), done, total, fps, (total - done) / std::max(fps, 1e-9));
       io.err << line << std::flush;
     };
-    results.push_back(evaluateScene(path, eo));
+    results.push_back(evaluateScene(scenes[i], eo));
     const std::string dir =
         o.scenes.size() == 1 ? o.out_dir : (std::filesystem::path(o.out_dir) / stems[i]).string();
     writeEvalReport(results.back(), scenes[i].field, dir);

@@ -3,6 +3,7 @@
 #include <opencv2/core.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -100,26 +101,42 @@ void EvalOptions::check() const {
 }
 
 EvalResult evaluateScene(const std::string& scene_path, const EvalOptions& options) {
+  return evaluateScene(loadScene(scene_path), options);
+}
+
+EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
   options.check();
   const auto start = Clock::now();
-  Scene scene = loadScene(scene_path);
+  Scene scene = scene_in;
   if (options.seed) scene.seed = *options.seed;
   const OmniCamera camera(scene.mirror);
-  const RadialCalibration calibration = options.calib_path.empty()
-                                            ? calibrateCamera(camera).calibration
-                                            : RadialCalibration::load(options.calib_path);
-  LocalizerOptions lo;
-  lo.canny.backend = options.canny;
-  lo.model_fit = options.model_fit;
+  const RadialCalibration calibration =
+      !options.calib_path.empty()
+          ? RadialCalibration::load(options.calib_path)
+          : calibrateCamera(OmniCamera(options.assumed_mirror.value_or(scene.mirror)),
+                            options.calib_degree, options.calib_max_distance_m)
+                .calibration;
   const cv::Size size(scene.mirror.width, scene.mirror.height);
   const Localizer localizer(Rectifier::fromCalibration(calibration), scene.field,
-                            searchMask(calibration, size, camera.rimRadiusPx()), lo);
+                            searchMask(calibration, size, camera.rimRadiusPx()), options.localizer);
 
   EvalResult result;
-  result.scene_path = scene_path;
-  result.scene_name = std::filesystem::path(scene_path).stem().string();
-  result.canny_backend = cannyBackendName(options.canny);
-  result.opencl_device = options.canny == CannyBackend::kOpenCl ? openClDeviceName() : "";
+  result.scene_path = scene.source;
+  result.scene_name = std::filesystem::path(scene.source).stem().string();
+  result.canny_backend = cannyBackendName(options.localizer.canny.backend);
+  result.opencl_device =
+      options.localizer.canny.backend == CannyBackend::kOpenCl ? openClDeviceName() : "";
+  // The calibration against the true mirror: floor points imaged by the true camera and
+  // rectified by the calibration, out to the calibration's reach.
+  for (double d = 0.5; d <= options.calib_max_distance_m + 1e-9; d += 0.25) {
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector2d p = d * Eigen::Vector2d(std::cos(k * M_PI / 4), std::sin(k * M_PI / 4));
+      const std::optional<Eigen::Vector2d> pixel = camera.floorToPixel(p);
+      if (!pixel) continue;
+      const std::optional<Eigen::Vector2d> back = calibration.pixelToFloor(*pixel);
+      if (back) result.calib_max_error_m = std::max(result.calib_max_error_m, (*back - p).norm());
+    }
+  }
   result.seed = scene.seed;
   result.right = options.right;
 
@@ -258,6 +275,7 @@ nlohmann::json summaryJson(const EvalResult& r) {
       {"absolute_heading_error_deg", statsJson(r.summary.absolute_heading_deg)},
       {"circle_visible", summaryBody(r.visible)},
       {"timing_ms", {{"render", r.render_ms}, {"canny", r.canny_ms}, {"localize", r.localize_ms}}},
+      {"calibration_max_error_m", r.calib_max_error_m},
       {"wall_s", r.wall_s}};
   j["circle_visible"]["min_visibility"] = kVisibleCircle;
   j["by_visibility"] = nlohmann::json::array();

@@ -98,8 +98,9 @@ std::vector<Pose2> trajectoryFromWaypoints(const std::vector<Pose2>& waypoints, 
   return out;
 }
 
-Scene loadScene(const std::string& path) {
-  const nlohmann::json json = readJsonFile(path);
+Scene loadScene(const std::string& path) { return sceneFromJson(readJsonFile(path), path); }
+
+Scene sceneFromJson(const nlohmann::json& json, const std::string& path) {
   JsonObjectReader r(json, path);
   const fs::path base = fs::path(path).parent_path();
   Scene s;

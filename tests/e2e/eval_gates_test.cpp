@@ -45,7 +45,7 @@ TEST_CASE("standard scene: accuracy gates with CPU and OpenCL Canny") {
   print("standard, cpu, circle >= 70 % visible", cpu.visible);
   checkGates(cpu.visible);
 
-  o.canny = CannyBackend::kOpenCl;
+  o.localizer.canny.backend = CannyBackend::kOpenCl;
   const EvalResult ocl = evaluateScene(test::sourcePath("scenes/standard.json"), o);
   std::printf("OpenCL Canny ran on: %s\n", ocl.canny_device.c_str());
   if (openClRequired()) CHECK(ocl.canny_device.rfind("opencl", 0) == 0);
@@ -69,7 +69,7 @@ TEST_CASE("standard scene: accuracy gates with CPU and OpenCL Canny") {
 TEST_CASE("occlusion stress: the paper's pipeline fails as the circle disappears") {
   EvalOptions o;
   o.frames = 60;
-  o.model_fit = false;
+  o.localizer.model_fit = false;
   const EvalResult paper = evaluateScene(test::sourcePath("scenes/occlusion/stress_ring.json"), o);
   const auto where = [&](double lo, double hi) {
     std::vector<FrameScore> scores;
@@ -88,7 +88,7 @@ TEST_CASE("occlusion stress: the paper's pipeline fails as the circle disappears
   CHECK(hidden.success_rate < seen.success_rate);
 
   // The whole localizer on the same frames: the straight lines carry it through.
-  o.model_fit = true;
+  o.localizer.model_fit = true;
   const EvalResult full = evaluateScene(test::sourcePath("scenes/occlusion/stress_ring.json"), o);
   print("full localizer, all frames", full.summary);
   checkGates(full.summary);
@@ -96,7 +96,7 @@ TEST_CASE("occlusion stress: the paper's pipeline fails as the circle disappears
 
 TEST_CASE("a fully hidden circle is no crash: every frame is scored with a reason") {
   EvalOptions o;
-  o.model_fit = false;
+  o.localizer.model_fit = false;
   const EvalResult r = evaluateScene(test::sourcePath("scenes/occlusion/circle_100.json"), o);
   REQUIRE(r.records.size() == 1);
   CHECK(r.records[0].circle_visible < 0.01);

@@ -13,18 +13,23 @@
 
 #include "omnipitch/field/pose2.hpp"
 #include "omnipitch/harness/scoring.hpp"
-#include "omnipitch/localizer/edge_detector.hpp"
+#include "omnipitch/localizer/localizer.hpp"
+#include "omnipitch/mirror/mirror_spec.hpp"
+#include "omnipitch/sim/scene.hpp"
 
 namespace omnipitch {
 
 struct EvalOptions {
   int frames = 0;                     // 0: every frame; else this many, evenly spread
   std::optional<std::uint64_t> seed;  // replaces the scene's (sensor noise, carpet)
-  CannyBackend canny = CannyBackend::kCpu;
-  std::string calib_path;  // a calibration file; empty: fitted to the scene's mirror
-  int threads = 1;         // localizer threads beside the renderer; 0: all on one thread
+  LocalizerOptions localizer;  // the Canny backend, model_fit = false for the paper alone
+  std::string calib_path;      // a calibration file; empty: fitted to a mirror, that is
+  std::optional<MirrorSpec> assumed_mirror;  // this one (the localizer's belief), or the
+                                             // scene's when none
+  int calib_degree = 8;                      // the fitted calibration's degree
+  double calib_max_distance_m = 10.0;        // and the floor distance it covers
+  int threads = 1;  // localizer threads beside the renderer; 0: all on one thread
   SuccessThresholds right;
-  bool model_fit = true;  // false: the reference paper's pipeline alone
   // Called after each frame from the rendering thread: frames done, of total, seconds so far.
   std::function<void(int, int, double)> progress;
 
@@ -65,6 +70,9 @@ struct EvalResult {
   std::vector<VisibilityBin> by_visibility;
   double render_ms = 0, canny_ms = 0, localize_ms = 0;  // medians
   double wall_s = 0;                                    // the whole run
+  // The calibration against the scene's true mirror: the largest floor distance error
+  // over the pixels that see the floor up to the calibration's reach.
+  double calib_max_error_m = 0;
 };
 
 /// The visibility above which the paper's method is expected to work (the end-to-end
@@ -75,6 +83,7 @@ inline const std::vector<double> kVisibilityEdges = {0.0, 0.1, 0.3, 0.5, 0.7, 0.
 
 /// Throws SpecError (scene, calibration) or std::runtime_error (rendering).
 EvalResult evaluateScene(const std::string& scene_path, const EvalOptions& options);
+EvalResult evaluateScene(const Scene& scene, const EvalOptions& options);
 
 /// The summary.json contract (see README).
 nlohmann::json summaryJson(const EvalResult& result);

@@ -4,6 +4,7 @@
 // and the sensor's imperfections. Paths inside are relative to the scene file.
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include <cstdint>
 #include <optional>
@@ -79,6 +80,9 @@ struct Scene {
 
 /// Loads and checks a scene; throws SpecError naming the file and the field.
 Scene loadScene(const std::string& path);
+/// The same for a scene already read; `path` is where it would be (paths inside are
+/// relative to its folder) and what messages name.
+Scene sceneFromJson(const nlohmann::json& json, const std::string& path);
 
 /// Poses at `fps` along straight legs between waypoints, each leg taking as long as the
 /// slower of its translation (`speed_m_s`) and its rotation (`turn_rad_s`).

@@ -1,0 +1,89 @@
+#pragma once
+// Mirror what-if studies: one scene evaluated over a grid of parameter values.
+//
+// A parameter is a dotted path and a range, PATH=FROM:TO:STEPS (STEPS values, evenly
+// spaced, FROM and TO included). The world and the model are kept apart: the renderer
+// sees the scene's mirror with the swept values, the localizer a calibration fitted to
+// what it assumes the mirror is — the same mirror, unless an `assumed.` path makes the
+// two differ. Paths:
+//   mirror.KEY            a numeric key of the mirror spec (world and assumed)
+//   assumed.mirror.KEY    the mirror the calibration is fitted to only
+//   image.width           the image scaled to this width: width, height, focal length and
+//                         principal point together (the same optics, another sensor)
+//   calib.degree          the calibration polynomial's degree
+//   calib.max_distance_m  the floor distance the calibration covers
+//   scene.A.B             a numeric field of the scene file (e.g. scene.sensor.noise_sigma)
+//   localizer.A.B         a localizer option (see sweepPaths())
+// An unknown path, or a value that makes an invalid mirror or scene, is an error before
+// any point runs.
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "omnipitch/harness/evaluation.hpp"
+
+namespace omnipitch {
+
+struct SweepParam {
+  std::string path;
+  double from = 0, to = 0;
+  int steps = 1;
+  std::vector<double> values() const;
+};
+
+/// "PATH=FROM:TO:STEPS"; throws std::invalid_argument saying what is wrong.
+SweepParam parseSweepParam(const std::string& text);
+
+/// Every path a sweep knows, for --help and error messages (KEY and A.B as patterns).
+std::vector<std::string> sweepPaths();
+
+struct SweepDefinition {
+  std::string scene_path;
+  std::vector<SweepParam> params;  // one or two
+  int frames = 60;                 // per point, evenly spread over the trajectory
+  EvalOptions eval;                // the base for every point
+
+  void check() const;
+};
+
+/// A grid point: its index in the grid (the first parameter varies slowest) and values.
+struct SweepPoint {
+  int index = 0;
+  std::vector<double> values;
+};
+
+std::vector<SweepPoint> sweepPoints(const SweepDefinition& sweep);
+
+/// The scene and options one point runs with; throws SpecError or std::invalid_argument
+/// for an unknown path or an invalid value.
+struct PointSetup {
+  Scene scene;
+  EvalOptions eval;
+  MirrorSpec assumed;
+};
+PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point);
+
+/// Runs the points with index % shards == shard (all: 0 of 1); `log` gets a line per point.
+/// Every point is set up (and so checked) before the first runs. Returns one JSON object
+/// per point run: index, values, the harness summary and the mirror's resolution figures.
+std::vector<nlohmann::json> runSweep(const SweepDefinition& sweep, int shard, int shards,
+                                     const std::function<void(const std::string&)>& log);
+
+/// The sweep's description, written beside its points so that shards can be merged.
+nlohmann::json sweepJson(const SweepDefinition& sweep);
+
+/// Writes DIR/sweep.json (definition), DIR/points.json (what ran), sweep.csv, sweep.md and
+/// sweep.png. `complete`: every point is there (a shard's own folder is not).
+void writeSweep(const nlohmann::json& definition, std::vector<nlohmann::json> points,
+                const std::string& dir);
+
+/// Reads shard folders written by writeSweep, checks they belong to one sweep and cover
+/// each point once, and writes the merged outputs into `out_dir`.
+void mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir);
+
+/// sweep.csv's columns that are timing (they differ from run to run).
+const std::vector<std::string>& sweepTimingColumns();
+
+}  // namespace omnipitch

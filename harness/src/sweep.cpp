@@ -1,0 +1,557 @@
+#include "omnipitch/harness/sweep.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "omnipitch/common/file_io.hpp"
+#include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/harness/mirror_info.hpp"
+#include "omnipitch/harness/plot.hpp"
+
+namespace omnipitch {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Localizer options a sweep may set, by name.
+using Setter = std::function<void(LocalizerOptions&, double)>;
+const std::map<std::string, Setter>& localizerSetters() {
+  static const std::map<std::string, Setter> setters = {
+      {"canny.blur_sigma_px", [](LocalizerOptions& o, double v) { o.canny.blur_sigma_px = v; }},
+      {"canny.low_threshold", [](LocalizerOptions& o, double v) { o.canny.low_threshold = v; }},
+      {"canny.high_threshold", [](LocalizerOptions& o, double v) { o.canny.high_threshold = v; }},
+      {"segments.max_deviation_px",
+       [](LocalizerOptions& o, double v) { o.segments.max_deviation_px = v; }},
+      {"segments.min_length_px",
+       [](LocalizerOptions& o, double v) { o.segments.min_length_px = v; }},
+      {"hough.max_range_m", [](LocalizerOptions& o, double v) { o.hough.max_range_m = v; }},
+      {"hough.min_length_m", [](LocalizerOptions& o, double v) { o.hough.min_length_m = v; }},
+      {"hough.max_length_m", [](LocalizerOptions& o, double v) { o.hough.max_length_m = v; }},
+      {"hough.min_line_distance_m",
+       [](LocalizerOptions& o, double v) { o.hough.min_line_distance_m = v; }},
+      {"circle.radius_tolerance_m",
+       [](LocalizerOptions& o, double v) { o.circle.radius_tolerance_m = v; }},
+      {"circle.vote_radius_m", [](LocalizerOptions& o, double v) { o.circle.vote_radius_m = v; }},
+      {"circle.min_votes",
+       [](LocalizerOptions& o, double v) { o.circle.min_votes = static_cast<int>(std::lround(v)); }},
+      {"fit.inlier_base_m", [](LocalizerOptions& o, double v) { o.fit.inlier_base_m = v; }},
+      {"fit.inlier_per_m", [](LocalizerOptions& o, double v) { o.fit.inlier_per_m = v; }},
+      {"fit.iterations",
+       [](LocalizerOptions& o, double v) { o.fit.iterations = static_cast<int>(std::lround(v)); }},
+      {"min_inlier_fraction", [](LocalizerOptions& o, double v) { o.min_inlier_fraction = v; }},
+      {"model_fit", [](LocalizerOptions& o, double v) { o.model_fit = v != 0.0; }},
+  };
+  return setters;
+}
+
+bool startsWith(const std::string& s, const std::string& prefix) {
+  return s.compare(0, prefix.size(), prefix) == 0;
+}
+
+// Sets the numeric field at dotted `path` (object keys, array indices) of `j`.
+void setNumeric(nlohmann::json& j, const std::string& path, double value, const std::string& what) {
+  nlohmann::json* node = &j;
+  std::stringstream parts(path);
+  std::string part;
+  while (std::getline(parts, part, '.')) {
+    if (node->is_object() && node->contains(part)) {
+      node = &(*node)[part];
+    } else if (node->is_array() && !part.empty() &&
+               part.find_first_not_of("0123456789") == std::string::npos &&
+               std::stoul(part) < node->size()) {
+      node = &(*node)[std::stoul(part)];
+    } else {
+      throw std::invalid_argument(what + ": no field '" + part + "' there");
+    }
+  }
+  if (!node->is_number()) throw std::invalid_argument(what + ": not a number in the file");
+  if (node->is_number_integer()) {
+    *node = static_cast<std::int64_t>(std::lround(value));
+  } else {
+    *node = value;
+  }
+}
+
+// The image scaled to `width`: the same optics on a sensor of another resolution.
+void scaleImage(nlohmann::json& mirror, double width) {
+  const double s = width / mirror["width"].get<double>();
+  mirror["width"] = static_cast<int>(std::lround(width));
+  mirror["height"] = static_cast<int>(std::lround(mirror["height"].get<double>() * s));
+  mirror["focal_px"] = mirror["focal_px"].get<double>() * s;
+  // Pixel centers at integers: the image's middle (w - 1) / 2 scales as (c + 0.5) s - 0.5.
+  mirror["cx"] = (mirror["cx"].get<double>() + 0.5) * s - 0.5;
+  mirror["cy"] = (mirror["cy"].get<double>() + 0.5) * s - 0.5;
+  for (const char* k : {"principal_offset_u_px", "principal_offset_v_px"}) {
+    if (mirror.contains(k)) mirror[k] = mirror[k].get<double>() * s;
+  }
+}
+
+std::string fmt(double v, int decimals) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+std::string num(double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+double at(const nlohmann::json& j, std::initializer_list<const char*> keys) {
+  const nlohmann::json* n = &j;
+  for (const char* k : keys) {
+    if (!n->is_object() || !n->contains(k) || (*n)[k].is_null())
+      return std::numeric_limits<double>::quiet_NaN();
+    n = &(*n)[k];
+  }
+  return n->get<double>();
+}
+
+// The columns of sweep.csv: name, how to get it from a point, decimals.
+struct Column {
+  std::string name;
+  std::function<double(const nlohmann::json&)> get;
+  int decimals;
+};
+
+std::vector<Column> resultColumns() {
+  const auto s = [](std::initializer_list<const char*> keys) {
+    return [keys = std::vector<const char*>(keys)](const nlohmann::json& p) {
+      const nlohmann::json* n = &p["summary"];
+      for (const char* k : keys) {
+        if (!n->contains(k) || (*n)[k].is_null()) return std::numeric_limits<double>::quiet_NaN();
+        n = &(*n)[k];
+      }
+      return n->get<double>();
+    };
+  };
+  const auto res = [](double distance) {
+    return [distance](const nlohmann::json& p) {
+      for (const auto& r : p["resolution"]["ground_resolution"]) {
+        if (std::abs(r["distance_m"].get<double>() - distance) < 1e-9)
+          return r["radial_cm_per_px"].get<double>();
+      }
+      return std::numeric_limits<double>::quiet_NaN();
+    };
+  };
+  return {
+      {"frames", s({"frames"}), 0},
+      {"success_rate", s({"success_rate"}), 4},
+      {"position_median_m", s({"position_error_m", "median"}), 4},
+      {"position_p95_m", s({"position_error_m", "p95"}), 4},
+      {"heading_median_deg", s({"heading_error_deg", "median"}), 3},
+      {"heading_p95_deg", s({"heading_error_deg", "p95"}), 3},
+      {"visible_success_rate", s({"circle_visible", "success_rate"}), 4},
+      {"calibration_max_error_m", s({"calibration_max_error_m"}), 4},
+      {"xi", [](const nlohmann::json& p) { return at(p, {"resolution", "xi"}); }, 4},
+      {"horizon_radius_px",
+       [](const nlohmann::json& p) { return at(p, {"resolution", "horizon_radius_px"}); }, 1},
+      {"radial_cm_per_px_at_2m", res(2.0), 2},
+      {"radial_cm_per_px_at_4m", res(4.0), 2},
+      {"radial_cm_per_px_at_8m", res(8.0), 2},
+      {"wall_s", [](const nlohmann::json& p) { return p["wall_s"].get<double>(); }, 1},
+      {"render_ms", s({"timing_ms", "render"}), 1},
+      {"localize_ms", s({"timing_ms", "localize"}), 2},
+  };
+}
+
+std::string cell(double v, int decimals) { return std::isfinite(v) ? fmt(v, decimals) : ""; }
+
+std::vector<std::string> paramNames(const nlohmann::json& definition) {
+  std::vector<std::string> names;
+  for (const auto& p : definition["params"]) names.push_back(p["path"].get<std::string>());
+  return names;
+}
+
+std::string csvText(const nlohmann::json& definition, const std::vector<nlohmann::json>& points) {
+  std::ostringstream s;
+  s << "index";
+  for (const std::string& n : paramNames(definition)) s << "," << n;
+  for (const Column& c : resultColumns()) s << "," << c.name;
+  s << "\n";
+  for (const nlohmann::json& p : points) {
+    s << p["index"].get<int>();
+    for (const auto& v : p["values"]) s << "," << num(v.get<double>());
+    for (const Column& c : resultColumns()) s << "," << cell(c.get(p), c.decimals);
+    s << "\n";
+  }
+  return s.str();
+}
+
+std::string markdownText(const nlohmann::json& definition, const std::vector<nlohmann::json>& points) {
+  std::ostringstream m;
+  m << "# Sweep of `" << definition["scene"].get<std::string>() << "`\n\n"
+    << definition["frames"].get<int>()
+    << " frames per point, evenly spread over the trajectory. The renderer sees the swept "
+       "mirror; the localizer a calibration fitted to the mirror it assumes. Success: a pose "
+       "within the harness's thresholds; errors folded over the center symmetry, over the "
+       "frames with a pose.\n\n|";
+  for (const std::string& n : paramNames(definition)) m << " " << n << " |";
+  m << " success | position median / p95 (cm) | heading median / p95 (°) | calibration max "
+       "error (cm) | xi | radial cm/px at 2 / 4 / 8 m |\n|";
+  for (std::size_t i = 0; i < definition["params"].size() + 6; ++i) m << "---|";
+  m << "\n";
+  for (const nlohmann::json& p : points) {
+    m << "|";
+    for (const auto& v : p["values"]) m << " " << num(v.get<double>()) << " |";
+    const nlohmann::json& s = p["summary"];
+    const auto pair = [](double a, double b, double scale, int d) {
+      return std::isfinite(a) ? fmt(a * scale, d) + " / " + fmt(b * scale, d) : std::string("–");
+    };
+    m << " " << (s["success_rate"].is_null() ? "–" : fmt(100 * s["success_rate"].get<double>(), 1) + " %")
+      << " | "
+      << pair(at(s, {"position_error_m", "median"}), at(s, {"position_error_m", "p95"}), 100, 1)
+      << " | "
+      << pair(at(s, {"heading_error_deg", "median"}), at(s, {"heading_error_deg", "p95"}), 1, 2)
+      << " | " << cell(100 * at(s, {"calibration_max_error_m"}), 2) << " | "
+      << cell(at(p, {"resolution", "xi"}), 3) << " | ";
+    std::vector<std::string> r;
+    for (const double d : {2.0, 4.0, 8.0}) {
+      for (const auto& g : p["resolution"]["ground_resolution"]) {
+        if (std::abs(g["distance_m"].get<double>() - d) < 1e-9)
+          r.push_back(fmt(g["radial_cm_per_px"].get<double>(), 1));
+      }
+    }
+    for (std::size_t i = 0; i < r.size(); ++i) m << (i ? " / " : "") << r[i];
+    m << " |\n";
+  }
+  m << "\n![sweep](sweep.png)\n";
+  return m.str();
+}
+
+// One parameter: errors and success against it.
+void lineChart(const nlohmann::json& definition, const std::vector<nlohmann::json>& points,
+               const std::string& path) {
+  const std::string x = paramNames(definition).front();
+  PlotSeries pm{"position median", {}, plot_colors::kBlue, PlotSeries::Style::kLine, 2};
+  PlotSeries pp{"position p95", {}, plot_colors::kOrange, PlotSeries::Style::kLine, 2};
+  PlotSeries hm{"heading median", {}, plot_colors::kBlue, PlotSeries::Style::kLine, 2};
+  PlotSeries hp{"heading p95", {}, plot_colors::kOrange, PlotSeries::Style::kLine, 2};
+  PlotSeries sr{"success, all frames", {}, plot_colors::kGreen, PlotSeries::Style::kLine, 2};
+  PlotSeries sv{"success, circle >= 70 % visible", {}, plot_colors::kPurple,
+                PlotSeries::Style::kLine, 2};
+  for (const nlohmann::json& p : points) {
+    const double v = p["values"][0].get<double>();
+    const nlohmann::json& s = p["summary"];
+    pm.points.emplace_back(v, 100 * at(s, {"position_error_m", "median"}));
+    pp.points.emplace_back(v, 100 * at(s, {"position_error_m", "p95"}));
+    hm.points.emplace_back(v, at(s, {"heading_error_deg", "median"}));
+    hp.points.emplace_back(v, at(s, {"heading_error_deg", "p95"}));
+    sr.points.emplace_back(v, 100 * at(s, {"success_rate"}));
+    sv.points.emplace_back(v, 100 * at(s, {"circle_visible", "success_rate"}));
+  }
+  std::vector<Plot> plots;
+  plots.emplace_back("position error against " + x, x, "cm");
+  plots.back().add(pm).add(pp);
+  plots.emplace_back("heading error against " + x, x, "deg");
+  plots.back().add(hm).add(hp);
+  plots.emplace_back("success rate against " + x, x, "%");
+  plots.back().add(sr).add(sv).yRange(0, 105).legendBottom();
+  writeStackedPlots(path, plots, 960, 360);
+}
+
+// Two parameters: heat maps of success and median position error.
+void heatMaps(const nlohmann::json& definition, const std::vector<nlohmann::json>& points,
+              const std::string& path) {
+  const std::vector<std::string> names = paramNames(definition);
+  const int nx = definition["params"][1]["steps"].get<int>();
+  const int ny = definition["params"][0]["steps"].get<int>();
+  const int cw = std::max(60, 720 / nx), ch = std::max(40, 360 / ny);
+  const int left = 120, top = 50, bottom = 60;
+  const auto map = [&](const std::string& title, const std::function<double(const nlohmann::json&)>& get,
+                       double lo, double hi, const std::string& unit, int decimals) {
+    cv::Mat img(top + ny * ch + bottom, left + nx * cw + 20, CV_8UC3, cv::Scalar(255, 255, 255));
+    cv::putText(img, title, {10, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {40, 40, 40}, 1, cv::LINE_AA);
+    for (const nlohmann::json& p : points) {
+      const int i = p["index"].get<int>();
+      const int row = i / nx, col = i % nx;
+      const double v = get(p);
+      cv::Scalar color(220, 220, 220);
+      if (std::isfinite(v)) {
+        const double t = std::clamp((v - lo) / std::max(hi - lo, 1e-12), 0.0, 1.0);
+        cv::Mat c(1, 1, CV_8U, cv::Scalar(static_cast<int>(255 * t)));
+        cv::applyColorMap(c, c, cv::COLORMAP_VIRIDIS);
+        const cv::Vec3b b = c.at<cv::Vec3b>(0, 0);
+        color = cv::Scalar(b[0], b[1], b[2]);
+      }
+      const cv::Rect r(left + col * cw, top + row * ch, cw - 2, ch - 2);
+      cv::rectangle(img, r, color, cv::FILLED);
+      cv::putText(img, std::isfinite(v) ? fmt(v, decimals) : "-", {r.x + 6, r.y + ch / 2 + 5},
+                  cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1, cv::LINE_AA);
+      if (row == ny - 1)
+        cv::putText(img, num(p["values"][1].get<double>()), {r.x + 4, top + ny * ch + 20},
+                    cv::FONT_HERSHEY_SIMPLEX, 0.42, {40, 40, 40}, 1, cv::LINE_AA);
+      if (col == 0)
+        cv::putText(img, num(p["values"][0].get<double>()), {10, r.y + ch / 2 + 5},
+                    cv::FONT_HERSHEY_SIMPLEX, 0.42, {40, 40, 40}, 1, cv::LINE_AA);
+    }
+    cv::putText(img, names[1] + " (columns), " + names[0] + " (rows); " + unit,
+                {10, top + ny * ch + 48}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {40, 40, 40}, 1,
+                cv::LINE_AA);
+    return img;
+  };
+  double worst = 0.0;
+  for (const nlohmann::json& p : points) {
+    const double v = 100 * at(p["summary"], {"position_error_m", "median"});
+    if (std::isfinite(v)) worst = std::max(worst, v);
+  }
+  cv::Mat a = map("success rate (%)",
+                  [](const nlohmann::json& p) { return 100 * at(p["summary"], {"success_rate"}); },
+                  100, 0, "%", 1);
+  cv::Mat b = map("median position error (cm)",
+                  [](const nlohmann::json& p) {
+                    return 100 * at(p["summary"], {"position_error_m", "median"});
+                  },
+                  0, worst, "cm", 1);
+  cv::Mat both;
+  cv::vconcat(a, b, both);
+  writePng(path, both);
+}
+
+}  // namespace
+
+std::vector<double> SweepParam::values() const {
+  std::vector<double> v;
+  for (int i = 0; i < steps; ++i)
+    v.push_back(steps == 1 ? from : from + (to - from) * i / (steps - 1));
+  return v;
+}
+
+SweepParam parseSweepParam(const std::string& text) {
+  const std::string usage = "parameter '" + text + "': expected PATH=FROM:TO:STEPS";
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) throw std::invalid_argument(usage);
+  SweepParam p;
+  p.path = text.substr(0, eq);
+  std::vector<std::string> parts;
+  std::stringstream rest(text.substr(eq + 1));
+  for (std::string part; std::getline(rest, part, ':');) parts.push_back(part);
+  if (parts.size() != 3) throw std::invalid_argument(usage);
+  const auto number = [&](const std::string& s) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(s, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != s.size() || s.empty() || !std::isfinite(v))
+      throw std::invalid_argument(usage + " ('" + s + "' is not a number)");
+    return v;
+  };
+  p.from = number(parts[0]);
+  p.to = number(parts[1]);
+  const double steps = number(parts[2]);
+  if (steps < 1 || steps > 1000 || steps != std::floor(steps))
+    throw std::invalid_argument(usage + " (STEPS must be a whole number 1 .. 1000)");
+  p.steps = static_cast<int>(steps);
+  return p;
+}
+
+std::vector<std::string> sweepPaths() {
+  std::vector<std::string> paths = {"mirror.KEY", "assumed.mirror.KEY", "image.width",
+                                    "calib.degree", "calib.max_distance_m", "scene.A.B"};
+  for (const auto& [name, setter] : localizerSetters()) paths.push_back("localizer." + name);
+  return paths;
+}
+
+void SweepDefinition::check() const {
+  if (params.empty() || params.size() > 2)
+    throw std::invalid_argument("a sweep takes one or two --param, got " +
+                                std::to_string(params.size()));
+  if (params.size() == 2 && params[0].path == params[1].path)
+    throw std::invalid_argument("both parameters are " + params[0].path);
+  if (frames < 1) throw std::invalid_argument("frames per point must be >= 1");
+}
+
+std::vector<SweepPoint> sweepPoints(const SweepDefinition& sweep) {
+  sweep.check();
+  std::vector<SweepPoint> out;
+  const std::vector<double> a = sweep.params[0].values();
+  const std::vector<double> b =
+      sweep.params.size() > 1 ? sweep.params[1].values() : std::vector<double>{};
+  for (const double va : a) {
+    if (b.empty()) {
+      out.push_back({static_cast<int>(out.size()), {va}});
+      continue;
+    }
+    for (const double vb : b) out.push_back({static_cast<int>(out.size()), {va, vb}});
+  }
+  return out;
+}
+
+PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
+  nlohmann::json scene_json = readJsonFile(sweep.scene_path);
+  const Scene base = sceneFromJson(scene_json, sweep.scene_path);
+  // Every key of the mirror spec, the optional ones (mounting) with their defaults.
+  nlohmann::json world = toJson(base.mirror), assumed = world;
+  EvalOptions eval = sweep.eval;
+  eval.frames = sweep.frames;
+  for (std::size_t i = 0; i < sweep.params.size(); ++i) {
+    const std::string& path = sweep.params[i].path;
+    const double v = point.values[i];
+    const std::string what = "--param " + path;
+    if (startsWith(path, "mirror.")) {
+      setNumeric(world, path.substr(7), v, what);
+      setNumeric(assumed, path.substr(7), v, what);
+    } else if (startsWith(path, "assumed.mirror.")) {
+      setNumeric(assumed, path.substr(15), v, what);
+    } else if (path == "image.width") {
+      scaleImage(world, v);
+      scaleImage(assumed, v);
+    } else if (path == "calib.degree") {
+      if (v < 1 || v > 20 || v != std::floor(v))
+        throw std::invalid_argument(what + " = " + num(v) + ": expected a whole degree 1 .. 20");
+      eval.calib_degree = static_cast<int>(v);
+    } else if (path == "calib.max_distance_m") {
+      if (!(v > 0)) throw std::invalid_argument(what + " = " + num(v) + ": expected > 0");
+      eval.calib_max_distance_m = v;
+    } else if (startsWith(path, "scene.")) {
+      setNumeric(scene_json, path.substr(6), v, what);
+    } else if (startsWith(path, "localizer.") &&
+               localizerSetters().count(path.substr(10)) > 0) {
+      localizerSetters().at(path.substr(10))(eval.localizer, v);
+    } else {
+      std::string known;
+      for (const std::string& p : sweepPaths()) known += (known.empty() ? "" : ", ") + p;
+      throw std::invalid_argument(what + ": unknown path; known: " + known);
+    }
+  }
+  const std::string label = " at point " + std::to_string(point.index);
+  PointSetup setup{sceneFromJson(scene_json, sweep.scene_path), eval,
+                   mirrorSpecFromJson(assumed, base.mirror_path + " (assumed" + label + ")")};
+  setup.scene.mirror = mirrorSpecFromJson(world, base.mirror_path + " (swept" + label + ")");
+  setup.eval.assumed_mirror = setup.assumed;
+  // The options the localizer checks, checked now rather than mid-sweep.
+  setup.eval.localizer.canny.check();
+  setup.eval.localizer.hough.check();
+  setup.eval.localizer.circle.check();
+  setup.eval.localizer.fit.check();
+  setup.eval.localizer.segments.check();
+  return setup;
+}
+
+std::vector<nlohmann::json> runSweep(const SweepDefinition& sweep, int shard, int shards,
+                                     const std::function<void(const std::string&)>& log) {
+  if (shards < 1 || shard < 0 || shard >= shards)
+    throw std::invalid_argument("shard " + std::to_string(shard) + " of " +
+                                std::to_string(shards) + ": expected 0 <= I < N");
+  const std::vector<SweepPoint> points = sweepPoints(sweep);
+  std::vector<std::pair<SweepPoint, PointSetup>> mine;
+  for (const SweepPoint& p : points) {
+    PointSetup setup = setupPoint(sweep, p);  // every point: a bad value fails now
+    if (p.index % shards == shard) mine.emplace_back(p, std::move(setup));
+  }
+  std::vector<nlohmann::json> out;
+  for (const auto& [point, setup] : mine) {
+    const EvalResult r = evaluateScene(setup.scene, setup.eval);
+    MirrorInfoOptions mi;
+    mi.calib_degree = setup.eval.calib_degree;
+    mi.calib_max_distance_m = setup.eval.calib_max_distance_m;
+    nlohmann::json info = mirrorInfo(OmniCamera(setup.scene.mirror), mi);
+    info.erase("calibration");
+    nlohmann::json j = {{"index", point.index},
+                        {"values", point.values},
+                        {"summary", summaryJson(r)},
+                        {"resolution", info},
+                        {"wall_s", r.wall_s}};
+    out.push_back(j);
+    if (log) {
+      std::ostringstream line;
+      line << "sweep point " << point.index + 1 << "/" << points.size() << " (";
+      for (std::size_t i = 0; i < point.values.size(); ++i)
+        line << (i ? ", " : "") << sweep.params[i].path << " = " << num(point.values[i]);
+      line << "): success " << fmt(100 * r.summary.success_rate, 1) << " %, position median "
+           << (r.summary.position_m.count ? fmt(100 * r.summary.position_m.median, 1) + " cm" : "–")
+           << ", " << fmt(r.wall_s, 1) << " s";
+      log(line.str());
+    }
+  }
+  return out;
+}
+
+nlohmann::json sweepJson(const SweepDefinition& sweep) {
+  nlohmann::json params = nlohmann::json::array();
+  for (const SweepParam& p : sweep.params)
+    params.push_back({{"path", p.path}, {"from", p.from}, {"to", p.to}, {"steps", p.steps}});
+  int points = 1;
+  for (const SweepParam& p : sweep.params) points *= p.steps;
+  return {{"scene", sweep.scene_path},
+          {"params", params},
+          {"points", points},
+          {"frames", sweep.frames},
+          {"seed", sweep.eval.seed ? nlohmann::json(*sweep.eval.seed) : nlohmann::json(nullptr)},
+          {"canny_backend", cannyBackendName(sweep.eval.localizer.canny.backend)},
+          {"model_fit", sweep.eval.localizer.model_fit}};
+}
+
+void writeSweep(const nlohmann::json& definition, std::vector<nlohmann::json> points,
+                const std::string& dir_name) {
+  const fs::path dir(dir_name);
+  fs::create_directories(dir);
+  std::sort(points.begin(), points.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
+    return a["index"].get<int>() < b["index"].get<int>();
+  });
+  writeFileAtomically((dir / "sweep.json").string(), definition.dump(2) + "\n");
+  writeFileAtomically((dir / "points.json").string(), nlohmann::json(points).dump(1) + "\n");
+  writeFileAtomically((dir / "sweep.csv").string(), csvText(definition, points));
+  writeFileAtomically((dir / "sweep.md").string(), markdownText(definition, points));
+  const bool complete = static_cast<int>(points.size()) == definition["points"].get<int>();
+  if (definition["params"].size() == 2 && complete) {
+    heatMaps(definition, points, (dir / "sweep.png").string());
+  } else {
+    lineChart(definition, points, (dir / "sweep.png").string());
+  }
+}
+
+void mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir) {
+  if (dirs.empty()) throw std::invalid_argument("sweep-merge: no shard folders given");
+  nlohmann::json definition;
+  std::vector<nlohmann::json> points;
+  std::map<int, std::string> seen;
+  for (const std::string& d : dirs) {
+    const std::string def_path = (fs::path(d) / "sweep.json").string();
+    const nlohmann::json def = readJsonFile(def_path);
+    if (definition.is_null()) {
+      definition = def;
+    } else if (def != definition) {
+      throw SpecError(def_path + ": a different sweep than " + dirs.front() + "/sweep.json");
+    }
+    const std::string points_path = (fs::path(d) / "points.json").string();
+    const nlohmann::json ps = readJsonFile(points_path);
+    if (!ps.is_array()) throw SpecError(points_path + ": expected a list of points");
+    for (const nlohmann::json& p : ps) {
+      if (!p.contains("index") || !p["index"].is_number_integer())
+        throw SpecError(points_path + ": a point without an index");
+      const int i = p["index"].get<int>();
+      if (!seen.emplace(i, d).second)
+        throw SpecError(points_path + ": point " + std::to_string(i) + " is also in " + seen[i]);
+      points.push_back(p);
+    }
+  }
+  const int expected = definition["points"].get<int>();
+  for (int i = 0; i < expected; ++i) {
+    if (seen.count(i) == 0)
+      throw SpecError("sweep-merge: point " + std::to_string(i) + " of " +
+                      std::to_string(expected) + " is in none of the folders (a shard missing?)");
+  }
+  writeSweep(definition, std::move(points), out_dir);
+}
+
+const std::vector<std::string>& sweepTimingColumns() {
+  static const std::vector<std::string> columns = {"wall_s", "render_ms", "localize_ms"};
+  return columns;
+}
+
+}  // namespace omnipitch

@@ -1,0 +1,187 @@
+#include "omnipitch/harness/sweep.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "omnipitch/harness/cli.hpp"
+#include "test_paths.hpp"
+
+using namespace omnipitch;
+using Catch::Matchers::Contains;
+
+namespace {
+
+constexpr int kFrames = 16;  // per point: enough for a median, short enough for CI
+
+SweepDefinition sweepOf(const std::string& param) {
+  SweepDefinition s;
+  s.scene_path = test::sourcePath("scenes/standard.json");
+  s.params = {parseSweepParam(param)};
+  s.frames = kFrames;
+  return s;
+}
+
+// Median folded position error per point, in point order; infinite where no frame got a
+// pose (the worst error there is).
+std::vector<double> medians(const std::vector<nlohmann::json>& points) {
+  std::vector<double> m;
+  for (const nlohmann::json& p : points) {
+    const nlohmann::json& e = p["summary"]["position_error_m"];
+    m.push_back(e.is_null() ? std::numeric_limits<double>::infinity() : e["median"].get<double>());
+    std::printf("  %s: median %.4f m, success %.2f, calibration max error %.4f m\n",
+                p["values"].dump().c_str(), m.back(),
+                p["summary"]["success_rate"].get<double>(),
+                p["summary"]["calibration_max_error_m"].get<double>());
+  }
+  return m;
+}
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// sweep.csv without its timing columns.
+std::string withoutTiming(const std::string& csv) {
+  std::stringstream in(csv), out;
+  std::vector<bool> keep;
+  for (std::string line; std::getline(in, line);) {
+    std::stringstream cells(line);
+    std::vector<std::string> row;
+    for (std::string c; std::getline(cells, c, ',');) row.push_back(c);
+    if (keep.empty()) {
+      for (const std::string& c : row) {
+        bool timing = false;
+        for (const std::string& t : sweepTimingColumns()) timing = timing || c == t;
+        keep.push_back(!timing);
+      }
+    }
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      if (i < keep.size() && keep[i]) out << row[i] << ",";
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace
+
+TEST_CASE("sweep parameters parse and span their range") {
+  const SweepParam p = parseSweepParam("mirror.tilt_deg=0:2:5");
+  CHECK(p.path == "mirror.tilt_deg");
+  const std::vector<double> v = p.values();
+  REQUIRE(v.size() == 5);
+  CHECK(v.front() == 0.0);
+  CHECK(v[2] == Approx(1.0));
+  CHECK(v.back() == 2.0);
+  CHECK(parseSweepParam("calib.degree=4:4:1").values() == std::vector<double>{4.0});
+  CHECK_THROWS_WITH(parseSweepParam("mirror.tilt_deg=0:2"), Contains("PATH=FROM:TO:STEPS"));
+  CHECK_THROWS_WITH(parseSweepParam("mirror.tilt_deg=0:x:3"), Contains("'x' is not a number"));
+  CHECK_THROWS_WITH(parseSweepParam("mirror.tilt_deg=0:1:2.5"), Contains("whole number"));
+
+  SweepDefinition grid = sweepOf("calib.degree=2:4:3");
+  grid.params.push_back(parseSweepParam("mirror.tilt_deg=0:1:2"));
+  const std::vector<SweepPoint> points = sweepPoints(grid);
+  REQUIRE(points.size() == 6);
+  CHECK(points[1].values == std::vector<double>{2.0, 1.0});  // the first varies slowest
+  CHECK(points[5].values == std::vector<double>{4.0, 1.0});
+}
+
+TEST_CASE("an unknown path or an invalid mirror is an error before any point runs") {
+  CHECK_THROWS_WITH(runSweep(sweepOf("mirror.tilt=0:1:2"), 0, 1, nullptr),
+                    Contains("mirror.tilt") && Contains("no field 'tilt'"));
+  CHECK_THROWS_WITH(runSweep(sweepOf("telescope.zoom=0:1:2"), 0, 1, nullptr),
+                    Contains("unknown path") && Contains("assumed.mirror.KEY"));
+  // A negative focal length at the range's far end: refused before the first point runs.
+  CHECK_THROWS_WITH(runSweep(sweepOf("mirror.focal_px=165:-10:2"), 0, 1, nullptr),
+                    Contains("focal_px"));
+  CHECK_THROWS_WITH(runSweep(sweepOf("calib.degree=1.5:3:2"), 0, 1, nullptr),
+                    Contains("whole degree"));
+  CHECK_THROWS_WITH(runSweep(sweepOf("localizer.fit.inlier_base_m=0:0.1:2"), 0, 1, nullptr),
+                    Contains("inlier_base_m"));
+}
+
+TEST_CASE("image.width scales the whole image with the same optics") {
+  const SweepDefinition s = sweepOf("image.width=640:2048:2");
+  const PointSetup small = setupPoint(s, sweepPoints(s)[0]);
+  CHECK(small.scene.mirror.width == 640);
+  CHECK(small.scene.mirror.height == 480);
+  CHECK(small.scene.mirror.focal_px == Approx(165.0 * 640 / 1024));
+  CHECK(small.scene.mirror.cx == Approx(319.5));
+  CHECK(small.assumed.width == 640);
+  const PointSetup big = setupPoint(s, sweepPoints(s)[1]);
+  CHECK(big.scene.mirror.height == 1536);
+  CHECK(big.scene.mirror.cy == Approx(767.5));
+}
+
+TEST_CASE("error falls as the calibration polynomial's degree rises") {
+  const std::vector<double> m = medians(runSweep(sweepOf("calib.degree=2:6:3"), 0, 1, nullptr));
+  // Degree 2 misplaces far floor points by metres; degree 4 by centimetres, degree 6 by
+  // millimetres. Allowed: the higher degree may be up to 5 mm worse (noise, 16 frames).
+  CHECK(m[1] < m[0]);
+  CHECK(m[2] <= m[1] + 0.005);
+  CHECK(m[0] > 0.1);
+  CHECK(m[2] < 0.05);
+}
+
+TEST_CASE("error rises with mirror tilt and with a wrong assumed height") {
+  const std::vector<double> tilt = medians(runSweep(sweepOf("mirror.tilt_deg=0:2:2"), 0, 1, nullptr));
+  // 2 degrees of tilt shift the floor by decimetres at a few metres: no radial calibration
+  // can model that. At least 2 cm worse (or no pose at all).
+  CHECK(tilt[0] < 0.05);
+  CHECK(tilt[1] > tilt[0] + 0.02);
+  const std::vector<double> height =
+      medians(runSweep(sweepOf("assumed.mirror.viewpoint_height_m=0.75:0.77:2"), 0, 1, nullptr));
+  // 2 cm too high: floor distances 2.7 % too long, 10 cm at 4 m.
+  CHECK(height[1] > height[0] + 0.02);
+}
+
+TEST_CASE("merging the shards of a sweep gives the whole run, timing aside") {
+  const std::filesystem::path dir = test::scratchDir("sweep_merge");
+  SweepDefinition s = sweepOf("calib.degree=3:6:4");
+  s.frames = 4;
+  writeSweep(sweepJson(s), runSweep(s, 0, 1, nullptr), (dir / "whole").string());
+  for (int shard = 0; shard < 3; ++shard) {
+    writeSweep(sweepJson(s), runSweep(s, shard, 3, nullptr),
+               (dir / ("shard" + std::to_string(shard))).string());
+  }
+  const std::vector<std::string> shards = {(dir / "shard2").string(), (dir / "shard0").string(),
+                                           (dir / "shard1").string()};
+  mergeSweeps(shards, (dir / "merged").string());
+  const std::string whole = readText((dir / "whole" / "sweep.csv").string());
+  const std::string merged = readText((dir / "merged" / "sweep.csv").string());
+  CHECK(whole.size() > 100);
+  CHECK(withoutTiming(merged) == withoutTiming(whole));
+  CHECK(std::filesystem::file_size(dir / "merged" / "sweep.png") > 1000);
+  // A shard missing, or one twice: refused.
+  CHECK_THROWS_WITH(mergeSweeps({shards[0], shards[1]}, (dir / "bad").string()),
+                    Contains("point 1") && Contains("in none"));
+  CHECK_THROWS_WITH(mergeSweeps({shards[0], shards[0], shards[1], shards[2]}, (dir / "bad").string()),
+                    Contains("also in"));
+}
+
+TEST_CASE("sweep on the command line writes its table, CSV and plot") {
+  const std::filesystem::path dir = test::scratchDir("sweep_cli");
+  std::istringstream in;
+  std::ostringstream out, err;
+  const int code = runCli({"sweep", test::sourcePath("scenes/standard.json"), "--param",
+                           "calib.degree=4:8:2", "--param", "mirror.tilt_deg=0:1:2", "--frames",
+                           "2", "--out", dir.string()},
+                          in, out, err);
+  INFO(err.str());
+  REQUIRE(code == kExitOk);
+  CHECK_THAT(err.str(), Contains("sweep point 4/4"));
+  for (const char* f : {"sweep.csv", "sweep.md", "sweep.png", "sweep.json", "points.json"})
+    CHECK(std::filesystem::file_size(dir / f) > 100);
+  CHECK_THAT(readText((dir / "sweep.md").string()), Contains("| calib.degree | mirror.tilt_deg |"));
+  std::ostringstream out2, err2;
+  CHECK(runCli({"sweep", test::sourcePath("scenes/standard.json"), "--out", dir.string()}, in,
+               out2, err2) == kExitFailure);
+  CHECK_THAT(err2.str(), Contains("one or two --param"));
+}
