@@ -21,6 +21,7 @@ int runCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   addLocalizeCommand(app, io, action);
   addEvalCommands(app, io, action);
   addSweepCommands(app, io, action);
+  addCalibCommands(app, io, action);
 
   try {
     std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 wants them reversed

@@ -23,5 +23,6 @@ void addRenderCommand(CLI::App& app, const CliIo& io, CliAction& action);
 void addLocalizeCommand(CLI::App& app, const CliIo& io, CliAction& action);
 void addEvalCommands(CLI::App& app, const CliIo& io, CliAction& action);
 void addSweepCommands(CLI::App& app, const CliIo& io, CliAction& action);
+void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action);
 
 }  // namespace omnipitch

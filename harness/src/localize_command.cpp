@@ -20,6 +20,7 @@ namespace {
 struct LocalizeOptions {
   std::string mirror_path, calib_path, field_path, canny = "cpu", format = "csv", debug_dir;
   double inner_radius_px = 0.0;
+  std::string mask_path;
   std::vector<std::string> images;
 };
 
@@ -67,10 +68,18 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
                                  std::to_string(size.width) + "x" + std::to_string(size.height));
       }
       size = frame.size();
-      localizer =
-          std::make_unique<Localizer>(Rectifier::fromCalibration(*calibration), field,
-                                      searchMask(*calibration, size, rim_px, o.inner_radius_px),
-                                      options);
+      cv::Mat mask = searchMask(*calibration, size, rim_px, o.inner_radius_px);
+      if (!o.mask_path.empty()) {
+        const cv::Mat user = cv::imread(o.mask_path, cv::IMREAD_GRAYSCALE);
+        if (user.empty()) throw std::runtime_error(o.mask_path + ": cannot read the mask");
+        if (user.size() != size)
+          throw std::runtime_error(o.mask_path + ": the mask is " + std::to_string(user.cols) +
+                                   "x" + std::to_string(user.rows) + ", the images " +
+                                   std::to_string(size.width) + "x" + std::to_string(size.height));
+        mask &= user;
+      }
+      localizer = std::make_unique<Localizer>(Rectifier::fromCalibration(*calibration), field,
+                                              mask, options);
     } else if (frame.size() != size) {
       throw std::runtime_error(path + ": image size differs from the first image's");
     }
@@ -93,7 +102,12 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
         io.out << ",,,,,,";
       }
       io.out << fixed(confidence, 3) << ",";
-      if (e.ok && r.fit.points > 0) io.out << fixed(r.fit.median_distance_m, 4);
+      if (e.ok && r.fit.on_field > 0) {
+        io.out << fixed(r.fit.median_distance_m, 4) << "," << fixed(r.fit.p90_distance_m, 4) << ","
+               << fixed(r.fit.within_15cm, 3);
+      } else {
+        io.out << ",,";
+      }
       io.out << "," << e.reason << "," << r.device << ","
              << fixed(t.canny, 2) << "," << fixed(t.chains, 2) << "," << fixed(t.segments, 2) << ","
              << fixed(t.rectify, 2) << "," << fixed(t.hough, 2) << "," << fixed(t.principal, 2)
@@ -118,7 +132,11 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
         j["x_m"] = e.field_from_robot.x();
         j["y_m"] = e.field_from_robot.y();
         j["theta_deg"] = e.field_from_robot.theta * deg;
-        if (r.fit.points > 0) j["fit_median_m"] = r.fit.median_distance_m;
+        if (r.fit.on_field > 0) {
+          j["fit_median_m"] = r.fit.median_distance_m;
+          j["fit_p90_m"] = r.fit.p90_distance_m;
+          j["fit_within_15cm"] = r.fit.within_15cm;
+        }
         j["twin"] = {{"x_m", e.twin.x()}, {"y_m", e.twin.y()}, {"theta_deg", e.twin.theta * deg}};
       }
       io.out << j.dump() << "\n";
@@ -143,6 +161,9 @@ void addLocalizeCommand(CLI::App& app, const CliIo& io, CliAction& action) {
       ->check(CLI::IsMember({"cpu", "opencl"}));
   cmd->add_option("--format", o->format, "output: csv or jsonl")
       ->check(CLI::IsMember({"csv", "jsonl"}));
+  cmd->add_option("--mask", o->mask_path,
+                  "PNG, 0 where pixels are never searched (struts, the robot's body); "
+                  "`calib mask` derives one from frames");
   cmd->add_option("--inner-radius", o->inner_radius_px,
                   "pixels around the center hidden by the robot's own body (default: a quarter of "
                   "the mirror rim's radius, or of the calibration's reach with --calib)")

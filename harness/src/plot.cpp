@@ -176,16 +176,39 @@ cv::Mat Plot::render(int width, int height) const {
     if (label.rows <= height - y && label.cols <= left)
       label.copyTo(img(cv::Rect(8, y, label.cols, label.rows)));
   }
-  int entries = 0;
-  for (const PlotSeries& s : series_) entries += s.label.empty() ? 0 : 1;
-  int row = legend_bottom_ ? area.y + area.height - 8 - entries * 24 : area.y + 8;
+  // The legend: a box in whichever corner of the plot area covers the fewest data
+  // points (the lower right when asked for the bottom), entries right-aligned in it.
+  int entries = 0, widest = 0, line_h = 0;
   for (const PlotSeries& s : series_) {
     if (s.label.empty()) continue;
     int base = 0;
     const cv::Size size = cv::getTextSize(s.label, kFont, 0.45, 1, &base);
-    const int x = area.x + area.width - size.width - 44;
-    cv::rectangle(img, {x - 6, row - 3}, {area.x + area.width - 6, row + size.height + 5}, kPaper,
-                  cv::FILLED);
+    widest = std::max(widest, size.width);
+    line_h = std::max(line_h, size.height + 10);
+    ++entries;
+  }
+  const int box_w = widest + 50, box_h = entries * line_h + 6;
+  const cv::Rect corners[4] = {
+      {area.x + area.width - box_w - 6, area.y + 6, box_w, box_h},
+      {area.x + 6, area.y + 6, box_w, box_h},
+      {area.x + area.width - box_w - 6, area.y + area.height - box_h - 6, box_w, box_h},
+      {area.x + 6, area.y + area.height - box_h - 6, box_w, box_h}};
+  int best = legend_bottom_ ? 2 : 0, fewest = std::numeric_limits<int>::max();
+  for (int c = 0; c < 4 && !legend_bottom_; ++c) {
+    int covered = 0;
+    for (const PlotSeries& s : series_) {
+      for (const Eigen::Vector2d& p : s.points) covered += p.allFinite() && corners[c].contains(to(p));
+    }
+    if (covered < fewest) fewest = covered, best = c;
+  }
+  const cv::Rect box = corners[best];
+  if (entries > 0) cv::rectangle(img, box, kPaper, cv::FILLED);
+  int row = box.y + 4;
+  for (const PlotSeries& s : series_) {
+    if (s.label.empty()) continue;
+    int base = 0;
+    const cv::Size size = cv::getTextSize(s.label, kFont, 0.45, 1, &base);
+    const int x = box.x + box.width - size.width - 38;
     if (s.style == PlotSeries::Style::kDots) {
       cv::circle(img, {x + 12, row + size.height / 2 + 1}, std::max(3, s.thickness), s.color,
                  cv::FILLED, cv::LINE_AA);
@@ -194,7 +217,7 @@ cv::Mat Plot::render(int width, int height) const {
                std::max(2, s.thickness), cv::LINE_AA);
     }
     text(img, s.label, {x + 32, row}, 0.45, kInk, -1, 1);
-    row += size.height + 10;
+    row += line_h;
   }
   return img;
 }

@@ -139,7 +139,8 @@ std::vector<Column> resultColumns() {
   const auto res = [](double distance) {
     return [distance](const nlohmann::json& p) {
       for (const auto& r : p["resolution"]["ground_resolution"]) {
-        if (std::abs(r["distance_m"].get<double>() - distance) < 1e-9)
+        if (std::abs(r["distance_m"].get<double>() - distance) < 1e-9 &&
+            r["radial_cm_per_px"].is_number())
           return r["radial_cm_per_px"].get<double>();
       }
       return std::numeric_limits<double>::quiet_NaN();
@@ -154,13 +155,15 @@ std::vector<Column> resultColumns() {
       {"heading_p95_deg", s({"heading_error_deg", "p95"}), 3},
       {"visible_success_rate", s({"circle_visible", "success_rate"}), 4},
       {"calibration_max_error_m", s({"calibration_max_error_m"}), 4},
+      {"calibration_reach_m",
+       [](const nlohmann::json& p) { return at(p, {"calibration_reach_m"}); }, 2},
       {"xi", [](const nlohmann::json& p) { return at(p, {"resolution", "xi"}); }, 4},
       {"horizon_radius_px",
        [](const nlohmann::json& p) { return at(p, {"resolution", "horizon_radius_px"}); }, 1},
       {"radial_cm_per_px_at_2m", res(2.0), 2},
       {"radial_cm_per_px_at_4m", res(4.0), 2},
       {"radial_cm_per_px_at_8m", res(8.0), 2},
-      {"wall_s", [](const nlohmann::json& p) { return p["wall_s"].get<double>(); }, 1},
+      {"wall_s", [](const nlohmann::json& p) { return at(p, {"wall_s"}); }, 1},
       {"render_ms", s({"timing_ms", "render"}), 1},
       {"localize_ms", s({"timing_ms", "localize"}), 2},
   };
@@ -220,7 +223,8 @@ std::string markdownText(const nlohmann::json& definition, const std::vector<nlo
     for (const double d : {2.0, 4.0, 8.0}) {
       for (const auto& g : p["resolution"]["ground_resolution"]) {
         if (std::abs(g["distance_m"].get<double>() - d) < 1e-9)
-          r.push_back(fmt(g["radial_cm_per_px"].get<double>(), 1));
+          r.push_back(g["radial_cm_per_px"].is_number() ? fmt(g["radial_cm_per_px"].get<double>(), 1)
+                                                         : std::string("–"));
       }
     }
     for (std::size_t i = 0; i < r.size(); ++i) m << (i ? " / " : "") << r[i];
@@ -433,6 +437,10 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
                    mirrorSpecFromJson(assumed, base.mirror_path + " (assumed" + label + ")")};
   setup.scene.mirror = mirrorSpecFromJson(world, base.mirror_path + " (swept" + label + ")");
   setup.eval.assumed_mirror = setup.assumed;
+  // A mirror that sees the floor all around only to a shorter distance than the
+  // calibration's reach is calibrated as far as it sees (less 2 %, off the rim).
+  setup.eval.calib_max_distance_m =
+      std::min(setup.eval.calib_max_distance_m, 0.98 * OmniCamera(setup.assumed).floorRangeM());
   // The options the localizer checks, checked now rather than mid-sweep.
   setup.eval.localizer.canny.check();
   setup.eval.localizer.hough.check();
@@ -465,6 +473,7 @@ std::vector<nlohmann::json> runSweep(const SweepDefinition& sweep, int shard, in
                         {"values", point.values},
                         {"summary", summaryJson(r)},
                         {"resolution", info},
+                        {"calibration_reach_m", setup.eval.calib_max_distance_m},
                         {"wall_s", r.wall_s}};
     out.push_back(j);
     if (log) {

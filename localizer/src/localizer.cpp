@@ -130,11 +130,12 @@ void Localizer::chooseByModelFit(Localization* r) const {
     best.reason = "no circle and no line hypothesis";
     return;
   }
-  best.ok = r->fit.inlier_fraction >= options_.min_inlier_fraction;
+  best.ok = r->fit.on_field >= options_.min_points_on_field &&
+            r->fit.on_field_inlier_fraction >= options_.min_inlier_fraction;
   best.reason = best.ok ? "" : "poor model fit";
   best.field_from_robot = r->fit.field_from_robot;
   best.twin = best.field_from_robot.centerTwin();
-  best.confidence = r->fit.inlier_fraction;
+  best.confidence = r->fit.on_field_inlier_fraction;
 }
 
 }  // namespace omnipitch

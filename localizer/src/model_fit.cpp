@@ -122,12 +122,27 @@ ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const Nearest
   fit.inliers = best_score.inliers;
   fit.inlier_fraction = points.empty() ? 0.0 : static_cast<double>(fit.inliers) / fit.points;
   fit.inlier_rms_m = fit.inliers > 0 ? std::sqrt(best_score.inlier_ss / fit.inliers) : 0.0;
+  const FieldSpec& f = model.model().spec();
+  const double hx = f.length_m / 2 + kOnFieldMarginM, hy = f.width_m / 2 + kOnFieldMarginM;
   std::vector<double> d;
   d.reserve(points.size());
-  for (const Eigen::Vector2d& p : points) d.push_back(model.distanceToNearestLine(best * p));
+  int on_field_inliers = 0;
+  for (const Eigen::Vector2d& p : points) {
+    const Eigen::Vector2d q = best * p;
+    if (std::abs(q.x()) > hx || std::abs(q.y()) > hy) continue;
+    d.push_back(model.distanceToNearestLine(q));
+    on_field_inliers += d.back() <= options.inlier_base_m + options.inlier_per_m * p.norm();
+  }
+  fit.on_field = static_cast<int>(d.size());
+  fit.on_field_inlier_fraction =
+      d.empty() ? 0.0 : static_cast<double>(on_field_inliers) / static_cast<double>(d.size());
   if (!d.empty()) {
-    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
-    fit.median_distance_m = d[d.size() / 2];
+    std::sort(d.begin(), d.end());
+    const auto quantile = [&](double q) { return d[static_cast<std::size_t>(q * (d.size() - 1) + 0.5)]; };
+    fit.median_distance_m = quantile(0.5);
+    fit.p90_distance_m = quantile(0.9);
+    fit.within_15cm = static_cast<double>(std::upper_bound(d.begin(), d.end(), 0.15) - d.begin()) /
+                      static_cast<double>(d.size());
   }
   return fit;
 }

@@ -20,6 +20,8 @@ class NearestLineGrid {
   /// Covers the field, its border and `margin_m` more on every side, in cells of `cell_m`.
   explicit NearestLineGrid(const FieldModel& model, double cell_m = 0.1, double margin_m = 2.0);
 
+  const FieldModel& model() const { return model_; }
+
   /// Whether `p_in_field` lies on the grid; a point off it is more than the field's
   /// border plus the margin from every line.
   bool covers(const Eigen::Vector2d& p_in_field) const {

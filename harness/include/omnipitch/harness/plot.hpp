@@ -37,7 +37,8 @@ class Plot {
   Plot& equalAspect();                 // one metre is as long on both axes
   Plot& backdrop(Painter painter);     // drawn under the series
   Plot& horizontalLine(double y, const std::string& label, cv::Scalar color);
-  Plot& legendBottom();                // the legend in the lower right corner, not the upper
+  Plot& legendBottom();                // the legend in the lower right corner (default: the
+                                       // corner that hides the fewest points)
 
   cv::Mat render(int width = 960, int height = 640) const;
 

@@ -37,7 +37,9 @@ struct LocalizerOptions {
   LineHypothesisOptions lines;
   ModelFitOptions fit;
   bool model_fit = true;             // false: the paper's pipeline alone
-  double min_inlier_fraction = 0.5;  // with the model fit: less, and the pose is refused
+  double min_inlier_fraction = 0.5;  // with the model fit: of the segment points on the field
+                                     // at the pose, fewer near a line and it is refused,
+  int min_points_on_field = 20;      // as it is with fewer points on the field
 };
 
 /// A pose tried by the model fit.

@@ -33,13 +33,24 @@ struct ModelFitOptions {
   void check() const;
 };
 
+constexpr double kOnFieldMarginM = 0.25;
+
 struct ModelFit {
   Pose2 field_from_robot;        // the refined pose (the input one when !refine)
   int points = 0;                // sampled points
   int inliers = 0;               // near a line at the final pose
   double inlier_fraction = 0.0;  // inliers / points: the confidence
-  double median_distance_m = 0.0;  // over all points, to the nearest line centerline
   double inlier_rms_m = 0.0;       // over the inliers
+  // The fit a user reads, over the points that land on the field at the pose (within
+  // kOnFieldMarginM of its outer lines: beyond, the floor has no lines to fit, only the
+  // carpet's edge, walls and tables): their distance to the nearest line centerline,
+  // median and 90th percentile, the share within 15 cm, and the share of inliers, which
+  // is the pose's confidence.
+  int on_field = 0;
+  double on_field_inlier_fraction = 0.0;
+  double median_distance_m = 0.0;
+  double p90_distance_m = 0.0;
+  double within_15cm = 0.0;
 };
 
 /// Points of the kept segments, robot frame: the middles of equal pieces of each segment,

@@ -1,0 +1,45 @@
+#pragma once
+// Calibration samples from what teams really have: (pixel radius, floor distance) pairs in
+// a CSV, or a per-pixel floor distance table (rows of numbers, `inf` where the pixel sees
+// no floor), and static-pixel masks derived from recorded frames.
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "omnipitch/mirror/radial_calibration.hpp"
+
+namespace omnipitch {
+
+/// A CSV with header `radius_px,distance_m`; throws SpecError naming the file and line.
+std::vector<RadialSample> readRadialSamplesCsv(const std::string& path);
+
+/// A per-pixel distance table: lines of numbers (`inf` or `nan` where there is no floor), in `unit_m`
+/// metres (0.001 for millimetres), its pixel (0, 0) at `origin_px` of the image (none: the
+/// table is centered on `center_px`, as a crop around the mirror center is); samples of
+/// the pixels with a finite distance up to `max_distance_m`, radii from `center_px`
+/// (image pixels). Throws SpecError naming the file, line and column.
+std::vector<RadialSample> readDistanceTable(const std::string& path,
+                                            std::optional<Eigen::Vector2d> origin_px,
+                                            const Eigen::Vector2d& center_px, double unit_m,
+                                            double max_distance_m);
+
+/// The rings of a calibration carpet (concentric bright rings at known floor distances
+/// `rings_m`, increasing) seen in a grey image around `center_px`: the brightness profile
+/// along 720 rays from the center, the median over the rays at each radius (struts and
+/// spokes cross few rays at any one radius, a ring all of them), its peaks in order of
+/// radius matched to the rings in order, each peak's radius refined to a sub-pixel by a
+/// parabola. Throws SpecError (naming `source`) when fewer peaks than rings stand out.
+std::vector<RadialSample> ringsFromCarpet(const cv::Mat& grey, const Eigen::Vector2d& center_px,
+                                          const std::vector<double>& rings_m,
+                                          const std::string& source);
+
+/// Pixels that stay dark in every frame (the robot's body, the mirror's struts) and
+/// those beyond `radius_px` from `center_px`, grown by `grow_px`: 0 there, 255 elsewhere.
+cv::Mat staticMask(const std::vector<cv::Mat>& frames, const Eigen::Vector2d& center_px,
+                   double radius_px, int dark_below, int grow_px);
+
+}  // namespace omnipitch

@@ -1,0 +1,177 @@
+// `omnipitch calib fit` and `omnipitch calib mask`: calibrations and masks from what
+// teams record.
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "commands.hpp"
+#include "omnipitch/harness/calibration_sources.hpp"
+#include "omnipitch/harness/cli.hpp"
+#include "omnipitch/harness/plot.hpp"
+
+namespace omnipitch {
+namespace {
+
+Eigen::Vector2d parsePixel(const std::string& text, const std::string& what) {
+  std::istringstream s(text);
+  double u = 0, v = 0;
+  char comma = 0;
+  if (!(s >> u >> comma >> v) || comma != ',' || !s.eof())
+    throw std::invalid_argument(what + " '" + text + "': expected U,V (pixels)");
+  return {u, v};
+}
+
+struct FitOptions {
+  std::string samples, table, carpet, center, origin, out, unit = "mm";
+  std::vector<double> rings_m;
+  int degree = 8;
+  double max_distance_m = 10.0;
+};
+
+int runFit(const FitOptions& o, const CliIo& io) {
+  if (o.samples.empty() + o.table.empty() + o.carpet.empty() != 2)
+    throw std::invalid_argument("give exactly one of --samples, --table and --carpet");
+  const Eigen::Vector2d center = parsePixel(o.center, "--center");
+  std::vector<RadialSample> samples;
+  bool robust = true;
+  if (!o.carpet.empty()) {
+    if (o.rings_m.empty()) throw std::invalid_argument("--carpet needs --rings");
+    const cv::Mat grey = cv::imread(o.carpet, cv::IMREAD_GRAYSCALE);
+    if (grey.empty()) throw std::runtime_error(o.carpet + ": cannot read the image");
+    // The carpet image is a crop around the mirror center unless its origin is given.
+    const Eigen::Vector2d origin =
+        o.origin.empty() ? Eigen::Vector2d(center - 0.5 * Eigen::Vector2d(grey.cols, grey.rows))
+                         : parsePixel(o.origin, "--table-origin");
+    samples = ringsFromCarpet(grey, center - origin, o.rings_m, o.carpet);
+    robust = false;  // a handful of exact samples: none to spare
+    io.out << "rings found at radii (px):";
+    for (std::size_t i = 1; i < samples.size(); ++i) {
+      char buf[48];
+      std::snprintf(buf, sizeof buf, " %.1f (%.2f m)", samples[i].radius_px, samples[i].distance_m);
+      io.out << buf;
+    }
+    io.out << "\n";
+  } else if (!o.samples.empty()) {
+    for (const RadialSample& s : readRadialSamplesCsv(o.samples)) {
+      if (s.distance_m <= o.max_distance_m) samples.push_back(s);
+    }
+  } else {
+    const double unit = o.unit == "mm" ? 0.001 : 1.0;
+    samples = readDistanceTable(
+        o.table, o.origin.empty() ? std::nullopt : std::optional(parsePixel(o.origin, "--table-origin")),
+        center, unit, o.max_distance_m);
+  }
+  // Tables hold stray values (a jump between neighbours, a pixel of another model): fit,
+  // drop the samples more than 3 robust sigmas (and 5 cm) off, fit again.
+  CalibrationFit fit = fitRadialCalibration(samples, o.degree, center);
+  const std::size_t all = samples.size();
+  for (int pass = 0; robust && pass < 3; ++pass) {
+    std::vector<double> abs_res;
+    for (const double r : fit.residual_m) abs_res.push_back(std::abs(r));
+    std::nth_element(abs_res.begin(), abs_res.begin() + abs_res.size() / 2, abs_res.end());
+    const double limit = std::max(0.05, 3.0 * 1.4826 * abs_res[abs_res.size() / 2]);
+    std::vector<RadialSample> kept;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      if (std::abs(fit.residual_m[i]) <= limit) kept.push_back(samples[i]);
+    }
+    if (kept.size() == samples.size()) break;
+    samples = std::move(kept);
+    fit = fitRadialCalibration(samples, o.degree, center);
+  }
+  fit.calibration.save(o.out);
+  char line[160];
+  std::snprintf(line, sizeof line,
+                "wrote %s: degree %d from %zu samples (%zu dropped as outliers), radius 0 .. "
+                "%.1f px; rms %.2f cm, max %.2f cm\n",
+                o.out.c_str(), o.degree, samples.size(), all - samples.size(),
+                fit.calibration.maxRadiusPx(),
+                100 * fit.rms_m, 100 * fit.max_abs_m);
+  io.out << line << "max |residual| by floor distance:\n";
+  for (const auto& [from, to] : {std::pair{0.0, 1.0}, {1.0, 2.0}, {2.0, 3.0}, {3.0, 4.0},
+                                 {4.0, 6.0}, {6.0, 8.0}, {8.0, 10.0}, {10.0, 15.0}}) {
+    const std::optional<double> r = fit.maxAbsResidual(from, to);
+    if (!r) continue;
+    std::snprintf(line, sizeof line, "  %4.1f .. %4.1f m: %6.2f cm\n", from, to, 100 * *r);
+    io.out << line;
+  }
+  return kExitOk;
+}
+
+struct MaskOptions {
+  std::vector<std::string> frames;
+  std::string center, out;
+  double radius_px = 0;
+  int dark_below = 50, grow_px = 3;
+};
+
+int runMask(const MaskOptions& o, const CliIo& io) {
+  std::vector<cv::Mat> frames;
+  for (const std::string& f : o.frames) {
+    frames.push_back(cv::imread(f, cv::IMREAD_COLOR));
+    if (frames.back().empty()) throw std::runtime_error(f + ": cannot read the image");
+    if (frames.back().size() != frames.front().size())
+      throw std::runtime_error(f + ": its size differs from " + o.frames.front() + "'s");
+  }
+  const cv::Mat mask =
+      staticMask(frames, parsePixel(o.center, "--center"), o.radius_px, o.dark_below, o.grow_px);
+  writePng(o.out, mask);
+  io.out << "wrote " << o.out << ": " << cv::countNonZero(mask) << " of " << mask.total()
+         << " pixels searched\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
+  CLI::App* calib = app.add_subcommand("calib", "Calibrations and masks from recorded data");
+  calib->require_subcommand(1);
+  {
+    auto o = std::make_shared<FitOptions>();
+    CLI::App* cmd = calib->add_subcommand(
+        "fit", "Fit the radial polynomial calibration to (radius, distance) samples or a "
+               "per-pixel distance table");
+    cmd->add_option("--samples", o->samples, "CSV with header radius_px,distance_m");
+    cmd->add_option("--table", o->table,
+                    "per-pixel floor distances: rows of numbers, inf outside the mirror");
+    cmd->add_option("--carpet", o->carpet,
+                    "a calibration-carpet image (grey, concentric rings at known distances)");
+    cmd->add_option("--rings", o->rings_m, "the carpet's ring distances, metres, increasing")
+        ->delimiter(',');
+    cmd->add_option("--center", o->center, "the mirror center in the image: U,V pixels")->required();
+    cmd->add_option("--table-origin", o->origin,
+                    "image pixel of the table's first number or the carpet image's corner: "
+                    "U,V (default: centered on --center)");
+    cmd->add_option("--unit", o->unit, "the table's unit: mm or m")->check(CLI::IsMember({"mm", "m"}));
+    cmd->add_option("--degree", o->degree, "polynomial degree")->check(CLI::Range(1, 20));
+    cmd->add_option("--max-distance", o->max_distance_m, "fit floor distances up to this, metres")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--out", o->out, "calibration file to write")->required();
+    cmd->callback([&action, &io, o] { action = [&io, o] { return runFit(*o, io); }; });
+  }
+  {
+    auto o = std::make_shared<MaskOptions>();
+    CLI::App* cmd = calib->add_subcommand(
+        "mask", "Derive a search mask from frames: pixels dark in all of them (body, struts) "
+                "and outside the mirror are left out");
+    cmd->add_option("FRAME", o->frames, "recorded frames (PNG or JPEG), a few")->required();
+    cmd->add_option("--center", o->center, "the mirror center: U,V pixels")->required();
+    cmd->add_option("--radius", o->radius_px, "the mirror's useful radius, pixels")
+        ->required()
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--dark-below", o->dark_below, "grey level under which a pixel is dark")
+        ->check(CLI::Range(1, 255));
+    cmd->add_option("--grow", o->grow_px, "grow the left-out areas by this many pixels")
+        ->check(CLI::Range(0, 50));
+    cmd->add_option("--out", o->out, "mask PNG to write (255: searched)")->required();
+    cmd->callback([&action, &io, o] { action = [&io, o] { return runMask(*o, io); }; });
+  }
+}
+
+}  // namespace omnipitch

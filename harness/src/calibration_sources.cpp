@@ -1,0 +1,163 @@
+#include "omnipitch/harness/calibration_sources.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "omnipitch/common/json_reader.hpp"
+
+namespace omnipitch {
+
+std::vector<RadialSample> readRadialSamplesCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw SpecError(path + ": cannot open");
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("radius_px,distance_m", 0) != 0)
+    throw SpecError(path + ": line 1: expected the header radius_px,distance_m");
+  std::vector<RadialSample> out;
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    std::istringstream s(line);
+    RadialSample r{};
+    char comma = 0;
+    if (!(s >> r.radius_px >> comma >> r.distance_m) || comma != ',' || !(r.radius_px >= 0) ||
+        !(r.distance_m >= 0))
+      throw SpecError(path + ": line " + std::to_string(n) +
+                      ": expected radius_px,distance_m (numbers >= 0), got '" + line + "'");
+    out.push_back(r);
+  }
+  if (out.empty()) throw SpecError(path + ": no samples");
+  return out;
+}
+
+std::vector<RadialSample> readDistanceTable(const std::string& path,
+                                            std::optional<Eigen::Vector2d> origin_px,
+                                            const Eigen::Vector2d& center_px, double unit_m,
+                                            double max_distance_m) {
+  std::ifstream in(path);
+  if (!in) throw SpecError(path + ": cannot open");
+  std::vector<std::vector<double>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream s(line);
+    std::vector<double> row;
+    for (std::string cell; s >> cell;) {
+      double v = std::numeric_limits<double>::infinity();
+      // inf: no floor there; nan: none either (the center pixel, where a table's distance
+      // formula divides by zero).
+      if (cell != "inf" && cell != "nan" && cell != "-nan") {
+        std::size_t used = 0;
+        try {
+          v = std::stod(cell, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != cell.size() || !(v >= 0))
+          throw SpecError(path + ": line " + std::to_string(rows.size() + 1) + ", column " +
+                          std::to_string(row.size() + 1) +
+                          ": expected a distance >= 0, inf or nan, got '" + cell + "'");
+      }
+      row.push_back(v);
+    }
+    if (!rows.empty() && row.size() != rows.front().size())
+      throw SpecError(path + ": line " + std::to_string(rows.size() + 1) + " has " +
+                      std::to_string(row.size()) + " numbers, line 1 has " +
+                      std::to_string(rows.front().size()));
+    rows.push_back(std::move(row));
+  }
+  if (rows.empty() || rows.front().empty()) throw SpecError(path + ": an empty table");
+  const Eigen::Vector2d origin =
+      origin_px.value_or(center_px - 0.5 * Eigen::Vector2d(static_cast<double>(rows.front().size()),
+                                                           static_cast<double>(rows.size())));
+  std::vector<RadialSample> out;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    for (std::size_t c = 0; c < rows[r].size(); ++c) {
+      const double d = rows[r][c] * unit_m;
+      if (!std::isfinite(d) || d > max_distance_m) continue;
+      const Eigen::Vector2d pixel = origin + Eigen::Vector2d(static_cast<double>(c), static_cast<double>(r));
+      out.push_back({(pixel - center_px).norm(), d});
+    }
+  }
+  if (out.empty())
+    throw SpecError(path + ": no finite distance within " + std::to_string(max_distance_m) + " m");
+  return out;
+}
+
+std::vector<RadialSample> ringsFromCarpet(const cv::Mat& grey, const Eigen::Vector2d& center_px,
+                                          const std::vector<double>& rings_m,
+                                          const std::string& source) {
+  if (grey.type() != CV_8U) throw std::invalid_argument("carpet image must be 8-bit grey");
+  const int max_r = static_cast<int>(std::min(
+      {center_px.x(), center_px.y(), grey.cols - 1 - center_px.x(), grey.rows - 1 - center_px.y()}));
+  constexpr int kRays = 720;
+  std::vector<double> profile(static_cast<std::size_t>(max_r) + 1, 0.0);
+  std::vector<double> along(kRays);
+  cv::Mat smooth;
+  cv::GaussianBlur(grey, smooth, cv::Size(0, 0), 0.8);
+  for (int r = 1; r <= max_r; ++r) {
+    for (int k = 0; k < kRays; ++k) {
+      const double a = 2 * M_PI * k / kRays;
+      const cv::Point2f p(static_cast<float>(center_px.x() + r * std::cos(a)),
+                          static_cast<float>(center_px.y() + r * std::sin(a)));
+      cv::Mat px;
+      cv::getRectSubPix(smooth, {1, 1}, p, px, CV_32F);
+      along[static_cast<std::size_t>(k)] = px.at<float>(0, 0);
+    }
+    std::nth_element(along.begin(), along.begin() + kRays / 2, along.end());
+    profile[static_cast<std::size_t>(r)] = along[kRays / 2];
+  }
+  // Peaks: local maxima standing out from the profile's running minimum around them.
+  std::vector<double> peaks;
+  for (int r = 3; r + 3 <= max_r && peaks.size() < rings_m.size(); ++r) {
+    const double v = profile[static_cast<std::size_t>(r)];
+    if (v < profile[static_cast<std::size_t>(r - 1)] || v < profile[static_cast<std::size_t>(r + 1)])
+      continue;
+    double low = v;
+    for (int d = -6; d <= 6; ++d) {
+      const int q = std::clamp(r + d, 1, max_r);
+      low = std::min(low, profile[static_cast<std::size_t>(q)]);
+    }
+    if (v - low < 8.0) continue;  // grey levels: a ring stands out of the carpet
+    const double a = profile[static_cast<std::size_t>(r - 1)], c = profile[static_cast<std::size_t>(r + 1)];
+    const double den = a - 2 * v + c;
+    peaks.push_back(r + (den < 0 ? 0.5 * (a - c) / den : 0.0));
+    r += 2;  // one peak per ring
+  }
+  if (peaks.size() < rings_m.size())
+    throw SpecError(source + ": found " + std::to_string(peaks.size()) + " rings of " +
+                    std::to_string(rings_m.size()) + " (is the center right?)");
+  std::vector<RadialSample> out = {{0.0, 0.0}};
+  for (std::size_t i = 0; i < rings_m.size(); ++i) out.push_back({peaks[i], rings_m[i]});
+  return out;
+}
+
+cv::Mat staticMask(const std::vector<cv::Mat>& frames, const Eigen::Vector2d& center_px,
+                   double radius_px, int dark_below, int grow_px) {
+  if (frames.empty()) throw std::invalid_argument("static mask: no frames");
+  cv::Mat brightest;
+  for (const cv::Mat& f : frames) {
+    if (f.size() != frames.front().size())
+      throw std::invalid_argument("static mask: the frames differ in size");
+    cv::Mat grey = f;
+    if (f.channels() == 3) cv::cvtColor(f, grey, cv::COLOR_BGR2GRAY);
+    brightest = brightest.empty() ? grey : cv::max(brightest, grey);
+  }
+  // Hidden: dark in every frame, or outside the mirror.
+  cv::Mat hidden = brightest < dark_below;
+  cv::Mat outside(hidden.size(), CV_8U, cv::Scalar(255));
+  cv::circle(outside, {static_cast<int>(std::lround(center_px.x())), static_cast<int>(std::lround(center_px.y()))},
+             static_cast<int>(std::lround(radius_px)), cv::Scalar(0), cv::FILLED);
+  hidden |= outside;
+  if (grow_px > 0) {
+    cv::dilate(hidden, hidden,
+               cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * grow_px + 1, 2 * grow_px + 1}));
+  }
+  cv::Mat mask = hidden == 0;
+  return mask;
+}
+
+}  // namespace omnipitch

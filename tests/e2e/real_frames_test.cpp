@@ -1,0 +1,46 @@
+// The localizer on real recorded frames (../shared/real/cnc-lab-2015: four 640x480 frames
+// of a lab field, no ground truth): judged by the model fit at the pose it finds.
+
+#include <catch2/catch.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <cstdio>
+
+#include "omnipitch/localizer/localizer.hpp"
+#include "test_paths.hpp"
+
+using namespace omnipitch;
+
+TEST_CASE("real lab frames: a pose whose segment points lie on the field's lines") {
+  // Rendered frames fit to 2-3 cm; a real lab field with worn lines, a table calibration
+  // that is not radially symmetric (its residuals reach 12 cm) and edges on both borders
+  // of every line: 10 cm median is the bar the issue sets.
+  constexpr double kMaxFitMedianM = 0.10;
+  const std::string real = test::sourcePath("../shared/real/cnc-lab-2015/");
+  const std::string ours = test::sourcePath("scenes/real/cnc-lab-2015/");
+  const FieldSpec field = loadFieldSpec(ours + "field.json");
+  const cv::Mat user_mask = cv::imread(ours + "mask.png", cv::IMREAD_GRAYSCALE);
+  REQUIRE(!user_mask.empty());
+  // The carpet's rings (the issue's bar) and the team's distance table.
+  for (const char* calib : {"calib-carpet.json", "calib-table.json"}) {
+    const RadialCalibration calibration = RadialCalibration::load(ours + calib);
+    const cv::Mat mask = searchMask(calibration, user_mask.size(), 0) & user_mask;
+    const Localizer localizer(Rectifier::fromCalibration(calibration), field, mask);
+    std::printf("with %s:\n", calib);
+    for (const char* name :
+         {"log-image-0001.png", "log-image-0002.png", "log-image-0003.png", "log-image-0004.png"}) {
+      const cv::Mat frame = cv::imread(real + name, cv::IMREAD_COLOR);
+      REQUIRE(!frame.empty());
+      const Localization r = localizer.localize(frame);
+      std::printf(
+          "%s: %s pose (%.2f, %.2f, %.1f deg), fit median %.3f m, p90 %.3f m, %.0f %% "
+          "within 15 cm, %d points on the field\n",
+          name, r.estimate.ok ? "" : "NO", r.estimate.field_from_robot.x(),
+          r.estimate.field_from_robot.y(), r.estimate.field_from_robot.theta * 180 / M_PI,
+          r.fit.median_distance_m, r.fit.p90_distance_m, 100 * r.fit.within_15cm, r.fit.on_field);
+      INFO(name << ": " << r.estimate.reason);
+      CHECK(r.estimate.ok);
+      CHECK(r.fit.median_distance_m <= kMaxFitMedianM);
+    }
+  }
+}
