@@ -47,7 +47,7 @@ int runFit(const FitOptions& o, const CliIo& io) {
     if (grey.empty()) throw std::runtime_error(o.carpet + ": cannot read the image");
     // The carpet image is a crop around the mirror center unless its origin is given.
     const Eigen::Vector2d origin =
-        o.origin.empty() ? Eigen::Vector2d(center - 0.5 * Eigen::Vector2d(grey.cols, grey.rows))
+        o.origin.empty() ? Eigen::Vector2d(center - Eigen::Vector2d(grey.cols / 2, grey.rows / 2))
                          : parsePixel(o.origin, "--table-origin");
     samples = ringsFromCarpet(grey, center - origin, o.rings_m, o.carpet);
     robust = false;  // a handful of exact samples: none to spare
@@ -104,6 +104,29 @@ int runFit(const FitOptions& o, const CliIo& io) {
   return kExitOk;
 }
 
+struct OcamOptions {
+  std::string file, out;
+  double height_m = 0, max_distance_m = 10.0;
+  int degree = 8;
+};
+
+int runImportOcam(const OcamOptions& o, const CliIo& io) {
+  const OcamModel model = readOcamModel(o.file);
+  const std::vector<RadialSample> samples = ocamRadialSamples(model, o.height_m, o.max_distance_m);
+  const Eigen::Vector2d center(model.yc, model.xc);
+  const CalibrationFit fit = fitRadialCalibration(samples, o.degree, center);
+  fit.calibration.save(o.out);
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "wrote %s: center (%.2f, %.2f) px, %dx%d, degree %d, radius 0 .. %.1f px (%.2f m); "
+                "rms %.2f cm, max %.2f cm against the toolbox's model\n",
+                o.out.c_str(), center.x(), center.y(), model.width, model.height, o.degree,
+                fit.calibration.maxRadiusPx(), *fit.calibration.distance(fit.calibration.maxRadiusPx()),
+                100 * fit.rms_m, 100 * fit.max_abs_m);
+  io.out << line;
+  return kExitOk;
+}
+
 struct MaskOptions {
   std::vector<std::string> frames;
   std::string center, out;
@@ -154,6 +177,21 @@ void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
         ->check(CLI::PositiveNumber);
     cmd->add_option("--out", o->out, "calibration file to write")->required();
     cmd->callback([&action, &io, o] { action = [&io, o] { return runFit(*o, io); }; });
+  }
+  {
+    auto o = std::make_shared<OcamOptions>();
+    CLI::App* cmd = calib->add_subcommand(
+        "import-ocam", "Turn an OCamCalib calib_results.txt into the radial calibration");
+    cmd->add_option("FILE", o->file, "calib_results.txt of Scaramuzza's OCamCalib toolbox")
+        ->required();
+    cmd->add_option("--height", o->height_m, "the mirror viewpoint's height above the floor, m")
+        ->required()
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--degree", o->degree, "polynomial degree")->check(CLI::Range(1, 20));
+    cmd->add_option("--max-distance", o->max_distance_m, "fit floor distances up to this, metres")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--out", o->out, "calibration file to write")->required();
+    cmd->callback([&action, &io, o] { action = [&io, o] { return runImportOcam(*o, io); }; });
   }
   {
     auto o = std::make_shared<MaskOptions>();

@@ -71,8 +71,8 @@ std::vector<RadialSample> readDistanceTable(const std::string& path,
   }
   if (rows.empty() || rows.front().empty()) throw SpecError(path + ": an empty table");
   const Eigen::Vector2d origin =
-      origin_px.value_or(center_px - 0.5 * Eigen::Vector2d(static_cast<double>(rows.front().size()),
-                                                           static_cast<double>(rows.size())));
+      origin_px.value_or(center_px - Eigen::Vector2d(static_cast<double>(rows.front().size() / 2),
+                                                     static_cast<double>(rows.size() / 2)));
   std::vector<RadialSample> out;
   for (std::size_t r = 0; r < rows.size(); ++r) {
     for (std::size_t c = 0; c < rows[r].size(); ++c) {
@@ -110,18 +110,20 @@ std::vector<RadialSample> ringsFromCarpet(const cv::Mat& grey, const Eigen::Vect
     std::nth_element(along.begin(), along.begin() + kRays / 2, along.end());
     profile[static_cast<std::size_t>(r)] = along[kRays / 2];
   }
-  // Peaks: local maxima standing out from the profile's running minimum around them.
+  // Peaks: local maxima standing out of the profile, 8 grey levels above the lowest point
+  // within 6 px and at least 4 above it on either side (a step up onto a plateau is no
+  // ring; the far rings lie only 3 px apart, with shallow valleys between them).
   std::vector<double> peaks;
   for (int r = 3; r + 3 <= max_r && peaks.size() < rings_m.size(); ++r) {
     const double v = profile[static_cast<std::size_t>(r)];
     if (v < profile[static_cast<std::size_t>(r - 1)] || v < profile[static_cast<std::size_t>(r + 1)])
       continue;
-    double low = v;
-    for (int d = -6; d <= 6; ++d) {
-      const int q = std::clamp(r + d, 1, max_r);
-      low = std::min(low, profile[static_cast<std::size_t>(q)]);
+    double left = v, right = v;
+    for (int d = 1; d <= 6; ++d) {
+      left = std::min(left, profile[static_cast<std::size_t>(std::max(1, r - d))]);
+      right = std::min(right, profile[static_cast<std::size_t>(std::min(max_r, r + d))]);
     }
-    if (v - low < 8.0) continue;  // grey levels: a ring stands out of the carpet
+    if (v - std::min(left, right) < 8.0 || v - std::max(left, right) < 4.0) continue;
     const double a = profile[static_cast<std::size_t>(r - 1)], c = profile[static_cast<std::size_t>(r + 1)];
     const double den = a - 2 * v + c;
     peaks.push_back(r + (den < 0 ? 0.5 * (a - c) / den : 0.0));
@@ -132,6 +134,88 @@ std::vector<RadialSample> ringsFromCarpet(const cv::Mat& grey, const Eigen::Vect
                     std::to_string(rings_m.size()) + " (is the center right?)");
   std::vector<RadialSample> out = {{0.0, 0.0}};
   for (std::size_t i = 0; i < rings_m.size(); ++i) out.push_back({peaks[i], rings_m[i]});
+  return out;
+}
+
+Eigen::Vector3d OcamModel::ray(const Eigen::Vector2d& pixel) const {
+  // The toolbox's cam2world: undo the affine distortion, then z from the polynomial.
+  const double row = pixel.y() - xc, col = pixel.x() - yc;
+  const double inv = 1.0 / (c - d * e);
+  const double xp = inv * (row - d * col), yp = inv * (-e * row + c * col);
+  const double rho = std::hypot(xp, yp);
+  double z = 0.0, power = 1.0;
+  for (const double a : pol) {
+    z += a * power;
+    power *= rho;
+  }
+  return {xp, yp, z};
+}
+
+OcamModel readOcamModel(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw SpecError(path + ": cannot open");
+  // The data lines in the toolbox's order, comments (#) and blank lines skipped.
+  std::vector<std::vector<double>> lines;
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream s(line);
+    std::vector<double> v;
+    for (double x; s >> x;) v.push_back(x);
+    if (!s.eof()) throw SpecError(path + ": line " + std::to_string(n) + ": expected numbers");
+    lines.push_back(v);
+  }
+  const char* what[] = {"the direct polynomial", "the inverse polynomial", "the center (row, column)",
+                        "the affine parameters c, d, e", "the image size (height, width)"};
+  if (lines.size() < 5)
+    throw SpecError(path + ": " + what[lines.size()] + " is missing (expected 5 data lines)");
+  const auto counted = [&](std::size_t i) {
+    const std::vector<double>& v = lines[i];
+    if (v.empty() || v[0] < 1 || v[0] != std::floor(v[0]) || v.size() != 1 + static_cast<std::size_t>(v[0]))
+      throw SpecError(path + ": " + what[i] + ": expected a count and that many coefficients");
+    return std::vector<double>(v.begin() + 1, v.end());
+  };
+  const auto sized = [&](std::size_t i, std::size_t n) {
+    if (lines[i].size() != n)
+      throw SpecError(path + ": " + what[i] + ": expected " + std::to_string(n) + " numbers");
+    return lines[i];
+  };
+  OcamModel m;
+  m.pol = counted(0);
+  counted(1);  // the inverse polynomial: world2cam, not needed here
+  const std::vector<double> center = sized(2, 2), affine = sized(3, 3), size = sized(4, 2);
+  m.xc = center[0];
+  m.yc = center[1];
+  m.c = affine[0];
+  m.d = affine[1];
+  m.e = affine[2];
+  m.height = static_cast<int>(size[0]);
+  m.width = static_cast<int>(size[1]);
+  if (std::abs(m.c - m.d * m.e) < 1e-12) throw SpecError(path + ": the affine matrix is singular");
+  if (m.pol[0] >= 0)
+    throw SpecError(path + ": the direct polynomial's a0 = " + std::to_string(m.pol[0]) +
+                    ": expected < 0 (the image center looking at the floor)");
+  return m;
+}
+
+std::vector<RadialSample> ocamRadialSamples(const OcamModel& model, double height_m,
+                                            double max_distance_m) {
+  if (!(height_m > 0)) throw std::invalid_argument("viewpoint height must be > 0");
+  const Eigen::Vector2d center(model.yc, model.xc);
+  const double max_r = std::min({center.x(), center.y(), model.width - 1 - center.x(),
+                                 model.height - 1 - center.y()});
+  std::vector<RadialSample> out;
+  for (int k = 0; k < 16; ++k) {
+    const Eigen::Vector2d dir(std::cos(k * M_PI / 8), std::sin(k * M_PI / 8));
+    for (double r = 0.0; r <= max_r; r += 0.5) {
+      const Eigen::Vector3d ray = model.ray(center + r * dir);
+      if (ray.z() >= 0) break;  // at or above the horizon
+      const double distance = height_m * std::hypot(ray.x(), ray.y()) / -ray.z();
+      if (distance > max_distance_m) break;
+      out.push_back({r, distance});
+    }
+  }
   return out;
 }
 

@@ -19,7 +19,8 @@ std::vector<RadialSample> readRadialSamplesCsv(const std::string& path);
 
 /// A per-pixel distance table: lines of numbers (`inf` or `nan` where there is no floor), in `unit_m`
 /// metres (0.001 for millimetres), its pixel (0, 0) at `origin_px` of the image (none: the
-/// table is centered on `center_px`, as a crop around the mirror center is); samples of
+/// table is centered on `center_px`, its entry (cols / 2, rows / 2) there, as a crop around
+/// the mirror center is); samples of
 /// the pixels with a finite distance up to `max_distance_m`, radii from `center_px`
 /// (image pixels). Throws SpecError naming the file, line and column.
 std::vector<RadialSample> readDistanceTable(const std::string& path,
@@ -36,6 +37,28 @@ std::vector<RadialSample> readDistanceTable(const std::string& path,
 std::vector<RadialSample> ringsFromCarpet(const cv::Mat& grey, const Eigen::Vector2d& center_px,
                                           const std::vector<double>& rings_m,
                                           const std::string& source);
+
+/// An OCamCalib calibration (Scaramuzza's toolbox, `calib_results.txt`): the direct
+/// polynomial, the center (row, column), the affine terms c, d, e and the image size.
+struct OcamModel {
+  std::vector<double> pol;  // a0, a1, ...: z(rho) of the ray (x, y, z) through a pixel
+  double xc = 0, yc = 0;    // center: row, column (0-based)
+  double c = 1, d = 0, e = 0;
+  int height = 0, width = 0;
+
+  /// The ray through image pixel (u = column, v = row), in the toolbox's sensor frame.
+  Eigen::Vector3d ray(const Eigen::Vector2d& pixel) const;
+};
+
+/// Reads calib_results.txt; throws SpecError naming the file and what is missing.
+OcamModel readOcamModel(const std::string& path);
+
+/// Samples for the radial calibration: along 16 azimuths from the center, the floor
+/// distance of each pixel radius whose ray points at the floor (z < 0: the toolbox's z
+/// runs along the optical axis towards the mirror, a0 < 0), for a viewpoint `height_m`
+/// above the floor, out to `max_distance_m`.
+std::vector<RadialSample> ocamRadialSamples(const OcamModel& model, double height_m,
+                                            double max_distance_m);
 
 /// Pixels that stay dark in every frame (the robot's body, the mirror's struts) and
 /// those beyond `radius_px` from `center_px`, grown by `grow_px`: 0 there, 255 elsewhere.
