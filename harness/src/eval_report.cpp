@@ -74,14 +74,12 @@ void writePlots(const EvalResult& r, const FieldSpec& field, const fs::path& dir
     PlotSeries truth{"true path", {}, plot_colors::kBlack, Style::kLine, 2};
     PlotSeries est{"estimate (nearer of the pair)", {}, plot_colors::kBlue, Style::kDots, 2};
     PlotSeries miss{"no pose (at the true pose)", {}, plot_colors::kRed, Style::kDots, 3};
-    int last = -2;
     for (const FrameRecord& f : r.records) {
-      // Break the path where frames were skipped or the trajectory jumps.
-      if (!truth.points.empty() && (f.frame != last + 1 || (f.truth.t - truth.points.back()).norm() > 0.5) &&
-          f.frame - last > 30)
+      // Break the path where the robot jumps (independent frames, as in a stress scene).
+      if (!truth.points.empty() && truth.points.back().allFinite() &&
+          (f.truth.t - truth.points.back()).norm() > 1.0)
         truth.points.emplace_back(kNaN, kNaN);
       truth.points.push_back(f.truth.t);
-      last = f.frame;
       if (f.ok) est.points.push_back(nearerOfPair(f).t);
       else miss.points.push_back(f.truth.t);
     }
