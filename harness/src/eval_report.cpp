@@ -85,7 +85,8 @@ void writePlots(const EvalResult& r, const FieldSpec& field, const fs::path& dir
     }
     const double hx = field.length_m / 2 + field.border_m, hy = field.width_m / 2 + field.border_m;
     Plot p(name + ": paths on the field", "x (m)", "y (m)");
-    p.xRange(-hx, hx).yRange(-hy, hy).equalAspect().backdrop(fieldPainter(field));
+    // Two metres of headroom above the field keep the legend off its lines.
+    p.xRange(-hx, hx).yRange(-hy, hy + 2.0).equalAspect().backdrop(fieldPainter(field));
     p.add(truth).add(est).add(miss);
     writePlot((dir / "paths.png").string(), p, 1100, 760);
   }
