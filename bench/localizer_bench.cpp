@@ -100,8 +100,7 @@ int main(int argc, char** argv) {
         "segments %.2f, rectify %.2f, hough %.2f, principal %.2f, circle %.2f, pose %.2f, line "
         "hypotheses %.2f, model fit %.2f\n",
         median(canny_ref), median(canny), median(chains), median(segments), median(rectify),
-        median(hough), median(principal), median(circle), median(pose), median(lines),
-        median(fit));
+        median(hough), median(principal), median(circle), median(pose), median(lines), median(fit));
     std::printf(
         "localizer after Canny: %.2f ms = %.2f x the cv::Canny time (target <= 0.5); poses found "
         "%d/%d\n",

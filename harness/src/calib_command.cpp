@@ -65,7 +65,8 @@ int runFit(const FitOptions& o, const CliIo& io) {
   } else {
     const double unit = o.unit == "mm" ? 0.001 : 1.0;
     samples = readDistanceTable(
-        o.table, o.origin.empty() ? std::nullopt : std::optional(parsePixel(o.origin, "--table-origin")),
+        o.table,
+        o.origin.empty() ? std::nullopt : std::optional(parsePixel(o.origin, "--table-origin")),
         center, unit, o.max_distance_m);
   }
   // Tables hold stray values (a jump between neighbours, a pixel of another model): fit,
@@ -91,11 +92,16 @@ int runFit(const FitOptions& o, const CliIo& io) {
                 "wrote %s: degree %d from %zu samples (%zu dropped as outliers), radius 0 .. "
                 "%.1f px; rms %.2f cm, max %.2f cm\n",
                 o.out.c_str(), o.degree, samples.size(), all - samples.size(),
-                fit.calibration.maxRadiusPx(),
-                100 * fit.rms_m, 100 * fit.max_abs_m);
+                fit.calibration.maxRadiusPx(), 100 * fit.rms_m, 100 * fit.max_abs_m);
   io.out << line << "max |residual| by floor distance:\n";
-  for (const auto& [from, to] : {std::pair{0.0, 1.0}, {1.0, 2.0}, {2.0, 3.0}, {3.0, 4.0},
-                                 {4.0, 6.0}, {6.0, 8.0}, {8.0, 10.0}, {10.0, 15.0}}) {
+  for (const auto& [from, to] : {std::pair{0.0, 1.0},
+                                 {1.0, 2.0},
+                                 {2.0, 3.0},
+                                 {3.0, 4.0},
+                                 {4.0, 6.0},
+                                 {6.0, 8.0},
+                                 {8.0, 10.0},
+                                 {10.0, 15.0}}) {
     const std::optional<double> r = fit.maxAbsResidual(from, to);
     if (!r) continue;
     std::snprintf(line, sizeof line, "  %4.1f .. %4.1f m: %6.2f cm\n", from, to, 100 * *r);
@@ -121,8 +127,9 @@ int runImportOcam(const OcamOptions& o, const CliIo& io) {
                 "wrote %s: center (%.2f, %.2f) px, %dx%d, degree %d, radius 0 .. %.1f px (%.2f m); "
                 "rms %.2f cm, max %.2f cm against the toolbox's model\n",
                 o.out.c_str(), center.x(), center.y(), model.width, model.height, o.degree,
-                fit.calibration.maxRadiusPx(), *fit.calibration.distance(fit.calibration.maxRadiusPx()),
-                100 * fit.rms_m, 100 * fit.max_abs_m);
+                fit.calibration.maxRadiusPx(),
+                *fit.calibration.distance(fit.calibration.maxRadiusPx()), 100 * fit.rms_m,
+                100 * fit.max_abs_m);
   io.out << line;
   return kExitOk;
 }
@@ -158,8 +165,9 @@ void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
   {
     auto o = std::make_shared<FitOptions>();
     CLI::App* cmd = calib->add_subcommand(
-        "fit", "Fit the radial polynomial calibration to (radius, distance) samples or a "
-               "per-pixel distance table");
+        "fit",
+        "Fit the radial polynomial calibration to (radius, distance) samples or a "
+        "per-pixel distance table");
     cmd->add_option("--samples", o->samples, "CSV with header radius_px,distance_m");
     cmd->add_option("--table", o->table,
                     "per-pixel floor distances: rows of numbers, inf outside the mirror");
@@ -167,11 +175,13 @@ void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
                     "a calibration-carpet image (grey, concentric rings at known distances)");
     cmd->add_option("--rings", o->rings_m, "the carpet's ring distances, metres, increasing")
         ->delimiter(',');
-    cmd->add_option("--center", o->center, "the mirror center in the image: U,V pixels")->required();
+    cmd->add_option("--center", o->center, "the mirror center in the image: U,V pixels")
+        ->required();
     cmd->add_option("--table-origin", o->origin,
                     "image pixel of the table's first number or the carpet image's corner: "
                     "U,V (default: centered on --center)");
-    cmd->add_option("--unit", o->unit, "the table's unit: mm or m")->check(CLI::IsMember({"mm", "m"}));
+    cmd->add_option("--unit", o->unit, "the table's unit: mm or m")
+        ->check(CLI::IsMember({"mm", "m"}));
     cmd->add_option("--degree", o->degree, "polynomial degree")->check(CLI::Range(1, 20));
     cmd->add_option("--max-distance", o->max_distance_m, "fit floor distances up to this, metres")
         ->check(CLI::PositiveNumber);
@@ -196,8 +206,9 @@ void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
   {
     auto o = std::make_shared<MaskOptions>();
     CLI::App* cmd = calib->add_subcommand(
-        "mask", "Derive a search mask from frames: pixels dark in all of them (body, struts) "
-                "and outside the mirror are left out");
+        "mask",
+        "Derive a search mask from frames: pixels dark in all of them (body, struts) "
+        "and outside the mirror are left out");
     cmd->add_option("FRAME", o->frames, "recorded frames (PNG or JPEG), a few")->required();
     cmd->add_option("--center", o->center, "the mirror center: U,V pixels")->required();
     cmd->add_option("--radius", o->radius_px, "the mirror's useful radius, pixels")

@@ -78,7 +78,8 @@ std::vector<RadialSample> readDistanceTable(const std::string& path,
     for (std::size_t c = 0; c < rows[r].size(); ++c) {
       const double d = rows[r][c] * unit_m;
       if (!std::isfinite(d) || d > max_distance_m) continue;
-      const Eigen::Vector2d pixel = origin + Eigen::Vector2d(static_cast<double>(c), static_cast<double>(r));
+      const Eigen::Vector2d pixel =
+          origin + Eigen::Vector2d(static_cast<double>(c), static_cast<double>(r));
       out.push_back({(pixel - center_px).norm(), d});
     }
   }
@@ -91,8 +92,9 @@ std::vector<RadialSample> ringsFromCarpet(const cv::Mat& grey, const Eigen::Vect
                                           const std::vector<double>& rings_m,
                                           const std::string& source) {
   if (grey.type() != CV_8U) throw std::invalid_argument("carpet image must be 8-bit grey");
-  const int max_r = static_cast<int>(std::min(
-      {center_px.x(), center_px.y(), grey.cols - 1 - center_px.x(), grey.rows - 1 - center_px.y()}));
+  const int max_r =
+      static_cast<int>(std::min({center_px.x(), center_px.y(), grey.cols - 1 - center_px.x(),
+                                 grey.rows - 1 - center_px.y()}));
   constexpr int kRays = 720;
   std::vector<double> profile(static_cast<std::size_t>(max_r) + 1, 0.0);
   std::vector<double> along(kRays);
@@ -116,7 +118,8 @@ std::vector<RadialSample> ringsFromCarpet(const cv::Mat& grey, const Eigen::Vect
   std::vector<double> peaks;
   for (int r = 3; r + 3 <= max_r && peaks.size() < rings_m.size(); ++r) {
     const double v = profile[static_cast<std::size_t>(r)];
-    if (v < profile[static_cast<std::size_t>(r - 1)] || v < profile[static_cast<std::size_t>(r + 1)])
+    if (v < profile[static_cast<std::size_t>(r - 1)] ||
+        v < profile[static_cast<std::size_t>(r + 1)])
       continue;
     double left = v, right = v;
     for (int d = 1; d <= 6; ++d) {
@@ -124,7 +127,8 @@ std::vector<RadialSample> ringsFromCarpet(const cv::Mat& grey, const Eigen::Vect
       right = std::min(right, profile[static_cast<std::size_t>(std::min(max_r, r + d))]);
     }
     if (v - std::min(left, right) < 8.0 || v - std::max(left, right) < 4.0) continue;
-    const double a = profile[static_cast<std::size_t>(r - 1)], c = profile[static_cast<std::size_t>(r + 1)];
+    const double a = profile[static_cast<std::size_t>(r - 1)],
+                 c = profile[static_cast<std::size_t>(r + 1)];
     const double den = a - 2 * v + c;
     peaks.push_back(r + (den < 0 ? 0.5 * (a - c) / den : 0.0));
     r += 2;  // one peak per ring
@@ -166,13 +170,15 @@ OcamModel readOcamModel(const std::string& path) {
     if (!s.eof()) throw SpecError(path + ": line " + std::to_string(n) + ": expected numbers");
     lines.push_back(v);
   }
-  const char* what[] = {"the direct polynomial", "the inverse polynomial", "the center (row, column)",
-                        "the affine parameters c, d, e", "the image size (height, width)"};
+  const char* what[] = {"the direct polynomial", "the inverse polynomial",
+                        "the center (row, column)", "the affine parameters c, d, e",
+                        "the image size (height, width)"};
   if (lines.size() < 5)
     throw SpecError(path + ": " + what[lines.size()] + " is missing (expected 5 data lines)");
   const auto counted = [&](std::size_t i) {
     const std::vector<double>& v = lines[i];
-    if (v.empty() || v[0] < 1 || v[0] != std::floor(v[0]) || v.size() != 1 + static_cast<std::size_t>(v[0]))
+    if (v.empty() || v[0] < 1 || v[0] != std::floor(v[0]) ||
+        v.size() != 1 + static_cast<std::size_t>(v[0]))
       throw SpecError(path + ": " + what[i] + ": expected a count and that many coefficients");
     return std::vector<double>(v.begin() + 1, v.end());
   };
@@ -203,8 +209,8 @@ std::vector<RadialSample> ocamRadialSamples(const OcamModel& model, double heigh
                                             double max_distance_m) {
   if (!(height_m > 0)) throw std::invalid_argument("viewpoint height must be > 0");
   const Eigen::Vector2d center(model.yc, model.xc);
-  const double max_r = std::min({center.x(), center.y(), model.width - 1 - center.x(),
-                                 model.height - 1 - center.y()});
+  const double max_r = std::min(
+      {center.x(), center.y(), model.width - 1 - center.x(), model.height - 1 - center.y()});
   std::vector<RadialSample> out;
   for (int k = 0; k < 16; ++k) {
     const Eigen::Vector2d dir(std::cos(k * M_PI / 8), std::sin(k * M_PI / 8));
@@ -233,8 +239,10 @@ cv::Mat staticMask(const std::vector<cv::Mat>& frames, const Eigen::Vector2d& ce
   // Hidden: dark in every frame, or outside the mirror.
   cv::Mat hidden = brightest < dark_below;
   cv::Mat outside(hidden.size(), CV_8U, cv::Scalar(255));
-  cv::circle(outside, {static_cast<int>(std::lround(center_px.x())), static_cast<int>(std::lround(center_px.y()))},
-             static_cast<int>(std::lround(radius_px)), cv::Scalar(0), cv::FILLED);
+  cv::circle(
+      outside,
+      {static_cast<int>(std::lround(center_px.x())), static_cast<int>(std::lround(center_px.y()))},
+      static_cast<int>(std::lround(radius_px)), cv::Scalar(0), cv::FILLED);
   hidden |= outside;
   if (grow_px > 0) {
     cv::dilate(hidden, hidden,

@@ -126,7 +126,8 @@ void addEvalCommands(CLI::App& app, const CliIo& io, CliAction& action) {
   {
     auto o = std::make_shared<StressCliOptions>();
     CLI::App* cmd = app.add_subcommand(
-        "stress-scene", "Write an occlusion stress scene: robots around or through the center circle");
+        "stress-scene",
+        "Write an occlusion stress scene: robots around or through the center circle");
     cmd->add_option("--base", o->scene.base_scene,
                     "scene whose field, mirror, assets and looks are kept")
         ->required();

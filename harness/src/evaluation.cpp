@@ -3,8 +3,8 @@
 #include <opencv2/core.hpp>
 
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
@@ -81,8 +81,7 @@ void localizeInto(const Localizer& localizer, const cv::Mat& image, FrameRecord*
   r->score = scoreFrame(r->truth, r->ok ? std::optional<Pose2>(r->estimate) : std::nullopt);
 }
 
-ScoreSummary summarizeWhere(const std::vector<FrameRecord>& records,
-                            const SuccessThresholds& right,
+ScoreSummary summarizeWhere(const std::vector<FrameRecord>& records, const SuccessThresholds& right,
                             const std::function<bool(const FrameRecord&)>& keep) {
   std::vector<FrameScore> scores;
   for (const FrameRecord& r : records) {
@@ -141,9 +140,8 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
   result.right = options.right;
 
   const std::size_t total = scene.trajectory.size();
-  const std::size_t n = options.frames > 0
-                            ? std::min(total, static_cast<std::size_t>(options.frames))
-                            : total;
+  const std::size_t n =
+      options.frames > 0 ? std::min(total, static_cast<std::size_t>(options.frames)) : total;
   result.records.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     FrameRecord& r = result.records[k];
@@ -209,7 +207,8 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
   }
   if (!devices.empty()) result.canny_device = devices.front();
 
-  result.summary = summarizeWhere(result.records, options.right, [](const FrameRecord&) { return true; });
+  result.summary =
+      summarizeWhere(result.records, options.right, [](const FrameRecord&) { return true; });
   result.visible = summarizeWhere(result.records, options.right, [](const FrameRecord& r) {
     return r.circle_visible >= kVisibleCircle;
   });
@@ -262,8 +261,8 @@ nlohmann::json summaryJson(const EvalResult& r) {
       {"seed", r.seed},
       {"canny_backend", r.canny_backend},
       {"canny_device", r.canny_device},
-      {"opencl_device", r.opencl_device.empty() ? nlohmann::json(nullptr)
-                                                : nlohmann::json(r.opencl_device)},
+      {"opencl_device",
+       r.opencl_device.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.opencl_device)},
       {"success_thresholds",
        {{"position_m", r.right.position_m}, {"heading_deg", r.right.heading_deg}}},
       {"with_pose", r.summary.with_pose},
@@ -303,9 +302,8 @@ std::string framesCsv(const EvalResult& r) {
                   f.reason.c_str());
     s << buf;
     if (f.ok) {
-      std::snprintf(buf, sizeof buf,
-                    "%.4f,%.4f,%.3f,%.4f,%.4f,%.3f,%.3f,%.4f,%.3f,%.4f,%.3f,%d,", f.estimate.x(),
-                    f.estimate.y(), f.estimate.theta * deg, f.twin.x(), f.twin.y(),
+      std::snprintf(buf, sizeof buf, "%.4f,%.4f,%.3f,%.4f,%.4f,%.3f,%.3f,%.4f,%.3f,%.4f,%.3f,%d,",
+                    f.estimate.x(), f.estimate.y(), f.estimate.theta * deg, f.twin.x(), f.twin.y(),
                     f.twin.theta * deg, f.confidence, f.score.folded.position_m,
                     f.score.folded.heading_deg, f.score.absolute.position_m,
                     f.score.absolute.heading_deg, isSuccess(f.score, r.right) ? 1 : 0);

@@ -78,8 +78,8 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
                                    std::to_string(size.width) + "x" + std::to_string(size.height));
         mask &= user;
       }
-      localizer = std::make_unique<Localizer>(Rectifier::fromCalibration(*calibration), field,
-                                              mask, options);
+      localizer = std::make_unique<Localizer>(Rectifier::fromCalibration(*calibration), field, mask,
+                                              options);
     } else if (frame.size() != size) {
       throw std::runtime_error(path + ": image size differs from the first image's");
     }
@@ -108,10 +108,10 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
       } else {
         io.out << ",,";
       }
-      io.out << "," << e.reason << "," << r.device << ","
-             << fixed(t.canny, 2) << "," << fixed(t.chains, 2) << "," << fixed(t.segments, 2) << ","
-             << fixed(t.rectify, 2) << "," << fixed(t.hough, 2) << "," << fixed(t.principal, 2)
-             << "," << fixed(t.circle, 2) << "," << fixed(t.pose, 2) << "," << fixed(t.fit, 2) << "\n";
+      io.out << "," << e.reason << "," << r.device << "," << fixed(t.canny, 2) << ","
+             << fixed(t.chains, 2) << "," << fixed(t.segments, 2) << "," << fixed(t.rectify, 2)
+             << "," << fixed(t.hough, 2) << "," << fixed(t.principal, 2) << ","
+             << fixed(t.circle, 2) << "," << fixed(t.pose, 2) << "," << fixed(t.fit, 2) << "\n";
     } else {
       nlohmann::json j = {{"image", path},
                           {"ok", e.ok},

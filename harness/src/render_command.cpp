@@ -1,6 +1,5 @@
 // `omnipitch render`: a scene's frames with their ground truth.
 
-
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -57,7 +56,8 @@ int runRender(const RenderOptions& o, const CliIo& io) {
     const int index = static_cast<int>(i);
     const RenderedFrame frame = renderer.render(poses[i], index);
     writePng((std::filesystem::path(o.out_dir) / numbered("frame", index)).string(), frame.image);
-    writePng((std::filesystem::path(o.out_dir) / numbered("mask", index)).string(), frame.line_mask);
+    writePng((std::filesystem::path(o.out_dir) / numbered("mask", index)).string(),
+             frame.line_mask);
     char row[160];
     std::snprintf(row, sizeof row, "%d,%.6f,%.6f,%.6f,%.4f\n", index, poses[i].x(), poses[i].y(),
                   poses[i].theta * 180.0 / M_PI, frame.circle_visible);

@@ -19,9 +19,9 @@ FrameScore scoreFrame(const Pose2& truth, const std::optional<Pose2>& estimate) 
   const PoseErrors twin = poseErrors(estimate->centerTwin(), truth);
   // A pose and its twin differ by half a turn in heading, and by twice the distance from
   // the center spot in position: near the center only the heading tells them apart.
-  s.twin_nearer = twin.heading_deg < s.absolute.heading_deg ||
-                  (twin.heading_deg == s.absolute.heading_deg &&
-                   twin.position_m < s.absolute.position_m);
+  s.twin_nearer =
+      twin.heading_deg < s.absolute.heading_deg ||
+      (twin.heading_deg == s.absolute.heading_deg && twin.position_m < s.absolute.position_m);
   s.folded = s.twin_nearer ? twin : s.absolute;
   return s;
 }

@@ -113,7 +113,8 @@ nlohmann::json makeStressScene(const StressSceneOptions& options, const std::str
         Pose2 p = waiting(i);
         for (int attempt = 0; i < standing && attempt < 100; ++attempt) {
           // Around the circle's line, where a robot hides most of it.
-          const double rr = std::sqrt(1.5 * 1.5 + (2.5 * 2.5 - 1.5 * 1.5) * unit(rng)), aa = angle();
+          const double rr = std::sqrt(1.5 * 1.5 + (2.5 * 2.5 - 1.5 * 1.5) * unit(rng)),
+                       aa = angle();
           const Eigen::Vector2d q(rr * std::cos(aa), rr * std::sin(aa));
           bool free = (q - cam.t).norm() >= kCameraClearance;
           for (const Eigen::Vector2d& o : placed) free = free && (q - o).norm() >= kRobotClearance;

@@ -42,8 +42,8 @@ const std::map<std::string, Setter>& localizerSetters() {
       {"circle.radius_tolerance_m",
        [](LocalizerOptions& o, double v) { o.circle.radius_tolerance_m = v; }},
       {"circle.vote_radius_m", [](LocalizerOptions& o, double v) { o.circle.vote_radius_m = v; }},
-      {"circle.min_votes",
-       [](LocalizerOptions& o, double v) { o.circle.min_votes = static_cast<int>(std::lround(v)); }},
+      {"circle.min_votes", [](LocalizerOptions& o,
+                              double v) { o.circle.min_votes = static_cast<int>(std::lround(v)); }},
       {"fit.inlier_base_m", [](LocalizerOptions& o, double v) { o.fit.inlier_base_m = v; }},
       {"fit.inlier_per_m", [](LocalizerOptions& o, double v) { o.fit.inlier_per_m = v; }},
       {"fit.iterations",
@@ -157,9 +157,16 @@ std::vector<Column> resultColumns() {
       {"calibration_max_error_m", s({"calibration_max_error_m"}), 4},
       {"calibration_reach_m",
        [](const nlohmann::json& p) { return at(p, {"calibration_reach_m"}); }, 2},
-      {"xi", [](const nlohmann::json& p) { return at(p, {"resolution", "xi"}); }, 4},
+      {"xi",
+       [](const nlohmann::json& p) {
+         return at(p, {"resolution", "xi"});
+       },
+       4},
       {"horizon_radius_px",
-       [](const nlohmann::json& p) { return at(p, {"resolution", "horizon_radius_px"}); }, 1},
+       [](const nlohmann::json& p) {
+         return at(p, {"resolution", "horizon_radius_px"});
+       },
+       1},
       {"radial_cm_per_px_at_2m", res(2.0), 2},
       {"radial_cm_per_px_at_4m", res(4.0), 2},
       {"radial_cm_per_px_at_8m", res(8.0), 2},
@@ -192,7 +199,8 @@ std::string csvText(const nlohmann::json& definition, const std::vector<nlohmann
   return s.str();
 }
 
-std::string markdownText(const nlohmann::json& definition, const std::vector<nlohmann::json>& points) {
+std::string markdownText(const nlohmann::json& definition,
+                         const std::vector<nlohmann::json>& points) {
   std::ostringstream m;
   m << "# Sweep of `" << definition["scene"].get<std::string>() << "`\n\n"
     << definition["frames"].get<int>()
@@ -212,7 +220,8 @@ std::string markdownText(const nlohmann::json& definition, const std::vector<nlo
     const auto pair = [](double a, double b, double scale, int d) {
       return std::isfinite(a) ? fmt(a * scale, d) + " / " + fmt(b * scale, d) : std::string("–");
     };
-    m << " " << (s["success_rate"].is_null() ? "–" : fmt(100 * s["success_rate"].get<double>(), 1) + " %")
+    m << " "
+      << (s["success_rate"].is_null() ? "–" : fmt(100 * s["success_rate"].get<double>(), 1) + " %")
       << " | "
       << pair(at(s, {"position_error_m", "median"}), at(s, {"position_error_m", "p95"}), 100, 1)
       << " | "
@@ -223,8 +232,9 @@ std::string markdownText(const nlohmann::json& definition, const std::vector<nlo
     for (const double d : {2.0, 4.0, 8.0}) {
       for (const auto& g : p["resolution"]["ground_resolution"]) {
         if (std::abs(g["distance_m"].get<double>() - d) < 1e-9)
-          r.push_back(g["radial_cm_per_px"].is_number() ? fmt(g["radial_cm_per_px"].get<double>(), 1)
-                                                         : std::string("–"));
+          r.push_back(g["radial_cm_per_px"].is_number()
+                          ? fmt(g["radial_cm_per_px"].get<double>(), 1)
+                          : std::string("–"));
       }
     }
     for (std::size_t i = 0; i < r.size(); ++i) m << (i ? " / " : "") << r[i];
@@ -243,8 +253,8 @@ void lineChart(const nlohmann::json& definition, const std::vector<nlohmann::jso
   PlotSeries hm{"heading median", {}, plot_colors::kBlue, PlotSeries::Style::kLine, 2};
   PlotSeries hp{"heading p95", {}, plot_colors::kOrange, PlotSeries::Style::kLine, 2};
   PlotSeries sr{"success, all frames", {}, plot_colors::kGreen, PlotSeries::Style::kLine, 2};
-  PlotSeries sv{"success, circle >= 70 % visible", {}, plot_colors::kPurple,
-                PlotSeries::Style::kLine, 2};
+  PlotSeries sv{
+      "success, circle >= 70 % visible", {}, plot_colors::kPurple, PlotSeries::Style::kLine, 2};
   for (const nlohmann::json& p : points) {
     const double v = p["values"][0].get<double>();
     const nlohmann::json& s = p["summary"];
@@ -273,8 +283,9 @@ void heatMaps(const nlohmann::json& definition, const std::vector<nlohmann::json
   const int ny = definition["params"][0]["steps"].get<int>();
   const int cw = std::max(60, 720 / nx), ch = std::max(40, 360 / ny);
   const int left = 120, top = 50, bottom = 60;
-  const auto map = [&](const std::string& title, const std::function<double(const nlohmann::json&)>& get,
-                       double lo, double hi, const std::string& unit, int decimals) {
+  const auto map = [&](const std::string& title,
+                       const std::function<double(const nlohmann::json&)>& get, double lo,
+                       double hi, const std::string& unit, int decimals) {
     cv::Mat img(top + ny * ch + bottom, left + nx * cw + 20, CV_8UC3, cv::Scalar(255, 255, 255));
     cv::putText(img, title, {10, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {40, 40, 40}, 1, cv::LINE_AA);
     for (const nlohmann::json& p : points) {
@@ -310,14 +321,16 @@ void heatMaps(const nlohmann::json& definition, const std::vector<nlohmann::json
     const double v = 100 * at(p["summary"], {"position_error_m", "median"});
     if (std::isfinite(v)) worst = std::max(worst, v);
   }
-  cv::Mat a = map("success rate (%)",
-                  [](const nlohmann::json& p) { return 100 * at(p["summary"], {"success_rate"}); },
-                  100, 0, "%", 1);
-  cv::Mat b = map("median position error (cm)",
-                  [](const nlohmann::json& p) {
-                    return 100 * at(p["summary"], {"position_error_m", "median"});
-                  },
-                  0, worst, "cm", 1);
+  cv::Mat a = map(
+      "success rate (%)",
+      [](const nlohmann::json& p) { return 100 * at(p["summary"], {"success_rate"}); }, 100, 0, "%",
+      1);
+  cv::Mat b = map(
+      "median position error (cm)",
+      [](const nlohmann::json& p) {
+        return 100 * at(p["summary"], {"position_error_m", "median"});
+      },
+      0, worst, "cm", 1);
   cv::Mat both;
   cv::vconcat(a, b, both);
   writePng(path, both);
@@ -364,7 +377,7 @@ SweepParam parseSweepParam(const std::string& text) {
 }
 
 std::vector<std::string> sweepPaths() {
-  std::vector<std::string> paths = {"mirror.KEY", "assumed.mirror.KEY", "image.width",
+  std::vector<std::string> paths = {"mirror.KEY",   "assumed.mirror.KEY",   "image.width",
                                     "calib.degree", "calib.max_distance_m", "scene.A.B"};
   for (const auto& [name, setter] : localizerSetters()) paths.push_back("localizer." + name);
   return paths;
@@ -423,8 +436,7 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
       eval.calib_max_distance_m = v;
     } else if (startsWith(path, "scene.")) {
       setNumeric(scene_json, path.substr(6), v, what);
-    } else if (startsWith(path, "localizer.") &&
-               localizerSetters().count(path.substr(10)) > 0) {
+    } else if (startsWith(path, "localizer.") && localizerSetters().count(path.substr(10)) > 0) {
       localizerSetters().at(path.substr(10))(eval.localizer, v);
     } else {
       std::string known;
@@ -453,8 +465,8 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
 std::vector<nlohmann::json> runSweep(const SweepDefinition& sweep, int shard, int shards,
                                      const std::function<void(const std::string&)>& log) {
   if (shards < 1 || shard < 0 || shard >= shards)
-    throw std::invalid_argument("shard " + std::to_string(shard) + " of " +
-                                std::to_string(shards) + ": expected 0 <= I < N");
+    throw std::invalid_argument("shard " + std::to_string(shard) + " of " + std::to_string(shards) +
+                                ": expected 0 <= I < N");
   const std::vector<SweepPoint> points = sweepPoints(sweep);
   std::vector<std::pair<SweepPoint, PointSetup>> mine;
   for (const SweepPoint& p : points) {

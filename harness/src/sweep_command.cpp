@@ -29,7 +29,8 @@ void readStudy(const std::string& path, SweepCliOptions* o) {
   const std::string scene = r.string("scene");
   o->scene = (std::filesystem::path(path).parent_path() / scene).lexically_normal().string();
   const nlohmann::json& params = r.raw("params");
-  if (!params.is_array() || params.empty()) r.fail("params", "expected a list of PATH=FROM:TO:STEPS");
+  if (!params.is_array() || params.empty())
+    r.fail("params", "expected a list of PATH=FROM:TO:STEPS");
   for (const auto& p : params) {
     if (!p.is_string()) r.fail("params", "expected strings PATH=FROM:TO:STEPS");
     o->params.push_back(p.get<std::string>());
@@ -63,8 +64,9 @@ int runSweepCommand(SweepCliOptions o, const CliIo& io) {
       throw std::invalid_argument("--shard '" + o.shard + "': expected I/N, e.g. 0/4");
     }
   }
-  const std::vector<nlohmann::json> points =
-      runSweep(sweep, shard, shards, [&](const std::string& line) { io.err << line << "\n" << std::flush; });
+  const std::vector<nlohmann::json> points = runSweep(
+      sweep, shard, shards, [&](const std::string& line) { io.err << line << "\n"
+                                                                  << std::flush; });
   writeSweep(sweepJson(sweep), points, o.out);
   io.out << "wrote " << points.size() << " point" << (points.size() == 1 ? "" : "s") << " to "
          << (std::filesystem::path(o.out) / "sweep.md").string() << "\n";

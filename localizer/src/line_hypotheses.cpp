@@ -22,7 +22,8 @@ std::vector<AxisLine> modelLines(const FieldModel& model, int axis) {
   for (const LineElement& e : model.elements()) {
     const auto* s = std::get_if<Segment>(&e.shape);
     if (s == nullptr || std::abs(s->a[across] - s->b[across]) > 1e-9) continue;
-    out.push_back({s->a[across], std::min(s->a[axis], s->b[axis]), std::max(s->a[axis], s->b[axis])});
+    out.push_back(
+        {s->a[across], std::min(s->a[axis], s->b[axis]), std::max(s->a[axis], s->b[axis])});
   }
   return out;
 }
@@ -32,7 +33,9 @@ std::vector<AxisLine> modelLines(const FieldModel& model, int axis) {
 class Vote {
  public:
   Vote(double half_x, double half_y, double bin)
-      : half_x_(half_x), half_y_(half_y), bin_(bin),
+      : half_x_(half_x),
+        half_y_(half_y),
+        bin_(bin),
         nx_(static_cast<int>(std::ceil(2 * half_x / bin))),
         ny_(static_cast<int>(std::ceil(2 * half_y / bin))),
         rows_(static_cast<std::size_t>(nx_ + 1) * static_cast<std::size_t>(ny_), 0.0f),
@@ -42,8 +45,10 @@ class Vote {
   void strip(int axis, double across0, double across1, double along0, double along1, float w) {
     const int n_across = axis == 0 ? ny_ : nx_, n_along = axis == 0 ? nx_ : ny_;
     const double h_across = axis == 0 ? half_y_ : half_x_, h_along = axis == 0 ? half_x_ : half_y_;
-    const int a0 = std::max(0, cell(across0, h_across)), a1 = std::min(n_across - 1, cell(across1, h_across));
-    const int b0 = std::max(0, cell(along0, h_along)), b1 = std::min(n_along - 1, cell(along1, h_along));
+    const int a0 = std::max(0, cell(across0, h_across)),
+              a1 = std::min(n_across - 1, cell(across1, h_across));
+    const int b0 = std::max(0, cell(along0, h_along)),
+              b1 = std::min(n_along - 1, cell(along1, h_along));
     if (a0 > a1 || b0 > b1) return;
     std::vector<float>& diff = axis == 0 ? rows_ : cols_;
     for (int a = a0; a <= a1; ++a) {
@@ -59,14 +64,16 @@ class Vote {
     for (int y = 0; y < ny_; ++y) {
       float run = 0.0f;
       for (int x = 0; x < nx_; ++x) {
-        run += rows_[static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_ + 1) + static_cast<std::size_t>(x)];
+        run += rows_[static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_ + 1) +
+                     static_cast<std::size_t>(x)];
         v[index(x, y)] += run;
       }
     }
     for (int x = 0; x < nx_; ++x) {
       float run = 0.0f;
       for (int y = 0; y < ny_; ++y) {
-        run += cols_[static_cast<std::size_t>(x) * static_cast<std::size_t>(ny_ + 1) + static_cast<std::size_t>(y)];
+        run += cols_[static_cast<std::size_t>(x) * static_cast<std::size_t>(ny_ + 1) +
+                     static_cast<std::size_t>(y)];
         v[index(x, y)] += run;
       }
     }
@@ -76,7 +83,8 @@ class Vote {
   int nx() const { return nx_; }
   int ny() const { return ny_; }
   std::size_t index(int x, int y) const {
-    return static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(x);
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) +
+           static_cast<std::size_t>(x);
   }
   Eigen::Vector2d center(double x, double y) const {
     return {(x + 0.5) * bin_ - half_x_, (y + 0.5) * bin_ - half_y_};

@@ -17,8 +17,8 @@ namespace omnipitch {
 /// A CSV with header `radius_px,distance_m`; throws SpecError naming the file and line.
 std::vector<RadialSample> readRadialSamplesCsv(const std::string& path);
 
-/// A per-pixel distance table: lines of numbers (`inf` or `nan` where there is no floor), in `unit_m`
-/// metres (0.001 for millimetres), its pixel (0, 0) at `origin_px` of the image (none: the
+/// A per-pixel distance table: lines of numbers (`inf` or `nan` where there is no floor), in
+/// `unit_m` metres (0.001 for millimetres), its pixel (0, 0) at `origin_px` of the image (none: the
 /// table is centered on `center_px`, its entry (cols / 2, rows / 2) there, as a crop around
 /// the mirror center is); samples of
 /// the pixels with a finite distance up to `max_distance_m`, radii from `center_px`

@@ -22,8 +22,8 @@ namespace omnipitch {
 struct EvalOptions {
   int frames = 0;                     // 0: every frame; else this many, evenly spread
   std::optional<std::uint64_t> seed;  // replaces the scene's (sensor noise, carpet)
-  LocalizerOptions localizer;  // the Canny backend, model_fit = false for the paper alone
-  std::string calib_path;      // a calibration file; empty: fitted to a mirror, that is
+  LocalizerOptions localizer;         // the Canny backend, model_fit = false for the paper alone
+  std::string calib_path;             // a calibration file; empty: fitted to a mirror, that is
   std::optional<MirrorSpec> assumed_mirror;  // this one (the localizer's belief), or the
                                              // scene's when none
   int calib_degree = 8;                      // the fitted calibration's degree
@@ -45,8 +45,8 @@ struct FrameRecord {
   Pose2 estimate, twin;
   double confidence = 0;
   FrameScore score;
-  Eigen::Vector2d true_center_m{0, 0};  // the center spot in the robot frame
-  Eigen::Vector2d estimated_center_m{0, 0};  // where the estimate puts it (when ok)
+  Eigen::Vector2d true_center_m{0, 0};                  // the center spot in the robot frame
+  Eigen::Vector2d estimated_center_m{0, 0};             // where the estimate puts it (when ok)
   double render_ms = 0, canny_ms = 0, localize_ms = 0;  // localize: the stages after Canny
 };
 
@@ -58,7 +58,7 @@ struct VisibilityBin {
 
 struct EvalResult {
   std::string scene_path;
-  std::string scene_name;  // the file's stem
+  std::string scene_name;     // the file's stem
   std::string canny_backend;  // "cpu" or "opencl"
   std::string canny_device;   // what ran Canny, as the localizer reports it
   std::string opencl_device;  // the OpenCL device, empty when none

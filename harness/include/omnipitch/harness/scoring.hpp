@@ -51,10 +51,10 @@ struct ScoreSummary {
   int frames = 0;
   int with_pose = 0;
   int successes = 0;
-  double success_rate = 0;          // successes / frames; 0 without frames
-  ErrorStats position_m;            // folded, over the frames with a pose
-  ErrorStats heading_deg;           // folded
-  ErrorStats absolute_position_m;   // of the estimate as ranked first
+  double success_rate = 0;         // successes / frames; 0 without frames
+  ErrorStats position_m;           // folded, over the frames with a pose
+  ErrorStats heading_deg;          // folded
+  ErrorStats absolute_position_m;  // of the estimate as ranked first
   ErrorStats absolute_heading_deg;
 };
 

@@ -20,15 +20,15 @@
 namespace omnipitch {
 
 struct ModelFitOptions {
-  double sample_step_m = 0.25;   // each kept segment cut into pieces at most this long,
-                                 // a point at the middle of each
+  double sample_step_m = 0.25;        // each kept segment cut into pieces at most this long,
+                                      // a point at the middle of each
   double coarse_sample_step_m = 0.5;  // the localizer scores its hypotheses on these
-  int refined_hypotheses = 2;    // and refines this many of the best,
-  double runner_up_share = 0.8;  // those with at least this share of the best's score
-  double inlier_base_m = 0.10;   // a point is an inlier within base + per_m * its range of
-  double inlier_per_m = 0.02;    // a line (the floor's resolution coarsens with range)
-  int iterations = 6;            // Gauss-Newton steps; each re-picks inliers and lines
-  bool refine = true;            // false: score only, the pose stays as given
+  int refined_hypotheses = 2;         // and refines this many of the best,
+  double runner_up_share = 0.8;       // those with at least this share of the best's score
+  double inlier_base_m = 0.10;        // a point is an inlier within base + per_m * its range of
+  double inlier_per_m = 0.02;         // a line (the floor's resolution coarsens with range)
+  int iterations = 6;                 // Gauss-Newton steps; each re-picks inliers and lines
+  bool refine = true;                 // false: score only, the pose stays as given
 
   void check() const;
 };
@@ -40,7 +40,7 @@ struct ModelFit {
   int points = 0;                // sampled points
   int inliers = 0;               // near a line at the final pose
   double inlier_fraction = 0.0;  // inliers / points: the confidence
-  double inlier_rms_m = 0.0;       // over the inliers
+  double inlier_rms_m = 0.0;     // over the inliers
   // The fit a user reads, over the points that land on the field at the pose (within
   // kOnFieldMarginM of its outer lines: beyond, the floor has no lines to fit, only the
   // carpet's edge, walls and tables): their distance to the nearest line centerline,

@@ -27,7 +27,7 @@ struct PoseEstimate {
   bool ok = false;
   std::string reason;  // why not, when !ok
   Pose2 field_from_robot;
-  Pose2 twin;  // field_from_robot.centerTwin()
+  Pose2 twin;               // field_from_robot.centerTwin()
   double confidence = 0.0;  // in [0, 1]: the circle's share of the votes, or the model
                             // fit's share of inliers where the localizer checks the pose
   double center_line_support_m = 0.0;
