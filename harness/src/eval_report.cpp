@@ -41,24 +41,7 @@ std::string stat(const ErrorStats& s, double scale, int decimals) {
 // The field's lines, drawn under a top view.
 Plot::Painter fieldPainter(const FieldSpec& spec) {
   return [spec](cv::Mat& img, const Plot::ToPixel& to) {
-    const FieldModel model(spec);
-    const cv::Scalar paint(150, 200, 150);
-    for (const LineElement& e : model.elements()) {
-      if (const auto* s = std::get_if<Segment>(&e.shape)) {
-        cv::line(img, to(s->a), to(s->b), paint, 2, cv::LINE_AA);
-      } else if (const auto* a = std::get_if<Arc>(&e.shape)) {
-        const int n = 64;
-        for (int i = 0; i < n; ++i) {
-          const double p0 = a->start_rad + a->sweep_rad * i / n;
-          const double p1 = a->start_rad + a->sweep_rad * (i + 1) / n;
-          cv::line(img, to(a->center + a->radius_m * Eigen::Vector2d(std::cos(p0), std::sin(p0))),
-                   to(a->center + a->radius_m * Eigen::Vector2d(std::cos(p1), std::sin(p1))), paint,
-                   2, cv::LINE_AA);
-        }
-      } else {
-        cv::circle(img, to(std::get<Disk>(e.shape).center), 3, paint, cv::FILLED, cv::LINE_AA);
-      }
-    }
+    drawFieldLines(img, FieldModel(spec), to, cv::Scalar(150, 200, 150));
   };
 }
 
@@ -80,8 +63,10 @@ void writePlots(const EvalResult& r, const FieldSpec& field, const fs::path& dir
           (f.truth.t - truth.points.back()).norm() > 1.0)
         truth.points.emplace_back(kNaN, kNaN);
       truth.points.push_back(f.truth.t);
-      if (f.ok) est.points.push_back(nearerOfPair(f).t);
-      else miss.points.push_back(f.truth.t);
+      if (f.ok)
+        est.points.push_back(nearerOfPair(f).t);
+      else
+        miss.points.push_back(f.truth.t);
     }
     const double hx = field.length_m / 2 + field.border_m, hy = field.width_m / 2 + field.border_m;
     Plot p(name + ": paths on the field", "x (m)", "y (m)");
@@ -109,8 +94,10 @@ void writePlots(const EvalResult& r, const FieldSpec& field, const fs::path& dir
   }
   // Errors against frame: position above, heading below; off-scale values at the top.
   {
-    const double pos_top = std::max(0.1, std::min(1.0, r.summary.position_m.count ? 1.5 * r.summary.position_m.p95 : 1.0));
-    const double head_top = std::max(1.0, std::min(20.0, r.summary.heading_deg.count ? 1.5 * r.summary.heading_deg.p95 : 20.0));
+    const double pos_top = std::max(
+        0.1, std::min(1.0, r.summary.position_m.count ? 1.5 * r.summary.position_m.p95 : 1.0));
+    const double head_top = std::max(
+        1.0, std::min(20.0, r.summary.heading_deg.count ? 1.5 * r.summary.heading_deg.p95 : 20.0));
     PlotSeries pos{"folded position error", {}, plot_colors::kBlue, Style::kDots, 2};
     PlotSeries head{"folded heading error", {}, plot_colors::kOrange, Style::kDots, 2};
     PlotSeries miss_p{"no pose", {}, plot_colors::kRed, Style::kDots, 3};
@@ -124,20 +111,26 @@ void writePlots(const EvalResult& r, const FieldSpec& field, const fs::path& dir
         miss_h.points.emplace_back(f.frame, head_top);
       }
     }
-    Plot a(name + ": position error per frame (clipped at " + fmt(pos_top, 2) + " m)", "frame", "m");
+    Plot a(name + ": position error per frame (clipped at " + fmt(pos_top, 2) + " m)", "frame",
+           "m");
     a.add(pos).add(miss_p).yRange(0, pos_top * 1.05);
-    Plot b(name + ": heading error per frame (clipped at " + fmt(head_top, 1) + " deg)", "frame", "deg");
+    Plot b(name + ": heading error per frame (clipped at " + fmt(head_top, 1) + " deg)", "frame",
+           "deg");
     b.add(head).add(miss_h).yRange(0, head_top * 1.05);
     writeStackedPlots((dir / "errors.png").string(), {a, b});
   }
   // Against the circle's visibility: errors above, success rate per bin below.
   {
     const double pos_top = 0.5;
-    PlotSeries pos{"folded position error (clipped at 0.5 m)", {}, plot_colors::kBlue, Style::kDots, 2};
+    PlotSeries pos{
+        "folded position error (clipped at 0.5 m)", {}, plot_colors::kBlue, Style::kDots, 2};
     PlotSeries miss{"no pose", {}, plot_colors::kRed, Style::kDots, 3};
     for (const FrameRecord& f : r.records) {
-      if (f.ok) pos.points.emplace_back(100 * f.circle_visible, std::min(pos_top, f.score.folded.position_m));
-      else miss.points.emplace_back(100 * f.circle_visible, pos_top);
+      if (f.ok)
+        pos.points.emplace_back(100 * f.circle_visible,
+                                std::min(pos_top, f.score.folded.position_m));
+      else
+        miss.points.emplace_back(100 * f.circle_visible, pos_top);
     }
     Plot a(name + ": position error against center-circle visibility", "circle visible (%)", "m");
     a.add(pos).add(miss).xRange(-2, 102).yRange(0, pos_top * 1.05);
@@ -149,7 +142,8 @@ void writePlots(const EvalResult& r, const FieldSpec& field, const fs::path& dir
       rate.points.push_back(p);
       dots.points.push_back(p);
     }
-    Plot b(name + ": success rate against center-circle visibility", "circle visible (%)", "success (%)");
+    Plot b(name + ": success rate against center-circle visibility", "circle visible (%)",
+           "success (%)");
     b.add(rate).add(dots).xRange(-2, 102).yRange(0, 105).legendBottom();
     b.horizontalLine(50, "50 %", plot_colors::kGrey);
     writeStackedPlots((dir / "visibility.png").string(), {a, b});
@@ -178,7 +172,8 @@ void writeEvalReport(const EvalResult& r, const FieldSpec& field, const std::str
     << ". A frame is a success when the localizer gives a pose within "
     << fmt(r.right.position_m, 2) << " m and " << fmt(r.right.heading_deg, 1)
     << "° of the truth; a frame without a pose is a failure. Errors are folded over the "
-       "field's center symmetry (of the pose and its twin, the one nearer the true heading) and given as median / "
+       "field's center symmetry (of the pose and its twin, the one nearer the true heading) and "
+       "given as median / "
        "95th percentile / max over the frames with a pose.\n\n"
     << "| frames | count | with a pose | success | position error (cm) | heading error (°) |\n"
     << "|---|---|---|---|---|---|\n"
@@ -213,9 +208,9 @@ std::string comparisonMarkdown(const std::vector<EvalResult>& results) {
     << fmt(100 * kVisibleCircle, 0) << " % visible | report |\n|---|---|---|---|---|---|---|\n";
   for (const EvalResult& r : results) {
     m << "| " << r.scene_name << " | " << r.summary.frames << " | " << pct(r.summary) << " | "
-      << stat(r.summary.position_m, 100, 1) << " | " << stat(r.summary.heading_deg, 1, 2)
-      << " | " << pct(r.visible) << " (" << r.visible.frames << " frames) | [report]("
-      << r.scene_name << "/report.md) |\n";
+      << stat(r.summary.position_m, 100, 1) << " | " << stat(r.summary.heading_deg, 1, 2) << " | "
+      << pct(r.visible) << " (" << r.visible.frames << " frames) | [report](" << r.scene_name
+      << "/report.md) |\n";
   }
   return m.str();
 }
@@ -227,10 +222,10 @@ std::string summaryTable(const std::vector<EvalResult>& results) {
                 "pos cm med/p95/max", "head deg med/p95/max", "frames/s");
   t << buf;
   for (const EvalResult& r : results) {
-    std::snprintf(buf, sizeof buf, "%-20s %7d %9s %22s %22s %9.1f\n", r.scene_name.c_str(),
-                  r.summary.frames, pct(r.summary).c_str(), stat(r.summary.position_m, 100, 1).c_str(),
-                  stat(r.summary.heading_deg, 1, 2).c_str(),
-                  r.summary.frames / std::max(1e-9, r.wall_s));
+    std::snprintf(
+        buf, sizeof buf, "%-20s %7d %9s %22s %22s %9.1f\n", r.scene_name.c_str(), r.summary.frames,
+        pct(r.summary).c_str(), stat(r.summary.position_m, 100, 1).c_str(),
+        stat(r.summary.heading_deg, 1, 2).c_str(), r.summary.frames / std::max(1e-9, r.wall_s));
     t << buf;
   }
   return t.str();

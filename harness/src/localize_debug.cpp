@@ -55,23 +55,7 @@ void writeLocalizationDebug(const std::string& dir, const std::string& stem, con
     return cv::Point(int(std::lround((p.x() + half_x) * scale)),
                      int(std::lround((half_y - p.y()) * scale)));
   };
-  for (const LineElement& e : field.elements()) {
-    if (const auto* s = std::get_if<Segment>(&e.shape)) {
-      cv::line(top, map(s->a), map(s->b), kField, 2, cv::LINE_AA);
-    } else if (const auto* a = std::get_if<Arc>(&e.shape)) {
-      const int n = 64;
-      for (int i = 0; i < n; ++i) {
-        const double p0 = a->start_rad + a->sweep_rad * i / n,
-                     p1 = a->start_rad + a->sweep_rad * (i + 1) / n;
-        cv::line(top, map(a->center + a->radius_m * Eigen::Vector2d(std::cos(p0), std::sin(p0))),
-                 map(a->center + a->radius_m * Eigen::Vector2d(std::cos(p1), std::sin(p1))), kField,
-                 2, cv::LINE_AA);
-      }
-    } else {
-      const Disk& d = std::get<Disk>(e.shape);
-      cv::circle(top, map(d.center), std::max(2, int(d.radius_m * scale)), kField, -1, cv::LINE_AA);
-    }
-  }
+  drawFieldLines(top, field, map, kField);
   const Pose2 field_from_robot = r.estimate.ok ? r.estimate.field_from_robot : Pose2();
   for (const auto& [h, why] : r.hough.rejected) {
     cv::line(top, map(field_from_robot * h.floor.a_m), map(field_from_robot * h.floor.b_m),

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
+#include <variant>
 
 #include "omnipitch/common/file_io.hpp"
 
@@ -116,9 +117,9 @@ cv::Mat Plot::render(int width, int height) const {
     }
   }
   const ToPixel to = [&](const Eigen::Vector2d& p) {
-    return cv::Point(
-        static_cast<int>(std::lround(area.x + (p.x() - x0) / (x1 - x0) * area.width)),
-        static_cast<int>(std::lround(area.y + area.height - (p.y() - y0) / (y1 - y0) * area.height)));
+    return cv::Point(static_cast<int>(std::lround(area.x + (p.x() - x0) / (x1 - x0) * area.width)),
+                     static_cast<int>(std::lround(area.y + area.height -
+                                                  (p.y() - y0) / (y1 - y0) * area.height)));
   };
 
   // Grid and ticks.
@@ -144,7 +145,8 @@ cv::Mat Plot::render(int width, int height) const {
   for (const PlotSeries& s : series_) {
     if (s.style == PlotSeries::Style::kDots) {
       for (const Eigen::Vector2d& p : s.points) {
-        if (p.allFinite()) cv::circle(plot_area, to(p), s.thickness, s.color, cv::FILLED, cv::LINE_AA);
+        if (p.allFinite())
+          cv::circle(plot_area, to(p), s.thickness, s.color, cv::FILLED, cv::LINE_AA);
       }
       continue;
     }
@@ -197,7 +199,8 @@ cv::Mat Plot::render(int width, int height) const {
   for (int c = 0; c < 4 && !legend_bottom_; ++c) {
     int covered = 0;
     for (const PlotSeries& s : series_) {
-      for (const Eigen::Vector2d& p : s.points) covered += p.allFinite() && corners[c].contains(to(p));
+      for (const Eigen::Vector2d& p : s.points)
+        covered += p.allFinite() && corners[c].contains(to(p));
     }
     if (covered < fewest) fewest = covered, best = c;
   }
@@ -220,6 +223,26 @@ cv::Mat Plot::render(int width, int height) const {
     row += line_h;
   }
   return img;
+}
+
+void drawFieldLines(cv::Mat& img, const FieldModel& field, const Plot::ToPixel& to,
+                    const cv::Scalar& color) {
+  for (const LineElement& e : field.elements()) {
+    if (const auto* s = std::get_if<Segment>(&e.shape)) {
+      cv::line(img, to(s->a), to(s->b), color, 2, cv::LINE_AA);
+    } else if (const auto* a = std::get_if<Arc>(&e.shape)) {
+      const int n = 64;
+      for (int i = 0; i < n; ++i) {
+        const double p0 = a->start_rad + a->sweep_rad * i / n;
+        const double p1 = a->start_rad + a->sweep_rad * (i + 1) / n;
+        cv::line(img, to(a->center + a->radius_m * Eigen::Vector2d(std::cos(p0), std::sin(p0))),
+                 to(a->center + a->radius_m * Eigen::Vector2d(std::cos(p1), std::sin(p1))), color,
+                 2, cv::LINE_AA);
+      }
+    } else {
+      cv::circle(img, to(std::get<Disk>(e.shape).center), 3, color, cv::FILLED, cv::LINE_AA);
+    }
+  }
 }
 
 void writePng(const std::string& path, const cv::Mat& image) {

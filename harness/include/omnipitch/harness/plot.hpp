@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "omnipitch/field/field_model.hpp"
+
 namespace omnipitch {
 
 struct PlotSeries {
@@ -34,11 +36,11 @@ class Plot {
   Plot& add(PlotSeries series);
   Plot& xRange(double lo, double hi);
   Plot& yRange(double lo, double hi);
-  Plot& equalAspect();                 // one metre is as long on both axes
-  Plot& backdrop(Painter painter);     // drawn under the series
+  Plot& equalAspect();              // one metre is as long on both axes
+  Plot& backdrop(Painter painter);  // drawn under the series
   Plot& horizontalLine(double y, const std::string& label, cv::Scalar color);
-  Plot& legendBottom();                // the legend in the lower right corner (default: the
-                                       // corner that hides the fewest points)
+  Plot& legendBottom();  // the legend in the lower right corner (default: the
+                         // corner that hides the fewest points)
 
   cv::Mat render(int width = 960, int height = 640) const;
 
@@ -50,6 +52,10 @@ class Plot {
   bool legend_bottom_ = false;
   Painter backdrop_;
 };
+
+/// The field's lines (segments, arcs in 64 chords, marks as dots) drawn through `to`.
+void drawFieldLines(cv::Mat& img, const FieldModel& field, const Plot::ToPixel& to,
+                    const cv::Scalar& color);
 
 /// Writes an image as PNG, whole or not at all; throws std::runtime_error naming `path`.
 void writePng(const std::string& path, const cv::Mat& image);
