@@ -52,8 +52,7 @@ Localizer::Localizer(Rectifier rectifier, const FieldSpec& field, cv::Mat search
   options_.fit.check();
   if (!(options_.min_inlier_fraction >= 0 && options_.min_inlier_fraction <= 1))
     throw std::invalid_argument("localizer option 'min_inlier_fraction' = " +
-                                std::to_string(options_.min_inlier_fraction) +
-                                ": expected [0, 1]");
+                                std::to_string(options_.min_inlier_fraction) + ": expected [0, 1]");
 }
 
 Localization Localizer::localize(const cv::Mat& frame) const {
@@ -71,9 +70,8 @@ Localization Localizer::localize(const cv::Mat& frame) const {
   if (options_.model_fit) {
     chooseByModelFit(&r);
   } else {
-    r.estimate = timed(&r.ms.pose, [&] {
-      return poseFromCircle(r.hough, r.principal, r.circle, options_.pose);
-    });
+    r.estimate = timed(
+        &r.ms.pose, [&] { return poseFromCircle(r.hough, r.principal, r.circle, options_.pose); });
   }
   if (!r.estimate.ok && r.hough.kept.size() < 4) r.estimate.reason = "too few segments";
   return r;
@@ -110,8 +108,9 @@ void Localizer::chooseByModelFit(Localization* r) const {
     r->hypotheses.push_back(
         {poses[i], i < from_circle, countInliers(coarse_points, grid_, poses[i], options_.fit)});
   }
-  std::stable_sort(r->hypotheses.begin(), r->hypotheses.end(),
-                   [](const auto& a, const auto& b) { return a.coarse_inliers > b.coarse_inliers; });
+  std::stable_sort(r->hypotheses.begin(), r->hypotheses.end(), [](const auto& a, const auto& b) {
+    return a.coarse_inliers > b.coarse_inliers;
+  });
   const std::vector<Eigen::Vector2d> points =
       samplePoints(r->hough.kept, options_.fit.sample_step_m);
   const std::size_t refined =
@@ -121,7 +120,8 @@ void Localizer::chooseByModelFit(Localization* r) const {
     if (k > 0 && r->hypotheses[k].coarse_inliers <
                      options_.fit.runner_up_share * r->hypotheses[0].coarse_inliers)
       break;
-    const ModelFit fit = fitFieldModel(points, grid_, r->hypotheses[k].field_from_robot, options_.fit);
+    const ModelFit fit =
+        fitFieldModel(points, grid_, r->hypotheses[k].field_from_robot, options_.fit);
     if (k > 0 && fit.inliers <= r->fit.inliers) continue;
     r->fit = fit;
   }

@@ -100,8 +100,8 @@ ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const Nearest
     Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
     Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
     const bool last = it + 1 == passes;
-    const Score s = evaluate(points, model, pose, options, last ? nullptr : &jtj,
-                             last ? nullptr : &jtr);
+    const Score s =
+        evaluate(points, model, pose, options, last ? nullptr : &jtj, last ? nullptr : &jtr);
     if (it == 0 || better(s, best_score)) {
       best = pose;
       best_score = s;
@@ -138,7 +138,9 @@ ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const Nearest
       d.empty() ? 0.0 : static_cast<double>(on_field_inliers) / static_cast<double>(d.size());
   if (!d.empty()) {
     std::sort(d.begin(), d.end());
-    const auto quantile = [&](double q) { return d[static_cast<std::size_t>(q * (d.size() - 1) + 0.5)]; };
+    const auto quantile = [&](double q) {
+      return d[static_cast<std::size_t>(q * (d.size() - 1) + 0.5)];
+    };
     fit.median_distance_m = quantile(0.5);
     fit.p90_distance_m = quantile(0.9);
     fit.within_15cm = static_cast<double>(std::upper_bound(d.begin(), d.end(), 0.15) - d.begin()) /

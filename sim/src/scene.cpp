@@ -164,7 +164,8 @@ Scene sceneFromJson(const nlohmann::json& json, const std::string& path) {
       PlacedAsset a;
       a.asset_path = resolve(base, rr.string("asset"));
       requireAsset(rr, "asset", a.asset_path);
-      if (rr.has("pose") == rr.has("poses")) rr.fail("pose", "give exactly one of 'pose' and 'poses'");
+      if (rr.has("pose") == rr.has("poses"))
+        rr.fail("pose", "give exactly one of 'pose' and 'poses'");
       if (rr.has("pose")) {
         a.field_from_asset = pose3(rr, "pose", rr.numbers("pose"));
         if (!onSurroundings(a.field_from_asset))

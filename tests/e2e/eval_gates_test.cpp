@@ -14,10 +14,11 @@ using namespace omnipitch;
 namespace {
 
 void print(const char* what, const ScoreSummary& s) {
-  std::printf("%s: %d frames, success %.1f %%, position median %.3f m p95 %.3f m, heading median "
-              "%.3f deg p95 %.3f deg\n",
-              what, s.frames, 100 * s.success_rate, s.position_m.median, s.position_m.p95,
-              s.heading_deg.median, s.heading_deg.p95);
+  std::printf(
+      "%s: %d frames, success %.1f %%, position median %.3f m p95 %.3f m, heading median "
+      "%.3f deg p95 %.3f deg\n",
+      what, s.frames, 100 * s.success_rate, s.position_m.median, s.position_m.p95,
+      s.heading_deg.median, s.heading_deg.p95);
 }
 
 void checkGates(const ScoreSummary& s) {

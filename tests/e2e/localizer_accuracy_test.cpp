@@ -23,9 +23,9 @@ TEST_CASE("the localizer finds the pose on rendered frames all over the field") 
   OmniRenderer renderer(scene);
   const OmniCamera camera(scene.mirror);
   const RadialCalibration calibration = calibrateCamera(camera).calibration;
-  const Localizer localizer(Rectifier::fromCalibration(calibration), scene.field,
-                            searchMask(calibration, {scene.mirror.width, scene.mirror.height},
-                                       camera.rimRadiusPx()));
+  const Localizer localizer(
+      Rectifier::fromCalibration(calibration), scene.field,
+      searchMask(calibration, {scene.mirror.width, scene.mirror.height}, camera.rimRadiusPx()));
 
   // One pose in each cell of a 12 x 10 grid over the field, at a random spot of the cell
   // and a random heading.
@@ -37,8 +37,8 @@ TEST_CASE("the localizer finds the pose on rendered frames all over the field") 
   std::vector<FrameScore> scores;
   for (int iy = 0; iy < ny; ++iy) {
     for (int ix = 0; ix < nx; ++ix) {
-      const Pose2 truth(length * ((ix + unit(rng)) / nx - 0.5), width * ((iy + unit(rng)) / ny - 0.5),
-                        M_PI * (2.0 * unit(rng) - 1.0));
+      const Pose2 truth(length * ((ix + unit(rng)) / nx - 0.5),
+                        width * ((iy + unit(rng)) / ny - 0.5), M_PI * (2.0 * unit(rng) - 1.0));
       const RenderedFrame frame = renderer.render(truth, static_cast<int>(scores.size()));
       if (frame.circle_visible < kMinCircleVisible) continue;
       const Localization r = localizer.localize(frame.image);

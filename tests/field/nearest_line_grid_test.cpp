@@ -25,7 +25,7 @@ TEST_CASE("the nearest line grid answers exactly what the field model answers") 
     }
     // Points on the lines themselves: the corner arcs, the circle, the line ends.
     for (const Eigen::Vector2d& p : {Eigen::Vector2d(11.0, 7.0), Eigen::Vector2d(0.0, 2.0),
-                                    Eigen::Vector2d(8.75, 3.45), Eigen::Vector2d(0.0, 0.0)}) {
+                                     Eigen::Vector2d(8.75, 3.45), Eigen::Vector2d(0.0, 0.0)}) {
       CHECK(grid.distanceToNearestLine(p) == Approx(model.distanceToNearestLine(p)).margin(1e-12));
     }
   }

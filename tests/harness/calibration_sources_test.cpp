@@ -24,19 +24,20 @@ std::string write(const std::filesystem::path& path, const std::string& text) {
 TEST_CASE("an OCamCalib file in the toolbox's format gives the floor distances of its model") {
   const std::filesystem::path dir = test::scratchDir("ocam");
   // The layout of calib_results.txt as the toolbox writes it (comments, counts first).
-  const std::string file = write(dir / "calib_results.txt",
-                                 "#polynomial coefficients for the DIRECT mapping function "
-                                 "(ocam_model.ss in MATLAB). These are used by cam2world\n\n"
-                                 "3 -1.500000e+02 0.000000e+00 2.000000e-03 \n\n"
-                                 "#polynomial coefficients for the inverse mapping function "
-                                 "(ocam_model.invpol in MATLAB). These are used by world2cam\n\n"
-                                 "4 250.1 120.5 10.2 1.3 \n\n"
-                                 "#center: \"row\" and \"column\", starting from 0 (C convention)\n\n"
-                                 "240.000000 320.000000\n\n"
-                                 "#affine parameters \"c\", \"d\", \"e\"\n\n"
-                                 "1.000000 0.000000 0.000000\n\n"
-                                 "#image size: \"height\" and \"width\"\n\n"
-                                 "480 640\n");
+  const std::string file =
+      write(dir / "calib_results.txt",
+            "#polynomial coefficients for the DIRECT mapping function "
+            "(ocam_model.ss in MATLAB). These are used by cam2world\n\n"
+            "3 -1.500000e+02 0.000000e+00 2.000000e-03 \n\n"
+            "#polynomial coefficients for the inverse mapping function "
+            "(ocam_model.invpol in MATLAB). These are used by world2cam\n\n"
+            "4 250.1 120.5 10.2 1.3 \n\n"
+            "#center: \"row\" and \"column\", starting from 0 (C convention)\n\n"
+            "240.000000 320.000000\n\n"
+            "#affine parameters \"c\", \"d\", \"e\"\n\n"
+            "1.000000 0.000000 0.000000\n\n"
+            "#image size: \"height\" and \"width\"\n\n"
+            "480 640\n");
   const OcamModel m = readOcamModel(file);
   CHECK(m.pol.size() == 3);
   CHECK(m.xc == 240.0);
@@ -55,7 +56,8 @@ TEST_CASE("an OCamCalib file in the toolbox's format gives the floor distances o
 
   const std::string cut = write(dir / "cut.txt", "3 -150 0 0.002\n4 1 2 3 4\n240 320\n");
   CHECK_THROWS_WITH(readOcamModel(cut), Contains("affine parameters") && Contains("missing"));
-  const std::string bad_count = write(dir / "count.txt", "4 -150 0 0.002\n1 1\n240 320\n1 0 0\n480 640\n");
+  const std::string bad_count =
+      write(dir / "count.txt", "4 -150 0 0.002\n1 1\n240 320\n1 0 0\n480 640\n");
   CHECK_THROWS_WITH(readOcamModel(bad_count), Contains("direct polynomial"));
 }
 
@@ -88,13 +90,15 @@ TEST_CASE("a per-pixel distance table gives radial samples; nan and inf are no f
 
 TEST_CASE("the rings of a carpet image are found at their radii, struts and all") {
   cv::Mat img(201, 201, CV_8U, cv::Scalar(20));
-  for (const int r : {30, 50, 70, 85}) cv::circle(img, {100, 100}, r, cv::Scalar(230), 2, cv::LINE_AA);
+  for (const int r : {30, 50, 70, 85})
+    cv::circle(img, {100, 100}, r, cv::Scalar(230), 2, cv::LINE_AA);
   // Three dark struts from the center, as a mirror holder has.
   for (const double a : {0.3, 2.4, 4.5}) {
     cv::line(img, {100, 100}, {int(100 + 150 * std::cos(a)), int(100 + 150 * std::sin(a))},
              cv::Scalar(0), 8);
   }
-  const std::vector<RadialSample> s = ringsFromCarpet(img, {100, 100}, {1.0, 2.0, 3.0, 4.0}, "carpet");
+  const std::vector<RadialSample> s =
+      ringsFromCarpet(img, {100, 100}, {1.0, 2.0, 3.0, 4.0}, "carpet");
   REQUIRE(s.size() == 5);  // the center and the four rings
   CHECK(s[0].radius_px == 0.0);
   const double radii[] = {30, 50, 70, 85};
@@ -112,9 +116,9 @@ TEST_CASE("a static mask leaves out what is dark in every frame and outside the 
   cv::rectangle(b, {40, 0}, {45, 99}, cv::Scalar(5, 5, 5), cv::FILLED);
   cv::rectangle(b, {70, 70}, {75, 75}, cv::Scalar(0, 0, 0), cv::FILLED);  // a passing shadow
   const cv::Mat m = staticMask({a, b}, {50, 50}, 45, 50, 1);
-  CHECK(m.at<std::uint8_t>(50, 42) == 0);   // the strut
-  CHECK(m.at<std::uint8_t>(50, 39) == 0);   // grown by a pixel
-  CHECK(m.at<std::uint8_t>(72, 72) == 255); // dark in one frame only: searched
+  CHECK(m.at<std::uint8_t>(50, 42) == 0);    // the strut
+  CHECK(m.at<std::uint8_t>(50, 39) == 0);    // grown by a pixel
+  CHECK(m.at<std::uint8_t>(72, 72) == 255);  // dark in one frame only: searched
   CHECK(m.at<std::uint8_t>(50, 60) == 255);
-  CHECK(m.at<std::uint8_t>(2, 2) == 0);     // outside the mirror
+  CHECK(m.at<std::uint8_t>(2, 2) == 0);  // outside the mirror
 }

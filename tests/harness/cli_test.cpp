@@ -227,9 +227,9 @@ TEST_CASE("eval writes the report files and a summary.json with the contract key
   }
   std::ifstream in(dir / "summary.json");
   const nlohmann::json j = nlohmann::json::parse(in);
-  for (const char* key : {"scene", "frames", "canny_backend", "opencl_device", "success_rate",
-                          "position_error_m", "heading_error_deg", "folded", "by_visibility",
-                          "timing_ms"}) {
+  for (const char* key :
+       {"scene", "frames", "canny_backend", "opencl_device", "success_rate", "position_error_m",
+        "heading_error_deg", "folded", "by_visibility", "timing_ms"}) {
     INFO(key);
     CHECK(j.contains(key));
   }

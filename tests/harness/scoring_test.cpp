@@ -12,8 +12,7 @@ constexpr double kDeg = M_PI / 180.0;
 
 TEST_CASE("heading errors wrap at +-180 degrees") {
   // 179 and -179 degrees are 2 degrees apart, not 358.
-  CHECK(poseErrors(Pose2(0, 0, 179 * kDeg), Pose2(0, 0, -179 * kDeg)).heading_deg ==
-        Approx(2.0));
+  CHECK(poseErrors(Pose2(0, 0, 179 * kDeg), Pose2(0, 0, -179 * kDeg)).heading_deg == Approx(2.0));
   CHECK(poseErrors(Pose2(0, 0, 3 * M_PI), Pose2(0, 0, -M_PI)).heading_deg ==
         Approx(0.0).margin(1e-9));
   CHECK(poseErrors(Pose2(0, 0, 90 * kDeg), Pose2(0, 0, -90 * kDeg)).heading_deg == Approx(180.0));
@@ -63,10 +62,10 @@ TEST_CASE("percentiles interpolate between order statistics") {
 TEST_CASE("a frame without a pose is a failure, a wrong pose too") {
   const Pose2 truth(0, 0, 0);
   const std::vector<FrameScore> frames = {
-      scoreFrame(truth, Pose2(0.01, 0, 0)),      // right
-      scoreFrame(truth, Pose2(0.03, 0, 0)),      // right
-      scoreFrame(truth, std::nullopt),           // no pose
-      scoreFrame(truth, Pose2(0, 0, 20 * kDeg)), // wrong heading
+      scoreFrame(truth, Pose2(0.01, 0, 0)),       // right
+      scoreFrame(truth, Pose2(0.03, 0, 0)),       // right
+      scoreFrame(truth, std::nullopt),            // no pose
+      scoreFrame(truth, Pose2(0, 0, 20 * kDeg)),  // wrong heading
   };
   const ScoreSummary s = summarize(frames);
   CHECK(s.frames == 4);

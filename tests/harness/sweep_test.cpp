@@ -33,8 +33,7 @@ std::vector<double> medians(const std::vector<nlohmann::json>& points) {
     const nlohmann::json& e = p["summary"]["position_error_m"];
     m.push_back(e.is_null() ? std::numeric_limits<double>::infinity() : e["median"].get<double>());
     std::printf("  %s: median %.4f m, success %.2f, calibration max error %.4f m\n",
-                p["values"].dump().c_str(), m.back(),
-                p["summary"]["success_rate"].get<double>(),
+                p["values"].dump().c_str(), m.back(), p["summary"]["success_rate"].get<double>(),
                 p["summary"]["calibration_max_error_m"].get<double>());
   }
   return m;
@@ -131,7 +130,8 @@ TEST_CASE("error falls as the calibration polynomial's degree rises") {
 }
 
 TEST_CASE("error rises with mirror tilt and with a wrong assumed height") {
-  const std::vector<double> tilt = medians(runSweep(sweepOf("mirror.tilt_deg=0:2:2"), 0, 1, nullptr));
+  const std::vector<double> tilt =
+      medians(runSweep(sweepOf("mirror.tilt_deg=0:2:2"), 0, 1, nullptr));
   // 2 degrees of tilt shift the floor by decimetres at a few metres: no radial calibration
   // can model that. At least 2 cm worse (or no pose at all).
   CHECK(tilt[0] < 0.05);
@@ -162,18 +162,19 @@ TEST_CASE("merging the shards of a sweep gives the whole run, timing aside") {
   // A shard missing, or one twice: refused.
   CHECK_THROWS_WITH(mergeSweeps({shards[0], shards[1]}, (dir / "bad").string()),
                     Contains("point 1") && Contains("in none"));
-  CHECK_THROWS_WITH(mergeSweeps({shards[0], shards[0], shards[1], shards[2]}, (dir / "bad").string()),
-                    Contains("also in"));
+  CHECK_THROWS_WITH(
+      mergeSweeps({shards[0], shards[0], shards[1], shards[2]}, (dir / "bad").string()),
+      Contains("also in"));
 }
 
 TEST_CASE("sweep on the command line writes its table, CSV and plot") {
   const std::filesystem::path dir = test::scratchDir("sweep_cli");
   std::istringstream in;
   std::ostringstream out, err;
-  const int code = runCli({"sweep", test::sourcePath("scenes/standard.json"), "--param",
-                           "calib.degree=4:8:2", "--param", "mirror.tilt_deg=0:1:2", "--frames",
-                           "2", "--out", dir.string()},
-                          in, out, err);
+  const int code =
+      runCli({"sweep", test::sourcePath("scenes/standard.json"), "--param", "calib.degree=4:8:2",
+              "--param", "mirror.tilt_deg=0:1:2", "--frames", "2", "--out", dir.string()},
+             in, out, err);
   INFO(err.str());
   REQUIRE(code == kExitOk);
   CHECK_THAT(err.str(), Contains("sweep point 4/4"));
@@ -181,7 +182,7 @@ TEST_CASE("sweep on the command line writes its table, CSV and plot") {
     CHECK(std::filesystem::file_size(dir / f) > 100);
   CHECK_THAT(readText((dir / "sweep.md").string()), Contains("| calib.degree | mirror.tilt_deg |"));
   std::ostringstream out2, err2;
-  CHECK(runCli({"sweep", test::sourcePath("scenes/standard.json"), "--out", dir.string()}, in,
-               out2, err2) == kExitFailure);
+  CHECK(runCli({"sweep", test::sourcePath("scenes/standard.json"), "--out", dir.string()}, in, out2,
+               err2) == kExitFailure);
   CHECK_THAT(err2.str(), Contains("one or two --param"));
 }

@@ -151,7 +151,8 @@ TEST_CASE("a robot standing on a line removes its pixels from the mask") {
   const Eigen::Vector2d on_center_line(0.0, 3.0);
   OmniRenderer without(scene);
   scene.robots.push_back({test::sourcePath("scenes/assets/msl_robot.gltf"),
-                          Pose2(on_center_line.x(), on_center_line.y(), 0.4), {}});
+                          Pose2(on_center_line.x(), on_center_line.y(), 0.4),
+                          {}});
   OmniRenderer with(scene);
   const OmniCamera cam(scene.mirror);
   const RenderedFrame a = without.render(camera_pose, 0);
@@ -178,7 +179,8 @@ TEST_CASE("robots on the center circle lower its visibility") {
   for (const double phi : {M_PI / 2, M_PI, -M_PI / 2}) {
     const double r = scene.field.center_circle_radius_m;
     scene.robots.push_back({test::sourcePath("scenes/assets/msl_robot.gltf"),
-                            Pose2(r * std::cos(phi), r * std::sin(phi), phi), {}});
+                            Pose2(r * std::cos(phi), r * std::sin(phi), phi),
+                            {}});
   }
   OmniRenderer blocked(scene);
   const double hidden_view = blocked.render(camera_pose, 0).circle_visible;
