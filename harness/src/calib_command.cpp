@@ -33,12 +33,20 @@ struct FitOptions {
   std::vector<double> rings_m;
   int degree = 8;
   double max_distance_m = 10.0;
+  bool fit_center = false;
 };
+
+std::string pixelText(const Eigen::Vector2d& p) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "(%.2f, %.2f)", p.x(), p.y());
+  return buf;
+}
 
 int runFit(const FitOptions& o, const CliIo& io) {
   if (o.samples.empty() + o.table.empty() + o.carpet.empty() != 2)
     throw std::invalid_argument("give exactly one of --samples, --table and --carpet");
-  const Eigen::Vector2d center = parsePixel(o.center, "--center");
+  const Eigen::Vector2d given_center = parsePixel(o.center, "--center");
+  Eigen::Vector2d center = given_center;
   std::vector<RadialSample> samples;
   bool robust = true;
   if (!o.carpet.empty()) {
@@ -49,7 +57,15 @@ int runFit(const FitOptions& o, const CliIo& io) {
     const Eigen::Vector2d origin =
         o.origin.empty() ? Eigen::Vector2d(center - Eigen::Vector2d(grey.cols / 2, grey.rows / 2))
                          : parsePixel(o.origin, "--table-origin");
-    samples = ringsFromCarpet(grey, center - origin, o.rings_m, o.carpet);
+    Eigen::Vector2d in_carpet = center - origin;
+    // The rings are traced along rays from the center, so a moved center is traced again.
+    for (int pass = 0; o.fit_center && pass < 3; ++pass) {
+      const std::vector<PixelSample> points =
+          ringPointsFromCarpet(grey, in_carpet, o.rings_m, o.carpet);
+      in_carpet = fitRadialCalibrationAndCenter(points, o.degree, in_carpet).calibration.center();
+    }
+    center = in_carpet + origin;
+    samples = ringsFromCarpet(grey, in_carpet, o.rings_m, o.carpet);
     robust = false;  // a handful of exact samples: none to spare
     io.out << "rings found at radii (px):";
     for (std::size_t i = 1; i < samples.size(); ++i) {
@@ -59,15 +75,24 @@ int runFit(const FitOptions& o, const CliIo& io) {
     }
     io.out << "\n";
   } else if (!o.samples.empty()) {
+    if (o.fit_center)
+      throw std::invalid_argument("--fit-center needs pixels: --table or --carpet, not --samples");
     for (const RadialSample& s : readRadialSamplesCsv(o.samples)) {
       if (s.distance_m <= o.max_distance_m) samples.push_back(s);
     }
   } else {
     const double unit = o.unit == "mm" ? 0.001 : 1.0;
-    samples = readDistanceTable(
+    const std::vector<PixelSample> pixels = readDistanceTablePixels(
         o.table,
         o.origin.empty() ? std::nullopt : std::optional(parsePixel(o.origin, "--table-origin")),
         center, unit, o.max_distance_m);
+    if (o.fit_center)
+      center = fitRadialCalibrationAndCenter(pixels, o.degree, center).calibration.center();
+    samples = radialSamples(pixels, center);
+  }
+  if (o.fit_center) {
+    io.out << "center: fitted " << pixelText(center) << " px, " << pixelText(center - given_center)
+           << " from --center\n";
   }
   // Tables hold stray values (a jump between neighbours, a pixel of another model): fit,
   // drop the samples more than 3 robust sigmas (and 5 cm) off, fit again.
@@ -175,8 +200,12 @@ void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
                     "a calibration-carpet image (grey, concentric rings at known distances)");
     cmd->add_option("--rings", o->rings_m, "the carpet's ring distances, metres, increasing")
         ->delimiter(',');
-    cmd->add_option("--center", o->center, "the mirror center in the image: U,V pixels")
+    cmd->add_option("--center", o->center,
+                    "the mirror center in the image: U,V pixels (with --fit-center: the guess)")
         ->required();
+    cmd->add_flag("--fit-center", o->fit_center,
+                  "fit the center with the polynomial (robustly): the point about which the "
+                  "table's distances or the carpet's rings are concentric");
     cmd->add_option("--table-origin", o->origin,
                     "image pixel of the table's first number or the carpet image's corner: "
                     "U,V (default: centered on --center)");

@@ -38,6 +38,14 @@ std::vector<RadialSample> readDistanceTable(const std::string& path,
                                             std::optional<Eigen::Vector2d> origin_px,
                                             const Eigen::Vector2d& center_px, double unit_m,
                                             double max_distance_m) {
+  return radialSamples(readDistanceTablePixels(path, origin_px, center_px, unit_m, max_distance_m),
+                       center_px);
+}
+
+std::vector<PixelSample> readDistanceTablePixels(const std::string& path,
+                                                 std::optional<Eigen::Vector2d> origin_px,
+                                                 const Eigen::Vector2d& center_px, double unit_m,
+                                                 double max_distance_m) {
   std::ifstream in(path);
   if (!in) throw SpecError(path + ": cannot open");
   std::vector<std::vector<double>> rows;
@@ -73,14 +81,12 @@ std::vector<RadialSample> readDistanceTable(const std::string& path,
   const Eigen::Vector2d origin =
       origin_px.value_or(center_px - Eigen::Vector2d(static_cast<double>(rows.front().size() / 2),
                                                      static_cast<double>(rows.size() / 2)));
-  std::vector<RadialSample> out;
+  std::vector<PixelSample> out;
   for (std::size_t r = 0; r < rows.size(); ++r) {
     for (std::size_t c = 0; c < rows[r].size(); ++c) {
       const double d = rows[r][c] * unit_m;
       if (!std::isfinite(d) || d > max_distance_m) continue;
-      const Eigen::Vector2d pixel =
-          origin + Eigen::Vector2d(static_cast<double>(c), static_cast<double>(r));
-      out.push_back({(pixel - center_px).norm(), d});
+      out.push_back({origin + Eigen::Vector2d(static_cast<double>(c), static_cast<double>(r)), d});
     }
   }
   if (out.empty())
@@ -138,6 +144,46 @@ std::vector<RadialSample> ringsFromCarpet(const cv::Mat& grey, const Eigen::Vect
                     std::to_string(rings_m.size()) + " (is the center right?)");
   std::vector<RadialSample> out = {{0.0, 0.0}};
   for (std::size_t i = 0; i < rings_m.size(); ++i) out.push_back({peaks[i], rings_m[i]});
+  return out;
+}
+
+std::vector<PixelSample> ringPointsFromCarpet(const cv::Mat& grey, const Eigen::Vector2d& center_px,
+                                              const std::vector<double>& rings_m,
+                                              const std::string& source) {
+  const std::vector<RadialSample> rings = ringsFromCarpet(grey, center_px, rings_m, source);
+  cv::Mat smooth;
+  cv::GaussianBlur(grey, smooth, cv::Size(0, 0), 0.8);
+  const auto brightness = [&](const Eigen::Vector2d& p) {
+    cv::Mat px;
+    cv::getRectSubPix(smooth, {1, 1},
+                      cv::Point2f(static_cast<float>(p.x()), static_cast<float>(p.y())), px,
+                      CV_32F);
+    return static_cast<double>(px.at<float>(0, 0));
+  };
+  constexpr int kRays = 720;
+  constexpr double kStepPx = 0.5;
+  std::vector<PixelSample> out;
+  for (std::size_t i = 1; i < rings.size(); ++i) {
+    const double radius = rings[i].radius_px;
+    double gap = radius - rings[i - 1].radius_px;
+    if (i + 1 < rings.size()) gap = std::min(gap, rings[i + 1].radius_px - radius);
+    const int half = static_cast<int>(std::clamp(0.45 * gap, 1.0, 4.0) / kStepPx);
+    std::vector<double> v(static_cast<std::size_t>(2 * half + 1));
+    for (int k = 0; k < kRays; ++k) {
+      const double a = 2 * M_PI * k / kRays;
+      const Eigen::Vector2d dir(std::cos(a), std::sin(a));
+      for (int j = -half; j <= half; ++j)
+        v[static_cast<std::size_t>(j + half)] =
+            brightness(center_px + (radius + j * kStepPx) * dir);
+      const std::size_t top =
+          static_cast<std::size_t>(std::max_element(v.begin(), v.end()) - v.begin());
+      if (top == 0 || top + 1 == v.size() || v[top] - std::max(v.front(), v.back()) < 8.0) continue;
+      const double den = v[top - 1] - 2 * v[top] + v[top + 1];
+      const double shift = den < 0 ? 0.5 * (v[top - 1] - v[top + 1]) / den : 0.0;
+      const double r = radius + (static_cast<double>(top) - half + shift) * kStepPx;
+      out.push_back({center_px + r * dir, rings[i].distance_m});
+    }
+  }
   return out;
 }
 

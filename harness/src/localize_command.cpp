@@ -54,7 +54,8 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
   const bool csv = o.format == "csv";
   if (csv) {
     io.out << "image,ok,x_m,y_m,theta_deg,twin_x_m,twin_y_m,twin_theta_deg,confidence,fit_median_m,"
-              "reason,canny_device,canny_ms,chains_ms,segments_ms,rectify_ms,hough_ms,principal_ms,"
+              "fit_p90_m,fit_within_15cm,reason,canny_device,canny_ms,chains_ms,segments_ms,"
+              "rectify_ms,hough_ms,principal_ms,"
               "circle_ms,pose_ms,fit_ms\n";
   }
   for (const std::string& path : o.images) {

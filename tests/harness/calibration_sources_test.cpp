@@ -122,3 +122,28 @@ TEST_CASE("a static mask leaves out what is dark in every frame and outside the 
   CHECK(m.at<std::uint8_t>(50, 60) == 255);
   CHECK(m.at<std::uint8_t>(2, 2) == 0);  // outside the mirror
 }
+
+TEST_CASE("a carpet's rings traced ray by ray fix the center it was imaged about") {
+  // Rings about (102.4, 98.3) drawn with a sub-pixel center (4 fractional bits), struts
+  // across them; the search starts from the crop's middle, (100, 100), 2.9 px off.
+  const Eigen::Vector2d truth(102.4375, 98.3125);
+  cv::Mat img(201, 201, CV_8U, cv::Scalar(20));
+  const cv::Point c16(static_cast<int>(truth.x() * 16), static_cast<int>(truth.y() * 16));
+  for (const double r : {30.0, 50.0, 70.0, 85.0})
+    cv::circle(img, c16, static_cast<int>(r * 16), cv::Scalar(230), 3, cv::LINE_AA, 4);
+  for (const double a : {0.3, 2.4, 4.5}) {
+    cv::line(img, {102, 98}, {int(102 + 150 * std::cos(a)), int(98 + 150 * std::sin(a))},
+             cv::Scalar(0), 8);
+  }
+  const std::vector<double> rings = {1.0, 2.0, 3.0, 4.0};
+  Eigen::Vector2d center(100.0, 100.0);
+  std::size_t traced = 0;
+  for (int pass = 0; pass < 3; ++pass) {
+    const std::vector<PixelSample> points = ringPointsFromCarpet(img, center, rings, "carpet");
+    traced = points.size();
+    center = fitRadialCalibrationAndCenter(points, 3, center).calibration.center();
+  }
+  CHECK((center - truth).norm() < 0.05);
+  // About the right center, most of the 720 rays of every ring, the struts' excepted.
+  CHECK(traced > 4 * 600);
+}

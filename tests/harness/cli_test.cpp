@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -197,6 +198,33 @@ TEST_CASE("localize finds a rendered frame's pose (or its twin) and reports ever
   const nlohmann::json& best = direct ? j : j["twin"];
   CHECK(error(best) < kPositionM);
   CHECK(std::abs(std::remainder(best["theta_deg"].get<double>() - 40.0, 360.0)) < kHeadingDeg);
+
+  // The CSV says the same, one named column per value.
+  const Result csv =
+      run({"localize", "--mirror", kMirror, "--field",
+           test::sourcePath("scenes/fields/msl2023.json"), (dir / "frame_000000.png").string()});
+  REQUIRE(csv.code == kExitOk);
+  std::istringstream lines(csv.out);
+  std::string header, row;
+  REQUIRE(std::getline(lines, header));
+  REQUIRE(std::getline(lines, row));
+  const auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::istringstream s(line);
+    for (std::string cell; std::getline(s, cell, ',');) cells.push_back(cell);
+    return cells;
+  };
+  const std::vector<std::string> names = split(header), values = split(row);
+  REQUIRE(names.size() == values.size());
+  const auto column = [&](const std::string& name) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    REQUIRE(it != names.end());
+    return std::stod(values[static_cast<std::size_t>(it - names.begin())]);
+  };
+  CHECK(column("x_m") == Approx(j["x_m"].get<double>()).margin(1e-4));
+  CHECK(column("fit_median_m") == Approx(j["fit_median_m"].get<double>()).margin(1e-4));
+  CHECK(column("fit_p90_m") == Approx(j["fit_p90_m"].get<double>()).margin(1e-4));
+  CHECK(column("fit_within_15cm") == Approx(j["fit_within_15cm"].get<double>()).margin(1e-3));
 }
 
 TEST_CASE("localize refuses contradictory options and unreadable images") {

@@ -28,6 +28,12 @@ std::vector<RadialSample> readDistanceTable(const std::string& path,
                                             const Eigen::Vector2d& center_px, double unit_m,
                                             double max_distance_m);
 
+/// readDistanceTable with each sample's pixel kept, for fitting the center.
+std::vector<PixelSample> readDistanceTablePixels(const std::string& path,
+                                                 std::optional<Eigen::Vector2d> origin_px,
+                                                 const Eigen::Vector2d& center_px, double unit_m,
+                                                 double max_distance_m);
+
 /// The rings of a calibration carpet (concentric bright rings at known floor distances
 /// `rings_m`, increasing) seen in a grey image around `center_px`: the brightness profile
 /// along 720 rays from the center, the median over the rays at each radius (struts and
@@ -37,6 +43,16 @@ std::vector<RadialSample> readDistanceTable(const std::string& path,
 std::vector<RadialSample> ringsFromCarpet(const cv::Mat& grey, const Eigen::Vector2d& center_px,
                                           const std::vector<double>& rings_m,
                                           const std::string& source);
+
+/// Each ring of ringsFromCarpet traced along the 720 rays: on every ray, the brightest
+/// point within a few pixels of the ring's radius (at most 4 px, under half the gap to the
+/// neighbouring rings), kept where it stands 8 grey levels above both ends of that window
+/// (a strut or a spoke across the ray leaves no such peak), refined by a parabola. The
+/// points of a ring lie on a circle about the true center, not about `center_px` if that
+/// is off: fitRadialCalibrationAndCenter on them finds it.
+std::vector<PixelSample> ringPointsFromCarpet(const cv::Mat& grey, const Eigen::Vector2d& center_px,
+                                              const std::vector<double>& rings_m,
+                                              const std::string& source);
 
 /// An OCamCalib calibration (Scaramuzza's toolbox, `calib_results.txt`): the direct
 /// polynomial, the center (row, column), the affine terms c, d, e and the image size.
