@@ -29,7 +29,7 @@ Eigen::Vector2d parsePixel(const std::string& text, const std::string& what) {
 }
 
 struct FitOptions {
-  std::string samples, table, carpet, center, origin, out, unit = "mm";
+  std::string samples, table, carpet, center, origin, out, mask, unit = "mm";
   std::vector<double> rings_m;
   int degree = 8;
   double max_distance_m = 10.0;
@@ -110,6 +110,11 @@ int runFit(const FitOptions& o, const CliIo& io) {
     if (kept.size() == samples.size()) break;
     samples = std::move(kept);
     fit = fitRadialCalibration(samples, o.degree, center);
+  }
+  if (!o.mask.empty()) {
+    if (cv::imread(o.mask, cv::IMREAD_GRAYSCALE).empty())
+      throw std::runtime_error(o.mask + ": cannot read the mask (a PNG expected)");
+    fit.calibration.setMaskPath(o.mask);
   }
   fit.calibration.save(o.out);
   char line[160];
@@ -214,6 +219,9 @@ void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
     cmd->add_option("--degree", o->degree, "polynomial degree")->check(CLI::Range(1, 20));
     cmd->add_option("--max-distance", o->max_distance_m, "fit floor distances up to this, metres")
         ->check(CLI::PositiveNumber);
+    cmd->add_option("--mask", o->mask,
+                    "a search mask PNG (`calib mask`) the calibration carries: localize and eval "
+                    "use it with the calibration (kept as a path relative to --out)");
     cmd->add_option("--out", o->out, "calibration file to write")->required();
     cmd->callback([&action, &io, o] { action = [&io, o] { return runFit(*o, io); }; });
   }

@@ -1,5 +1,6 @@
 #include "omnipitch/harness/calibration_sources.hpp"
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <sstream>
 
 #include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/localizer/localizer.hpp"
 
 namespace omnipitch {
 
@@ -269,6 +271,25 @@ std::vector<RadialSample> ocamRadialSamples(const OcamModel& model, double heigh
     }
   }
   return out;
+}
+
+cv::Mat readMaskPng(const std::string& path, cv::Size size) {
+  const cv::Mat mask = cv::imread(path, cv::IMREAD_GRAYSCALE);
+  if (mask.empty()) throw std::runtime_error(path + ": cannot read the mask (a PNG expected)");
+  if (mask.size() != size)
+    throw std::runtime_error(path + ": the mask is " + std::to_string(mask.cols) + "x" +
+                             std::to_string(mask.rows) + ", the images " +
+                             std::to_string(size.width) + "x" + std::to_string(size.height));
+  return mask;
+}
+
+cv::Mat calibrationSearchMask(const RadialCalibration& calibration, cv::Size size, double rim_px,
+                              double inner_px, const std::string& extra_mask_path) {
+  cv::Mat mask = searchMask(calibration, size, rim_px, inner_px);
+  for (const std::string& path : {calibration.maskPath(), extra_mask_path}) {
+    if (!path.empty()) mask &= readMaskPng(path, size);
+  }
+  return mask;
 }
 
 cv::Mat staticMask(const std::vector<cv::Mat>& frames, const Eigen::Vector2d& center_px,

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "omnipitch/harness/calibration_sources.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/mirror/radial_calibration.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
@@ -117,7 +118,8 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
                 .calibration;
   const cv::Size size(scene.mirror.width, scene.mirror.height);
   const Localizer localizer(Rectifier::fromCalibration(calibration), scene.field,
-                            searchMask(calibration, size, camera.rimRadiusPx()), options.localizer);
+                            calibrationSearchMask(calibration, size, camera.rimRadiusPx(), 0, ""),
+                            options.localizer);
 
   EvalResult result;
   result.scene_path = scene.source;

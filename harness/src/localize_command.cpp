@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "localize_debug.hpp"
+#include "omnipitch/harness/calibration_sources.hpp"
 #include "omnipitch/harness/cli.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 
@@ -69,18 +70,10 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
                                  std::to_string(size.width) + "x" + std::to_string(size.height));
       }
       size = frame.size();
-      cv::Mat mask = searchMask(*calibration, size, rim_px, o.inner_radius_px);
-      if (!o.mask_path.empty()) {
-        const cv::Mat user = cv::imread(o.mask_path, cv::IMREAD_GRAYSCALE);
-        if (user.empty()) throw std::runtime_error(o.mask_path + ": cannot read the mask");
-        if (user.size() != size)
-          throw std::runtime_error(o.mask_path + ": the mask is " + std::to_string(user.cols) +
-                                   "x" + std::to_string(user.rows) + ", the images " +
-                                   std::to_string(size.width) + "x" + std::to_string(size.height));
-        mask &= user;
-      }
-      localizer = std::make_unique<Localizer>(Rectifier::fromCalibration(*calibration), field, mask,
-                                              options);
+      localizer = std::make_unique<Localizer>(
+          Rectifier::fromCalibration(*calibration), field,
+          calibrationSearchMask(*calibration, size, rim_px, o.inner_radius_px, o.mask_path),
+          options);
     } else if (frame.size() != size) {
       throw std::runtime_error(path + ": image size differs from the first image's");
     }
@@ -164,7 +157,7 @@ void addLocalizeCommand(CLI::App& app, const CliIo& io, CliAction& action) {
       ->check(CLI::IsMember({"csv", "jsonl"}));
   cmd->add_option("--mask", o->mask_path,
                   "PNG, 0 where pixels are never searched (struts, the robot's body); "
-                  "`calib mask` derives one from frames");
+                  "`calib mask` derives one from frames; and-ed with the calibration's own");
   cmd->add_option("--inner-radius", o->inner_radius_px,
                   "pixels around the center hidden by the robot's own body (default: a quarter of "
                   "the mirror rim's radius, or of the calibration's reach with --calib)")

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -69,12 +70,21 @@ std::optional<Eigen::Vector2d> RadialCalibration::floorToPixel(
   return center_px_ + 0.5 * (lo + hi) / d * p_on_floor;
 }
 
-nlohmann::json RadialCalibration::toJson() const {
-  return {{"type", "radial_polynomial"},
-          {"center_px", {center_px_.x(), center_px_.y()}},
-          {"max_radius_px", max_radius_px_},
-          {"degree", degree()},
-          {"coefficients_m", coefficients_}};
+nlohmann::json RadialCalibration::toJson(const std::string& json_folder) const {
+  nlohmann::json j = {{"type", "radial_polynomial"},
+                      {"center_px", {center_px_.x(), center_px_.y()}},
+                      {"max_radius_px", max_radius_px_},
+                      {"degree", degree()},
+                      {"coefficients_m", coefficients_}};
+  if (!mask_path_.empty()) {
+    namespace fs = std::filesystem;
+    const fs::path folder = fs::absolute(json_folder.empty() ? "." : json_folder);
+    j["mask"] = fs::absolute(mask_path_)
+                    .lexically_normal()
+                    .lexically_proximate(folder.lexically_normal())
+                    .generic_string();
+  }
+  return j;
 }
 
 RadialCalibration RadialCalibration::fromJson(const nlohmann::json& json,
@@ -91,12 +101,19 @@ RadialCalibration RadialCalibration::fromJson(const nlohmann::json& json,
                                  " coefficients, got " + std::to_string(coefficients.size()));
   }
   if (!(max_radius > 0.0)) r.fail("max_radius_px", "expected a radius > 0");
+  const std::string mask = r.string("mask", "");
   r.finish();
-  return RadialCalibration({center[0], center[1]}, max_radius, std::move(coefficients));
+  RadialCalibration calibration({center[0], center[1]}, max_radius, std::move(coefficients));
+  if (!mask.empty()) {
+    const std::filesystem::path folder = std::filesystem::path(source).parent_path();
+    calibration.setMaskPath((folder / mask).lexically_normal().generic_string());
+  }
+  return calibration;
 }
 
 void RadialCalibration::save(const std::string& path) const {
-  writeFileAtomically(path, toJson().dump(2) + "\n");
+  const std::string folder = std::filesystem::path(path).parent_path().string();
+  writeFileAtomically(path, toJson(folder.empty() ? "." : folder).dump(2) + "\n");
 }
 
 RadialCalibration RadialCalibration::load(const std::string& path) {

@@ -6,26 +6,27 @@
 
 #include <cstdio>
 
+#include "omnipitch/harness/calibration_sources.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 #include "test_paths.hpp"
 
 using namespace omnipitch;
 
 TEST_CASE("real lab frames: a pose whose segment points lie on the field's lines") {
-  // Rendered frames fit to 2-3 cm; a real lab field with worn lines, a table calibration
-  // that is not radially symmetric (its residuals reach 12 cm) and edges on both borders
-  // of every line: 10 cm median is the bar the issue sets.
+  // Canny finds both borders of a line, 6 cm from its centerline on a 12.2 cm line: even
+  // rendered frames at poses within 2 cm of the truth give fit medians of 7-9 cm. 10 cm is
+  // the bar the issue sets.
   constexpr double kMaxFitMedianM = 0.10;
   const std::string real = test::sourcePath("../shared/real/cnc-lab-2015/");
   const std::string ours = test::sourcePath("scenes/real/cnc-lab-2015/");
   const FieldSpec field = loadFieldSpec(ours + "field.json");
-  const cv::Mat user_mask = cv::imread(ours + "mask.png", cv::IMREAD_GRAYSCALE);
-  REQUIRE(!user_mask.empty());
-  // The carpet's rings (the issue's bar) and the team's distance table.
+  // The carpet's rings (the issue's bar) and the team's distance table; each carries the
+  // mask of the robot's body and the struts.
   for (const char* calib : {"calib-carpet.json", "calib-table.json"}) {
     const RadialCalibration calibration = RadialCalibration::load(ours + calib);
-    const cv::Mat mask = searchMask(calibration, user_mask.size(), 0) & user_mask;
-    const Localizer localizer(Rectifier::fromCalibration(calibration), field, mask);
+    REQUIRE(!calibration.maskPath().empty());
+    const Localizer localizer(Rectifier::fromCalibration(calibration), field,
+                              calibrationSearchMask(calibration, {640, 480}, 0, 0, ""));
     std::printf("with %s:\n", calib);
     for (const char* name :
          {"log-image-0001.png", "log-image-0002.png", "log-image-0003.png", "log-image-0004.png"}) {

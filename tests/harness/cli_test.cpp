@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/mirror/omni_camera.hpp"
 #include "omnipitch/mirror/radial_calibration.hpp"
 #include "omnipitch/sim/scene.hpp"
@@ -319,4 +320,47 @@ TEST_CASE("stress-scene writes a loadable scene, the same bytes for the same see
   }
   CHECK(run({"stress-scene", "--base", base, "--out", (dir / "x.json").string(), "--robots", "0"})
             .code == kExitUsage);
+}
+
+TEST_CASE("a calibration carries its search mask: localize looks only through it") {
+  const std::filesystem::path dir = test::scratchDir("cli_calib_mask");
+  const std::string field = test::sourcePath("scenes/fields/msl2023.json");
+  REQUIRE(run({"render", test::sourcePath("scenes/standard.json"), "--out", dir.string(), "--pose",
+               "1.5,-2,40"})
+              .code == kExitOk);
+  const std::string frame = (dir / "frame_000000.png").string();
+  const std::string plain = (dir / "calib.json").string();
+  REQUIRE(run({"mirror", "calibrate", kMirror, "--out", plain}).code == kExitOk);
+  // A mask that leaves only a pixel's radius about the center: nothing to localize with.
+  std::filesystem::create_directories(dir / "masks");
+  REQUIRE(run({"calib", "mask", frame, "--center", "512,384", "--radius", "1", "--grow", "0",
+               "--out", (dir / "masks" / "blind.png").string()})
+              .code == kExitOk);
+  nlohmann::json j = readJsonFile(plain);
+  j["mask"] = "masks/blind.png";
+  const std::string masked = (dir / "masked.json").string();
+  std::ofstream(masked) << j.dump(2);
+
+  const auto ok = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {"localize", "--field", field, "--format", "jsonl"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    args.push_back(frame);
+    const Result r = run(args);
+    REQUIRE(r.code == kExitOk);
+    return nlohmann::json::parse(r.out)["ok"].get<bool>();
+  };
+  CHECK(ok({"--calib", plain}));
+  CHECK_FALSE(ok({"--calib", masked}));
+  // The same mask given with --mask blinds the plain calibration too.
+  CHECK_FALSE(ok({"--calib", plain, "--mask", (dir / "masks" / "blind.png").string()}));
+
+  // A mask of the wrong size is one clear error naming it.
+  const std::string small = (dir / "small.png").string();
+  REQUIRE(run({"calib", "mask", test::sourcePath("../shared/real/cnc-lab-2015/log-image-0001.png"),
+               "--center", "320,240", "--radius", "200", "--out", small})
+              .code == kExitOk);
+  const Result wrong =
+      run({"localize", "--calib", plain, "--mask", small, "--field", field, frame});
+  CHECK(wrong.code == kExitFailure);
+  CHECK_THAT(wrong.err, Contains("small.png") && Contains("640x480"));
 }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "mirror_test_util.hpp"
 #include "omnipitch/common/json_reader.hpp"
@@ -163,4 +164,22 @@ TEST_CASE("the center fitted with the polynomial is where the mirror's axis meet
     far.push_back({x.pixel_px + Eigen::Vector2d(20, 0), x.distance_m});
   CHECK_THROWS_WITH(fitRadialCalibrationAndCenter(far, 8, cam.center(), 10.0),
                     Contains("do not fix a center"));
+}
+
+TEST_CASE("a calibration's mask travels with it: relative to the file, wherever it is saved") {
+  const std::filesystem::path dir = test::scratchDir("calibration_mask");
+  RadialCalibration calib = calibrateCamera(OmniCamera(test::defaultMirror()), 4).calibration;
+  calib.setMaskPath((dir / "masks" / "robot.png").string());
+  calib.save((dir / "a.json").string());
+  CHECK(readJsonFile((dir / "a.json").string())["mask"] == "masks/robot.png");
+  const RadialCalibration back = RadialCalibration::load((dir / "a.json").string());
+  CHECK(std::filesystem::path(back.maskPath()) == (dir / "masks" / "robot.png").lexically_normal());
+  // Saved elsewhere, the path is rewritten to reach the same file.
+  std::filesystem::create_directories(dir / "elsewhere");
+  back.save((dir / "elsewhere" / "b.json").string());
+  CHECK(readJsonFile((dir / "elsewhere" / "b.json").string())["mask"] == "../masks/robot.png");
+  nlohmann::json j = calib.toJson();
+  j["mask"] = 3;
+  CHECK_THROWS_WITH(RadialCalibration::fromJson(j, "c.json"),
+                    Contains("c.json") && Contains("mask"));
 }

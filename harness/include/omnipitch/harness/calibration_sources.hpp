@@ -76,6 +76,16 @@ OcamModel readOcamModel(const std::string& path);
 std::vector<RadialSample> ocamRadialSamples(const OcamModel& model, double height_m,
                                             double max_distance_m);
 
+/// A search mask PNG (0: never searched) for `size` frames, as grey; throws
+/// std::runtime_error naming the file when it cannot be read or its size differs.
+cv::Mat readMaskPng(const std::string& path, cv::Size size);
+
+/// The mask a localizer with `calibration` searches `size` frames through: searchMask's
+/// annulus, and-ed with the calibration's own mask if it has one and with the PNG at
+/// `extra_mask_path` if that is not empty.
+cv::Mat calibrationSearchMask(const RadialCalibration& calibration, cv::Size size, double rim_px,
+                              double inner_px, const std::string& extra_mask_path);
+
 /// Pixels that stay dark in every frame (the robot's body, the mirror's struts) and
 /// those beyond `radius_px` from `center_px`, grown by `grow_px`: 0 there, 255 elsewhere.
 cv::Mat staticMask(const std::vector<cv::Mat>& frames, const Eigen::Vector2d& center_px,

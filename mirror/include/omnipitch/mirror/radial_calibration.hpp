@@ -47,8 +47,17 @@ class RadialCalibration {
   /// rises over the fitted range for any sane calibration); none beyond the fitted range.
   std::optional<Eigen::Vector2d> floorToPixel(const Eigen::Vector2d& p_on_floor) const;
 
-  nlohmann::json toJson() const;
-  /// Throws SpecError naming `source` and the field.
+  /// The image mask that goes with this calibration (a PNG, 0 at the static pixels to
+  /// ignore: the robot's body, the mirror's struts); empty if none. A path as usable from
+  /// the working directory; in the file, the "mask" key holds it relative to the
+  /// calibration file's folder, so the two travel together.
+  const std::string& maskPath() const { return mask_path_; }
+  void setMaskPath(std::string path) { mask_path_ = std::move(path); }
+
+  /// `json_folder`: the folder relative paths in the JSON are written from (the mask's).
+  nlohmann::json toJson(const std::string& json_folder = ".") const;
+  /// Throws SpecError naming `source` and the field; relative paths in the JSON are
+  /// relative to `source`'s folder.
   static RadialCalibration fromJson(const nlohmann::json& json, const std::string& source);
   /// Writes the file whole or not at all.
   void save(const std::string& path) const;
@@ -58,6 +67,7 @@ class RadialCalibration {
   Eigen::Vector2d center_px_;
   double max_radius_px_;
   std::vector<double> coefficients_;
+  std::string mask_path_;
 };
 
 struct CalibrationFit {
