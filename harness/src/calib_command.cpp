@@ -169,6 +169,7 @@ struct MaskOptions {
   std::string center, out;
   double radius_px = 0;
   int dark_below = 50, grow_px = 3;
+  bool no_static_edges = false;
 };
 
 int runMask(const MaskOptions& o, const CliIo& io) {
@@ -179,11 +180,17 @@ int runMask(const MaskOptions& o, const CliIo& io) {
     if (frames.back().size() != frames.front().size())
       throw std::runtime_error(f + ": its size differs from " + o.frames.front() + "'s");
   }
-  const cv::Mat mask =
-      staticMask(frames, parsePixel(o.center, "--center"), o.radius_px, o.dark_below, o.grow_px);
-  writePng(o.out, mask);
-  io.out << "wrote " << o.out << ": " << cv::countNonZero(mask) << " of " << mask.total()
-         << " pixels searched\n";
+  const StaticMask m = staticMask(frames, parsePixel(o.center, "--center"), o.radius_px,
+                                  o.dark_below, o.grow_px, !o.no_static_edges);
+  writePng(o.out, m.mask);
+  io.out << "wrote " << o.out << ": " << cv::countNonZero(m.mask) << " of " << m.mask.total()
+         << " pixels searched; left out: " << m.dark_px << " dark in every frame, ";
+  if (m.edges_used)
+    io.out << m.edge_px << " more on an edge in every frame";
+  else
+    io.out << "no edge rule ("
+           << (o.no_static_edges ? "--no-static-edges" : "it needs 3 frames or more") << ")";
+  io.out << ", then what lies beyond the radius, grown by " << o.grow_px << " px\n";
   return kExitOk;
 }
 
@@ -244,8 +251,8 @@ void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
     auto o = std::make_shared<MaskOptions>();
     CLI::App* cmd = calib->add_subcommand(
         "mask",
-        "Derive a search mask from frames: pixels dark in all of them (body, struts) "
-        "and outside the mirror are left out");
+        "Derive a search mask from frames of a moving robot: pixels dark in all of them, "
+        "edges found in all of them (body, struts) and outside the mirror are left out");
     cmd->add_option("FRAME", o->frames, "recorded frames (PNG or JPEG), a few")->required();
     cmd->add_option("--center", o->center, "the mirror center: U,V pixels")->required();
     cmd->add_option("--radius", o->radius_px, "the mirror's useful radius, pixels")
@@ -253,6 +260,9 @@ void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
         ->check(CLI::PositiveNumber);
     cmd->add_option("--dark-below", o->dark_below, "grey level under which a pixel is dark")
         ->check(CLI::Range(1, 255));
+    cmd->add_flag("--no-static-edges", o->no_static_edges,
+                  "do not leave out the edges found in every frame (the rule runs with 3 "
+                  "frames or more: the outlines of a body or struts that are not dark)");
     cmd->add_option("--grow", o->grow_px, "grow the left-out areas by this many pixels")
         ->check(CLI::Range(0, 50));
     cmd->add_option("--out", o->out, "mask PNG to write (255: searched)")->required();

@@ -292,19 +292,32 @@ cv::Mat calibrationSearchMask(const RadialCalibration& calibration, cv::Size siz
   return mask;
 }
 
-cv::Mat staticMask(const std::vector<cv::Mat>& frames, const Eigen::Vector2d& center_px,
-                   double radius_px, int dark_below, int grow_px) {
+StaticMask staticMask(const std::vector<cv::Mat>& frames, const Eigen::Vector2d& center_px,
+                      double radius_px, int dark_below, int grow_px, bool static_edges) {
   if (frames.empty()) throw std::invalid_argument("static mask: no frames");
-  cv::Mat brightest;
+  cv::Mat brightest, always_edge;
+  const EdgeDetector detector(CannyOptions{}, cv::Mat());
+  const cv::Mat within_a_pixel = cv::getStructuringElement(cv::MORPH_RECT, {3, 3});
+  StaticMask out;
+  out.edges_used = static_edges && frames.size() >= 3;
   for (const cv::Mat& f : frames) {
     if (f.size() != frames.front().size())
       throw std::invalid_argument("static mask: the frames differ in size");
     cv::Mat grey = f;
     if (f.channels() == 3) cv::cvtColor(f, grey, cv::COLOR_BGR2GRAY);
     brightest = brightest.empty() ? grey : cv::max(brightest, grey);
+    if (!out.edges_used) continue;
+    cv::Mat near_edge;
+    cv::dilate(detector.detect(f).edges, near_edge, within_a_pixel);
+    always_edge = always_edge.empty() ? near_edge : (always_edge & near_edge);
   }
-  // Hidden: dark in every frame, or outside the mirror.
+  // Hidden: dark in every frame, an edge in every frame, or outside the mirror.
   cv::Mat hidden = brightest < dark_below;
+  out.dark_px = cv::countNonZero(hidden);
+  if (out.edges_used) {
+    out.edge_px = cv::countNonZero(always_edge & ~hidden);
+    hidden |= always_edge;
+  }
   cv::Mat outside(hidden.size(), CV_8U, cv::Scalar(255));
   cv::circle(
       outside,
@@ -315,8 +328,8 @@ cv::Mat staticMask(const std::vector<cv::Mat>& frames, const Eigen::Vector2d& ce
     cv::dilate(hidden, hidden,
                cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * grow_px + 1, 2 * grow_px + 1}));
   }
-  cv::Mat mask = hidden == 0;
-  return mask;
+  out.mask = hidden == 0;
+  return out;
 }
 
 }  // namespace omnipitch

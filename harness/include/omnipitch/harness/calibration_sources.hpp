@@ -86,9 +86,19 @@ cv::Mat readMaskPng(const std::string& path, cv::Size size);
 cv::Mat calibrationSearchMask(const RadialCalibration& calibration, cv::Size size, double rim_px,
                               double inner_px, const std::string& extra_mask_path);
 
-/// Pixels that stay dark in every frame (the robot's body, the mirror's struts) and
-/// those beyond `radius_px` from `center_px`, grown by `grow_px`: 0 there, 255 elsewhere.
-cv::Mat staticMask(const std::vector<cv::Mat>& frames, const Eigen::Vector2d& center_px,
-                   double radius_px, int dark_below, int grow_px);
+/// The static pixels of recorded frames, to leave out of the search: those dark in every
+/// frame (a black body, black struts), with `static_edges` and three frames or more also
+/// the localizer's Canny edges found in every frame within a pixel (the outline of a body
+/// or a strut that is not dark, on a floor of any brightness: the field's lines move
+/// between frames of a moving robot, these do not), and those beyond `radius_px` from
+/// `center_px`; all grown by `grow_px`. 0 there, 255 elsewhere.
+struct StaticMask {
+  cv::Mat mask;
+  int dark_px = 0;          // hidden as dark in every frame (before growing)
+  int edge_px = 0;          // hidden as an edge in every frame (before growing), not dark
+  bool edges_used = false;  // the edge rule ran (static_edges and >= 3 frames)
+};
+StaticMask staticMask(const std::vector<cv::Mat>& frames, const Eigen::Vector2d& center_px,
+                      double radius_px, int dark_below, int grow_px, bool static_edges = true);
 
 }  // namespace omnipitch
