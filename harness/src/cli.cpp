@@ -3,10 +3,31 @@
 #include <algorithm>
 #include <exception>
 #include <ostream>
+#include <sstream>
+#include <stdexcept>
 
 #include "commands.hpp"
 
 namespace omnipitch {
+
+const char* const kCannyThresholdsHelp =
+    "Canny's hysteresis thresholds: LOW,HIGH on the gradient in grey levels (default 40,100), "
+    "or auto: from each frame's median gradient in the search mask (dim or unevenly lit frames)";
+
+void parseCannyThresholds(const std::string& text, CannyOptions& canny) {
+  if (text.empty()) return;
+  if (text == "auto") {
+    canny.thresholds_from_image = true;
+    return;
+  }
+  std::istringstream s(text);
+  char comma = 0;
+  if (!(s >> canny.low_threshold >> comma >> canny.high_threshold) || comma != ',' || !s.eof())
+    throw std::invalid_argument("--canny-thresholds '" + text +
+                                "': expected LOW,HIGH (grey levels) or auto");
+  canny.thresholds_from_image = false;
+  canny.check();
+}
 
 int runCli(const std::vector<std::string>& args, std::istream& in, std::ostream& out,
            std::ostream& err) {

@@ -5,6 +5,9 @@
 
 #include <functional>
 #include <iosfwd>
+#include <string>
+
+#include "omnipitch/localizer/edge_detector.hpp"
 
 namespace omnipitch {
 
@@ -17,6 +20,13 @@ struct CliIo {
 /// A subcommand's work, chosen while parsing and run after it; returns the exit code.
 /// Throwing std::exception is a failure (exit 1) whose message is printed.
 using CliAction = std::function<int()>;
+
+/// `--canny-thresholds`: "LOW,HIGH" (grey levels) or "auto" (from each frame's median
+/// gradient) into `canny`; "" leaves it as it is. Throws std::invalid_argument.
+void parseCannyThresholds(const std::string& text, CannyOptions& canny);
+
+/// The help text of `--canny-thresholds`.
+extern const char* const kCannyThresholdsHelp;
 
 void addMirrorCommands(CLI::App& app, const CliIo& io, CliAction& action);
 void addRenderCommand(CLI::App& app, const CliIo& io, CliAction& action);

@@ -19,7 +19,7 @@ namespace {
 
 struct EvalCliOptions {
   std::vector<std::string> scenes;
-  std::string out_dir, canny = "cpu", calib;
+  std::string out_dir, canny = "cpu", calib, mask, canny_thresholds;
   int frames = 0, threads = 1;
   std::int64_t seed = -1;
   bool paper_only = false;
@@ -30,6 +30,8 @@ int runEval(const EvalCliOptions& o, const CliIo& io) {
   eo.frames = o.frames;
   if (o.seed >= 0) eo.seed = static_cast<std::uint64_t>(o.seed);
   eo.localizer.canny.backend = parseCannyBackend(o.canny);
+  parseCannyThresholds(o.canny_thresholds, eo.localizer.canny);
+  eo.mask_path = o.mask;
   eo.localizer.model_fit = !o.paper_only;
   eo.calib_path = o.calib;
   eo.threads = o.threads;
@@ -116,6 +118,9 @@ void addEvalCommands(CLI::App& app, const CliIo& io, CliAction& action) {
         ->check(CLI::IsMember({"cpu", "opencl"}));
     cmd->add_option("--calib", o->calib,
                     "localize with this calibration (default: fitted to each scene's mirror)");
+    cmd->add_option("--mask", o->mask,
+                    "a search mask PNG (`calib mask`), and-ed with the calibration's own");
+    cmd->add_option("--canny-thresholds", o->canny_thresholds, kCannyThresholdsHelp);
     cmd->add_option("--threads", o->threads,
                     "localizer threads beside the renderer (0: one thread for everything)")
         ->check(CLI::Range(0, 64));

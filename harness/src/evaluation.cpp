@@ -117,9 +117,10 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
                             options.calib_degree, options.calib_max_distance_m)
                 .calibration;
   const cv::Size size(scene.mirror.width, scene.mirror.height);
-  const Localizer localizer(Rectifier::fromCalibration(calibration), scene.field,
-                            calibrationSearchMask(calibration, size, camera.rimRadiusPx(), 0, ""),
-                            options.localizer);
+  const Localizer localizer(
+      Rectifier::fromCalibration(calibration), scene.field,
+      calibrationSearchMask(calibration, size, camera.rimRadiusPx(), 0, options.mask_path),
+      options.localizer);
 
   EvalResult result;
   result.scene_path = scene.source;

@@ -51,16 +51,7 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
   const FieldModel field_model(field);
   LocalizerOptions options;
   options.canny.backend = parseCannyBackend(o.canny);
-  if (o.canny_thresholds == "auto") {
-    options.canny.thresholds_from_image = true;
-  } else if (!o.canny_thresholds.empty()) {
-    std::istringstream s(o.canny_thresholds);
-    char comma = 0;
-    if (!(s >> options.canny.low_threshold >> comma >> options.canny.high_threshold) ||
-        comma != ',' || !s.eof())
-      throw std::invalid_argument("--canny-thresholds '" + o.canny_thresholds +
-                                  "': expected LOW,HIGH (grey levels) or auto");
-  }
+  parseCannyThresholds(o.canny_thresholds, options.canny);
 
   std::unique_ptr<Localizer> localizer;
   const bool csv = o.format == "csv";
@@ -164,9 +155,7 @@ void addLocalizeCommand(CLI::App& app, const CliIo& io, CliAction& action) {
   cmd->add_option("--field", o->field_path, "field spec (JSON, see scenes/fields/)")->required();
   cmd->add_option("--canny", o->canny, "Canny backend: cpu or opencl")
       ->check(CLI::IsMember({"cpu", "opencl"}));
-  cmd->add_option("--canny-thresholds", o->canny_thresholds,
-                  "Canny's hysteresis thresholds: LOW,HIGH on the gradient in grey levels "
-                  "(default 40,100), or auto: from each frame's median gradient in the mask");
+  cmd->add_option("--canny-thresholds", o->canny_thresholds, kCannyThresholdsHelp);
   cmd->add_option("--format", o->format, "output: csv or jsonl")
       ->check(CLI::IsMember({"csv", "jsonl"}));
   cmd->add_option("--mask", o->mask_path,

@@ -14,7 +14,7 @@ namespace omnipitch {
 namespace {
 
 struct SweepCliOptions {
-  std::string scene, study, out, shard = "0/1", canny = "cpu";
+  std::string scene, study, out, shard = "0/1", canny = "cpu", canny_thresholds, mask;
   std::vector<std::string> params;
   int frames = 0;
   std::int64_t seed = -1;
@@ -52,6 +52,8 @@ int runSweepCommand(SweepCliOptions o, const CliIo& io) {
   sweep.frames = o.frames > 0 ? o.frames : 60;
   if (o.seed >= 0) sweep.eval.seed = static_cast<std::uint64_t>(o.seed);
   sweep.eval.localizer.canny.backend = parseCannyBackend(o.canny);
+  parseCannyThresholds(o.canny_thresholds, sweep.eval.localizer.canny);
+  sweep.eval.mask_path = o.mask;
   sweep.eval.localizer.model_fit = !o.paper_only;
   int shard = 0, shards = 1;
   {
@@ -95,6 +97,8 @@ void addSweepCommands(CLI::App& app, const CliIo& io, CliAction& action) {
     cmd->add_option("--seed", o->seed, "replace the scene's seed")->check(CLI::NonNegativeNumber);
     cmd->add_option("--canny", o->canny, "Canny backend: cpu or opencl")
         ->check(CLI::IsMember({"cpu", "opencl"}));
+    cmd->add_option("--canny-thresholds", o->canny_thresholds, kCannyThresholdsHelp);
+    cmd->add_option("--mask", o->mask, "a search mask PNG (`calib mask`) for every point");
     cmd->add_flag("--paper-only", o->paper_only, "the reference paper's pipeline alone");
     cmd->callback([&action, &io, o] { action = [&io, o] { return runSweepCommand(*o, io); }; });
   }

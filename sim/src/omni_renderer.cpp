@@ -446,54 +446,84 @@ struct OmniRenderer::Impl {
     gl::check("warp uniforms");
   }
 
-  // The carpet's texture: value noise on a 3 cm lattice plus a 20 cm one, from the
-  // scene's seed, stored at 1.5 cm per texel over the whole carpet as a brightness
-  // factor around 1 (sampled bilinearly; one texture fetch per sample instead of eight
-  // hashes, a fifth of the warp pass).
+  // The floor's look over the whole carpet, at 1.5 cm per texel, sampled bilinearly (one
+  // texture fetch per sample instead of eight hashes, a fifth of the warp pass):
+  //  r: the carpet's brightness, value noise on a 3 cm lattice plus a 20 cm one around 1;
+  //  g: the light on the floor, between floor_light.min and 1 (value noise on its lattice);
+  //  b: the paint a line keeps, 1 - line_wear x (value noise in [0, 1] on 25 cm and 8 cm).
+  // Each from the scene's seed (the light and the wear from seeds of their own, so that
+  // the carpet stays the same when they change).
   void buildCarpetTexture() {
     constexpr double kTexel = 0.015;  // metres
     const double hx = scene.field.length_m / 2 + scene.field.border_m;
     const double hy = scene.field.width_m / 2 + scene.field.border_m;
     const int nx = static_cast<int>(std::ceil(2 * hx / kTexel)),
               ny = static_cast<int>(std::ceil(2 * hy / kTexel));
-    std::mt19937_64 rng(scene.seed);
-    std::uniform_real_distribution<double> unit(-1.0, 1.0);
     struct Octave {
       double cell, weight;
-      int nx, ny;
+      int nx = 0, ny = 0;
       std::vector<double> values;
     };
-    std::vector<Octave> octaves{{0.03, 0.6, 0, 0, {}}, {0.2, 0.4, 0, 0, {}}};
-    for (Octave& o : octaves) {
-      o.nx = static_cast<int>(std::ceil(2 * hx / o.cell)) + 2;
-      o.ny = static_cast<int>(std::ceil(2 * hy / o.cell)) + 2;
-      o.values.resize(static_cast<std::size_t>(o.nx) * o.ny);
-      for (double& v : o.values) v = unit(rng);
-    }
+    // Lattice values in [-1, 1], octave after octave, from `seed`.
+    const auto octaves = [&](std::uint64_t seed,
+                             const std::vector<std::pair<double, double>>& cells_weights) {
+      std::mt19937_64 rng(seed);
+      std::uniform_real_distribution<double> unit(-1.0, 1.0);
+      std::vector<Octave> out;
+      for (const auto& [cell, weight] : cells_weights) {
+        out.push_back({cell, weight, 0, 0, {}});
+        Octave& o = out.back();
+        o.nx = static_cast<int>(std::ceil(2 * hx / o.cell)) + 2;
+        o.ny = static_cast<int>(std::ceil(2 * hy / o.cell)) + 2;
+        o.values.resize(static_cast<std::size_t>(o.nx) * o.ny);
+        for (double& v : o.values) v = unit(rng);
+      }
+      return out;
+    };
     const auto smooth = [](double f) { return f * f * (3 - 2 * f); };
-    std::vector<float> texels(static_cast<std::size_t>(nx) * ny);
+    // The weighted sum of the octaves at texel (i, j), smoothly interpolated.
+    const auto noise = [&](const std::vector<Octave>& os, int i, int j) {
+      double n = 0.0;
+      for (const Octave& o : os) {
+        const double qx = (i + 0.5) * kTexel / o.cell, qy = (j + 0.5) * kTexel / o.cell;
+        const int ix = static_cast<int>(qx), iy = static_cast<int>(qy);
+        const double fx = smooth(qx - ix), fy = smooth(qy - iy);
+        const auto at = [&](int x, int y) {
+          return o.values[static_cast<std::size_t>(y) * o.nx + x];
+        };
+        const double a = at(ix, iy) + fx * (at(ix + 1, iy) - at(ix, iy));
+        const double b = at(ix, iy + 1) + fx * (at(ix + 1, iy + 1) - at(ix, iy + 1));
+        n += o.weight * (a + fy * (b - a));
+      }
+      return n;
+    };
+    const std::vector<Octave> carpet = octaves(scene.seed, {{0.03, 0.6}, {0.2, 0.4}});
+    const FloorLight& light = scene.floor_light;
+    const double wear = scene.colors.line_wear;
+    const std::vector<Octave> lamps =
+        light.min < 1.0 ? octaves(scene.seed ^ 0x6c69676874ull, {{light.cell_m, 1.0}})
+                        : std::vector<Octave>{};
+    const std::vector<Octave> worn =
+        wear > 0.0 ? octaves(scene.seed ^ 0x77656172ull, {{0.25, 0.7}, {0.08, 0.3}})
+                   : std::vector<Octave>{};
+    std::vector<float> texels(static_cast<std::size_t>(nx) * ny * 3);
     for (int j = 0; j < ny; ++j) {
       for (int i = 0; i < nx; ++i) {
-        double n = 0.0;
-        for (const Octave& o : octaves) {
-          const double qx = (i + 0.5) * kTexel / o.cell, qy = (j + 0.5) * kTexel / o.cell;
-          const int ix = static_cast<int>(qx), iy = static_cast<int>(qy);
-          const double fx = smooth(qx - ix), fy = smooth(qy - iy);
-          const auto at = [&](int x, int y) {
-            return o.values[static_cast<std::size_t>(y) * o.nx + x];
-          };
-          const double a = at(ix, iy) + fx * (at(ix + 1, iy) - at(ix, iy));
-          const double b = at(ix, iy + 1) + fx * (at(ix + 1, iy + 1) - at(ix, iy + 1));
-          n += o.weight * (a + fy * (b - a));
-        }
-        texels[static_cast<std::size_t>(j) * nx + i] =
-            static_cast<float>(1.0 + scene.colors.carpet_texture * n);
+        float* t = &texels[(static_cast<std::size_t>(j) * nx + i) * 3];
+        t[0] = static_cast<float>(1.0 + scene.colors.carpet_texture * noise(carpet, i, j));
+        t[1] = lamps.empty() ? 1.0f
+                             : static_cast<float>(light.min + (1.0 - light.min) * 0.5 *
+                                                                  (1.0 + noise(lamps, i, j)));
+        t[2] = worn.empty()
+                   ? 1.0f
+                   : static_cast<float>(
+                         1.0 - wear * std::clamp(0.5 * (1.0 + noise(worn, i, j)), 0.0, 1.0));
       }
     }
     carpet_texture = gl::makeTexture();
     glBindTexture(GL_TEXTURE_2D, carpet_texture.get());
-    glTexStorage2D(GL_TEXTURE_2D, 1, GL_R16F, nx, ny);
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, nx, ny, GL_RED, GL_FLOAT, texels.data());
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGB16F, nx, ny);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, nx, ny, GL_RGB, GL_FLOAT, texels.data());
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -704,8 +734,35 @@ struct OmniRenderer::Impl {
     return false;
   }
 
+  // The mirror's struts over the read-back samples: their color, and no surface behind
+  // them (they hide lines from the line mask and the circle's visibility).
+  void drawStruts() {
+    const MirrorStruts& st = scene.struts;
+    if (st.azimuths_rad.empty()) return;
+    const int sw = width * ss, sh = height * ss;
+    cv::Mat color(sh, sw, CV_8UC4, color_readback.data());
+    cv::Mat ids(sh, sw, CV_16U, id_readback.data());
+    // Image point x is sample (x + 0.5) ss - 0.5; 4 fractional bits for cv::line.
+    constexpr int kShift = 4;
+    const auto sample = [&](const Eigen::Vector2d& x) {
+      const Eigen::Vector2d q = ((x.array() + 0.5) * ss - 0.5) * (1 << kShift);
+      return cv::Point(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y())));
+    };
+    const double beyond = std::hypot(width, height);  // past every border
+    const int thickness = std::max(1, static_cast<int>(std::lround(st.width_px * ss)));
+    const cv::Scalar rgba(255 * st.color.x(), 255 * st.color.y(), 255 * st.color.z(), 255);
+    for (const double a : st.azimuths_rad) {
+      const Eigen::Vector2d dir(std::cos(a), std::sin(a));
+      const cv::Point from = sample(camera.center() + st.from_px * dir),
+                      to = sample(camera.center() + beyond * dir);
+      cv::line(color, from, to, rgba, thickness, cv::LINE_8, kShift);
+      cv::line(ids, from, to, cv::Scalar(0), thickness, cv::LINE_8, kShift);
+    }
+  }
+
   RenderedFrame finish(const Pose2& field_from_robot, int frame_index, bool keep_sample_ids) {
     const int sw = width * ss, sh = height * ss;
+    drawStruts();
     RenderedFrame out;
     out.field_from_robot = field_from_robot;
 

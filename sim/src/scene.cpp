@@ -225,6 +225,8 @@ Scene sceneFromJson(const nlohmann::json& json, const std::string& path) {
     s.colors.carpet = color3(c, "carpet", s.colors.carpet);
     s.colors.carpet_texture = nonNegative(c, "carpet_texture", s.colors.carpet_texture);
     s.colors.lines = color3(c, "lines", s.colors.lines);
+    s.colors.line_wear = nonNegative(c, "line_wear", s.colors.line_wear);
+    if (s.colors.line_wear > 1.0) c.fail("line_wear", "expected a share in [0, 1]");
     s.colors.outside_mirror = color3(c, "outside_mirror", s.colors.outside_mirror);
     s.colors.sky = color3(c, "sky", s.colors.sky);
     c.finish();
@@ -241,6 +243,23 @@ Scene sceneFromJson(const nlohmann::json& json, const std::string& path) {
     s.lighting.ambient = nonNegative(l, "ambient", s.lighting.ambient);
     if (s.lighting.ambient > 1.0) l.fail("ambient", "expected a share in [0, 1]");
     l.finish();
+  }
+  if (r.has("floor_light")) {
+    JsonObjectReader l = r.object("floor_light");
+    s.floor_light.min = nonNegative(l, "min", s.floor_light.min);
+    if (s.floor_light.min > 1.0) l.fail("min", "expected a brightness factor in [0, 1]");
+    s.floor_light.cell_m = positive(l, "cell_m", s.floor_light.cell_m);
+    l.finish();
+  }
+  if (r.has("mirror_struts")) {
+    JsonObjectReader t = r.object("mirror_struts");
+    for (const double a : t.numbers("azimuths_deg"))
+      s.struts.azimuths_rad.push_back(a * kRadPerDeg);
+    if (s.struts.azimuths_rad.empty()) t.fail("azimuths_deg", "expected one azimuth or more");
+    s.struts.width_px = positive(t, "width_px", s.struts.width_px);
+    s.struts.from_px = nonNegative(t, "from_px", s.struts.from_px);
+    s.struts.color = color3(t, "color", s.struts.color);
+    t.finish();
   }
   if (r.has("sensor")) {
     JsonObjectReader c = r.object("sensor");

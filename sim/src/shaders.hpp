@@ -123,7 +123,8 @@ uniform vec3 u_hall_color;
 uniform vec3 u_line_color;
 uniform vec3 u_outside_color;
 uniform vec3 u_sky_color;
-uniform sampler2D u_carpet_texture;  // relative brightness of the carpet, over the carpet
+uniform sampler2D u_carpet_texture;  // over the carpet: r the carpet's relative brightness,
+                                     // g the light on the floor, b the paint left on a line
 uniform uint u_carpet_id;
 // Which elements can touch each 0.25 m cell of the floor (bit i: element i, counting the
 // segments, then the arcs, then the disks): samples whose footprint is at most twice
@@ -230,9 +231,11 @@ void main() {
     }
   }
   bool on_carpet = abs(p.x) <= u_carpet_half.x && abs(p.y) <= u_carpet_half.y;
-  vec3 base = on_carpet ? u_carpet_color * texture(u_carpet_texture, 0.5 + 0.5 * p / u_carpet_half).r
-                        : u_hall_color;
-  o_color = vec4(mix(base, u_line_color, covered), 1.0);
+  vec3 floor_look = on_carpet ? texture(u_carpet_texture, 0.5 + 0.5 * p / u_carpet_half).rgb
+                              : vec3(1.0);
+  vec3 base = on_carpet ? u_carpet_color * floor_look.r : u_hall_color;
+  covered *= floor_look.b;
+  o_color = vec4(floor_look.g * mix(base, u_line_color, covered), 1.0);
   // A sample shows a line when paint covers a visible share of its cell: 2 % is 2-3 grey
   // levels of contrast. (Near the horizon a cell spans hundreds of metres and holds some
   // paint, but none of it shows.)

@@ -1,1 +1,1 @@
-omnipitch_test(sim SOURCES scene_test.cpp renderer_test.cpp DEPS omnipitch::sim opencv_imgcodecs)
+omnipitch_test(sim SOURCES scene_test.cpp renderer_test.cpp DEPS omnipitch::sim opencv_imgcodecs opencv_imgproc)

@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -251,4 +252,61 @@ TEST_CASE("the occlusion scenes hide about the fraction of the circle they are n
     CHECK(visible < previous);
     previous = visible;
   }
+}
+
+TEST_CASE("mirror struts are dark bars fixed in the image that hide the lines behind them") {
+  Scene scene = bareScene();
+  const Pose2 pose(0.5, 0.3, 0.17);  // the center circle all around
+  OmniRenderer plain(scene);
+  scene.struts.azimuths_rad = {0.0, M_PI / 2};  // towards +u and +v
+  scene.struts.width_px = 8.0;
+  OmniRenderer strutted(scene);
+  const RenderedFrame a = plain.render(pose, 0), b = strutted.render(pose, 0);
+  const OmniCamera cam(scene.mirror);
+  const int cu = int(std::lround(cam.center().x())), cv_ = int(std::lround(cam.center().y()));
+  int line_pixels_hidden = 0;
+  for (int d = 100; d < 300; ++d) {
+    for (const auto& [u, v] : {std::pair{cu + d, cv_}, std::pair{cu, cv_ + d}}) {
+      // On the bar: the strut's color (2 % grey) and no line.
+      CHECK(b.image.at<cv::Vec3b>(v, u)[1] <= 8);
+      CHECK(b.line_mask.at<std::uint8_t>(v, u) == 0);
+      line_pixels_hidden += a.line_mask.at<std::uint8_t>(v, u) != 0;
+    }
+  }
+  CHECK(line_pixels_hidden > 0);  // the circle crosses both bars
+  // Off the bars the frame is the same.
+  CHECK(b.image.at<cv::Vec3b>(cv_ - 150, cu - 150) == a.image.at<cv::Vec3b>(cv_ - 150, cu - 150));
+  CHECK(b.circle_visible < a.circle_visible);
+}
+
+TEST_CASE("uneven floor light darkens the floor and worn paint lowers the lines' contrast") {
+  Scene scene = bareScene();
+  const Pose2 pose(-3.0, 1.0, 0.3);
+  const RenderedFrame even = OmniRenderer(scene).render(pose, 0);
+  // Mean green of the pixels of a mask (the lines, or the floor near them but off them).
+  const auto mean_green = [](const RenderedFrame& f, const cv::Mat& where) {
+    cv::Mat channels[3];
+    cv::split(f.image, channels);
+    return cv::mean(channels[1], where)[0];
+  };
+  cv::Mat near_lines;
+  cv::dilate(even.line_mask, near_lines, cv::Mat::ones(9, 9, CV_8U));
+  const cv::Mat floor_near = near_lines & ~even.line_mask;
+
+  Scene dim = scene;
+  dim.floor_light = {0.3, 4.0};
+  const RenderedFrame lit = OmniRenderer(dim).render(pose, 0);
+  // The light's factor averages about (0.3 + 1) / 2 over the floor.
+  CHECK(mean_green(lit, floor_near) < 0.8 * mean_green(even, floor_near));
+  CHECK(mean_green(lit, floor_near) > 0.3 * mean_green(even, floor_near));
+
+  Scene worn = scene;
+  worn.colors.line_wear = 0.9;
+  const RenderedFrame w = OmniRenderer(worn).render(pose, 0);
+  const double contrast_new = mean_green(even, even.line_mask) - mean_green(even, floor_near);
+  const double contrast_worn = mean_green(w, even.line_mask) - mean_green(w, floor_near);
+  CHECK(contrast_worn < 0.75 * contrast_new);
+  CHECK(contrast_worn > 0.0);  // worn, not gone
+  // The carpet itself is untouched by the wear.
+  CHECK(mean_green(w, floor_near) == Approx(mean_green(even, floor_near)).epsilon(0.02));
 }

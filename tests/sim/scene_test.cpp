@@ -76,6 +76,19 @@ TEST_CASE("waypoints become 30 fps poses limited by speed and turn rate") {
   }
 }
 
+TEST_CASE("the lab-like scene carries struts, uneven light and worn lines") {
+  const Scene s = loadScene(test::sourcePath("scenes/robustness/lab_like.json"));
+  REQUIRE(s.struts.azimuths_rad.size() == 3);
+  CHECK(s.struts.azimuths_rad[1] == Approx(210.0 * M_PI / 180));
+  CHECK(s.struts.width_px == 14.0);
+  CHECK(s.floor_light.min == 0.35);
+  CHECK(s.floor_light.cell_m == 5.0);
+  CHECK(s.colors.line_wear == 0.6);
+  // The rest is the standard scene's.
+  CHECK(s.trajectory.size() ==
+        loadScene(test::sourcePath("scenes/standard.json")).trajectory.size());
+}
+
 TEST_CASE("bad scene files get one error naming the file and the field") {
   SECTION("malformed JSON") {
     const auto dir = test::scratchDir("scene_malformed");
@@ -126,6 +139,24 @@ TEST_CASE("bad scene files get one error naming the file and the field") {
       j["robots"][0]["poses"] = {{0.0, 3.0, 0.0}};
     });
     REQUIRE_THROWS_WITH(loadScene(path), Contains("robots[0].pose") && Contains("exactly one"));
+  }
+  SECTION("floor light brighter than full") {
+    const std::string path = variant("floor_light", [](nlohmann::json& j) {
+      j["floor_light"] = {{"min", 1.5}};
+    });
+    REQUIRE_THROWS_WITH(loadScene(path), Contains("floor_light.min") && Contains("[0, 1]"));
+  }
+  SECTION("struts without azimuths") {
+    const std::string path = variant("struts", [](nlohmann::json& j) {
+      j["mirror_struts"] = {{"azimuths_deg", nlohmann::json::array()}};
+    });
+    REQUIRE_THROWS_WITH(loadScene(path), Contains("mirror_struts.azimuths_deg"));
+  }
+  SECTION("more wear than paint") {
+    const std::string path = variant("wear", [](nlohmann::json& j) {
+      j["colors"] = {{"line_wear", 1.2}};
+    });
+    REQUIRE_THROWS_WITH(loadScene(path), Contains("colors.line_wear"));
   }
   SECTION("a light below the horizon") {
     const std::string path = variant("light", [](nlohmann::json& j) {

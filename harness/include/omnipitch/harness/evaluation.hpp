@@ -23,6 +23,7 @@ struct EvalOptions {
   int frames = 0;                     // 0: every frame; else this many, evenly spread
   std::optional<std::uint64_t> seed;  // replaces the scene's (sensor noise, carpet)
   LocalizerOptions localizer;         // the Canny backend, model_fit = false for the paper alone
+  std::string mask_path;              // a search mask PNG and-ed in (struts); empty: none
   std::string calib_path;             // a calibration file; empty: fitted to a mirror, that is
   std::optional<MirrorSpec> assumed_mirror;  // this one (the localizer's belief), or the
                                              // scene's when none

@@ -38,6 +38,9 @@ struct SceneColors {
   Eigen::Vector3d carpet{0.10, 0.42, 0.12};
   double carpet_texture = 0.08;  // relative brightness variation of the carpet's texture
   Eigen::Vector3d lines{0.92, 0.92, 0.90};
+  // Worn lines: the share of the paint lost where the lines are most worn, in patches a
+  // few decimetres long (value noise from the seed); 0: new lines.
+  double line_wear = 0.0;
   Eigen::Vector3d outside_mirror{0.03, 0.03, 0.03};  // pixels that do not see the mirror
   Eigen::Vector3d sky{0.55, 0.55, 0.58};             // rays that hit nothing (hall walls)
 };
@@ -48,6 +51,24 @@ struct Lighting {
   double azimuth_rad = 0.59;    // direction towards the light, field frame
   double elevation_rad = 1.21;  // above the horizon
   double ambient = 0.55;        // share of the light that reaches every face
+};
+
+/// Uneven light on the floor, as under a hall's lamps: a smooth brightness factor
+/// between `min` and 1 over the carpet and its lines (value noise on a `cell_m` lattice,
+/// from the seed). `min` 1: even light.
+struct FloorLight {
+  double min = 1.0;
+  double cell_m = 4.0;
+};
+
+/// The mirror holder's struts as the camera sees them: straight bars, fixed in the image,
+/// from `from_px` off the image of the mirror axis out past the image's border, along
+/// image azimuths (0: +u, the robot's +x; 90 deg: +v, the robot's +y).
+struct MirrorStruts {
+  std::vector<double> azimuths_rad;  // none: no struts
+  double width_px = 10.0;
+  double from_px = 0.0;
+  Eigen::Vector3d color{0.02, 0.02, 0.02};
 };
 
 struct SensorEffects {
@@ -72,6 +93,8 @@ struct Scene {
   std::vector<ClutterBox> clutter;
   SceneColors colors;
   Lighting lighting;
+  FloorLight floor_light;
+  MirrorStruts struts;
   SensorEffects sensor;
   int supersample = 1;   // rays per pixel along each axis (lines are anti-aliased analytically)
   int cube_face_px = 0;  // 0: chosen from the mirror
