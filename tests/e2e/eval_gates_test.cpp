@@ -6,7 +6,11 @@
 #include <cstdlib>
 
 #include "accuracy_gates.hpp"
+#include "omnipitch/harness/calibration_sources.hpp"
 #include "omnipitch/harness/evaluation.hpp"
+#include "omnipitch/harness/plot.hpp"
+#include "omnipitch/mirror/omni_camera.hpp"
+#include "omnipitch/sim/omni_renderer.hpp"
 #include "test_paths.hpp"
 
 using namespace omnipitch;
@@ -103,4 +107,28 @@ TEST_CASE("a fully hidden circle is no crash: every frame is scored with a reaso
   CHECK(r.records[0].circle_visible < 0.01);
   if (!r.records[0].ok) CHECK_FALSE(r.records[0].reason.empty());
   CHECK(r.summary.frames == 1);
+}
+
+TEST_CASE("lab-like frames (struts, uneven light, worn lines): the accuracy gates hold") {
+  // As a team would: a mask from five frames at different poses (`calib mask`'s rules:
+  // dark in all, an edge in all), then the scene evaluated through it.
+  const std::string path = test::sourcePath("scenes/robustness/lab_like.json");
+  const Scene scene = loadScene(path);
+  OmniRenderer renderer(scene);
+  std::vector<cv::Mat> frames;
+  for (const Pose2& p : {Pose2(-6, -3, 0), Pose2(2, 1, 1.2), Pose2(7, -4, 2.8), Pose2(-3, 4, 4.4),
+                         Pose2(0, -1, 5.6)}) {
+    frames.push_back(renderer.render(p, 0).image);
+  }
+  const OmniCamera camera(scene.mirror);
+  // The dark rule at 20 grey levels: the floor under the dimmest light is darker than 50.
+  const StaticMask mask = staticMask(frames, camera.center(), camera.rimRadiusPx() - 4, 20, 3);
+  CHECK(mask.edge_px > 0);
+  EvalOptions o;
+  o.frames = 40;
+  o.mask_path = (test::scratchDir("lab_like_mask") / "mask.png").string();
+  writePng(o.mask_path, mask.mask);
+  const EvalResult r = evaluateScene(path, o);
+  print("lab-like, with the mask, all frames", r.summary);
+  checkGates(r.summary);
 }
