@@ -35,10 +35,11 @@ TEST_CASE("real lab frames: a pose whose segment points lie on the field's lines
       const Localization r = localizer.localize(frame);
       std::printf(
           "%s: %s pose (%.2f, %.2f, %.1f deg), fit median %.3f m, p90 %.3f m, %.0f %% "
-          "within 15 cm, %d points on the field\n",
+          "within 15 cm, %d of %d points on the field\n",
           name, r.estimate.ok ? "" : "NO", r.estimate.field_from_robot.x(),
           r.estimate.field_from_robot.y(), r.estimate.field_from_robot.theta * 180 / M_PI,
-          r.fit.median_distance_m, r.fit.p90_distance_m, 100 * r.fit.within_15cm, r.fit.on_field);
+          r.fit.median_distance_m, r.fit.p90_distance_m, 100 * r.fit.within_15cm, r.fit.on_field,
+          r.fit.points);
       INFO(name << ": " << r.estimate.reason);
       CHECK(r.estimate.ok);
       CHECK(r.fit.median_distance_m <= kMaxFitMedianM);
