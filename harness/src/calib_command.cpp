@@ -111,6 +111,31 @@ int runFit(const FitOptions& o, const CliIo& io) {
     samples = std::move(kept);
     fit = fitRadialCalibration(samples, o.degree, center);
   }
+  // The calibration holds from the innermost measured radius out. Inside a carpet's first
+  // ring nothing was measured (the center sample only anchors the polynomial): it is held
+  // a quarter of the ring spacing inside the first ring (a 1 m center circle seen from
+  // its center has its inner edge there), no farther.
+  double innermost = fit.calibration.maxRadiusPx();
+  for (std::size_t i = o.carpet.empty() ? 0 : 1; i < samples.size(); ++i)
+    innermost = std::min(innermost, samples[i].radius_px);
+  if (!o.carpet.empty() && samples.size() > 2)
+    innermost -= 0.25 * (samples[2].radius_px - samples[1].radius_px);
+  if (innermost < fit.calibration.maxRadiusPx()) fit.calibration.setMinRadiusPx(innermost);
+  // A floor distance must grow with the radius; a polynomial may turn near the end of its
+  // samples: it is held only to where it still grows.
+  if (const std::optional<double> fall = fit.calibration.firstFallPx()) {
+    const double reach_before = fit.calibration.maxRadiusPx();
+    if (*fall <= fit.calibration.minRadiusPx())
+      throw std::runtime_error(
+          "the fitted floor distance does not grow with the radius: lower --degree");
+    fit.calibration = fit.calibration.truncated(*fall);
+    char note[200];
+    std::snprintf(note, sizeof note,
+                  "the fitted distance stops growing at %.1f px (%.2f m; the samples reach %.1f "
+                  "px): the calibration holds to there\n",
+                  *fall, *fit.calibration.distance(*fall), reach_before);
+    io.out << note;
+  }
   if (!o.mask.empty()) {
     if (cv::imread(o.mask, cv::IMREAD_GRAYSCALE).empty())
       throw std::runtime_error(o.mask + ": cannot read the mask (a PNG expected)");
@@ -119,11 +144,21 @@ int runFit(const FitOptions& o, const CliIo& io) {
   fit.calibration.save(o.out);
   char line[160];
   std::snprintf(line, sizeof line,
-                "wrote %s: degree %d from %zu samples (%zu dropped as outliers), radius 0 .. "
+                "wrote %s: degree %d from %zu samples (%zu dropped as outliers), radius %.1f .. "
                 "%.1f px; rms %.2f cm, max %.2f cm\n",
                 o.out.c_str(), o.degree, samples.size(), all - samples.size(),
-                fit.calibration.maxRadiusPx(), 100 * fit.rms_m, 100 * fit.max_abs_m);
-  io.out << line << "max |residual| by floor distance:\n";
+                fit.calibration.minRadiusPx(), fit.calibration.maxRadiusPx(), 100 * fit.rms_m,
+                100 * fit.max_abs_m);
+  io.out << line;
+  if (!o.carpet.empty()) {
+    io.out << "residual at each ring:\n";
+    for (std::size_t i = 1; i < fit.samples.size(); ++i) {
+      std::snprintf(line, sizeof line, "  %5.2f m at %6.1f px: %+6.2f cm\n",
+                    fit.samples[i].distance_m, fit.samples[i].radius_px, 100 * fit.residual_m[i]);
+      io.out << line;
+    }
+  }
+  io.out << "max |residual| by floor distance:\n";
   for (const auto& [from, to] : {std::pair{0.0, 1.0},
                                  {1.0, 2.0},
                                  {2.0, 3.0},
@@ -137,6 +172,48 @@ int runFit(const FitOptions& o, const CliIo& io) {
     std::snprintf(line, sizeof line, "  %4.1f .. %4.1f m: %6.2f cm\n", from, to, 100 * *r);
     io.out << line;
   }
+  return kExitOk;
+}
+
+struct CompareOptions {
+  std::string a, b;
+  double step_px = 10.0;
+};
+
+int runCompare(const CompareOptions& o, const CliIo& io) {
+  const RadialCalibration a = RadialCalibration::load(o.a), b = RadialCalibration::load(o.b);
+  const Eigen::Vector2d shift = b.center() - a.center();
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "centers: A %s, B %s px: B - A = (%+.2f, %+.2f) px\n"
+                "floor distance by radius from each one's center (m):\n"
+                "radius_px,a_m,b_m,b_minus_a_cm\n",
+                pixelText(a.center()).c_str(), pixelText(b.center()).c_str(), shift.x(), shift.y());
+  io.out << line;
+  const double from = std::max(a.minRadiusPx(), b.minRadiusPx()),
+               reach = std::min(a.maxRadiusPx(), b.maxRadiusPx());
+  if (!(from < reach))
+    throw std::runtime_error(o.a + " and " + o.b + ": their radius ranges do not overlap");
+  double worst = 0.0, worst_at = from;
+  std::vector<double> radii;
+  for (double r = std::max(o.step_px, std::ceil(from / o.step_px) * o.step_px); r < reach;
+       r += o.step_px)
+    radii.push_back(r);
+  radii.push_back(reach);  // the common reach itself, where calibrations part most
+  for (const double r : radii) {
+    const double da = *a.distance(r), db = *b.distance(r);
+    std::snprintf(line, sizeof line, "%.1f,%.3f,%.3f,%+.1f\n", r, da, db, 100 * (db - da));
+    io.out << line;
+    if (std::abs(db - da) > std::abs(worst)) {
+      worst = db - da;
+      worst_at = r;
+    }
+  }
+  std::snprintf(line, sizeof line,
+                "both hold from %.1f to %.1f px; the largest difference: %+.1f cm at %.1f px "
+                "(A %.2f m)\n",
+                from, reach, 100 * worst, worst_at, *a.distance(worst_at));
+  io.out << line;
   return kExitOk;
 }
 
@@ -231,6 +308,15 @@ void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
                     "use it with the calibration (kept as a path relative to --out)");
     cmd->add_option("--out", o->out, "calibration file to write")->required();
     cmd->callback([&action, &io, o] { action = [&io, o] { return runFit(*o, io); }; });
+  }
+  {
+    auto o = std::make_shared<CompareOptions>();
+    CLI::App* cmd = calib->add_subcommand(
+        "compare", "Floor distances of two calibrations side by side, radius by radius");
+    cmd->add_option("A", o->a, "a calibration file")->required();
+    cmd->add_option("B", o->b, "another calibration file")->required();
+    cmd->add_option("--step", o->step_px, "radius step, pixels")->check(CLI::PositiveNumber);
+    cmd->callback([&action, &io, o] { action = [&io, o] { return runCompare(*o, io); }; });
   }
   {
     auto o = std::make_shared<OcamOptions>();

@@ -30,8 +30,9 @@ cv::Mat searchMask(const RadialCalibration& calibration, cv::Size size, double r
                    double inner_px) {
   const double reach = calibration.maxRadiusPx();
   const double outer = rim_px > 0 ? std::min(reach, rim_px - 3.0) : reach;
-  const double inner =
-      inner_px > 0 ? inner_px : kDefaultInnerRadiusFraction * (rim_px > 0 ? rim_px : reach);
+  const double inner = std::max(
+      calibration.minRadiusPx(),
+      inner_px > 0 ? inner_px : kDefaultInnerRadiusFraction * (rim_px > 0 ? rim_px : reach));
   return annulusMask(size, calibration.center(), inner, outer);
 }
 

@@ -43,8 +43,41 @@ RadialCalibration::RadialCalibration(Eigen::Vector2d center_px, double max_radiu
   if (!center_px_.allFinite()) throw std::invalid_argument("calibration center is not finite");
 }
 
+void RadialCalibration::setMinRadiusPx(double radius_px) {
+  if (!(radius_px >= 0.0 && radius_px < max_radius_px_))
+    throw std::invalid_argument("calibration min_radius_px must be in [0, " +
+                                std::to_string(max_radius_px_) + "), got " +
+                                std::to_string(radius_px));
+  min_radius_px_ = radius_px;
+}
+
+RadialCalibration RadialCalibration::truncated(double max_radius_px) const {
+  if (!(max_radius_px > min_radius_px_ && max_radius_px <= max_radius_px_))
+    throw std::invalid_argument("calibration reach " + std::to_string(max_radius_px) +
+                                " px: expected in (min_radius_px, max_radius_px]");
+  std::vector<double> c = coefficients_;
+  const double ratio = max_radius_px / max_radius_px_;
+  double power = 1.0;
+  for (double& ck : c) {
+    ck *= power;
+    power *= ratio;
+  }
+  RadialCalibration out(center_px_, max_radius_px, std::move(c));
+  out.min_radius_px_ = min_radius_px_;
+  out.mask_path_ = mask_path_;
+  return out;
+}
+
+std::optional<double> RadialCalibration::firstFallPx(double step_px) const {
+  for (double r = min_radius_px_; r + step_px <= max_radius_px_; r += step_px) {
+    if (*distance(r + step_px) <= *distance(r)) return r;
+  }
+  return std::nullopt;
+}
+
 std::optional<double> RadialCalibration::distance(double radius_px) const {
-  if (!(radius_px >= 0.0 && radius_px <= max_radius_px_ + kRangeSlackPx)) return std::nullopt;
+  if (!(radius_px >= min_radius_px_ - kRangeSlackPx && radius_px <= max_radius_px_ + kRangeSlackPx))
+    return std::nullopt;
   return horner(coefficients_, radius_px / max_radius_px_);
 }
 
@@ -53,15 +86,15 @@ std::optional<Eigen::Vector2d> RadialCalibration::pixelToFloor(const Eigen::Vect
   const double rho = offset.norm();
   const std::optional<double> d = distance(rho);
   if (!d) return std::nullopt;
-  if (rho == 0.0) return Eigen::Vector2d::Zero();
+  if (rho == 0.0) return Eigen::Vector2d::Zero();  // only with min_radius_px 0
   return *d / rho * offset;
 }
 
 std::optional<Eigen::Vector2d> RadialCalibration::floorToPixel(
     const Eigen::Vector2d& p_on_floor) const {
   const double d = p_on_floor.norm();
-  if (d == 0.0) return center_px_;
-  double lo = 0.0, hi = max_radius_px_;
+  if (d == 0.0 && min_radius_px_ == 0.0) return center_px_;
+  double lo = min_radius_px_, hi = max_radius_px_;
   if (!(d >= *distance(lo) && d <= *distance(hi))) return std::nullopt;
   for (int it = 0; it < 60 && hi - lo > 1e-9; ++it) {
     const double mid = 0.5 * (lo + hi);
@@ -76,6 +109,7 @@ nlohmann::json RadialCalibration::toJson(const std::string& json_folder) const {
                       {"max_radius_px", max_radius_px_},
                       {"degree", degree()},
                       {"coefficients_m", coefficients_}};
+  if (min_radius_px_ > 0.0) j["min_radius_px"] = min_radius_px_;
   if (!mask_path_.empty()) {
     namespace fs = std::filesystem;
     const fs::path folder = fs::absolute(json_folder.empty() ? "." : json_folder);
@@ -102,8 +136,12 @@ RadialCalibration RadialCalibration::fromJson(const nlohmann::json& json,
   }
   if (!(max_radius > 0.0)) r.fail("max_radius_px", "expected a radius > 0");
   const std::string mask = r.string("mask", "");
+  const double min_radius = r.number("min_radius_px", 0.0);
+  if (!(min_radius >= 0.0 && min_radius < max_radius))
+    r.fail("min_radius_px", "expected a radius in [0, max_radius_px)");
   r.finish();
   RadialCalibration calibration({center[0], center[1]}, max_radius, std::move(coefficients));
+  calibration.setMinRadiusPx(min_radius);
   if (!mask.empty()) {
     const std::filesystem::path folder = std::filesystem::path(source).parent_path();
     calibration.setMaskPath((folder / mask).lexically_normal().generic_string());

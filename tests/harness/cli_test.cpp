@@ -364,3 +364,45 @@ TEST_CASE("a calibration carries its search mask: localize looks only through it
   CHECK(wrong.code == kExitFailure);
   CHECK_THAT(wrong.err, Contains("small.png") && Contains("640x480"));
 }
+
+TEST_CASE("calib fit on a team's carpet and table: their centers and distances agree") {
+  // Two independent sources of the same robot's calibration (../shared/real/cnc-lab-2015).
+  const std::string real = test::sourcePath("../shared/real/cnc-lab-2015/");
+  const auto dir = test::scratchDir("cli_calib_fit");
+  const std::string carpet = (dir / "carpet.json").string(), table = (dir / "table.json").string();
+  const Result c = run({"calib", "fit", "--carpet", real + "CarpetCalibImage-nase.png", "--rings",
+                        "1,1.5,2,2.5,3,4", "--center", "322,235", "--fit-center", "--degree", "4",
+                        "--out", carpet});
+  REQUIRE(c.code == kExitOk);
+  CHECK_THAT(c.out, Contains("residual at each ring") && Contains("4.00 m at"));
+  const Result t = run({"calib", "fit", "--table", real + "DistanceLookup-nase.txt", "--center",
+                        "322,235", "--fit-center", "--max-distance", "8", "--out", table});
+  REQUIRE(t.code == kExitOk);
+  const RadialCalibration a = RadialCalibration::load(carpet), b = RadialCalibration::load(table);
+  // The rings' center and the table's agree to half a pixel (both 1.7 px off the team's).
+  CHECK((a.center() - b.center()).norm() < 0.5);
+  // Nothing is measured inside the first ring: the carpet's calibration starts near it.
+  CHECK(a.minRadiusPx() > 90.0);
+  CHECK(a.minRadiusPx() < 103.5);
+  CHECK_FALSE(a.distance(50.0));
+
+  // From 1 to 3 m the two give the same floor distance to 5 cm.
+  const Result cmp = run({"calib", "compare", carpet, table, "--step", "5"});
+  REQUIRE(cmp.code == kExitOk);
+  std::istringstream rows(cmp.out);
+  int compared = 0;
+  for (std::string line; std::getline(rows, line);) {
+    double r = 0, da = 0, db = 0, diff_cm = 0;
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &r, &da, &db, &diff_cm) != 4) continue;
+    if (da < 1.0 || da > 3.0) continue;
+    ++compared;
+    INFO(line);
+    CHECK(std::abs(db - da) <= 0.05);
+  }
+  CHECK(compared >= 10);
+
+  const Result samples = run({"calib", "fit", "--samples", "s.csv", "--center", "1,1",
+                              "--fit-center", "--out", (dir / "x.json").string()});
+  CHECK(samples.code == kExitFailure);
+  CHECK_THAT(samples.err, Contains("--fit-center needs pixels"));
+}

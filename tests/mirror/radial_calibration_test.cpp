@@ -183,3 +183,33 @@ TEST_CASE("a calibration's mask travels with it: relative to the file, wherever 
   CHECK_THROWS_WITH(RadialCalibration::fromJson(j, "c.json"),
                     Contains("c.json") && Contains("mask"));
 }
+
+TEST_CASE("a calibration holds only over its radii: a smallest radius, a truncated reach") {
+  const RadialCalibration full = calibrateCamera(OmniCamera(test::defaultMirror()), 8).calibration;
+  RadialCalibration inner = full;
+  inner.setMinRadiusPx(100.0);
+  CHECK_FALSE(inner.distance(99.0));
+  CHECK_FALSE(inner.pixelToFloor(inner.center() + Eigen::Vector2d(60.0, 0.0)));
+  CHECK(*inner.distance(150.0) == *full.distance(150.0));
+  // floorToPixel finds nothing nearer than the smallest radius sees.
+  CHECK_FALSE(inner.floorToPixel({0.9 * *full.distance(100.0), 0.0}));
+  const Eigen::Vector2d px = *inner.floorToPixel({0.0, *full.distance(180.0)});
+  CHECK((px - inner.center()).norm() == Approx(180.0).margin(1e-6));
+  // The range survives a save and a load.
+  const std::string path = (test::scratchDir("calibration_range") / "c.json").string();
+  inner.save(path);
+  CHECK(RadialCalibration::load(path).minRadiusPx() == 100.0);
+  CHECK_THROWS_WITH(inner.setMinRadiusPx(inner.maxRadiusPx()), Contains("min_radius_px"));
+
+  // Truncated: the same distances, held to the new reach only.
+  const RadialCalibration short_reach = inner.truncated(200.0);
+  for (double r = 100.0; r <= 200.0; r += 3.7)
+    CHECK(*short_reach.distance(r) == Approx(*full.distance(r)).epsilon(1e-12));
+  CHECK_FALSE(short_reach.distance(201.0));
+  CHECK(short_reach.minRadiusPx() == 100.0);
+  CHECK_FALSE(full.firstFallPx());  // the model's profile grows all the way
+  // A profile that turns: D = 4 x (1 - x) on [0, 1] stops growing at x = 1/2.
+  const RadialCalibration turning({0, 0}, 100.0, {0.0, 4.0, -4.0});
+  REQUIRE(turning.firstFallPx(0.25));
+  CHECK(*turning.firstFallPx(0.25) == Approx(50.0).margin(0.3));
+}

@@ -75,8 +75,9 @@ struct Localization {
 };
 
 /// The search annulus of a frame: from the robot's own body (`inner_px`, or by default
-/// kDefaultInnerRadiusFraction of `rim_px`) out to the calibration's reach or 3 px inside
-/// the mirror's rim, whichever is nearer. `rim_px` 0: the calibration's reach stands in.
+/// kDefaultInnerRadiusFraction of `rim_px`) or the calibration's smallest radius,
+/// whichever is farther, out to the calibration's reach or 3 px inside the mirror's rim,
+/// whichever is nearer. `rim_px` 0: the calibration's reach stands in.
 cv::Mat searchMask(const RadialCalibration& calibration, cv::Size size, double rim_px,
                    double inner_px = 0);
 

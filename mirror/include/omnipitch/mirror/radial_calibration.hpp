@@ -36,10 +36,21 @@ class RadialCalibration {
 
   const Eigen::Vector2d& center() const { return center_px_; }
   double maxRadiusPx() const { return max_radius_px_; }
+  /// The smallest radius the calibration holds for (0 by default): a carpet's first ring,
+  /// inside which a polynomial through the rings and the center is not to be trusted.
+  double minRadiusPx() const { return min_radius_px_; }
+  /// Throws std::invalid_argument unless 0 <= radius < maxRadiusPx().
+  void setMinRadiusPx(double radius_px);
+  /// The same D(rho) held to a smaller reach (the coefficients rescaled to it). Throws
+  /// std::invalid_argument unless minRadiusPx() < radius_px <= maxRadiusPx().
+  RadialCalibration truncated(double max_radius_px) const;
+  /// The first radius from minRadiusPx() out, in `step_px` steps, where D stops growing
+  /// (a floor farther out must be seen farther out); none if it grows all the way.
+  std::optional<double> firstFallPx(double step_px = 0.25) const;
   int degree() const { return static_cast<int>(coefficients_.size()) - 1; }
   const std::vector<double>& coefficients() const { return coefficients_; }
 
-  /// D(rho), metres; none outside [0, maxRadiusPx()].
+  /// D(rho), metres; none outside [minRadiusPx(), maxRadiusPx()].
   std::optional<double> distance(double radius_px) const;
   /// Floor point (robot frame, metres) at a pixel; none outside the fitted radii.
   std::optional<Eigen::Vector2d> pixelToFloor(const Eigen::Vector2d& pixel) const;
@@ -66,6 +77,7 @@ class RadialCalibration {
  private:
   Eigen::Vector2d center_px_;
   double max_radius_px_;
+  double min_radius_px_ = 0.0;
   std::vector<double> coefficients_;
   std::string mask_path_;
 };
