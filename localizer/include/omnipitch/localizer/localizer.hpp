@@ -37,9 +37,13 @@ struct LocalizerOptions {
   LineHypothesisOptions lines;
   ModelFitOptions fit;
   bool model_fit = true;             // false: the paper's pipeline alone
-  double min_inlier_fraction = 0.5;  // with the model fit: of the segment points on the field
-                                     // at the pose, fewer near a line and it is refused,
-  int min_points_on_field = 20;      // as it is with fewer points on the field
+  // With the model fit: of the segment points on the field at the pose, fewer near a line
+  // and it is refused, as it is with fewer points on the field. Right poses score 0.83 or
+  // more on the rendered scenes (2420 frames: standard, occlusion, stress, lab-like) and
+  // 0.78 or more on the lab's real frames; the wrong ones that got through at 0.5 scored
+  // 0.50-0.58 (a 2-degree mirror tilt, unmasked struts).
+  double min_inlier_fraction = 0.7;
+  int min_points_on_field = 20;
 };
 
 /// A pose tried by the model fit.
