@@ -167,7 +167,8 @@ void addLocalizeCommand(CLI::App& app, const CliIo& io, CliAction& action) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option(
       "--debug-dir", o->debug_dir,
-      "write <image>_omni.png (segments, circle candidates, center over the frame) and "
+      "write <image>_omni.png (segments, circle candidates, center and the field model at the "
+      "estimated pose over the frame) and "
       "<image>_top.png (the field model and the rectified segments at the estimated pose)");
   cmd->add_option("IMAGE", o->images, "omni frames (PNG or JPEG)")->required();
   cmd->callback([&action, &io, o] { action = [&io, o] { return runLocalize(*o, io); }; });

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 
 #include "omnipitch/harness/plot.hpp"
@@ -12,7 +13,7 @@ namespace omnipitch {
 namespace {
 
 const cv::Scalar kKept(60, 220, 60), kRejected(40, 40, 230), kCandidate(0, 230, 255),
-    kCenter(255, 0, 255), kField(170, 170, 170), kRobot(255, 120, 0);
+    kCenter(255, 0, 255), kField(170, 170, 170), kRobot(255, 120, 0), kModel(255, 200, 40);
 
 cv::Point px(const Eigen::Vector2d& p) {
   return {int(std::lround(p.x())), int(std::lround(p.y()))};
@@ -23,7 +24,9 @@ cv::Point px(const Eigen::Vector2d& p) {
 void writeLocalizationDebug(const std::string& dir, const std::string& stem, const cv::Mat& frame,
                             const Localization& r, const RadialCalibration& calibration,
                             const FieldModel& field) {
-  // The omni frame with what each stage found.
+  // The omni frame with what each stage found, and over the segments the field model at
+  // the estimated pose seen through the calibration (where it holds): where the model's
+  // lines miss the frame's, the pose or the calibration is off.
   cv::Mat omni = frame.clone();
   for (const auto& [h, why] : r.hough.rejected) {
     const ImageSegment& s = r.segments.segments[static_cast<std::size_t>(h.floor.image_segment)];
@@ -32,6 +35,18 @@ void writeLocalizationDebug(const std::string& dir, const std::string& stem, con
   for (const HoughSegment& h : r.hough.kept) {
     const ImageSegment& s = r.segments.segments[static_cast<std::size_t>(h.floor.image_segment)];
     cv::line(omni, px(s.a_px), px(s.b_px), kKept, 2, cv::LINE_AA);
+  }
+  if (r.estimate.ok) {
+    const Pose2 robot_from_field = r.estimate.field_from_robot.inverse();
+    for (const std::vector<Eigen::Vector2d>& line : fieldPolylines(field, 0.05)) {
+      std::optional<Eigen::Vector2d> last;
+      for (const Eigen::Vector2d& p : line) {
+        const std::optional<Eigen::Vector2d> q = calibration.floorToPixel(robot_from_field * p);
+        if (q && last) cv::line(omni, px(*last), px(*q), kModel, 1, cv::LINE_8);
+        if (q && line.size() == 1) cv::circle(omni, px(*q), 2, kModel, cv::FILLED, cv::LINE_AA);
+        last = q;
+      }
+    }
   }
   for (const Eigen::Vector2d& c : r.circle.candidates) {
     if (const auto p = calibration.floorToPixel(c))

@@ -225,23 +225,34 @@ cv::Mat Plot::render(int width, int height) const {
   return img;
 }
 
-void drawFieldLines(cv::Mat& img, const FieldModel& field, const Plot::ToPixel& to,
-                    const cv::Scalar& color) {
+std::vector<std::vector<Eigen::Vector2d>> fieldPolylines(const FieldModel& field, double step_m) {
+  std::vector<std::vector<Eigen::Vector2d>> out;
   for (const LineElement& e : field.elements()) {
+    std::vector<Eigen::Vector2d>& line = out.emplace_back();
     if (const auto* s = std::get_if<Segment>(&e.shape)) {
-      cv::line(img, to(s->a), to(s->b), color, 2, cv::LINE_AA);
+      const int n = std::max(1, static_cast<int>(std::ceil((s->b - s->a).norm() / step_m)));
+      for (int i = 0; i <= n; ++i) line.push_back(s->a + (s->b - s->a) * (double(i) / n));
     } else if (const auto* a = std::get_if<Arc>(&e.shape)) {
-      const int n = 64;
-      for (int i = 0; i < n; ++i) {
-        const double p0 = a->start_rad + a->sweep_rad * i / n;
-        const double p1 = a->start_rad + a->sweep_rad * (i + 1) / n;
-        cv::line(img, to(a->center + a->radius_m * Eigen::Vector2d(std::cos(p0), std::sin(p0))),
-                 to(a->center + a->radius_m * Eigen::Vector2d(std::cos(p1), std::sin(p1))), color,
-                 2, cv::LINE_AA);
+      const int n =
+          std::max(64, static_cast<int>(std::ceil(std::abs(a->sweep_rad) * a->radius_m / step_m)));
+      for (int i = 0; i <= n; ++i) {
+        const double phi = a->start_rad + a->sweep_rad * i / n;
+        line.push_back(a->center + a->radius_m * Eigen::Vector2d(std::cos(phi), std::sin(phi)));
       }
     } else {
-      cv::circle(img, to(std::get<Disk>(e.shape).center), 3, color, cv::FILLED, cv::LINE_AA);
+      line.push_back(std::get<Disk>(e.shape).center);
     }
+  }
+  return out;
+}
+
+void drawFieldLines(cv::Mat& img, const FieldModel& field, const Plot::ToPixel& to,
+                    const cv::Scalar& color) {
+  for (const std::vector<Eigen::Vector2d>& line :
+       fieldPolylines(field, std::numeric_limits<double>::infinity())) {
+    if (line.size() == 1) cv::circle(img, to(line.front()), 3, color, cv::FILLED, cv::LINE_AA);
+    for (std::size_t i = 1; i < line.size(); ++i)
+      cv::line(img, to(line[i - 1]), to(line[i]), color, 2, cv::LINE_AA);
   }
 }
 

@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -226,6 +228,29 @@ TEST_CASE("localize finds a rendered frame's pose (or its twin) and reports ever
   CHECK(column("fit_median_m") == Approx(j["fit_median_m"].get<double>()).margin(1e-4));
   CHECK(column("fit_p90_m") == Approx(j["fit_p90_m"].get<double>()).margin(1e-4));
   CHECK(column("fit_within_15cm") == Approx(j["fit_within_15cm"].get<double>()).margin(1e-3));
+}
+
+TEST_CASE("localize --debug-dir draws the field model at the pose over the frame's lines") {
+  const auto dir = test::scratchDir("cli_localize_debug");
+  REQUIRE(run({"render", test::sourcePath("scenes/standard.json"), "--out", dir.string(), "--pose",
+               "1.5,-2,40"})
+              .code == kExitOk);
+  const Result r = run({"localize", "--mirror", kMirror, "--field",
+                        test::sourcePath("scenes/fields/msl2023.json"), "--debug-dir",
+                        (dir / "debug").string(), (dir / "frame_000000.png").string()});
+  REQUIRE(r.code == kExitOk);
+  const cv::Mat omni = cv::imread((dir / "debug" / "frame_000000_omni.png").string());
+  REQUIRE(!omni.empty());
+  CHECK(!cv::imread((dir / "debug" / "frame_000000_top.png").string()).empty());
+  // The model's lines (light blue, 1 px): their pixels lie on the rendered lines, within
+  // 3 px (a line's half width and the pose's error).
+  cv::Mat model;
+  cv::inRange(omni, cv::Scalar(255, 200, 40), cv::Scalar(255, 200, 40), model);
+  cv::Mat lines = cv::imread((dir / "mask_000000.png").string(), cv::IMREAD_GRAYSCALE), near;
+  cv::dilate(lines, near, cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7}));
+  const int drawn = cv::countNonZero(model);
+  CHECK(drawn > 500);
+  CHECK(cv::countNonZero(model & near) >= 0.9 * drawn);
 }
 
 TEST_CASE("localize refuses contradictory options and unreadable images") {
