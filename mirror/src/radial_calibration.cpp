@@ -150,8 +150,8 @@ RadialCalibration RadialCalibration::fromJson(const nlohmann::json& json,
 }
 
 void RadialCalibration::save(const std::string& path) const {
-  const std::string folder = std::filesystem::path(path).parent_path().string();
-  writeFileAtomically(path, toJson(folder.empty() ? "." : folder).dump(2) + "\n");
+  writeFileAtomically(path,
+                      toJson(std::filesystem::path(path).parent_path().string()).dump(2) + "\n");
 }
 
 RadialCalibration RadialCalibration::load(const std::string& path) {
@@ -229,7 +229,7 @@ CalibrationFit fitRadialCalibrationAndCenter(const std::vector<PixelSample>& sam
       Eigen::Map<const Eigen::VectorXd>(fit.calibration.coefficients().data(), degree + 1);
   const int n = static_cast<int>(samples.size());
   const int params = degree + 3;  // center u, v, then the coefficients
-  Eigen::VectorXd residual(n), weight = Eigen::VectorXd::Ones(n);
+  Eigen::VectorXd residual(n), weight(n);
   std::vector<double> abs_residual(static_cast<std::size_t>(n));
   for (int it = 0; it < 30; ++it) {
     // Residuals and their robust scale at the current estimate.
@@ -255,13 +255,11 @@ CalibrationFit fitRadialCalibrationAndCenter(const std::vector<PixelSample>& sam
     std::nth_element(abs_residual.begin(), abs_residual.begin() + n / 2, abs_residual.end());
     const double sigma = std::max(1e-3, 1.4826 * abs_residual[static_cast<std::size_t>(n / 2)]);
     const double c = 4.685 * sigma;
-    Eigen::VectorXd w(n);
     for (int i = 0; i < n; ++i) {
       const double u = residual[i] / c;
-      w[i] = std::abs(u) < 1.0 ? (1 - u * u) * (1 - u * u) : 0.0;
+      weight[i] = std::abs(u) < 1.0 ? (1 - u * u) * (1 - u * u) : 0.0;
     }
-    weight = w;
-    const Eigen::VectorXd sw = w.cwiseSqrt();
+    const Eigen::VectorXd sw = weight.cwiseSqrt();
     const Eigen::VectorXd step =
         (sw.asDiagonal() * jac).colPivHouseholderQr().solve(-(sw.cwiseProduct(residual)));
     if (!step.allFinite()) break;

@@ -36,7 +36,7 @@ struct LocalizerOptions {
   PoseOptions pose;
   LineHypothesisOptions lines;
   ModelFitOptions fit;
-  bool model_fit = true;             // false: the paper's pipeline alone
+  bool model_fit = true;  // false: the paper's pipeline alone
   // With the model fit: of the segment points on the field at the pose, fewer near a line
   // and it is refused, as it is with fewer points on the field. Right poses score 0.83 or
   // more on the rendered scenes (2420 frames: standard, occlusion, stress, lab-like) and
