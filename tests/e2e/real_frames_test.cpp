@@ -1,4 +1,4 @@
-// The localizer on real recorded frames (../shared/real/cnc-lab-2015: four 640x480 frames
+// The localizer on real recorded frames (data/real/cnc-lab-2015: four 640x480 frames
 // of a lab field, no ground truth): judged by the model fit at the pose it finds.
 
 #include <catch2/catch.hpp>
@@ -17,7 +17,7 @@ TEST_CASE("real lab frames: a pose whose segment points lie on the field's lines
   // rendered frames at poses within 2 cm of the truth give fit medians of 7-9 cm. 10 cm is
   // the bar the issue sets.
   constexpr double kMaxFitMedianM = 0.10;
-  const std::string real = test::sourcePath("../shared/real/cnc-lab-2015/");
+  const std::string real = test::sourcePath("data/real/cnc-lab-2015/");
   const std::string ours = test::sourcePath("scenes/real/cnc-lab-2015/");
   const FieldSpec field = loadFieldSpec(ours + "field.json");
   // The carpet's rings (the issue's bar) and the team's distance table; each carries the
@@ -53,7 +53,7 @@ TEST_CASE("real lab frames in dim, uneven light: thresholds from the image keep 
   // levels) lose the lines ("too few segments"); thresholds from the frame's median
   // gradient must give the pose found in full light, or its twin, within 10 cm and 2 deg.
   constexpr double kAgreeM = 0.10, kAgreeDeg = 2.0;
-  const std::string real = test::sourcePath("../shared/real/cnc-lab-2015/");
+  const std::string real = test::sourcePath("data/real/cnc-lab-2015/");
   const std::string ours = test::sourcePath("scenes/real/cnc-lab-2015/");
   const FieldSpec field = loadFieldSpec(ours + "field.json");
   const RadialCalibration calibration = RadialCalibration::load(ours + "calib-carpet.json");

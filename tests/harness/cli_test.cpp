@@ -381,7 +381,7 @@ TEST_CASE("a calibration carries its search mask: localize looks only through it
 
   // A mask of the wrong size is one clear error naming it.
   const std::string small = (dir / "small.png").string();
-  REQUIRE(run({"calib", "mask", test::sourcePath("../shared/real/cnc-lab-2015/log-image-0001.png"),
+  REQUIRE(run({"calib", "mask", test::sourcePath("data/real/cnc-lab-2015/log-image-0001.png"),
                "--center", "320,240", "--radius", "200", "--out", small})
               .code == kExitOk);
   const Result wrong =
@@ -391,8 +391,8 @@ TEST_CASE("a calibration carries its search mask: localize looks only through it
 }
 
 TEST_CASE("calib fit on a team's carpet and table: their centers and distances agree") {
-  // Two independent sources of the same robot's calibration (../shared/real/cnc-lab-2015).
-  const std::string real = test::sourcePath("../shared/real/cnc-lab-2015/");
+  // Two independent sources of the same robot's calibration (data/real/cnc-lab-2015).
+  const std::string real = test::sourcePath("data/real/cnc-lab-2015/");
   const auto dir = test::scratchDir("cli_calib_fit");
   const std::string carpet = (dir / "carpet.json").string(), table = (dir / "table.json").string();
   const Result c = run({"calib", "fit", "--carpet", real + "CarpetCalibImage-nase.png", "--rings",
