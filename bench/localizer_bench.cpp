@@ -17,15 +17,12 @@
 #include <cstdlib>
 #include <vector>
 
+#include "omnipitch/common/statistics.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
 
 namespace {
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
+double median(std::vector<double> v) { return omnipitch::medianOrZero(std::move(v)); }
 }  // namespace
 
 int main(int argc, char** argv) {

@@ -14,14 +14,30 @@ function(omnipitch_configure_target target)
   endif()
 endfunction()
 
-# omnipitch_library(NAME SOURCES... DEPS...): the library target omnipitch_NAME, aliased
-# omnipitch::NAME, with public headers under NAME/include.
+# The installed components, in dependency order; filled by omnipitch_library(... INSTALL).
+set_property(GLOBAL PROPERTY OMNIPITCH_COMPONENTS "")
+
+# omnipitch_library(NAME SOURCES... PUBLIC_DEPS... PRIVATE_DEPS... [INSTALL]): the library
+# target omnipitch_NAME, aliased omnipitch::NAME (the name it is exported under too), with
+# public headers under NAME/include. INSTALL: installed as the component NAME.
 function(omnipitch_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "INSTALL" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(omnipitch_${name} ${ARG_SOURCES})
   add_library(omnipitch::${name} ALIAS omnipitch_${name})
-  target_include_directories(omnipitch_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                               PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  set_target_properties(omnipitch_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(omnipitch_${name}
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(omnipitch_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   omnipitch_configure_target(omnipitch_${name})
+  if(ARG_INSTALL)
+    set_property(GLOBAL APPEND PROPERTY OMNIPITCH_COMPONENTS ${name})
+    install(TARGETS omnipitch_${name} EXPORT omnipitch_${name}Targets
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+            LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+    install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+    install(EXPORT omnipitch_${name}Targets NAMESPACE omnipitch::
+            DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/omnipitch)
+  endif()
 endfunction()

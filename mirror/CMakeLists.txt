@@ -1,3 +1,3 @@
-omnipitch_library(mirror
+omnipitch_library(mirror INSTALL
   SOURCES src/mirror_spec.cpp src/omni_camera.cpp src/radial_calibration.cpp
   PUBLIC_DEPS Eigen3::Eigen omnipitch::common)

@@ -1,5 +1,7 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
+# cv::omnidir (OpenCV contrib) is the mirror tests' independent reference; only they use it.
+find_package(OpenCV 4 REQUIRED COMPONENTS ccalib)
 
 # omnipitch_test(MODULE SOURCES... DEPS...): one Catch2 executable per module folder; its
 # test cases show up in ctest as "MODULE/<test case>".
@@ -15,10 +17,19 @@ function(omnipitch_test module)
                        PROPERTIES ENVIRONMENT "OMNIPITCH_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endfunction()
 
+# Without the renderer: the modules a team's robot code links.
 add_subdirectory(common)
 add_subdirectory(field)
 add_subdirectory(mirror)
-add_subdirectory(sim)
 add_subdirectory(localizer)
-add_subdirectory(harness)
-add_subdirectory(e2e)
+add_subdirectory(calib)
+add_subdirectory(scoring)
+add_subdirectory(install)
+if(OMNIPITCH_BUILD_SIM)
+  add_subdirectory(sim)
+  add_subdirectory(harness)
+  add_subdirectory(e2e)
+endif()
+if(OMNIPITCH_BUILD_CLI)
+  add_subdirectory(cli)
+endif()

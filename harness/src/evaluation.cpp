@@ -15,8 +15,9 @@
 #include <stdexcept>
 #include <thread>
 
-#include "omnipitch/harness/calibration_sources.hpp"
+#include "omnipitch/common/statistics.hpp"
 #include "omnipitch/localizer/localizer.hpp"
+#include "omnipitch/localizer/search_mask.hpp"
 #include "omnipitch/mirror/radial_calibration.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
 
@@ -24,8 +25,6 @@ namespace omnipitch {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double median(std::vector<double> v) { return v.empty() ? 0.0 : percentile(std::move(v), 0.5); }
 
 // Frames rendered and waiting for a localizer thread, at most `capacity` at once.
 class FrameQueue {
@@ -128,17 +127,8 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
   result.canny_backend = cannyBackendName(options.localizer.canny.backend);
   result.opencl_device =
       options.localizer.canny.backend == CannyBackend::kOpenCl ? openClDeviceName() : "";
-  // The calibration against the true mirror: floor points imaged by the true camera and
-  // rectified by the calibration, out to the calibration's reach.
-  for (double d = 0.5; d <= options.calib_max_distance_m + 1e-9; d += 0.25) {
-    for (int k = 0; k < 8; ++k) {
-      const Eigen::Vector2d p = d * Eigen::Vector2d(std::cos(k * M_PI / 4), std::sin(k * M_PI / 4));
-      const std::optional<Eigen::Vector2d> pixel = camera.floorToPixel(p);
-      if (!pixel) continue;
-      const std::optional<Eigen::Vector2d> back = calibration.pixelToFloor(*pixel);
-      if (back) result.calib_max_error_m = std::max(result.calib_max_error_m, (*back - p).norm());
-    }
-  }
+  result.calib_max_error_m =
+      calibrationFloorErrorM(camera, calibration, options.calib_max_distance_m);
   result.seed = scene.seed;
   result.right = options.right;
 
@@ -229,9 +219,9 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
     canny.push_back(r.canny_ms);
     loc.push_back(r.localize_ms);
   }
-  result.render_ms = median(render);
-  result.canny_ms = median(canny);
-  result.localize_ms = median(loc);
+  result.render_ms = medianOrZero(render);
+  result.canny_ms = medianOrZero(canny);
+  result.localize_ms = medianOrZero(loc);
   result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
 }

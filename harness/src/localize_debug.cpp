@@ -1,4 +1,4 @@
-#include "localize_debug.hpp"
+#include "omnipitch/harness/localize_debug.hpp"
 
 #include <opencv2/imgproc.hpp>
 
@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "omnipitch/field/field_polylines.hpp"
 #include "omnipitch/harness/plot.hpp"
 
 namespace omnipitch {

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "omnipitch/common/statistics.hpp"
+
 namespace omnipitch {
 namespace {
 
@@ -138,11 +140,8 @@ ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const Nearest
       d.empty() ? 0.0 : static_cast<double>(on_field_inliers) / static_cast<double>(d.size());
   if (!d.empty()) {
     std::sort(d.begin(), d.end());
-    const auto quantile = [&](double q) {
-      return d[static_cast<std::size_t>(q * (d.size() - 1) + 0.5)];
-    };
-    fit.median_distance_m = quantile(0.5);
-    fit.p90_distance_m = quantile(0.9);
+    fit.median_distance_m = quantileOfSorted(d, 0.5);
+    fit.p90_distance_m = quantileOfSorted(d, 0.9);
     fit.within_15cm = static_cast<double>(std::upper_bound(d.begin(), d.end(), 0.15) - d.begin()) /
                       static_cast<double>(d.size());
   }

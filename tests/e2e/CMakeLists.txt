@@ -1,2 +1,2 @@
-omnipitch_test(e2e SOURCES localizer_accuracy_test.cpp eval_gates_test.cpp real_frames_test.cpp
+omnipitch_test(e2e SOURCES localizer_accuracy_test.cpp eval_gates_test.cpp canny_backends_test.cpp
   DEPS omnipitch::localizer omnipitch::sim omnipitch::harness)

@@ -6,9 +6,9 @@
 #include <cstdlib>
 
 #include "accuracy_gates.hpp"
-#include "omnipitch/harness/calibration_sources.hpp"
 #include "omnipitch/harness/evaluation.hpp"
 #include "omnipitch/harness/plot.hpp"
+#include "omnipitch/localizer/search_mask.hpp"
 #include "omnipitch/mirror/omni_camera.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
 #include "test_paths.hpp"

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "accuracy_gates.hpp"
-#include "omnipitch/harness/scoring.hpp"
 #include "omnipitch/localizer/localizer.hpp"
+#include "omnipitch/scoring/scoring.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
 #include "test_paths.hpp"
 

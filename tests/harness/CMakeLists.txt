@@ -1,1 +1,1 @@
-omnipitch_test(harness SOURCES cli_test.cpp scoring_test.cpp sweep_test.cpp calibration_sources_test.cpp DEPS omnipitch::harness opencv_imgcodecs opencv_imgproc)
+omnipitch_test(harness SOURCES sweep_test.cpp DEPS omnipitch::harness omnipitch::cli)

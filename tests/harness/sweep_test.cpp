@@ -7,7 +7,7 @@
 #include <limits>
 #include <sstream>
 
-#include "omnipitch/harness/cli.hpp"
+#include "omnipitch/cli/cli.hpp"
 #include "test_paths.hpp"
 
 using namespace omnipitch;

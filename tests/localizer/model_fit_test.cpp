@@ -8,6 +8,7 @@
 
 #include "omnipitch/localizer/line_hypotheses.hpp"
 #include "omnipitch/localizer/principal_angles.hpp"
+#include "omnipitch/scoring/scoring.hpp"
 #include "test_paths.hpp"
 
 using namespace omnipitch;
@@ -43,14 +44,6 @@ std::vector<HoughSegment> seenLines(const FieldModel& field, const Pose2& truth,
     }
   }
   return out;
-}
-
-// Distance of `p` from the truth or from the truth's twin, whichever is nearer, and the
-// heading error against that one.
-std::pair<double, double> foldedError(const Pose2& p, const Pose2& truth) {
-  Pose2 near = truth;
-  if ((p.t - truth.centerTwin().t).norm() < (p.t - truth.t).norm()) near = truth.centerTwin();
-  return {(p.t - near.t).norm(), std::abs(wrapAngle(p.theta - near.theta))};
 }
 
 }  // namespace
@@ -111,15 +104,15 @@ TEST_CASE("the straight lines alone give a hypothesis at the pose") {
     const std::vector<Pose2> hypotheses =
         lineHypotheses(kept, principal, field, LineHypothesisOptions{});
     CHECK(hypotheses.size() == 8);  // 2 headings x 4 peaks
-    double best_m = 1e9, best_rad = 1e9;
+    PoseErrors best{1e9, 1e9};      // folded over the center symmetry (scoring.hpp)
     for (const Pose2& h : hypotheses) {
-      const auto [m, rad] = foldedError(h, truth);
-      if (m < best_m) std::tie(best_m, best_rad) = std::tie(m, rad);
+      const PoseErrors e = scoreFrame(truth, h).folded;
+      if (e.position_m < best.position_m) best = e;
     }
     INFO("truth " << truth.x() << ", " << truth.y() << ", " << truth.theta);
     // Within a vote cell of the truth (exact lines: the cells are the only error).
-    CHECK(best_m < 0.2);
-    CHECK(best_rad < 1e-6);
+    CHECK(best.position_m < 0.2);
+    CHECK(best.heading_deg < 1e-4);
   }
 }
 

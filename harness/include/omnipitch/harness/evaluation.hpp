@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "omnipitch/field/pose2.hpp"
-#include "omnipitch/harness/scoring.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/mirror/mirror_spec.hpp"
+#include "omnipitch/scoring/scoring.hpp"
 #include "omnipitch/sim/scene.hpp"
 
 namespace omnipitch {

@@ -57,10 +57,6 @@ class Plot {
 void drawFieldLines(cv::Mat& img, const FieldModel& field, const Plot::ToPixel& to,
                     const cv::Scalar& color);
 
-/// The field's lines along their centerlines as polylines of field points, in pieces at
-/// most `step_m` long (arcs in at least 64); a mark (a spot) as its lone center point.
-std::vector<std::vector<Eigen::Vector2d>> fieldPolylines(const FieldModel& field, double step_m);
-
 /// Writes an image as PNG, whole or not at all; throws std::runtime_error naming `path`.
 void writePng(const std::string& path, const cv::Mat& image);
 /// Renders and writes a plot as PNG.

@@ -98,31 +98,6 @@ struct CalibrationFit {
 CalibrationFit fitRadialCalibration(const std::vector<RadialSample>& samples, int degree,
                                     const Eigen::Vector2d& center_px);
 
-/// A floor distance seen at an image pixel: what a per-pixel distance table or a
-/// carpet ring's point along one ray gives, before a center turns it into a radius.
-struct PixelSample {
-  Eigen::Vector2d pixel_px;
-  double distance_m;
-};
-
-/// The samples' radii from `center_px`.
-std::vector<RadialSample> radialSamples(const std::vector<PixelSample>& samples,
-                                        const Eigen::Vector2d& center_px);
-
-/// The center and the polynomial fitted together: Gauss-Newton on (center, coefficients)
-/// from `center_guess_px`, each residual weighted by Tukey's biweight (4.685 robust sigmas,
-/// sigma from the median absolute residual, at least 1 mm) so that stray samples (a
-/// misread ring, a table's odd pixel) do not pull the center. Where a mirror's axis misses
-/// the image's nominal center (a tilted mirror, an offset camera, a principal point off
-/// the sensor's middle) its floor rings are concentric about this center, not that one.
-/// The returned fit is fitRadialCalibration at the fitted center over the samples the last
-/// weights kept (those within 4.685 sigmas).
-/// Throws std::invalid_argument as fitRadialCalibration does, or when the center moves
-/// more than `max_shift_px` from the guess (the samples do not fix it).
-CalibrationFit fitRadialCalibrationAndCenter(const std::vector<PixelSample>& samples, int degree,
-                                             const Eigen::Vector2d& center_guess_px,
-                                             double max_shift_px = 30.0);
-
 /// Samples of the camera's radial profile, as a calibration carpet would give them:
 /// `radii` radii evenly from the center out to the radius where the floor is
 /// `max_distance_m` away, on `azimuths` directions each, floor distances from the
@@ -130,6 +105,14 @@ CalibrationFit fitRadialCalibrationAndCenter(const std::vector<PixelSample>& sam
 /// std::invalid_argument if the floor at `max_distance_m` is not seen in every direction.
 std::vector<RadialSample> sampleRadialProfile(const OmniCamera& camera, double max_distance_m,
                                               int radii, int azimuths);
+
+/// A calibration against the camera it stands for: the largest floor distance between a
+/// floor point and where the calibration puts the pixel that sees it, over points every
+/// 0.25 m from 0.5 m out to `max_distance_m` on 8 azimuths, those the camera sees and the
+/// calibration holds for; 0 when there are none. The one calibration-error metric of
+/// reports and sweeps.
+double calibrationFloorErrorM(const OmniCamera& camera, const RadialCalibration& calibration,
+                              double max_distance_m);
 
 /// The calibration the localizer uses by default for a camera: degree `degree`, fitted
 /// on sampleRadialProfile(camera, max_distance_m, 400, azimuths).

@@ -1,0 +1,52 @@
+#pragma once
+// The mirror center fitted with the radial polynomial, from samples that keep their pixel
+// (a per-pixel distance table, a carpet's rings traced ray by ray).
+//
+// Unknowns: the center (u, v) and the coefficients c_k of D(rho) (radial_calibration.hpp).
+// Residual of sample i at pixel p_i with floor distance d_i:
+//
+//   r_i = D(|p_i - center|) - d_i,
+//
+// minimized by Gauss-Newton, each residual weighted by Tukey's biweight (4.685 robust
+// sigmas, sigma = 1.4826 * median |r|, at least 1 mm) so that stray samples (a misread
+// ring, a table's odd pixel) do not pull the center. Where a mirror's axis misses the
+// image's nominal center (a tilted mirror, an offset camera, a principal point off the
+// sensor's middle) its floor rings are concentric about this center, not that one.
+
+#include <Eigen/Core>
+
+#include <vector>
+
+#include "omnipitch/mirror/radial_calibration.hpp"
+
+namespace omnipitch {
+
+/// A floor distance seen at an image pixel: what a per-pixel distance table or a
+/// carpet ring's point along one ray gives, before a center turns it into a radius.
+struct PixelSample {
+  Eigen::Vector2d pixel_px;
+  double distance_m;
+};
+
+/// The samples' radii from `center_px`.
+std::vector<RadialSample> radialSamples(const std::vector<PixelSample>& samples,
+                                        const Eigen::Vector2d& center_px);
+
+/// How the center fit ended.
+struct CenterFit {
+  CalibrationFit fit;              // fitRadialCalibration at the fitted center, over `kept`
+  int iterations = 0;              // Gauss-Newton steps taken
+  bool converged = false;          // the last step moved the center by under 1e-4 px
+  double last_step_px = 0;         // how far the last step moved it (Gauss-Newton converges
+                                   // linearly here: a step of s leaves about 4 s to go)
+  std::size_t dropped = 0;         // samples the last weights gave 0 (beyond 4.685 sigmas)
+  Eigen::Vector2d shift_px{0, 0};  // fitted center minus the guess
+};
+
+/// Throws std::invalid_argument as fitRadialCalibration does, or when the center moves
+/// more than `max_shift_px` from the guess (the samples do not fix it).
+CenterFit fitRadialCalibrationAndCenter(const std::vector<PixelSample>& samples, int degree,
+                                        const Eigen::Vector2d& center_guess_px,
+                                        double max_shift_px = 30.0);
+
+}  // namespace omnipitch

@@ -1,0 +1,12 @@
+# The command line: parse, call the libraries, print. The only user of CLI11. A library
+# (not installed) so that the tests run the commands in process.
+omnipitch_library(cli
+  SOURCES src/cli.cpp src/mirror_commands.cpp src/render_command.cpp src/localize_command.cpp
+          src/eval_command.cpp src/sweep_command.cpp src/calib_command.cpp
+  PUBLIC_DEPS omnipitch::harness
+  PRIVATE_DEPS CLI11::CLI11 opencv_imgcodecs opencv_imgproc)
+
+add_executable(omnipitch src/main.cpp)
+target_link_libraries(omnipitch PRIVATE omnipitch::cli)
+omnipitch_configure_target(omnipitch)
+install(TARGETS omnipitch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

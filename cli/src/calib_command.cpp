@@ -1,0 +1,295 @@
+// `omnipitch calib fit` and `omnipitch calib mask`: calibrations and masks from what
+// teams record.
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "commands.hpp"
+#include "omnipitch/calib/calibrate.hpp"
+#include "omnipitch/calib/ocam.hpp"
+#include "omnipitch/cli/cli.hpp"
+#include "omnipitch/harness/plot.hpp"
+#include "omnipitch/localizer/search_mask.hpp"
+
+namespace omnipitch {
+namespace {
+
+Eigen::Vector2d parsePixel(const std::string& text, const std::string& what) {
+  std::istringstream s(text);
+  double u = 0, v = 0;
+  char comma = 0;
+  if (!(s >> u >> comma >> v) || comma != ',' || !s.eof())
+    throw std::invalid_argument(what + " '" + text + "': expected U,V (pixels)");
+  return {u, v};
+}
+
+struct FitOptions {
+  std::string samples, table, carpet, center, origin, out, mask, unit = "mm";
+  std::vector<double> rings_m;
+  int degree = 8;
+  double max_distance_m = 10.0;
+  bool fit_center = false;
+};
+
+std::string pixelText(const Eigen::Vector2d& p) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "(%.2f, %.2f)", p.x(), p.y());
+  return buf;
+}
+
+int runFit(const FitOptions& o, const CliIo& io) {
+  if (o.samples.empty() + o.table.empty() + o.carpet.empty() != 2)
+    throw std::invalid_argument("give exactly one of --samples, --table and --carpet");
+  CalibrationFitOptions f;
+  f.source = !o.carpet.empty()  ? CalibrationSource::kCarpet
+             : !o.table.empty() ? CalibrationSource::kTable
+                                : CalibrationSource::kSamples;
+  f.path = !o.carpet.empty() ? o.carpet : !o.table.empty() ? o.table : o.samples;
+  if (f.source == CalibrationSource::kCarpet && o.rings_m.empty())
+    throw std::invalid_argument("--carpet needs --rings");
+  if (f.source == CalibrationSource::kSamples && o.fit_center)
+    throw std::invalid_argument("--fit-center needs pixels: --table or --carpet, not --samples");
+  f.rings_m = o.rings_m;
+  f.center_px = parsePixel(o.center, "--center");
+  f.fit_center = o.fit_center;
+  if (!o.origin.empty()) f.origin_px = parsePixel(o.origin, "--table-origin");
+  f.table_unit_m = o.unit == "mm" ? 0.001 : 1.0;
+  f.degree = o.degree;
+  f.max_distance_m = o.max_distance_m;
+  f.mask_path = o.mask;
+  const CalibrationReport r = fitCalibration(f);
+  const RadialCalibration& c = r.fit.calibration;
+
+  char line[200];
+  if (!r.rings.empty()) {
+    io.out << "rings found at radii (px):";
+    for (const RadialSample& s : r.rings) {
+      std::snprintf(line, sizeof line, " %.1f (%.2f m)", s.radius_px, s.distance_m);
+      io.out << line;
+    }
+    io.out << "\n";
+  }
+  if (r.center_fitted) {
+    io.out << "center: fitted " << pixelText(r.center_px) << " px, "
+           << pixelText(r.center_px - r.given_center_px) << " from --center";
+    if (!r.converged) {
+      std::snprintf(line, sizeof line, " (stopped after %d steps, the last %.4f px)",
+                    r.center_iterations, r.center_last_step_px);
+      io.out << line;
+    }
+    io.out << "\n";
+  }
+  if (r.truncated_at_px) {
+    std::snprintf(line, sizeof line,
+                  "the fitted distance stops growing at %.1f px (%.2f m; the samples reach %.1f "
+                  "px): the calibration holds to there\n",
+                  *r.truncated_at_px, *c.distance(*r.truncated_at_px), r.samples_reach_px);
+    io.out << line;
+  }
+  c.save(o.out);
+  std::snprintf(line, sizeof line,
+                "wrote %s: degree %d from %zu samples (%zu dropped as outliers), radius %.1f .. "
+                "%.1f px; rms %.2f cm, max %.2f cm\n",
+                o.out.c_str(), c.degree(), r.fit.samples.size(), r.samples_dropped, c.minRadiusPx(),
+                c.maxRadiusPx(), 100 * r.fit.rms_m, 100 * r.fit.max_abs_m);
+  io.out << line;
+  if (!r.rings.empty()) {
+    io.out << "residual at each ring:\n";
+    for (std::size_t i = 1; i < r.fit.samples.size(); ++i) {
+      std::snprintf(line, sizeof line, "  %5.2f m at %6.1f px: %+6.2f cm\n",
+                    r.fit.samples[i].distance_m, r.fit.samples[i].radius_px,
+                    100 * r.fit.residual_m[i]);
+      io.out << line;
+    }
+  }
+  io.out << "max |residual| by floor distance:\n";
+  for (const DistanceBandResidual& band : r.residual_by_distance) {
+    std::snprintf(line, sizeof line, "  %4.1f .. %4.1f m: %6.2f cm\n", band.from_m, band.to_m,
+                  100 * band.max_abs_m);
+    io.out << line;
+  }
+  return kExitOk;
+}
+
+struct CompareOptions {
+  std::string a, b;
+  double step_px = 10.0;
+};
+
+int runCompare(const CompareOptions& o, const CliIo& io) {
+  const RadialCalibration a = RadialCalibration::load(o.a), b = RadialCalibration::load(o.b);
+  CalibrationComparison cmp;
+  try {
+    cmp = compareCalibrations(a, b, o.step_px);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(o.a + " and " + o.b + ": " + e.what());
+  }
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "centers: A %s, B %s px: B - A = (%+.2f, %+.2f) px\n"
+                "floor distance by radius from each one's center (m):\n"
+                "radius_px,a_m,b_m,b_minus_a_cm\n",
+                pixelText(a.center()).c_str(), pixelText(b.center()).c_str(), cmp.shift_px.x(),
+                cmp.shift_px.y());
+  io.out << line;
+  for (const CalibrationComparison::Row& row : cmp.rows) {
+    std::snprintf(line, sizeof line, "%.1f,%.3f,%.3f,%+.1f\n", row.radius_px, row.a_m, row.b_m,
+                  100 * (row.b_m - row.a_m));
+    io.out << line;
+  }
+  std::snprintf(line, sizeof line,
+                "both hold from %.1f to %.1f px; the largest difference: %+.1f cm at %.1f px "
+                "(A %.2f m)\n",
+                cmp.from_px, cmp.to_px, 100 * (cmp.largest.b_m - cmp.largest.a_m),
+                cmp.largest.radius_px, cmp.largest.a_m);
+  io.out << line;
+  return kExitOk;
+}
+
+struct OcamOptions {
+  std::string file, out;
+  double height_m = 0, max_distance_m = 10.0;
+  int degree = 8;
+};
+
+int runImportOcam(const OcamOptions& o, const CliIo& io) {
+  const OcamModel model = readOcamModel(o.file);
+  const std::vector<RadialSample> samples = ocamRadialSamples(model, o.height_m, o.max_distance_m);
+  const Eigen::Vector2d center(model.yc, model.xc);
+  const CalibrationFit fit = fitRadialCalibration(samples, o.degree, center);
+  fit.calibration.save(o.out);
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "wrote %s: center (%.2f, %.2f) px, %dx%d, degree %d, radius 0 .. %.1f px (%.2f m); "
+                "rms %.2f cm, max %.2f cm against the toolbox's model\n",
+                o.out.c_str(), center.x(), center.y(), model.width, model.height, o.degree,
+                fit.calibration.maxRadiusPx(),
+                *fit.calibration.distance(fit.calibration.maxRadiusPx()), 100 * fit.rms_m,
+                100 * fit.max_abs_m);
+  io.out << line;
+  return kExitOk;
+}
+
+struct MaskOptions {
+  std::vector<std::string> frames;
+  std::string center, out;
+  double radius_px = 0;
+  int dark_below = 50, grow_px = 3;
+  bool no_static_edges = false;
+};
+
+int runMask(const MaskOptions& o, const CliIo& io) {
+  std::vector<cv::Mat> frames;
+  for (const std::string& f : o.frames) {
+    frames.push_back(cv::imread(f, cv::IMREAD_COLOR));
+    if (frames.back().empty()) throw std::runtime_error(f + ": cannot read the image");
+    if (frames.back().size() != frames.front().size())
+      throw std::runtime_error(f + ": its size differs from " + o.frames.front() + "'s");
+  }
+  const StaticMask m = staticMask(frames, parsePixel(o.center, "--center"), o.radius_px,
+                                  o.dark_below, o.grow_px, !o.no_static_edges);
+  writePng(o.out, m.mask);
+  io.out << "wrote " << o.out << ": " << cv::countNonZero(m.mask) << " of " << m.mask.total()
+         << " pixels searched; left out: " << m.dark_px << " dark in every frame, ";
+  if (m.edges_used)
+    io.out << m.edge_px << " more on an edge in every frame";
+  else
+    io.out << "no edge rule ("
+           << (o.no_static_edges ? "--no-static-edges" : "it needs 3 frames or more") << ")";
+  io.out << ", then what lies beyond the radius, grown by " << o.grow_px << " px\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
+  CLI::App* calib = app.add_subcommand("calib", "Calibrations and masks from recorded data");
+  calib->require_subcommand(1);
+  {
+    auto o = std::make_shared<FitOptions>();
+    CLI::App* cmd = calib->add_subcommand(
+        "fit",
+        "Fit the radial polynomial calibration to (radius, distance) samples or a "
+        "per-pixel distance table");
+    cmd->add_option("--samples", o->samples, "CSV with header radius_px,distance_m");
+    cmd->add_option("--table", o->table,
+                    "per-pixel floor distances: rows of numbers, inf outside the mirror");
+    cmd->add_option("--carpet", o->carpet,
+                    "a calibration-carpet image (grey, concentric rings at known distances)");
+    cmd->add_option("--rings", o->rings_m, "the carpet's ring distances, metres, increasing")
+        ->delimiter(',');
+    cmd->add_option("--center", o->center,
+                    "the mirror center in the image: U,V pixels (with --fit-center: the guess)")
+        ->required();
+    cmd->add_flag("--fit-center", o->fit_center,
+                  "fit the center with the polynomial (robustly): the point about which the "
+                  "table's distances or the carpet's rings are concentric");
+    cmd->add_option("--table-origin", o->origin,
+                    "image pixel of the table's first number or the carpet image's corner: "
+                    "U,V (default: centered on --center)");
+    cmd->add_option("--unit", o->unit, "the table's unit: mm or m")
+        ->check(CLI::IsMember({"mm", "m"}));
+    cmd->add_option("--degree", o->degree, "polynomial degree")->check(CLI::Range(1, 20));
+    cmd->add_option("--max-distance", o->max_distance_m, "fit floor distances up to this, metres")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--mask", o->mask,
+                    "a search mask PNG (`calib mask`) the calibration carries: localize and eval "
+                    "use it with the calibration (kept as a path relative to --out)");
+    cmd->add_option("--out", o->out, "calibration file to write")->required();
+    cmd->callback([&action, &io, o] { action = [&io, o] { return runFit(*o, io); }; });
+  }
+  {
+    auto o = std::make_shared<CompareOptions>();
+    CLI::App* cmd = calib->add_subcommand(
+        "compare", "Floor distances of two calibrations side by side, radius by radius");
+    cmd->add_option("A", o->a, "a calibration file")->required();
+    cmd->add_option("B", o->b, "another calibration file")->required();
+    cmd->add_option("--step", o->step_px, "radius step, pixels")->check(CLI::PositiveNumber);
+    cmd->callback([&action, &io, o] { action = [&io, o] { return runCompare(*o, io); }; });
+  }
+  {
+    auto o = std::make_shared<OcamOptions>();
+    CLI::App* cmd = calib->add_subcommand(
+        "import-ocam", "Turn an OCamCalib calib_results.txt into the radial calibration");
+    cmd->add_option("FILE", o->file, "calib_results.txt of Scaramuzza's OCamCalib toolbox")
+        ->required();
+    cmd->add_option("--height", o->height_m, "the mirror viewpoint's height above the floor, m")
+        ->required()
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--degree", o->degree, "polynomial degree")->check(CLI::Range(1, 20));
+    cmd->add_option("--max-distance", o->max_distance_m, "fit floor distances up to this, metres")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--out", o->out, "calibration file to write")->required();
+    cmd->callback([&action, &io, o] { action = [&io, o] { return runImportOcam(*o, io); }; });
+  }
+  {
+    auto o = std::make_shared<MaskOptions>();
+    CLI::App* cmd = calib->add_subcommand(
+        "mask",
+        "Derive a search mask from frames of a moving robot: pixels dark in all of them, "
+        "edges found in all of them (body, struts) and outside the mirror are left out");
+    cmd->add_option("FRAME", o->frames, "recorded frames (PNG or JPEG), a few")->required();
+    cmd->add_option("--center", o->center, "the mirror center: U,V pixels")->required();
+    cmd->add_option("--radius", o->radius_px, "the mirror's useful radius, pixels")
+        ->required()
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--dark-below", o->dark_below, "grey level under which a pixel is dark")
+        ->check(CLI::Range(1, 255));
+    cmd->add_flag("--no-static-edges", o->no_static_edges,
+                  "do not leave out the edges found in every frame (the rule runs with 3 "
+                  "frames or more: the outlines of a body or struts that are not dark)");
+    cmd->add_option("--grow", o->grow_px, "grow the left-out areas by this many pixels")
+        ->check(CLI::Range(0, 50));
+    cmd->add_option("--out", o->out, "mask PNG to write (255: searched)")->required();
+    cmd->callback([&action, &io, o] { action = [&io, o] { return runMask(*o, io); }; });
+  }
+}
+
+}  // namespace omnipitch

@@ -1,0 +1,66 @@
+#include "omnipitch/cli/cli.hpp"
+
+#include <algorithm>
+#include <exception>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "commands.hpp"
+
+namespace omnipitch {
+
+const char* const kCannyThresholdsHelp =
+    "Canny's hysteresis thresholds: LOW,HIGH on the gradient in grey levels (default 40,100), "
+    "or auto: from each frame's median gradient in the search mask (dim or unevenly lit frames)";
+
+void parseCannyThresholds(const std::string& text, CannyOptions& canny) {
+  if (text.empty()) return;
+  if (text == "auto") {
+    canny.thresholds_from_image = true;
+    return;
+  }
+  std::istringstream s(text);
+  char comma = 0;
+  if (!(s >> canny.low_threshold >> comma >> canny.high_threshold) || comma != ',' || !s.eof())
+    throw std::invalid_argument("--canny-thresholds '" + text +
+                                "': expected LOW,HIGH (grey levels) or auto");
+  canny.thresholds_from_image = false;
+  canny.check();
+}
+
+int runCli(const std::vector<std::string>& args, std::istream& in, std::ostream& out,
+           std::ostream& err) {
+  CLI::App app{
+      "omnipitch: RoboCup MSL omnidirectional-camera simulator, localizer and test harness"};
+  app.name("omnipitch");
+  app.require_subcommand(1);
+  const CliIo io{in, out, err};
+  CliAction action;
+  addMirrorCommands(app, io, action);
+  addRenderCommand(app, io, action);
+  addLocalizeCommand(app, io, action);
+  addEvalCommands(app, io, action);
+  addSweepCommands(app, io, action);
+  addCalibCommands(app, io, action);
+
+  try {
+    std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 wants them reversed
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e, out, err);
+    return code == 0 ? kExitOk : kExitUsage;
+  }
+  if (!action) {
+    err << "omnipitch: nothing to do; see --help\n";
+    return kExitUsage;
+  }
+  try {
+    return action();
+  } catch (const std::exception& e) {
+    err << "omnipitch: " << e.what() << "\n";
+    return kExitFailure;
+  }
+}
+
+}  // namespace omnipitch

@@ -1,0 +1,151 @@
+// `omnipitch eval`: scenes end to end, scored and reported; `omnipitch stress-scene`:
+// writes an occlusion stress scene.
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <ostream>
+#include <stdexcept>
+
+#include "commands.hpp"
+#include "omnipitch/cli/cli.hpp"
+#include "omnipitch/common/file_io.hpp"
+#include "omnipitch/harness/eval_report.hpp"
+#include "omnipitch/sim/scene.hpp"
+#include "omnipitch/sim/stress_scene.hpp"
+
+namespace omnipitch {
+namespace {
+
+struct EvalCliOptions {
+  std::vector<std::string> scenes;
+  std::string out_dir, canny = "cpu", calib, mask, canny_thresholds;
+  int frames = 0, threads = 1;
+  std::int64_t seed = -1;
+  bool paper_only = false;
+};
+
+int runEval(const EvalCliOptions& o, const CliIo& io) {
+  EvalOptions eo;
+  eo.frames = o.frames;
+  if (o.seed >= 0) eo.seed = static_cast<std::uint64_t>(o.seed);
+  eo.localizer.canny.backend = parseCannyBackend(o.canny);
+  parseCannyThresholds(o.canny_thresholds, eo.localizer.canny);
+  eo.mask_path = o.mask;
+  eo.localizer.model_fit = !o.paper_only;
+  eo.calib_path = o.calib;
+  eo.threads = o.threads;
+  // Every scene is checked before the first is run: a typo in the last does not cost
+  // the minutes of the others.
+  std::vector<Scene> scenes;
+  for (const std::string& path : o.scenes) scenes.push_back(loadScene(path));
+  std::vector<std::string> stems;
+  for (const std::string& path : o.scenes) {
+    const std::string stem = std::filesystem::path(path).stem().string();
+    for (const std::string& s : stems) {
+      if (s == stem)
+        throw std::invalid_argument("two scenes named '" + stem +
+                                    "': their reports would share a folder");
+    }
+    stems.push_back(stem);
+  }
+
+  std::vector<EvalResult> results;
+  for (std::size_t i = 0; i < o.scenes.size(); ++i) {
+    double last_report = -10.0;
+    eo.progress = [&](int done, int total, double seconds) {
+      if (seconds - last_report < 2.0 && done != total) return;
+      last_report = seconds;
+      const double fps = done / std::max(seconds, 1e-9);
+      char line[160];
+      std::snprintf(line, sizeof line, "eval %s: %d/%d frames, %.1f frames/s, %.0f s left\n",
+                    stems[i].c_str(), done, total, fps, (total - done) / std::max(fps, 1e-9));
+      io.err << line << std::flush;
+    };
+    results.push_back(evaluateScene(scenes[i], eo));
+    const std::string dir =
+        o.scenes.size() == 1 ? o.out_dir : (std::filesystem::path(o.out_dir) / stems[i]).string();
+    writeEvalReport(results.back(), scenes[i].field, dir);
+  }
+  if (results.size() > 1) {
+    nlohmann::json all = nlohmann::json::array();
+    for (const EvalResult& r : results) all.push_back(summaryJson(r));
+    writeFileAtomically((std::filesystem::path(o.out_dir) / "summary.json").string(),
+                        nlohmann::json{{"scenes", all}}.dump(2) + "\n");
+    writeFileAtomically((std::filesystem::path(o.out_dir) / "report.md").string(),
+                        comparisonMarkdown(results));
+  }
+  io.out << summaryTable(results);
+  io.out << "report: " << (std::filesystem::path(o.out_dir) / "report.md").string() << "\n";
+  return kExitOk;
+}
+
+struct StressCliOptions {
+  StressSceneOptions scene;
+  std::string mode = "ring", out;
+  std::int64_t seed = 1;
+};
+
+int runStressScene(StressCliOptions o, const CliIo& io) {
+  o.scene.mode = parseStressMode(o.mode);
+  o.scene.seed = static_cast<std::uint64_t>(o.seed);
+  const std::string dir = std::filesystem::absolute(o.out).parent_path().string();
+  const nlohmann::json scene = makeStressScene(o.scene, dir);
+  writeFileAtomically(o.out, sceneText(scene));
+  loadScene(o.out);  // what was written loads
+  io.out << "wrote " << o.out << ": " << o.scene.frames << " frames, " << o.scene.robots
+         << " robots (" << o.mode << ")\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void addEvalCommands(CLI::App& app, const CliIo& io, CliAction& action) {
+  {
+    auto o = std::make_shared<EvalCliOptions>();
+    CLI::App* cmd = app.add_subcommand(
+        "eval", "Render scenes, localize every frame, score against ground truth and report");
+    cmd->add_option("SCENE", o->scenes, "scene files (JSON, see scenes/README.md)")->required();
+    cmd->add_option("--out", o->out_dir,
+                    "report folder: summary.json, frames.csv, report.md and plots (one "
+                    "subfolder per scene when there are several)")
+        ->required();
+    cmd->add_option("--frames", o->frames, "this many frames, evenly spread (default: all)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--seed", o->seed, "replace the scenes' seeds (sensor noise, carpet)")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--canny", o->canny, "Canny backend: cpu or opencl")
+        ->check(CLI::IsMember({"cpu", "opencl"}));
+    cmd->add_option("--calib", o->calib,
+                    "localize with this calibration (default: fitted to each scene's mirror)");
+    cmd->add_option("--mask", o->mask,
+                    "a search mask PNG (`calib mask`), and-ed with the calibration's own");
+    cmd->add_option("--canny-thresholds", o->canny_thresholds, kCannyThresholdsHelp);
+    cmd->add_option("--threads", o->threads,
+                    "localizer threads beside the renderer (0: one thread for everything)")
+        ->check(CLI::Range(0, 64));
+    cmd->add_flag("--paper-only", o->paper_only,
+                  "the reference paper's pipeline alone: no line hypotheses, no model fit");
+    cmd->callback([&action, &io, o] { action = [&io, o] { return runEval(*o, io); }; });
+  }
+  {
+    auto o = std::make_shared<StressCliOptions>();
+    CLI::App* cmd = app.add_subcommand(
+        "stress-scene",
+        "Write an occlusion stress scene: robots around or through the center circle");
+    cmd->add_option("--base", o->scene.base_scene,
+                    "scene whose field, mirror, assets and looks are kept")
+        ->required();
+    cmd->add_option("--out", o->out, "scene file to write")->required();
+    cmd->add_option("--mode", o->mode,
+                    "ring: random robots (0 .. N) 1.5 to 2.5 m from the center, every frame new; "
+                    "drive: N robots driving through the circle while the camera robot circles it")
+        ->check(CLI::IsMember({"ring", "drive"}));
+    cmd->add_option("--robots", o->scene.robots, "robots, 1 .. 20")->check(CLI::Range(1, 20));
+    cmd->add_option("--frames", o->scene.frames, "frames")->check(CLI::PositiveNumber);
+    cmd->add_option("--seed", o->seed, "random seed")->check(CLI::NonNegativeNumber);
+    cmd->callback([&action, &io, o] { action = [&io, o] { return runStressScene(*o, io); }; });
+  }
+}
+
+}  // namespace omnipitch

@@ -1,0 +1,98 @@
+// `omnipitch render`: a scene's frames with their ground truth.
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "commands.hpp"
+#include "omnipitch/cli/cli.hpp"
+#include "omnipitch/common/file_io.hpp"
+#include "omnipitch/harness/plot.hpp"
+#include "omnipitch/harness/pose_csv.hpp"
+#include "omnipitch/sim/omni_renderer.hpp"
+
+namespace omnipitch {
+namespace {
+
+struct RenderOptions {
+  std::string scene_path, out_dir, poses_csv;
+  std::vector<std::string> poses;
+  int frames = 0;
+};
+
+std::string numbered(const std::string& stem, int i) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%s_%06d.png", stem.c_str(), i);
+  return buf;
+}
+
+int runRender(const RenderOptions& o, const CliIo& io) {
+  Scene scene = loadScene(o.scene_path);
+  std::vector<Pose2> poses = scene.trajectory;
+  if (!o.poses.empty() || !o.poses_csv.empty()) {
+    poses.clear();
+    if (!o.poses_csv.empty()) poses = readPoseCsv(o.poses_csv);
+    for (const std::string& p : o.poses) poses.push_back(parsePoseTriple(p, "--pose"));
+  }
+  if (o.frames > 0) {
+    if (o.frames > static_cast<int>(poses.size())) {
+      throw std::runtime_error("--frames " + std::to_string(o.frames) + ": only " +
+                               std::to_string(poses.size()) + " poses to render");
+    }
+    poses.resize(static_cast<std::size_t>(o.frames));
+  }
+  std::filesystem::create_directories(o.out_dir);
+
+  OmniRenderer renderer(scene);
+  std::ostringstream truth;
+  truth << "frame,x_m,y_m,theta_deg,circle_visible\n";
+  const auto start = std::chrono::steady_clock::now();
+  auto last_report = start;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const int index = static_cast<int>(i);
+    const RenderedFrame frame = renderer.render(poses[i], index);
+    writePng((std::filesystem::path(o.out_dir) / numbered("frame", index)).string(), frame.image);
+    writePng((std::filesystem::path(o.out_dir) / numbered("mask", index)).string(),
+             frame.line_mask);
+    char row[160];
+    std::snprintf(row, sizeof row, "%d,%.6f,%.6f,%.6f,%.4f\n", index, poses[i].x(), poses[i].y(),
+                  poses[i].theta * 180.0 / M_PI, frame.circle_visible);
+    truth << row;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_report > std::chrono::seconds(2) || i + 1 == poses.size()) {
+      last_report = now;
+      const double seconds = std::chrono::duration<double>(now - start).count();
+      const double fps = (i + 1) / seconds;
+      io.err << "render: " << i + 1 << "/" << poses.size() << " frames, " << std::fixed;
+      io.err.precision(1);
+      io.err << fps << " fps, " << (poses.size() - i - 1) / fps << " s left\n";
+      io.err.unsetf(std::ios::fixed);
+    }
+  }
+  writeFileAtomically((std::filesystem::path(o.out_dir) / "truth.csv").string(), truth.str());
+  io.out << "wrote " << poses.size() << " frames, masks and truth.csv to " << o.out_dir << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void addRenderCommand(CLI::App& app, const CliIo& io, CliAction& action) {
+  auto o = std::make_shared<RenderOptions>();
+  CLI::App* cmd =
+      app.add_subcommand("render", "Render a scene's omni frames with line masks and ground truth");
+  cmd->add_option("SCENE", o->scene_path, "scene file (JSON, see scenes/README.md)")->required();
+  cmd->add_option("--out", o->out_dir, "output folder (created if missing)")->required();
+  cmd->add_option("--frames", o->frames, "render only the first N poses")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--pose", o->poses,
+                  "render this pose instead of the trajectory: X,Y,THETA_DEG (repeatable)");
+  cmd->add_option("--poses", o->poses_csv,
+                  "render the poses of a CSV with header x_m,y_m,theta_deg");
+  cmd->callback([&action, &io, o] { action = [&io, o] { return runRender(*o, io); }; });
+}
+
+}  // namespace omnipitch

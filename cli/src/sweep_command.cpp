@@ -1,0 +1,123 @@
+// `omnipitch sweep` and `omnipitch sweep-merge`: mirror what-if studies.
+
+#include <filesystem>
+#include <memory>
+#include <ostream>
+#include <stdexcept>
+
+#include "commands.hpp"
+#include "omnipitch/cli/cli.hpp"
+#include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/harness/sweep.hpp"
+
+namespace omnipitch {
+namespace {
+
+struct SweepCliOptions {
+  std::string scene, study, out, shard = "0/1", canny = "cpu", canny_thresholds, mask;
+  std::vector<std::string> params;
+  int frames = 0;
+  std::int64_t seed = -1;
+  bool paper_only = false;
+};
+
+// A study file: {"scene": ..., "params": ["PATH=FROM:TO:STEPS", ...], "frames": N}, its
+// scene path relative to the study file.
+void readStudy(const std::string& path, SweepCliOptions* o) {
+  const nlohmann::json j = readJsonFile(path);
+  JsonObjectReader r(j, path);
+  const std::string scene = r.string("scene");
+  o->scene = (std::filesystem::path(path).parent_path() / scene).lexically_normal().string();
+  const nlohmann::json& params = r.raw("params");
+  if (!params.is_array() || params.empty())
+    r.fail("params", "expected a list of PATH=FROM:TO:STEPS");
+  for (const auto& p : params) {
+    if (!p.is_string()) r.fail("params", "expected strings PATH=FROM:TO:STEPS");
+    o->params.push_back(p.get<std::string>());
+  }
+  if (o->frames == 0) o->frames = r.integer("frames", 60);
+  r.finish();
+}
+
+int runSweepCommand(SweepCliOptions o, const CliIo& io) {
+  if (o.scene.empty() == o.study.empty())
+    throw std::invalid_argument("give a SCENE with --param, or a --study file");
+  if (!o.study.empty()) {
+    if (!o.params.empty()) throw std::invalid_argument("--study carries its own parameters");
+    readStudy(o.study, &o);
+  }
+  SweepDefinition sweep;
+  sweep.scene_path = o.scene;
+  for (const std::string& p : o.params) sweep.params.push_back(parseSweepParam(p));
+  sweep.frames = o.frames > 0 ? o.frames : 60;
+  if (o.seed >= 0) sweep.eval.seed = static_cast<std::uint64_t>(o.seed);
+  sweep.eval.localizer.canny.backend = parseCannyBackend(o.canny);
+  parseCannyThresholds(o.canny_thresholds, sweep.eval.localizer.canny);
+  sweep.eval.mask_path = o.mask;
+  sweep.eval.localizer.model_fit = !o.paper_only;
+  int shard = 0, shards = 1;
+  {
+    const std::size_t slash = o.shard.find('/');
+    try {
+      if (slash == std::string::npos) throw std::invalid_argument("");
+      shard = std::stoi(o.shard.substr(0, slash));
+      shards = std::stoi(o.shard.substr(slash + 1));
+    } catch (const std::exception&) {
+      throw std::invalid_argument("--shard '" + o.shard + "': expected I/N, e.g. 0/4");
+    }
+  }
+  const std::vector<nlohmann::json> points = runSweep(
+      sweep, shard, shards, [&](const std::string& line) { io.err << line << "\n"
+                                                                  << std::flush; });
+  writeSweep(sweepJson(sweep), points, o.out);
+  io.out << "wrote " << points.size() << " point" << (points.size() == 1 ? "" : "s") << " to "
+         << (std::filesystem::path(o.out) / "sweep.md").string() << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void addSweepCommands(CLI::App& app, const CliIo& io, CliAction& action) {
+  {
+    auto o = std::make_shared<SweepCliOptions>();
+    std::string paths;
+    for (const std::string& p : sweepPaths()) paths += "\n  " + p;
+    CLI::App* cmd = app.add_subcommand(
+        "sweep", "Evaluate a scene over a grid of mirror, calibration, scene or localizer values");
+    cmd->add_option("SCENE", o->scene, "scene file (JSON)");
+    cmd->add_option("--study", o->study,
+                    "a study file (scenes/studies/*.json) in place of SCENE and --param");
+    cmd->add_option("--param", o->params,
+                    "PATH=FROM:TO:STEPS, once or twice (a grid); PATH is one of:" + paths);
+    cmd->add_option("--out", o->out, "output folder: sweep.csv, sweep.md, sweep.png")->required();
+    cmd->add_option("--frames", o->frames, "frames per point, evenly spread (default 60)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--shard", o->shard,
+                    "I/N: run every N-th point starting at I (0 <= I < N); merge with sweep-merge");
+    cmd->add_option("--seed", o->seed, "replace the scene's seed")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--canny", o->canny, "Canny backend: cpu or opencl")
+        ->check(CLI::IsMember({"cpu", "opencl"}));
+    cmd->add_option("--canny-thresholds", o->canny_thresholds, kCannyThresholdsHelp);
+    cmd->add_option("--mask", o->mask, "a search mask PNG (`calib mask`) for every point");
+    cmd->add_flag("--paper-only", o->paper_only, "the reference paper's pipeline alone");
+    cmd->callback([&action, &io, o] { action = [&io, o] { return runSweepCommand(*o, io); }; });
+  }
+  {
+    auto dirs = std::make_shared<std::vector<std::string>>();
+    auto out = std::make_shared<std::string>();
+    CLI::App* cmd = app.add_subcommand(
+        "sweep-merge", "Merge the folders of a sharded sweep into the outputs of a whole run");
+    cmd->add_option("DIR", *dirs, "shard output folders")->required();
+    cmd->add_option("--out", *out, "merged output folder")->required();
+    cmd->callback([&action, &io, dirs, out] {
+      action = [&io, dirs, out] {
+        mergeSweeps(*dirs, *out);
+        io.out << "merged " << dirs->size() << " folders into "
+               << (std::filesystem::path(*out) / "sweep.md").string() << "\n";
+        return kExitOk;
+      };
+    });
+  }
+}
+
+}  // namespace omnipitch

@@ -1,0 +1,1 @@
+omnipitch_test(cli SOURCES cli_test.cpp DEPS omnipitch::cli opencv_imgcodecs opencv_imgproc)

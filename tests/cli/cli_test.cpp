@@ -1,0 +1,420 @@
+#include "omnipitch/cli/cli.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/mirror/omni_camera.hpp"
+#include "omnipitch/mirror/radial_calibration.hpp"
+#include "omnipitch/sim/scene.hpp"
+#include "test_paths.hpp"
+
+using namespace omnipitch;
+using Catch::Matchers::Contains;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+Result run(const std::vector<std::string>& args, const std::string& input = "") {
+  std::istringstream in(input);
+  std::ostringstream out, err;
+  const int code = runCli(args, in, out, err);
+  return {code, out.str(), err.str()};
+}
+
+const std::string kMirror = test::sourcePath("scenes/mirrors/default.json");
+
+}  // namespace
+
+TEST_CASE("mirror info --json carries the contract keys with the model's values") {
+  const Result r = run({"mirror", "info", kMirror, "--json"});
+  REQUIRE(r.code == kExitOk);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* key : {"a_m", "b_m", "viewpoint_height_m", "focal_px", "cx", "cy", "width",
+                          "height", "xi", "gamma_px", "horizon_radius_px"}) {
+    INFO(key);
+    CHECK(j.contains(key));
+  }
+  const OmniCamera cam(loadMirrorSpec(kMirror));
+  CHECK(j["xi"].get<double>() == Approx(cam.xi()).epsilon(1e-15));
+  CHECK(j["horizon_radius_px"].get<double>() == Approx(cam.horizonRadiusPx()).epsilon(1e-15));
+  CHECK(j["ground_resolution"].size() == 6);
+  CHECK(j["ground_resolution"][5]["distance_m"].get<double>() == 10.0);
+  const auto& bands = j["calibration"]["residual_by_distance"];
+  REQUIRE(bands.size() == 6);
+  CHECK(bands[5]["to_m"].get<double>() == 10.0);
+  // The 4 .. 6 m band is within the centimetre the calibration test holds it to.
+  CHECK(bands[3]["max_abs_m"].get<double>() <= 0.01);
+}
+
+TEST_CASE("mirror info prints a readable report") {
+  const Result r = run({"mirror", "info", kMirror});
+  REQUIRE(r.code == kExitOk);
+  CHECK_THAT(r.out, Contains("unified model") && Contains("horizon radius") &&
+                        Contains("ground resolution") && Contains("max |residual| cm"));
+}
+
+TEST_CASE("mirror project and ground answer line by line, none where not seen") {
+  const OmniCamera cam(loadMirrorSpec(kMirror));
+  const Result p = run({"mirror", "project", kMirror}, "2 0 0\n# comment\n0 0 5\n");
+  REQUIRE(p.code == kExitOk);
+  std::istringstream lines(p.out);
+  double u = 0, v = 0;
+  lines >> u >> v;
+  const auto expected = cam.floorToPixel({2.0, 0.0});
+  REQUIRE(expected);
+  CHECK(std::abs(u - expected->x()) < 1e-8);
+  CHECK(std::abs(v - expected->y()) < 1e-8);
+  CHECK_THAT(p.out, Contains("# comment\nnone\n"));
+
+  std::ostringstream query;
+  query.precision(17);
+  query << u << " " << v << "\n5000 5000\n";
+  const Result g = run({"mirror", "ground", kMirror}, query.str());
+  REQUIRE(g.code == kExitOk);
+  std::istringstream back(g.out);
+  double x = 0, y = 0;
+  back >> x >> y;
+  CHECK(std::abs(x - 2.0) < 1e-8);
+  CHECK(std::abs(y) < 1e-8);
+  CHECK_THAT(g.out, Contains("\nnone\n"));
+}
+
+TEST_CASE("mirror calibrate writes a calibration the library loads") {
+  const std::string path = (test::scratchDir("cli_calibrate") / "calib.json").string();
+  const Result r = run({"mirror", "calibrate", kMirror, "--out", path, "--degree", "6"});
+  REQUIRE(r.code == kExitOk);
+  CHECK_THAT(r.out, Contains("degree 6"));
+  CHECK(RadialCalibration::load(path).degree() == 6);
+}
+
+TEST_CASE("exit codes: 0 help, 2 usage, 1 failure with one clear message") {
+  const Result help = run({"mirror", "info", "--help"});
+  CHECK(help.code == kExitOk);
+  CHECK_THAT(help.out, Contains("--json"));
+  CHECK(run({"--help"}).code == kExitOk);
+
+  CHECK(run({}).code == kExitUsage);
+  CHECK(run({"mirror", "frobnicate"}).code == kExitUsage);
+  CHECK(run({"mirror", "info"}).code == kExitUsage);  // MIRROR missing
+  CHECK(run({"mirror", "info", kMirror, "--degree", "x"}).code == kExitUsage);
+
+  const Result missing = run({"mirror", "info", "/no/such/mirror.json"});
+  CHECK(missing.code == kExitFailure);
+  CHECK_THAT(missing.err, Contains("/no/such/mirror.json") && Contains("cannot open"));
+
+  const Result bad_line = run({"mirror", "project", kMirror}, "1 2 3\n1 two 3\n");
+  CHECK(bad_line.code == kExitFailure);
+  CHECK_THAT(bad_line.err, Contains("stdin line 2") && Contains("x y z"));
+
+  // A failed calibrate leaves no file behind.
+  const auto dir = test::scratchDir("cli_calibrate_fail");
+  const Result far = run({"mirror", "calibrate", kMirror, "--out", (dir / "c.json").string(),
+                          "--max-distance", "5000"});
+  CHECK(far.code == kExitFailure);
+  CHECK_FALSE(std::filesystem::exists(dir / "c.json"));
+}
+
+TEST_CASE("render writes frames, masks and truth for exact poses") {
+  const auto dir = test::scratchDir("cli_render");
+  const auto poses = dir / "poses.csv";
+  {
+    std::ofstream csv(poses);
+    csv << "x_m,y_m,theta_deg\n1.5,-2.0,45\n";
+  }
+  const Result r = run({"render", test::sourcePath("scenes/standard.json"), "--out",
+                        (dir / "out").string(), "--poses", poses.string(), "--pose", "-3,1,-90"});
+  REQUIRE(r.code == kExitOk);
+  CHECK_THAT(r.err, Contains("2/2 frames"));
+  for (const char* f : {"frame_000000.png", "frame_000001.png", "mask_000000.png",
+                        "mask_000001.png", "truth.csv"}) {
+    INFO(f);
+    CHECK(std::filesystem::exists(dir / "out" / f));
+  }
+  std::ifstream truth(dir / "out" / "truth.csv");
+  std::string header, first, second;
+  std::getline(truth, header);
+  std::getline(truth, first);
+  std::getline(truth, second);
+  CHECK(header == "frame,x_m,y_m,theta_deg,circle_visible");
+  CHECK_THAT(first, Catch::Matchers::StartsWith("0,1.500000,-2.000000,45.000000,"));
+  CHECK_THAT(second, Catch::Matchers::StartsWith("1,-3.000000,1.000000,-90.000000,"));
+}
+
+TEST_CASE("render refuses bad poses and frame counts before writing anything") {
+  const auto dir = test::scratchDir("cli_render_bad");
+  const std::string scene = test::sourcePath("scenes/standard.json");
+  const Result pose = run({"render", scene, "--out", (dir / "a").string(), "--pose", "1,2"});
+  CHECK(pose.code == kExitFailure);
+  CHECK_THAT(pose.err, Contains("--pose") && Contains("X,Y,THETA_DEG"));
+  const Result frames =
+      run({"render", scene, "--out", (dir / "b").string(), "--pose", "1,2,3", "--frames", "5"});
+  CHECK(frames.code == kExitFailure);
+  CHECK_THAT(frames.err, Contains("--frames 5") && Contains("only 1 poses"));
+  const auto csv = dir / "bad.csv";
+  {
+    std::ofstream out(csv);
+    out << "x_m,y_m,theta_deg\n1,2,3\n4,five,6\n";
+  }
+  const Result bad_csv =
+      run({"render", scene, "--out", (dir / "c").string(), "--poses", csv.string()});
+  CHECK(bad_csv.code == kExitFailure);
+  CHECK_THAT(bad_csv.err, Contains("bad.csv: line 3"));
+  for (const char* sub : {"a", "b", "c"}) CHECK_FALSE(std::filesystem::exists(dir / sub));
+}
+
+TEST_CASE("localize finds a rendered frame's pose (or its twin) and reports every stage's time") {
+  // One frame near the circle: the paper's method at its best is centimetre-accurate.
+  constexpr double kPositionM = 0.10;
+  constexpr double kHeadingDeg = 1.0;
+  const auto dir = test::scratchDir("cli_localize");
+  REQUIRE(run({"render", test::sourcePath("scenes/standard.json"), "--out", dir.string(), "--pose",
+               "1.5,-2,40"})
+              .code == kExitOk);
+  const Result r = run({"localize", "--mirror", kMirror, "--field",
+                        test::sourcePath("scenes/fields/msl2023.json"), "--format", "jsonl",
+                        (dir / "frame_000000.png").string()});
+  REQUIRE(r.code == kExitOk);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  REQUIRE(j["ok"].get<bool>());
+  for (const char* stage :
+       {"canny", "chains", "segments", "rectify", "hough", "principal", "circle", "pose"}) {
+    CHECK(j["ms"].contains(stage));
+  }
+  // Folded over the center-line symmetry.
+  const auto error = [&](const nlohmann::json& p) {
+    return std::hypot(p["x_m"].get<double>() - 1.5, p["y_m"].get<double>() + 2.0);
+  };
+  const bool direct = error(j) < error(j["twin"]);
+  const nlohmann::json& best = direct ? j : j["twin"];
+  CHECK(error(best) < kPositionM);
+  CHECK(std::abs(std::remainder(best["theta_deg"].get<double>() - 40.0, 360.0)) < kHeadingDeg);
+
+  // The CSV says the same, one named column per value.
+  const Result csv =
+      run({"localize", "--mirror", kMirror, "--field",
+           test::sourcePath("scenes/fields/msl2023.json"), (dir / "frame_000000.png").string()});
+  REQUIRE(csv.code == kExitOk);
+  std::istringstream lines(csv.out);
+  std::string header, row;
+  REQUIRE(std::getline(lines, header));
+  REQUIRE(std::getline(lines, row));
+  const auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::istringstream s(line);
+    for (std::string cell; std::getline(s, cell, ',');) cells.push_back(cell);
+    return cells;
+  };
+  const std::vector<std::string> names = split(header), values = split(row);
+  REQUIRE(names.size() == values.size());
+  const auto column = [&](const std::string& name) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    REQUIRE(it != names.end());
+    return std::stod(values[static_cast<std::size_t>(it - names.begin())]);
+  };
+  CHECK(column("x_m") == Approx(j["x_m"].get<double>()).margin(1e-4));
+  CHECK(column("fit_median_m") == Approx(j["fit_median_m"].get<double>()).margin(1e-4));
+  CHECK(column("fit_p90_m") == Approx(j["fit_p90_m"].get<double>()).margin(1e-4));
+  CHECK(column("fit_within_15cm") == Approx(j["fit_within_15cm"].get<double>()).margin(1e-3));
+}
+
+TEST_CASE("localize --debug-dir draws the field model at the pose over the frame's lines") {
+  const auto dir = test::scratchDir("cli_localize_debug");
+  REQUIRE(run({"render", test::sourcePath("scenes/standard.json"), "--out", dir.string(), "--pose",
+               "1.5,-2,40"})
+              .code == kExitOk);
+  const Result r = run({"localize", "--mirror", kMirror, "--field",
+                        test::sourcePath("scenes/fields/msl2023.json"), "--debug-dir",
+                        (dir / "debug").string(), (dir / "frame_000000.png").string()});
+  REQUIRE(r.code == kExitOk);
+  const cv::Mat omni = cv::imread((dir / "debug" / "frame_000000_omni.png").string());
+  REQUIRE(!omni.empty());
+  CHECK(!cv::imread((dir / "debug" / "frame_000000_top.png").string()).empty());
+  // The model's lines (light blue, 1 px): their pixels lie on the rendered lines, within
+  // 3 px (a line's half width and the pose's error).
+  cv::Mat model;
+  cv::inRange(omni, cv::Scalar(255, 200, 40), cv::Scalar(255, 200, 40), model);
+  cv::Mat lines = cv::imread((dir / "mask_000000.png").string(), cv::IMREAD_GRAYSCALE), near;
+  cv::dilate(lines, near, cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7}));
+  const int drawn = cv::countNonZero(model);
+  CHECK(drawn > 500);
+  CHECK(cv::countNonZero(model & near) >= 0.9 * drawn);
+}
+
+TEST_CASE("localize refuses contradictory options and unreadable images") {
+  const std::string field = test::sourcePath("scenes/fields/msl2023.json");
+  const Result both =
+      run({"localize", "--mirror", kMirror, "--calib", "c.json", "--field", field, "x.png"});
+  CHECK(both.code == kExitFailure);
+  CHECK_THAT(both.err, Contains("exactly one of --mirror and --calib"));
+  const Result image = run({"localize", "--mirror", kMirror, "--field", field, "/no/such.png"});
+  CHECK(image.code == kExitFailure);
+  CHECK_THAT(image.err, Contains("/no/such.png") && Contains("cannot read"));
+  CHECK(run({"localize", "--mirror", kMirror, "--field", field, "--canny", "cuda", "x.png"}).code ==
+        kExitUsage);
+}
+
+TEST_CASE("eval writes the report files and a summary.json with the contract keys") {
+  const std::filesystem::path dir = test::scratchDir("eval");
+  const Result r = run({"eval", test::sourcePath("scenes/standard.json"), "--out", dir.string(),
+                        "--frames", "3", "--threads", "1"});
+  INFO(r.err);
+  REQUIRE(r.code == kExitOk);
+  CHECK_THAT(r.out, Contains("standard") && Contains("report.md"));
+  CHECK_THAT(r.err, Contains("3/3 frames"));
+  for (const char* f : {"summary.json", "frames.csv", "report.md", "paths.png", "center.png",
+                        "errors.png", "visibility.png"}) {
+    INFO(f);
+    CHECK(std::filesystem::file_size(dir / f) > 100);
+  }
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  for (const char* key :
+       {"scene", "frames", "canny_backend", "opencl_device", "success_rate", "position_error_m",
+        "heading_error_deg", "folded", "by_visibility", "timing_ms"}) {
+    INFO(key);
+    CHECK(j.contains(key));
+  }
+  CHECK(j["frames"] == 3);
+  CHECK(j["folded"] == true);
+  CHECK(j["canny_backend"] == "cpu");
+  for (const char* key : {"render", "canny", "localize"}) CHECK(j["timing_ms"][key] > 0);
+  int binned = 0;
+  for (const auto& bin : j["by_visibility"]) binned += bin["frames"].get<int>();
+  CHECK(binned == 3);
+  // One header line and one line per frame.
+  std::ifstream csv(dir / "frames.csv");
+  int lines = 0;
+  for (std::string line; std::getline(csv, line);) ++lines;
+  CHECK(lines == 4);
+}
+
+TEST_CASE("eval refuses a bad scene before it runs any") {
+  const std::filesystem::path dir = test::scratchDir("eval_bad");
+  const Result r = run({"eval", test::sourcePath("scenes/standard.json"), "/nonexistent/x.json",
+                        "--out", (dir / "out").string()});
+  CHECK(r.code == kExitFailure);
+  CHECK_THAT(r.err, Contains("/nonexistent/x.json"));
+  CHECK_FALSE(std::filesystem::exists(dir / "out"));
+  CHECK(run({"eval", test::sourcePath("scenes/standard.json"), "--out", dir.string(), "--frames",
+             "0"})
+            .code == kExitUsage);
+  CHECK(run({"eval", test::sourcePath("scenes/standard.json"), "--out", dir.string(), "--canny",
+             "gpu"})
+            .code == kExitUsage);
+}
+
+TEST_CASE("stress-scene writes a loadable scene, the same bytes for the same seed") {
+  const std::filesystem::path dir = test::scratchDir("stress");
+  const std::string base = test::sourcePath("scenes/standard.json");
+  for (const char* mode : {"ring", "drive"}) {
+    const std::string a = (dir / (std::string(mode) + "_a.json")).string();
+    const std::string b = (dir / (std::string(mode) + "_b.json")).string();
+    for (const std::string& out : {a, b}) {
+      const Result r = run({"stress-scene", "--base", base, "--out", out, "--mode", mode,
+                            "--robots", "5", "--frames", "40", "--seed", "3"});
+      INFO(r.err);
+      REQUIRE(r.code == kExitOk);
+    }
+    std::ifstream fa(a), fb(b);
+    const std::string ta((std::istreambuf_iterator<char>(fa)), {});
+    const std::string tb((std::istreambuf_iterator<char>(fb)), {});
+    CHECK(ta == tb);
+    const Scene s = loadScene(a);
+    CHECK(s.trajectory.size() == 40);
+    REQUIRE(s.robots.size() == 5);
+    for (const PlacedAsset& robot : s.robots) {
+      REQUIRE(robot.poses_per_frame.size() == 40);
+      for (std::size_t f = 0; f < 40; ++f) {
+        // No robot stands on the camera robot.
+        CHECK((robot.poses_per_frame[f].t - s.trajectory[f].t).norm() >= 0.9);
+      }
+    }
+  }
+  CHECK(run({"stress-scene", "--base", base, "--out", (dir / "x.json").string(), "--robots", "0"})
+            .code == kExitUsage);
+}
+
+TEST_CASE("a calibration carries its search mask: localize looks only through it") {
+  const std::filesystem::path dir = test::scratchDir("cli_calib_mask");
+  const std::string field = test::sourcePath("scenes/fields/msl2023.json");
+  REQUIRE(run({"render", test::sourcePath("scenes/standard.json"), "--out", dir.string(), "--pose",
+               "1.5,-2,40"})
+              .code == kExitOk);
+  const std::string frame = (dir / "frame_000000.png").string();
+  const std::string plain = (dir / "calib.json").string();
+  REQUIRE(run({"mirror", "calibrate", kMirror, "--out", plain}).code == kExitOk);
+  // A mask that leaves only a pixel's radius about the center: nothing to localize with.
+  std::filesystem::create_directories(dir / "masks");
+  REQUIRE(run({"calib", "mask", frame, "--center", "512,384", "--radius", "1", "--grow", "0",
+               "--out", (dir / "masks" / "blind.png").string()})
+              .code == kExitOk);
+  nlohmann::json j = readJsonFile(plain);
+  j["mask"] = "masks/blind.png";
+  const std::string masked = (dir / "masked.json").string();
+  std::ofstream(masked) << j.dump(2);
+
+  const auto ok = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {"localize", "--field", field, "--format", "jsonl"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    args.push_back(frame);
+    const Result r = run(args);
+    REQUIRE(r.code == kExitOk);
+    return nlohmann::json::parse(r.out)["ok"].get<bool>();
+  };
+  CHECK(ok({"--calib", plain}));
+  CHECK_FALSE(ok({"--calib", masked}));
+  // The same mask given with --mask blinds the plain calibration too.
+  CHECK_FALSE(ok({"--calib", plain, "--mask", (dir / "masks" / "blind.png").string()}));
+
+  // A mask of the wrong size is one clear error naming it.
+  const std::string small = (dir / "small.png").string();
+  REQUIRE(run({"calib", "mask", test::sourcePath("data/real/cnc-lab-2015/log-image-0001.png"),
+               "--center", "320,240", "--radius", "200", "--out", small})
+              .code == kExitOk);
+  const Result wrong =
+      run({"localize", "--calib", plain, "--mask", small, "--field", field, frame});
+  CHECK(wrong.code == kExitFailure);
+  CHECK_THAT(wrong.err, Contains("small.png") && Contains("640x480"));
+}
+
+TEST_CASE("calib fit and compare write and print what the library computed") {
+  // The fits themselves are tested on their report (tests/calib/calibrate_test.cpp); here,
+  // that the commands pass the options, write the file and print the report.
+  const std::string real = test::sourcePath("data/real/cnc-lab-2015/");
+  const auto dir = test::scratchDir("cli_calib_fit");
+  const std::string carpet = (dir / "carpet.json").string(), other = (dir / "other.json").string();
+  const Result c = run({"calib", "fit", "--carpet", real + "CarpetCalibImage-nase.png", "--rings",
+                        "1,1.5,2,2.5,3,4", "--center", "322,235", "--fit-center", "--degree", "4",
+                        "--out", carpet});
+  REQUIRE(c.code == kExitOk);
+  CHECK_THAT(c.out, Contains("rings found at radii") && Contains("center: fitted") &&
+                        Contains("residual at each ring") && Contains("4.00 m at"));
+  const RadialCalibration a = RadialCalibration::load(carpet);
+  CHECK(a.degree() == 4);
+  CHECK(std::abs(a.center().y() - 233.3) < 0.5);  // fitted: 1.7 px above --center
+  REQUIRE(run({"calib", "fit", "--carpet", real + "CarpetCalibImage-nase.png", "--rings",
+               "1,1.5,2,2.5,3,4", "--center", "322,235", "--degree", "3", "--out", other})
+              .code == kExitOk);
+
+  const Result cmp = run({"calib", "compare", carpet, other, "--step", "5"});
+  REQUIRE(cmp.code == kExitOk);
+  CHECK_THAT(cmp.out, Contains("radius_px,a_m,b_m,b_minus_a_cm") && Contains("both hold from"));
+
+  const Result samples = run({"calib", "fit", "--samples", "s.csv", "--center", "1,1",
+                              "--fit-center", "--out", (dir / "x.json").string()});
+  CHECK(samples.code == kExitFailure);
+  CHECK_THAT(samples.err, Contains("--fit-center needs pixels"));
+}

@@ -1,0 +1,38 @@
+// consumer CALIB.json FIELD.json FRAME.png: the pose of one frame, as robot code gets it
+// from the installed libraries. Exit 0 with a pose whose line points fit the field.
+#include <opencv2/imgcodecs.hpp>
+
+#include <cstdio>
+#include <exception>
+
+#include "omnipitch/calib/center_fit.hpp"
+#include "omnipitch/localizer/localizer.hpp"
+#include "omnipitch/localizer/search_mask.hpp"
+
+int main(int argc, char** argv) {
+  using namespace omnipitch;
+  if (argc != 4) {
+    std::fprintf(stderr, "usage: consumer CALIB.json FIELD.json FRAME.png\n");
+    return 2;
+  }
+  try {
+    const RadialCalibration calibration = RadialCalibration::load(argv[1]);
+    const cv::Mat frame = cv::imread(argv[3], cv::IMREAD_COLOR);
+    if (frame.empty()) throw std::runtime_error(std::string(argv[3]) + ": cannot read");
+    const Localizer localizer(Rectifier::fromCalibration(calibration), loadFieldSpec(argv[2]),
+                              calibrationSearchMask(calibration, frame.size(), 0, 0, ""));
+    const Localization r = localizer.localize(frame);
+    // A symbol of the calibration library, so the link of both components is exercised.
+    const std::vector<RadialSample> radii = radialSamples({{{3.0, 4.0}, 1.0}}, {0.0, 0.0});
+    std::printf("pose %s: (%.3f, %.3f, %.2f deg), fit median %.3f m; sample radius %.1f px\n",
+                r.estimate.ok ? "found" : "NOT found", r.estimate.field_from_robot.x(),
+                r.estimate.field_from_robot.y(), r.estimate.field_from_robot.theta * 180 / M_PI,
+                r.fit.median_distance_m, radii.front().radius_px);
+    // 10 cm: the real-frames test's bar for these frames (Canny finds both line borders).
+    return r.estimate.ok && r.fit.median_distance_m <= 0.10 && radii.front().radius_px == 5.0 ? 0
+                                                                                              : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "consumer: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,52 @@
+#include "omnipitch/localizer/search_mask.hpp"
+
+#include <catch2/catch.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cstdint>
+#include <vector>
+
+using namespace omnipitch;
+
+TEST_CASE("a static mask leaves out what is dark in every frame and outside the mirror") {
+  cv::Mat a(100, 100, CV_8UC3, cv::Scalar(120, 120, 120)), b = a.clone();
+  cv::rectangle(a, {40, 0}, {45, 99}, cv::Scalar(5, 5, 5), cv::FILLED);  // a strut in both
+  cv::rectangle(b, {40, 0}, {45, 99}, cv::Scalar(5, 5, 5), cv::FILLED);
+  cv::rectangle(b, {70, 70}, {75, 75}, cv::Scalar(0, 0, 0), cv::FILLED);  // a passing shadow
+  const cv::Mat m = staticMask({a, b}, {50, 50}, 45, 50, 1).mask;
+  CHECK(m.at<std::uint8_t>(50, 42) == 0);    // the strut
+  CHECK(m.at<std::uint8_t>(50, 39) == 0);    // grown by a pixel
+  CHECK(m.at<std::uint8_t>(72, 72) == 255);  // dark in one frame only: searched
+  CHECK(m.at<std::uint8_t>(50, 60) == 255);
+  CHECK(m.at<std::uint8_t>(2, 2) == 0);  // outside the mirror
+}
+
+TEST_CASE("with three frames or more a static mask also leaves out the edges seen in all") {
+  // A mid-grey strut on a bright floor (not dark: the dark rule keeps it) in every frame,
+  // and a white line that moves from frame to frame, as the field's lines do.
+  std::vector<cv::Mat> frames;
+  for (int k = 0; k < 3; ++k) {
+    cv::Mat f(120, 120, CV_8UC3, cv::Scalar(150, 150, 150));
+    cv::rectangle(f, {30, 10}, {37, 110}, cv::Scalar(90, 90, 90), cv::FILLED);
+    cv::rectangle(f, {60 + 15 * k, 10}, {64 + 15 * k, 110}, cv::Scalar(250, 250, 250), cv::FILLED);
+    frames.push_back(f);
+  }
+  const StaticMask m = staticMask(frames, {60, 60}, 100, 50, 0);
+  REQUIRE(m.edges_used);
+  CHECK(m.dark_px == 0);
+  CHECK(m.edge_px > 2 * 80);  // both long sides of the strut, at least
+  const auto searched = [&](const StaticMask& s, int col) {
+    return s.mask.at<std::uint8_t>(60, col) == 255;
+  };
+  CHECK_FALSE(searched(m, 30));  // the strut's left border
+  CHECK_FALSE(searched(m, 37));  // and its right one
+  CHECK(searched(m, 34));        // its flat middle has no edge to hide
+  for (const int col : {60, 64, 75, 79, 90, 94}) CHECK(searched(m, col));  // the moving line
+  CHECK(searched(m, 50));
+
+  // Two frames are too few to tell a static edge from a line that stayed put.
+  const StaticMask two = staticMask({frames[0], frames[1]}, {60, 60}, 100, 50, 0);
+  CHECK_FALSE(two.edges_used);
+  CHECK(searched(two, 30));
+  CHECK(searched(staticMask(frames, {60, 60}, 100, 50, 0, false), 30));
+}

@@ -1,0 +1,1 @@
+omnipitch_test(scoring SOURCES scoring_test.cpp DEPS omnipitch::scoring)
