@@ -454,11 +454,7 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
   setup.eval.calib_max_distance_m =
       std::min(setup.eval.calib_max_distance_m, 0.98 * OmniCamera(setup.assumed).floorRangeM());
   // The options the localizer checks, checked now rather than mid-sweep.
-  setup.eval.localizer.canny.check();
-  setup.eval.localizer.hough.check();
-  setup.eval.localizer.circle.check();
-  setup.eval.localizer.fit.check();
-  setup.eval.localizer.segments.check();
+  setup.eval.localizer.check();
   return setup;
 }
 

@@ -43,17 +43,25 @@ Localizer::Localizer(Rectifier rectifier, const FieldSpec& field, cv::Mat search
       model_(field),
       grid_(model_),
       detector_(options_.canny, std::move(search_mask)) {
-  options_.chains.check();
-  options_.segments.check();
-  options_.hough.check();
-  options_.principal.check();
-  options_.circle.check();
-  options_.pose.check();
-  options_.lines.check();
-  options_.fit.check();
-  if (!(options_.min_inlier_fraction >= 0 && options_.min_inlier_fraction <= 1))
+  options_.check();
+}
+
+void LocalizerOptions::check() const {
+  canny.check();
+  chains.check();
+  segments.check();
+  hough.check();
+  principal.check();
+  circle.check();
+  pose.check();
+  lines.check();
+  fit.check();
+  if (!(min_inlier_fraction >= 0 && min_inlier_fraction <= 1))
     throw std::invalid_argument("localizer option 'min_inlier_fraction' = " +
-                                std::to_string(options_.min_inlier_fraction) + ": expected [0, 1]");
+                                std::to_string(min_inlier_fraction) + ": expected [0, 1]");
+  if (min_points_on_field < 0)
+    throw std::invalid_argument("localizer option 'min_points_on_field' = " +
+                                std::to_string(min_points_on_field) + ": expected >= 0");
 }
 
 Localization Localizer::localize(const cv::Mat& frame) const {

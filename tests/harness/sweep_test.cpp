@@ -102,6 +102,13 @@ TEST_CASE("an unknown path or an invalid mirror is an error before any point run
                     Contains("focal_px"));
   CHECK_THROWS_WITH(runSweep(sweepOf("calib.degree=1.5:3:2"), 0, 1, nullptr),
                     Contains("whole degree"));
+  // A localizer option out of range at the second point: refused before the first runs
+  // (no log line, nothing evaluated).
+  int logged = 0;
+  CHECK_THROWS_WITH(runSweep(sweepOf("localizer.min_inlier_fraction=0.5:1.5:2"), 0, 1,
+                             [&](const std::string&) { ++logged; }),
+                    Contains("min_inlier_fraction") && Contains("1.5"));
+  CHECK(logged == 0);
   CHECK_THROWS_WITH(runSweep(sweepOf("localizer.fit.inlier_base_m=0:0.1:2"), 0, 1, nullptr),
                     Contains("inlier_base_m"));
 }

@@ -44,6 +44,10 @@ struct LocalizerOptions {
   // 0.50-0.58 (a 2-degree mirror tilt, unmasked struts).
   double min_inlier_fraction = 0.7;
   int min_points_on_field = 20;
+
+  /// Every stage's options and the two above; throws std::invalid_argument naming the
+  /// option and the value. The Localizer calls it; a sweep calls it before its first point.
+  void check() const;
 };
 
 /// A pose tried by the model fit.
