@@ -25,6 +25,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 if(OMNIPITCH_BUILD_SIM)
+  find_package(fmt 9 REQUIRED)  # text output of the renderer, the harness and the CLI
   find_package(glm REQUIRED)
   find_package(TinyGLTF REQUIRED)
   find_package(PkgConfig REQUIRED)

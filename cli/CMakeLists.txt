@@ -4,7 +4,7 @@ omnipitch_library(cli
   SOURCES src/cli.cpp src/mirror_commands.cpp src/render_command.cpp src/localize_command.cpp
           src/eval_command.cpp src/sweep_command.cpp src/calib_command.cpp
   PUBLIC_DEPS omnipitch::harness
-  PRIVATE_DEPS CLI11::CLI11 opencv_imgcodecs opencv_imgproc)
+  PRIVATE_DEPS CLI11::CLI11 fmt::fmt opencv_imgcodecs opencv_imgproc)
 
 add_executable(omnipitch src/main.cpp)
 target_link_libraries(omnipitch PRIVATE omnipitch::cli)

@@ -4,7 +4,7 @@
 # Debian packages the build and the tests need. Keep this list the single source.
 OMNIPITCH_PACKAGES=(
   cmake g++ make pkg-config
-  libeigen3-dev nlohmann-json3-dev libcli11-dev
+  libeigen3-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   catch2 libbenchmark-dev
   libopencv-dev
   libosmesa6-dev libglm-dev libtinygltf-dev

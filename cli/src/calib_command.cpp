@@ -1,11 +1,11 @@
 // `omnipitch calib fit` and `omnipitch calib mask`: calibrations and masks from what
 // teams record.
 
+#include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <memory>
 #include <ostream>
 #include <sstream>
@@ -30,6 +30,10 @@ Eigen::Vector2d parsePixel(const std::string& text, const std::string& what) {
   return {u, v};
 }
 
+// A U,V pixel option: what parsePixel refuses is a usage error.
+const CLI::Validator kPixelValidator =
+    checkedBy([](const std::string& value) { parsePixel(value, "pixel"); }, "U,V");
+
 struct FitOptions {
   std::string samples, table, carpet, center, origin, out, mask, unit = "mm";
   std::vector<double> rings_m;
@@ -39,23 +43,15 @@ struct FitOptions {
 };
 
 std::string pixelText(const Eigen::Vector2d& p) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "(%.2f, %.2f)", p.x(), p.y());
-  return buf;
+  return fmt::format("({:.2f}, {:.2f})", p.x(), p.y());
 }
 
 int runFit(const FitOptions& o, const CliIo& io) {
-  if (o.samples.empty() + o.table.empty() + o.carpet.empty() != 2)
-    throw std::invalid_argument("give exactly one of --samples, --table and --carpet");
   CalibrationFitOptions f;
   f.source = !o.carpet.empty()  ? CalibrationSource::kCarpet
              : !o.table.empty() ? CalibrationSource::kTable
                                 : CalibrationSource::kSamples;
   f.path = !o.carpet.empty() ? o.carpet : !o.table.empty() ? o.table : o.samples;
-  if (f.source == CalibrationSource::kCarpet && o.rings_m.empty())
-    throw std::invalid_argument("--carpet needs --rings");
-  if (f.source == CalibrationSource::kSamples && o.fit_center)
-    throw std::invalid_argument("--fit-center needs pixels: --table or --carpet, not --samples");
   f.rings_m = o.rings_m;
   f.center_px = parsePixel(o.center, "--center");
   f.fit_center = o.fit_center;
@@ -66,13 +62,10 @@ int runFit(const FitOptions& o, const CliIo& io) {
   f.mask_path = o.mask;
   const CalibrationReport r = fitCalibration(f);
   const RadialCalibration& c = r.fit.calibration;
-
-  char line[200];
   if (!r.rings.empty()) {
     io.out << "rings found at radii (px):";
     for (const RadialSample& s : r.rings) {
-      std::snprintf(line, sizeof line, " %.1f (%.2f m)", s.radius_px, s.distance_m);
-      io.out << line;
+      io.out << fmt::format(" {:.1f} ({:.2f} m)", s.radius_px, s.distance_m);
     }
     io.out << "\n";
   }
@@ -80,40 +73,34 @@ int runFit(const FitOptions& o, const CliIo& io) {
     io.out << "center: fitted " << pixelText(r.center_px) << " px, "
            << pixelText(r.center_px - r.given_center_px) << " from --center";
     if (!r.converged) {
-      std::snprintf(line, sizeof line, " (stopped after %d steps, the last %.4f px)",
-                    r.center_iterations, r.center_last_step_px);
-      io.out << line;
+      io.out << fmt::format(" (stopped after {} steps, the last {:.4f} px)", r.center_iterations,
+                            r.center_last_step_px);
     }
     io.out << "\n";
   }
   if (r.truncated_at_px) {
-    std::snprintf(line, sizeof line,
-                  "the fitted distance stops growing at %.1f px (%.2f m; the samples reach %.1f "
-                  "px): the calibration holds to there\n",
-                  *r.truncated_at_px, *c.distance(*r.truncated_at_px), r.samples_reach_px);
-    io.out << line;
+    io.out << fmt::format(
+        "the fitted distance stops growing at {:.1f} px ({:.2f} m; the samples reach {:.1f} px): "
+        "the calibration holds to there\n",
+        *r.truncated_at_px, *c.distance(*r.truncated_at_px), r.samples_reach_px);
   }
   c.save(o.out);
-  std::snprintf(line, sizeof line,
-                "wrote %s: degree %d from %zu samples (%zu dropped as outliers), radius %.1f .. "
-                "%.1f px; rms %.2f cm, max %.2f cm\n",
-                o.out.c_str(), c.degree(), r.fit.samples.size(), r.samples_dropped, c.minRadiusPx(),
-                c.maxRadiusPx(), 100 * r.fit.rms_m, 100 * r.fit.max_abs_m);
-  io.out << line;
+  io.out << fmt::format(
+      "wrote {}: degree {} from {} samples ({} dropped as outliers), radius {:.1f} .. {:.1f} px; "
+      "rms {:.2f} cm, max {:.2f} cm\n",
+      o.out, c.degree(), r.fit.samples.size(), r.samples_dropped, c.minRadiusPx(), c.maxRadiusPx(),
+      100 * r.fit.rms_m, 100 * r.fit.max_abs_m);
   if (!r.rings.empty()) {
     io.out << "residual at each ring:\n";
     for (std::size_t i = 1; i < r.fit.samples.size(); ++i) {
-      std::snprintf(line, sizeof line, "  %5.2f m at %6.1f px: %+6.2f cm\n",
-                    r.fit.samples[i].distance_m, r.fit.samples[i].radius_px,
-                    100 * r.fit.residual_m[i]);
-      io.out << line;
+      io.out << fmt::format("  {:5.2f} m at {:6.1f} px: {:+6.2f} cm\n", r.fit.samples[i].distance_m,
+                            r.fit.samples[i].radius_px, 100 * r.fit.residual_m[i]);
     }
   }
   io.out << "max |residual| by floor distance:\n";
   for (const DistanceBandResidual& band : r.residual_by_distance) {
-    std::snprintf(line, sizeof line, "  %4.1f .. %4.1f m: %6.2f cm\n", band.from_m, band.to_m,
-                  100 * band.max_abs_m);
-    io.out << line;
+    io.out << fmt::format("  {:4.1f} .. {:4.1f} m: {:6.2f} cm\n", band.from_m, band.to_m,
+                          100 * band.max_abs_m);
   }
   return kExitOk;
 }
@@ -131,25 +118,19 @@ int runCompare(const CompareOptions& o, const CliIo& io) {
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(o.a + " and " + o.b + ": " + e.what());
   }
-  char line[200];
-  std::snprintf(line, sizeof line,
-                "centers: A %s, B %s px: B - A = (%+.2f, %+.2f) px\n"
-                "floor distance by radius from each one's center (m):\n"
-                "radius_px,a_m,b_m,b_minus_a_cm\n",
-                pixelText(a.center()).c_str(), pixelText(b.center()).c_str(), cmp.shift_px.x(),
-                cmp.shift_px.y());
-  io.out << line;
+  io.out << fmt::format(
+      "centers: A {}, B {} px: B - A = ({:+.2f}, {:+.2f}) px\nfloor distance by radius from each "
+      "one's center (m):\nradius_px,a_m,b_m,b_minus_a_cm\n",
+      pixelText(a.center()), pixelText(b.center()), cmp.shift_px.x(), cmp.shift_px.y());
   for (const CalibrationComparison::Row& row : cmp.rows) {
-    std::snprintf(line, sizeof line, "%.1f,%.3f,%.3f,%+.1f\n", row.radius_px, row.a_m, row.b_m,
-                  100 * (row.b_m - row.a_m));
-    io.out << line;
+    io.out << fmt::format("{:.1f},{:.3f},{:.3f},{:+.1f}\n", row.radius_px, row.a_m, row.b_m,
+                          100 * (row.b_m - row.a_m));
   }
-  std::snprintf(line, sizeof line,
-                "both hold from %.1f to %.1f px; the largest difference: %+.1f cm at %.1f px "
-                "(A %.2f m)\n",
-                cmp.from_px, cmp.to_px, 100 * (cmp.largest.b_m - cmp.largest.a_m),
-                cmp.largest.radius_px, cmp.largest.a_m);
-  io.out << line;
+  io.out << fmt::format(
+      "both hold from {:.1f} to {:.1f} px; the largest difference: {:+.1f} cm at {:.1f} px (A "
+      "{:.2f} m)\n",
+      cmp.from_px, cmp.to_px, 100 * (cmp.largest.b_m - cmp.largest.a_m), cmp.largest.radius_px,
+      cmp.largest.a_m);
   return kExitOk;
 }
 
@@ -165,15 +146,12 @@ int runImportOcam(const OcamOptions& o, const CliIo& io) {
   const Eigen::Vector2d center(model.yc, model.xc);
   const CalibrationFit fit = fitRadialCalibration(samples, o.degree, center);
   fit.calibration.save(o.out);
-  char line[200];
-  std::snprintf(line, sizeof line,
-                "wrote %s: center (%.2f, %.2f) px, %dx%d, degree %d, radius 0 .. %.1f px (%.2f m); "
-                "rms %.2f cm, max %.2f cm against the toolbox's model\n",
-                o.out.c_str(), center.x(), center.y(), model.width, model.height, o.degree,
-                fit.calibration.maxRadiusPx(),
-                *fit.calibration.distance(fit.calibration.maxRadiusPx()), 100 * fit.rms_m,
-                100 * fit.max_abs_m);
-  io.out << line;
+  io.out << fmt::format(
+      "wrote {}: center ({:.2f}, {:.2f}) px, {}x{}, degree {}, radius 0 .. {:.1f} px ({:.2f} m); "
+      "rms {:.2f} cm, max {:.2f} cm against the toolbox's model\n",
+      o.out, center.x(), center.y(), model.width, model.height, o.degree,
+      fit.calibration.maxRadiusPx(), *fit.calibration.distance(fit.calibration.maxRadiusPx()),
+      100 * fit.rms_m, 100 * fit.max_abs_m);
   return kExitOk;
 }
 
@@ -218,22 +196,33 @@ void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
         "fit",
         "Fit the radial polynomial calibration to (radius, distance) samples or a "
         "per-pixel distance table");
-    cmd->add_option("--samples", o->samples, "CSV with header radius_px,distance_m");
-    cmd->add_option("--table", o->table,
-                    "per-pixel floor distances: rows of numbers, inf outside the mirror");
-    cmd->add_option("--carpet", o->carpet,
-                    "a calibration-carpet image (grey, concentric rings at known distances)");
-    cmd->add_option("--rings", o->rings_m, "the carpet's ring distances, metres, increasing")
-        ->delimiter(',');
+    CLI::Option_group* source =
+        cmd->add_option_group("source", "what the fit reads: exactly one of");
+    CLI::Option* samples =
+        source->add_option("--samples", o->samples, "CSV with header radius_px,distance_m");
+    source->add_option("--table", o->table,
+                       "per-pixel floor distances: rows of numbers, inf outside the mirror");
+    CLI::Option* carpet = source->add_option(
+        "--carpet", o->carpet,
+        "a calibration-carpet image (grey, concentric rings at known distances)");
+    source->require_option(1);
+    CLI::Option* rings =
+        cmd->add_option("--rings", o->rings_m, "the carpet's ring distances, metres, increasing")
+            ->delimiter(',');
+    carpet->needs(rings);
     cmd->add_option("--center", o->center,
                     "the mirror center in the image: U,V pixels (with --fit-center: the guess)")
-        ->required();
+        ->required()
+        ->check(kPixelValidator);
     cmd->add_flag("--fit-center", o->fit_center,
                   "fit the center with the polynomial (robustly): the point about which the "
-                  "table's distances or the carpet's rings are concentric");
+                  "table's distances or the carpet's rings are concentric; it needs pixels "
+                  "(--table or --carpet)")
+        ->excludes(samples);
     cmd->add_option("--table-origin", o->origin,
                     "image pixel of the table's first number or the carpet image's corner: "
-                    "U,V (default: centered on --center)");
+                    "U,V (default: centered on --center)")
+        ->check(kPixelValidator);
     cmd->add_option("--unit", o->unit, "the table's unit: mm or m")
         ->check(CLI::IsMember({"mm", "m"}));
     cmd->add_option("--degree", o->degree, "polynomial degree")->check(CLI::Range(1, 20));
@@ -276,7 +265,9 @@ void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
         "Derive a search mask from frames of a moving robot: pixels dark in all of them, "
         "edges found in all of them (body, struts) and outside the mirror are left out");
     cmd->add_option("FRAME", o->frames, "recorded frames (PNG or JPEG), a few")->required();
-    cmd->add_option("--center", o->center, "the mirror center: U,V pixels")->required();
+    cmd->add_option("--center", o->center, "the mirror center: U,V pixels")
+        ->required()
+        ->check(kPixelValidator);
     cmd->add_option("--radius", o->radius_px, "the mirror's useful radius, pixels")
         ->required()
         ->check(CLI::PositiveNumber);

@@ -10,9 +10,13 @@
 
 namespace omnipitch {
 
+namespace {
+
 const char* const kCannyThresholdsHelp =
     "Canny's hysteresis thresholds: LOW,HIGH on the gradient in grey levels (default 40,100), "
     "or auto: from each frame's median gradient in the search mask (dim or unevenly lit frames)";
+
+}  // namespace
 
 void parseCannyThresholds(const std::string& text, CannyOptions& canny) {
   if (text.empty()) return;
@@ -23,10 +27,32 @@ void parseCannyThresholds(const std::string& text, CannyOptions& canny) {
   std::istringstream s(text);
   char comma = 0;
   if (!(s >> canny.low_threshold >> comma >> canny.high_threshold) || comma != ',' || !s.eof())
-    throw std::invalid_argument("--canny-thresholds '" + text +
-                                "': expected LOW,HIGH (grey levels) or auto");
+    throw std::invalid_argument("'" + text + "': expected LOW,HIGH (grey levels) or auto");
   canny.thresholds_from_image = false;
   canny.check();
+}
+
+CLI::Validator checkedBy(std::function<void(const std::string&)> parse, const std::string& name) {
+  return CLI::Validator(
+      [parse = std::move(parse)](std::string& value) {
+        try {
+          parse(value);
+        } catch (const std::exception& e) {
+          return std::string(e.what());
+        }
+        return std::string();
+      },
+      name);
+}
+
+CLI::Option* addCannyThresholdsOption(CLI::App* cmd, std::string& text) {
+  return cmd->add_option("--canny-thresholds", text, kCannyThresholdsHelp)
+      ->check(checkedBy(
+          [](const std::string& value) {
+            CannyOptions scratch;
+            parseCannyThresholds(value, scratch);
+          },
+          "LOW,HIGH|auto"));
 }
 
 int runCli(const std::vector<std::string>& args, std::istream& in, std::ostream& out,

@@ -25,8 +25,13 @@ using CliAction = std::function<int()>;
 /// gradient) into `canny`; "" leaves it as it is. Throws std::invalid_argument.
 void parseCannyThresholds(const std::string& text, CannyOptions& canny);
 
-/// The help text of `--canny-thresholds`.
-extern const char* const kCannyThresholdsHelp;
+/// A CLI11 check made of a parser that throws std::exception: a value it refuses is a usage
+/// error with its message.
+CLI::Validator checkedBy(std::function<void(const std::string&)> parse, const std::string& name);
+
+/// Adds `--canny-thresholds` to `cmd`, into `text`; a value parseCannyThresholds refuses is
+/// a usage error.
+CLI::Option* addCannyThresholdsOption(CLI::App* cmd, std::string& text);
 
 void addMirrorCommands(CLI::App& app, const CliIo& io, CliAction& action);
 void addRenderCommand(CLI::App& app, const CliIo& io, CliAction& action);

@@ -1,7 +1,8 @@
 // `omnipitch eval`: scenes end to end, scored and reported; `omnipitch stress-scene`:
 // writes an occlusion stress scene.
 
-#include <cstdio>
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <memory>
 #include <ostream>
@@ -57,10 +58,9 @@ int runEval(const EvalCliOptions& o, const CliIo& io) {
       if (seconds - last_report < 2.0 && done != total) return;
       last_report = seconds;
       const double fps = done / std::max(seconds, 1e-9);
-      char line[160];
-      std::snprintf(line, sizeof line, "eval %s: %d/%d frames, %.1f frames/s, %.0f s left\n",
-                    stems[i].c_str(), done, total, fps, (total - done) / std::max(fps, 1e-9));
-      io.err << line << std::flush;
+      io.err << fmt::format("eval {}: {}/{} frames, {:.1f} frames/s, {:.0f} s left\n", stems[i],
+                            done, total, fps, (total - done) / std::max(fps, 1e-9))
+             << std::flush;
     };
     results.push_back(evaluateScene(scenes[i], eo));
     const std::string dir =
@@ -120,7 +120,7 @@ void addEvalCommands(CLI::App& app, const CliIo& io, CliAction& action) {
                     "localize with this calibration (default: fitted to each scene's mirror)");
     cmd->add_option("--mask", o->mask,
                     "a search mask PNG (`calib mask`), and-ed with the calibration's own");
-    cmd->add_option("--canny-thresholds", o->canny_thresholds, kCannyThresholdsHelp);
+    addCannyThresholdsOption(cmd, o->canny_thresholds);
     cmd->add_option("--threads", o->threads,
                     "localizer threads beside the renderer (0: one thread for everything)")
         ->check(CLI::Range(0, 64));

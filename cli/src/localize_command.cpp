@@ -2,8 +2,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <ostream>
@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "omnipitch/cli/cli.hpp"
 #include "omnipitch/harness/localize_debug.hpp"
+#include "omnipitch/harness/table.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/localizer/search_mask.hpp"
 
@@ -25,16 +26,63 @@ struct LocalizeOptions {
   std::vector<std::string> images;
 };
 
-std::string fixed(double v, int digits) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
+// One image's result: a row of the output.
+struct LocalizeRow {
+  std::string image;
+  Localization r;
+};
+
+// The output's columns, for CSV and JSON lines alike.
+Table<LocalizeRow> localizeTable() {
+  using R = LocalizeRow;
+  const double deg = 180.0 / M_PI;
+  // A value of the pose: empty without one.
+  const auto pose = [](std::function<double(const R&)> get, int decimals) {
+    return [get = std::move(get), decimals](const R& row) {
+      return row.r.estimate.ok ? Cell(get(row), decimals) : Cell();
+    };
+  };
+  // A figure of the model fit: empty without a pose or without points on the field.
+  const auto fit = [](double ModelFit::*member, int decimals) {
+    return [member, decimals](const R& row) {
+      return row.r.estimate.ok && row.r.fit.on_field > 0 ? Cell(row.r.fit.*member, decimals)
+                                                         : Cell();
+    };
+  };
+  const auto ms = [](double StageTimes::*member) {
+    return [member](const R& row) { return Cell(row.r.ms.*member, 2); };
+  };
+  return Table<R>({
+      {"image", [](const R& row) { return Cell::text(row.image); }},
+      {"ok", [](const R& row) { return Cell::flag(row.r.estimate.ok); }},
+      {"x_m", pose([](const R& row) { return row.r.estimate.field_from_robot.x(); }, 4)},
+      {"y_m", pose([](const R& row) { return row.r.estimate.field_from_robot.y(); }, 4)},
+      {"theta_deg",
+       pose([deg](const R& row) { return row.r.estimate.field_from_robot.theta * deg; }, 3)},
+      {"twin_x_m", pose([](const R& row) { return row.r.estimate.twin.x(); }, 4)},
+      {"twin_y_m", pose([](const R& row) { return row.r.estimate.twin.y(); }, 4)},
+      {"twin_theta_deg", pose([deg](const R& row) { return row.r.estimate.twin.theta * deg; }, 3)},
+      {"confidence",
+       [](const R& row) { return Cell(row.r.estimate.ok ? row.r.estimate.confidence : 0.0, 3); }},
+      {"fit_median_m", fit(&ModelFit::median_distance_m, 4)},
+      {"fit_p90_m", fit(&ModelFit::p90_distance_m, 4)},
+      {"fit_within_15cm", fit(&ModelFit::within_15cm, 3)},
+      {"reason", [](const R& row) { return Cell::text(poseFailureText(row.r.estimate.failure)); }},
+      {"canny_device", [](const R& row) { return Cell::text(row.r.device); }},
+      {"canny_ms", ms(&StageTimes::canny)},
+      {"chains_ms", ms(&StageTimes::chains)},
+      {"segments_ms", ms(&StageTimes::segments)},
+      {"rectify_ms", ms(&StageTimes::rectify)},
+      {"hough_ms", ms(&StageTimes::hough)},
+      {"principal_ms", ms(&StageTimes::principal)},
+      {"circle_ms", ms(&StageTimes::circle)},
+      {"pose_ms", ms(&StageTimes::pose)},
+      {"lines_ms", ms(&StageTimes::lines)},
+      {"fit_ms", ms(&StageTimes::fit)},
+  });
 }
 
 int runLocalize(const LocalizeOptions& o, const CliIo& io) {
-  if (o.mirror_path.empty() == o.calib_path.empty()) {
-    throw std::invalid_argument("give exactly one of --mirror and --calib");
-  }
   const FieldSpec field = loadFieldSpec(o.field_path);
   std::optional<RadialCalibration> calibration;
   double rim_px = 0.0;  // the mirror's rim; 0 without a mirror
@@ -53,13 +101,9 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
   parseCannyThresholds(o.canny_thresholds, options.canny);
 
   std::unique_ptr<Localizer> localizer;
+  const Table<LocalizeRow> table = localizeTable();
   const bool csv = o.format == "csv";
-  if (csv) {
-    io.out << "image,ok,x_m,y_m,theta_deg,twin_x_m,twin_y_m,twin_theta_deg,confidence,fit_median_m,"
-              "fit_p90_m,fit_within_15cm,reason,canny_device,canny_ms,chains_ms,segments_ms,"
-              "rectify_ms,hough_ms,principal_ms,"
-              "circle_ms,pose_ms,fit_ms\n";
-  }
+  if (csv) io.out << table.csvHeader();
   for (const std::string& path : o.images) {
     const cv::Mat frame = cv::imread(path, cv::IMREAD_COLOR);
     if (frame.empty())
@@ -78,63 +122,16 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
     } else if (frame.size() != size) {
       throw std::runtime_error(path + ": image size differs from the first image's");
     }
-    const Localization r = localizer->localize(frame);
+    Localization r = localizer->localize(frame);
     if (!o.debug_dir.empty()) {
       writeLocalizationDebug(o.debug_dir, std::filesystem::path(path).stem().string(), frame, r,
                              *calibration, field_model);
     }
-    const PoseEstimate& e = r.estimate;
-    const double confidence = e.ok ? e.confidence : 0.0;
-    const double deg = 180.0 / M_PI;
-    const StageTimes& t = r.ms;
+    const LocalizeRow row{path, std::move(r)};
     if (csv) {
-      io.out << path << "," << (e.ok ? 1 : 0) << ",";
-      if (e.ok) {
-        io.out << fixed(e.field_from_robot.x(), 4) << "," << fixed(e.field_from_robot.y(), 4) << ","
-               << fixed(e.field_from_robot.theta * deg, 3) << "," << fixed(e.twin.x(), 4) << ","
-               << fixed(e.twin.y(), 4) << "," << fixed(e.twin.theta * deg, 3) << ",";
-      } else {
-        io.out << ",,,,,,";
-      }
-      io.out << fixed(confidence, 3) << ",";
-      if (e.ok && r.fit.on_field > 0) {
-        io.out << fixed(r.fit.median_distance_m, 4) << "," << fixed(r.fit.p90_distance_m, 4) << ","
-               << fixed(r.fit.within_15cm, 3);
-      } else {
-        io.out << ",,";
-      }
-      io.out << "," << e.reason << "," << r.device << "," << fixed(t.canny, 2) << ","
-             << fixed(t.chains, 2) << "," << fixed(t.segments, 2) << "," << fixed(t.rectify, 2)
-             << "," << fixed(t.hough, 2) << "," << fixed(t.principal, 2) << ","
-             << fixed(t.circle, 2) << "," << fixed(t.pose, 2) << "," << fixed(t.fit, 2) << "\n";
+      io.out << table.csvRow(row);
     } else {
-      nlohmann::json j = {{"image", path},
-                          {"ok", e.ok},
-                          {"confidence", confidence},
-                          {"reason", e.reason},
-                          {"canny_device", r.device},
-                          {"ms",
-                           {{"canny", t.canny},
-                            {"chains", t.chains},
-                            {"segments", t.segments},
-                            {"rectify", t.rectify},
-                            {"hough", t.hough},
-                            {"principal", t.principal},
-                            {"circle", t.circle},
-                            {"pose", t.pose},
-                            {"fit", t.fit}}}};
-      if (e.ok) {
-        j["x_m"] = e.field_from_robot.x();
-        j["y_m"] = e.field_from_robot.y();
-        j["theta_deg"] = e.field_from_robot.theta * deg;
-        if (r.fit.on_field > 0) {
-          j["fit_median_m"] = r.fit.median_distance_m;
-          j["fit_p90_m"] = r.fit.p90_distance_m;
-          j["fit_within_15cm"] = r.fit.within_15cm;
-        }
-        j["twin"] = {{"x_m", e.twin.x()}, {"y_m", e.twin.y()}, {"theta_deg", e.twin.theta * deg}};
-      }
-      io.out << j.dump() << "\n";
+      io.out << table.jsonRow(row).dump() << "\n";
     }
   }
   return kExitOk;
@@ -144,17 +141,22 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
 
 void addLocalizeCommand(CLI::App& app, const CliIo& io, CliAction& action) {
   auto o = std::make_shared<LocalizeOptions>();
-  CLI::App* cmd = app.add_subcommand("localize",
-                                     "Localize omni frames with the reference paper's method: one "
-                                     "line per image (CSV or JSON lines)");
-  cmd->add_option("--mirror", o->mirror_path,
-                  "mirror spec: rectify through its degree-8 radial calibration");
-  cmd->add_option("--calib", o->calib_path,
-                  "radial calibration (omnipitch mirror calibrate) instead of --mirror");
+  CLI::App* cmd =
+      app.add_subcommand("localize",
+                         "Localize omni frames with the reference paper's method: one "
+                         "line per image (CSV, or JSON lines with the CSV's columns as keys)");
+  CLI::Option_group* camera =
+      cmd->add_option_group("camera", "how pixels map to the floor: exactly one of");
+  camera->add_option("--mirror", o->mirror_path,
+                     "mirror spec: rectify through its degree-8 radial calibration");
+  camera->add_option(
+      "--calib", o->calib_path,
+      "radial calibration (omnipitch mirror calibrate, calib fit) instead of --mirror");
+  camera->require_option(1);
   cmd->add_option("--field", o->field_path, "field spec (JSON, see scenes/fields/)")->required();
   cmd->add_option("--canny", o->canny, "Canny backend: cpu or opencl")
       ->check(CLI::IsMember({"cpu", "opencl"}));
-  cmd->add_option("--canny-thresholds", o->canny_thresholds, kCannyThresholdsHelp);
+  addCannyThresholdsOption(cmd, o->canny_thresholds);
   cmd->add_option("--format", o->format, "output: csv or jsonl")
       ->check(CLI::IsMember({"csv", "jsonl"}));
   cmd->add_option("--mask", o->mask_path,

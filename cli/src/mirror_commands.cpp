@@ -1,6 +1,7 @@
 // `omnipitch mirror ...`: the camera model from the command line.
 
-#include <cstdio>
+#include <fmt/format.h>
+
 #include <istream>
 #include <memory>
 #include <optional>
@@ -20,11 +21,7 @@ namespace omnipitch {
 namespace {
 
 // Enough digits that a round trip through text loses nothing a test can see (1e-9 px).
-std::string formatNumber(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.12g", v);
-  return buf;
-}
+std::string formatNumber(double v) { return fmt::format("{:.12g}", v); }
 
 // Reads whitespace-separated lines of exactly `n` numbers; blank lines and lines starting
 // with '#' pass through as they are. Calls `emit` with each parsed line.
@@ -144,12 +141,10 @@ void addMirrorCommands(CLI::App& app, const CliIo& io, CliAction& action) {
         const OmniCamera camera(loadMirrorSpec(opts->mirror_path));
         const CalibrationFit fit = calibrateCamera(camera, opts->degree, opts->max_distance_m);
         fit.calibration.save(opts->out_path);
-        char line[160];
-        std::snprintf(line, sizeof line,
-                      "wrote %s: degree %d, 0 .. %.2f m (%.1f px), rms %.2f cm, max %.2f cm\n",
-                      opts->out_path.c_str(), opts->degree, opts->max_distance_m,
-                      fit.calibration.maxRadiusPx(), 100 * fit.rms_m, 100 * fit.max_abs_m);
-        io.out << line;
+        io.out << fmt::format(
+            "wrote {}: degree {}, 0 .. {:.2f} m ({:.1f} px), rms {:.2f} cm, max {:.2f} cm\n",
+            opts->out_path, opts->degree, opts->max_distance_m, fit.calibration.maxRadiusPx(),
+            100 * fit.rms_m, 100 * fit.max_abs_m);
         return kExitOk;
       };
     });

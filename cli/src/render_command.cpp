@@ -1,7 +1,8 @@
 // `omnipitch render`: a scene's frames with their ground truth.
 
+#include <fmt/format.h>
+
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <ostream>
@@ -25,9 +26,7 @@ struct RenderOptions {
 };
 
 std::string numbered(const std::string& stem, int i) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%s_%06d.png", stem.c_str(), i);
-  return buf;
+  return fmt::format("{}_{:06}.png", stem, i);
 }
 
 int runRender(const RenderOptions& o, const CliIo& io) {
@@ -58,10 +57,8 @@ int runRender(const RenderOptions& o, const CliIo& io) {
     writePng((std::filesystem::path(o.out_dir) / numbered("frame", index)).string(), frame.image);
     writePng((std::filesystem::path(o.out_dir) / numbered("mask", index)).string(),
              frame.line_mask);
-    char row[160];
-    std::snprintf(row, sizeof row, "%d,%.6f,%.6f,%.6f,%.4f\n", index, poses[i].x(), poses[i].y(),
-                  poses[i].theta * 180.0 / M_PI, frame.circle_visible);
-    truth << row;
+    truth << fmt::format("{},{:.6f},{:.6f},{:.6f},{:.4f}\n", index, poses[i].x(), poses[i].y(),
+                         poses[i].theta * 180.0 / M_PI, frame.circle_visible);
     const auto now = std::chrono::steady_clock::now();
     if (now - last_report > std::chrono::seconds(2) || i + 1 == poses.size()) {
       last_report = now;

@@ -1,9 +1,12 @@
 // `omnipitch sweep` and `omnipitch sweep-merge`: mirror what-if studies.
 
+#include <charconv>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <stdexcept>
+#include <utility>
 
 #include "commands.hpp"
 #include "omnipitch/cli/cli.hpp"
@@ -39,13 +42,23 @@ void readStudy(const std::string& path, SweepCliOptions* o) {
   r.finish();
 }
 
+// "I/N" with 0 <= I < N, nothing more; nullopt otherwise.
+std::optional<std::pair<int, int>> parseShard(const std::string& text) {
+  const std::size_t slash = text.find('/');
+  if (slash == std::string::npos) return std::nullopt;
+  const auto whole = [](const std::string& s, int* v) {
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), *v);
+    return !s.empty() && ec == std::errc() && end == s.data() + s.size();
+  };
+  int shard = 0, shards = 0;
+  if (!whole(text.substr(0, slash), &shard) || !whole(text.substr(slash + 1), &shards) ||
+      shard < 0 || shards < 1 || shard >= shards)
+    return std::nullopt;
+  return std::make_pair(shard, shards);
+}
+
 int runSweepCommand(SweepCliOptions o, const CliIo& io) {
-  if (o.scene.empty() == o.study.empty())
-    throw std::invalid_argument("give a SCENE with --param, or a --study file");
-  if (!o.study.empty()) {
-    if (!o.params.empty()) throw std::invalid_argument("--study carries its own parameters");
-    readStudy(o.study, &o);
-  }
+  if (!o.study.empty()) readStudy(o.study, &o);
   SweepDefinition sweep;
   sweep.scene_path = o.scene;
   for (const std::string& p : o.params) sweep.params.push_back(parseSweepParam(p));
@@ -55,18 +68,8 @@ int runSweepCommand(SweepCliOptions o, const CliIo& io) {
   parseCannyThresholds(o.canny_thresholds, sweep.eval.localizer.canny);
   sweep.eval.mask_path = o.mask;
   sweep.eval.localizer.model_fit = !o.paper_only;
-  int shard = 0, shards = 1;
-  {
-    const std::size_t slash = o.shard.find('/');
-    try {
-      if (slash == std::string::npos) throw std::invalid_argument("");
-      shard = std::stoi(o.shard.substr(0, slash));
-      shards = std::stoi(o.shard.substr(slash + 1));
-    } catch (const std::exception&) {
-      throw std::invalid_argument("--shard '" + o.shard + "': expected I/N, e.g. 0/4");
-    }
-  }
-  const std::vector<nlohmann::json> points = runSweep(
+  const auto [shard, shards] = *parseShard(o.shard);  // checked while parsing
+  const std::vector<SweepPointResult> points = runSweep(
       sweep, shard, shards, [&](const std::string& line) { io.err << line << "\n"
                                                                   << std::flush; });
   writeSweep(sweepJson(sweep), points, o.out);
@@ -84,23 +87,37 @@ void addSweepCommands(CLI::App& app, const CliIo& io, CliAction& action) {
     for (const std::string& p : sweepPaths()) paths += "\n  " + p;
     CLI::App* cmd = app.add_subcommand(
         "sweep", "Evaluate a scene over a grid of mirror, calibration, scene or localizer values");
-    cmd->add_option("SCENE", o->scene, "scene file (JSON)");
+    CLI::Option* scene = cmd->add_option("SCENE", o->scene, "scene file (JSON), with --param");
+    CLI::Option* param =
+        cmd->add_option("--param", o->params,
+                        "PATH=FROM:TO:STEPS, once or twice (a grid); PATH is one of:" + paths);
     cmd->add_option("--study", o->study,
-                    "a study file (scenes/studies/*.json) in place of SCENE and --param");
-    cmd->add_option("--param", o->params,
-                    "PATH=FROM:TO:STEPS, once or twice (a grid); PATH is one of:" + paths);
+                    "a study file (scenes/studies/*.json) in place of SCENE and --param")
+        ->excludes(scene)
+        ->excludes(param);
+    scene->needs(param);
     cmd->add_option("--out", o->out, "output folder: sweep.csv, sweep.md, sweep.png")->required();
     cmd->add_option("--frames", o->frames, "frames per point, evenly spread (default 60)")
         ->check(CLI::PositiveNumber);
     cmd->add_option("--shard", o->shard,
-                    "I/N: run every N-th point starting at I (0 <= I < N); merge with sweep-merge");
+                    "I/N: run every N-th point starting at I (0 <= I < N); merge with sweep-merge")
+        ->check(CLI::Validator(
+            [](std::string& value) {
+              return parseShard(value) ? std::string()
+                                       : "'" + value + "': expected I/N with 0 <= I < N, e.g. 0/4";
+            },
+            "I/N"));
     cmd->add_option("--seed", o->seed, "replace the scene's seed")->check(CLI::NonNegativeNumber);
     cmd->add_option("--canny", o->canny, "Canny backend: cpu or opencl")
         ->check(CLI::IsMember({"cpu", "opencl"}));
-    cmd->add_option("--canny-thresholds", o->canny_thresholds, kCannyThresholdsHelp);
+    addCannyThresholdsOption(cmd, o->canny_thresholds);
     cmd->add_option("--mask", o->mask, "a search mask PNG (`calib mask`) for every point");
     cmd->add_flag("--paper-only", o->paper_only, "the reference paper's pipeline alone");
-    cmd->callback([&action, &io, o] { action = [&io, o] { return runSweepCommand(*o, io); }; });
+    cmd->callback([&action, &io, o] {
+      if (o->scene.empty() && o->study.empty())
+        throw CLI::RequiredError("a SCENE with --param, or --study");
+      action = [&io, o] { return runSweepCommand(*o, io); };
+    });
   }
   {
     auto dirs = std::make_shared<std::vector<std::string>>();

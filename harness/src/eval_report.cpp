@@ -1,11 +1,11 @@
 #include "omnipitch/harness/eval_report.hpp"
 
+#include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
 #include <stdexcept>
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <sstream>
@@ -22,19 +22,14 @@ namespace fs = std::filesystem;
 using Style = PlotSeries::Style;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string fmt(double v, int decimals) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
 std::string pct(const ScoreSummary& s) {
-  return s.frames > 0 ? fmt(100.0 * s.success_rate, 1) + " %" : "–";
+  return s.frames > 0 ? fmt::format("{:.{}f}", 100.0 * s.success_rate, 1) + " %" : "–";
 }
 
 std::string stat(const ErrorStats& s, double scale, int decimals) {
-  return s.count > 0 ? fmt(s.median * scale, decimals) + " / " + fmt(s.p95 * scale, decimals) +
-                           " / " + fmt(s.max * scale, decimals)
+  return s.count > 0 ? fmt::format("{:.{}f}", s.median * scale, decimals) + " / " +
+                           fmt::format("{:.{}f}", s.p95 * scale, decimals) + " / " +
+                           fmt::format("{:.{}f}", s.max * scale, decimals)
                      : "–";
 }
 
@@ -111,11 +106,13 @@ void writePlots(const EvalResult& r, const FieldSpec& field, const fs::path& dir
         miss_h.points.emplace_back(f.frame, head_top);
       }
     }
-    Plot a(name + ": position error per frame (clipped at " + fmt(pos_top, 2) + " m)", "frame",
-           "m");
+    Plot a(name + ": position error per frame (clipped at " + fmt::format("{:.{}f}", pos_top, 2) +
+               " m)",
+           "frame", "m");
     a.add(pos).add(miss_p).yRange(0, pos_top * 1.05);
-    Plot b(name + ": heading error per frame (clipped at " + fmt(head_top, 1) + " deg)", "frame",
-           "deg");
+    Plot b(name + ": heading error per frame (clipped at " + fmt::format("{:.{}f}", head_top, 1) +
+               " deg)",
+           "frame", "deg");
     b.add(head).add(miss_h).yRange(0, head_top * 1.05);
     writeStackedPlots((dir / "errors.png").string(), {a, b});
   }
@@ -170,7 +167,8 @@ void writeEvalReport(const EvalResult& r, const FieldSpec& field, const std::str
   m << "# Evaluation of `" << r.scene_path << "`\n\n"
     << r.summary.frames << " frames, seed " << r.seed << ", Canny on " << r.canny_device
     << ". A frame is a success when the localizer gives a pose within "
-    << fmt(r.right.position_m, 2) << " m and " << fmt(r.right.heading_deg, 1)
+    << fmt::format("{:.{}f}", r.right.position_m, 2) << " m and "
+    << fmt::format("{:.{}f}", r.right.heading_deg, 1)
     << "° of the truth; a frame without a pose is a failure. Errors are folded over the "
        "field's center symmetry (of the pose and its twin, the one nearer the true heading) and "
        "given as median / "
@@ -178,7 +176,8 @@ void writeEvalReport(const EvalResult& r, const FieldSpec& field, const std::str
     << "| frames | count | with a pose | success | position error (cm) | heading error (°) |\n"
     << "|---|---|---|---|---|---|\n"
     << summaryRows(r.summary, "all")
-    << summaryRows(r.visible, "circle ≥ " + fmt(100 * kVisibleCircle, 0) + " % visible");
+    << summaryRows(r.visible,
+                   "circle ≥ " + fmt::format("{:.{}f}", 100 * kVisibleCircle, 0) + " % visible");
   m << "\nAbsolute errors (the pose ranked first, not folded): position "
     << stat(r.summary.absolute_position_m, 100, 1) << " cm, heading "
     << stat(r.summary.absolute_heading_deg, 1, 2) << "°.\n\n";
@@ -186,12 +185,15 @@ void writeEvalReport(const EvalResult& r, const FieldSpec& field, const std::str
     << "| visible | frames | with a pose | success | position error (cm) | heading error (°) |\n"
     << "|---|---|---|---|---|---|\n";
   for (const VisibilityBin& b : r.by_visibility) {
-    m << summaryRows(b.summary, fmt(100 * b.min, 0) + " – " + fmt(100 * b.max, 0) + " %");
+    m << summaryRows(b.summary, fmt::format("{:.{}f}", 100 * b.min, 0) + " – " +
+                                    fmt::format("{:.{}f}", 100 * b.max, 0) + " %");
   }
   m << "\n## Time per frame (medians)\n\n"
-    << "render " << fmt(r.render_ms, 1) << " ms, Canny " << fmt(r.canny_ms, 2)
-    << " ms, localizer after Canny " << fmt(r.localize_ms, 2) << " ms; the whole run "
-    << fmt(r.wall_s, 1) << " s (" << fmt(r.summary.frames / std::max(1e-9, r.wall_s), 1)
+    << "render " << fmt::format("{:.{}f}", r.render_ms, 1) << " ms, Canny "
+    << fmt::format("{:.{}f}", r.canny_ms, 2) << " ms, localizer after Canny "
+    << fmt::format("{:.{}f}", r.localize_ms, 2) << " ms; the whole run "
+    << fmt::format("{:.{}f}", r.wall_s, 1) << " s ("
+    << fmt::format("{:.{}f}", r.summary.frames / std::max(1e-9, r.wall_s), 1)
     << " frames/s, rendering and localization overlapping).\n\n"
     << "## Plots\n\n"
     << "![paths](paths.png)\n\n![center](center.png)\n\n![errors](errors.png)\n\n"
@@ -205,7 +207,8 @@ std::string comparisonMarkdown(const std::vector<EvalResult>& results) {
     << "Success: a pose within the thresholds of each scene's report; errors folded, median / "
        "p95 / max over the frames with a pose.\n\n"
     << "| scene | frames | success | position error (cm) | heading error (°) | success, circle ≥ "
-    << fmt(100 * kVisibleCircle, 0) << " % visible | report |\n|---|---|---|---|---|---|---|\n";
+    << fmt::format("{:.{}f}", 100 * kVisibleCircle, 0)
+    << " % visible | report |\n|---|---|---|---|---|---|---|\n";
   for (const EvalResult& r : results) {
     m << "| " << r.scene_name << " | " << r.summary.frames << " | " << pct(r.summary) << " | "
       << stat(r.summary.position_m, 100, 1) << " | " << stat(r.summary.heading_deg, 1, 2) << " | "
@@ -216,19 +219,15 @@ std::string comparisonMarkdown(const std::vector<EvalResult>& results) {
 }
 
 std::string summaryTable(const std::vector<EvalResult>& results) {
-  std::ostringstream t;
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "%-20s %7s %9s %22s %22s %9s\n", "scene", "frames", "success",
-                "pos cm med/p95/max", "head deg med/p95/max", "frames/s");
-  t << buf;
+  std::string t = fmt::format("{:<20} {:>7} {:>9} {:>22} {:>22} {:>9}\n", "scene", "frames",
+                              "success", "pos cm med/p95/max", "head deg med/p95/max", "frames/s");
   for (const EvalResult& r : results) {
-    std::snprintf(
-        buf, sizeof buf, "%-20s %7d %9s %22s %22s %9.1f\n", r.scene_name.c_str(), r.summary.frames,
-        pct(r.summary).c_str(), stat(r.summary.position_m, 100, 1).c_str(),
-        stat(r.summary.heading_deg, 1, 2).c_str(), r.summary.frames / std::max(1e-9, r.wall_s));
-    t << buf;
+    t +=
+        fmt::format("{:<20} {:>7} {:>9} {:>22} {:>22} {:>9.1f}\n", r.scene_name, r.summary.frames,
+                    pct(r.summary), stat(r.summary.position_m, 100, 1),
+                    stat(r.summary.heading_deg, 1, 2), r.summary.frames / std::max(1e-9, r.wall_s));
   }
-  return t.str();
+  return t;
 }
 
 }  // namespace omnipitch

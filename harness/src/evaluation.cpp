@@ -6,16 +6,15 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
-#include <cstdio>
 #include <deque>
 #include <exception>
 #include <filesystem>
 #include <mutex>
-#include <sstream>
 #include <stdexcept>
 #include <thread>
 
 #include "omnipitch/common/statistics.hpp"
+#include "omnipitch/harness/table.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/localizer/search_mask.hpp"
 #include "omnipitch/mirror/radial_calibration.hpp"
@@ -71,7 +70,7 @@ void localizeInto(const Localizer& localizer, const cv::Mat& image, FrameRecord*
   r->canny_ms = l.ms.canny;
   r->localize_ms = l.ms.afterCanny();
   r->ok = l.estimate.ok;
-  r->reason = l.estimate.reason;
+  r->failure = l.estimate.failure;
   r->confidence = l.estimate.confidence;
   if (r->ok) {
     r->estimate = l.estimate.field_from_robot;
@@ -281,42 +280,44 @@ nlohmann::json summaryJson(const EvalResult& r) {
 }
 
 std::string framesCsv(const EvalResult& r) {
-  std::ostringstream s;
-  s << "frame,true_x_m,true_y_m,true_theta_deg,circle_visible,ok,reason,x_m,y_m,theta_deg,"
-       "twin_x_m,twin_y_m,twin_theta_deg,confidence,position_error_m,heading_error_deg,"
-       "absolute_position_error_m,absolute_heading_error_deg,success,true_center_x_m,"
-       "true_center_y_m,estimated_center_x_m,estimated_center_y_m,render_ms,canny_ms,"
-       "localize_ms\n";
   const double deg = 180.0 / M_PI;
-  char buf[512];
-  for (const FrameRecord& f : r.records) {
-    std::snprintf(buf, sizeof buf, "%d,%.4f,%.4f,%.3f,%.4f,%d,%s,", f.frame, f.truth.x(),
-                  f.truth.y(), wrapAngle(f.truth.theta) * deg, f.circle_visible, f.ok ? 1 : 0,
-                  f.reason.c_str());
-    s << buf;
-    if (f.ok) {
-      std::snprintf(buf, sizeof buf, "%.4f,%.4f,%.3f,%.4f,%.4f,%.3f,%.3f,%.4f,%.3f,%.4f,%.3f,%d,",
-                    f.estimate.x(), f.estimate.y(), f.estimate.theta * deg, f.twin.x(), f.twin.y(),
-                    f.twin.theta * deg, f.confidence, f.score.folded.position_m,
-                    f.score.folded.heading_deg, f.score.absolute.position_m,
-                    f.score.absolute.heading_deg, isSuccess(f.score, r.right) ? 1 : 0);
-    } else {
-      std::snprintf(buf, sizeof buf, ",,,,,,,,,,,0,");
-    }
-    s << buf;
-    std::snprintf(buf, sizeof buf, "%.4f,%.4f,", f.true_center_m.x(), f.true_center_m.y());
-    s << buf;
-    if (f.ok) {
-      std::snprintf(buf, sizeof buf, "%.4f,%.4f,", f.estimated_center_m.x(),
-                    f.estimated_center_m.y());
-      s << buf;
-    } else {
-      s << ",,";
-    }
-    std::snprintf(buf, sizeof buf, "%.2f,%.2f,%.2f\n", f.render_ms, f.canny_ms, f.localize_ms);
-    s << buf;
-  }
-  return s.str();
+  using F = FrameRecord;
+  // A value of the estimate: empty for a frame without a pose.
+  const auto est = [](std::function<double(const F&)> get, int decimals) {
+    return [get = std::move(get), decimals](const F& f) {
+      return f.ok ? Cell(get(f), decimals) : Cell();
+    };
+  };
+  const Table<F> table({
+      {"frame", [](const F& f) { return Cell::whole(f.frame); }},
+      {"true_x_m", [](const F& f) { return Cell(f.truth.x(), 4); }},
+      {"true_y_m", [](const F& f) { return Cell(f.truth.y(), 4); }},
+      {"true_theta_deg", [&](const F& f) { return Cell(wrapAngle(f.truth.theta) * deg, 3); }},
+      {"circle_visible", [](const F& f) { return Cell(f.circle_visible, 4); }},
+      {"ok", [](const F& f) { return Cell::flag(f.ok); }},
+      {"reason", [](const F& f) { return Cell::text(poseFailureText(f.failure)); }},
+      {"x_m", est([](const F& f) { return f.estimate.x(); }, 4)},
+      {"y_m", est([](const F& f) { return f.estimate.y(); }, 4)},
+      {"theta_deg", est([&](const F& f) { return f.estimate.theta * deg; }, 3)},
+      {"twin_x_m", est([](const F& f) { return f.twin.x(); }, 4)},
+      {"twin_y_m", est([](const F& f) { return f.twin.y(); }, 4)},
+      {"twin_theta_deg", est([&](const F& f) { return f.twin.theta * deg; }, 3)},
+      {"confidence", est([](const F& f) { return f.confidence; }, 3)},
+      {"position_error_m", est([](const F& f) { return f.score.folded.position_m; }, 4)},
+      {"heading_error_deg", est([](const F& f) { return f.score.folded.heading_deg; }, 3)},
+      {"absolute_position_error_m", est([](const F& f) { return f.score.absolute.position_m; }, 4)},
+      {"absolute_heading_error_deg",
+       est([](const F& f) { return f.score.absolute.heading_deg; }, 3)},
+      {"success", [&](const F& f) { return Cell::flag(f.ok && isSuccess(f.score, r.right)); }},
+      {"true_center_x_m", [](const F& f) { return Cell(f.true_center_m.x(), 4); }},
+      {"true_center_y_m", [](const F& f) { return Cell(f.true_center_m.y(), 4); }},
+      {"estimated_center_x_m", est([](const F& f) { return f.estimated_center_m.x(); }, 4)},
+      {"estimated_center_y_m", est([](const F& f) { return f.estimated_center_m.y(); }, 4)},
+      {"render_ms", [](const F& f) { return Cell(f.render_ms, 2); }},
+      {"canny_ms", [](const F& f) { return Cell(f.canny_ms, 2); }},
+      {"localize_ms", [](const F& f) { return Cell(f.localize_ms, 2); }},
+  });
+  return table.csv(r.records);
 }
 
 }  // namespace omnipitch

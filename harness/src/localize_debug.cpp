@@ -58,8 +58,10 @@ void writeLocalizationDebug(const std::string& dir, const std::string& stem, con
       cv::drawMarker(omni, px(*p), kCenter, cv::MARKER_CROSS, 18, 2, cv::LINE_AA);
     }
   }
-  cv::putText(omni, r.estimate.ok ? "pose found" : "no pose: " + r.estimate.reason, {12, 28},
-              cv::FONT_HERSHEY_SIMPLEX, 0.8, r.estimate.ok ? kKept : kRejected, 2, cv::LINE_AA);
+  cv::putText(
+      omni,
+      r.estimate.ok ? "pose found" : std::string("no pose: ") + poseFailureText(r.estimate.failure),
+      {12, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.8, r.estimate.ok ? kKept : kRejected, 2, cv::LINE_AA);
 
   // The field from above, at the estimated pose (field frame), else in the robot frame.
   const FieldSpec& f = field.spec();

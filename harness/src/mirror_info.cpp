@@ -1,7 +1,8 @@
 #include "omnipitch/harness/mirror_info.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <ostream>
 #include <string>
@@ -18,18 +19,9 @@ nlohmann::json numberOrNull(std::optional<double> v) {
   return v && std::isfinite(*v) ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
-std::string format(const char* fmt, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, v);
-  return buf;
-}
-
-std::string padLeft(const std::string& s, std::size_t width) {
-  return s.size() >= width ? s : std::string(width - s.size(), ' ') + s;
-}
-
-std::string cell(const nlohmann::json& v, const char* fmt) {
-  return v.is_number() ? format(fmt, v.get<double>()) : std::string("-");
+// A number of the info in fmt's `spec` (e.g. "{:.2f}"), or "-" where there is none.
+std::string cell(const nlohmann::json& v, const char* spec) {
+  return v.is_number() ? fmt::format(fmt::runtime(spec), v.get<double>()) : std::string("-");
 }
 
 }  // namespace
@@ -76,46 +68,47 @@ nlohmann::json mirrorInfo(const OmniCamera& camera, const MirrorInfoOptions& opt
 }
 
 void printMirrorInfo(const nlohmann::json& info, std::ostream& out) {
-  const auto num = [&](const char* key, const char* fmt) { return cell(info.at(key), fmt); };
+  const auto num = [&](const char* key, const char* spec) { return cell(info.at(key), spec); };
   out << "mirror            " << info.at("name").get<std::string>() << "\n"
-      << "hyperboloid       a = " << num("a_m", "%.6g") << " m, b = " << num("b_m", "%.6g")
-      << " m, rim radius " << num("rim_radius_m", "%.4g") << " m\n"
-      << "viewpoint height  " << num("viewpoint_height_m", "%.4g") << " m\n"
-      << "camera            f = " << num("focal_px", "%.6g") << " px, axis at ("
-      << num("cx", "%.2f") << ", " << num("cy", "%.2f") << "), image "
+      << "hyperboloid       a = " << num("a_m", "{:.6g}") << " m, b = " << num("b_m", "{:.6g}")
+      << " m, rim radius " << num("rim_radius_m", "{:.4g}") << " m\n"
+      << "viewpoint height  " << num("viewpoint_height_m", "{:.4g}") << " m\n"
+      << "camera            f = " << num("focal_px", "{:.6g}") << " px, axis at ("
+      << num("cx", "{:.2f}") << ", " << num("cy", "{:.2f}") << "), image "
       << info.at("width").get<int>() << " x " << info.at("height").get<int>() << "\n"
       << "mounting          " << (info.at("ideal_mounting").get<bool>() ? "ideal" : "non-ideal")
-      << " (tilt " << num("tilt_deg", "%.4g") << " deg toward " << num("tilt_azimuth_deg", "%.4g")
-      << " deg, camera offset (" << num("camera_offset_x_m", "%.4g") << ", "
-      << num("camera_offset_y_m", "%.4g") << ", " << num("camera_offset_z_m", "%.4g")
-      << ") m, principal offset (" << num("principal_offset_u_px", "%.4g") << ", "
-      << num("principal_offset_v_px", "%.4g") << ") px)\n"
-      << "unified model     xi = " << num("xi", "%.6f") << ", gamma = " << num("gamma_px", "%.4f")
-      << " px\n"
-      << "horizon radius    " << num("horizon_radius_px", "%.2f") << " px (ideal mounting)\n"
-      << "rim radius        " << num("rim_radius_px", "%.2f") << " px (ideal mounting)\n"
-      << "floor seen        all around out to " << num("floor_range_m", "%.2f") << " m\n\n";
+      << " (tilt " << num("tilt_deg", "{:.4g}") << " deg toward "
+      << num("tilt_azimuth_deg", "{:.4g}") << " deg, camera offset ("
+      << num("camera_offset_x_m", "{:.4g}") << ", " << num("camera_offset_y_m", "{:.4g}") << ", "
+      << num("camera_offset_z_m", "{:.4g}") << ") m, principal offset ("
+      << num("principal_offset_u_px", "{:.4g}") << ", " << num("principal_offset_v_px", "{:.4g}")
+      << ") px)\n"
+      << "unified model     xi = " << num("xi", "{:.6f}")
+      << ", gamma = " << num("gamma_px", "{:.4f}") << " px\n"
+      << "horizon radius    " << num("horizon_radius_px", "{:.2f}") << " px (ideal mounting)\n"
+      << "rim radius        " << num("rim_radius_px", "{:.2f}") << " px (ideal mounting)\n"
+      << "floor seen        all around out to " << num("floor_range_m", "{:.2f}") << " m\n\n";
 
   out << "ground resolution (cm per pixel, mean over azimuths)\n"
       << "  distance_m  radial  tangential\n";
   for (const auto& r : info.at("ground_resolution")) {
-    out << "  " << format("%10.1f", r.at("distance_m").get<double>()) << "  "
-        << padLeft(cell(r.at("radial_cm_per_px"), "%.2f"), 6) << "  "
-        << padLeft(cell(r.at("tangential_cm_per_px"), "%.2f"), 10) << "\n";
+    out << "  " << fmt::format("{:10.1f}", r.at("distance_m").get<double>()) << "  "
+        << fmt::format("{:>6}", cell(r.at("radial_cm_per_px"), "{:.2f}")) << "  "
+        << fmt::format("{:>10}", cell(r.at("tangential_cm_per_px"), "{:.2f}")) << "\n";
   }
 
   const auto& c = info.at("calibration");
   out << "\nradial polynomial calibration: degree " << c.at("degree").get<int>() << ", fitted 0 .. "
-      << cell(c.at("max_distance_m"), "%.1f") << " m (" << c.at("samples").get<std::size_t>()
-      << " samples), rms " << cell(c.at("rms_m"), "%.4f") << " m\n"
+      << cell(c.at("max_distance_m"), "{:.1f}") << " m (" << c.at("samples").get<std::size_t>()
+      << " samples), rms " << cell(c.at("rms_m"), "{:.4f}") << " m\n"
       << "  floor distance_m   max |residual| cm\n";
   for (const auto& b : c.at("residual_by_distance")) {
-    const std::string band = format("%.0f", b.at("from_m").get<double>()) + " .. " +
-                             format("%.0f", b.at("to_m").get<double>());
+    const std::string band =
+        fmt::format("{:.0f} .. {:.0f}", b.at("from_m").get<double>(), b.at("to_m").get<double>());
     const std::string value = b.at("max_abs_m").is_number()
-                                  ? format("%.3f", 100.0 * b.at("max_abs_m").get<double>())
+                                  ? fmt::format("{:.3f}", 100.0 * b.at("max_abs_m").get<double>())
                                   : std::string("- (not fitted)");
-    out << "  " << padLeft(band, 16) << "   " << value << "\n";
+    out << fmt::format("  {:>16}   {}\n", band, value);
   }
 }
 

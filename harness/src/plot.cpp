@@ -1,11 +1,11 @@
 #include "omnipitch/harness/plot.hpp"
 
+#include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <variant>
@@ -30,10 +30,8 @@ double niceStep(double span, int target) {
 }
 
 std::string tickLabel(double v, double step) {
-  char buf[32];
   const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, std::abs(v) < step * 1e-6 ? 0.0 : v);
-  return buf;
+  return fmt::format("{:.{}f}", std::abs(v) < step * 1e-6 ? 0.0 : v, decimals);
 }
 
 void text(cv::Mat& img, const std::string& s, cv::Point at, double scale, cv::Scalar color,

@@ -1,10 +1,10 @@
 #include "omnipitch/harness/sweep.hpp"
 
+#include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -17,6 +17,7 @@
 #include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/harness/mirror_info.hpp"
 #include "omnipitch/harness/plot.hpp"
+#include "omnipitch/harness/table.hpp"
 
 namespace omnipitch {
 namespace {
@@ -96,87 +97,7 @@ void scaleImage(nlohmann::json& mirror, double width) {
   }
 }
 
-std::string fmt(double v, int decimals) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
-std::string num(double v) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-double at(const nlohmann::json& j, std::initializer_list<const char*> keys) {
-  const nlohmann::json* n = &j;
-  for (const char* k : keys) {
-    if (!n->is_object() || !n->contains(k) || (*n)[k].is_null())
-      return std::numeric_limits<double>::quiet_NaN();
-    n = &(*n)[k];
-  }
-  return n->get<double>();
-}
-
-// The columns of sweep.csv: name, how to get it from a point, decimals.
-struct Column {
-  std::string name;
-  std::function<double(const nlohmann::json&)> get;
-  int decimals;
-};
-
-std::vector<Column> resultColumns() {
-  const auto s = [](std::initializer_list<const char*> keys) {
-    return [keys = std::vector<const char*>(keys)](const nlohmann::json& p) {
-      const nlohmann::json* n = &p["summary"];
-      for (const char* k : keys) {
-        if (!n->contains(k) || (*n)[k].is_null()) return std::numeric_limits<double>::quiet_NaN();
-        n = &(*n)[k];
-      }
-      return n->get<double>();
-    };
-  };
-  const auto res = [](double distance) {
-    return [distance](const nlohmann::json& p) {
-      for (const auto& r : p["resolution"]["ground_resolution"]) {
-        if (std::abs(r["distance_m"].get<double>() - distance) < 1e-9 &&
-            r["radial_cm_per_px"].is_number())
-          return r["radial_cm_per_px"].get<double>();
-      }
-      return std::numeric_limits<double>::quiet_NaN();
-    };
-  };
-  return {
-      {"frames", s({"frames"}), 0},
-      {"success_rate", s({"success_rate"}), 4},
-      {"position_median_m", s({"position_error_m", "median"}), 4},
-      {"position_p95_m", s({"position_error_m", "p95"}), 4},
-      {"heading_median_deg", s({"heading_error_deg", "median"}), 3},
-      {"heading_p95_deg", s({"heading_error_deg", "p95"}), 3},
-      {"visible_success_rate", s({"circle_visible", "success_rate"}), 4},
-      {"calibration_max_error_m", s({"calibration_max_error_m"}), 4},
-      {"calibration_reach_m",
-       [](const nlohmann::json& p) { return at(p, {"calibration_reach_m"}); }, 2},
-      {"xi",
-       [](const nlohmann::json& p) {
-         return at(p, {"resolution", "xi"});
-       },
-       4},
-      {"horizon_radius_px",
-       [](const nlohmann::json& p) {
-         return at(p, {"resolution", "horizon_radius_px"});
-       },
-       1},
-      {"radial_cm_per_px_at_2m", res(2.0), 2},
-      {"radial_cm_per_px_at_4m", res(4.0), 2},
-      {"radial_cm_per_px_at_8m", res(8.0), 2},
-      {"wall_s", [](const nlohmann::json& p) { return at(p, {"wall_s"}); }, 1},
-      {"render_ms", s({"timing_ms", "render"}), 1},
-      {"localize_ms", s({"timing_ms", "localize"}), 2},
-  };
-}
-
-std::string cell(double v, int decimals) { return std::isfinite(v) ? fmt(v, decimals) : ""; }
+std::string number(double v) { return fmt::format("{:.6g}", v); }
 
 std::vector<std::string> paramNames(const nlohmann::json& definition) {
   std::vector<std::string> names;
@@ -184,23 +105,37 @@ std::vector<std::string> paramNames(const nlohmann::json& definition) {
   return names;
 }
 
-std::string csvText(const nlohmann::json& definition, const std::vector<nlohmann::json>& points) {
-  std::ostringstream s;
-  s << "index";
-  for (const std::string& n : paramNames(definition)) s << "," << n;
-  for (const Column& c : resultColumns()) s << "," << c.name;
-  s << "\n";
-  for (const nlohmann::json& p : points) {
-    s << p["index"].get<int>();
-    for (const auto& v : p["values"]) s << "," << num(v.get<double>());
-    for (const Column& c : resultColumns()) s << "," << cell(c.get(p), c.decimals);
-    s << "\n";
+double valueOf(const SweepPointResult& p, const SweepColumn& c) {
+  if (const auto* i = std::get_if<int SweepPointResult::*>(&c.field)) return p.**i;
+  return p.*std::get<double SweepPointResult::*>(c.field);
+}
+
+// sweep.csv's table: the index, the parameters' values, the figures.
+Table<SweepPointResult> csvTable(const nlohmann::json& definition) {
+  using P = SweepPointResult;
+  std::vector<Column<P>> columns = {{"index", [](const P& p) { return Cell::whole(p.index); }}};
+  const std::vector<std::string> names = paramNames(definition);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    columns.push_back({names[i], [i](const P& p) { return Cell::text(number(p.values.at(i))); }});
   }
-  return s.str();
+  for (const SweepColumn& c : sweepColumns())
+    columns.push_back({c.name, [&c](const P& p) { return Cell(valueOf(p, c), c.decimals); }});
+  return Table<P>(std::move(columns));
+}
+
+// "a / b" scaled, or "–" where there is none.
+std::string pair(double a, double b, double scale, int decimals) {
+  return std::isfinite(a)
+             ? fmt::format("{:.{}f} / {:.{}f}", a * scale, decimals, b * scale, decimals)
+             : std::string("–");
+}
+
+std::string orDash(double v, int decimals) {
+  return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : std::string("–");
 }
 
 std::string markdownText(const nlohmann::json& definition,
-                         const std::vector<nlohmann::json>& points) {
+                         const std::vector<SweepPointResult>& points) {
   std::ostringstream m;
   m << "# Sweep of `" << definition["scene"].get<std::string>() << "`\n\n"
     << definition["frames"].get<int>()
@@ -213,39 +148,22 @@ std::string markdownText(const nlohmann::json& definition,
        "error (cm) | xi | radial cm/px at 2 / 4 / 8 m |\n|";
   for (std::size_t i = 0; i < definition["params"].size() + 6; ++i) m << "---|";
   m << "\n";
-  for (const nlohmann::json& p : points) {
+  for (const SweepPointResult& p : points) {
     m << "|";
-    for (const auto& v : p["values"]) m << " " << num(v.get<double>()) << " |";
-    const nlohmann::json& s = p["summary"];
-    const auto pair = [](double a, double b, double scale, int d) {
-      return std::isfinite(a) ? fmt(a * scale, d) + " / " + fmt(b * scale, d) : std::string("–");
-    };
-    m << " "
-      << (s["success_rate"].is_null() ? "–" : fmt(100 * s["success_rate"].get<double>(), 1) + " %")
-      << " | "
-      << pair(at(s, {"position_error_m", "median"}), at(s, {"position_error_m", "p95"}), 100, 1)
-      << " | "
-      << pair(at(s, {"heading_error_deg", "median"}), at(s, {"heading_error_deg", "p95"}), 1, 2)
-      << " | " << cell(100 * at(s, {"calibration_max_error_m"}), 2) << " | "
-      << cell(at(p, {"resolution", "xi"}), 3) << " | ";
-    std::vector<std::string> r;
-    for (const double d : {2.0, 4.0, 8.0}) {
-      for (const auto& g : p["resolution"]["ground_resolution"]) {
-        if (std::abs(g["distance_m"].get<double>() - d) < 1e-9)
-          r.push_back(g["radial_cm_per_px"].is_number()
-                          ? fmt(g["radial_cm_per_px"].get<double>(), 1)
-                          : std::string("–"));
-      }
-    }
-    for (std::size_t i = 0; i < r.size(); ++i) m << (i ? " / " : "") << r[i];
-    m << " |\n";
+    for (const double v : p.values) m << " " << number(v) << " |";
+    m << " " << (std::isfinite(p.success_rate) ? orDash(100 * p.success_rate, 1) + " %" : "–")
+      << " | " << pair(p.position_median_m, p.position_p95_m, 100, 1) << " | "
+      << pair(p.heading_median_deg, p.heading_p95_deg, 1, 2) << " | "
+      << orDash(100 * p.calibration_max_error_m, 2) << " | " << orDash(p.xi, 3) << " | "
+      << orDash(p.radial_cm_per_px_at_2m, 1) << " / " << orDash(p.radial_cm_per_px_at_4m, 1)
+      << " / " << orDash(p.radial_cm_per_px_at_8m, 1) << " |\n";
   }
   m << "\n![sweep](sweep.png)\n";
   return m.str();
 }
 
 // One parameter: errors and success against it.
-void lineChart(const nlohmann::json& definition, const std::vector<nlohmann::json>& points,
+void lineChart(const nlohmann::json& definition, const std::vector<SweepPointResult>& points,
                const std::string& path) {
   const std::string x = paramNames(definition).front();
   PlotSeries pm{"position median", {}, plot_colors::kBlue, PlotSeries::Style::kLine, 2};
@@ -255,15 +173,14 @@ void lineChart(const nlohmann::json& definition, const std::vector<nlohmann::jso
   PlotSeries sr{"success, all frames", {}, plot_colors::kGreen, PlotSeries::Style::kLine, 2};
   PlotSeries sv{
       "success, circle >= 70 % visible", {}, plot_colors::kPurple, PlotSeries::Style::kLine, 2};
-  for (const nlohmann::json& p : points) {
-    const double v = p["values"][0].get<double>();
-    const nlohmann::json& s = p["summary"];
-    pm.points.emplace_back(v, 100 * at(s, {"position_error_m", "median"}));
-    pp.points.emplace_back(v, 100 * at(s, {"position_error_m", "p95"}));
-    hm.points.emplace_back(v, at(s, {"heading_error_deg", "median"}));
-    hp.points.emplace_back(v, at(s, {"heading_error_deg", "p95"}));
-    sr.points.emplace_back(v, 100 * at(s, {"success_rate"}));
-    sv.points.emplace_back(v, 100 * at(s, {"circle_visible", "success_rate"}));
+  for (const SweepPointResult& p : points) {
+    const double v = p.values.at(0);
+    pm.points.emplace_back(v, 100 * p.position_median_m);
+    pp.points.emplace_back(v, 100 * p.position_p95_m);
+    hm.points.emplace_back(v, p.heading_median_deg);
+    hp.points.emplace_back(v, p.heading_p95_deg);
+    sr.points.emplace_back(v, 100 * p.success_rate);
+    sv.points.emplace_back(v, 100 * p.visible_success_rate);
   }
   std::vector<Plot> plots;
   plots.emplace_back("position error against " + x, x, "cm");
@@ -276,7 +193,7 @@ void lineChart(const nlohmann::json& definition, const std::vector<nlohmann::jso
 }
 
 // Two parameters: heat maps of success and median position error.
-void heatMaps(const nlohmann::json& definition, const std::vector<nlohmann::json>& points,
+void heatMaps(const nlohmann::json& definition, const std::vector<SweepPointResult>& points,
               const std::string& path) {
   const std::vector<std::string> names = paramNames(definition);
   const int nx = definition["params"][1]["steps"].get<int>();
@@ -284,13 +201,12 @@ void heatMaps(const nlohmann::json& definition, const std::vector<nlohmann::json
   const int cw = std::max(60, 720 / nx), ch = std::max(40, 360 / ny);
   const int left = 120, top = 50, bottom = 60;
   const auto map = [&](const std::string& title,
-                       const std::function<double(const nlohmann::json&)>& get, double lo,
+                       const std::function<double(const SweepPointResult&)>& get, double lo,
                        double hi, const std::string& unit, int decimals) {
     cv::Mat img(top + ny * ch + bottom, left + nx * cw + 20, CV_8UC3, cv::Scalar(255, 255, 255));
     cv::putText(img, title, {10, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {40, 40, 40}, 1, cv::LINE_AA);
-    for (const nlohmann::json& p : points) {
-      const int i = p["index"].get<int>();
-      const int row = i / nx, col = i % nx;
+    for (const SweepPointResult& p : points) {
+      const int row = p.index / nx, col = p.index % nx;
       const double v = get(p);
       cv::Scalar color(220, 220, 220);
       if (std::isfinite(v)) {
@@ -302,14 +218,15 @@ void heatMaps(const nlohmann::json& definition, const std::vector<nlohmann::json
       }
       const cv::Rect r(left + col * cw, top + row * ch, cw - 2, ch - 2);
       cv::rectangle(img, r, color, cv::FILLED);
-      cv::putText(img, std::isfinite(v) ? fmt(v, decimals) : "-", {r.x + 6, r.y + ch / 2 + 5},
-                  cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1, cv::LINE_AA);
+      cv::putText(img, std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : "-",
+                  {r.x + 6, r.y + ch / 2 + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1,
+                  cv::LINE_AA);
       if (row == ny - 1)
-        cv::putText(img, num(p["values"][1].get<double>()), {r.x + 4, top + ny * ch + 20},
+        cv::putText(img, number(p.values.at(1)), {r.x + 4, top + ny * ch + 20},
                     cv::FONT_HERSHEY_SIMPLEX, 0.42, {40, 40, 40}, 1, cv::LINE_AA);
       if (col == 0)
-        cv::putText(img, num(p["values"][0].get<double>()), {10, r.y + ch / 2 + 5},
-                    cv::FONT_HERSHEY_SIMPLEX, 0.42, {40, 40, 40}, 1, cv::LINE_AA);
+        cv::putText(img, number(p.values.at(0)), {10, r.y + ch / 2 + 5}, cv::FONT_HERSHEY_SIMPLEX,
+                    0.42, {40, 40, 40}, 1, cv::LINE_AA);
     }
     cv::putText(img, names[1] + " (columns), " + names[0] + " (rows); " + unit,
                 {10, top + ny * ch + 48}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {40, 40, 40}, 1,
@@ -317,23 +234,63 @@ void heatMaps(const nlohmann::json& definition, const std::vector<nlohmann::json
     return img;
   };
   double worst = 0.0;
-  for (const nlohmann::json& p : points) {
-    const double v = 100 * at(p["summary"], {"position_error_m", "median"});
-    if (std::isfinite(v)) worst = std::max(worst, v);
+  for (const SweepPointResult& p : points) {
+    if (std::isfinite(p.position_median_m)) worst = std::max(worst, 100 * p.position_median_m);
   }
   cv::Mat a = map(
-      "success rate (%)",
-      [](const nlohmann::json& p) { return 100 * at(p["summary"], {"success_rate"}); }, 100, 0, "%",
-      1);
+      "success rate (%)", [](const SweepPointResult& p) { return 100 * p.success_rate; }, 100, 0,
+      "%", 1);
   cv::Mat b = map(
       "median position error (cm)",
-      [](const nlohmann::json& p) {
-        return 100 * at(p["summary"], {"position_error_m", "median"});
-      },
-      0, worst, "cm", 1);
+      [](const SweepPointResult& p) { return 100 * p.position_median_m; }, 0, worst, "cm", 1);
   cv::Mat both;
   cv::vconcat(a, b, both);
   writePng(path, both);
+}
+
+// The figures of one point's evaluation and mirror.
+SweepPointResult pointResult(const SweepPoint& point, const PointSetup& setup,
+                             const EvalResult& r) {
+  SweepPointResult p;
+  p.index = point.index;
+  p.values = point.values;
+  const auto median = [](const ErrorStats& e) {
+    return e.count ? e.median : SweepPointResult::kNone;
+  };
+  const auto p95 = [](const ErrorStats& e) { return e.count ? e.p95 : SweepPointResult::kNone; };
+  const auto rate = [](const ScoreSummary& s) {
+    return s.frames > 0 ? s.success_rate : SweepPointResult::kNone;
+  };
+  p.frames = r.summary.frames;
+  p.success_rate = rate(r.summary);
+  p.position_median_m = median(r.summary.position_m);
+  p.position_p95_m = p95(r.summary.position_m);
+  p.heading_median_deg = median(r.summary.heading_deg);
+  p.heading_p95_deg = p95(r.summary.heading_deg);
+  p.visible_success_rate = rate(r.visible);
+  p.calibration_max_error_m = r.calib_max_error_m;
+  p.calibration_reach_m = setup.eval.calib_max_distance_m;
+  p.wall_s = r.wall_s;
+  p.render_ms = r.render_ms;
+  p.localize_ms = r.localize_ms;
+  p.summary = summaryJson(r);
+
+  const OmniCamera camera(setup.scene.mirror);
+  p.xi = camera.xi();
+  p.horizon_radius_px = camera.horizonRadiusPx();
+  const auto radial = [&](double distance_m) {
+    const std::optional<GroundResolution> g = camera.groundResolution(distance_m);
+    return g ? g->radial_cm_per_px : SweepPointResult::kNone;
+  };
+  p.radial_cm_per_px_at_2m = radial(2.0);
+  p.radial_cm_per_px_at_4m = radial(4.0);
+  p.radial_cm_per_px_at_8m = radial(8.0);
+  MirrorInfoOptions mi;
+  mi.calib_degree = setup.eval.calib_degree;
+  mi.calib_max_distance_m = setup.eval.calib_max_distance_m;
+  p.resolution = mirrorInfo(camera, mi);
+  p.resolution.erase("calibration");
+  return p;
 }
 
 }  // namespace
@@ -429,10 +386,10 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
       scaleImage(assumed, v);
     } else if (path == "calib.degree") {
       if (v < 1 || v > 20 || v != std::floor(v))
-        throw std::invalid_argument(what + " = " + num(v) + ": expected a whole degree 1 .. 20");
+        throw std::invalid_argument(what + " = " + number(v) + ": expected a whole degree 1 .. 20");
       eval.calib_degree = static_cast<int>(v);
     } else if (path == "calib.max_distance_m") {
-      if (!(v > 0)) throw std::invalid_argument(what + " = " + num(v) + ": expected > 0");
+      if (!(v > 0)) throw std::invalid_argument(what + " = " + number(v) + ": expected > 0");
       eval.calib_max_distance_m = v;
     } else if (startsWith(path, "scene.")) {
       setNumeric(scene_json, path.substr(6), v, what);
@@ -458,8 +415,79 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
   return setup;
 }
 
-std::vector<nlohmann::json> runSweep(const SweepDefinition& sweep, int shard, int shards,
-                                     const std::function<void(const std::string&)>& log) {
+const std::vector<SweepColumn>& sweepColumns() {
+  using P = SweepPointResult;
+  static const std::vector<SweepColumn> columns = {
+      {"frames", &P::frames, 0},
+      {"success_rate", &P::success_rate, 4},
+      {"position_median_m", &P::position_median_m, 4},
+      {"position_p95_m", &P::position_p95_m, 4},
+      {"heading_median_deg", &P::heading_median_deg, 3},
+      {"heading_p95_deg", &P::heading_p95_deg, 3},
+      {"visible_success_rate", &P::visible_success_rate, 4},
+      {"calibration_max_error_m", &P::calibration_max_error_m, 4},
+      {"calibration_reach_m", &P::calibration_reach_m, 2},
+      {"xi", &P::xi, 4},
+      {"horizon_radius_px", &P::horizon_radius_px, 1},
+      {"radial_cm_per_px_at_2m", &P::radial_cm_per_px_at_2m, 2},
+      {"radial_cm_per_px_at_4m", &P::radial_cm_per_px_at_4m, 2},
+      {"radial_cm_per_px_at_8m", &P::radial_cm_per_px_at_8m, 2},
+      {"wall_s", &P::wall_s, 1},
+      {"render_ms", &P::render_ms, 1},
+      {"localize_ms", &P::localize_ms, 2},
+  };
+  return columns;
+}
+
+nlohmann::json toJson(const SweepPointResult& p) {
+  nlohmann::json j = {{"index", p.index}, {"values", p.values}};
+  for (const SweepColumn& c : sweepColumns()) {
+    const double v = valueOf(p, c);
+    j[c.name] = std::holds_alternative<int SweepPointResult::*>(c.field)
+                    ? nlohmann::json(p.*std::get<int SweepPointResult::*>(c.field))
+                : std::isfinite(v) ? nlohmann::json(v)
+                                   : nlohmann::json(nullptr);
+  }
+  j["summary"] = p.summary;
+  j["resolution"] = p.resolution;
+  return j;
+}
+
+SweepPointResult sweepPointFromJson(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object()) throw SpecError(where + ": expected an object");
+  const auto need = [&](const std::string& key) -> const nlohmann::json& {
+    if (!j.contains(key)) throw SpecError(where + ": no '" + key + "'");
+    return j[key];
+  };
+  const auto fail = [&](const std::string& key, const std::string& expected) {
+    throw SpecError(where + ": '" + key + "' " + expected);
+  };
+  SweepPointResult p;
+  if (!need("index").is_number_integer()) fail("index", "expected a whole number");
+  p.index = j["index"].get<int>();
+  if (!need("values").is_array()) fail("values", "expected a list of numbers");
+  for (const auto& v : j["values"]) {
+    if (!v.is_number()) fail("values", "expected a list of numbers");
+    p.values.push_back(v.get<double>());
+  }
+  for (const SweepColumn& c : sweepColumns()) {
+    const nlohmann::json& v = need(c.name);
+    if (const auto* i = std::get_if<int SweepPointResult::*>(&c.field)) {
+      if (!v.is_number_integer()) fail(c.name, "expected a whole number");
+      p.** i = v.get<int>();
+    } else {
+      if (!v.is_number() && !v.is_null()) fail(c.name, "expected a number or null");
+      p.*std::get<double SweepPointResult::*>(c.field) =
+          v.is_null() ? SweepPointResult::kNone : v.get<double>();
+    }
+  }
+  p.summary = j.value("summary", nlohmann::json());
+  p.resolution = j.value("resolution", nlohmann::json());
+  return p;
+}
+
+std::vector<SweepPointResult> runSweep(const SweepDefinition& sweep, int shard, int shards,
+                                       const std::function<void(const std::string&)>& log) {
   if (shards < 1 || shard < 0 || shard >= shards)
     throw std::invalid_argument("shard " + std::to_string(shard) + " of " + std::to_string(shards) +
                                 ": expected 0 <= I < N");
@@ -469,30 +497,22 @@ std::vector<nlohmann::json> runSweep(const SweepDefinition& sweep, int shard, in
     PointSetup setup = setupPoint(sweep, p);  // every point: a bad value fails now
     if (p.index % shards == shard) mine.emplace_back(p, std::move(setup));
   }
-  std::vector<nlohmann::json> out;
+  std::vector<SweepPointResult> out;
   for (const auto& [point, setup] : mine) {
     const EvalResult r = evaluateScene(setup.scene, setup.eval);
-    MirrorInfoOptions mi;
-    mi.calib_degree = setup.eval.calib_degree;
-    mi.calib_max_distance_m = setup.eval.calib_max_distance_m;
-    nlohmann::json info = mirrorInfo(OmniCamera(setup.scene.mirror), mi);
-    info.erase("calibration");
-    nlohmann::json j = {{"index", point.index},
-                        {"values", point.values},
-                        {"summary", summaryJson(r)},
-                        {"resolution", info},
-                        {"calibration_reach_m", setup.eval.calib_max_distance_m},
-                        {"wall_s", r.wall_s}};
-    out.push_back(j);
+    out.push_back(pointResult(point, setup, r));
     if (log) {
-      std::ostringstream line;
-      line << "sweep point " << point.index + 1 << "/" << points.size() << " (";
+      std::string line = fmt::format("sweep point {}/{} (", point.index + 1, points.size());
       for (std::size_t i = 0; i < point.values.size(); ++i)
-        line << (i ? ", " : "") << sweep.params[i].path << " = " << num(point.values[i]);
-      line << "): success " << fmt(100 * r.summary.success_rate, 1) << " %, position median "
-           << (r.summary.position_m.count ? fmt(100 * r.summary.position_m.median, 1) + " cm" : "–")
-           << ", " << fmt(r.wall_s, 1) << " s";
-      log(line.str());
+        line +=
+            fmt::format("{}{} = {}", i ? ", " : "", sweep.params[i].path, number(point.values[i]));
+      const SweepPointResult& p = out.back();
+      line += fmt::format(
+          "): success {:.1f} %, position median {}, {:.1f} s", 100 * r.summary.success_rate,
+          std::isfinite(p.position_median_m) ? fmt::format("{:.1f} cm", 100 * p.position_median_m)
+                                             : std::string("–"),
+          r.wall_s);
+      log(line);
     }
   }
   return out;
@@ -513,16 +533,17 @@ nlohmann::json sweepJson(const SweepDefinition& sweep) {
           {"model_fit", sweep.eval.localizer.model_fit}};
 }
 
-void writeSweep(const nlohmann::json& definition, std::vector<nlohmann::json> points,
+void writeSweep(const nlohmann::json& definition, std::vector<SweepPointResult> points,
                 const std::string& dir_name) {
   const fs::path dir(dir_name);
   fs::create_directories(dir);
-  std::sort(points.begin(), points.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
-    return a["index"].get<int>() < b["index"].get<int>();
-  });
+  std::sort(points.begin(), points.end(),
+            [](const SweepPointResult& a, const SweepPointResult& b) { return a.index < b.index; });
+  nlohmann::json list = nlohmann::json::array();
+  for (const SweepPointResult& p : points) list.push_back(toJson(p));
   writeFileAtomically((dir / "sweep.json").string(), definition.dump(2) + "\n");
-  writeFileAtomically((dir / "points.json").string(), nlohmann::json(points).dump(1) + "\n");
-  writeFileAtomically((dir / "sweep.csv").string(), csvText(definition, points));
+  writeFileAtomically((dir / "points.json").string(), list.dump(1) + "\n");
+  writeFileAtomically((dir / "sweep.csv").string(), csvTable(definition).csv(points));
   writeFileAtomically((dir / "sweep.md").string(), markdownText(definition, points));
   const bool complete = static_cast<int>(points.size()) == definition["points"].get<int>();
   if (definition["params"].size() == 2 && complete) {
@@ -535,7 +556,7 @@ void writeSweep(const nlohmann::json& definition, std::vector<nlohmann::json> po
 void mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir) {
   if (dirs.empty()) throw std::invalid_argument("sweep-merge: no shard folders given");
   nlohmann::json definition;
-  std::vector<nlohmann::json> points;
+  std::vector<SweepPointResult> points;
   std::map<int, std::string> seen;
   for (const std::string& d : dirs) {
     const std::string def_path = (fs::path(d) / "sweep.json").string();
@@ -548,13 +569,13 @@ void mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_di
     const std::string points_path = (fs::path(d) / "points.json").string();
     const nlohmann::json ps = readJsonFile(points_path);
     if (!ps.is_array()) throw SpecError(points_path + ": expected a list of points");
-    for (const nlohmann::json& p : ps) {
-      if (!p.contains("index") || !p["index"].is_number_integer())
-        throw SpecError(points_path + ": a point without an index");
-      const int i = p["index"].get<int>();
-      if (!seen.emplace(i, d).second)
-        throw SpecError(points_path + ": point " + std::to_string(i) + " is also in " + seen[i]);
-      points.push_back(p);
+    for (std::size_t k = 0; k < ps.size(); ++k) {
+      SweepPointResult p =
+          sweepPointFromJson(ps[k], points_path + ": point " + std::to_string(k) + " of the list");
+      if (!seen.emplace(p.index, d).second)
+        throw SpecError(points_path + ": point " + std::to_string(p.index) + " is also in " +
+                        seen[p.index]);
+      points.push_back(std::move(p));
     }
   }
   const int expected = definition["points"].get<int>();

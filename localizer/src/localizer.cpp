@@ -82,14 +82,14 @@ Localization Localizer::localize(const cv::Mat& frame) const {
     r.estimate = timed(
         &r.ms.pose, [&] { return poseFromCircle(r.hough, r.principal, r.circle, options_.pose); });
   }
-  if (!r.estimate.ok && r.hough.kept.size() < 4) r.estimate.reason = "too few segments";
+  if (!r.estimate.ok && r.hough.kept.size() < 4) r.estimate.failure = PoseFailure::kTooFewSegments;
   return r;
 }
 
 void Localizer::chooseByModelFit(Localization* r) const {
   PoseEstimate& best = r->estimate;
   if (!r->principal.ok) {
-    best.reason = "no principal angle";
+    best.failure = PoseFailure::kNoPrincipalAngle;
     return;
   }
   // Each circle hypothesis with either principal orientation as the field's y axis: the
@@ -136,12 +136,12 @@ void Localizer::chooseByModelFit(Localization* r) const {
   }
   r->ms.fit = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   if (refined == 0) {
-    best.reason = "no circle and no line hypothesis";
+    best.failure = PoseFailure::kNoHypothesis;
     return;
   }
   best.ok = r->fit.on_field >= options_.min_points_on_field &&
             r->fit.on_field_inlier_fraction >= options_.min_inlier_fraction;
-  best.reason = best.ok ? "" : "poor model fit";
+  best.failure = best.ok ? PoseFailure::kNone : PoseFailure::kPoorModelFit;
   best.field_from_robot = r->fit.field_from_robot;
   best.twin = best.field_from_robot.centerTwin();
   best.confidence = r->fit.on_field_inlier_fraction;

@@ -17,11 +17,31 @@ void PoseOptions::check() const {
   if (!s.str().empty()) throw std::invalid_argument("pose option " + s.str());
 }
 
+const char* poseFailureText(PoseFailure failure) {
+  switch (failure) {
+    case PoseFailure::kNone:
+      return "";
+    case PoseFailure::kTooFewSegments:
+      return "too few segments";
+    case PoseFailure::kNoPrincipalAngle:
+      return "no principal angle";
+    case PoseFailure::kNoCircle:
+      return "no circle";
+    case PoseFailure::kNoCenterLine:
+      return "no center line";
+    case PoseFailure::kNoHypothesis:
+      return "no circle and no line hypothesis";
+    case PoseFailure::kPoorModelFit:
+      return "poor model fit";
+  }
+  return "unknown";
+}
+
 PoseEstimate poseFromCircle(const HoughSegments& segments, const PrincipalAngles& principal,
                             const CenterCircle& circle, const PoseOptions& options) {
   if (principal.ok && !circle.ok) {
     PoseEstimate out;
-    out.reason = "no circle";
+    out.failure = PoseFailure::kNoCircle;
     return out;
   }
   PoseEstimate out = poseFromCenter(segments, principal, circle.center_m, options);
@@ -35,7 +55,7 @@ PoseEstimate poseFromCenter(const HoughSegments& segments, const PrincipalAngles
   options.check();
   PoseEstimate out;
   if (!principal.ok) {
-    out.reason = "no principal angle";
+    out.failure = PoseFailure::kNoPrincipalAngle;
     return out;
   }
   const double tol = options.angle_tolerance_deg * M_PI / 180.0;
@@ -65,7 +85,7 @@ PoseEstimate poseFromCenter(const HoughSegments& segments, const PrincipalAngles
   out.center_line_support_m = support[winner];
   out.other_support_m = support[1 - winner];
   if (out.center_line_support_m < options.min_center_line_m) {
-    out.reason = "no center line";
+    out.failure = PoseFailure::kNoCenterLine;
     return out;
   }
   out.ok = true;

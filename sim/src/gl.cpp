@@ -1,6 +1,7 @@
 #include "gl.hpp"
 
-#include <cstdio>
+#include <fmt/format.h>
+
 #include <stdexcept>
 #include <vector>
 
@@ -9,9 +10,7 @@ namespace omnipitch::gl {
 void check(const char* where) {
   const GLenum e = glGetError();
   if (e != GL_NO_ERROR) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "0x%04x", e);
-    throw std::runtime_error(std::string(where) + ": GL error " + buf);
+    throw std::runtime_error(fmt::format("{}: GL error {:#06x}", where, e));
   }
 }
 

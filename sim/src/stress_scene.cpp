@@ -1,7 +1,8 @@
 #include "omnipitch/sim/stress_scene.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <random>
 #include <stdexcept>
@@ -26,11 +27,10 @@ nlohmann::json poseJson(const Pose2& p) {
 
 std::string poseLines(const nlohmann::json& poses, const std::string& indent) {
   std::string out = "[";
-  char buf[96];
   for (std::size_t i = 0; i < poses.size(); ++i) {
-    std::snprintf(buf, sizeof buf, "%s\n%s  [%.3f, %.3f, %.2f]", i ? "," : "", indent.c_str(),
-                  poses[i][0].get<double>(), poses[i][1].get<double>(), poses[i][2].get<double>());
-    out += buf;
+    out += fmt::format("{}\n{}  [{:.3f}, {:.3f}, {:.2f}]", i ? "," : "", indent,
+                       poses[i][0].get<double>(), poses[i][1].get<double>(),
+                       poses[i][2].get<double>());
   }
   return out + "\n" + indent + "]";
 }

@@ -189,16 +189,18 @@ TEST_CASE("localize finds a rendered frame's pose (or its twin) and reports ever
   REQUIRE(r.code == kExitOk);
   const nlohmann::json j = nlohmann::json::parse(r.out);
   REQUIRE(j["ok"].get<bool>());
-  for (const char* stage :
-       {"canny", "chains", "segments", "rectify", "hough", "principal", "circle", "pose"}) {
-    CHECK(j["ms"].contains(stage));
+  for (const char* stage : {"canny", "chains", "segments", "rectify", "hough", "principal",
+                            "circle", "pose", "lines", "fit"}) {
+    CHECK(j[std::string(stage) + "_ms"].is_number());
   }
   // Folded over the center-line symmetry.
   const auto error = [&](const nlohmann::json& p) {
     return std::hypot(p["x_m"].get<double>() - 1.5, p["y_m"].get<double>() + 2.0);
   };
-  const bool direct = error(j) < error(j["twin"]);
-  const nlohmann::json& best = direct ? j : j["twin"];
+  const nlohmann::json twin = {
+      {"x_m", j["twin_x_m"]}, {"y_m", j["twin_y_m"]}, {"theta_deg", j["twin_theta_deg"]}};
+  const bool direct = error(j) < error(twin);
+  const nlohmann::json& best = direct ? j : twin;
   CHECK(error(best) < kPositionM);
   CHECK(std::abs(std::remainder(best["theta_deg"].get<double>() - 40.0, 360.0)) < kHeadingDeg);
 
@@ -228,6 +230,22 @@ TEST_CASE("localize finds a rendered frame's pose (or its twin) and reports ever
   CHECK(column("fit_median_m") == Approx(j["fit_median_m"].get<double>()).margin(1e-4));
   CHECK(column("fit_p90_m") == Approx(j["fit_p90_m"].get<double>()).margin(1e-4));
   CHECK(column("fit_within_15cm") == Approx(j["fit_within_15cm"].get<double>()).margin(1e-3));
+  // The JSON line's keys are the CSV's columns, no more and no fewer.
+  std::vector<std::string> keys;
+  for (const auto& item : j.items()) keys.push_back(item.key());
+  std::vector<std::string> sorted_names = names;
+  std::sort(keys.begin(), keys.end());
+  std::sort(sorted_names.begin(), sorted_names.end());
+  CHECK(keys == sorted_names);
+
+  // An image path with a comma is one quoted CSV field.
+  const std::filesystem::path odd = dir / "frame,one.png";
+  std::filesystem::copy_file(dir / "frame_000000.png", odd,
+                             std::filesystem::copy_options::overwrite_existing);
+  const Result quoted = run({"localize", "--mirror", kMirror, "--field",
+                             test::sourcePath("scenes/fields/msl2023.json"), odd.string()});
+  REQUIRE(quoted.code == kExitOk);
+  CHECK_THAT(quoted.out, Contains("\n\"" + odd.string() + "\",1,"));
 }
 
 TEST_CASE("localize --debug-dir draws the field model at the pose over the frame's lines") {
@@ -257,8 +275,12 @@ TEST_CASE("localize refuses contradictory options and unreadable images") {
   const std::string field = test::sourcePath("scenes/fields/msl2023.json");
   const Result both =
       run({"localize", "--mirror", kMirror, "--calib", "c.json", "--field", field, "x.png"});
-  CHECK(both.code == kExitFailure);
-  CHECK_THAT(both.err, Contains("exactly one of --mirror and --calib"));
+  CHECK(both.code == kExitUsage);
+  CHECK_THAT(both.err, Contains("[--mirror,--calib]"));
+  CHECK(run({"localize", "--field", field, "x.png"}).code == kExitUsage);
+  CHECK(
+      run({"localize", "--mirror", kMirror, "--field", field, "--canny-thresholds", "40", "x.png"})
+          .code == kExitUsage);
   const Result image = run({"localize", "--mirror", kMirror, "--field", field, "/no/such.png"});
   CHECK(image.code == kExitFailure);
   CHECK_THAT(image.err, Contains("/no/such.png") && Contains("cannot read"));
@@ -415,6 +437,16 @@ TEST_CASE("calib fit and compare write and print what the library computed") {
 
   const Result samples = run({"calib", "fit", "--samples", "s.csv", "--center", "1,1",
                               "--fit-center", "--out", (dir / "x.json").string()});
-  CHECK(samples.code == kExitFailure);
-  CHECK_THAT(samples.err, Contains("--fit-center needs pixels"));
+  CHECK(samples.code == kExitUsage);
+  CHECK_THAT(samples.err, Contains("--fit-center excludes --samples"));
+  // Usage errors, before anything is read: two sources, a carpet without rings, a bad pixel.
+  const std::string out = (dir / "y.json").string();
+  CHECK(run({"calib", "fit", "--samples", "s.csv", "--table", "t.txt", "--center", "1,1", "--out",
+             out})
+            .code == kExitUsage);
+  CHECK(run({"calib", "fit", "--carpet", "c.png", "--center", "1,1", "--out", out}).code ==
+        kExitUsage);
+  CHECK(run({"calib", "fit", "--samples", "s.csv", "--center", "1;1", "--out", out}).code ==
+        kExitUsage);
+  CHECK_FALSE(std::filesystem::exists(out));
 }

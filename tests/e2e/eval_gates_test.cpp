@@ -105,7 +105,7 @@ TEST_CASE("a fully hidden circle is no crash: every frame is scored with a reaso
   const EvalResult r = evaluateScene(test::sourcePath("scenes/occlusion/circle_100.json"), o);
   REQUIRE(r.records.size() == 1);
   CHECK(r.records[0].circle_visible < 0.01);
-  if (!r.records[0].ok) CHECK_FALSE(r.records[0].reason.empty());
+  if (!r.records[0].ok) CHECK(r.records[0].failure != PoseFailure::kNone);
   CHECK(r.summary.frames == 1);
 }
 

@@ -47,7 +47,7 @@ TEST_CASE("the localizer finds the pose on rendered frames all over the field") 
       if (!isSuccess(scores.back(), right)) {
         std::printf("  no success at (%.2f, %.2f, %.1f deg), circle %.0f %% visible: %s\n",
                     truth.x(), truth.y(), truth.theta * 180 / M_PI, 100 * frame.circle_visible,
-                    r.estimate.ok ? "wrong pose" : r.estimate.reason.c_str());
+                    r.estimate.ok ? "wrong pose" : poseFailureText(r.estimate.failure));
       }
     }
   }

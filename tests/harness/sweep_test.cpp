@@ -2,12 +2,15 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
 #include "omnipitch/cli/cli.hpp"
+#include "omnipitch/common/json_reader.hpp"
 #include "test_paths.hpp"
 
 using namespace omnipitch;
@@ -27,14 +30,14 @@ SweepDefinition sweepOf(const std::string& param) {
 
 // Median folded position error per point, in point order; infinite where no frame got a
 // pose (the worst error there is).
-std::vector<double> medians(const std::vector<nlohmann::json>& points) {
+std::vector<double> medians(const std::vector<SweepPointResult>& points) {
   std::vector<double> m;
-  for (const nlohmann::json& p : points) {
-    const nlohmann::json& e = p["summary"]["position_error_m"];
-    m.push_back(e.is_null() ? std::numeric_limits<double>::infinity() : e["median"].get<double>());
+  for (const SweepPointResult& p : points) {
+    m.push_back(std::isfinite(p.position_median_m) ? p.position_median_m
+                                                   : std::numeric_limits<double>::infinity());
     std::printf("  %s: median %.4f m, success %.2f, calibration max error %.4f m\n",
-                p["values"].dump().c_str(), m.back(), p["summary"]["success_rate"].get<double>(),
-                p["summary"]["calibration_max_error_m"].get<double>());
+                nlohmann::json(p.values).dump().c_str(), m.back(), p.success_rate,
+                p.calibration_max_error_m);
   }
   return m;
 }
@@ -172,6 +175,17 @@ TEST_CASE("merging the shards of a sweep gives the whole run, timing aside") {
   CHECK_THROWS_WITH(
       mergeSweeps({shards[0], shards[0], shards[1], shards[2]}, (dir / "bad").string()),
       Contains("also in"));
+  // A shard whose points.json lacks a figure (a renamed key) is refused, naming the key,
+  // rather than merged into an empty column.
+  const std::filesystem::path renamed = dir / "renamed";
+  std::filesystem::copy(dir / "shard1", renamed);
+  nlohmann::json ps = readJsonFile((renamed / "points.json").string());
+  ps[0]["position_p95"] = ps[0]["position_p95_m"];
+  ps[0].erase("position_p95_m");
+  std::ofstream((renamed / "points.json").string()) << ps.dump();
+  CHECK_THROWS_WITH(mergeSweeps({shards[0], renamed.string(), shards[2]}, (dir / "bad").string()),
+                    Contains("points.json") && Contains("no 'position_p95_m'"));
+  CHECK_FALSE(std::filesystem::exists(dir / "bad"));
 }
 
 TEST_CASE("sweep on the command line writes its table, CSV and plot") {
@@ -188,8 +202,26 @@ TEST_CASE("sweep on the command line writes its table, CSV and plot") {
   for (const char* f : {"sweep.csv", "sweep.md", "sweep.png", "sweep.json", "points.json"})
     CHECK(std::filesystem::file_size(dir / f) > 100);
   CHECK_THAT(readText((dir / "sweep.md").string()), Contains("| calib.degree | mirror.tilt_deg |"));
-  std::ostringstream out2, err2;
-  CHECK(runCli({"sweep", test::sourcePath("scenes/standard.json"), "--out", dir.string()}, in, out2,
-               err2) == kExitFailure);
-  CHECK_THAT(err2.str(), Contains("one or two --param"));
+  // Usage errors, refused while parsing: a scene without --param, a study with --param,
+  // neither, and a shard that is not I/N with 0 <= I < N.
+  const std::string scene = test::sourcePath("scenes/standard.json");
+  const std::string study = test::sourcePath("scenes/studies/tilt.json");
+  const std::string param = "calib.degree=4:8:2";
+  const std::string bad_out = (dir / "never").string();
+  const std::vector<std::vector<std::string>> usage = {
+      {"sweep", scene, "--out", bad_out},
+      {"sweep", "--study", study, "--param", param, "--out", bad_out},
+      {"sweep", "--out", bad_out},
+      {"sweep", scene, "--param", param, "--shard", "1/2x", "--out", bad_out},
+      {"sweep", scene, "--param", param, "--shard", "1x/2", "--out", bad_out},
+      {"sweep", scene, "--param", param, "--shard", "1/2/3", "--out", bad_out},
+      {"sweep", scene, "--param", param, "--shard", "2/2", "--out", bad_out},
+  };
+  for (const std::vector<std::string>& args : usage) {
+    std::ostringstream out2, err2;
+    INFO(args.size() << " arguments, the last options: " << args[args.size() - 3]);
+    CHECK(runCli(args, in, out2, err2) == kExitUsage);
+    CHECK_FALSE(err2.str().empty());
+  }
+  CHECK_FALSE(std::filesystem::exists(bad_out));
 }

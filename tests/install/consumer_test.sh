@@ -15,7 +15,7 @@ cmake --build "$core" -j2 >/dev/null
 cmake --install "$core" --prefix "$prefix" >/dev/null
 echo "installed: $(cd "$prefix" && find . -name '*.a' -o -name '*Config.cmake' | sort | tr '\n' ' ')"
 # What pkg_check_modules(OSMESA ...) and find_package(glm, TinyGLTF, CLI11) leave in a cache.
-looked='OSMESA|pkgcfg_lib|glm_DIR|TinyGLTF_DIR|CLI11_DIR'
+looked='OSMESA|pkgcfg_lib|glm_DIR|TinyGLTF_DIR|CLI11_DIR|fmt_DIR'
 if grep -E "$looked" "$core/CMakeCache.txt"; then echo "FAIL: the core build looked for the above"; exit 1; fi
 echo "== consumer against $prefix"
 cmake -S "$src/tests/install/consumer" -B "$consumer" -DCMAKE_BUILD_TYPE="$type" \

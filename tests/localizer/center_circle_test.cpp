@@ -116,7 +116,8 @@ TEST_CASE("the pose follows from the circle center and the center line, up to th
   const PoseEstimate q =
       poseFromCircle(touch_only, findPrincipalAngles(touch_only.kept, {}), circle, {});
   CHECK_FALSE(q.ok);
-  CHECK(q.reason == "no center line");
+  CHECK(q.failure == PoseFailure::kNoCenterLine);
+  CHECK(std::string(poseFailureText(q.failure)) == "no center line");
 }
 
 TEST_CASE("a robot standing on the center line still finds it") {

@@ -40,7 +40,7 @@ TEST_CASE("real lab frames: a pose whose segment points lie on the field's lines
           r.estimate.field_from_robot.y(), r.estimate.field_from_robot.theta * 180 / M_PI,
           r.fit.median_distance_m, r.fit.p90_distance_m, 100 * r.fit.within_15cm, r.fit.on_field,
           r.fit.points);
-      INFO(name << ": " << r.estimate.reason);
+      INFO(name << ": " << poseFailureText(r.estimate.failure));
       CHECK(r.estimate.ok);
       CHECK(r.fit.median_distance_m <= kMaxFitMedianM);
     }
@@ -83,9 +83,9 @@ TEST_CASE("real lab frames in dim, uneven light: thresholds from the image keep 
         name, dim.estimate.ok ? "pose" : "NO pose", dim.estimate.field_from_robot.x(),
         dim.estimate.field_from_robot.y(), dim.estimate.field_from_robot.theta * 180 / M_PI,
         dim.fit.median_distance_m,
-        dim_fixed.estimate.ok ? "pose" : dim_fixed.estimate.reason.c_str());
+        dim_fixed.estimate.ok ? "pose" : poseFailureText(dim_fixed.estimate.failure));
     REQUIRE(reference.ok);
-    INFO(name << ": " << dim.estimate.reason);
+    INFO(name << ": " << poseFailureText(dim.estimate.failure));
     REQUIRE(dim.estimate.ok);
     // The same pose or its twin (the center-line symmetry is open).
     const Pose2& p = dim.estimate.field_from_robot;

@@ -42,7 +42,7 @@ struct FrameRecord {
   Pose2 truth;
   double circle_visible = 0;  // share of the center circle's centerline in view
   bool ok = false;
-  std::string reason;  // why no pose
+  PoseFailure failure = PoseFailure::kNone;  // why no pose
   Pose2 estimate, twin;
   double confidence = 0;
   FrameScore score;

@@ -19,7 +19,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <limits>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "omnipitch/harness/evaluation.hpp"
@@ -65,18 +67,55 @@ struct PointSetup {
 };
 PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point);
 
+/// What one point of a sweep measured. The figures are sweep.csv's columns
+/// (sweepColumns()); NaN where there is none (e.g. no frame got a pose). The sweep's CSV,
+/// Markdown, JSON and plot read these fields.
+struct SweepPointResult {
+  static constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+  int index = 0;
+  std::vector<double> values;  // one per parameter, in their order
+  int frames = 0;
+  double success_rate = kNone;
+  double position_median_m = kNone, position_p95_m = kNone;  // folded, over frames with a pose
+  double heading_median_deg = kNone, heading_p95_deg = kNone;
+  double visible_success_rate = kNone;           // frames with the circle at least 70 % in view
+  double calibration_max_error_m = kNone;        // the calibration against the true mirror
+  double calibration_reach_m = kNone;            // the floor distance the calibration covers
+  double xi = kNone, horizon_radius_px = kNone;  // the swept mirror's
+  double radial_cm_per_px_at_2m = kNone, radial_cm_per_px_at_4m = kNone,
+         radial_cm_per_px_at_8m = kNone;
+  double wall_s = kNone, render_ms = kNone, localize_ms = kNone;  // timing: differs run to run
+  // Kept whole in points.json for whoever wants more; no writer reads them.
+  nlohmann::json summary;     // the point's summary.json (see README)
+  nlohmann::json resolution;  // `mirror info` of the swept mirror, calibration aside
+};
+
+/// A figure of SweepPointResult: its column name (sweep.csv, points.json), the field, the
+/// decimals it is printed with.
+struct SweepColumn {
+  std::string name;
+  std::variant<int SweepPointResult::*, double SweepPointResult::*> field;
+  int decimals = 0;
+};
+/// The figures, in sweep.csv's order (after index and the parameters).
+const std::vector<SweepColumn>& sweepColumns();
+
+/// A point as points.json holds it, and back; fromJson throws SpecError naming `where` and
+/// the key that is missing or not a number.
+nlohmann::json toJson(const SweepPointResult& point);
+SweepPointResult sweepPointFromJson(const nlohmann::json& j, const std::string& where);
+
 /// Runs the points with index % shards == shard (all: 0 of 1); `log` gets a line per point.
-/// Every point is set up (and so checked) before the first runs. Returns one JSON object
-/// per point run: index, values, the harness summary and the mirror's resolution figures.
-std::vector<nlohmann::json> runSweep(const SweepDefinition& sweep, int shard, int shards,
-                                     const std::function<void(const std::string&)>& log);
+/// Every point is set up (and so checked) before the first runs.
+std::vector<SweepPointResult> runSweep(const SweepDefinition& sweep, int shard, int shards,
+                                       const std::function<void(const std::string&)>& log);
 
 /// The sweep's description, written beside its points so that shards can be merged.
 nlohmann::json sweepJson(const SweepDefinition& sweep);
 
 /// Writes DIR/sweep.json (definition), DIR/points.json (what ran), sweep.csv, sweep.md and
-/// sweep.png. `complete`: every point is there (a shard's own folder is not).
-void writeSweep(const nlohmann::json& definition, std::vector<nlohmann::json> points,
+/// sweep.png. A shard's folder holds only its points.
+void writeSweep(const nlohmann::json& definition, std::vector<SweepPointResult> points,
                 const std::string& dir);
 
 /// Reads shard folders written by writeSweep, checks they belong to one sweep and cover

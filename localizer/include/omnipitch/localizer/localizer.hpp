@@ -67,7 +67,7 @@ struct StageTimes {
 };
 
 struct Localization {
-  PoseEstimate estimate;  // ok, reason, pose and twin
+  PoseEstimate estimate;  // ok, failure, pose and twin
   std::string device;     // what ran Canny
   // What each stage produced, for plots and debugging.
   EdgeImage edges;

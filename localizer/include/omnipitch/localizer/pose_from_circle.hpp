@@ -7,8 +7,6 @@
 // Robot frame: the field's +y axis points at angle phi = pi/2 - theta, the center spot
 // is at c = robot_from_field * 0 = -R(-theta) t, so t = -R(theta) c.
 
-#include <string>
-
 #include "omnipitch/field/pose2.hpp"
 #include "omnipitch/localizer/center_circle.hpp"
 #include "omnipitch/localizer/principal_angles.hpp"
@@ -23,9 +21,22 @@ struct PoseOptions {
   void check() const;
 };
 
+/// Why the localizer gave no pose. Each has a stable text (poseFailureText): the CSV and
+/// JSON outputs carry it and scripts may compare it.
+enum class PoseFailure {
+  kNone,              // "": a pose
+  kTooFewSegments,    // "too few segments": fewer than four kept after the noise filter
+  kNoPrincipalAngle,  // "no principal angle"
+  kNoCircle,          // "no circle"
+  kNoCenterLine,      // "no center line"
+  kNoHypothesis,      // "no circle and no line hypothesis" (with the model fit)
+  kPoorModelFit,      // "poor model fit": too few points on the field, or too few inliers
+};
+const char* poseFailureText(PoseFailure failure);
+
 struct PoseEstimate {
   bool ok = false;
-  std::string reason;  // why not, when !ok
+  PoseFailure failure = PoseFailure::kNone;  // why not, when !ok
   Pose2 field_from_robot;
   Pose2 twin;               // field_from_robot.centerTwin()
   double confidence = 0.0;  // in [0, 1]: the circle's share of the votes, or the model
