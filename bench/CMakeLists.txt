@@ -19,3 +19,8 @@ add_executable(eval_bench eval_bench.cpp)
 target_link_libraries(eval_bench PRIVATE omnipitch::harness)
 target_compile_definitions(eval_bench PRIVATE OMNIPITCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 omnipitch_configure_target(eval_bench)
+
+add_executable(tracker_bench tracker_bench.cpp)
+target_link_libraries(tracker_bench PRIVATE omnipitch::tracker omnipitch::sim opencv_imgproc)
+target_compile_definitions(tracker_bench PRIVATE OMNIPITCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+omnipitch_configure_target(tracker_bench)

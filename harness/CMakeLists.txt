@@ -1,7 +1,8 @@
 # Evaluation on rendered scenes, reports and plots, sweeps.
 omnipitch_library(harness INSTALL
   SOURCES src/mirror_info.cpp src/pose_csv.cpp src/evaluation.cpp src/plot.cpp
-          src/eval_report.cpp src/localize_debug.cpp src/sweep.cpp src/table.cpp
-  PUBLIC_DEPS omnipitch::scoring omnipitch::sim omnipitch::localizer omnipitch::calib
+          src/eval_report.cpp src/localize_debug.cpp src/sweep.cpp src/table.cpp src/track_csv.cpp
+  PUBLIC_DEPS omnipitch::scoring omnipitch::sim omnipitch::localizer omnipitch::tracker
+              omnipitch::calib
               nlohmann_json::nlohmann_json
   PRIVATE_DEPS fmt::fmt opencv_imgcodecs opencv_imgproc)

@@ -66,6 +66,7 @@ int runCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   addMirrorCommands(app, io, action);
   addRenderCommand(app, io, action);
   addLocalizeCommand(app, io, action);
+  addTrackCommand(app, io, action);
   addEvalCommands(app, io, action);
   addSweepCommands(app, io, action);
   addCalibCommands(app, io, action);

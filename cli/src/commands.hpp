@@ -36,6 +36,7 @@ CLI::Option* addCannyThresholdsOption(CLI::App* cmd, std::string& text);
 void addMirrorCommands(CLI::App& app, const CliIo& io, CliAction& action);
 void addRenderCommand(CLI::App& app, const CliIo& io, CliAction& action);
 void addLocalizeCommand(CLI::App& app, const CliIo& io, CliAction& action);
+void addTrackCommand(CLI::App& app, const CliIo& io, CliAction& action);
 void addEvalCommands(CLI::App& app, const CliIo& io, CliAction& action);
 void addSweepCommands(CLI::App& app, const CliIo& io, CliAction& action);
 void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action);

@@ -1,28 +1,24 @@
 // `omnipitch localize`: the paper's localizer on omni frames, rendered or real.
 
-#include <opencv2/imgcodecs.hpp>
-
 #include <filesystem>
 #include <functional>
 #include <memory>
-#include <optional>
 #include <ostream>
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "frame_source.hpp"
 #include "omnipitch/cli/cli.hpp"
 #include "omnipitch/harness/localize_debug.hpp"
 #include "omnipitch/harness/table.hpp"
 #include "omnipitch/localizer/localizer.hpp"
-#include "omnipitch/localizer/search_mask.hpp"
 
 namespace omnipitch {
 namespace {
 
 struct LocalizeOptions {
-  std::string mirror_path, calib_path, field_path, canny = "cpu", format = "csv", debug_dir;
-  double inner_radius_px = 0.0;
-  std::string mask_path, canny_thresholds;
+  FrameSourceOptions source;
+  std::string format = "csv", debug_dir;
   std::vector<std::string> images;
 };
 
@@ -83,49 +79,16 @@ Table<LocalizeRow> localizeTable() {
 }
 
 int runLocalize(const LocalizeOptions& o, const CliIo& io) {
-  const FieldSpec field = loadFieldSpec(o.field_path);
-  std::optional<RadialCalibration> calibration;
-  double rim_px = 0.0;  // the mirror's rim; 0 without a mirror
-  cv::Size size;
-  if (!o.mirror_path.empty()) {
-    const OmniCamera camera(loadMirrorSpec(o.mirror_path));
-    calibration = calibrateCamera(camera).calibration;
-    rim_px = camera.rimRadiusPx();
-    size = {camera.spec().width, camera.spec().height};
-  } else {
-    calibration = RadialCalibration::load(o.calib_path);
-  }
-  const FieldModel field_model(field);
-  LocalizerOptions options;
-  options.canny.backend = parseCannyBackend(o.canny);
-  parseCannyThresholds(o.canny_thresholds, options.canny);
-
-  std::unique_ptr<Localizer> localizer;
+  FrameSource source(o.source);
   const Table<LocalizeRow> table = localizeTable();
   const bool csv = o.format == "csv";
   if (csv) io.out << table.csvHeader();
   for (const std::string& path : o.images) {
-    const cv::Mat frame = cv::imread(path, cv::IMREAD_COLOR);
-    if (frame.empty())
-      throw std::runtime_error(path + ": cannot read the image (PNG or JPEG expected)");
-    if (!localizer) {
-      if (!size.empty() && frame.size() != size) {
-        throw std::runtime_error(path + ": image is " + std::to_string(frame.cols) + "x" +
-                                 std::to_string(frame.rows) + ", the mirror spec says " +
-                                 std::to_string(size.width) + "x" + std::to_string(size.height));
-      }
-      size = frame.size();
-      localizer = std::make_unique<Localizer>(
-          Rectifier::fromCalibration(*calibration), field,
-          calibrationSearchMask(*calibration, size, rim_px, o.inner_radius_px, o.mask_path),
-          options);
-    } else if (frame.size() != size) {
-      throw std::runtime_error(path + ": image size differs from the first image's");
-    }
-    Localization r = localizer->localize(frame);
+    const cv::Mat frame = source.read(path);
+    Localization r = source.localizer().localize(frame);
     if (!o.debug_dir.empty()) {
       writeLocalizationDebug(o.debug_dir, std::filesystem::path(path).stem().string(), frame, r,
-                             *calibration, field_model);
+                             source.calibration(), source.fieldModel());
     }
     const LocalizeRow row{path, std::move(r)};
     if (csv) {
@@ -145,27 +108,9 @@ void addLocalizeCommand(CLI::App& app, const CliIo& io, CliAction& action) {
       app.add_subcommand("localize",
                          "Localize omni frames with the reference paper's method: one "
                          "line per image (CSV, or JSON lines with the CSV's columns as keys)");
-  CLI::Option_group* camera =
-      cmd->add_option_group("camera", "how pixels map to the floor: exactly one of");
-  camera->add_option("--mirror", o->mirror_path,
-                     "mirror spec: rectify through its degree-8 radial calibration");
-  camera->add_option(
-      "--calib", o->calib_path,
-      "radial calibration (omnipitch mirror calibrate, calib fit) instead of --mirror");
-  camera->require_option(1);
-  cmd->add_option("--field", o->field_path, "field spec (JSON, see scenes/fields/)")->required();
-  cmd->add_option("--canny", o->canny, "Canny backend: cpu or opencl")
-      ->check(CLI::IsMember({"cpu", "opencl"}));
-  addCannyThresholdsOption(cmd, o->canny_thresholds);
+  addFrameSourceOptions(cmd, o->source);
   cmd->add_option("--format", o->format, "output: csv or jsonl")
       ->check(CLI::IsMember({"csv", "jsonl"}));
-  cmd->add_option("--mask", o->mask_path,
-                  "PNG, 0 where pixels are never searched (struts, the robot's body); "
-                  "`calib mask` derives one from frames; and-ed with the calibration's own");
-  cmd->add_option("--inner-radius", o->inner_radius_px,
-                  "pixels around the center hidden by the robot's own body (default: a quarter of "
-                  "the mirror rim's radius, or of the calibration's reach with --calib)")
-      ->check(CLI::NonNegativeNumber);
   cmd->add_option(
       "--debug-dir", o->debug_dir,
       "write <image>_omni.png (segments, circle candidates, center and the field model at the "

@@ -14,6 +14,7 @@
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/harness/plot.hpp"
 #include "omnipitch/harness/pose_csv.hpp"
+#include "omnipitch/harness/track_csv.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
 
 namespace omnipitch {
@@ -70,8 +71,28 @@ int runRender(const RenderOptions& o, const CliIo& io) {
       io.err.unsetf(std::ios::fixed);
     }
   }
-  writeFileAtomically((std::filesystem::path(o.out_dir) / "truth.csv").string(), truth.str());
-  io.out << "wrote " << poses.size() << " frames, masks and truth.csv to " << o.out_dir << "\n";
+  const std::filesystem::path dir(o.out_dir);
+  writeFileAtomically((dir / "truth.csv").string(), truth.str());
+  std::string wrote = "truth.csv";
+  // The robot's other sensors along the scene's own path (not along --pose or --poses).
+  const bool own_path = o.poses.empty() && o.poses_csv.empty();
+  if (own_path && scene.odometry) {
+    std::vector<Pose2> motions =
+        simulateOdometry(scene.trajectory, scene.kidnaps, *scene.odometry, scene.seed);
+    motions.resize(poses.size());
+    writeFileAtomically((dir / "odometry.csv").string(), odometryCsv(motions));
+    wrote += ", odometry.csv";
+  }
+  if (own_path && scene.heading_sensor) {
+    std::vector<double> headings =
+        simulateHeading(scene.trajectory, *scene.heading_sensor, scene.seed);
+    headings.resize(poses.size());
+    writeFileAtomically((dir / "heading.csv").string(),
+                        headingCsv(headings, scene.heading_sensor->sigma_deg * M_PI / 180));
+    wrote += ", heading.csv";
+  }
+  io.out << "wrote " << poses.size() << " frames, masks and " << wrote << " to " << o.out_dir
+         << "\n";
   return kExitOk;
 }
 

@@ -64,7 +64,7 @@ void LocalizerOptions::check() const {
                                 std::to_string(min_points_on_field) + ": expected >= 0");
 }
 
-Localization Localizer::localize(const cv::Mat& frame) const {
+Localization Localizer::observe(const cv::Mat& frame) const {
   Localization r;
   r.edges = timed(&r.ms.canny, [&] { return detector_.detect(frame); });
   r.device = r.edges.device;
@@ -72,6 +72,17 @@ Localization Localizer::localize(const cv::Mat& frame) const {
   r.segments = timed(&r.ms.segments, [&] { return segmentChains(r.chains, options_.segments); });
   r.rectified = timed(&r.ms.rectify, [&] { return rectifySegments(r.segments, rectifier_); });
   r.hough = timed(&r.ms.hough, [&] { return filterSegments(r.rectified, options_.hough); });
+  return r;
+}
+
+Localization Localizer::localize(const cv::Mat& frame) const {
+  Localization r = observe(frame);
+  solve(&r);
+  return r;
+}
+
+void Localizer::solve(Localization* observation) const {
+  Localization& r = *observation;
   r.principal =
       timed(&r.ms.principal, [&] { return findPrincipalAngles(r.hough.kept, options_.principal); });
   r.circle = timed(&r.ms.circle,
@@ -83,7 +94,6 @@ Localization Localizer::localize(const cv::Mat& frame) const {
         &r.ms.pose, [&] { return poseFromCircle(r.hough, r.principal, r.circle, options_.pose); });
   }
   if (!r.estimate.ok && r.hough.kept.size() < 4) r.estimate.failure = PoseFailure::kTooFewSegments;
-  return r;
 }
 
 void Localizer::chooseByModelFit(Localization* r) const {

@@ -98,6 +98,75 @@ std::vector<Pose2> trajectoryFromWaypoints(const std::vector<Pose2>& waypoints, 
   return out;
 }
 
+namespace {
+
+// The keys `odometry`, `heading_sensor` and `events` of the scene file `path`.
+void readMotionSensors(JsonObjectReader& r, const std::string& path, Scene* s) {
+  if (r.has("odometry")) {
+    JsonObjectReader o = r.object("odometry");
+    OdometryModel m;
+    m.translation_sigma_per_m =
+        nonNegative(o, "translation_sigma_per_m", m.translation_sigma_per_m);
+    m.rotation_sigma_per_rad = nonNegative(o, "rotation_sigma_per_rad", m.rotation_sigma_per_rad);
+    m.rotation_sigma_per_m = nonNegative(o, "rotation_sigma_per_m", m.rotation_sigma_per_m);
+    m.scale_error = o.number("scale_error", 0.0);
+    if (!(m.scale_error > -1 && m.scale_error < 1)) o.fail("scale_error", "expected -1 .. 1");
+    m.drift_deg_per_m = o.number("drift_deg_per_m", 0.0);
+    if (!(std::abs(m.drift_deg_per_m) <= 90))
+      o.fail("drift_deg_per_m", "expected -90 .. 90 degrees per metre");
+    if (o.has("slips")) {
+      const nlohmann::json& slips = o.raw("slips");
+      if (!slips.is_array()) o.fail("slips", "expected a list of {frame, frames, scale}");
+      for (std::size_t i = 0; i < slips.size(); ++i) {
+        JsonObjectReader l(slips[i], path, "odometry.slips[" + std::to_string(i) + "]");
+        OdometryModel::Slip slip;
+        slip.frame = l.integer("frame");
+        slip.frames = l.integer("frames", 1);
+        slip.scale = nonNegative(l, "scale", slip.scale);
+        if (slip.frame < 0 || slip.frames < 1)
+          l.fail("frame", "expected frame >= 0 and frames >= 1");
+        if (slip.scale > 10) l.fail("scale", "expected 0 .. 10");
+        l.finish();
+        m.slips.push_back(slip);
+      }
+    }
+    o.finish();
+    s->odometry = m;
+  }
+  if (r.has("heading_sensor")) {
+    JsonObjectReader h = r.object("heading_sensor");
+    HeadingSensorModel m;
+    m.sigma_deg = positive(h, "sigma_deg", m.sigma_deg);
+    m.bias_deg = h.number("bias_deg", 0.0);
+    if (!(std::abs(m.bias_deg) <= 180)) h.fail("bias_deg", "expected -180 .. 180");
+    h.finish();
+    s->heading_sensor = m;
+  }
+  if (r.has("events")) {
+    const nlohmann::json& events = r.raw("events");
+    if (!events.is_array()) r.fail("events", "expected a list of {frame, kidnap}");
+    const int frames = static_cast<int>(s->trajectory.size());
+    for (std::size_t i = 0; i < events.size(); ++i) {
+      JsonObjectReader e(events[i], path, "events[" + std::to_string(i) + "]");
+      KidnapEvent k;
+      k.frame = e.integer("frame");
+      if (k.frame < 1 || k.frame >= frames)
+        e.fail("frame", "expected 1 .. " + std::to_string(frames - 1) + " (a frame of the path)");
+      const nlohmann::json& to = e.raw("kidnap");
+      if (to.is_string()) {
+        if (to.get<std::string>() != "mirrored")
+          e.fail("kidnap", "expected [x_m, y_m, theta_deg] or \"mirrored\"");
+      } else {
+        k.to = pose3(e, "kidnap", e.numbers("kidnap"));
+      }
+      e.finish();
+      s->kidnaps.push_back(k);
+    }
+  }
+}
+
+}  // namespace
+
 Scene loadScene(const std::string& path) { return sceneFromJson(readJsonFile(path), path); }
 
 Scene sceneFromJson(const nlohmann::json& json, const std::string& path) {
@@ -135,12 +204,14 @@ Scene sceneFromJson(const nlohmann::json& json, const std::string& path) {
       const std::vector<Pose2> points = poseList(w, "points", w.raw("points"));
       const double speed = positive(w, "speed_m_s", 1.5);
       const double turn = positive(w, "turn_deg_s", 90.0) * kRadPerDeg;
-      const double fps = positive(w, "fps", 30.0);
+      s.fps = positive(w, "fps", 30.0);
       w.finish();
-      s.trajectory = trajectoryFromWaypoints(points, speed, turn, fps);
+      s.trajectory = trajectoryFromWaypoints(points, speed, turn, s.fps);
     }
     cam.finish();
   }
+  readMotionSensors(r, path, &s);
+  s.trajectory = applyKidnaps(std::move(s.trajectory), s.kidnaps);
   // Poses must stay on the field's surroundings: the lines plus the border.
   const double max_x = s.field.length_m / 2 + s.field.border_m;
   const double max_y = s.field.width_m / 2 + s.field.border_m;

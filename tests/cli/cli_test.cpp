@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -286,6 +287,93 @@ TEST_CASE("localize refuses contradictory options and unreadable images") {
   CHECK_THAT(image.err, Contains("/no/such.png") && Contains("cannot read"));
   CHECK(run({"localize", "--mirror", kMirror, "--field", field, "--canny", "cuda", "x.png"}).code ==
         kExitUsage);
+}
+
+TEST_CASE("track follows rendered consecutive frames on the right half, with odometry") {
+  // 12 frames from the start of the standard path (x < 0: the own half), odometry from the
+  // truth: every frame a pose within 5 cm and 0.5 degrees, unfolded.
+  constexpr double kPositionM = 0.05, kHeadingDeg = 0.5;
+  constexpr int kFrames = 12;
+  const auto dir = test::scratchDir("cli_track");
+  REQUIRE(run({"render", test::sourcePath("scenes/standard.json"), "--out", dir.string(),
+               "--frames", std::to_string(kFrames)})
+              .code == kExitOk);
+  std::vector<Pose2> truth;
+  {
+    std::ifstream in(dir / "truth.csv");
+    std::string line;
+    std::getline(in, line);
+    for (int i = 0; i < kFrames && std::getline(in, line); ++i) {
+      double f, x, y, t;
+      char c;
+      std::istringstream s(line);
+      s >> f >> c >> x >> c >> y >> c >> t;
+      truth.emplace_back(x, y, t * M_PI / 180);
+    }
+  }
+  REQUIRE(truth.size() == kFrames);
+  const std::string odometry = (dir / "odometry.csv").string();
+  {
+    std::ofstream out(odometry);
+    out << "frame,dx_m,dy_m,dtheta_deg\n0\n";
+    for (int i = 1; i < kFrames; ++i) {
+      const Pose2 d = truth[i - 1].inverse() * truth[i];
+      out << i << "," << d.x() << "," << d.y() << "," << d.theta * 180 / M_PI << "\n";
+    }
+  }
+  std::vector<std::string> args = {"track",
+                                   "--mirror",
+                                   kMirror,
+                                   "--field",
+                                   test::sourcePath("scenes/fields/msl2023.json"),
+                                   "--odometry",
+                                   odometry,
+                                   "--format",
+                                   "jsonl"};
+  for (int i = 0; i < kFrames; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%06d.png", i);
+    args.push_back((dir / name).string());
+  }
+  const Result r = run(args);
+  INFO(r.err);
+  REQUIRE(r.code == kExitOk);
+  std::istringstream lines(r.out);
+  std::string line;
+  int i = 0;
+  for (; std::getline(lines, line); ++i) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    INFO("frame " << i << ": " << line);
+    REQUIRE(j["ok"].get<bool>());
+    CHECK(j["status"] == "tracking");
+    const Pose2 est(j["x_m"].get<double>(), j["y_m"].get<double>(),
+                    j["theta_deg"].get<double>() * M_PI / 180);
+    CHECK((est.t - truth[i].t).norm() <= kPositionM);
+    CHECK(std::abs(wrapAngle(est.theta - truth[i].theta)) * 180 / M_PI <= kHeadingDeg);
+    CHECK(j["sigma_x_m"].get<double>() > 0);
+    CHECK(j["half_probability"].get<double>() > 0.99);
+  }
+  CHECK(i == kFrames);
+
+  // Bad sensor files: one error naming the file and the line, nothing printed.
+  const auto refused = [&](const std::string& text, const std::string& says) {
+    const std::string bad = (dir / "bad.csv").string();
+    std::ofstream(bad) << text;
+    std::vector<std::string> a = args;
+    a[6] = bad;
+    const Result b = run(a);
+    CHECK(b.code == kExitFailure);
+    CHECK_THAT(b.err, Contains("bad.csv") && Contains(says));
+    CHECK(b.out.empty());
+  };
+  refused("frame,dx_m,dy_m,dtheta_deg\n0\n2,0,0,0\n", "frame 2 where frame 1");
+  refused("frame,dx_m,dy_m,dtheta_deg\n0\n1,nan,0,0\n", "line 3: column dx_m");
+  refused("frame,dx_m,dy_m,dtheta_deg\n0\n1,0,0,0\n", "2 rows for the 12 frames");
+  refused("frame,dx,dy,dtheta\n", "expected the header");
+  // Contradictory start: a usage error.
+  std::vector<std::string> both = args;
+  both.insert(both.begin() + 1, {"--initial", "-9,-5,0", "--start-half", "any"});
+  CHECK(run(both).code == kExitUsage);
 }
 
 TEST_CASE("eval writes the report files and a summary.json with the contract keys") {

@@ -120,6 +120,24 @@ TEST_CASE("bad scene files get one error naming the file and the field") {
         variant("negative", [](nlohmann::json& j) { j["clutter"][0]["size_m"][2] = -1.0; });
     REQUIRE_THROWS_WITH(loadScene(path), Contains("clutter[0].size_m") && Contains("> 0"));
   }
+  SECTION("an event off the path, a kidnap that is no pose, odometry that is no model") {
+    const std::string off = variant("event_frame", [](nlohmann::json& j) {
+      j["events"] = {{{"frame", 5000}, {"kidnap", {0.0, 0.0, 0.0}}}};
+    });
+    REQUIRE_THROWS_WITH(loadScene(off), Contains("events[0].frame") && Contains("1 .. 1216"));
+    const std::string bad = variant("event_kidnap", [](nlohmann::json& j) {
+      j["events"] = {{{"frame", 10}, {"kidnap", "elsewhere"}}};
+    });
+    REQUIRE_THROWS_WITH(loadScene(bad), Contains("events[0].kidnap") && Contains("mirrored"));
+    const std::string slip = variant("slip", [](nlohmann::json& j) {
+      j["odometry"] = {{"slips", {{{"frame", 10}, {"frames", 0}}}}};
+    });
+    REQUIRE_THROWS_WITH(loadScene(slip), Contains("odometry.slips[0]"));
+    const std::string far = variant("kidnap_outside", [](nlohmann::json& j) {
+      j["events"] = {{{"frame", 10}, {"kidnap", {12.0, 7.0, 0.0}}}};
+    });
+    REQUIRE_THROWS_WITH(loadScene(far), Contains("outside"));
+  }
   SECTION("a pose outside the field's surroundings") {
     const std::string path = variant("outside", [](nlohmann::json& j) {
       j["robots"][0]["pose"] = {40.0, 0.0, 0.0};

@@ -1,5 +1,6 @@
 // consumer CALIB.json FIELD.json FRAME.png: the pose of one frame, as robot code gets it
-// from the installed libraries. Exit 0 with a pose whose line points fit the field.
+// from the installed libraries. Exit 0 with a pose whose line points fit the field, and
+// the tracker, started on it, holding it on the same frame again.
 #include <opencv2/imgcodecs.hpp>
 
 #include <cstdio>
@@ -8,6 +9,7 @@
 #include "omnipitch/calib/center_fit.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/localizer/search_mask.hpp"
+#include "omnipitch/tracker/tracker.hpp"
 
 int main(int argc, char** argv) {
   using namespace omnipitch;
@@ -28,9 +30,19 @@ int main(int argc, char** argv) {
                 r.estimate.ok ? "found" : "NOT found", r.estimate.field_from_robot.x(),
                 r.estimate.field_from_robot.y(), r.estimate.field_from_robot.theta * 180 / M_PI,
                 r.fit.median_distance_m, radii.front().radius_px);
+    // The tracker on the same frame twice, standing still: it starts at the localizer's
+    // pose and holds it.
+    Tracker tracker(localizer, TrackerOptions{}, StartHalf::kAny);
+    tracker.track(frame, std::nullopt);
+    const TrackResult t = tracker.track(frame, Pose2());
+    const double moved_m = (t.field_from_robot.t - r.estimate.field_from_robot.t).norm();
+    std::printf("tracker: %s, %.3f m from the localizer's pose\n", trackStatusText(t.status),
+                moved_m);
     // 10 cm: the real-frames test's bar for these frames (Canny finds both line borders).
-    return r.estimate.ok && r.fit.median_distance_m <= 0.10 && radii.front().radius_px == 5.0 ? 0
-                                                                                              : 1;
+    return r.estimate.ok && r.fit.median_distance_m <= 0.10 && radii.front().radius_px == 5.0 &&
+                   t.status == TrackStatus::kTracking && moved_m <= 0.05
+               ? 0
+               : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "consumer: %s\n", e.what());
     return 1;

@@ -95,7 +95,18 @@ class Localizer {
   Localizer(Rectifier rectifier, const FieldSpec& field, cv::Mat search_mask,
             LocalizerOptions options = {});
 
+  /// observe() then solve(): the pose of one frame from scratch.
   Localization localize(const cv::Mat& frame) const;
+  /// Stages 1-5 alone (Canny to the noise filter): what the frame shows, no pose yet.
+  /// A tracker fits these segments at its prediction and solves only when it must.
+  Localization observe(const cv::Mat& frame) const;
+  /// The stages after on an observation: principal orientations, circle, pose pair and
+  /// the model fit's choice among the hypotheses.
+  void solve(Localization* observation) const;
+
+  const LocalizerOptions& options() const { return options_; }
+  /// The field's nearest-line grid the model fit scores on.
+  const NearestLineGrid& grid() const { return grid_; }
 
  private:
   // Every hypothesis scored and the best refined by the model fit.

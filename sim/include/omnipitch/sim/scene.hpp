@@ -14,6 +14,7 @@
 #include "omnipitch/field/field_spec.hpp"
 #include "omnipitch/field/pose2.hpp"
 #include "omnipitch/mirror/mirror_spec.hpp"
+#include "omnipitch/sim/motion_sensors.hpp"
 
 namespace omnipitch {
 
@@ -85,7 +86,13 @@ struct Scene {
   FieldSpec field;
   MirrorSpec mirror;
   std::vector<Pose2> trajectory;  // field_from_robot of the camera robot, one per frame
-  std::string body_asset;         // the camera robot's own body (robot frame)
+                                  // (the kidnaps applied)
+  double fps = 30.0;              // frames per second along it
+  // The robot's other sensors (none when absent) and the events that carry it elsewhere.
+  std::optional<OdometryModel> odometry;
+  std::optional<HeadingSensorModel> heading_sensor;
+  std::vector<KidnapEvent> kidnaps;
+  std::string body_asset;  // the camera robot's own body (robot frame)
   std::vector<PlacedAsset> robots;
   std::string goal_asset;  // drawn behind both goal lines, empty for none
   std::optional<Eigen::Vector2d> ball_m;

@@ -1,0 +1,70 @@
+#include "frame_source.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <stdexcept>
+
+#include "commands.hpp"
+#include "omnipitch/localizer/search_mask.hpp"
+
+namespace omnipitch {
+
+void addFrameSourceOptions(CLI::App* cmd, FrameSourceOptions& o) {
+  CLI::Option_group* camera =
+      cmd->add_option_group("camera", "how pixels map to the floor: exactly one of");
+  camera->add_option("--mirror", o.mirror_path,
+                     "mirror spec: rectify through its degree-8 radial calibration");
+  camera->add_option(
+      "--calib", o.calib_path,
+      "radial calibration (omnipitch mirror calibrate, calib fit) instead of --mirror");
+  camera->require_option(1);
+  cmd->add_option("--field", o.field_path, "field spec (JSON, see scenes/fields/)")->required();
+  cmd->add_option("--canny", o.canny, "Canny backend: cpu or opencl")
+      ->check(CLI::IsMember({"cpu", "opencl"}));
+  addCannyThresholdsOption(cmd, o.canny_thresholds);
+  cmd->add_option("--mask", o.mask_path,
+                  "PNG, 0 where pixels are never searched (struts, the robot's body); "
+                  "`calib mask` derives one from frames; and-ed with the calibration's own");
+  cmd->add_option("--inner-radius", o.inner_radius_px,
+                  "pixels around the center hidden by the robot's own body (default: a quarter of "
+                  "the mirror rim's radius, or of the calibration's reach with --calib)")
+      ->check(CLI::NonNegativeNumber);
+}
+
+FrameSource::FrameSource(const FrameSourceOptions& options)
+    : options_(options), field_(loadFieldSpec(options.field_path)), field_model_(field_) {
+  if (!options.mirror_path.empty()) {
+    const OmniCamera camera(loadMirrorSpec(options.mirror_path));
+    calibration_ = calibrateCamera(camera).calibration;
+    rim_px_ = camera.rimRadiusPx();
+    size_ = {camera.spec().width, camera.spec().height};
+  } else {
+    calibration_ = RadialCalibration::load(options.calib_path);
+  }
+  localizer_options_.canny.backend = parseCannyBackend(options.canny);
+  parseCannyThresholds(options.canny_thresholds, localizer_options_.canny);
+}
+
+cv::Mat FrameSource::read(const std::string& path) {
+  cv::Mat frame = cv::imread(path, cv::IMREAD_COLOR);
+  if (frame.empty())
+    throw std::runtime_error(path + ": cannot read the image (PNG or JPEG expected)");
+  if (!localizer_) {
+    if (!size_.empty() && frame.size() != size_) {
+      throw std::runtime_error(path + ": image is " + std::to_string(frame.cols) + "x" +
+                               std::to_string(frame.rows) + ", the mirror spec says " +
+                               std::to_string(size_.width) + "x" + std::to_string(size_.height));
+    }
+    size_ = frame.size();
+    localizer_ = std::make_unique<Localizer>(
+        Rectifier::fromCalibration(*calibration_), field_,
+        calibrationSearchMask(*calibration_, size_, rim_px_, options_.inner_radius_px,
+                              options_.mask_path),
+        localizer_options_);
+  } else if (frame.size() != size_) {
+    throw std::runtime_error(path + ": image size differs from the first image's");
+  }
+  return frame;
+}
+
+}  // namespace omnipitch

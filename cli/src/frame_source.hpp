@@ -1,0 +1,51 @@
+#pragma once
+// Private: what `localize` and `track` share: the options that say how pixels map to the
+// floor, and frames read one by one with the localizer built at the first one's size.
+
+#include <CLI/CLI.hpp>
+#include <opencv2/core.hpp>
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "omnipitch/field/field_model.hpp"
+#include "omnipitch/localizer/localizer.hpp"
+
+namespace omnipitch {
+
+struct FrameSourceOptions {
+  std::string mirror_path, calib_path, field_path, canny = "cpu", canny_thresholds, mask_path;
+  double inner_radius_px = 0.0;
+};
+
+/// --mirror | --calib (exactly one), --field, --canny, --canny-thresholds, --mask,
+/// --inner-radius.
+void addFrameSourceOptions(CLI::App* cmd, FrameSourceOptions& o);
+
+class FrameSource {
+ public:
+  /// Loads the field and the mirror or calibration; throws for a bad file.
+  explicit FrameSource(const FrameSourceOptions& options);
+
+  /// Reads a frame; the first one builds the localizer at its size, a later one of another
+  /// size is an error naming it.
+  cv::Mat read(const std::string& path);
+
+  /// Valid after the first read().
+  const Localizer& localizer() const { return *localizer_; }
+  const RadialCalibration& calibration() const { return *calibration_; }
+  const FieldModel& fieldModel() const { return field_model_; }
+
+ private:
+  FrameSourceOptions options_;
+  FieldSpec field_;
+  FieldModel field_model_;
+  std::optional<RadialCalibration> calibration_;
+  double rim_px_ = 0.0;  // the mirror's rim; 0 without a mirror
+  cv::Size size_;
+  LocalizerOptions localizer_options_;
+  std::unique_ptr<Localizer> localizer_;
+};
+
+}  // namespace omnipitch

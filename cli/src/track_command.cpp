@@ -1,0 +1,132 @@
+// `omnipitch track`: localization over time on a sequence of omni frames, with the robot's
+// odometry and heading sensor when it has them.
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <ostream>
+
+#include "commands.hpp"
+#include "frame_source.hpp"
+#include "omnipitch/cli/cli.hpp"
+#include "omnipitch/harness/pose_csv.hpp"
+#include "omnipitch/harness/table.hpp"
+#include "omnipitch/harness/track_csv.hpp"
+#include "omnipitch/tracker/tracker.hpp"
+
+namespace omnipitch {
+namespace {
+
+struct TrackOptions {
+  FrameSourceOptions source;
+  std::string odometry_csv, heading_csv, initial, start_half = "own", format = "csv";
+  std::vector<std::string> images;
+};
+
+struct TrackRow {
+  std::string image;
+  TrackResult r;
+};
+
+// The output's columns, for CSV and JSON lines alike.
+Table<TrackRow> trackTable() {
+  using R = TrackRow;
+  const double deg = 180.0 / M_PI;
+  const auto pose = [](std::function<double(const R&)> get, int decimals) {
+    return [get = std::move(get), decimals](const R& row) {
+      return row.r.ok ? Cell(get(row), decimals) : Cell();
+    };
+  };
+  const auto sigma = [](int i, double scale, int decimals) {
+    return [i, scale, decimals](const R& row) {
+      return row.r.ok ? Cell(scale * std::sqrt(row.r.covariance(i, i)), decimals) : Cell();
+    };
+  };
+  return Table<R>({
+      {"image", [](const R& row) { return Cell::text(row.image); }},
+      {"status", [](const R& row) { return Cell::text(trackStatusText(row.r.status)); }},
+      {"ok", [](const R& row) { return Cell::flag(row.r.ok); }},
+      {"x_m", pose([](const R& row) { return row.r.field_from_robot.x(); }, 4)},
+      {"y_m", pose([](const R& row) { return row.r.field_from_robot.y(); }, 4)},
+      {"theta_deg", pose([deg](const R& row) { return row.r.field_from_robot.theta * deg; }, 3)},
+      {"sigma_x_m", sigma(0, 1.0, 4)},
+      {"sigma_y_m", sigma(1, 1.0, 4)},
+      {"sigma_theta_deg", sigma(2, deg, 3)},
+      {"cov_xy_m2", pose([](const R& row) { return row.r.covariance(0, 1); }, 7)},
+      {"half_probability",
+       pose([](const R& row) { return row.r.hypotheses.front().probability; }, 4)},
+      {"corrected", [](const R& row) { return Cell::flag(row.r.corrected); }},
+      {"solved", [](const R& row) { return Cell::flag(row.r.solved); }},
+      {"canny_device", [](const R& row) { return Cell::text(row.r.observation.device); }},
+      {"canny_ms", [](const R& row) { return Cell(row.r.observation.ms.canny, 2); }},
+      {"after_canny_ms",
+       [](const R& row) { return Cell(row.r.observation.ms.afterCanny() + row.r.track_ms, 2); }},
+  });
+}
+
+int runTrack(const TrackOptions& o, const CliIo& io) {
+  const int n = static_cast<int>(o.images.size());
+  std::vector<std::optional<Pose2>> odometry(o.images.size());
+  std::vector<std::optional<HeadingReading>> heading(o.images.size());
+  if (!o.odometry_csv.empty()) odometry = readOdometryCsv(o.odometry_csv, n);
+  if (!o.heading_csv.empty()) heading = readHeadingCsv(o.heading_csv, n);
+  FrameSource source(o.source);
+  std::unique_ptr<Tracker> tracker;
+  const Table<TrackRow> table = trackTable();
+  const bool csv = o.format == "csv";
+  if (csv) io.out << table.csvHeader();
+  for (std::size_t i = 0; i < o.images.size(); ++i) {
+    const cv::Mat frame = source.read(o.images[i]);
+    if (!tracker) {
+      if (!o.initial.empty()) {
+        tracker =
+            std::make_unique<Tracker>(source.localizer(), parsePoseTriple(o.initial, "--initial"));
+      } else {
+        tracker =
+            std::make_unique<Tracker>(source.localizer(), TrackerOptions{},
+                                      o.start_half == "any" ? StartHalf::kAny : StartHalf::kOwn);
+      }
+    }
+    const TrackRow row{o.images[i],
+                       tracker->track(frame, i > 0 ? odometry[i] : std::nullopt, heading[i])};
+    if (csv) {
+      io.out << table.csvRow(row);
+    } else {
+      io.out << table.jsonRow(row).dump() << "\n";
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void addTrackCommand(CLI::App& app, const CliIo& io, CliAction& action) {
+  auto o = std::make_shared<TrackOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "track",
+      "Track the pose over a sequence of omni frames (in order): one line per frame with the "
+      "pose, its status, covariance and the belief in its half (CSV, or JSON lines with the "
+      "CSV's columns as keys)");
+  addFrameSourceOptions(cmd, o->source);
+  cmd->add_option("--odometry", o->odometry_csv,
+                  "CSV frame,dx_m,dy_m,dtheta_deg: the motion since the previous frame in its "
+                  "robot frame, one row per frame (the frame alone: none that frame)");
+  cmd->add_option("--heading", o->heading_csv,
+                  "CSV frame,theta_deg,sigma_deg: an absolute heading sensor, one row per frame "
+                  "(the frame alone: no reading)");
+  CLI::Option* initial = cmd->add_option(
+      "--initial", o->initial, "X,Y,THETA_DEG: the start pose, known (e.g. the kick-off spot)");
+  initial->check(checkedBy([](const std::string& value) { parsePoseTriple(value, "--initial"); },
+                           "X,Y,THETA_DEG"));
+  cmd->add_option("--start-half", o->start_half,
+                  "own: the robot starts on its own half (x < 0), the default; any: either, "
+                  "undecided until a heading reading decides")
+      ->check(CLI::IsMember({"own", "any"}))
+      ->excludes(initial);
+  cmd->add_option("--format", o->format, "output: csv or jsonl")
+      ->check(CLI::IsMember({"csv", "jsonl"}));
+  cmd->add_option("FRAME", o->images, "omni frames (PNG or JPEG), in order")->required();
+  cmd->callback([&action, &io, o] { action = [&io, o] { return runTrack(*o, io); }; });
+}
+
+}  // namespace omnipitch

@@ -1,0 +1,180 @@
+// The tracker on rendered sequences: the standard path with noisy odometry, a kidnap, and
+// the mirrored kidnap that only a heading sensor can reveal. Errors are absolute
+// (unfolded): the tracker must name the right half.
+
+#include "omnipitch/tracker/tracker.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "omnipitch/scoring/scoring.hpp"
+#include "omnipitch/sim/omni_renderer.hpp"
+#include "test_paths.hpp"
+
+namespace omnipitch {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// The standard scene, its renderer and a localizer with the camera's own calibration.
+struct Setup {
+  Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
+  OmniRenderer renderer{scene};
+  OmniCamera camera{scene.mirror};
+  RadialCalibration calibration = calibrateCamera(camera).calibration;
+  Localizer localizer{
+      Rectifier::fromCalibration(calibration), scene.field,
+      searchMask(calibration, {scene.mirror.width, scene.mirror.height}, camera.rimRadiusPx())};
+};
+
+Setup& setup() {
+  static Setup s;
+  return s;
+}
+
+// Odometry from the true motion: a 3 % scale error, 3 mm and 0.1 degrees of noise a frame
+// (at 2 m/s and 30 frames/s a frame moves 6.7 cm).
+class NoisyOdometry {
+ public:
+  explicit NoisyOdometry(std::uint64_t seed) : rng_(seed) {}
+  Pose2 operator()(const Pose2& before, const Pose2& now) {
+    const Pose2 d = before.inverse() * now;
+    std::normal_distribution<double> n(0.0, 1.0);
+    return Pose2(1.03 * d.x() + 0.003 * n(rng_), 1.03 * d.y() + 0.003 * n(rng_),
+                 d.theta + 0.1 * kDeg * n(rng_));
+  }
+
+ private:
+  std::mt19937_64 rng_;
+};
+
+struct Step {
+  TrackResult result;
+  PoseErrors error{0, 0};
+};
+
+// Runs the tracker over `truth` (one pose a frame), the odometry following the poses
+// except across `carried_at` (a kidnap: the wheels did not turn).
+std::vector<Step> run(Tracker& tracker, const std::vector<Pose2>& truth, int carried_at = -1,
+                      double heading_sigma_rad = 0.0) {
+  NoisyOdometry odometry(7);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<Step> steps;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const RenderedFrame frame = setup().renderer.render(truth[i], static_cast<int>(i));
+    std::optional<Pose2> odo;
+    if (i > 0) odo = static_cast<int>(i) == carried_at ? Pose2() : odometry(truth[i - 1], truth[i]);
+    std::optional<HeadingReading> heading;
+    if (heading_sigma_rad > 0)
+      heading = HeadingReading{truth[i].theta + heading_sigma_rad * n(rng), heading_sigma_rad};
+    Step s{tracker.track(frame.image, odo, heading)};
+    if (s.result.ok) s.error = poseErrors(s.result.field_from_robot, truth[i]);
+    steps.push_back(std::move(s));
+  }
+  return steps;
+}
+
+void print(const char* what, const std::vector<Step>& steps) {
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const Step& s = steps[i];
+    std::printf("  %s %2zu: %-12s %s error %.3f m %.2f deg%s\n", what, i,
+                trackStatusText(s.result.status), s.result.corrected ? "corrected" : "predicted",
+                s.error.position_m, s.error.heading_deg, s.result.solved ? " (solved)" : "");
+  }
+}
+
+}  // namespace
+
+TEST_CASE("tracker options are checked and statuses have stable names") {
+  TrackerOptions o;
+  CHECK_NOTHROW(o.check());
+  o.fit_sigma_m = 0;
+  CHECK_THROWS_WITH(o.check(), Catch::Contains("fit_sigma_m"));
+  o = {};
+  o.lost_frames = 0;
+  CHECK_THROWS_WITH(o.check(), Catch::Contains("lost_frames"));
+  CHECK(std::string(trackStatusText(TrackStatus::kRelocalized)) == "relocalized");
+}
+
+TEST_CASE("on the standard path with noisy odometry the tracker keeps the right half") {
+  // The first 2 s of the standard path (from (-9, -5) along the touch line), started on
+  // the own half: every frame a pose, unfolded errors p95 within issue 13's gates (5 cm,
+  // 0.5 degrees; the single-frame localizer's folded p95 on the demo: 7.1 cm, 0.26
+  // degrees) and none beyond 10 cm or 1 degree.
+  constexpr double kP95M = 0.05, kP95Deg = 0.5, kMaxM = 0.10, kMaxDeg = 1.0;
+  const std::vector<Pose2> truth(setup().scene.trajectory.begin(),
+                                 setup().scene.trajectory.begin() + 60);
+  Tracker tracker(setup().localizer, TrackerOptions{}, StartHalf::kOwn);
+  const std::vector<Step> steps = run(tracker, truth);
+  int solved = 0;
+  std::vector<double> m, deg;
+  for (const Step& s : steps) {
+    REQUIRE(s.result.ok);
+    m.push_back(s.error.position_m);
+    deg.push_back(s.error.heading_deg);
+    solved += s.result.solved ? 1 : 0;
+  }
+  const ErrorStats pm = errorStats(m), pd = errorStats(deg);
+  std::printf(
+      "tracker, 60 frames: position p95 %.3f m, max %.3f m; heading p95 %.2f deg, max %.2f deg; "
+      "the localizer solved %d frames\n",
+      pm.p95, pm.max, pd.p95, pd.max, solved);
+  if (pm.max > kMaxM || pd.max > kMaxDeg) print("standard", steps);
+  CHECK(pm.p95 <= kP95M);
+  CHECK(pd.p95 <= kP95Deg);
+  CHECK(pm.max <= kMaxM);
+  CHECK(pd.max <= kMaxDeg);
+  CHECK(solved <= 3);  // the fit at the prediction does the work
+}
+
+TEST_CASE("a robot carried elsewhere is found again within 10 frames") {
+  // 20 frames on the path, then carried to (3, 2) facing -60 degrees and left there.
+  std::vector<Pose2> truth(setup().scene.trajectory.begin(), setup().scene.trajectory.begin() + 20);
+  const Pose2 there(3.0, 2.0, -60 * kDeg);
+  for (int i = 0; i < 20; ++i) truth.push_back(there);
+  Tracker tracker(setup().localizer, TrackerOptions{}, StartHalf::kOwn);
+  // With a heading sensor (5 degrees): the half after the kidnap is decided by it.
+  const std::vector<Step> steps = run(tracker, truth, 20, 5 * kDeg);
+  int recovered_at = -1;
+  for (int i = 20; i < static_cast<int>(steps.size()); ++i) {
+    const bool right =
+        steps[i].result.ok && steps[i].error.position_m <= 0.1 && steps[i].error.heading_deg <= 1.0;
+    if (right && recovered_at < 0) recovered_at = i;
+    if (!right) recovered_at = -1;
+  }
+  if (recovered_at < 0 || recovered_at > 30) print("kidnap", steps);
+  std::printf("kidnap at frame 20: right again from frame %d on\n", recovered_at);
+  REQUIRE(recovered_at >= 20);
+  CHECK(recovered_at - 20 <= 10);
+  bool relocalized = false;
+  for (const Step& s : steps)
+    relocalized = relocalized || s.result.status == TrackStatus::kRelocalized;
+  CHECK(relocalized);
+}
+
+TEST_CASE("the mirrored kidnap is seen through the heading sensor alone") {
+  // Carried onto the twin pose: the image is the same; only the heading tells.
+  std::vector<Pose2> truth(setup().scene.trajectory.begin(), setup().scene.trajectory.begin() + 20);
+  const Pose2 twin = truth.back().centerTwin();
+  for (int i = 0; i < 15; ++i) truth.push_back(twin);
+  for (const double sigma_deg : {5.0, 0.0}) {
+    Tracker tracker(setup().localizer, TrackerOptions{}, StartHalf::kOwn);
+    const std::vector<Step> steps = run(tracker, truth, 20, sigma_deg * kDeg);
+    const PoseErrors last = steps.back().error;
+    std::printf("mirrored kidnap, heading sensor %s: last frame %.2f m, %.1f deg off\n",
+                sigma_deg > 0 ? "on" : "off", last.position_m, last.heading_deg);
+    if (sigma_deg > 0) {
+      for (std::size_t i = 25; i < steps.size(); ++i) {
+        INFO("frame " << i);
+        CHECK(steps[i].error.position_m <= 0.1);
+      }
+    }
+  }
+}
+
+}  // namespace omnipitch

@@ -1,0 +1,147 @@
+#pragma once
+// Localization over time: one pose every frame from the single-frame localizer's stages,
+// the robot's odometry and, when it has one, an absolute heading sensor.
+//
+// The field is symmetric about its center spot, so a pose P and its twin T(P) = (-x, -y,
+// theta + pi) see the same lines. The tracker therefore holds one pose pair: it tracks P
+// with an extended Kalman filter (state x, y, theta in the field frame) and carries a
+// belief in which of P and T(P) is the robot's, as log-odds. Per frame:
+//   1. predict: P composed with the odometry (robot frame motion since the last frame),
+//      its covariance grown with the distance and the turn;
+//   2. observe: the localizer's stages 1-5 (Canny to the noise filter) on the frame;
+//   3. correct: the model fit (Lauer, Lange and Riedmiller's fit of line points to the
+//      field model) started at the prediction, on every kept segment: no circle needed.
+//      A fit with enough points on the field, enough of them near a line and within the
+//      gate of the prediction is the measurement. T(P)'s fit is T of P's, so one fit
+//      serves the pair;
+//   4. the half: a heading reading moves the log-odds by how much better it matches P's
+//      heading than T(P)'s (capped per frame, so that one bad reading cannot flip it);
+//      without one, nothing moves it: continuity from a known start keeps the half;
+//   5. recover: when the fit at the prediction fails, the localizer's remaining stages run
+//      on the same observation (no second Canny). Its pose, if it agrees with the track,
+//      corrects it; if it lies far from both P and T(P) for `kidnap_frames` frames in a
+//      row, the robot was carried: the track restarts there (status relocalized). After
+//      `lost_frames` frames without a correction the status is lost; the pose goes on by
+//      odometry alone.
+// A robot carried onto its twin pose (the mirrored kidnap) sees the same image; only the
+// heading sensor can tell, through step 4.
+//
+// Depends on the localizer, field and mirror; never on the renderer.
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <vector>
+
+#include "omnipitch/field/pose2.hpp"
+#include "omnipitch/localizer/localizer.hpp"
+
+namespace omnipitch {
+
+enum class TrackStatus {
+  kInitializing,  // no pose yet: the localizer has found none since the start
+  kTracking,      // corrected by the field's lines within the last `lost_frames` frames
+  kLost,          // not corrected for `lost_frames` frames: odometry alone
+  kRelocalized,   // this frame the track restarted at the localizer's pose
+};
+/// "initializing", "tracking", "lost", "relocalized".
+const char* trackStatusText(TrackStatus status);
+
+/// Where the robot starts, when it is known.
+enum class StartHalf {
+  kAny,  // either half: the pose pair is held undecided until a heading reading decides
+  kOwn,  // its own half, x < 0 (a robot placed for kick-off)
+};
+
+/// An absolute heading (e.g. a compass or an IMU's integrated yaw aligned once), radians.
+struct HeadingReading {
+  double theta_rad = 0.0;
+  double sigma_rad = 0.0;  // its standard deviation, > 0
+};
+
+struct TrackerOptions {
+  // Odometry noise, per frame: a standard deviation growing with the motion.
+  double odometry_sigma_m_per_m = 0.05;      // translation, per metre travelled
+  double odometry_sigma_rad_per_rad = 0.05;  // rotation, per radian turned
+  double odometry_sigma_rad_per_m = 0.05;    // rotation, per metre travelled (slip)
+  double odometry_floor_m = 0.003, odometry_floor_rad = 0.002;  // at least this, per frame
+  // Without odometry the robot may have moved this much since the last frame (a random walk).
+  double no_odometry_sigma_m = 0.15, no_odometry_sigma_rad = 0.15;
+  // The model fit's pose as a measurement: its standard deviation.
+  double fit_sigma_m = 0.03, fit_sigma_rad = 0.01;
+  // A fit is taken when its points on the field (at least the localizer's
+  // min_points_on_field) are near a line at this share or more...
+  double min_inlier_fraction = 0.6;
+  // ...and its pose lies within this Mahalanobis distance of the prediction (3 degrees of
+  // freedom: 16.3 is the 99.9 % quantile) or within `gate_floor_m` and `gate_floor_rad`.
+  double gate_mahalanobis = 16.3;
+  double gate_floor_m = 0.15, gate_floor_rad = 0.05;
+  // Recovery.
+  int lost_frames = 15;            // frames without a correction until the status is lost
+  int kidnap_frames = 3;           // frames in a row the localizer must see the robot elsewhere
+  double kidnap_distance_m = 1.0;  // elsewhere: this far from both P and T(P)
+  // The half's belief: log-odds of P against T(P), each heading reading moving it by at
+  // most `heading_evidence_cap`, and its magnitude held to `max_log_odds` so that the
+  // evidence of a mirrored kidnap turns it within a few frames.
+  double heading_evidence_cap = 2.0;
+  double max_log_odds = 10.0;
+
+  void check() const;
+};
+
+/// One pose the tracker holds, with the probability that it is the robot's.
+struct TrackHypothesis {
+  Pose2 field_from_robot;
+  double probability = 0.0;
+};
+
+struct TrackResult {
+  TrackStatus status = TrackStatus::kInitializing;
+  bool ok = false;            // a pose (every status but initializing)
+  Pose2 field_from_robot;     // the more probable of the pair
+  Eigen::Matrix3d covariance  // of (x, y, theta) in m^2, m rad, rad^2
+      = Eigen::Matrix3d::Zero();
+  std::vector<TrackHypothesis> hypotheses;  // the pair, the chosen one first
+  bool corrected = false;                   // the field's lines corrected the pose this frame
+  bool solved = false;                      // the single-frame localizer's remaining stages ran
+  ModelFit fit;                             // of the correction, when there was one
+  Localization observation;                 // the localizer's stages on this frame
+  double track_ms = 0.0;  // prediction, fit, update (after the observation's stages)
+};
+
+class Tracker {
+ public:
+  /// `localizer`: its stages observe the frames (it must outlive the tracker).
+  explicit Tracker(const Localizer& localizer, TrackerOptions options = {},
+                   StartHalf start_half = StartHalf::kOwn);
+  /// Starts from a known pose (e.g. the kick-off position), its half decided.
+  Tracker(const Localizer& localizer, const Pose2& initial, TrackerOptions options = {});
+
+  /// One frame. `odometry`: robot_before_from_robot_now, the motion since the previous
+  /// frame in the robot frame of the previous frame; nullopt when there is none.
+  TrackResult track(const cv::Mat& frame, const std::optional<Pose2>& odometry,
+                    const std::optional<HeadingReading>& heading = std::nullopt);
+
+ private:
+  void predict(const std::optional<Pose2>& odometry);
+  // The Kalman update with `measured` (a pose of P's half).
+  void correct(const Pose2& measured);
+  // Whether `measured` is within the gate of the prediction.
+  bool withinGate(const Pose2& measured) const;
+  // Restarts the track at the localizer's pair.
+  void restart(const Pose2& pose, double log_odds);
+  void weighHalf(const HeadingReading& heading);
+  TrackResult result(TrackStatus status) const;
+
+  const Localizer& localizer_;
+  TrackerOptions options_;
+  StartHalf start_half_;
+  bool started_ = false;
+  Pose2 pose_;  // P
+  Eigen::Matrix3d cov_ = Eigen::Matrix3d::Zero();
+  double log_odds_ = 0.0;  // of P against T(P)
+  int frames_uncorrected_ = 0;
+  int frames_elsewhere_ = 0;
+};
+
+}  // namespace omnipitch

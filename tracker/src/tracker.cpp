@@ -1,0 +1,267 @@
+#include "omnipitch/tracker/tracker.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace omnipitch {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// The covariance of the twin (-x, -y, theta + pi) of a pose with covariance `cov`.
+Eigen::Matrix3d twinCovariance(const Eigen::Matrix3d& cov) {
+  const Eigen::Matrix3d j = Eigen::Vector3d(-1, -1, 1).asDiagonal();
+  return j * cov * j.transpose();
+}
+
+// The difference measured - predicted as (dx, dy, dtheta), the angle wrapped.
+Eigen::Vector3d difference(const Pose2& measured, const Pose2& predicted) {
+  return {measured.x() - predicted.x(), measured.y() - predicted.y(),
+          wrapAngle(measured.theta - predicted.theta)};
+}
+
+}  // namespace
+
+const char* trackStatusText(TrackStatus status) {
+  switch (status) {
+    case TrackStatus::kInitializing:
+      return "initializing";
+    case TrackStatus::kTracking:
+      return "tracking";
+    case TrackStatus::kLost:
+      return "lost";
+    case TrackStatus::kRelocalized:
+      return "relocalized";
+  }
+  return "unknown";
+}
+
+void TrackerOptions::check() const {
+  std::ostringstream s;
+  const auto positive = [&](const char* name, double v) {
+    if (s.str().empty() && !(v > 0 && std::isfinite(v)))
+      s << "'" << name << "' = " << v << ": expected > 0";
+  };
+  const auto non_negative = [&](const char* name, double v) {
+    if (s.str().empty() && !(v >= 0 && std::isfinite(v)))
+      s << "'" << name << "' = " << v << ": expected >= 0";
+  };
+  non_negative("odometry_sigma_m_per_m", odometry_sigma_m_per_m);
+  non_negative("odometry_sigma_rad_per_rad", odometry_sigma_rad_per_rad);
+  non_negative("odometry_sigma_rad_per_m", odometry_sigma_rad_per_m);
+  positive("odometry_floor_m", odometry_floor_m);
+  positive("odometry_floor_rad", odometry_floor_rad);
+  positive("no_odometry_sigma_m", no_odometry_sigma_m);
+  positive("no_odometry_sigma_rad", no_odometry_sigma_rad);
+  positive("fit_sigma_m", fit_sigma_m);
+  positive("fit_sigma_rad", fit_sigma_rad);
+  if (s.str().empty() && !(min_inlier_fraction >= 0 && min_inlier_fraction <= 1))
+    s << "'min_inlier_fraction' = " << min_inlier_fraction << ": expected [0, 1]";
+  positive("gate_mahalanobis", gate_mahalanobis);
+  non_negative("gate_floor_m", gate_floor_m);
+  non_negative("gate_floor_rad", gate_floor_rad);
+  positive("kidnap_distance_m", kidnap_distance_m);
+  positive("heading_evidence_cap", heading_evidence_cap);
+  positive("max_log_odds", max_log_odds);
+  if (s.str().empty() && lost_frames < 1)
+    s << "'lost_frames' = " << lost_frames << ": expected >= 1";
+  if (s.str().empty() && kidnap_frames < 1)
+    s << "'kidnap_frames' = " << kidnap_frames << ": expected >= 1";
+  if (!s.str().empty()) throw std::invalid_argument("tracker option " + s.str());
+}
+
+Tracker::Tracker(const Localizer& localizer, TrackerOptions options, StartHalf start_half)
+    : localizer_(localizer), options_(std::move(options)), start_half_(start_half) {
+  options_.check();
+}
+
+Tracker::Tracker(const Localizer& localizer, const Pose2& initial, TrackerOptions options)
+    : Tracker(localizer, std::move(options), StartHalf::kOwn) {
+  restart(initial, options_.max_log_odds);
+}
+
+void Tracker::restart(const Pose2& pose, double log_odds) {
+  started_ = true;
+  pose_ = Pose2(pose.x(), pose.y(), wrapAngle(pose.theta));
+  // Twice the fit's standard deviation: a fresh pose is less sure than a tracked one.
+  const double sm = 2 * options_.fit_sigma_m, sr = 2 * options_.fit_sigma_rad;
+  cov_ = Eigen::Vector3d(sm * sm, sm * sm, sr * sr).asDiagonal();
+  log_odds_ = std::clamp(log_odds, -options_.max_log_odds, options_.max_log_odds);
+  frames_uncorrected_ = 0;
+  frames_elsewhere_ = 0;
+}
+
+void Tracker::predict(const std::optional<Pose2>& odometry) {
+  const Pose2 d = odometry.value_or(Pose2());
+  const double c = std::cos(pose_.theta), s = std::sin(pose_.theta);
+  Eigen::Matrix3d f = Eigen::Matrix3d::Identity();
+  f(0, 2) = -s * d.x() - c * d.y();
+  f(1, 2) = c * d.x() - s * d.y();
+  const Pose2 moved = pose_ * d;
+  pose_ = Pose2(moved.x(), moved.y(), wrapAngle(moved.theta));
+  double sigma_m = options_.no_odometry_sigma_m, sigma_rad = options_.no_odometry_sigma_rad;
+  if (odometry) {
+    const double distance = d.t.norm(), turn = std::abs(wrapAngle(d.theta));
+    sigma_m = std::max(options_.odometry_floor_m, options_.odometry_sigma_m_per_m * distance);
+    sigma_rad =
+        std::max(options_.odometry_floor_rad, options_.odometry_sigma_rad_per_rad * turn +
+                                                  options_.odometry_sigma_rad_per_m * distance);
+  }
+  // The translation noise is the same along every axis, so the frame it is drawn in does
+  // not matter.
+  const Eigen::Matrix3d q =
+      Eigen::Vector3d(sigma_m * sigma_m, sigma_m * sigma_m, sigma_rad * sigma_rad).asDiagonal();
+  cov_ = f * cov_ * f.transpose() + q;
+}
+
+bool Tracker::withinGate(const Pose2& measured) const {
+  const Eigen::Vector3d y = difference(measured, pose_);
+  if (y.head<2>().norm() <= options_.gate_floor_m && std::abs(y.z()) <= options_.gate_floor_rad)
+    return true;
+  const Eigen::Matrix3d r = Eigen::Vector3d(options_.fit_sigma_m * options_.fit_sigma_m,
+                                            options_.fit_sigma_m * options_.fit_sigma_m,
+                                            options_.fit_sigma_rad * options_.fit_sigma_rad)
+                                .asDiagonal();
+  return y.dot((cov_ + r).ldlt().solve(y)) <= options_.gate_mahalanobis;
+}
+
+void Tracker::correct(const Pose2& measured) {
+  const Eigen::Matrix3d r = Eigen::Vector3d(options_.fit_sigma_m * options_.fit_sigma_m,
+                                            options_.fit_sigma_m * options_.fit_sigma_m,
+                                            options_.fit_sigma_rad * options_.fit_sigma_rad)
+                                .asDiagonal();
+  const Eigen::Matrix3d k = cov_ * (cov_ + r).inverse();
+  const Eigen::Vector3d x = k * difference(measured, pose_);
+  pose_ = Pose2(pose_.x() + x.x(), pose_.y() + x.y(), wrapAngle(pose_.theta + x.z()));
+  const Eigen::Matrix3d p = (Eigen::Matrix3d::Identity() - k) * cov_;
+  cov_ = 0.5 * (p + p.transpose());
+  frames_uncorrected_ = 0;
+}
+
+void Tracker::weighHalf(const HeadingReading& heading) {
+  const double a = wrapAngle(pose_.theta - heading.theta_rad) / heading.sigma_rad;
+  const double b = wrapAngle(pose_.theta + M_PI - heading.theta_rad) / heading.sigma_rad;
+  const double evidence = std::clamp(0.5 * (b * b - a * a), -options_.heading_evidence_cap,
+                                     options_.heading_evidence_cap);
+  log_odds_ = std::clamp(log_odds_ + evidence, -options_.max_log_odds, options_.max_log_odds);
+  if (log_odds_ < 0) {  // T(P) is now the more probable: it becomes P
+    pose_ = pose_.centerTwin();
+    cov_ = twinCovariance(cov_);
+    log_odds_ = -log_odds_;
+  }
+}
+
+TrackResult Tracker::result(TrackStatus status) const {
+  TrackResult out;
+  out.status = status;
+  out.ok = started_;
+  if (!started_) return out;
+  out.field_from_robot = pose_;
+  out.covariance = cov_;
+  const double p = 1.0 / (1.0 + std::exp(-log_odds_));
+  out.hypotheses = {{pose_, p}, {pose_.centerTwin(), 1.0 - p}};
+  return out;
+}
+
+TrackResult Tracker::track(const cv::Mat& frame, const std::optional<Pose2>& odometry,
+                           const std::optional<HeadingReading>& heading) {
+  if (heading && !(heading->sigma_rad > 0 && std::isfinite(heading->theta_rad)))
+    throw std::invalid_argument("heading reading: expected a finite heading and sigma > 0");
+  Localization observation = localizer_.observe(frame);
+  const auto t0 = Clock::now();
+  const LocalizerOptions& lo = localizer_.options();
+  const auto good = [&](const ModelFit& f) {
+    return f.on_field >= lo.min_points_on_field &&
+           f.on_field_inlier_fraction >= options_.min_inlier_fraction;
+  };
+  TrackStatus status = TrackStatus::kTracking;
+  bool corrected = false, solved = false;
+  ModelFit fit;
+  double solve_ms = 0.0;
+  if (started_) {
+    predict(odometry);
+    const std::vector<Eigen::Vector2d> points =
+        samplePoints(observation.hough.kept, lo.fit.sample_step_m);
+    const ModelFit at_prediction = fitFieldModel(points, localizer_.grid(), pose_, lo.fit);
+    if (good(at_prediction) && withinGate(at_prediction.field_from_robot)) {
+      correct(at_prediction.field_from_robot);
+      fit = at_prediction;
+      corrected = true;
+    }
+    // While the localizer has seen the robot elsewhere, it looks again every frame.
+    if (!corrected || frames_elsewhere_ > 0) {
+      const auto s0 = Clock::now();
+      localizer_.solve(&observation);
+      solve_ms = msSince(s0);
+      solved = true;
+      const PoseEstimate& e = observation.estimate;
+      // Of the localizer's pair, the pose nearer the prediction.
+      const Pose2 candidate =
+          !e.ok || (e.field_from_robot.t - pose_.t).norm() <= (e.twin.t - pose_.t).norm()
+              ? e.field_from_robot
+              : e.twin;
+      const bool better = !corrected || observation.fit.on_field_inlier_fraction >
+                                            at_prediction.on_field_inlier_fraction;
+      if (e.ok && !corrected && withinGate(candidate)) {
+        correct(candidate);
+        fit = observation.fit;
+        corrected = true;
+        frames_elsewhere_ = 0;
+      } else if (e.ok && better && (candidate.t - pose_.t).norm() > options_.kidnap_distance_m) {
+        ++frames_elsewhere_;
+      } else {
+        frames_elsewhere_ = 0;
+      }
+      const bool kidnapped = frames_elsewhere_ >= options_.kidnap_frames;
+      const bool lost = !corrected && frames_uncorrected_ + 1 >= options_.lost_frames;
+      if (e.ok && (kidnapped || lost)) {
+        // Carried elsewhere: the half is unknown again. Blind for a while: the odometry
+        // kept the half, so the belief in it stays.
+        restart(candidate, kidnapped ? 0.0 : log_odds_);
+        fit = observation.fit;
+        status = TrackStatus::kRelocalized;
+        corrected = true;
+      }
+    }
+    if (!corrected) {
+      ++frames_uncorrected_;
+      if (frames_uncorrected_ >= options_.lost_frames) status = TrackStatus::kLost;
+    }
+  } else {
+    const auto s0 = Clock::now();
+    localizer_.solve(&observation);
+    solve_ms = msSince(s0);
+    solved = true;
+    const PoseEstimate& e = observation.estimate;
+    if (e.ok) {
+      if (start_half_ == StartHalf::kOwn) {
+        restart(e.field_from_robot.x() <= 0 ? e.field_from_robot : e.twin, options_.max_log_odds);
+      } else {
+        restart(e.field_from_robot, 0.0);
+      }
+      fit = observation.fit;
+      corrected = true;
+    } else {
+      status = TrackStatus::kInitializing;
+    }
+  }
+  if (heading && started_) weighHalf(*heading);
+  TrackResult out = result(status);
+  out.corrected = corrected;
+  out.solved = solved;
+  out.fit = fit;
+  out.track_ms = msSince(t0) - solve_ms;
+  out.observation = std::move(observation);
+  return out;
+}
+
+}  // namespace omnipitch
