@@ -20,10 +20,10 @@ namespace {
 
 struct EvalCliOptions {
   std::vector<std::string> scenes;
-  std::string out_dir, canny = "cpu", calib, mask, canny_thresholds;
+  std::string out_dir, canny = "cpu", calib, mask, canny_thresholds, start_half = "own";
   int frames = 0, threads = 1;
   std::int64_t seed = -1;
-  bool paper_only = false;
+  bool paper_only = false, track = false;
 };
 
 int runEval(const EvalCliOptions& o, const CliIo& io) {
@@ -36,6 +36,8 @@ int runEval(const EvalCliOptions& o, const CliIo& io) {
   eo.localizer.model_fit = !o.paper_only;
   eo.calib_path = o.calib;
   eo.threads = o.threads;
+  eo.track = o.track;
+  eo.start_half = o.start_half == "any" ? StartHalf::kAny : StartHalf::kOwn;
   // Every scene is checked before the first is run: a typo in the last does not cost
   // the minutes of the others.
   std::vector<Scene> scenes;
@@ -110,8 +112,18 @@ void addEvalCommands(CLI::App& app, const CliIo& io, CliAction& action) {
                     "report folder: summary.json, frames.csv, report.md and plots (one "
                     "subfolder per scene when there are several)")
         ->required();
-    cmd->add_option("--frames", o->frames, "this many frames, evenly spread (default: all)")
+    cmd->add_option("--frames", o->frames,
+                    "this many frames, evenly spread (default: all); with --track the first "
+                    "this many, in order")
         ->check(CLI::PositiveNumber);
+    CLI::Option* track =
+        cmd->add_flag("--track", o->track,
+                      "track mode: every frame in order at the scene's frame rate through the "
+                      "tracker, with the scene's odometry and heading sensor, scored unfolded");
+    cmd->add_option("--start-half", o->start_half,
+                    "with --track: own (the robot starts on its own half, x < 0; default) or any")
+        ->check(CLI::IsMember({"own", "any"}))
+        ->needs(track);
     cmd->add_option("--seed", o->seed, "replace the scenes' seeds (sensor noise, carpet)")
         ->check(CLI::NonNegativeNumber);
     cmd->add_option("--canny", o->canny, "Canny backend: cpu or opencl")

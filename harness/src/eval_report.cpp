@@ -45,12 +45,51 @@ const Pose2& nearerOfPair(const FrameRecord& f) {
   return f.score.twin_nearer ? f.twin : f.estimate;
 }
 
+// The errors a frame is scored by: folded, or in track mode its own.
+const PoseErrors& counted(const EvalResult& r, const FrameRecord& f) {
+  return r.track ? f.score.absolute : f.score.folded;
+}
+
+// Track mode: the unfolded position error against time, coloured by the tracker's status,
+// with the kidnaps marked.
+void writeTrackPlot(const EvalResult& r, const fs::path& dir) {
+  const double top = 1.0;
+  PlotSeries tracking{"tracking", {}, plot_colors::kBlue, Style::kDots, 2};
+  PlotSeries relocalized{"relocalized", {}, plot_colors::kGreen, Style::kDots, 5};
+  PlotSeries lost{"lost", {}, plot_colors::kRed, Style::kDots, 3};
+  PlotSeries none{"no pose yet", {}, plot_colors::kGrey, Style::kDots, 3};
+  PlotSeries kidnap{"kidnap", {}, plot_colors::kPurple, Style::kLine, 1};
+  for (const FrameRecord& f : r.records) {
+    const Eigen::Vector2d p(f.frame, f.ok ? std::min(top, f.score.absolute.position_m) : top);
+    if (!f.ok || !f.status || *f.status == TrackStatus::kInitializing)
+      none.points.push_back(p);
+    else if (*f.status == TrackStatus::kRelocalized)
+      relocalized.points.push_back(p);
+    else if (*f.status == TrackStatus::kLost)
+      lost.points.push_back(p);
+    else
+      tracking.points.push_back(p);
+  }
+  for (const KidnapRecovery& k : r.track_summary.kidnaps) {
+    kidnap.points.emplace_back(k.frame, 0.0);
+    kidnap.points.emplace_back(k.frame, top);
+    kidnap.points.emplace_back(kNaN, kNaN);
+  }
+  Plot p(r.scene_name + ": unfolded position error against time (clipped at 1 m)", "frame", "m");
+  p.add(tracking).add(relocalized).add(lost).add(none).add(kidnap).yRange(0, top * 1.05);
+  writePlot((dir / "track.png").string(), p, 1100, 420);
+}
+
 void writePlots(const EvalResult& r, const FieldSpec& field, const fs::path& dir) {
   const std::string name = r.scene_name;
   // The field from above: true path, estimates, frames without a pose.
   {
     PlotSeries truth{"true path", {}, plot_colors::kBlack, Style::kLine, 2};
-    PlotSeries est{"estimate (nearer of the pair)", {}, plot_colors::kBlue, Style::kDots, 2};
+    PlotSeries est{r.track ? "estimate" : "estimate (nearer of the pair)",
+                   {},
+                   plot_colors::kBlue,
+                   Style::kDots,
+                   2};
     PlotSeries miss{"no pose (at the true pose)", {}, plot_colors::kRed, Style::kDots, 3};
     for (const FrameRecord& f : r.records) {
       // Break the path where the robot jumps (independent frames, as in a stress scene).
@@ -59,7 +98,7 @@ void writePlots(const EvalResult& r, const FieldSpec& field, const fs::path& dir
         truth.points.emplace_back(kNaN, kNaN);
       truth.points.push_back(f.truth.t);
       if (f.ok)
-        est.points.push_back(nearerOfPair(f).t);
+        est.points.push_back(r.track ? f.estimate.t : nearerOfPair(f).t);
       else
         miss.points.push_back(f.truth.t);
     }
@@ -93,14 +132,16 @@ void writePlots(const EvalResult& r, const FieldSpec& field, const fs::path& dir
         0.1, std::min(1.0, r.summary.position_m.count ? 1.5 * r.summary.position_m.p95 : 1.0));
     const double head_top = std::max(
         1.0, std::min(20.0, r.summary.heading_deg.count ? 1.5 * r.summary.heading_deg.p95 : 20.0));
-    PlotSeries pos{"folded position error", {}, plot_colors::kBlue, Style::kDots, 2};
-    PlotSeries head{"folded heading error", {}, plot_colors::kOrange, Style::kDots, 2};
+    const std::string kind = r.track ? "unfolded" : "folded";
+    PlotSeries pos{kind + " position error", {}, plot_colors::kBlue, Style::kDots, 2};
+    PlotSeries head{kind + " heading error", {}, plot_colors::kOrange, Style::kDots, 2};
     PlotSeries miss_p{"no pose", {}, plot_colors::kRed, Style::kDots, 3};
     PlotSeries miss_h = miss_p;
     for (const FrameRecord& f : r.records) {
       if (f.ok) {
-        pos.points.emplace_back(f.frame, std::min(pos_top, f.score.folded.position_m));
-        head.points.emplace_back(f.frame, std::min(head_top, f.score.folded.heading_deg));
+        const PoseErrors& e = counted(r, f);
+        pos.points.emplace_back(f.frame, std::min(pos_top, e.position_m));
+        head.points.emplace_back(f.frame, std::min(head_top, e.heading_deg));
       } else {
         miss_p.points.emplace_back(f.frame, pos_top);
         miss_h.points.emplace_back(f.frame, head_top);
@@ -120,12 +161,16 @@ void writePlots(const EvalResult& r, const FieldSpec& field, const fs::path& dir
   {
     const double pos_top = 0.5;
     PlotSeries pos{
-        "folded position error (clipped at 0.5 m)", {}, plot_colors::kBlue, Style::kDots, 2};
+        std::string(r.track ? "unfolded" : "folded") + " position error (clipped at 0.5 m)",
+        {},
+        plot_colors::kBlue,
+        Style::kDots,
+        2};
     PlotSeries miss{"no pose", {}, plot_colors::kRed, Style::kDots, 3};
     for (const FrameRecord& f : r.records) {
       if (f.ok)
         pos.points.emplace_back(100 * f.circle_visible,
-                                std::min(pos_top, f.score.folded.position_m));
+                                std::min(pos_top, counted(r, f).position_m));
       else
         miss.points.emplace_back(100 * f.circle_visible, pos_top);
     }
@@ -162,6 +207,7 @@ void writeEvalReport(const EvalResult& r, const FieldSpec& field, const std::str
   writeFileAtomically((dir / "summary.json").string(), summaryJson(r).dump(2) + "\n");
   writeFileAtomically((dir / "frames.csv").string(), framesCsv(r));
   writePlots(r, field, dir);
+  if (r.track) writeTrackPlot(r, dir);
 
   std::ostringstream m;
   m << "# Evaluation of `" << r.scene_path << "`\n\n"
@@ -169,18 +215,42 @@ void writeEvalReport(const EvalResult& r, const FieldSpec& field, const std::str
     << ". A frame is a success when the localizer gives a pose within "
     << fmt::format("{:.{}f}", r.right.position_m, 2) << " m and "
     << fmt::format("{:.{}f}", r.right.heading_deg, 1)
-    << "° of the truth; a frame without a pose is a failure. Errors are folded over the "
-       "field's center symmetry (of the pose and its twin, the one nearer the true heading) and "
-       "given as median / "
-       "95th percentile / max over the frames with a pose.\n\n"
+    << "° of the truth; a frame without a pose is a failure. "
+    << (r.track ? "Track mode: the frames in order through the tracker, with the scene's "
+                  "odometry and heading sensor where it has them; errors are unfolded (the "
+                  "pose itself: on the wrong half it is metres off)"
+                : "Errors are folded over the field's center symmetry (of the pose and its "
+                  "twin, the one nearer the true heading)")
+    << ", given as median / 95th percentile / max over the frames with a pose.\n\n"
     << "| frames | count | with a pose | success | position error (cm) | heading error (°) |\n"
     << "|---|---|---|---|---|---|\n"
     << summaryRows(r.summary, "all")
     << summaryRows(r.visible,
                    "circle ≥ " + fmt::format("{:.{}f}", 100 * kVisibleCircle, 0) + " % visible");
-  m << "\nAbsolute errors (the pose ranked first, not folded): position "
-    << stat(r.summary.absolute_position_m, 100, 1) << " cm, heading "
-    << stat(r.summary.absolute_heading_deg, 1, 2) << "°.\n\n";
+  if (r.track) {
+    const TrackSummary& t = r.track_summary;
+    m << "\n## Over time\n\n"
+      << "On the right half: " << fmt::format("{:.1f}", 100 * t.right_half_share)
+      << " % of the frames, " << fmt::format("{:.1f}", 100 * t.right_half_share_after_1s)
+      << " % after the first second. Frames lost: " << t.frames_lost
+      << "; relocalized: " << t.relocalizations << ".\n\n";
+    if (!t.kidnaps.empty()) {
+      m << "| kidnap at frame | onto | frames to recovery |\n|---|---|---|\n";
+      for (const KidnapRecovery& k : t.kidnaps) {
+        m << "| " << k.frame << " | " << (k.mirrored ? "the mirrored pose" : "another pose")
+          << " | "
+          << (k.frames_to_recovery < 0 ? std::string("never")
+                                       : std::to_string(k.frames_to_recovery))
+          << " |\n";
+      }
+      m << "\n";
+    }
+    m << "![track](track.png)\n\n";
+  } else {
+    m << "\nAbsolute errors (the pose ranked first, not folded): position "
+      << stat(r.summary.absolute_position_m, 100, 1) << " cm, heading "
+      << stat(r.summary.absolute_heading_deg, 1, 2) << "°.\n\n";
+  }
   m << "## By center-circle visibility\n\n"
     << "| visible | frames | with a pose | success | position error (cm) | heading error (°) |\n"
     << "|---|---|---|---|---|---|\n";
@@ -190,8 +260,8 @@ void writeEvalReport(const EvalResult& r, const FieldSpec& field, const std::str
   }
   m << "\n## Time per frame (medians)\n\n"
     << "render " << fmt::format("{:.{}f}", r.render_ms, 1) << " ms, Canny "
-    << fmt::format("{:.{}f}", r.canny_ms, 2) << " ms, localizer after Canny "
-    << fmt::format("{:.{}f}", r.localize_ms, 2) << " ms; the whole run "
+    << fmt::format("{:.{}f}", r.canny_ms, 2) << " ms, " << (r.track ? "tracker" : "localizer")
+    << " after Canny " << fmt::format("{:.{}f}", r.localize_ms, 2) << " ms; the whole run "
     << fmt::format("{:.{}f}", r.wall_s, 1) << " s ("
     << fmt::format("{:.{}f}", r.summary.frames / std::max(1e-9, r.wall_s), 1)
     << " frames/s, rendering and localization overlapping).\n\n"

@@ -18,6 +18,7 @@
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/localizer/search_mask.hpp"
 #include "omnipitch/mirror/radial_calibration.hpp"
+#include "omnipitch/sim/motion_sensors.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
 
 namespace omnipitch {
@@ -80,13 +81,78 @@ void localizeInto(const Localizer& localizer, const cv::Mat& image, FrameRecord*
   r->score = scoreFrame(r->truth, r->ok ? std::optional<Pose2>(r->estimate) : std::nullopt);
 }
 
+void trackInto(Tracker& tracker, const cv::Mat& image, const std::optional<Pose2>& odometry,
+               const std::optional<HeadingReading>& heading, FrameRecord* r, std::string* device) {
+  const TrackResult t = tracker.track(image, odometry, heading);
+  *device = t.observation.device;
+  r->canny_ms = t.observation.ms.canny;
+  r->localize_ms = t.observation.ms.afterCanny() + t.track_ms;
+  r->ok = t.ok;
+  r->failure = t.ok ? PoseFailure::kNone : t.observation.estimate.failure;
+  r->confidence = t.fit.on_field_inlier_fraction;
+  r->status = t.status;
+  if (r->ok) {
+    r->estimate = t.field_from_robot;
+    r->twin = t.field_from_robot.centerTwin();
+    r->estimated_center_m = r->estimate.inverse() * Eigen::Vector2d::Zero();
+    r->half_probability = t.hypotheses.front().probability;
+  }
+  r->score = scoreFrame(r->truth, r->ok ? std::optional<Pose2>(r->estimate) : std::nullopt);
+}
+
+// The score a summary counts: folded, or in track mode the estimate's own (unfolded).
+FrameScore counted(const FrameRecord& r, bool unfolded) {
+  FrameScore s = r.score;
+  if (unfolded) s.folded = s.absolute;
+  return s;
+}
+
 ScoreSummary summarizeWhere(const std::vector<FrameRecord>& records, const SuccessThresholds& right,
-                            const std::function<bool(const FrameRecord&)>& keep) {
+                            bool unfolded, const std::function<bool(const FrameRecord&)>& keep) {
   std::vector<FrameScore> scores;
   for (const FrameRecord& r : records) {
-    if (keep(r)) scores.push_back(r.score);
+    if (keep(r)) scores.push_back(counted(r, unfolded));
   }
   return summarize(scores, right);
+}
+
+TrackSummary trackSummary(const EvalResult& result, const Scene& scene) {
+  TrackSummary t;
+  const int first_second = static_cast<int>(std::lround(scene.fps));
+  int right = 0, right_late = 0, late = 0;
+  std::vector<double> ms;
+  for (const FrameRecord& r : result.records) {
+    const bool on_half = r.ok && !r.score.twin_nearer;
+    right += on_half ? 1 : 0;
+    if (r.frame >= first_second) {
+      ++late;
+      right_late += on_half ? 1 : 0;
+    }
+    t.frames_lost += r.status == TrackStatus::kLost ? 1 : 0;
+    t.relocalizations += r.status == TrackStatus::kRelocalized ? 1 : 0;
+    ms.push_back(r.localize_ms);
+  }
+  const int n = static_cast<int>(result.records.size());
+  t.right_half_share = n ? static_cast<double>(right) / n : 0.0;
+  t.right_half_share_after_1s = late ? static_cast<double>(right_late) / late : 0.0;
+  t.tracker_ms = medianOrZero(ms);
+  std::vector<KidnapEvent> kidnaps = scene.kidnaps;
+  std::sort(kidnaps.begin(), kidnaps.end(),
+            [](const KidnapEvent& a, const KidnapEvent& b) { return a.frame < b.frame; });
+  for (std::size_t i = 0; i < kidnaps.size(); ++i) {
+    const int from = kidnaps[i].frame;
+    if (from >= n) break;
+    const int to = i + 1 < kidnaps.size() ? std::min(n, kidnaps[i + 1].frame) : n;
+    KidnapRecovery k{from, !kidnaps[i].to.has_value(), -1};
+    // The first frame from which every frame up to `to` is right, unfolded.
+    for (int j = to - 1; j >= from; --j) {
+      if (!isSuccess(counted(result.records[static_cast<std::size_t>(j)], true), result.right))
+        break;
+      k.frames_to_recovery = j - from;
+    }
+    t.kidnaps.push_back(k);
+  }
+  return t;
 }
 
 }  // namespace
@@ -137,7 +203,7 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
   result.records.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     FrameRecord& r = result.records[k];
-    r.frame = static_cast<int>(k * total / n);
+    r.frame = static_cast<int>(options.track ? k : k * total / n);
     r.truth = scene.trajectory[static_cast<std::size_t>(r.frame)];
     r.true_center_m = r.truth.inverse() * Eigen::Vector2d::Zero();
   }
@@ -158,24 +224,49 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
                        std::chrono::duration<double>(Clock::now() - start).count());
   };
 
+  // Track mode: the scene's other sensors, and one tracker over the frames in order.
+  std::vector<Pose2> motions;
+  std::vector<double> headings;
+  std::optional<Tracker> tracker;
+  if (options.track) {
+    if (scene.odometry)
+      motions = simulateOdometry(scene.trajectory, scene.kidnaps, *scene.odometry, scene.seed);
+    if (scene.heading_sensor)
+      headings = simulateHeading(scene.trajectory, *scene.heading_sensor, scene.seed);
+    tracker.emplace(localizer, TrackerOptions{}, options.start_half);
+  }
+  const auto process = [&](std::size_t k, const cv::Mat& image) {
+    if (!tracker) {
+      localizeInto(localizer, image, &result.records[k], &devices[k]);
+      return;
+    }
+    std::optional<Pose2> odometry;
+    if (k > 0 && !motions.empty()) odometry = motions[k];
+    std::optional<HeadingReading> heading;
+    if (!headings.empty())
+      heading = HeadingReading{headings[k], scene.heading_sensor->sigma_deg * M_PI / 180};
+    trackInto(*tracker, image, odometry, heading, &result.records[k], &devices[k]);
+  };
   if (options.threads == 0) {
     for (std::size_t k = 0; k < n; ++k) {
-      localizeInto(localizer, renderFrame(k), &result.records[k], &devices[k]);
+      process(k, renderFrame(k));
       report(k + 1);
     }
   } else {
-    // The renderer (one GL context) on this thread, localizers on the others.
-    FrameQueue queue(2 * static_cast<std::size_t>(options.threads));
+    // The renderer (one GL context) on this thread, localizers on the others; the tracker,
+    // whose frames depend on each other, on one.
+    const int threads = options.track ? 1 : options.threads;
+    FrameQueue queue(2 * static_cast<std::size_t>(threads));
     std::exception_ptr failure;
     std::mutex failure_mutex;
     std::vector<std::thread> workers;
-    for (int t = 0; t < options.threads; ++t) {
+    for (int t = 0; t < threads; ++t) {
       workers.emplace_back([&] {
         std::size_t k;
         cv::Mat image;
         while (queue.pop(&k, &image)) {
           try {
-            localizeInto(localizer, image, &result.records[k], &devices[k]);
+            process(k, image);
           } catch (...) {
             std::lock_guard<std::mutex> lock(failure_mutex);
             if (!failure) failure = std::current_exception();
@@ -199,16 +290,19 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
   }
   if (!devices.empty()) result.canny_device = devices.front();
 
-  result.summary =
-      summarizeWhere(result.records, options.right, [](const FrameRecord&) { return true; });
-  result.visible = summarizeWhere(result.records, options.right, [](const FrameRecord& r) {
-    return r.circle_visible >= kVisibleCircle;
-  });
+  const bool unfolded = options.track;
+  result.track = options.track;
+  result.summary = summarizeWhere(result.records, options.right, unfolded,
+                                  [](const FrameRecord&) { return true; });
+  result.visible =
+      summarizeWhere(result.records, options.right, unfolded,
+                     [](const FrameRecord& r) { return r.circle_visible >= kVisibleCircle; });
   for (std::size_t b = 0; b + 1 < kVisibilityEdges.size(); ++b) {
     const double lo_v = kVisibilityEdges[b], hi_v = kVisibilityEdges[b + 1];
     const bool last = b + 2 == kVisibilityEdges.size();
     result.by_visibility.push_back(
-        {lo_v, hi_v, summarizeWhere(result.records, options.right, [&](const FrameRecord& r) {
+        {lo_v, hi_v,
+         summarizeWhere(result.records, options.right, unfolded, [&](const FrameRecord& r) {
            return r.circle_visible >= lo_v && (r.circle_visible < hi_v || last);
          })});
   }
@@ -221,6 +315,7 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
   result.render_ms = medianOrZero(render);
   result.canny_ms = medianOrZero(canny);
   result.localize_ms = medianOrZero(loc);
+  if (options.track) result.track_summary = trackSummary(result, scene);
   result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
 }
@@ -259,7 +354,8 @@ nlohmann::json summaryJson(const EvalResult& r) {
        {{"position_m", r.right.position_m}, {"heading_deg", r.right.heading_deg}}},
       {"with_pose", r.summary.with_pose},
       {"success_rate", rateJson(r.summary)},
-      {"folded", true},
+      {"mode", r.track ? "track" : "frames"},
+      {"folded", !r.track},
       {"position_error_m", statsJson(r.summary.position_m)},
       {"heading_error_deg", statsJson(r.summary.heading_deg)},
       {"absolute_position_error_m", statsJson(r.summary.absolute_position_m)},
@@ -269,6 +365,23 @@ nlohmann::json summaryJson(const EvalResult& r) {
       {"calibration_max_error_m", r.calib_max_error_m},
       {"wall_s", r.wall_s}};
   j["circle_visible"]["min_visibility"] = kVisibleCircle;
+  if (r.track) {
+    const TrackSummary& t = r.track_summary;
+    nlohmann::json kidnaps = nlohmann::json::array();
+    for (const KidnapRecovery& k : t.kidnaps) {
+      kidnaps.push_back({{"frame", k.frame},
+                         {"mirrored", k.mirrored},
+                         {"frames_to_recovery", k.frames_to_recovery < 0
+                                                    ? nlohmann::json(nullptr)
+                                                    : nlohmann::json(k.frames_to_recovery)}});
+    }
+    j["track"] = {{"right_half_share", t.right_half_share},
+                  {"right_half_share_after_1s", t.right_half_share_after_1s},
+                  {"frames_lost", t.frames_lost},
+                  {"relocalizations", t.relocalizations},
+                  {"kidnaps", kidnaps},
+                  {"tracker_ms", t.tracker_ms}};
+  }
   j["by_visibility"] = nlohmann::json::array();
   for (const VisibilityBin& b : r.by_visibility) {
     nlohmann::json e = summaryBody(b.summary);
@@ -316,6 +429,10 @@ std::string framesCsv(const EvalResult& r) {
       {"render_ms", [](const F& f) { return Cell(f.render_ms, 2); }},
       {"canny_ms", [](const F& f) { return Cell(f.canny_ms, 2); }},
       {"localize_ms", [](const F& f) { return Cell(f.localize_ms, 2); }},
+      {"status",
+       [](const F& f) { return f.status ? Cell::text(trackStatusText(*f.status)) : Cell(); }},
+      {"half_probability",
+       [](const F& f) { return f.status ? Cell(f.half_probability, 4) : Cell(); }},
   });
   return table.csv(r.records);
 }

@@ -96,17 +96,18 @@ ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const Nearest
   options.check();
   Pose2 best = initial;
   Score best_score;
+  Eigen::Matrix3d best_information = Eigen::Matrix3d::Zero();
   Pose2 pose = initial;
   const int passes = options.refine ? options.iterations + 1 : 1;
   for (int it = 0; it < passes; ++it) {
     Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
     Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
     const bool last = it + 1 == passes;
-    const Score s =
-        evaluate(points, model, pose, options, last ? nullptr : &jtj, last ? nullptr : &jtr);
+    const Score s = evaluate(points, model, pose, options, &jtj, &jtr);
     if (it == 0 || better(s, best_score)) {
       best = pose;
       best_score = s;
+      best_information = jtj;
     }
     if (last) break;
     // A lone direction of lines (all parallel) leaves the fit free along them: the
@@ -124,6 +125,7 @@ ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const Nearest
   fit.inliers = best_score.inliers;
   fit.inlier_fraction = points.empty() ? 0.0 : static_cast<double>(fit.inliers) / fit.points;
   fit.inlier_rms_m = fit.inliers > 0 ? std::sqrt(best_score.inlier_ss / fit.inliers) : 0.0;
+  fit.information = best_information;
   const FieldSpec& f = model.model().spec();
   const double hx = f.length_m / 2 + kOnFieldMarginM, hy = f.width_m / 2 + kOnFieldMarginM;
   std::vector<double> d;

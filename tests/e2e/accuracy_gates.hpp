@@ -26,4 +26,18 @@ constexpr double kPaperMaxSuccessHidden = 0.8;
 constexpr double kBackendAgreementM = 0.01;
 constexpr double kBackendAgreementDeg = 0.1;
 
+// Over time (the tracker, `eval --track`), errors unfolded: the pose itself must be right,
+// on the robot's half. Issue 13's gates: on the standard path with odometry the absolute
+// position p95 within 5 cm (the single-frame localizer's folded p95 on the demo is 7.1 cm:
+// the odometry and the fit at the prediction must beat it, not merely match it) and the
+// heading p95 within half a degree.
+constexpr double kTrackMaxPositionP95M = 0.05;
+constexpr double kTrackMaxHeadingP95Deg = 0.5;
+// After the first second, on the right half in 99 % of the frames (alone, the single-frame
+// localizer names it in 65 %: it cannot tell).
+constexpr double kTrackMinRightHalf = 0.99;
+// A kidnapped robot is right again within a second (30 frames at 30 fps), also after the
+// mirrored kidnap when it has a heading sensor.
+constexpr int kTrackMaxFramesToRecovery = 30;
+
 }  // namespace omnipitch::gates

@@ -67,6 +67,8 @@ void TrackerOptions::check() const {
   if (s.str().empty() && !(min_inlier_fraction >= 0 && min_inlier_fraction <= 1))
     s << "'min_inlier_fraction' = " << min_inlier_fraction << ": expected [0, 1]";
   positive("gate_mahalanobis", gate_mahalanobis);
+  if (s.str().empty() && !(rejected_fit_inflation >= 1 && rejected_fit_inflation <= 100))
+    s << "'rejected_fit_inflation' = " << rejected_fit_inflation << ": expected 1 .. 100";
   non_negative("gate_floor_m", gate_floor_m);
   non_negative("gate_floor_rad", gate_floor_rad);
   positive("kidnap_distance_m", kidnap_distance_m);
@@ -123,22 +125,37 @@ void Tracker::predict(const std::optional<Pose2>& odometry) {
   cov_ = f * cov_ * f.transpose() + q;
 }
 
-bool Tracker::withinGate(const Pose2& measured) const {
+Eigen::Matrix3d Tracker::measurementCovariance(const ModelFit& fit) const {
+  constexpr double kMinRatio = 1e-4;  // a direction 100 times less sure than the best, at most
+  const double sm2 = options_.fit_sigma_m * options_.fit_sigma_m;
+  Eigen::Matrix3d r =
+      Eigen::Vector3d(sm2, sm2, options_.fit_sigma_rad * options_.fit_sigma_rad).asDiagonal();
+  const Eigen::Matrix3d& info = fit.information;
+  if (!(info(2, 2) > 0)) return r;
+  // The position's information with the heading marginalized out, and its directions.
+  const Eigen::Matrix2d xy = info.topLeftCorner<2, 2>() - info.topRightCorner<2, 1>() *
+                                                              info.bottomLeftCorner<1, 2>() /
+                                                              info(2, 2);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(xy);
+  const double best = eig.eigenvalues().maxCoeff();
+  if (!(best > 0) || eig.info() != Eigen::Success) return r;
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::Vector2d v = eig.eigenvectors().col(k);
+    cov += sm2 / std::max(eig.eigenvalues()(k) / best, kMinRatio) * v * v.transpose();
+  }
+  r.topLeftCorner<2, 2>() = cov;
+  return r;
+}
+
+bool Tracker::withinGate(const Pose2& measured, const Eigen::Matrix3d& r) const {
   const Eigen::Vector3d y = difference(measured, pose_);
   if (y.head<2>().norm() <= options_.gate_floor_m && std::abs(y.z()) <= options_.gate_floor_rad)
     return true;
-  const Eigen::Matrix3d r = Eigen::Vector3d(options_.fit_sigma_m * options_.fit_sigma_m,
-                                            options_.fit_sigma_m * options_.fit_sigma_m,
-                                            options_.fit_sigma_rad * options_.fit_sigma_rad)
-                                .asDiagonal();
   return y.dot((cov_ + r).ldlt().solve(y)) <= options_.gate_mahalanobis;
 }
 
-void Tracker::correct(const Pose2& measured) {
-  const Eigen::Matrix3d r = Eigen::Vector3d(options_.fit_sigma_m * options_.fit_sigma_m,
-                                            options_.fit_sigma_m * options_.fit_sigma_m,
-                                            options_.fit_sigma_rad * options_.fit_sigma_rad)
-                                .asDiagonal();
+void Tracker::correct(const Pose2& measured, const Eigen::Matrix3d& r) {
   const Eigen::Matrix3d k = cov_ * (cov_ + r).inverse();
   const Eigen::Vector3d x = k * difference(measured, pose_);
   pose_ = Pose2(pose_.x() + x.x(), pose_.y() + x.y(), wrapAngle(pose_.theta + x.z()));
@@ -192,10 +209,13 @@ TrackResult Tracker::track(const cv::Mat& frame, const std::optional<Pose2>& odo
     const std::vector<Eigen::Vector2d> points =
         samplePoints(observation.hough.kept, lo.fit.sample_step_m);
     const ModelFit at_prediction = fitFieldModel(points, localizer_.grid(), pose_, lo.fit);
-    if (good(at_prediction) && withinGate(at_prediction.field_from_robot)) {
-      correct(at_prediction.field_from_robot);
+    const Eigen::Matrix3d r_prediction = measurementCovariance(at_prediction);
+    if (good(at_prediction) && withinGate(at_prediction.field_from_robot, r_prediction)) {
+      correct(at_prediction.field_from_robot, r_prediction);
       fit = at_prediction;
       corrected = true;
+    } else if (good(at_prediction)) {
+      cov_ *= options_.rejected_fit_inflation;
     }
     // While the localizer has seen the robot elsewhere, it looks again every frame.
     if (!corrected || frames_elsewhere_ > 0) {
@@ -211,8 +231,10 @@ TrackResult Tracker::track(const cv::Mat& frame, const std::optional<Pose2>& odo
               : e.twin;
       const bool better = !corrected || observation.fit.on_field_inlier_fraction >
                                             at_prediction.on_field_inlier_fraction;
-      if (e.ok && !corrected && withinGate(candidate)) {
-        correct(candidate);
+      // The twin's position information is the pose's (both axes flip).
+      const Eigen::Matrix3d r_candidate = measurementCovariance(observation.fit);
+      if (e.ok && !corrected && withinGate(candidate, r_candidate)) {
+        correct(candidate, r_candidate);
         fit = observation.fit;
         corrected = true;
         frames_elsewhere_ = 0;

@@ -16,6 +16,7 @@
 #include "omnipitch/mirror/mirror_spec.hpp"
 #include "omnipitch/scoring/scoring.hpp"
 #include "omnipitch/sim/scene.hpp"
+#include "omnipitch/tracker/tracker.hpp"
 
 namespace omnipitch {
 
@@ -30,6 +31,10 @@ struct EvalOptions {
   int calib_degree = 8;                      // the fitted calibration's degree
   double calib_max_distance_m = 10.0;        // and the floor distance it covers
   int threads = 1;  // localizer threads beside the renderer; 0: all on one thread
+  // Track mode: the first `frames` consecutive frames (0: all) in order through the tracker,
+  // with the scene's odometry and heading sensor, scored unfolded (see TrackSummary).
+  bool track = false;
+  StartHalf start_half = StartHalf::kOwn;
   SuccessThresholds right;
   // Called after each frame from the rendering thread: frames done, of total, seconds so far.
   std::function<void(int, int, double)> progress;
@@ -49,6 +54,28 @@ struct FrameRecord {
   Eigen::Vector2d true_center_m{0, 0};                  // the center spot in the robot frame
   Eigen::Vector2d estimated_center_m{0, 0};             // where the estimate puts it (when ok)
   double render_ms = 0, canny_ms = 0, localize_ms = 0;  // localize: the stages after Canny
+  // Track mode.
+  std::optional<TrackStatus> status;
+  double half_probability = 0;  // that the pose, not its twin, is the robot's
+};
+
+/// A kidnap of the scene and when the track was right again: the first frame from which
+/// every frame up to the next kidnap (or the end) has a pose within the success thresholds,
+/// unfolded; -1 if none.
+struct KidnapRecovery {
+  int frame = 0;
+  bool mirrored = false;
+  int frames_to_recovery = -1;
+};
+
+/// Track mode's own figures (the errors are the summary's, unfolded in track mode).
+struct TrackSummary {
+  double right_half_share = 0;           // of all frames: a pose on the robot's half
+  double right_half_share_after_1s = 0;  // of the frames after the first second
+  int frames_lost = 0;                   // with the status lost
+  int relocalizations = 0;               // frames with the status relocalized
+  std::vector<KidnapRecovery> kidnaps;
+  double tracker_ms = 0;  // median, after Canny (the stages that ran and the filter)
 };
 
 /// Frames whose circle visibility lies in [min, max) (the last bin includes 1).
@@ -58,6 +85,8 @@ struct VisibilityBin {
 };
 
 struct EvalResult {
+  bool track = false;  // track mode: records in frame order, errors unfolded
+  TrackSummary track_summary;
   std::string scene_path;
   std::string scene_name;     // the file's stem
   std::string canny_backend;  // "cpu" or "opencl"
@@ -66,7 +95,7 @@ struct EvalResult {
   std::uint64_t seed = 0;
   SuccessThresholds right;
   std::vector<FrameRecord> records;
-  ScoreSummary summary;
+  ScoreSummary summary;  // folded; in track mode unfolded (success on the absolute errors)
   ScoreSummary visible;  // frames with at least kVisibleCircle of the circle in view
   std::vector<VisibilityBin> by_visibility;
   double render_ms = 0, canny_ms = 0, localize_ms = 0;  // medians

@@ -11,6 +11,8 @@
 //     lines seen, near ones weighted more (the rectified floor is finer near the robot).
 // The field is symmetric about its center spot, so a pose and its twin score the same.
 
+#include <Eigen/Core>
+
 #include <vector>
 
 #include "omnipitch/field/nearest_line_grid.hpp"
@@ -41,6 +43,10 @@ struct ModelFit {
   int inliers = 0;               // near a line at the final pose
   double inlier_fraction = 0.0;  // inliers / points: the confidence
   double inlier_rms_m = 0.0;     // over the inliers
+  // The Gauss-Newton normal matrix J^T W J of the inliers at the pose, (x, y, theta): how
+  // well the lines seen pin each direction down. Lines of one direction alone leave the
+  // pose free along them (a near-zero eigenvalue); a tracker weighs its correction by it.
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
   // The fit a user reads, over the points that land on the field at the pose (within
   // kOnFieldMarginM of its outer lines: beyond, the floor has no lines to fit, only the
   // carpet's edge, walls and tables): their distance to the nearest line centerline,

@@ -12,8 +12,9 @@
 //   3. correct: the model fit (Lauer, Lange and Riedmiller's fit of line points to the
 //      field model) started at the prediction, on every kept segment: no circle needed.
 //      A fit with enough points on the field, enough of them near a line and within the
-//      gate of the prediction is the measurement. T(P)'s fit is T of P's, so one fit
-//      serves the pair;
+//      gate of the prediction is the measurement, its covariance shaped by how well the
+//      lines seen pin each direction down (along a lone line, not at all). T(P)'s fit is
+//      T of P's, so one fit serves the pair;
 //   4. the half: a heading reading moves the log-odds by how much better it matches P's
 //      heading than T(P)'s (capped per frame, so that one bad reading cannot flip it);
 //      without one, nothing moves it: continuity from a known start keeps the half;
@@ -67,7 +68,9 @@ struct TrackerOptions {
   double odometry_floor_m = 0.003, odometry_floor_rad = 0.002;  // at least this, per frame
   // Without odometry the robot may have moved this much since the last frame (a random walk).
   double no_odometry_sigma_m = 0.15, no_odometry_sigma_rad = 0.15;
-  // The model fit's pose as a measurement: its standard deviation.
+  // The model fit's pose as a measurement: its standard deviation along the direction the
+  // lines seen pin down best; along a weaker one it grows with the square root of the
+  // ratio of the fit's information (lines of one direction alone: up to 100 times).
   double fit_sigma_m = 0.03, fit_sigma_rad = 0.01;
   // A fit is taken when its points on the field (at least the localizer's
   // min_points_on_field) are near a line at this share or more...
@@ -76,6 +79,10 @@ struct TrackerOptions {
   // freedom: 16.3 is the 99.9 % quantile) or within `gate_floor_m` and `gate_floor_rad`.
   double gate_mahalanobis = 16.3;
   double gate_floor_m = 0.15, gate_floor_rad = 0.05;
+  // A good fit outside the gate says the prediction is less sure than the odometry model
+  // claims (slipping wheels): the covariance grows by this factor, so that the gate opens
+  // over a few frames.
+  double rejected_fit_inflation = 4.0;
   // Recovery.
   int lost_frames = 15;            // frames without a correction until the status is lost
   int kidnap_frames = 3;           // frames in a row the localizer must see the robot elsewhere
@@ -124,10 +131,12 @@ class Tracker {
 
  private:
   void predict(const std::optional<Pose2>& odometry);
-  // The Kalman update with `measured` (a pose of P's half).
-  void correct(const Pose2& measured);
+  // The covariance of a fit's pose as a measurement (see fit_sigma_m).
+  Eigen::Matrix3d measurementCovariance(const ModelFit& fit) const;
+  // The Kalman update with `measured` (a pose of P's half) of covariance `r`.
+  void correct(const Pose2& measured, const Eigen::Matrix3d& r);
   // Whether `measured` is within the gate of the prediction.
-  bool withinGate(const Pose2& measured) const;
+  bool withinGate(const Pose2& measured, const Eigen::Matrix3d& r) const;
   // Restarts the track at the localizer's pair.
   void restart(const Pose2& pose, double log_odds);
   void weighHalf(const HeadingReading& heading);

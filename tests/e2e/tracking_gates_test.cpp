@@ -1,0 +1,64 @@
+// The tracker's CI gates on the tracking scenes (scenes/tracking/), through the harness's
+// track mode: frames in order, the scene's odometry and heading sensor, errors unfolded.
+
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+
+#include "accuracy_gates.hpp"
+#include "omnipitch/harness/evaluation.hpp"
+#include "test_paths.hpp"
+
+using namespace omnipitch;
+
+namespace {
+
+EvalResult track(const std::string& scene, int frames) {
+  EvalOptions o;
+  o.track = true;
+  o.frames = frames;
+  const EvalResult r = evaluateScene(test::sourcePath(scene), o);
+  const ScoreSummary& s = r.summary;
+  const TrackSummary& t = r.track_summary;
+  std::printf(
+      "%s, %d frames tracked: success %.1f %%, unfolded position median %.3f / p95 %.3f / max "
+      "%.3f m, heading p95 %.2f deg; right half %.1f %% after the first second; lost %d, "
+      "relocalized %d; tracker %.2f ms after Canny\n",
+      scene.c_str(), s.frames, 100 * s.success_rate, s.position_m.median, s.position_m.p95,
+      s.position_m.max, s.heading_deg.p95, 100 * t.right_half_share_after_1s, t.frames_lost,
+      t.relocalizations, t.tracker_ms);
+  for (const KidnapRecovery& k : t.kidnaps)
+    std::printf("  kidnap at %d%s: right again after %d frames\n", k.frame,
+                k.mirrored ? " (mirrored)" : "", k.frames_to_recovery);
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("tracking the standard path with odometry: centimetres, always the right half") {
+  const EvalResult r = track("scenes/tracking/standard_odometry.json", 150);
+  REQUIRE(r.summary.frames == 150);
+  CHECK(r.summary.with_pose == 150);
+  CHECK(r.summary.position_m.p95 <= gates::kTrackMaxPositionP95M);
+  CHECK(r.summary.heading_deg.p95 <= gates::kTrackMaxHeadingP95Deg);
+  CHECK(r.track_summary.right_half_share_after_1s >= gates::kTrackMinRightHalf);
+  CHECK(r.track_summary.frames_lost == 0);
+}
+
+TEST_CASE("a kidnap and a mirrored kidnap (heading sensor on): right again within a second") {
+  const EvalResult r = track("scenes/tracking/kidnaps.json", 200);
+  REQUIRE(r.track_summary.kidnaps.size() == 2);
+  CHECK_FALSE(r.track_summary.kidnaps[0].mirrored);
+  CHECK(r.track_summary.kidnaps[1].mirrored);
+  for (const KidnapRecovery& k : r.track_summary.kidnaps) {
+    INFO("kidnap at frame " << k.frame);
+    CHECK(k.frames_to_recovery >= 0);
+    CHECK(k.frames_to_recovery <= gates::kTrackMaxFramesToRecovery);
+  }
+}
+
+TEST_CASE("bad odometry (10 % scale error, drift, slipping wheels): the right half is kept") {
+  const EvalResult r = track("scenes/tracking/bad_odometry.json", 150);
+  CHECK(r.summary.with_pose == r.summary.frames);
+  CHECK(r.track_summary.right_half_share_after_1s >= gates::kTrackMinRightHalf);
+}
