@@ -12,6 +12,7 @@
 #include "omnipitch/cli/cli.hpp"
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/harness/eval_report.hpp"
+#include "omnipitch/harness/score_estimates.hpp"
 #include "omnipitch/sim/scene.hpp"
 #include "omnipitch/sim/stress_scene.hpp"
 
@@ -139,6 +140,43 @@ void addEvalCommands(CLI::App& app, const CliIo& io, CliAction& action) {
     cmd->add_flag("--paper-only", o->paper_only,
                   "the reference paper's pipeline alone: no line hypotheses, no model fit");
     cmd->callback([&action, &io, o] { action = [&io, o] { return runEval(*o, io); }; });
+  }
+  {
+    auto o = std::make_shared<ScoreOptions>();
+    auto field = std::make_shared<std::string>(), out = std::make_shared<std::string>();
+    CLI::App* cmd = app.add_subcommand(
+        "score",
+        "Score poses another program produced from render's frames against render's truth: "
+        "the same summary.json, report.md and plots as eval");
+    cmd->add_option("--truth", o->truth_csv, "render's truth.csv")->required();
+    cmd->add_option("--estimates", o->estimates_csv,
+                    "CSV with x_m, y_m, theta_deg and frame (or image, e.g. localize's or "
+                    "track's output); an empty x_m: no pose")
+        ->required();
+    cmd->add_option("--field", *field, "the field spec the frames were rendered on (the plots)")
+        ->required();
+    cmd->add_option("--out", *out, "report folder")->required();
+    cmd->add_flag("--folded", o->folded,
+                  "fold the errors over the field's center symmetry, as eval does (default: "
+                  "the pose itself, a pose on the wrong half is metres off)");
+    cmd->callback([&action, &io, o, field, out] {
+      action = [&io, o, field, out] {
+        const FieldSpec spec = loadFieldSpec(*field);
+        const EvalResult r = scoreEstimates(*o);
+        writeEvalReport(r, spec, *out);
+        const ScoreSummary& m = r.summary;
+        io.out << fmt::format("scored {} frames ({}): {} with a pose, success {:.1f} %", m.frames,
+                              r.unfolded ? "unfolded" : "folded", m.with_pose,
+                              100 * m.success_rate);
+        if (m.position_m.count)
+          io.out << fmt::format(", position median {:.1f} / p95 {:.1f} cm, heading p95 {:.2f} deg",
+                                100 * m.position_m.median, 100 * m.position_m.p95,
+                                m.heading_deg.p95);
+        if (r.unfolded) io.out << fmt::format(", right half {:.1f} %", 100 * r.right_half_share);
+        io.out << "\nreport: " << (std::filesystem::path(*out) / "report.md").string() << "\n";
+        return kExitOk;
+      };
+    });
   }
   {
     auto o = std::make_shared<StressCliOptions>();

@@ -47,7 +47,7 @@ const Pose2& nearerOfPair(const FrameRecord& f) {
 
 // The errors a frame is scored by: folded, or in track mode its own.
 const PoseErrors& counted(const EvalResult& r, const FrameRecord& f) {
-  return r.track ? f.score.absolute : f.score.folded;
+  return r.unfolded ? f.score.absolute : f.score.folded;
 }
 
 // Track mode: the unfolded position error against time, coloured by the tracker's status,
@@ -85,7 +85,7 @@ void writePlots(const EvalResult& r, const FieldSpec& field, const fs::path& dir
   // The field from above: true path, estimates, frames without a pose.
   {
     PlotSeries truth{"true path", {}, plot_colors::kBlack, Style::kLine, 2};
-    PlotSeries est{r.track ? "estimate" : "estimate (nearer of the pair)",
+    PlotSeries est{r.unfolded ? "estimate" : "estimate (nearer of the pair)",
                    {},
                    plot_colors::kBlue,
                    Style::kDots,
@@ -98,7 +98,7 @@ void writePlots(const EvalResult& r, const FieldSpec& field, const fs::path& dir
         truth.points.emplace_back(kNaN, kNaN);
       truth.points.push_back(f.truth.t);
       if (f.ok)
-        est.points.push_back(r.track ? f.estimate.t : nearerOfPair(f).t);
+        est.points.push_back(r.unfolded ? f.estimate.t : nearerOfPair(f).t);
       else
         miss.points.push_back(f.truth.t);
     }
@@ -132,7 +132,7 @@ void writePlots(const EvalResult& r, const FieldSpec& field, const fs::path& dir
         0.1, std::min(1.0, r.summary.position_m.count ? 1.5 * r.summary.position_m.p95 : 1.0));
     const double head_top = std::max(
         1.0, std::min(20.0, r.summary.heading_deg.count ? 1.5 * r.summary.heading_deg.p95 : 20.0));
-    const std::string kind = r.track ? "unfolded" : "folded";
+    const std::string kind = r.unfolded ? "unfolded" : "folded";
     PlotSeries pos{kind + " position error", {}, plot_colors::kBlue, Style::kDots, 2};
     PlotSeries head{kind + " heading error", {}, plot_colors::kOrange, Style::kDots, 2};
     PlotSeries miss_p{"no pose", {}, plot_colors::kRed, Style::kDots, 3};
@@ -161,7 +161,7 @@ void writePlots(const EvalResult& r, const FieldSpec& field, const fs::path& dir
   {
     const double pos_top = 0.5;
     PlotSeries pos{
-        std::string(r.track ? "unfolded" : "folded") + " position error (clipped at 0.5 m)",
+        std::string(r.unfolded ? "unfolded" : "folded") + " position error (clipped at 0.5 m)",
         {},
         plot_colors::kBlue,
         Style::kDots,
@@ -210,17 +210,24 @@ void writeEvalReport(const EvalResult& r, const FieldSpec& field, const std::str
   if (r.track) writeTrackPlot(r, dir);
 
   std::ostringstream m;
-  m << "# Evaluation of `" << r.scene_path << "`\n\n"
-    << r.summary.frames << " frames, seed " << r.seed << ", Canny on " << r.canny_device
-    << ". A frame is a success when the localizer gives a pose within "
+  if (r.mode == "score") {
+    m << "# Scores of `" << r.scene_path << "`\n\n"
+      << r.summary.frames
+      << " frames of the truth, each scored with the pose the file gives for it";
+  } else {
+    m << "# Evaluation of `" << r.scene_path << "`\n\n"
+      << r.summary.frames << " frames, seed " << r.seed << ", Canny on " << r.canny_device;
+  }
+  m << ". A frame is a success when the localizer gives a pose within "
     << fmt::format("{:.{}f}", r.right.position_m, 2) << " m and "
     << fmt::format("{:.{}f}", r.right.heading_deg, 1)
     << "° of the truth; a frame without a pose is a failure. "
-    << (r.track ? "Track mode: the frames in order through the tracker, with the scene's "
-                  "odometry and heading sensor where it has them; errors are unfolded (the "
-                  "pose itself: on the wrong half it is metres off)"
-                : "Errors are folded over the field's center symmetry (of the pose and its "
-                  "twin, the one nearer the true heading)")
+    << (r.track      ? "Track mode: the frames in order through the tracker, with the scene's "
+                       "odometry and heading sensor where it has them; errors are unfolded (the "
+                       "pose itself: on the wrong half it is metres off)"
+        : r.unfolded ? "Errors are unfolded (the pose itself: on the wrong half it is metres off)"
+                     : "Errors are folded over the field's center symmetry (of the pose and its "
+                       "twin, the one nearer the true heading)")
     << ", given as median / 95th percentile / max over the frames with a pose.\n\n"
     << "| frames | count | with a pose | success | position error (cm) | heading error (°) |\n"
     << "|---|---|---|---|---|---|\n"
@@ -246,6 +253,9 @@ void writeEvalReport(const EvalResult& r, const FieldSpec& field, const std::str
       m << "\n";
     }
     m << "![track](track.png)\n\n";
+  } else if (r.unfolded) {
+    m << "\nOn the right half: " << fmt::format("{:.1f}", 100 * r.right_half_share)
+      << " % of the frames.\n\n";
   } else {
     m << "\nAbsolute errors (the pose ranked first, not folded): position "
       << stat(r.summary.absolute_position_m, 100, 1) << " cm, heading "
@@ -258,14 +268,16 @@ void writeEvalReport(const EvalResult& r, const FieldSpec& field, const std::str
     m << summaryRows(b.summary, fmt::format("{:.{}f}", 100 * b.min, 0) + " – " +
                                     fmt::format("{:.{}f}", 100 * b.max, 0) + " %");
   }
-  m << "\n## Time per frame (medians)\n\n"
-    << "render " << fmt::format("{:.{}f}", r.render_ms, 1) << " ms, Canny "
-    << fmt::format("{:.{}f}", r.canny_ms, 2) << " ms, " << (r.track ? "tracker" : "localizer")
-    << " after Canny " << fmt::format("{:.{}f}", r.localize_ms, 2) << " ms; the whole run "
-    << fmt::format("{:.{}f}", r.wall_s, 1) << " s ("
-    << fmt::format("{:.{}f}", r.summary.frames / std::max(1e-9, r.wall_s), 1)
-    << " frames/s, rendering and localization overlapping).\n\n"
-    << "## Plots\n\n"
+  if (r.mode != "score") {
+    m << "\n## Time per frame (medians)\n\n"
+      << "render " << fmt::format("{:.{}f}", r.render_ms, 1) << " ms, Canny "
+      << fmt::format("{:.{}f}", r.canny_ms, 2) << " ms, " << (r.track ? "tracker" : "localizer")
+      << " after Canny " << fmt::format("{:.{}f}", r.localize_ms, 2) << " ms; the whole run "
+      << fmt::format("{:.{}f}", r.wall_s, 1) << " s ("
+      << fmt::format("{:.{}f}", r.summary.frames / std::max(1e-9, r.wall_s), 1)
+      << " frames/s, rendering and localization overlapping).\n\n";
+  }
+  m << (r.mode == "score" ? "\n" : "") << "## Plots\n\n"
     << "![paths](paths.png)\n\n![center](center.png)\n\n![errors](errors.png)\n\n"
     << "![visibility](visibility.png)\n";
   writeFileAtomically((dir / "report.md").string(), m.str());

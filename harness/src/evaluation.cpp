@@ -157,6 +157,27 @@ TrackSummary trackSummary(const EvalResult& result, const Scene& scene) {
 
 }  // namespace
 
+void summarizeRecords(EvalResult* result) {
+  EvalResult& r = *result;
+  r.summary =
+      summarizeWhere(r.records, r.right, r.unfolded, [](const FrameRecord&) { return true; });
+  r.visible = summarizeWhere(r.records, r.right, r.unfolded, [](const FrameRecord& f) {
+    return f.circle_visible >= kVisibleCircle;
+  });
+  r.by_visibility.clear();
+  for (std::size_t b = 0; b + 1 < kVisibilityEdges.size(); ++b) {
+    const double lo_v = kVisibilityEdges[b], hi_v = kVisibilityEdges[b + 1];
+    const bool last = b + 2 == kVisibilityEdges.size();
+    r.by_visibility.push_back(
+        {lo_v, hi_v, summarizeWhere(r.records, r.right, r.unfolded, [&](const FrameRecord& f) {
+           return f.circle_visible >= lo_v && (f.circle_visible < hi_v || last);
+         })});
+  }
+  int right = 0;
+  for (const FrameRecord& f : r.records) right += f.ok && !f.score.twin_nearer ? 1 : 0;
+  r.right_half_share = r.records.empty() ? 0.0 : static_cast<double>(right) / r.records.size();
+}
+
 void EvalOptions::check() const {
   if (frames < 0) throw std::invalid_argument("frames must be >= 0 (0: every frame)");
   if (threads < 0 || threads > 64) throw std::invalid_argument("threads must be 0 .. 64");
@@ -290,22 +311,10 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
   }
   if (!devices.empty()) result.canny_device = devices.front();
 
-  const bool unfolded = options.track;
   result.track = options.track;
-  result.summary = summarizeWhere(result.records, options.right, unfolded,
-                                  [](const FrameRecord&) { return true; });
-  result.visible =
-      summarizeWhere(result.records, options.right, unfolded,
-                     [](const FrameRecord& r) { return r.circle_visible >= kVisibleCircle; });
-  for (std::size_t b = 0; b + 1 < kVisibilityEdges.size(); ++b) {
-    const double lo_v = kVisibilityEdges[b], hi_v = kVisibilityEdges[b + 1];
-    const bool last = b + 2 == kVisibilityEdges.size();
-    result.by_visibility.push_back(
-        {lo_v, hi_v,
-         summarizeWhere(result.records, options.right, unfolded, [&](const FrameRecord& r) {
-           return r.circle_visible >= lo_v && (r.circle_visible < hi_v || last);
-         })});
-  }
+  result.unfolded = options.track;
+  result.mode = options.track ? "track" : "frames";
+  summarizeRecords(&result);
   std::vector<double> render, canny, loc;
   for (const FrameRecord& r : result.records) {
     render.push_back(r.render_ms);
@@ -354,8 +363,8 @@ nlohmann::json summaryJson(const EvalResult& r) {
        {{"position_m", r.right.position_m}, {"heading_deg", r.right.heading_deg}}},
       {"with_pose", r.summary.with_pose},
       {"success_rate", rateJson(r.summary)},
-      {"mode", r.track ? "track" : "frames"},
-      {"folded", !r.track},
+      {"mode", r.mode},
+      {"folded", !r.unfolded},
       {"position_error_m", statsJson(r.summary.position_m)},
       {"heading_error_deg", statsJson(r.summary.heading_deg)},
       {"absolute_position_error_m", statsJson(r.summary.absolute_position_m)},
@@ -365,6 +374,7 @@ nlohmann::json summaryJson(const EvalResult& r) {
       {"calibration_max_error_m", r.calib_max_error_m},
       {"wall_s", r.wall_s}};
   j["circle_visible"]["min_visibility"] = kVisibleCircle;
+  if (r.unfolded) j["right_half_share"] = r.right_half_share;
   if (r.track) {
     const TrackSummary& t = r.track_summary;
     nlohmann::json kidnaps = nlohmann::json::array();

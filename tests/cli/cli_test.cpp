@@ -376,6 +376,42 @@ TEST_CASE("track follows rendered consecutive frames on the right half, with odo
   CHECK(run(both).code == kExitUsage);
 }
 
+TEST_CASE("score reads localize's own output and writes eval's report") {
+  const auto dir = test::scratchDir("cli_score");
+  REQUIRE(run({"render", test::sourcePath("scenes/standard.json"), "--out", dir.string(), "--pose",
+               "1.5,-2,40", "--pose", "-4,3,-100", "--pose", "6,1,170"})
+              .code == kExitOk);
+  std::vector<std::string> args = {"localize", "--mirror", kMirror, "--field",
+                                   test::sourcePath("scenes/fields/msl2023.json")};
+  for (int i = 0; i < 3; ++i)
+    args.push_back((dir / ("frame_00000" + std::to_string(i) + ".png")).string());
+  const Result loc = run(args);
+  REQUIRE(loc.code == kExitOk);
+  const std::string est = (dir / "localize.csv").string();
+  std::ofstream(est) << loc.out;
+  const Result folded = run({"score", "--truth", (dir / "truth.csv").string(), "--estimates", est,
+                             "--field", test::sourcePath("scenes/fields/msl2023.json"), "--out",
+                             (dir / "folded").string(), "--folded"});
+  INFO(folded.err);
+  REQUIRE(folded.code == kExitOk);
+  CHECK_THAT(folded.out, Contains("scored 3 frames (folded): 3 with a pose, success 100.0 %"));
+  const nlohmann::json j = readJsonFile((dir / "folded" / "summary.json").string());
+  CHECK(j["mode"] == "score");
+  CHECK(j["folded"] == true);
+  CHECK(j["position_error_m"]["max"].get<double>() < 0.10);
+  for (const char* f : {"report.md", "frames.csv", "paths.png", "errors.png"})
+    CHECK(std::filesystem::exists(dir / "folded" / f));
+  // Unfolded, the single-frame localizer names either half: the share is what it is, and
+  // every frame is either right or on the twin.
+  const Result unfolded =
+      run({"score", "--truth", (dir / "truth.csv").string(), "--estimates", est, "--field",
+           test::sourcePath("scenes/fields/msl2023.json"), "--out", (dir / "unfolded").string()});
+  REQUIRE(unfolded.code == kExitOk);
+  const nlohmann::json u = readJsonFile((dir / "unfolded" / "summary.json").string());
+  CHECK(u["folded"] == false);
+  CHECK(u["success_rate"].get<double>() == Approx(u["right_half_share"].get<double>()));
+}
+
 TEST_CASE("eval writes the report files and a summary.json with the contract keys") {
   const std::filesystem::path dir = test::scratchDir("eval");
   const Result r = run({"eval", test::sourcePath("scenes/standard.json"), "--out", dir.string(),

@@ -33,6 +33,9 @@ constexpr double kBackendAgreementDeg = 0.1;
 // heading p95 within half a degree.
 constexpr double kTrackMaxPositionP95M = 0.05;
 constexpr double kTrackMaxHeadingP95Deg = 0.5;
+// With the circle hidden for seconds the lines left in view must hold the track: issue
+// 13's 10 cm (a tenth of the single-frame success bar), no frame lost.
+constexpr double kTrackMaxPositionP95OccludedM = 0.10;
 // After the first second, on the right half in 99 % of the frames (alone, the single-frame
 // localizer names it in 65 %: it cannot tell).
 constexpr double kTrackMinRightHalf = 0.99;

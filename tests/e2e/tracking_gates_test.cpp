@@ -45,6 +45,16 @@ TEST_CASE("tracking the standard path with odometry: centimetres, always the rig
   CHECK(r.track_summary.frames_lost == 0);
 }
 
+TEST_CASE("long occlusion: robots driving with the camera robot hide the circle, the track holds") {
+  // The circle is hidden (under 30 % in view) in 77 % of the frames, for stretches of 3.8 s.
+  const EvalResult r = track("scenes/tracking/long_occlusion.json", 300);
+  CHECK(r.visible.frames < r.summary.frames / 2);  // the occlusion is there
+  CHECK(r.summary.with_pose == r.summary.frames);
+  CHECK(r.summary.position_m.p95 <= gates::kTrackMaxPositionP95OccludedM);
+  CHECK(r.track_summary.frames_lost == 0);
+  CHECK(r.track_summary.right_half_share_after_1s >= gates::kTrackMinRightHalf);
+}
+
 TEST_CASE("a kidnap and a mirrored kidnap (heading sensor on): right again within a second") {
   const EvalResult r = track("scenes/tracking/kidnaps.json", 200);
   REQUIRE(r.track_summary.kidnaps.size() == 2);

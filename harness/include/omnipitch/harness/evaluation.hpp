@@ -85,8 +85,11 @@ struct VisibilityBin {
 };
 
 struct EvalResult {
-  bool track = false;  // track mode: records in frame order, errors unfolded
+  std::string mode = "frames";  // "frames", "track" (eval --track) or "score" (omnipitch score)
+  bool unfolded = false;        // errors of the pose itself, not folded over the symmetry
+  bool track = false;           // track mode: records in frame order, unfolded
   TrackSummary track_summary;
+  double right_half_share = 0;  // frames with a pose on the robot's half, of all
   std::string scene_path;
   std::string scene_name;     // the file's stem
   std::string canny_backend;  // "cpu" or "opencl"
@@ -114,6 +117,10 @@ inline const std::vector<double> kVisibilityEdges = {0.0, 0.1, 0.3, 0.5, 0.7, 0.
 /// Throws SpecError (scene, calibration) or std::runtime_error (rendering).
 EvalResult evaluateScene(const std::string& scene_path, const EvalOptions& options);
 EvalResult evaluateScene(const Scene& scene, const EvalOptions& options);
+
+/// Fills summary, visible, by_visibility and right_half_share from the records' scores
+/// (folded, or unfolded when `unfolded`).
+void summarizeRecords(EvalResult* result);
 
 /// The summary.json contract (see README).
 nlohmann::json summaryJson(const EvalResult& result);

@@ -1,0 +1,81 @@
+// Scoring another program's poses: a hand-made estimates file whose errors are known.
+
+#include "omnipitch/harness/score_estimates.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "test_paths.hpp"
+
+namespace omnipitch {
+namespace {
+
+using Catch::Matchers::Contains;
+
+std::string write(const std::filesystem::path& dir, const std::string& name,
+                  const std::string& text) {
+  const std::string path = (dir / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+}  // namespace
+
+TEST_CASE("scoring a hand-made estimates file gives the errors it was made with") {
+  const auto dir = test::scratchDir("score");
+  const std::string truth = write(dir, "truth.csv",
+                                  "frame,x_m,y_m,theta_deg,circle_visible\n"
+                                  "0,1.0,2.0,30.0,1.0\n"
+                                  "1,-3.0,0.5,90.0,0.2\n"
+                                  "2,4.0,-1.0,0.0,0.8\n"
+                                  "3,0.0,0.0,0.0,0.0\n");
+  // Frame 0 exact; frame 1 30 cm and 2 degrees off; frame 2 its twin (the wrong half);
+  // frame 3 missing, by image name as localize writes it.
+  const std::string est = write(dir, "est.csv",
+                                "image,x_m,y_m,theta_deg,other\n"
+                                "out/frame_000000.png,1.0,2.0,30.0,a\n"
+                                "\"out/frame,000001.png\",-3.0,0.8,92.0,b\n"
+                                "out/frame_000002.png,-4.0,1.0,180.0,c\n");
+  ScoreOptions o;
+  o.truth_csv = truth;
+  o.estimates_csv = est;
+  const EvalResult unfolded = scoreEstimates(o);
+  REQUIRE(unfolded.records.size() == 4);
+  CHECK(unfolded.summary.frames == 4);
+  CHECK(unfolded.summary.with_pose == 3);
+  CHECK(unfolded.summary.successes == 2);  // frames 0 and 1; the twin is 8.2 m off
+  CHECK(unfolded.records[1].score.absolute.position_m == Approx(0.3).margin(1e-9));
+  CHECK(unfolded.records[1].score.absolute.heading_deg == Approx(2.0).margin(1e-9));
+  CHECK(unfolded.records[2].score.absolute.position_m == Approx(2 * std::hypot(4.0, 1.0)));
+  CHECK(unfolded.summary.position_m.max == Approx(2 * std::hypot(4.0, 1.0)));
+  CHECK(unfolded.right_half_share == Approx(0.5));
+  CHECK_FALSE(unfolded.records[3].ok);
+
+  o.folded = true;
+  const EvalResult folded = scoreEstimates(o);
+  CHECK(folded.summary.successes == 3);  // the twin counts, folded
+  CHECK(folded.summary.position_m.max == Approx(0.3).margin(1e-9));
+}
+
+TEST_CASE("bad estimates files are one clear error naming the file and the line") {
+  const auto dir = test::scratchDir("score_bad");
+  const std::string truth =
+      write(dir, "truth2.csv", "frame,x_m,y_m,theta_deg,circle_visible\n0,1,2,3,1\n1,1,2,3,1\n");
+  const auto refused = [&](const std::string& text, const std::string& says) {
+    ScoreOptions o;
+    o.truth_csv = truth;
+    o.estimates_csv = write(dir, "bad.csv", text);
+    CHECK_THROWS_WITH(scoreEstimates(o), Contains("bad.csv") && Contains(says));
+  };
+  refused("frame,x_m,y_m\n0,1,2\n", "no column theta_deg");
+  refused("x_m,y_m,theta_deg\n1,2,3\n", "neither a frame nor an image");
+  refused("frame,x_m,y_m,theta_deg\n0,1,2,3\n0,1,2,3\n", "line 3: frame 0 again");
+  refused("frame,x_m,y_m,theta_deg\n7,1,2,3\n", "line 2: frame 7 is not in");
+  refused("frame,x_m,y_m,theta_deg\n0,1,nan,3\n", "line 2: column y_m");
+  refused("frame,x_m,y_m,theta_deg\n0,1,2\n", "line 2: 3 cells");
+}
+
+}  // namespace omnipitch
