@@ -81,8 +81,8 @@ Table<LocalizeRow> localizeTable() {
 int runLocalize(const LocalizeOptions& o, const CliIo& io) {
   FrameSource source(o.source);
   const Table<LocalizeRow> table = localizeTable();
-  const bool csv = o.format == "csv";
-  if (csv) io.out << table.csvHeader();
+  const TableFormat format = o.format == "csv" ? TableFormat::kCsv : TableFormat::kJsonLines;
+  io.out << table.header(format);
   for (const std::string& path : o.images) {
     const cv::Mat frame = source.read(path);
     Localization r = source.localizer().localize(frame);
@@ -91,11 +91,7 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
                              source.calibration(), source.fieldModel());
     }
     const LocalizeRow row{path, std::move(r)};
-    if (csv) {
-      io.out << table.csvRow(row);
-    } else {
-      io.out << table.jsonRow(row).dump() << "\n";
-    }
+    io.out << table.line(row, format);
   }
   return kExitOk;
 }

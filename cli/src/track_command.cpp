@@ -73,8 +73,8 @@ int runTrack(const TrackOptions& o, const CliIo& io) {
   FrameSource source(o.source);
   std::unique_ptr<Tracker> tracker;
   const Table<TrackRow> table = trackTable();
-  const bool csv = o.format == "csv";
-  if (csv) io.out << table.csvHeader();
+  const TableFormat format = o.format == "csv" ? TableFormat::kCsv : TableFormat::kJsonLines;
+  io.out << table.header(format);
   for (std::size_t i = 0; i < o.images.size(); ++i) {
     const cv::Mat frame = source.read(o.images[i]);
     if (!tracker) {
@@ -89,11 +89,7 @@ int runTrack(const TrackOptions& o, const CliIo& io) {
     }
     const TrackRow row{o.images[i],
                        tracker->track(frame, i > 0 ? odometry[i] : std::nullopt, heading[i])};
-    if (csv) {
-      io.out << table.csvRow(row);
-    } else {
-      io.out << table.jsonRow(row).dump() << "\n";
-    }
+    io.out << table.line(row, format);
   }
   return kExitOk;
 }

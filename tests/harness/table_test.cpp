@@ -40,6 +40,9 @@ TEST_CASE("a table writes CSV and JSON from one list of columns") {
   CHECK(j["count"] == -7);
   CHECK(j["none"].is_null());
   CHECK(j.size() == table().columns().size());
+  CHECK(table().header(TableFormat::kCsv) == table().csvHeader());
+  CHECK(table().header(TableFormat::kJsonLines).empty());
+  CHECK(table().line(plain, TableFormat::kJsonLines) == j.dump() + "\n");
 }
 
 TEST_CASE("CSV cells with a comma, a quote or a line break are quoted (RFC 4180)") {

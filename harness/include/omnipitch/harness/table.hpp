@@ -48,6 +48,10 @@ class Cell {
 /// `text` as one CSV field: quoted when it holds a comma, a quote or a line break.
 std::string csvField(const std::string& text);
 
+/// How a table is written: CSV (a header line, then a line per row) or JSON lines (one
+/// object per row, no header).
+enum class TableFormat { kCsv, kJsonLines };
+
 /// A column of a table of `Row`s.
 template <class Row>
 struct Column {
@@ -78,6 +82,14 @@ class Table {
     std::string s = csvHeader();
     for (const Row& r : rows) s += csvRow(r);
     return s;
+  }
+  /// What a stream in `format` starts with: the CSV header, or nothing.
+  std::string header(TableFormat format) const {
+    return format == TableFormat::kCsv ? csvHeader() : std::string();
+  }
+  /// One row in `format`, its line end included.
+  std::string line(const Row& row, TableFormat format) const {
+    return format == TableFormat::kCsv ? csvRow(row) : jsonRow(row).dump() + "\n";
   }
   nlohmann::json jsonRow(const Row& row) const {
     nlohmann::json j = nlohmann::json::object();
