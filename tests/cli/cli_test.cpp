@@ -7,9 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 
 #include "omnipitch/common/json_reader.hpp"
@@ -331,9 +331,9 @@ TEST_CASE("track follows rendered consecutive frames on the right half, with odo
                                    "--format",
                                    "jsonl"};
   for (int i = 0; i < kFrames; ++i) {
-    char name[32];
-    std::snprintf(name, sizeof name, "frame_%06d.png", i);
-    args.push_back((dir / name).string());
+    std::ostringstream name;
+    name << "frame_" << std::setw(6) << std::setfill('0') << i << ".png";
+    args.push_back((dir / name.str()).string());
   }
   const Result r = run(args);
   INFO(r.err);
