@@ -3,18 +3,24 @@ include(Catch)
 # cv::omnidir (OpenCV contrib) is the mirror tests' independent reference; only they use it.
 find_package(OpenCV 4 REQUIRED COMPONENTS ccalib)
 
-# omnipitch_test(MODULE SOURCES... DEPS...): one Catch2 executable per module folder; its
-# test cases show up in ctest as "MODULE/<test case>".
+# omnipitch_test(NAME [PREFIX P] [LABELS L...] SOURCES... DEPS...): one Catch2 executable;
+# its test cases show up in ctest as "P/<test case>" (P: NAME, the module folder), with the
+# ctest labels L. Label `long`: accuracy runs of hundreds of rendered frames, which the
+# sanitizer run leaves to the Release run (scripts/test --sanitize).
 function(omnipitch_test module)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "PREFIX" "SOURCES;DEPS;LABELS" ${ARGN})
+  if(NOT ARG_PREFIX)
+    set(ARG_PREFIX ${module})
+  endif()
   set(target omnipitch_${module}_tests)
   add_executable(${target} ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE Catch2::Catch2WithMain ${ARG_DEPS})
   target_compile_definitions(${target} PRIVATE OMNIPITCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)
   omnipitch_configure_target(${target})
-  catch_discover_tests(${target} TEST_PREFIX "${module}/"
-                       PROPERTIES ENVIRONMENT "OMNIPITCH_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  catch_discover_tests(${target} TEST_PREFIX "${ARG_PREFIX}/"
+                       PROPERTIES ENVIRONMENT "OMNIPITCH_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp"
+                                  LABELS "${ARG_LABELS}")
 endfunction()
 
 # Without the renderer: the modules a team's robot code links.

@@ -1,0 +1,48 @@
+// The harness's track mode on a short run: frames in order through the tracker, the
+// scene's sensors, scored unfolded, with the kidnap found in the summary and the report.
+// (The long runs that gate accuracy are tests/e2e/tracking_gates_test.cpp.)
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include "omnipitch/harness/eval_report.hpp"
+#include "omnipitch/harness/evaluation.hpp"
+#include "test_paths.hpp"
+
+using namespace omnipitch;
+
+TEST_CASE("track mode: consecutive frames, unfolded scores, the kidnap and its recovery") {
+  EvalOptions o;
+  o.track = true;
+  o.frames = 75;  // the kidnap of scenes/tracking/kidnaps.json is at frame 60
+  const Scene scene = loadScene(test::sourcePath("scenes/tracking/kidnaps.json"));
+  const EvalResult r = evaluateScene(scene, o);
+  REQUIRE(r.records.size() == 75);
+  for (std::size_t i = 0; i < r.records.size(); ++i) {
+    CHECK(r.records[i].frame == static_cast<int>(i));
+    CHECK(r.records[i].status.has_value());
+  }
+  CHECK(r.track);
+  CHECK(r.unfolded);
+  // Unfolded: the summary's worst error is the estimate's own, not the nearer of the pair.
+  double worst = 0;
+  for (const FrameRecord& f : r.records)
+    if (f.ok) worst = std::max(worst, f.score.absolute.position_m);
+  CHECK(r.summary.position_m.max == Approx(worst));
+  REQUIRE(r.track_summary.kidnaps.size() == 1);
+  CHECK(r.track_summary.kidnaps[0].frame == 60);
+  CHECK(r.track_summary.kidnaps[0].frames_to_recovery >= 0);
+  CHECK(r.track_summary.kidnaps[0].frames_to_recovery <= 10);
+  CHECK(r.track_summary.relocalizations >= 1);
+
+  const nlohmann::json j = summaryJson(r);
+  CHECK(j["mode"] == "track");
+  CHECK(j["folded"] == false);
+  CHECK(j["track"]["kidnaps"][0]["frame"] == 60);
+  CHECK(j["track"].contains("right_half_share_after_1s"));
+  const auto dir = test::scratchDir("track_mode");
+  writeEvalReport(r, scene.field, dir.string());
+  for (const char* f : {"summary.json", "frames.csv", "report.md", "track.png"})
+    CHECK(std::filesystem::exists(dir / f));
+}
