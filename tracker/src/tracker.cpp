@@ -246,8 +246,8 @@ TrackResult Tracker::track(const cv::Mat& frame, const std::optional<Pose2>& odo
       const bool kidnapped = frames_elsewhere_ >= options_.kidnap_frames;
       const bool lost = !corrected && frames_uncorrected_ + 1 >= options_.lost_frames;
       if (e.ok && (kidnapped || lost)) {
-        // Carried elsewhere: the half is unknown again. Blind for a while: the odometry
-        // kept the half, so the belief in it stays.
+        // Seen elsewhere `kidnap_frames` times running: carried, its half unknown again.
+        // Lost: only blind for a while; the odometry kept the half, so the belief stays.
         restart(candidate, kidnapped ? 0.0 : log_odds_);
         fit = observation.fit;
         status = TrackStatus::kRelocalized;
