@@ -15,11 +15,15 @@ namespace {
 struct Score {
   int inliers = 0;
   double inlier_ss = 0.0;  // sum of the inliers' squared distances
+  // MSAC: each point's squared distance over its tolerance squared, 1 at most (an outlier
+  // costs 1): the inliers' fit and their count in one number.
+  double cost = 0.0;
 };
 
-bool better(const Score& a, const Score& b) {
-  return a.inliers > b.inliers || (a.inliers == b.inliers && a.inlier_ss < b.inlier_ss);
-}
+// Of two poses along one refinement, the better fit. Counting inliers alone kept the
+// starting pose of a hypothesis grid 7 cm off, because the refined one, 0.6 cm from the
+// truth, had lost 3 of 394 points at the tolerance's edge.
+bool better(const Score& a, const Score& b) { return a.cost < b.cost; }
 
 // One pass over the points at `pose`: its score and, if asked, the Gauss-Newton normal
 // equations of the inliers' distances to their nearest centerline, each weighted by
@@ -33,10 +37,14 @@ Score evaluate(const std::vector<Eigen::Vector2d>& points, const NearestLineGrid
   for (const Eigen::Vector2d& p : points) {
     const Eigen::Vector2d q = rotation * p + pose.t;
     // Off the grid a point is metres from every line: an outlier, not worth the search.
-    if (!model.covers(q)) continue;
+    if (!model.covers(q)) {
+      s.cost += 1.0;
+      continue;
+    }
     const Eigen::Vector2d v = q - model.nearestCenterlinePoint(q);
     const double d2 = v.squaredNorm();
     const double tol = o.inlier_base_m + o.inlier_per_m * p.norm();
+    s.cost += std::min(d2 / (tol * tol), 1.0);
     if (d2 > tol * tol) continue;
     ++s.inliers;
     s.inlier_ss += d2;

@@ -8,14 +8,17 @@ namespace omnipitch::gates {
 // The target: at least 95 % of frames get the right pose.
 constexpr double kMinSuccessRate = 0.95;
 // Folded position error: the median pixel at 4 m covers about 4.6 cm of floor radially
-// (default mirror), so a median under 5 cm means the fit works at pixel level.
-constexpr double kMaxPositionMedianM = 0.05;
+// (default mirror). Since the model fit's refinement is judged by its MSAC cost (not by
+// its inlier count, which kept poses of the 5 cm hypothesis grid), every gated scene
+// measures a median of 0.9-2.4 cm and a p95 of 2.8-4.3 cm (standard, the 118 spread
+// poses, the ring stress scene, lab-like); the gates sit a centimetre or two above.
+constexpr double kMaxPositionMedianM = 0.03;
 // The 95th percentile includes far views where a pixel covers 10 cm and more.
-constexpr double kMaxPositionP95M = 0.15;
-// Heading: lines several metres long fix it to a tenth of a degree; 1 degree moves a line
-// 10 m away by 17 cm, which the model fit would not accept.
-constexpr double kMaxHeadingMedianDeg = 1.0;
-constexpr double kMaxHeadingP95Deg = 2.0;
+constexpr double kMaxPositionP95M = 0.06;
+// Heading: lines several metres long fix it to a tenth of a degree (measured: medians
+// 0.07-0.14 degrees, p95 0.18-0.43); 1 degree moves a line 10 m away by 17 cm.
+constexpr double kMaxHeadingMedianDeg = 0.3;
+constexpr double kMaxHeadingP95Deg = 0.75;
 
 // The paper's pipeline alone where the circle is mostly hidden (under 30 % in view): it
 // must be seen to fail there, or the stress scene no longer stresses it. Measured 38 %
