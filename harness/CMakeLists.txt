@@ -2,7 +2,7 @@
 omnipitch_library(harness INSTALL
   SOURCES src/mirror_info.cpp src/pose_csv.cpp src/evaluation.cpp src/plot.cpp
           src/eval_report.cpp src/localize_debug.cpp src/sweep.cpp src/table.cpp src/track_csv.cpp
-          src/score_estimates.cpp
+          src/score_estimates.cpp src/csv_file.cpp
   PUBLIC_DEPS omnipitch::scoring omnipitch::sim omnipitch::localizer omnipitch::tracker
               omnipitch::calib
               nlohmann_json::nlohmann_json

@@ -45,11 +45,6 @@ const Pose2& nearerOfPair(const FrameRecord& f) {
   return f.score.twin_nearer ? f.twin : f.estimate;
 }
 
-// The errors a frame is scored by: folded, or in track mode its own.
-const PoseErrors& counted(const EvalResult& r, const FrameRecord& f) {
-  return r.unfolded ? f.score.absolute : f.score.folded;
-}
-
 // Track mode: the unfolded position error against time, coloured by the tracker's status,
 // with the kidnaps marked.
 void writeTrackPlot(const EvalResult& r, const fs::path& dir) {
@@ -139,7 +134,7 @@ void writePlots(const EvalResult& r, const FieldSpec& field, const fs::path& dir
     PlotSeries miss_h = miss_p;
     for (const FrameRecord& f : r.records) {
       if (f.ok) {
-        const PoseErrors& e = counted(r, f);
+        const PoseErrors& e = countedErrors(f, r.unfolded);
         pos.points.emplace_back(f.frame, std::min(pos_top, e.position_m));
         head.points.emplace_back(f.frame, std::min(head_top, e.heading_deg));
       } else {
@@ -170,7 +165,7 @@ void writePlots(const EvalResult& r, const FieldSpec& field, const fs::path& dir
     for (const FrameRecord& f : r.records) {
       if (f.ok)
         pos.points.emplace_back(100 * f.circle_visible,
-                                std::min(pos_top, counted(r, f).position_m));
+                                std::min(pos_top, countedErrors(f, r.unfolded).position_m));
       else
         miss.points.emplace_back(100 * f.circle_visible, pos_top);
     }
@@ -237,7 +232,7 @@ void writeEvalReport(const EvalResult& r, const FieldSpec& field, const std::str
   if (r.track) {
     const TrackSummary& t = r.track_summary;
     m << "\n## Over time\n\n"
-      << "On the right half: " << fmt::format("{:.1f}", 100 * t.right_half_share)
+      << "On the right half: " << fmt::format("{:.1f}", 100 * r.right_half_share)
       << " % of the frames, " << fmt::format("{:.1f}", 100 * t.right_half_share_after_1s)
       << " % after the first second. Frames lost: " << t.frames_lost
       << "; relocalized: " << t.relocalizations << ".\n\n";

@@ -103,7 +103,7 @@ void trackInto(Tracker& tracker, const cv::Mat& image, const std::optional<Pose2
 // The score a summary counts: folded, or in track mode the estimate's own (unfolded).
 FrameScore counted(const FrameRecord& r, bool unfolded) {
   FrameScore s = r.score;
-  if (unfolded) s.folded = s.absolute;
+  s.folded = countedErrors(r, unfolded);
   return s;
 }
 
@@ -119,23 +119,18 @@ ScoreSummary summarizeWhere(const std::vector<FrameRecord>& records, const Succe
 TrackSummary trackSummary(const EvalResult& result, const Scene& scene) {
   TrackSummary t;
   const int first_second = static_cast<int>(std::lround(scene.fps));
-  int right = 0, right_late = 0, late = 0;
-  std::vector<double> ms;
+  int right_late = 0, late = 0;
   for (const FrameRecord& r : result.records) {
     const bool on_half = r.ok && !r.score.twin_nearer;
-    right += on_half ? 1 : 0;
     if (r.frame >= first_second) {
       ++late;
       right_late += on_half ? 1 : 0;
     }
     t.frames_lost += r.status == TrackStatus::kLost ? 1 : 0;
     t.relocalizations += r.status == TrackStatus::kRelocalized ? 1 : 0;
-    ms.push_back(r.localize_ms);
   }
   const int n = static_cast<int>(result.records.size());
-  t.right_half_share = n ? static_cast<double>(right) / n : 0.0;
   t.right_half_share_after_1s = late ? static_cast<double>(right_late) / late : 0.0;
-  t.tracker_ms = medianOrZero(ms);
   std::vector<KidnapEvent> kidnaps = scene.kidnaps;
   std::sort(kidnaps.begin(), kidnaps.end(),
             [](const KidnapEvent& a, const KidnapEvent& b) { return a.frame < b.frame; });
@@ -385,12 +380,12 @@ nlohmann::json summaryJson(const EvalResult& r) {
                                                     ? nlohmann::json(nullptr)
                                                     : nlohmann::json(k.frames_to_recovery)}});
     }
-    j["track"] = {{"right_half_share", t.right_half_share},
+    j["track"] = {{"right_half_share", r.right_half_share},
                   {"right_half_share_after_1s", t.right_half_share_after_1s},
                   {"frames_lost", t.frames_lost},
                   {"relocalizations", t.relocalizations},
                   {"kidnaps", kidnaps},
-                  {"tracker_ms", t.tracker_ms}};
+                  {"tracker_ms", r.localize_ms}};
   }
   j["by_visibility"] = nlohmann::json::array();
   for (const VisibilityBin& b : r.by_visibility) {

@@ -1,99 +1,31 @@
 #include "omnipitch/harness/score_estimates.hpp"
 
+#include "csv_file.hpp"
+
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 
 namespace omnipitch {
 namespace {
 
-std::vector<std::string> splitCsv(const std::string& line) {
-  // RFC 4180: quoted cells may hold commas and doubled quotes.
-  std::vector<std::string> cells(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        cells.back() += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        cells.back() += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      cells.emplace_back();
-    } else {
-      cells.back() += c;
-    }
-  }
-  return cells;
-}
-
-// A CSV file: its header's column indices by name, and its rows with their line numbers.
-struct CsvFile {
-  std::string path;
-  std::map<std::string, std::size_t> columns;
-  std::vector<std::pair<int, std::vector<std::string>>> rows;
-
-  std::size_t column(const std::string& name) const {
-    const auto it = columns.find(name);
-    if (it == columns.end())
-      throw std::runtime_error(path + ": line 1: the header has no column " + name);
-    return it->second;
-  }
-};
-
-CsvFile readCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open file");
-  CsvFile f;
-  f.path = path;
-  std::string line;
-  if (!std::getline(in, line)) throw std::runtime_error(path + ": empty file, expected a header");
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  const std::vector<std::string> header = splitCsv(line);
-  for (std::size_t i = 0; i < header.size(); ++i) f.columns[header[i]] = i;
-  for (int n = 2; std::getline(in, line); ++n) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    std::vector<std::string> cells = splitCsv(line);
-    if (cells.size() != header.size())
-      throw std::runtime_error(path + ": line " + std::to_string(n) + ": " +
-                               std::to_string(cells.size()) + " cells, the header has " +
-                               std::to_string(header.size()));
-    f.rows.emplace_back(n, std::move(cells));
-  }
-  return f;
-}
-
-double number(const CsvFile& f, int line, const std::string& cell, const std::string& column) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(cell, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (cell.empty() || used != cell.size() || !std::isfinite(v))
-    throw std::runtime_error(f.path + ": line " + std::to_string(line) + ": column " + column +
-                             ": expected a number, got '" + cell + "'");
-  return v;
-}
-
 int wholeNumber(const CsvFile& f, int line, const std::string& cell, const std::string& column) {
-  const double v = number(f, line, cell, column);
+  const double v = f.number(line, cell, column);
   if (v < 0 || v > 1e9 || v != std::floor(v))
     throw std::runtime_error(f.path + ": line " + std::to_string(line) + ": column " + column +
                              ": expected a frame index, got '" + cell + "'");
   return static_cast<int>(v);
+}
+
+// The rows of `f`, each with as many cells as the header.
+void requireFullRows(const CsvFile& f) {
+  for (const CsvFile::Row& r : f.rows) {
+    if (r.cells.size() != f.header.size())
+      throw std::runtime_error(f.where(r.line) + ": " + std::to_string(r.cells.size()) +
+                               " cells, the header has " + std::to_string(f.header.size()));
+  }
 }
 
 // The frame index at the end of an image file's stem (frame_000123.png: 123).
@@ -112,6 +44,8 @@ int frameOfImage(const CsvFile& f, int line, const std::string& image) {
 EvalResult scoreEstimates(const ScoreOptions& options) {
   const CsvFile truth = readCsv(options.truth_csv);
   const CsvFile est = readCsv(options.estimates_csv);
+  requireFullRows(truth);
+  requireFullRows(est);
   EvalResult result;
   result.mode = "score";
   result.unfolded = !options.folded;
@@ -127,10 +61,10 @@ EvalResult scoreEstimates(const ScoreOptions& options) {
   for (const auto& [line, cells] : truth.rows) {
     FrameRecord r;
     r.frame = wholeNumber(truth, line, cells[tf], "frame");
-    r.truth = Pose2(number(truth, line, cells[tx], "x_m"), number(truth, line, cells[ty], "y_m"),
-                    number(truth, line, cells[tt], "theta_deg") * M_PI / 180);
+    r.truth = Pose2(truth.number(line, cells[tx], "x_m"), truth.number(line, cells[ty], "y_m"),
+                    truth.number(line, cells[tt], "theta_deg") * M_PI / 180);
     if (tv != truth.columns.end())
-      r.circle_visible = number(truth, line, cells[tv->second], "circle_visible");
+      r.circle_visible = truth.number(line, cells[tv->second], "circle_visible");
     r.true_center_m = r.truth.inverse() * Eigen::Vector2d::Zero();
     if (!by_frame.emplace(r.frame, result.records.size()).second)
       throw std::runtime_error(truth.path + ": line " + std::to_string(line) + ": frame " +
@@ -159,8 +93,8 @@ EvalResult scoreEstimates(const ScoreOptions& options) {
     FrameRecord& r = result.records[it->second];
     if (cells[ex].empty()) continue;  // no pose
     r.ok = true;
-    r.estimate = Pose2(number(est, line, cells[ex], "x_m"), number(est, line, cells[ey], "y_m"),
-                       number(est, line, cells[et], "theta_deg") * M_PI / 180);
+    r.estimate = Pose2(est.number(line, cells[ex], "x_m"), est.number(line, cells[ey], "y_m"),
+                       est.number(line, cells[et], "theta_deg") * M_PI / 180);
     r.twin = r.estimate.centerTwin();
     r.estimated_center_m = r.estimate.inverse() * Eigen::Vector2d::Zero();
   }

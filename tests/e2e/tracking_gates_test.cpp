@@ -26,7 +26,7 @@ EvalResult track(const std::string& scene, int frames) {
       "relocalized %d; tracker %.2f ms after Canny\n",
       scene.c_str(), s.frames, 100 * s.success_rate, s.position_m.median, s.position_m.p95,
       s.position_m.max, s.heading_deg.p95, 100 * t.right_half_share_after_1s, t.frames_lost,
-      t.relocalizations, t.tracker_ms);
+      t.relocalizations, r.localize_ms);
   for (const KidnapRecovery& k : t.kidnaps)
     std::printf("  kidnap at %d%s: right again after %d frames\n", k.frame,
                 k.mirrored ? " (mirrored)" : "", k.frames_to_recovery);

@@ -68,14 +68,15 @@ struct KidnapRecovery {
   int frames_to_recovery = -1;
 };
 
-/// Track mode's own figures (the errors are the summary's, unfolded in track mode).
+/// Track mode's own figures (the errors are the summary's, unfolded in track mode; the
+/// share on the right half of all frames is EvalResult::right_half_share, the tracker's
+/// time EvalResult::localize_ms).
 struct TrackSummary {
-  double right_half_share = 0;           // of all frames: a pose on the robot's half
-  double right_half_share_after_1s = 0;  // of the frames after the first second
+  double right_half_share_after_1s = 0;  // of the frames after the first second: a pose on
+                                         // the robot's half
   int frames_lost = 0;                   // with the status lost
   int relocalizations = 0;               // frames with the status relocalized
   std::vector<KidnapRecovery> kidnaps;
-  double tracker_ms = 0;  // median, after Canny (the stages that ran and the filter)
 };
 
 /// Frames whose circle visibility lies in [min, max) (the last bin includes 1).
@@ -117,6 +118,11 @@ inline const std::vector<double> kVisibilityEdges = {0.0, 0.1, 0.3, 0.5, 0.7, 0.
 /// Throws SpecError (scene, calibration) or std::runtime_error (rendering).
 EvalResult evaluateScene(const std::string& scene_path, const EvalOptions& options);
 EvalResult evaluateScene(const Scene& scene, const EvalOptions& options);
+
+/// The errors a frame is scored by: folded over the center symmetry, or the pose's own.
+inline const PoseErrors& countedErrors(const FrameRecord& f, bool unfolded) {
+  return unfolded ? f.score.absolute : f.score.folded;
+}
 
 /// Fills summary, visible, by_visibility and right_half_share from the records' scores
 /// (folded, or unfolded when `unfolded`).

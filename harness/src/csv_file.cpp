@@ -1,0 +1,78 @@
+#include "csv_file.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+namespace omnipitch {
+namespace {
+
+std::vector<std::string> splitCsv(const std::string& line) {
+  std::vector<std::string> cells(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cells.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cells.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      cells.emplace_back();
+    } else {
+      cells.back() += c;
+    }
+  }
+  return cells;
+}
+
+}  // namespace
+
+std::size_t CsvFile::column(const std::string& name) const {
+  const auto it = columns.find(name);
+  if (it == columns.end())
+    throw std::runtime_error(path + ": line 1: the header has no column " + name);
+  return it->second;
+}
+
+std::string CsvFile::where(int line) const { return path + ": line " + std::to_string(line); }
+
+double CsvFile::number(int line, const std::string& cell, const std::string& column) const {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(cell, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (cell.empty() || used != cell.size() || !std::isfinite(v))
+    throw std::runtime_error(where(line) + ": column " + column + ": expected a number, got '" +
+                             cell + "'");
+  return v;
+}
+
+CsvFile readCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open file");
+  CsvFile f;
+  f.path = path;
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error(path + ": empty file, expected a header");
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  f.header = splitCsv(line);
+  for (std::size_t i = 0; i < f.header.size(); ++i) f.columns[f.header[i]] = i;
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    f.rows.push_back({n, splitCsv(line)});
+  }
+  return f;
+}
+
+}  // namespace omnipitch

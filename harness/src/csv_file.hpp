@@ -1,0 +1,34 @@
+#pragma once
+// Private: reading the CSV files the harness takes from other programs (sensor readings,
+// another localizer's poses). RFC 4180 cells (quotes, doubled quotes); messages name the
+// file, the line and the column.
+
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace omnipitch {
+
+struct CsvFile {
+  std::string path;
+  std::vector<std::string> header;
+  std::map<std::string, std::size_t> columns;  // index by name
+  struct Row {
+    int line = 0;  // in the file, 1 being the header
+    std::vector<std::string> cells;
+  };
+  std::vector<Row> rows;  // blank lines left out
+
+  /// The index of column `name`; throws naming the file when the header lacks it.
+  std::size_t column(const std::string& name) const;
+  /// "<path>: line N".
+  std::string where(int line) const;
+  /// A finite number, or an error naming the line and the column.
+  double number(int line, const std::string& cell, const std::string& column) const;
+};
+
+/// Throws std::runtime_error for a file that cannot be read or has no header.
+CsvFile readCsv(const std::string& path);
+
+}  // namespace omnipitch
