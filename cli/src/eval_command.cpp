@@ -21,7 +21,7 @@ namespace {
 
 struct EvalCliOptions {
   std::vector<std::string> scenes;
-  std::string out_dir, canny = "cpu", calib, mask, canny_thresholds, start_half = "own";
+  std::string out_dir, canny = "cpu", calib, field, mask, canny_thresholds, start_half = "own";
   int frames = 0, threads = 1;
   std::int64_t seed = -1;
   bool paper_only = false, track = false;
@@ -36,6 +36,7 @@ int runEval(const EvalCliOptions& o, const CliIo& io) {
   eo.mask_path = o.mask;
   eo.localizer.model_fit = !o.paper_only;
   eo.calib_path = o.calib;
+  if (!o.field.empty()) eo.assumed_field = loadFieldSpec(o.field);
   eo.threads = o.threads;
   eo.track = o.track;
   eo.start_half = o.start_half == "any" ? StartHalf::kAny : StartHalf::kOwn;
@@ -131,6 +132,9 @@ void addEvalCommands(CLI::App& app, const CliIo& io, CliAction& action) {
         ->check(CLI::IsMember({"cpu", "opencl"}));
     cmd->add_option("--calib", o->calib,
                     "localize with this calibration (default: fitted to each scene's mirror)");
+    cmd->add_option("--field", o->field,
+                    "localize with this field spec (default: each scene's); another than the "
+                    "scene's is a misfit study: which wrong poses get past the confidence bar");
     cmd->add_option("--mask", o->mask,
                     "a search mask PNG (`calib mask`), and-ed with the calibration's own");
     addCannyThresholdsOption(cmd, o->canny_thresholds);

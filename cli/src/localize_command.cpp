@@ -63,6 +63,8 @@ Table<LocalizeRow> localizeTable() {
       {"fit_median_m", fit(&ModelFit::median_distance_m, 4)},
       {"fit_p90_m", fit(&ModelFit::p90_distance_m, 4)},
       {"fit_within_15cm", fit(&ModelFit::within_15cm, 3)},
+      {"line_support",
+       [](const R& row) { return row.r.estimate.ok ? Cell(row.r.support.share, 3) : Cell(); }},
       {"reason", [](const R& row) { return Cell::text(poseFailureText(row.r.estimate.failure)); }},
       {"canny_device", [](const R& row) { return Cell::text(row.r.device); }},
       {"canny_ms", ms(&StageTimes::canny)},

@@ -73,6 +73,9 @@ void localizeInto(const Localizer& localizer, const cv::Mat& image, FrameRecord*
   r->ok = l.estimate.ok;
   r->failure = l.estimate.failure;
   r->confidence = l.estimate.confidence;
+  r->fit_inlier_fraction = l.fit.on_field_inlier_fraction;
+  r->lines_beyond = l.lines_beyond;
+  r->line_support = l.support.share;
   if (r->ok) {
     r->estimate = l.estimate.field_from_robot;
     r->twin = l.estimate.twin;
@@ -198,7 +201,7 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
                 .calibration;
   const cv::Size size(scene.mirror.width, scene.mirror.height);
   const Localizer localizer(
-      Rectifier::fromCalibration(calibration), scene.field,
+      Rectifier::fromCalibration(calibration), options.assumed_field.value_or(scene.field),
       calibrationSearchMask(calibration, size, camera.rimRadiusPx(), 0, options.mask_path),
       options.localizer);
 
@@ -438,6 +441,9 @@ std::string framesCsv(const EvalResult& r) {
        [](const F& f) { return f.status ? Cell::text(trackStatusText(*f.status)) : Cell(); }},
       {"half_probability",
        [](const F& f) { return f.status ? Cell(f.half_probability, 4) : Cell(); }},
+      {"fit_inlier_fraction", [](const F& f) { return Cell(f.fit_inlier_fraction, 3); }},
+      {"lines_beyond_field", [](const F& f) { return Cell::whole(f.lines_beyond); }},
+      {"line_support", [](const F& f) { return Cell(f.line_support, 3); }},
   });
   return table.csv(r.records);
 }

@@ -15,6 +15,7 @@
 
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/field/field_spec.hpp"
 #include "omnipitch/harness/mirror_info.hpp"
 #include "omnipitch/harness/plot.hpp"
 #include "omnipitch/harness/table.hpp"
@@ -97,6 +98,17 @@ void scaleImage(nlohmann::json& mirror, double width) {
   }
 }
 
+// The field's markings `s` times their size: a field spec that does not match the field.
+// The paint (line width, marks), the goals and the run-off border keep theirs.
+void scaleField(nlohmann::json& field, double s) {
+  for (const char* k : {"length_m", "width_m", "center_circle_radius_m", "corner_arc_radius_m",
+                        "penalty_mark_distance_m"})
+    field[k] = field[k].get<double>() * s;
+  for (const char* area : {"penalty_area", "goal_area"}) {
+    for (const char* k : {"width_m", "depth_m"}) field[area][k] = field[area][k].get<double>() * s;
+  }
+}
+
 std::string number(double v) { return fmt::format("{:.6g}", v); }
 
 std::vector<std::string> paramNames(const nlohmann::json& definition) {
@@ -144,15 +156,17 @@ std::string markdownText(const nlohmann::json& definition,
        "within the harness's thresholds; errors folded over the center symmetry, over the "
        "frames with a pose.\n\n|";
   for (const std::string& n : paramNames(definition)) m << " " << n << " |";
-  m << " success | position median / p95 (cm) | heading median / p95 (°) | calibration max "
-       "error (cm) | xi | radial cm/px at 2 / 4 / 8 m |\n|";
-  for (std::size_t i = 0; i < definition["params"].size() + 6; ++i) m << "---|";
+  m << " success | with a pose | position median / p95 / worst (cm) | heading median / p95 (°) "
+       "| calibration max error (cm) | xi | radial cm/px at 2 / 4 / 8 m |\n|";
+  for (std::size_t i = 0; i < definition["params"].size() + 7; ++i) m << "---|";
   m << "\n";
   for (const SweepPointResult& p : points) {
     m << "|";
     for (const double v : p.values) m << " " << number(v) << " |";
     m << " " << (std::isfinite(p.success_rate) ? orDash(100 * p.success_rate, 1) + " %" : "–")
-      << " | " << pair(p.position_median_m, p.position_p95_m, 100, 1) << " | "
+      << " | " << (std::isfinite(p.with_pose_rate) ? orDash(100 * p.with_pose_rate, 1) + " %" : "–")
+      << " | " << pair(p.position_median_m, p.position_p95_m, 100, 1) << " / "
+      << orDash(100 * p.position_max_m, 1) << " | "
       << pair(p.heading_median_deg, p.heading_p95_deg, 1, 2) << " | "
       << orDash(100 * p.calibration_max_error_m, 2) << " | " << orDash(p.xi, 3) << " | "
       << orDash(p.radial_cm_per_px_at_2m, 1) << " / " << orDash(p.radial_cm_per_px_at_4m, 1)
@@ -265,6 +279,11 @@ SweepPointResult pointResult(const SweepPoint& point, const PointSetup& setup,
   p.success_rate = rate(r.summary);
   p.position_median_m = median(r.summary.position_m);
   p.position_p95_m = p95(r.summary.position_m);
+  p.position_max_m =
+      r.summary.position_m.count ? r.summary.position_m.max : SweepPointResult::kNone;
+  p.with_pose_rate = r.summary.frames > 0
+                         ? static_cast<double>(r.summary.with_pose) / r.summary.frames
+                         : SweepPointResult::kNone;
   p.heading_median_deg = median(r.summary.heading_deg);
   p.heading_p95_deg = p95(r.summary.heading_deg);
   p.visible_success_rate = rate(r.visible);
@@ -334,8 +353,9 @@ SweepParam parseSweepParam(const std::string& text) {
 }
 
 std::vector<std::string> sweepPaths() {
-  std::vector<std::string> paths = {"mirror.KEY",   "assumed.mirror.KEY",   "image.width",
-                                    "calib.degree", "calib.max_distance_m", "scene.A.B"};
+  std::vector<std::string> paths = {
+      "mirror.KEY",  "assumed.mirror.KEY", "assumed.field.KEY",    "assumed.field.scale",
+      "image.width", "calib.degree",       "calib.max_distance_m", "scene.A.B"};
   for (const auto& [name, setter] : localizerSetters()) paths.push_back("localizer." + name);
   return paths;
 }
@@ -370,6 +390,8 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
   const Scene base = sceneFromJson(scene_json, sweep.scene_path);
   // Every key of the mirror spec, the optional ones (mounting) with their defaults.
   nlohmann::json world = toJson(base.mirror), assumed = world;
+  nlohmann::json assumed_field = toJson(base.field);
+  bool field_assumed = false;
   EvalOptions eval = sweep.eval;
   eval.frames = sweep.frames;
   for (std::size_t i = 0; i < sweep.params.size(); ++i) {
@@ -381,6 +403,13 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
       setNumeric(assumed, path.substr(7), v, what);
     } else if (startsWith(path, "assumed.mirror.")) {
       setNumeric(assumed, path.substr(15), v, what);
+    } else if (path == "assumed.field.scale") {
+      if (!(v > 0)) throw std::invalid_argument(what + " = " + number(v) + ": expected > 0");
+      scaleField(assumed_field, v);
+      field_assumed = true;
+    } else if (startsWith(path, "assumed.field.")) {
+      setNumeric(assumed_field, path.substr(14), v, what);
+      field_assumed = true;
     } else if (path == "image.width") {
       scaleImage(world, v);
       scaleImage(assumed, v);
@@ -406,6 +435,10 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
                    mirrorSpecFromJson(assumed, base.mirror_path + " (assumed" + label + ")")};
   setup.scene.mirror = mirrorSpecFromJson(world, base.mirror_path + " (swept" + label + ")");
   setup.eval.assumed_mirror = setup.assumed;
+  if (field_assumed) {
+    setup.eval.assumed_field =
+        fieldSpecFromJson(assumed_field, base.field_path + " (assumed" + label + ")");
+  }
   // A mirror that sees the floor all around only to a shorter distance than the
   // calibration's reach is calibrated as far as it sees (less 2 %, off the rim).
   setup.eval.calib_max_distance_m =
@@ -422,6 +455,8 @@ const std::vector<SweepColumn>& sweepColumns() {
       {"success_rate", &P::success_rate, 4},
       {"position_median_m", &P::position_median_m, 4},
       {"position_p95_m", &P::position_p95_m, 4},
+      {"position_max_m", &P::position_max_m, 4},
+      {"with_pose_rate", &P::with_pose_rate, 4},
       {"heading_median_deg", &P::heading_median_deg, 3},
       {"heading_p95_deg", &P::heading_p95_deg, 3},
       {"visible_success_rate", &P::visible_success_rate, 4},

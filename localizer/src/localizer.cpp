@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -42,8 +44,18 @@ Localizer::Localizer(Rectifier rectifier, const FieldSpec& field, cv::Mat search
       options_(withField(std::move(options), field)),
       model_(field),
       grid_(model_),
-      detector_(options_.canny, std::move(search_mask)) {
+      detector_(options_.canny, std::move(search_mask)),
+      model_points_(modelLinePoints(model_, options_.fit.support_step_m)) {
   options_.check();
+}
+
+bool Localizer::seesFloor(const Eigen::Vector2d& p_robot) const {
+  const std::optional<Eigen::Vector2d> px = rectifier_.toPixel(p_robot);
+  if (!px) return false;
+  const cv::Mat& mask = detector_.mask();
+  const int u = static_cast<int>(std::lround(px->x())), v = static_cast<int>(std::lround(px->y()));
+  if (mask.empty()) return u >= 0 && v >= 0;
+  return u >= 0 && v >= 0 && u < mask.cols && v < mask.rows && mask.at<std::uint8_t>(v, u) != 0;
 }
 
 void LocalizerOptions::check() const {
@@ -144,17 +156,32 @@ void Localizer::chooseByModelFit(Localization* r) const {
     if (k > 0 && fit.inliers <= r->fit.inliers) continue;
     r->fit = fit;
   }
+  if (refined > 0) {
+    r->support = lineSupport(
+        model_points_, r->hough.kept, r->fit.field_from_robot,
+        [this](const Eigen::Vector2d& p) { return seesFloor(p); },
+        options_.hough.min_line_distance_m, options_.fit);
+  }
   r->ms.fit = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   if (refined == 0) {
     best.failure = PoseFailure::kNoHypothesis;
     return;
   }
-  best.ok = r->fit.on_field >= options_.min_points_on_field &&
-            r->fit.on_field_inlier_fraction >= options_.min_inlier_fraction;
-  best.failure = best.ok ? PoseFailure::kNone : PoseFailure::kPoorModelFit;
+  // The points on the field decide first; lines on the run-off around it then count
+  // against a pose that the field alone would take.
+  r->lines_beyond = linesBeyondField(r->hough.kept, grid_, r->fit.field_from_robot, options_.fit);
+  const double on_field_inliers = r->fit.on_field_inlier_fraction * r->fit.on_field;
+  const double confidence =
+      r->fit.on_field > 0 ? on_field_inliers / (r->fit.on_field + r->lines_beyond) : 0.0;
+  const bool field_fits = r->fit.on_field >= options_.min_points_on_field &&
+                          r->fit.on_field_inlier_fraction >= options_.min_inlier_fraction;
+  best.ok = field_fits && confidence >= options_.min_inlier_fraction;
+  best.failure = best.ok      ? PoseFailure::kNone
+                 : field_fits ? PoseFailure::kLinesBeyondField
+                              : PoseFailure::kPoorModelFit;
   best.field_from_robot = r->fit.field_from_robot;
   best.twin = best.field_from_robot.centerTwin();
-  best.confidence = r->fit.on_field_inlier_fraction;
+  best.confidence = confidence;
 }
 
 }  // namespace omnipitch

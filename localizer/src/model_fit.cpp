@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <variant>
 
 #include "omnipitch/common/statistics.hpp"
 
@@ -78,7 +79,99 @@ void ModelFitOptions::check() const {
     s << "'runner_up_share' = " << runner_up_share << ": expected [0, 1]";
   else if (iterations < 0)
     s << "'iterations' = " << iterations << ": expected >= 0";
+  else if (!(support_step_m > 0))
+    s << "'support_step_m' = " << support_step_m << ": expected > 0";
+  else if (!(support_range_m > 0))
+    s << "'support_range_m' = " << support_range_m << ": expected > 0";
+  else if (!(support_angle_deg >= 0 && support_angle_deg <= 90))
+    s << "'support_angle_deg' = " << support_angle_deg << ": expected [0, 90]";
   if (!s.str().empty()) throw std::invalid_argument("model fit option " + s.str());
+}
+
+int linesBeyondField(const std::vector<HoughSegment>& kept, const NearestLineGrid& model,
+                     const Pose2& field_from_robot, const ModelFitOptions& o, double max_turn_deg) {
+  const FieldSpec& f = model.model().spec();
+  const double hx = f.length_m / 2 + kOnFieldMarginM, hy = f.width_m / 2 + kOnFieldMarginM;
+  const double bx = f.length_m / 2 + f.border_m, by = f.width_m / 2 + f.border_m;
+  int count = 0;
+  for (const HoughSegment& s : kept) {
+    const Eigen::Vector2d a = field_from_robot * s.floor.a_m, b = field_from_robot * s.floor.b_m;
+    const double angle = std::atan2(b.y() - a.y(), b.x() - a.x());
+    // Along x or y: the angle modulo a quarter turn is near 0.
+    const double turn = std::abs(wrapAngle(4 * angle)) / 4;
+    if (turn > max_turn_deg * M_PI / 180) continue;
+    const int n = std::max(1, static_cast<int>(std::ceil(s.length_m / o.sample_step_m)));
+    for (int i = 0; i < n; ++i) {
+      const double u = (i + 0.5) / n;
+      const Eigen::Vector2d q = (1.0 - u) * a + u * b;
+      const bool on_field = std::abs(q.x()) <= hx && std::abs(q.y()) <= hy;
+      const bool on_border = std::abs(q.x()) <= bx && std::abs(q.y()) <= by;
+      if (on_field || !on_border) continue;
+      const double range = ((1.0 - u) * s.floor.a_m + u * s.floor.b_m).norm();
+      count += model.distanceToNearestLine(q) > o.inlier_base_m + o.inlier_per_m * range;
+    }
+  }
+  return count;
+}
+
+std::vector<ModelLinePoint> modelLinePoints(const FieldModel& model, double step_m) {
+  std::vector<ModelLinePoint> out;
+  for (const LineElement& e : model.elements()) {
+    if (const auto* s = std::get_if<Segment>(&e.shape)) {
+      const Eigen::Vector2d d = s->b - s->a;
+      const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / step_m)));
+      const double direction = std::atan2(d.y(), d.x());
+      for (int i = 0; i < n; ++i) out.push_back({s->a + (i + 0.5) / n * d, direction});
+    } else if (const auto* a = std::get_if<Arc>(&e.shape)) {
+      const int n = std::max(1, static_cast<int>(std::ceil(a->radius_m * a->sweep_rad / step_m)));
+      for (int i = 0; i < n; ++i) {
+        const double phi = a->start_rad + (i + 0.5) / n * a->sweep_rad;
+        out.push_back({a->center + a->radius_m * Eigen::Vector2d(std::cos(phi), std::sin(phi)),
+                       phi + M_PI / 2});
+      }
+    }
+  }
+  return out;
+}
+
+namespace {
+
+double distanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                         const Eigen::Vector2d& b) {
+  const Eigen::Vector2d d = b - a;
+  const double len2 = d.squaredNorm();
+  const double u = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+  return (a + u * d - p).norm();
+}
+
+}  // namespace
+
+LineSupport lineSupport(const std::vector<ModelLinePoint>& model_points,
+                        const std::vector<HoughSegment>& kept, const Pose2& field_from_robot,
+                        const std::function<bool(const Eigen::Vector2d&)>& in_view,
+                        double min_line_distance_m, const ModelFitOptions& o) {
+  LineSupport s;
+  const Pose2 robot_from_field = field_from_robot.inverse();
+  const double max_angle = o.support_angle_deg * M_PI / 180;
+  for (const ModelLinePoint& m : model_points) {
+    const Eigen::Vector2d p = robot_from_field * m.p;
+    const double range = p.norm();
+    if (range > o.support_range_m) continue;
+    const double direction = m.direction_rad - field_from_robot.theta;
+    const Eigen::Vector2d u(std::cos(direction), std::sin(direction));
+    if (std::abs(u.x() * p.y() - u.y() * p.x()) < min_line_distance_m || !in_view(p)) continue;
+    ++s.in_view;
+    const double tol = o.inlier_base_m + o.inlier_per_m * range;
+    for (const HoughSegment& h : kept) {
+      const double turn = std::abs(wrapAngle(2 * (h.angle_rad - direction))) / 2;
+      if (turn <= max_angle && distanceToSegment(p, h.floor.a_m, h.floor.b_m) <= tol) {
+        ++s.supported;
+        break;
+      }
+    }
+  }
+  s.share = s.in_view > 0 ? static_cast<double>(s.supported) / s.in_view : 0.0;
+  return s;
 }
 
 std::vector<Eigen::Vector2d> samplePoints(const std::vector<HoughSegment>& kept,

@@ -33,6 +33,8 @@ const char* poseFailureText(PoseFailure failure) {
       return "no circle and no line hypothesis";
     case PoseFailure::kPoorModelFit:
       return "poor model fit";
+    case PoseFailure::kLinesBeyondField:
+      return "lines beyond the field";
   }
   return "unknown";
 }

@@ -4,11 +4,13 @@ namespace omnipitch {
 
 Rectifier Rectifier::fromCalibration(const RadialCalibration& calibration) {
   return Rectifier(
-      [calibration](const Eigen::Vector2d& px) { return calibration.pixelToFloor(px); });
+      [calibration](const Eigen::Vector2d& px) { return calibration.pixelToFloor(px); },
+      [calibration](const Eigen::Vector2d& p) { return calibration.floorToPixel(p); });
 }
 
 Rectifier Rectifier::fromCamera(const OmniCamera& camera) {
-  return Rectifier([camera](const Eigen::Vector2d& px) { return camera.pixelToFloor(px); });
+  return Rectifier([camera](const Eigen::Vector2d& px) { return camera.pixelToFloor(px); },
+                   [camera](const Eigen::Vector2d& p) { return camera.floorToPixel(p); });
 }
 
 RectifiedSegments rectifySegments(const LineSegments& segments, const Rectifier& rectifier) {

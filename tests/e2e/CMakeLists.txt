@@ -1,6 +1,7 @@
 omnipitch_test(e2e SOURCES localizer_accuracy_test.cpp eval_gates_test.cpp canny_backends_test.cpp
   DEPS omnipitch::localizer omnipitch::sim omnipitch::harness)
-# The tracker's gates: 150 to 300 consecutive frames each, minutes under the sanitizers,
-# which see the same code in tests/tracker/ and the short track-mode run of tests/harness/.
-omnipitch_test(e2e_tracking PREFIX e2e LABELS long SOURCES tracking_gates_test.cpp
-  DEPS omnipitch::harness)
+# The tracker's gates (150 to 300 consecutive frames each) and the confidence bar's misfit
+# gate (510 frames): minutes under the sanitizers, which see the same code in tests/tracker/,
+# the short track-mode run of tests/harness/ and the localizer's tests.
+omnipitch_test(e2e_tracking PREFIX e2e LABELS long
+  SOURCES tracking_gates_test.cpp misfit_gates_test.cpp DEPS omnipitch::harness)

@@ -29,6 +29,10 @@ constexpr double kPaperMaxSuccessHidden = 0.8;
 constexpr double kBackendAgreementM = 0.01;
 constexpr double kBackendAgreementDeg = 0.1;
 
+// A pose that gets past the confidence bar with a field spec or a calibration that does not
+// match the frames (issue 14): within 0.3 m, or refused. Wrong poses were metres off.
+constexpr double kMisfitMaxPositionM = 0.3;
+
 // Over time (the tracker, `eval --track`), errors unfolded: the pose itself must be right,
 // on the robot's half. Issue 13's gates: on the standard path with odometry the absolute
 // position p95 within 5 cm (the single-frame localizer's folded p95 on the demo is 7.1 cm:

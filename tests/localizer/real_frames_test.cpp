@@ -5,6 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <cstdio>
+#include <utility>
 
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/localizer/search_mask.hpp"
@@ -17,33 +18,51 @@ TEST_CASE("real lab frames: a pose whose segment points lie on the field's lines
   // rendered frames at poses within 2 cm of the truth give fit medians of 7-9 cm. 10 cm is
   // the bar the issue sets.
   constexpr double kMaxFitMedianM = 0.10;
+  // The team's distance table and the carpet's rings differ by 8-10 cm at 3.8-4 m (`calib
+  // compare`), and the lab's outer lines are seen there: with the table some land on the
+  // run-off. The pose is right either way (within 10 cm of the carpet's); where the table's
+  // is refused, it is for those lines (log-image-0002, confidence 0.74).
+  constexpr double kAgreeM = 0.10, kAgreeDeg = 2.0;
   const std::string real = test::sourcePath("data/real/cnc-lab-2015/");
   const std::string ours = test::sourcePath("scenes/real/cnc-lab-2015/");
   const FieldSpec field = loadFieldSpec(ours + "field.json");
-  // The carpet's rings (the issue's bar) and the team's distance table; each carries the
-  // mask of the robot's body and the struts.
-  for (const char* calib : {"calib-carpet.json", "calib-table.json"}) {
+  const auto localizerWith = [&](const char* calib) {
     const RadialCalibration calibration = RadialCalibration::load(ours + calib);
-    REQUIRE(!calibration.maskPath().empty());
-    const Localizer localizer(Rectifier::fromCalibration(calibration), field,
-                              calibrationSearchMask(calibration, {640, 480}, 0, 0, ""));
-    std::printf("with %s:\n", calib);
-    for (const char* name :
-         {"log-image-0001.png", "log-image-0002.png", "log-image-0003.png", "log-image-0004.png"}) {
-      const cv::Mat frame = cv::imread(real + name, cv::IMREAD_COLOR);
-      REQUIRE(!frame.empty());
-      const Localization r = localizer.localize(frame);
+    REQUIRE(!calibration.maskPath().empty());  // the robot's body and the struts
+    return Localizer(Rectifier::fromCalibration(calibration), field,
+                     calibrationSearchMask(calibration, {640, 480}, 0, 0, ""));
+  };
+  const Localizer carpet = localizerWith("calib-carpet.json");
+  const Localizer table = localizerWith("calib-table.json");
+  for (const char* name :
+       {"log-image-0001.png", "log-image-0002.png", "log-image-0003.png", "log-image-0004.png"}) {
+    const cv::Mat frame = cv::imread(real + name, cv::IMREAD_COLOR);
+    REQUIRE(!frame.empty());
+    const Localization r = carpet.localize(frame);
+    const Localization t = table.localize(frame);
+    for (const auto& [calib, l] : {std::pair{"carpet", &r}, std::pair{"table", &t}}) {
       std::printf(
-          "%s: %s pose (%.2f, %.2f, %.1f deg), fit median %.3f m, p90 %.3f m, %.0f %% "
-          "within 15 cm, %d of %d points on the field\n",
-          name, r.estimate.ok ? "" : "NO", r.estimate.field_from_robot.x(),
-          r.estimate.field_from_robot.y(), r.estimate.field_from_robot.theta * 180 / M_PI,
-          r.fit.median_distance_m, r.fit.p90_distance_m, 100 * r.fit.within_15cm, r.fit.on_field,
-          r.fit.points);
-      INFO(name << ": " << poseFailureText(r.estimate.failure));
-      CHECK(r.estimate.ok);
-      CHECK(r.fit.median_distance_m <= kMaxFitMedianM);
+          "%s with the %s calibration: %s pose (%.2f, %.2f, %.1f deg), confidence %.3f, fit "
+          "median %.3f m, p90 %.3f m, %.0f %% within 15 cm, %d of %d points on the field, line "
+          "support %.2f\n",
+          name, calib, l->estimate.ok ? "a" : poseFailureText(l->estimate.failure),
+          l->fit.field_from_robot.x(), l->fit.field_from_robot.y(),
+          l->fit.field_from_robot.theta * 180 / M_PI, l->estimate.confidence,
+          l->fit.median_distance_m, l->fit.p90_distance_m, 100 * l->fit.within_15cm,
+          l->fit.on_field, l->fit.points, l->support.share);
     }
+    INFO(name << ": " << poseFailureText(r.estimate.failure));
+    CHECK(r.estimate.ok);
+    CHECK(r.fit.median_distance_m <= kMaxFitMedianM);
+    CHECK((t.estimate.ok || t.estimate.failure == PoseFailure::kLinesBeyondField));
+    CHECK(t.fit.median_distance_m <= kMaxFitMedianM);
+    bool agrees = false;
+    for (const Pose2& q : {r.estimate.field_from_robot, r.estimate.twin}) {
+      const Pose2& p = t.fit.field_from_robot;
+      agrees = agrees || ((p.t - q.t).norm() < kAgreeM &&
+                          std::abs(wrapAngle(p.theta - q.theta)) * 180 / M_PI < kAgreeDeg);
+    }
+    CHECK(agrees);
   }
 }
 
@@ -79,14 +98,15 @@ TEST_CASE("real lab frames in dim, uneven light: thresholds from the image keep 
     const Localization dim = adaptive.localize(lit);
     const Localization dim_fixed = fixed.localize(lit);
     std::printf(
-        "%s in dim light: %s (%.2f, %.2f, %.1f deg), fit median %.3f m; fixed thresholds: %s\n",
+        "%s in dim light: %s (%.2f, %.2f, %.1f deg), confidence %.3f (field %.3f), fit median %.3f "
+        "m; fixed thresholds: %s\n",
         name, dim.estimate.ok ? "pose" : "NO pose", dim.estimate.field_from_robot.x(),
         dim.estimate.field_from_robot.y(), dim.estimate.field_from_robot.theta * 180 / M_PI,
-        dim.fit.median_distance_m,
+        dim.estimate.confidence, dim.fit.on_field_inlier_fraction, dim.fit.median_distance_m,
         dim_fixed.estimate.ok ? "pose" : poseFailureText(dim_fixed.estimate.failure));
     REQUIRE(reference.ok);
     INFO(name << ": " << poseFailureText(dim.estimate.failure));
-    REQUIRE(dim.estimate.ok);
+    CHECK(dim.estimate.ok);
     // The same pose or its twin (the center-line symmetry is open).
     const Pose2& p = dim.estimate.field_from_robot;
     bool agrees = false;

@@ -28,6 +28,8 @@ struct EvalOptions {
   std::string calib_path;             // a calibration file; empty: fitted to a mirror, that is
   std::optional<MirrorSpec> assumed_mirror;  // this one (the localizer's belief), or the
                                              // scene's when none
+  std::optional<FieldSpec> assumed_field;    // the field the localizer is given; the scene's
+                                             // when none (a wrong one: misfit studies)
   int calib_degree = 8;                      // the fitted calibration's degree
   double calib_max_distance_m = 10.0;        // and the floor distance it covers
   int threads = 1;  // localizer threads beside the renderer; 0: all on one thread
@@ -50,6 +52,12 @@ struct FrameRecord {
   PoseFailure failure = PoseFailure::kNone;  // why no pose
   Pose2 estimate, twin;
   double confidence = 0;
+  // The model fit at the pose, refused or not (0 without one): the share of the segment
+  // points on the field near a line, the points of lines on the run-off that the model
+  // lacks (linesBeyondField), and the share of the model's lines in clear view that the
+  // frame's segments support.
+  double fit_inlier_fraction = 0, line_support = 0;
+  int lines_beyond = 0;
   FrameScore score;
   Eigen::Vector2d true_center_m{0, 0};                  // the center spot in the robot frame
   Eigen::Vector2d estimated_center_m{0, 0};             // where the estimate puts it (when ok)

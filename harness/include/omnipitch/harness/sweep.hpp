@@ -8,6 +8,10 @@
 // two differ. Paths:
 //   mirror.KEY            a numeric key of the mirror spec (world and assumed)
 //   assumed.mirror.KEY    the mirror the calibration is fitted to only
+//   assumed.field.KEY     a numeric key of the field spec the localizer is given (the
+//                         renderer keeps the scene's field)
+//   assumed.field.scale   that field spec's markings this many times their size (a field
+//                         spec that does not match the field: misfit studies)
 //   image.width           the image scaled to this width: width, height, focal length and
 //                         principal point together (the same optics, another sensor)
 //   calib.degree          the calibration polynomial's degree
@@ -76,7 +80,9 @@ struct SweepPointResult {
   std::vector<double> values;  // one per parameter, in their order
   int frames = 0;
   double success_rate = kNone;
+  double with_pose_rate = kNone;                             // frames with a pose, right or wrong
   double position_median_m = kNone, position_p95_m = kNone;  // folded, over frames with a pose
+  double position_max_m = kNone;  // the worst pose returned: a misfit's wrong poses show here
   double heading_median_deg = kNone, heading_p95_deg = kNone;
   double visible_success_rate = kNone;           // frames with the circle at least 70 % in view
   double calibration_max_error_m = kNone;        // the calibration against the true mirror

@@ -51,6 +51,8 @@ class EdgeDetector {
   EdgeImage detect(const cv::Mat& frame) const;
 
   const CannyOptions& options() const { return options_; }
+  /// The search mask (empty: the whole frame).
+  const cv::Mat& mask() const { return mask_; }
 
  private:
   CannyOptions options_;

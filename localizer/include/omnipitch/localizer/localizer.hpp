@@ -37,12 +37,16 @@ struct LocalizerOptions {
   LineHypothesisOptions lines;
   ModelFitOptions fit;
   bool model_fit = true;  // false: the paper's pipeline alone
-  // With the model fit: of the segment points on the field at the pose, fewer near a line
-  // and it is refused, as it is with fewer points on the field. Right poses score 0.83 or
-  // more on the rendered scenes (2420 frames: standard, occlusion, stress, lab-like) and
-  // 0.78 or more on the lab's real frames; the wrong ones that got through at 0.5 scored
-  // 0.50-0.58 (a 2-degree mirror tilt, unmasked struts).
-  double min_inlier_fraction = 0.7;
+  // With the model fit: of the segment points on the field at the pose, and those on the
+  // run-off around it along the field's axes (linesBeyondField: lines the model lacks),
+  // fewer near a line and it is refused, as it is with fewer than min_points_on_field on
+  // the field. Measured by scenes/studies/misfit_*.json and tests/e2e/misfit_gates_test.cpp:
+  // right poses score 0.77 or more on the rendered scenes (standard, occlusion, lab-like)
+  // and on the lab's real frames with the carpet calibration, in full and in dim light;
+  // wrong ones (a field spec half to 1.5 times the field's size, a calibration center
+  // 10-20 px off, a viewpoint height 5 cm off, a 2-degree tilt) under 0.75. Not yet: a
+  // field spec a third of the size, a center 5 px off (see README for the table).
+  double min_inlier_fraction = 0.75;
   int min_points_on_field = 20;
 
   /// Every stage's options and the two above; throws std::invalid_argument naming the
@@ -78,7 +82,9 @@ struct Localization {
   PrincipalAngles principal;
   CenterCircle circle;
   std::vector<PoseHypothesis> hypotheses;  // with the model fit: all tried, best first
-  ModelFit fit;  // of the chosen pose (empty without the model fit or without a pose)
+  ModelFit fit;          // of the chosen pose (empty without the model fit or without a pose)
+  LineSupport support;   // of the chosen pose: the model's lines in clear view, seen or not
+  int lines_beyond = 0;  // of the chosen pose: linesBeyondField()
   StageTimes ms;
 };
 
@@ -111,12 +117,15 @@ class Localizer {
  private:
   // Every hypothesis scored and the best refined by the model fit.
   void chooseByModelFit(Localization* r) const;
+  // Whether the camera sees the floor at a robot-frame point: searched, not masked.
+  bool seesFloor(const Eigen::Vector2d& p_robot) const;
 
   Rectifier rectifier_;
   LocalizerOptions options_;
   FieldModel model_;
   NearestLineGrid grid_;
   EdgeDetector detector_;
+  std::vector<ModelLinePoint> model_points_;
 };
 
 }  // namespace omnipitch

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include <functional>
 #include <vector>
 
 #include "omnipitch/field/nearest_line_grid.hpp"
@@ -31,6 +32,12 @@ struct ModelFitOptions {
   double inlier_per_m = 0.02;         // a line (the floor's resolution coarsens with range)
   int iterations = 6;                 // Gauss-Newton steps; each re-picks inliers and lines
   bool refine = true;                 // false: score only, the pose stays as given
+  // The lines of the model that the camera sees clearly at the pose must show in the
+  // frame: their centerlines sampled this finely, out to this range, where a kept
+  // segment within the inlier tolerance and of the line's direction supports a point.
+  double support_step_m = 0.25;
+  double support_range_m = 5.0;
+  double support_angle_deg = 20.0;
 
   void check() const;
 };
@@ -58,6 +65,47 @@ struct ModelFit {
   double p90_distance_m = 0.0;
   double within_15cm = 0.0;
 };
+
+/// The evidence of lines the model lacks: points of the kept segments (sampled as
+/// samplePoints does) that land at `field_from_robot` on the run-off around the field
+/// (beyond kOnFieldMarginM of its outer lines, within its border_m), on segments that run
+/// along one of the field's axes within `max_turn_deg`, and not near a line. A field spec
+/// too small for the field puts the real field's lines there, and so does a calibration
+/// that maps the outer lines too far; clutter on the run-off (a goal, a table, a person)
+/// seldom runs along the axes.
+int linesBeyondField(const std::vector<HoughSegment>& kept, const NearestLineGrid& model,
+                     const Pose2& field_from_robot, const ModelFitOptions& options,
+                     double max_turn_deg = 5.0);
+
+/// A point of a line's centerline (field frame) and the line's direction there.
+struct ModelLinePoint {
+  Eigen::Vector2d p;
+  double direction_rad;  // modulo pi
+};
+
+/// The model's straight lines and arcs (not the marks) sampled at most `step_m` apart.
+std::vector<ModelLinePoint> modelLinePoints(const FieldModel& model, double step_m);
+
+/// The evidence the model's lines give against a pose: of their points that the camera
+/// sees clearly at it, how many the frame's segments support. Reported beside the pose,
+/// not a reason to refuse it: robots standing on the lines hide them, and nothing here
+/// tells a hidden line from a missing one (the circle of scenes/occlusion/circle_100.json
+/// leaves 0.30 supported at the right pose; the wrong poses of a field spec half the
+/// field's size 0.45 or less).
+struct LineSupport {
+  int in_view = 0;    // model line points in clear view: within support_range_m, where
+                      // `in_view` says the camera sees the floor, on a line that does not
+                      // pass within `min_line_distance_m` of the robot (the noise filter
+                      // drops those segments)
+  int supported = 0;  // of those, near a kept segment of the line's direction
+  double share = 0;   // supported / in_view; 0 when none is in view
+};
+
+/// `in_view` takes a robot-frame floor point.
+LineSupport lineSupport(const std::vector<ModelLinePoint>& model_points,
+                        const std::vector<HoughSegment>& kept, const Pose2& field_from_robot,
+                        const std::function<bool(const Eigen::Vector2d&)>& in_view,
+                        double min_line_distance_m, const ModelFitOptions& options);
 
 /// Points of the kept segments, robot frame: the middles of equal pieces of each segment,
 /// at most `sample_step_m` long.

@@ -31,6 +31,9 @@ enum class PoseFailure {
   kNoCenterLine,      // "no center line"
   kNoHypothesis,      // "no circle and no line hypothesis" (with the model fit)
   kPoorModelFit,      // "poor model fit": too few points on the field, or too few inliers
+  kLinesBeyondField,  // "lines beyond the field": the points on the field fit, but those
+                      // on the run-off around it, where a field has no lines, do not (a
+                      // field spec too small, a calibration that maps lines too far)
 };
 const char* poseFailureText(PoseFailure failure);
 

@@ -15,7 +15,8 @@
 
 namespace omnipitch {
 
-/// A pixel -> floor map (robot frame, metres); none where it has no answer.
+/// A pixel -> floor map (robot frame, metres) and its inverse; none where they have no
+/// answer.
 class Rectifier {
  public:
   using Map = std::function<std::optional<Eigen::Vector2d>(const Eigen::Vector2d&)>;
@@ -26,10 +27,14 @@ class Rectifier {
   static Rectifier fromCamera(const OmniCamera& camera);
 
   std::optional<Eigen::Vector2d> toFloor(const Eigen::Vector2d& pixel) const { return map_(pixel); }
+  /// The pixel that sees a floor point (robot frame).
+  std::optional<Eigen::Vector2d> toPixel(const Eigen::Vector2d& p_on_floor) const {
+    return inverse_(p_on_floor);
+  }
 
  private:
-  explicit Rectifier(Map map) : map_(std::move(map)) {}
-  Map map_;
+  Rectifier(Map map, Map inverse) : map_(std::move(map)), inverse_(std::move(inverse)) {}
+  Map map_, inverse_;
 };
 
 struct FloorSegment {
