@@ -51,6 +51,7 @@ const std::map<std::string, Setter>& localizerSetters() {
       {"fit.iterations",
        [](LocalizerOptions& o, double v) { o.fit.iterations = static_cast<int>(std::lround(v)); }},
       {"min_inlier_fraction", [](LocalizerOptions& o, double v) { o.min_inlier_fraction = v; }},
+      {"min_line_support", [](LocalizerOptions& o, double v) { o.min_line_support = v; }},
       {"model_fit", [](LocalizerOptions& o, double v) { o.model_fit = v != 0.0; }},
   };
   return setters;

@@ -21,6 +21,29 @@ auto timed(double* ms, F f) {
   return result;
 }
 
+// An MSL robot is black; the carpet and the lines are not.
+constexpr double kOccluderGreyShare = 0.5;
+
+double greyAt(const cv::Mat& frame, int u, int v) {
+  if (frame.channels() == 1) return frame.at<std::uint8_t>(v, u);
+  const cv::Vec3b& c = frame.at<cv::Vec3b>(v, u);
+  return 0.114 * c[0] + 0.587 * c[1] + 0.299 * c[2];
+}
+
+// The median grey of every 8th pixel in both directions inside `mask` (everywhere when
+// empty): the floor's brightness, as the carpet covers most of it.
+double medianFloorGrey(const cv::Mat& frame, const cv::Mat& mask) {
+  std::vector<double> g;
+  for (int v = 4; v < frame.rows; v += 8) {
+    for (int u = 4; u < frame.cols; u += 8) {
+      if (mask.empty() || mask.at<std::uint8_t>(v, u) != 0) g.push_back(greyAt(frame, u, v));
+    }
+  }
+  if (g.empty()) return 0.0;
+  std::nth_element(g.begin(), g.begin() + g.size() / 2, g.end());
+  return g[g.size() / 2];
+}
+
 LocalizerOptions withField(LocalizerOptions o, const FieldSpec& field) {
   o.circle.radius_m = field.center_circle_radius_m;
   return o;
@@ -49,13 +72,16 @@ Localizer::Localizer(Rectifier rectifier, const FieldSpec& field, cv::Mat search
   options_.check();
 }
 
-bool Localizer::seesFloor(const Eigen::Vector2d& p_robot) const {
+bool Localizer::inClearView(const Localization& r, const Eigen::Vector2d& p_robot) const {
   const std::optional<Eigen::Vector2d> px = rectifier_.toPixel(p_robot);
   if (!px) return false;
-  const cv::Mat& mask = detector_.mask();
   const int u = static_cast<int>(std::lround(px->x())), v = static_cast<int>(std::lround(px->y()));
-  if (mask.empty()) return u >= 0 && v >= 0;
-  return u >= 0 && v >= 0 && u < mask.cols && v < mask.rows && mask.at<std::uint8_t>(v, u) != 0;
+  const cv::Mat& mask = detector_.mask();
+  if (u < 0 || v < 0 ||
+      (!mask.empty() && (u >= mask.cols || v >= mask.rows || mask.at<std::uint8_t>(v, u) == 0)))
+    return false;
+  if (r.frame.empty() || u >= r.frame.cols || v >= r.frame.rows) return true;
+  return greyAt(r.frame, u, v) >= kOccluderGreyShare * r.floor_grey;
 }
 
 void LocalizerOptions::check() const {
@@ -71,6 +97,9 @@ void LocalizerOptions::check() const {
   if (!(min_inlier_fraction >= 0 && min_inlier_fraction <= 1))
     throw std::invalid_argument("localizer option 'min_inlier_fraction' = " +
                                 std::to_string(min_inlier_fraction) + ": expected [0, 1]");
+  if (!(min_line_support >= 0 && min_line_support <= 1))
+    throw std::invalid_argument("localizer option 'min_line_support' = " +
+                                std::to_string(min_line_support) + ": expected [0, 1]");
   if (min_points_on_field < 0)
     throw std::invalid_argument("localizer option 'min_points_on_field' = " +
                                 std::to_string(min_points_on_field) + ": expected >= 0");
@@ -80,6 +109,8 @@ Localization Localizer::observe(const cv::Mat& frame) const {
   Localization r;
   r.edges = timed(&r.ms.canny, [&] { return detector_.detect(frame); });
   r.device = r.edges.device;
+  r.frame = frame;
+  r.floor_grey = medianFloorGrey(frame, detector_.mask());
   r.chains = timed(&r.ms.chains, [&] { return parseEdgeChains(r.edges.edges, options_.chains); });
   r.segments = timed(&r.ms.segments, [&] { return segmentChains(r.chains, options_.segments); });
   r.rectified = timed(&r.ms.rectify, [&] { return rectifySegments(r.segments, rectifier_); });
@@ -159,7 +190,7 @@ void Localizer::chooseByModelFit(Localization* r) const {
   if (refined > 0) {
     r->support = lineSupport(
         model_points_, r->hough.kept, r->fit.field_from_robot,
-        [this](const Eigen::Vector2d& p) { return seesFloor(p); },
+        [this, r](const Eigen::Vector2d& p) { return inClearView(*r, p); },
         options_.hough.min_line_distance_m, options_.fit);
   }
   r->ms.fit = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -175,10 +206,13 @@ void Localizer::chooseByModelFit(Localization* r) const {
       r->fit.on_field > 0 ? on_field_inliers / (r->fit.on_field + r->lines_beyond) : 0.0;
   const bool field_fits = r->fit.on_field >= options_.min_points_on_field &&
                           r->fit.on_field_inlier_fraction >= options_.min_inlier_fraction;
-  best.ok = field_fits && confidence >= options_.min_inlier_fraction;
-  best.failure = best.ok      ? PoseFailure::kNone
-                 : field_fits ? PoseFailure::kLinesBeyondField
-                              : PoseFailure::kPoorModelFit;
+  const bool nothing_beyond = confidence >= options_.min_inlier_fraction;
+  const bool lines_seen = r->support.share >= options_.min_line_support;
+  best.ok = field_fits && nothing_beyond && lines_seen;
+  best.failure = best.ok           ? PoseFailure::kNone
+                 : !field_fits     ? PoseFailure::kPoorModelFit
+                 : !nothing_beyond ? PoseFailure::kLinesBeyondField
+                                   : PoseFailure::kUnseenLines;
   best.field_from_robot = r->fit.field_from_robot;
   best.twin = best.field_from_robot.centerTwin();
   best.confidence = confidence;

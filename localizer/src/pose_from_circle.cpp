@@ -35,6 +35,8 @@ const char* poseFailureText(PoseFailure failure) {
       return "poor model fit";
     case PoseFailure::kLinesBeyondField:
       return "lines beyond the field";
+    case PoseFailure::kUnseenLines:
+      return "field lines unseen";
   }
   return "unknown";
 }

@@ -1,9 +1,8 @@
 // The confidence bar's CI gate: the frames of scenes/standard.json localized with a field
 // spec or a calibration that does not match them (the misfit studies,
 // scenes/studies/misfit_*.json). A pose that gets past the bar must still be right. Not
-// gated, because not met (issue 14 stays open): a field spec a third of the field's size
-// lets 2 of 30 poses through 4.7 m off, a center 5 px off in u 2 of 30 0.31-0.38 m off,
-// and 20 px off in v (cy 363.5) 2 of 30, the worst 0.35 m off.
+// gated, because not met (issue 14 stays open): a calibration center 5 px off in u (poses
+// 0.38-0.40 m off get through), 20 px off in -u (0.35 m) or in -v (0.35 m).
 
 #include <catch2/catch.hpp>
 
@@ -18,7 +17,7 @@ using namespace omnipitch;
 
 TEST_CASE("a wrong field spec, calibration or mirror: no pose far off gets past the bar") {
   for (const char* param : {
-           "assumed.field.scale=0.5:1.5:5",                  // half the size to 1.5 times
+           "assumed.field.scale=0.3333:1.5:8",               // a third of the size to 1.5 times
            "assumed.mirror.cx=521.5:531.5:3",                // the center 10, 15, 20 px off
            "assumed.mirror.cy=368.5:373.5:2",                // and -15, -10 px in v
            "assumed.mirror.viewpoint_height_m=0.70:0.80:3",  // 5 cm low, right, 5 cm high

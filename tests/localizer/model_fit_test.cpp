@@ -124,3 +124,49 @@ TEST_CASE("bad model fit and line hypothesis options say what is wrong") {
   l.peaks_per_heading = 0;
   CHECK_THROWS_WITH(l.check(), Catch::Contains("'peaks_per_heading' = 0"));
 }
+
+TEST_CASE(
+    "line support: the lines in view support the pose, not one a metre off; hidden ones do not "
+    "count") {
+  const FieldModel field = mslField();
+  const Pose2 truth(-6.3, 2.1, 0.7);
+  const std::vector<HoughSegment> seen = seenLines(field, truth, 7.0);
+  const std::vector<ModelLinePoint> model = modelLinePoints(field, 0.25);
+  const ModelFitOptions o;
+  const auto everywhere = [](const Eigen::Vector2d&) { return true; };
+  const LineSupport right = lineSupport(model, seen, truth, everywhere, 0.3, o);
+  CHECK(right.in_view > 40);
+  CHECK(right.share > 0.95);
+  const Pose2 off(truth.x() + 0.7, truth.y() - 0.7, truth.theta + 10 * M_PI / 180);
+  CHECK(lineSupport(model, seen, off, everywhere, 0.3, o).share < 0.5);
+  // A robot hides everything ahead (robot x > 0): those segments are gone, and the lines
+  // there, out of clear view, do not count against the pose.
+  std::vector<HoughSegment> behind;
+  for (const HoughSegment& s : seen) {
+    if (s.floor.a_m.x() < 0 && s.floor.b_m.x() < 0) behind.push_back(s);
+  }
+  const LineSupport half = lineSupport(
+      model, behind, truth, [](const Eigen::Vector2d& p) { return p.x() < 0; }, 0.3, o);
+  CHECK(half.in_view < right.in_view);
+  CHECK(half.share > 0.9);
+  CHECK(lineSupport(model, behind, truth, everywhere, 0.3, o).share < half.share - 0.2);
+}
+
+TEST_CASE(
+    "lines beyond the field: straight lines along the axes on the run-off count, others not") {
+  const NearestLineGrid grid(mslField());  // 22 x 14 m, border 1.5 m
+  const Pose2 pose(10.0, 0.0, 0.0);        // 1 m before the goal line x = 11
+  const ModelFitOptions o;
+  const auto along = [&](double field_x, double turn_deg) {
+    const double t = turn_deg * M_PI / 180;
+    const Eigen::Vector2d mid(field_x - pose.x(), 3.0);  // robot frame (heading 0)
+    const Eigen::Vector2d half(0.5 * std::sin(t), 0.5 * std::cos(t));
+    return houghParameters({mid - half, mid + half, 0});
+  };
+  // 1 m along y on the run-off, 0.8 m behind the goal line: four sample points.
+  CHECK(linesBeyondField({along(11.8, 0)}, grid, pose, o) == 4);
+  CHECK(linesBeyondField({along(11.8, 30)}, grid, pose, o) == 0);  // across the axes: clutter
+  CHECK(linesBeyondField({along(13.0, 0)}, grid, pose, o) == 0);   // beyond the border
+  CHECK(linesBeyondField({along(11.0, 0)}, grid, pose, o) == 0);   // on the goal line
+  CHECK(linesBeyondField({along(9.0, 0)}, grid, pose, o) == 0);    // on the field
+}

@@ -48,6 +48,11 @@ struct LocalizerOptions {
   // field spec a third of the size, a center 5 px off (see README for the table).
   double min_inlier_fraction = 0.75;
   int min_points_on_field = 20;
+  // With the model fit: of the model's line points in clear view at the pose (within 5 m,
+  // not masked, not hidden by a dark robot), fewer supported by a segment and it is
+  // refused ("field lines unseen"). Right poses have 0.77 or more (rendered scenes, the
+  // lab's real frames); the wrong poses of a field spec a third of the size 0.28 or less.
+  double min_line_support = 0.5;
 
   /// Every stage's options and the two above; throws std::invalid_argument naming the
   /// option and the value. The Localizer calls it; a sweep calls it before its first point.
@@ -73,6 +78,10 @@ struct StageTimes {
 struct Localization {
   PoseEstimate estimate;  // ok, failure, pose and twin
   std::string device;     // what ran Canny
+  // The frame observed (shared with the caller's, not copied: solve() reads its pixels)
+  // and the median grey of the searched floor in it (the carpet, mostly).
+  cv::Mat frame;
+  double floor_grey = 0;
   // What each stage produced, for plots and debugging.
   EdgeImage edges;
   EdgeChains chains;
@@ -117,8 +126,10 @@ class Localizer {
  private:
   // Every hypothesis scored and the best refined by the model fit.
   void chooseByModelFit(Localization* r) const;
-  // Whether the camera sees the floor at a robot-frame point: searched, not masked.
-  bool seesFloor(const Eigen::Vector2d& p_robot) const;
+  // Whether the camera sees the floor at a robot-frame point clearly: searched (not
+  // masked) and, in the observed frame, not hidden by a dark object (an MSL robot is
+  // black): at least kOccluderGreyShare of the floor's median grey.
+  bool inClearView(const Localization& r, const Eigen::Vector2d& p_robot) const;
 
   Rectifier rectifier_;
   LocalizerOptions options_;

@@ -87,11 +87,11 @@ struct ModelLinePoint {
 std::vector<ModelLinePoint> modelLinePoints(const FieldModel& model, double step_m);
 
 /// The evidence the model's lines give against a pose: of their points that the camera
-/// sees clearly at it, how many the frame's segments support. Reported beside the pose,
-/// not a reason to refuse it: robots standing on the lines hide them, and nothing here
-/// tells a hidden line from a missing one (the circle of scenes/occlusion/circle_100.json
-/// leaves 0.30 supported at the right pose; the wrong poses of a field spec half the
-/// field's size 0.45 or less).
+/// sees clearly at it, how many the frame's segments support. `in_view` must leave out
+/// what robots hide: the localizer's leaves out dark pixels (Localizer::inClearView), and
+/// the right pose of scenes/occlusion/circle_100.json, whose circle robots hide, then has
+/// 1.0 supported instead of 0.30; wrong poses of a field spec a third of the field's size
+/// 0.28 and less.
 struct LineSupport {
   int in_view = 0;    // model line points in clear view: within support_range_m, where
                       // `in_view` says the camera sees the floor, on a line that does not

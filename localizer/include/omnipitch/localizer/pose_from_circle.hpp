@@ -34,6 +34,8 @@ enum class PoseFailure {
   kLinesBeyondField,  // "lines beyond the field": the points on the field fit, but those
                       // on the run-off around it, where a field has no lines, do not (a
                       // field spec too small, a calibration that maps lines too far)
+  kUnseenLines,       // "field lines unseen": the segments fit, but too few of the model's
+                      // lines in clear view at the pose show in the frame
 };
 const char* poseFailureText(PoseFailure failure);
 
