@@ -74,7 +74,8 @@ Localizer::Localizer(Rectifier rectifier, const FieldSpec& field, cv::Mat search
 
 bool Localizer::inClearView(const Localization& r, const Eigen::Vector2d& p_robot) const {
   const std::optional<Eigen::Vector2d> px = rectifier_.toPixel(p_robot);
-  if (!px) return false;
+  // Off any image (and no integer): not in view.
+  if (!px || !(px->cwiseAbs().maxCoeff() < 1e6)) return false;
   const int u = static_cast<int>(std::lround(px->x())), v = static_cast<int>(std::lround(px->y()));
   const cv::Mat& mask = detector_.mask();
   if (u < 0 || v < 0 ||
