@@ -27,7 +27,8 @@ void addFrameSourceOptions(CLI::App* cmd, FrameSourceOptions& o) {
                   "`calib mask` derives one from frames; and-ed with the calibration's own");
   cmd->add_option("--inner-radius", o.inner_radius_px,
                   "pixels around the center hidden by the robot's own body (default: a quarter of "
-                  "the mirror rim's radius, or of the calibration's reach with --calib)")
+                  "the mirror rim's radius, or of the calibration's reach with --calib; the "
+                  "smallest radius of a calibration that carries its mask)")
       ->check(CLI::NonNegativeNumber);
 }
 

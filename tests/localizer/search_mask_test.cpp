@@ -1,10 +1,17 @@
 #include "omnipitch/localizer/search_mask.hpp"
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <vector>
+
+#include "test_paths.hpp"
 
 using namespace omnipitch;
 
@@ -49,4 +56,28 @@ TEST_CASE("with three frames or more a static mask also leaves out the edges see
   CHECK_FALSE(two.edges_used);
   CHECK(searched(two, 30));
   CHECK(searched(staticMask(frames, {60, 60}, 100, 50, 0, false), 30));
+}
+
+TEST_CASE("a calibration that carries its mask is searched from its smallest radius") {
+  // The lab's carpet calibration, its smallest radius moved in to 20 px, with a mask that
+  // leaves out nothing: the body is the mask's to hide, not a share of the rim's.
+  const std::filesystem::path dir = test::scratchDir("calibration_mask");
+  nlohmann::json j = nlohmann::json::parse(
+      std::ifstream(test::sourcePath("scenes/real/cnc-lab-2015/calib-carpet.json")));
+  j["min_radius_px"] = 20.0;
+  cv::imwrite((dir / "all.png").string(), cv::Mat(480, 640, CV_8U, cv::Scalar(255)));
+  j["mask"] = "all.png";
+  const std::string source = (dir / "calib.json").string();  // the mask's folder
+  const RadialCalibration with_mask = RadialCalibration::fromJson(j, source);
+  REQUIRE(with_mask.maskPath() == (dir / "all.png").string());
+  j.erase("mask");
+  const RadialCalibration without = RadialCalibration::fromJson(j, source);
+  const Eigen::Vector2d c = with_mask.center();
+  // 30 px from the center: inside the default inner quarter of the reach (177 px).
+  const int u = static_cast<int>(std::lround(c.x() + 30)), v = static_cast<int>(std::lround(c.y()));
+  CHECK(calibrationSearchMask(with_mask, {640, 480}, 0, 0, "").at<std::uint8_t>(v, u) == 255);
+  CHECK(calibrationSearchMask(without, {640, 480}, 0, 0, "").at<std::uint8_t>(v, u) == 0);
+  // 15 px: inside the calibration's smallest radius, never searched.
+  const int u15 = static_cast<int>(std::lround(c.x() + 15));
+  CHECK(calibrationSearchMask(with_mask, {640, 480}, 0, 0, "").at<std::uint8_t>(v, u15) == 0);
 }

@@ -19,7 +19,8 @@ cv::Mat readMaskPng(const std::string& path, cv::Size size);
 
 /// The mask a localizer with `calibration` searches `size` frames through: searchMask's
 /// annulus, and-ed with the calibration's own mask if it has one and with the PNG at
-/// `extra_mask_path` if that is not empty.
+/// `extra_mask_path` if that is not empty. With its own mask (which holds the robot's
+/// body) and no `inner_px`, the annulus starts at the calibration's smallest radius.
 cv::Mat calibrationSearchMask(const RadialCalibration& calibration, cv::Size size, double rim_px,
                               double inner_px, const std::string& extra_mask_path);
 
