@@ -111,7 +111,6 @@ Localization Localizer::observe(const cv::Mat& frame) const {
   r.edges = timed(&r.ms.canny, [&] { return detector_.detect(frame); });
   r.device = r.edges.device;
   r.frame = frame;
-  r.floor_grey = medianFloorGrey(frame, detector_.mask());
   r.chains = timed(&r.ms.chains, [&] { return parseEdgeChains(r.edges.edges, options_.chains); });
   r.segments = timed(&r.ms.segments, [&] { return segmentChains(r.chains, options_.segments); });
   r.rectified = timed(&r.ms.rectify, [&] { return rectifySegments(r.segments, rectifier_); });
@@ -189,10 +188,12 @@ void Localizer::chooseByModelFit(Localization* r) const {
     r->fit = fit;
   }
   if (refined > 0) {
+    r->floor_grey = medianFloorGrey(r->frame, detector_.mask());
     r->support = lineSupport(
         model_points_, r->hough.kept, r->fit.field_from_robot,
         [this, r](const Eigen::Vector2d& p) { return inClearView(*r, p); },
         options_.hough.min_line_distance_m, options_.fit);
+    r->lines_beyond = linesBeyondField(r->hough.kept, grid_, r->fit.field_from_robot, options_.fit);
   }
   r->ms.fit = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   if (refined == 0) {
@@ -201,7 +202,6 @@ void Localizer::chooseByModelFit(Localization* r) const {
   }
   // The points on the field decide first; lines on the run-off around it then count
   // against a pose that the field alone would take.
-  r->lines_beyond = linesBeyondField(r->hough.kept, grid_, r->fit.field_from_robot, options_.fit);
   const double on_field_inliers = r->fit.on_field_inlier_fraction * r->fit.on_field;
   const double confidence =
       r->fit.on_field > 0 ? on_field_inliers / (r->fit.on_field + r->lines_beyond) : 0.0;
