@@ -6,6 +6,9 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
+
+#include "omnipitch/common/statistics.hpp"
 
 namespace omnipitch {
 namespace {
@@ -39,9 +42,7 @@ double medianFloorGrey(const cv::Mat& frame, const cv::Mat& mask) {
       if (mask.empty() || mask.at<std::uint8_t>(v, u) != 0) g.push_back(greyAt(frame, u, v));
     }
   }
-  if (g.empty()) return 0.0;
-  std::nth_element(g.begin(), g.begin() + g.size() / 2, g.end());
-  return g[g.size() / 2];
+  return medianOrZero(std::move(g));
 }
 
 LocalizerOptions withField(LocalizerOptions o, const FieldSpec& field) {
@@ -72,7 +73,8 @@ Localizer::Localizer(Rectifier rectifier, const FieldSpec& field, cv::Mat search
   options_.check();
 }
 
-bool Localizer::inClearView(const Localization& r, const Eigen::Vector2d& p_robot) const {
+bool Localizer::inClearView(const cv::Mat& frame, double floor_grey,
+                            const Eigen::Vector2d& p_robot) const {
   const std::optional<Eigen::Vector2d> px = rectifier_.toPixel(p_robot);
   // Off any image (and no integer): not in view.
   if (!px || !(px->cwiseAbs().maxCoeff() < 1e6)) return false;
@@ -81,8 +83,8 @@ bool Localizer::inClearView(const Localization& r, const Eigen::Vector2d& p_robo
   if (u < 0 || v < 0 ||
       (!mask.empty() && (u >= mask.cols || v >= mask.rows || mask.at<std::uint8_t>(v, u) == 0)))
     return false;
-  if (r.frame.empty() || u >= r.frame.cols || v >= r.frame.rows) return true;
-  return greyAt(r.frame, u, v) >= kOccluderGreyShare * r.floor_grey;
+  if (frame.empty() || u >= frame.cols || v >= frame.rows) return true;
+  return greyAt(frame, u, v) >= kOccluderGreyShare * floor_grey;
 }
 
 void LocalizerOptions::check() const {
@@ -188,10 +190,10 @@ void Localizer::chooseByModelFit(Localization* r) const {
     r->fit = fit;
   }
   if (refined > 0) {
-    r->floor_grey = medianFloorGrey(r->frame, detector_.mask());
+    const double floor_grey = medianFloorGrey(r->frame, detector_.mask());
     r->support = lineSupport(
         model_points_, r->hough.kept, r->fit.field_from_robot,
-        [this, r](const Eigen::Vector2d& p) { return inClearView(*r, p); },
+        [&](const Eigen::Vector2d& p) { return inClearView(r->frame, floor_grey, p); },
         options_.hough.min_line_distance_m, options_.fit);
     r->lines_beyond = linesBeyondField(r->hough.kept, grid_, r->fit.field_from_robot, options_.fit);
   }

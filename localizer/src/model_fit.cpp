@@ -100,15 +100,12 @@ int linesBeyondField(const std::vector<HoughSegment>& kept, const NearestLineGri
     // Along x or y: the angle modulo a quarter turn is near 0.
     const double turn = std::abs(wrapAngle(4 * angle)) / 4;
     if (turn > max_turn_deg * M_PI / 180) continue;
-    const int n = std::max(1, static_cast<int>(std::ceil(s.length_m / o.sample_step_m)));
-    for (int i = 0; i < n; ++i) {
-      const double u = (i + 0.5) / n;
-      const Eigen::Vector2d q = (1.0 - u) * a + u * b;
+    for (const Eigen::Vector2d& p : samplePoints({s}, o.sample_step_m)) {
+      const Eigen::Vector2d q = field_from_robot * p;
       const bool on_field = std::abs(q.x()) <= hx && std::abs(q.y()) <= hy;
       const bool on_border = std::abs(q.x()) <= bx && std::abs(q.y()) <= by;
       if (on_field || !on_border) continue;
-      const double range = ((1.0 - u) * s.floor.a_m + u * s.floor.b_m).norm();
-      count += model.distanceToNearestLine(q) > o.inlier_base_m + o.inlier_per_m * range;
+      count += model.distanceToNearestLine(q) > o.inlier_base_m + o.inlier_per_m * p.norm();
     }
   }
   return count;

@@ -45,7 +45,7 @@ struct LocalizerOptions {
   // and on the lab's real frames with the carpet calibration, in full and in dim light;
   // wrong ones (a field spec half to 1.5 times the field's size, a calibration center
   // 10-20 px off, a viewpoint height 5 cm off, a 2-degree tilt) under 0.75. Not yet: a
-  // field spec a third of the size, a center 5 px off (see README for the table).
+  // center 5 px off (see README for the table).
   double min_inlier_fraction = 0.75;
   int min_points_on_field = 20;
   // With the model fit: of the model's line points in clear view at the pose (within 5 m,
@@ -78,10 +78,8 @@ struct StageTimes {
 struct Localization {
   PoseEstimate estimate;  // ok, failure, pose and twin
   std::string device;     // what ran Canny
-  // The frame observed (shared with the caller's, not copied: solve() reads its pixels)
-  // and the median grey of the searched floor in it (the carpet, mostly).
+  // The frame observed (shared with the caller's, not copied: solve() reads its pixels).
   cv::Mat frame;
-  double floor_grey = 0;
   // What each stage produced, for plots and debugging.
   EdgeImage edges;
   EdgeChains chains;
@@ -127,9 +125,9 @@ class Localizer {
   // Every hypothesis scored and the best refined by the model fit.
   void chooseByModelFit(Localization* r) const;
   // Whether the camera sees the floor at a robot-frame point clearly: searched (not
-  // masked) and, in the observed frame, not hidden by a dark object (an MSL robot is
-  // black): at least kOccluderGreyShare of the floor's median grey.
-  bool inClearView(const Localization& r, const Eigen::Vector2d& p_robot) const;
+  // masked) and, in `frame`, not hidden by a dark object (an MSL robot is black): at
+  // least kOccluderGreyShare of `floor_grey`, the searched floor's median grey.
+  bool inClearView(const cv::Mat& frame, double floor_grey, const Eigen::Vector2d& p_robot) const;
 
   Rectifier rectifier_;
   LocalizerOptions options_;
