@@ -8,8 +8,10 @@ function(omnipitch_configure_target target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(OMNIPITCH_SANITIZE)
+    # -g1 (line tables) after the build type's -g: a sanitizer report needs files and lines,
+    # not variables, and full debug information doubles the compile time under the sanitizers.
     target_compile_options(${target} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer
-                                            -fno-sanitize-recover=undefined)
+                                            -fno-sanitize-recover=undefined -g1)
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
   endif()
 endfunction()
