@@ -3,7 +3,7 @@
 omnipitch_library(cli
   SOURCES src/cli.cpp src/frame_source.cpp src/mirror_commands.cpp src/render_command.cpp
           src/localize_command.cpp src/track_command.cpp src/eval_command.cpp
-          src/sweep_command.cpp src/calib_command.cpp
+          src/sweep_command.cpp src/calib_command.cpp src/refine_command.cpp
   PUBLIC_DEPS omnipitch::harness
   PRIVATE_DEPS CLI11::CLI11 fmt::fmt opencv_imgcodecs opencv_imgproc)
 

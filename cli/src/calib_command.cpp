@@ -1,5 +1,5 @@
-// `omnipitch calib fit` and `omnipitch calib mask`: calibrations and masks from what
-// teams record.
+// `omnipitch calib fit`, `compare`, `import-ocam` and `mask`: calibrations and masks from
+// what teams record (`calib refine`: refine_command.cpp).
 
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
@@ -281,6 +281,7 @@ void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
     cmd->add_option("--out", o->out, "mask PNG to write (255: searched)")->required();
     cmd->callback([&action, &io, o] { action = [&io, o] { return runMask(*o, io); }; });
   }
+  addCalibRefineCommand(calib, io, action);
 }
 
 }  // namespace omnipitch

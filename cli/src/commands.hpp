@@ -40,5 +40,7 @@ void addTrackCommand(CLI::App& app, const CliIo& io, CliAction& action);
 void addEvalCommands(CLI::App& app, const CliIo& io, CliAction& action);
 void addSweepCommands(CLI::App& app, const CliIo& io, CliAction& action);
 void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action);
+/// `calib refine`, under `calib` (refine_command.cpp).
+void addCalibRefineCommand(CLI::App* calib, const CliIo& io, CliAction& action);
 
 }  // namespace omnipitch

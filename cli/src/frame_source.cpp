@@ -3,6 +3,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <stdexcept>
+#include <utility>
 
 #include "commands.hpp"
 #include "omnipitch/localizer/search_mask.hpp"
@@ -57,15 +58,24 @@ cv::Mat FrameSource::read(const std::string& path) {
                                std::to_string(size_.width) + "x" + std::to_string(size_.height));
     }
     size_ = frame.size();
-    localizer_ = std::make_unique<Localizer>(
-        Rectifier::fromCalibration(*calibration_), field_,
-        calibrationSearchMask(*calibration_, size_, rim_px_, options_.inner_radius_px,
-                              options_.mask_path),
-        localizer_options_);
+    localizer_ = makeLocalizer();
   } else if (frame.size() != size_) {
     throw std::runtime_error(path + ": image size differs from the first image's");
   }
   return frame;
+}
+
+void FrameSource::useCalibration(RadialCalibration calibration) {
+  calibration_ = std::move(calibration);
+  if (localizer_) localizer_ = makeLocalizer();
+}
+
+std::unique_ptr<Localizer> FrameSource::makeLocalizer() const {
+  return std::make_unique<Localizer>(
+      Rectifier::fromCalibration(*calibration_), field_,
+      calibrationSearchMask(*calibration_, size_, rim_px_, options_.inner_radius_px,
+                            options_.mask_path),
+      localizer_options_);
 }
 
 }  // namespace omnipitch

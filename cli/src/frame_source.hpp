@@ -32,6 +32,9 @@ class FrameSource {
   /// size is an error naming it.
   cv::Mat read(const std::string& path);
 
+  /// Rectify through `calibration` from now on (its search mask too).
+  void useCalibration(RadialCalibration calibration);
+
   /// Valid after the first read().
   const Localizer& localizer() const { return *localizer_; }
   const RadialCalibration& calibration() const { return *calibration_; }
@@ -46,6 +49,9 @@ class FrameSource {
   cv::Size size_;
   LocalizerOptions localizer_options_;
   std::unique_ptr<Localizer> localizer_;
+
+  // The localizer of the calibration at size_.
+  std::unique_ptr<Localizer> makeLocalizer() const;
 };
 
 }  // namespace omnipitch

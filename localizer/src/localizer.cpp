@@ -52,6 +52,21 @@ LocalizerOptions withField(LocalizerOptions o, const FieldSpec& field) {
 
 }  // namespace
 
+std::vector<Eigen::Vector2d> keptEdgePixels(const Localization& observation) {
+  std::vector<Eigen::Vector2d> pixels;
+  for (const HoughSegment& h : observation.hough.kept) {
+    const ImageSegment& s =
+        observation.segments.segments[static_cast<std::size_t>(h.floor.image_segment)];
+    const std::vector<cv::Point>& points =
+        observation.chains.chains[static_cast<std::size_t>(s.chain)].points;
+    for (int i = s.first; i <= s.last; ++i) {
+      const cv::Point& p = points[static_cast<std::size_t>(i)];
+      pixels.emplace_back(p.x, p.y);
+    }
+  }
+  return pixels;
+}
+
 cv::Mat searchMask(const RadialCalibration& calibration, cv::Size size, double rim_px,
                    double inner_px) {
   const double reach = calibration.maxRadiusPx();

@@ -574,3 +574,46 @@ TEST_CASE("calib fit and compare write and print what the library computed") {
         kExitUsage);
   CHECK_FALSE(std::filesystem::exists(out));
 }
+
+TEST_CASE("calib refine: the lab's frames bring a calibration 10 px off back to the carpet's") {
+  // The carpet calibration with its center moved (+8, -6) px: on the lab's four frames the
+  // refit moves it back to within 1.5 px of the carpet's own center and puts the line
+  // edges nearer the field's lines; the report holds every frame.
+  const std::string real = test::sourcePath("data/real/cnc-lab-2015/");
+  const std::string ours = test::sourcePath("scenes/real/cnc-lab-2015/");
+  const auto dir = test::scratchDir("cli_calib_refine");
+  const RadialCalibration carpet = RadialCalibration::load(ours + "calib-carpet.json");
+  RadialCalibration off(carpet.center() + Eigen::Vector2d(8, -6), carpet.maxRadiusPx(),
+                        carpet.coefficients());
+  off.setMinRadiusPx(carpet.minRadiusPx());
+  off.setMaskPath(carpet.maskPath());
+  const std::string start = (dir / "off.json").string(), out = (dir / "refined.json").string();
+  off.save(start);
+  std::vector<std::string> args = {"calib", "refine"};
+  for (const char* f : {"0001", "0002", "0003", "0004"})
+    args.push_back(real + "log-image-" + f + ".png");
+  for (const std::string& a :
+       {std::string("--field"), ours + "field.json", std::string("--calib"), start,
+        std::string("--out"), out})
+    args.push_back(a);
+  const Result r = run(args);
+  INFO(r.err);
+  REQUIRE(r.code == kExitOk);
+  CHECK_THAT(r.out, Contains("center") && Contains("per frame") && Contains("wrote"));
+  const RadialCalibration refined = RadialCalibration::load(out);
+  CHECK((refined.center() - carpet.center()).norm() < 1.5);
+  CHECK(std::filesystem::equivalent(refined.maskPath(), carpet.maskPath()));
+  const nlohmann::json report =
+      nlohmann::json::parse(std::ifstream((dir / "refined.report.json").string()));
+  CHECK(report["frames"].size() == 4);
+  CHECK(report["after"]["median_m"].get<double>() < report["before"]["median_m"].get<double>());
+
+  // Usage errors, before anything is read or written.
+  const std::string never = (dir / "never.json").string();
+  CHECK(run({"calib", "refine", real + "log-image-0001.png", "--field", ours + "field.json",
+             "--calib", start, "--out", never, "--fit", "center,tilt"})
+            .code == kExitUsage);
+  CHECK(run({"calib", "refine", real + "log-image-0001.png", "--calib", start, "--out", never})
+            .code == kExitUsage);
+  CHECK_FALSE(std::filesystem::exists(never));
+}

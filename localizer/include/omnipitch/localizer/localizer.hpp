@@ -11,6 +11,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "omnipitch/field/field_spec.hpp"
 #include "omnipitch/localizer/center_circle.hpp"
@@ -94,6 +95,10 @@ struct Localization {
   int lines_beyond = 0;  // of the chosen pose: linesBeyondField()
   StageTimes ms;
 };
+
+/// The edge pixels of the segments the noise filter kept (field lines, mostly), chain point
+/// by chain point: what a calibration is refined on (calib/refine.hpp).
+std::vector<Eigen::Vector2d> keptEdgePixels(const Localization& observation);
 
 /// The search annulus of a frame: from the robot's own body (`inner_px`, or by default
 /// kDefaultInnerRadiusFraction of `rim_px`) or the calibration's smallest radius,

@@ -1,0 +1,136 @@
+#pragma once
+// Self-calibration on the field (`omnipitch calib refine`): the mirror center and the
+// radial polynomial of a RadialCalibration refitted, together with every frame's pose, to
+// the edge pixels of the field lines in frames taken on a known field. No carpet, no table.
+//
+// Unknowns: the center c (pixels), the coefficients c_k of D(rho) (radial_calibration.hpp)
+// and each frame's pose field_from_robot (x, y, theta). An edge pixel p of frame f lands at
+//
+//   q = pose_f * (D(rho) (p - c) / rho),   rho = |p - c|,
+//
+// and its residual is q's distance d to the nearest line centerline less the offset e of a
+// Canny edge from it, in pixels: divided by sigma, how far q moves on the floor per pixel
+// along the line's normal there (from the round's starting polynomial, so that the fit
+// cannot shrink residuals by stretching D where the floor is coarse). Canny finds both
+// sides of every line, wide or thin, at
+//
+//   e = sqrt(h^2 + s^2) pixels,   h: half the line's width in the image, pixels,
+//
+// where s, the edge spread of the image's blur and of Canny's own smoothing, is fitted
+// too (about 1.3 px on rendered frames). Taking e = h, or 0 for thin far lines, biased
+// D(rho) 3-6 cm long at 5-6 m.
+//
+// The fit minimizes a truncated Cauchy loss of these residuals by Levenberg-Marquardt,
+// each pixel's nearest line picked again at every step, under gates that narrow from
+// coarse to fine: a starting calibration 15 px off puts the lines 10 px and more from
+// their edges, and what is left outside the last gate (the edges of robots, people, goals,
+// the carpet's border) does not pull. The coarse gates fit the edges to the centerlines
+// (e = 0): with the edge model, a pose one line width off along both axes is a minimum
+// too, every edge on the other side of its line. A weak prior holds D(rho) to the start's where no
+// line is seen: one pixel's worth of evidence every `prior_step_px` of radius, which a
+// frame's hundreds of line pixels there outweigh.
+//
+// Starting poses come from the localizer at the starting calibration, and with a
+// calibration 15 px off some are wrong by a metre and more. So the fit runs in rounds:
+// every frame observed (localized) at the calibration so far, then fitted again from it.
+
+#include <Eigen/Core>
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "omnipitch/field/nearest_line_grid.hpp"
+#include "omnipitch/field/pose2.hpp"
+#include "omnipitch/mirror/radial_calibration.hpp"
+
+namespace omnipitch {
+
+/// One frame taken on the field: edge pixels of its field lines (outliers allowed) and
+/// a starting pose at the starting calibration (the localizer's).
+struct RefineFrame {
+  std::string name;
+  std::vector<Eigen::Vector2d> pixels;
+  Pose2 start;  // field_from_robot
+};
+
+struct RefineOptions {
+  bool fit_center = true;                             // else the center stays
+  bool fit_radial = true;                             // else the polynomial stays
+  std::vector<double> gates_px{16.0, 8.0, 4.0, 2.5};  // residual gates, coarse to fine
+  int centerline_gates = 2;    // the first ones fit the lines' centerlines, not their edges
+  double loss_scale_px = 1.0;  // the Cauchy loss's scale
+  int max_steps = 40;          // Levenberg-Marquardt steps per gate
+  double tolerance_px = 1e-3;  // converged: no pixel moves more
+  double prior_step_px = 4.0;
+  int max_pixels_per_frame = 4000;  // more are thinned evenly (every k-th)
+  int rounds = 2;                   // observe at the calibration so far, fit; again
+
+  /// Throws std::invalid_argument naming the option and the value.
+  void check() const;
+};
+
+/// Residuals of a set of edge pixels at a calibration and poses.
+struct RefineResiduals {
+  int points = 0;       // pixels the calibration maps (within its radii)
+  double median_m = 0;  // |d - e|, metres
+  double p90_m = 0;
+  double median_px = 0;    // |residual|, pixels
+  double within_gate = 0;  // share of points within the last gate
+};
+
+struct RefinedFrame {
+  std::string name;
+  Pose2 start, refined;
+  RefineResiduals before, after;
+};
+
+/// Residuals by floor distance (at the calibration each side is measured with).
+struct RefineDistanceBand {
+  double from_m = 0, to_m = 0;
+  RefineResiduals before, after;
+};
+
+struct RefineResult {
+  explicit RefineResult(RadialCalibration fitted) : calibration(std::move(fitted)) {}
+
+  RadialCalibration calibration;      // the start's radii and mask, the fitted center and D
+  std::vector<RefinedFrame> frames;   // those of the last round
+  std::vector<std::string> left_out;  // no pose, or under 20 pixels on the field, in the last round
+  double edge_spread_px = 0;          // s, fitted
+  std::vector<RefineDistanceBand> by_distance;  // bands with points on either side
+  Eigen::Vector2d center_shift_px{0, 0};        // refined minus start
+  RefineResiduals before, after;                // all frames together
+  struct Gate {
+    int round = 1;
+    double gate_px = 0;
+    bool edges = true;  // the edge model (else the centerlines)
+    int steps = 0;
+    bool converged = false;  // the last step moved no pixel more than tolerance_px
+    double last_step_px = 0;
+    double cost = 0;  // the loss after the gate's last step
+  };
+  std::vector<Gate> gates;
+  bool converged = false;  // at the last gate of the last round
+};
+
+/// Observes frame `index` at `calibration`: its edge pixels and a pose there; none when
+/// the frame gives no pose at it.
+using RefineObserver =
+    std::function<std::optional<RefineFrame>(std::size_t index, const RadialCalibration&)>;
+
+/// The frames `names` (one per index), observed afresh every round. Throws
+/// std::invalid_argument for bad options, no frames, or a round in which no frame has a
+/// pose with 20 pixels or more on the field.
+RefineResult refineCalibration(const RadialCalibration& start, const NearestLineGrid& field,
+                               const std::vector<std::string>& names, const RefineObserver& observe,
+                               const RefineOptions& options = {});
+
+/// One round on frames observed once (rounds in `options` is ignored).
+RefineResult refineCalibration(const RadialCalibration& start, const NearestLineGrid& field,
+                               const std::vector<RefineFrame>& frames,
+                               const RefineOptions& options = {});
+
+}  // namespace omnipitch

@@ -1,0 +1,217 @@
+// `omnipitch calib refine`: a calibration refitted on frames taken on a known field
+// (calib/refine.hpp), with each frame's pose; the edge pixels are those of the segments
+// that the localizer keeps, its pose at the starting calibration the start.
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "commands.hpp"
+#include "frame_source.hpp"
+#include "omnipitch/calib/calibrate.hpp"
+#include "omnipitch/calib/refine.hpp"
+#include "omnipitch/cli/cli.hpp"
+#include "omnipitch/common/file_io.hpp"
+
+namespace omnipitch {
+namespace {
+
+struct RefineCliOptions {
+  FrameSourceOptions source;
+  std::vector<std::string> frames;
+  std::string out, report, fit = "center,radial";
+};
+
+// "center,radial" into the options; throws std::invalid_argument for anything else.
+void parseFitList(const std::string& text, RefineOptions* options) {
+  options->fit_center = options->fit_radial = false;
+  std::istringstream s(text);
+  std::string item;
+  while (std::getline(s, item, ',')) {
+    if (item == "center") {
+      options->fit_center = true;
+    } else if (item == "radial") {
+      options->fit_radial = true;
+    } else {
+      throw std::invalid_argument("'" + item + "': expected center or radial");
+    }
+  }
+  if (!options->fit_center && !options->fit_radial)
+    throw std::invalid_argument("'" + text + "': expected center, radial or both");
+}
+
+nlohmann::json poseJson(const Pose2& p) {
+  return {{"x_m", p.x()}, {"y_m", p.y()}, {"theta_deg", p.theta * 180.0 / M_PI}};
+}
+
+nlohmann::json residualsJson(const RefineResiduals& r) {
+  return {{"points", r.points},
+          {"median_m", r.median_m},
+          {"p90_m", r.p90_m},
+          {"median_px", r.median_px},
+          {"within_gate", r.within_gate}};
+}
+
+std::string residualsText(const RefineResiduals& r) {
+  return fmt::format("median {:5.1f} cm, p90 {:5.1f} cm, {:5.1f} % within the gate",
+                     100 * r.median_m, 100 * r.p90_m, 100 * r.within_gate);
+}
+
+std::string poseText(const Pose2& p) {
+  return fmt::format("({:+.3f}, {:+.3f}) m, {:+.2f} deg", p.x(), p.y(), p.theta * 180.0 / M_PI);
+}
+
+nlohmann::json reportJson(const RefineCliOptions& o, const RefineResult& r,
+                          const CalibrationComparison& cmp) {
+  nlohmann::json gates = nlohmann::json::array(), frames = nlohmann::json::array(),
+                 bands = nlohmann::json::array(), distances = nlohmann::json::array();
+  for (const RefineResult::Gate& g : r.gates) {
+    gates.push_back({{"round", g.round},
+                     {"gate_px", g.gate_px},
+                     {"steps", g.steps},
+                     {"converged", g.converged},
+                     {"last_step_px", g.last_step_px},
+                     {"cost", g.cost}});
+  }
+  for (const RefinedFrame& f : r.frames) {
+    frames.push_back({{"frame", f.name},
+                      {"start", poseJson(f.start)},
+                      {"refined", poseJson(f.refined)},
+                      {"before", residualsJson(f.before)},
+                      {"after", residualsJson(f.after)}});
+  }
+  for (const RefineDistanceBand& b : r.by_distance) {
+    bands.push_back({{"from_m", b.from_m},
+                     {"to_m", std::isfinite(b.to_m) ? nlohmann::json(b.to_m) : nlohmann::json()},
+                     {"before", residualsJson(b.before)},
+                     {"after", residualsJson(b.after)}});
+  }
+  for (const CalibrationComparison::Row& row : cmp.rows)
+    distances.push_back(
+        {{"radius_px", row.radius_px}, {"start_m", row.a_m}, {"refined_m", row.b_m}});
+  return {{"start", o.source.calib_path.empty() ? o.source.mirror_path : o.source.calib_path},
+          {"field", o.source.field_path},
+          {"out", o.out},
+          {"fit", o.fit},
+          {"center_px", {r.calibration.center().x(), r.calibration.center().y()}},
+          {"center_shift_px", {r.center_shift_px.x(), r.center_shift_px.y()}},
+          {"converged", r.converged},
+          {"edge_spread_px", r.edge_spread_px},
+          {"left_out", r.left_out},
+          {"gates", gates},
+          {"before", residualsJson(r.before)},
+          {"after", residualsJson(r.after)},
+          {"frames", frames},
+          {"by_distance", bands},
+          {"distances", distances}};
+}
+
+int runRefine(const RefineCliOptions& o, const CliIo& io) {
+  RefineOptions options;
+  parseFitList(o.fit, &options);
+  FrameSource source(o.source);
+  const RadialCalibration start = source.calibration();
+  std::size_t calls = 0;
+  // Every round localizes each frame at the calibration so far. A refused pose is still a
+  // start: a calibration that is off is what makes the localizer refuse.
+  const RefineObserver observe = [&](std::size_t i,
+                                     const RadialCalibration& c) -> std::optional<RefineFrame> {
+    const std::string& path = o.frames[i];
+    const int round = static_cast<int>(calls++ / o.frames.size()) + 1;
+    if (c.center() != source.calibration().center() ||
+        c.coefficients() != source.calibration().coefficients())
+      source.useCalibration(c);
+    const cv::Mat image = source.read(path);
+    const Localization r = source.localizer().localize(image);
+    if (r.hypotheses.empty()) {
+      io.err << fmt::format("round {}: {}: no pose ({}); left out\n", round, path,
+                            poseFailureText(r.estimate.failure));
+      return std::nullopt;
+    }
+    RefineFrame frame{path, keptEdgePixels(r), r.estimate.field_from_robot};
+    io.err << fmt::format(
+        "round {}: {}: pose {}, {} edge pixels, confidence {:.2f}{}\n", round, path,
+        poseText(frame.start), frame.pixels.size(), r.estimate.confidence,
+        r.estimate.ok ? ""
+                      : std::string(" (refused: ") + poseFailureText(r.estimate.failure) + ")");
+    return frame;
+  };
+  const NearestLineGrid grid(source.fieldModel());
+  const RefineResult r = refineCalibration(start, grid, o.frames, observe, options);
+  const CalibrationComparison cmp = compareCalibrations(start, r.calibration, 10.0);
+  const std::string report_path =
+      !o.report.empty()
+          ? o.report
+          : (std::filesystem::path(o.out).replace_extension("").string() + ".report.json");
+  r.calibration.save(o.out);
+  writeFileAtomically(report_path, reportJson(o, r, cmp).dump(2) + "\n");
+
+  for (const RefineResult::Gate& g : r.gates) {
+    io.out << fmt::format(
+        "round {} gate {:4.1f} px: {:2d} steps, {}, last step {:.4f} px, loss {:.1f}\n", g.round,
+        g.gate_px, g.steps, g.converged ? "converged" : "NOT converged", g.last_step_px, g.cost);
+  }
+  io.out << fmt::format(
+      "center {:.2f}, {:.2f} px: moved ({:+.2f}, {:+.2f}) px; Canny's edge spread {:.2f} px\n",
+      r.calibration.center().x(), r.calibration.center().y(), r.center_shift_px.x(),
+      r.center_shift_px.y(), r.edge_spread_px);
+  if (r.calibration.maxRadiusPx() < start.maxRadiusPx()) {
+    io.out << fmt::format(
+        "held to {:.1f} px (the start's reach: {:.1f} px), where the refined floor "
+        "distance stops growing\n",
+        r.calibration.maxRadiusPx(), start.maxRadiusPx());
+  }
+  for (const std::string& name : r.left_out) io.out << name << ": left out (no pose)\n";
+  io.out << "line edge pixels off the field's lines, before -> after:\n";
+  io.out << "  all frames  " << residualsText(r.before) << "\n           -> "
+         << residualsText(r.after) << "\n";
+  for (const RefineDistanceBand& b : r.by_distance) {
+    io.out << fmt::format("  {:4.1f} .. {:>4} m  {}\n", b.from_m,
+                          std::isfinite(b.to_m) ? fmt::format("{:.0f}", b.to_m) : std::string("  "),
+                          residualsText(b.before))
+           << "           -> " << residualsText(b.after)
+           << fmt::format(" ({} points)\n", b.after.points);
+  }
+  io.out << "per frame (pose start -> refined):\n";
+  for (const RefinedFrame& f : r.frames) {
+    io.out << fmt::format("  {}: {} -> {}\n    {}\n -> {}\n", f.name, poseText(f.start),
+                          poseText(f.refined), residualsText(f.before), residualsText(f.after));
+  }
+  io.out << "floor distance by radius, start -> refined (m):\n";
+  for (const CalibrationComparison::Row& row : cmp.rows) {
+    io.out << fmt::format("  {:6.1f} px: {:6.3f} -> {:6.3f} ({:+.1f} cm)\n", row.radius_px, row.a_m,
+                          row.b_m, 100 * (row.b_m - row.a_m));
+  }
+  io.out << "wrote " << o.out << " and " << report_path << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void addCalibRefineCommand(CLI::App* calib, const CliIo& io, CliAction& action) {
+  auto o = std::make_shared<RefineCliOptions>();
+  CLI::App* cmd = calib->add_subcommand(
+      "refine",
+      "Refit a calibration's mirror center and radial polynomial, with every frame's pose, to "
+      "the line edges of frames taken on a known field (no carpet, no table)");
+  cmd->add_option("FRAME", o->frames, "frames taken on the field (PNG or JPEG)")->required();
+  addFrameSourceOptions(cmd, o->source);
+  cmd->add_option("--out", o->out, "refined calibration file to write")->required();
+  cmd->add_option("--report", o->report,
+                  "report JSON to write (default: beside --out, OUT.report.json)");
+  cmd->add_option("--fit", o->fit, "what to refit: center, radial or center,radial")
+      ->check(checkedBy(
+          [](const std::string& value) {
+            RefineOptions unused;
+            parseFitList(value, &unused);
+          },
+          "LIST"));
+  cmd->callback([&action, &io, o] { action = [&io, o] { return runRefine(*o, io); }; });
+}
+
+}  // namespace omnipitch

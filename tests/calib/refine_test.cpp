@@ -1,0 +1,116 @@
+// The self-calibration's fit (calib/refine.hpp) on synthetic edge pixels: the paint edges
+// of a field's lines seen from known poses through a known calibration, with pixel noise
+// and stray pixels, fitted from a calibration whose center is off and poses that are off.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "omnipitch/calib/refine.hpp"
+#include "omnipitch/field/field_polylines.hpp"
+#include "omnipitch/mirror/mirror_spec.hpp"
+#include "omnipitch/mirror/omni_camera.hpp"
+#include "test_paths.hpp"
+
+using namespace omnipitch;
+
+namespace {
+
+// Both paint edges of every line within 0.8-6 m of the robot, seen from `pose` through
+// `truth`, with Gaussian pixel noise.
+std::vector<Eigen::Vector2d> edgePixels(const FieldModel& field, const RadialCalibration& truth,
+                                        const Pose2& pose, double noise_px, std::mt19937& rng) {
+  std::normal_distribution<double> noise(0.0, noise_px);
+  std::vector<Eigen::Vector2d> pixels;
+  const double half = field.lineWidth() / 2;
+  for (const std::vector<Eigen::Vector2d>& line : fieldPolylines(field, 0.05)) {
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+      const Eigen::Vector2d along = (line[i + 1] - line[i]).normalized();
+      const Eigen::Vector2d normal(-along.y(), along.x());
+      for (const double side : {-half, half}) {
+        const Eigen::Vector2d robot = pose.inverse() * (line[i] + side * normal);
+        if (robot.norm() < 0.8 || robot.norm() > 6.0) continue;
+        const std::optional<Eigen::Vector2d> p = truth.floorToPixel(robot);
+        if (p) pixels.push_back(*p + Eigen::Vector2d(noise(rng), noise(rng)));
+      }
+    }
+  }
+  return pixels;
+}
+
+// `count` pixels anywhere in the outer 70 % of the calibration's reach.
+std::vector<Eigen::Vector2d> strayPixels(const RadialCalibration& truth, std::size_t count,
+                                         std::mt19937& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<Eigen::Vector2d> pixels;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double rho = truth.maxRadiusPx() * (0.3 + 0.7 * unit(rng)), a = 2 * M_PI * unit(rng);
+    pixels.push_back(truth.center() + rho * Eigen::Vector2d(std::cos(a), std::sin(a)));
+  }
+  return pixels;
+}
+
+}  // namespace
+
+TEST_CASE("refine: center, polynomial and poses come back from a start 11 px and 25 cm off") {
+  const FieldModel field(loadFieldSpec(test::sourcePath("scenes/fields/msl2023.json")));
+  const NearestLineGrid grid(field);
+  const OmniCamera camera(loadMirrorSpec(test::sourcePath("scenes/mirrors/default.json")));
+  const RadialCalibration truth = calibrateCamera(camera).calibration;
+  const RadialCalibration start(truth.center() + Eigen::Vector2d(10, -5), truth.maxRadiusPx(),
+                                truth.coefficients());
+  std::mt19937 rng(14);
+  std::vector<RefineFrame> frames;
+  const std::vector<Pose2> poses = {
+      {-6.0, -3.0, 0.3}, {-1.0, 2.5, 1.4}, {2.0, -1.0, -2.0}, {7.0, 4.0, 2.6}, {4.0, -5.0, -0.7}};
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    // A fifth of the pixels strays (robots, people, the carpet's edge).
+    std::vector<Eigen::Vector2d> pixels = edgePixels(field, truth, poses[i], 0.3, rng);
+    const std::vector<Eigen::Vector2d> strays = strayPixels(truth, pixels.size() / 4, rng);
+    pixels.insert(pixels.end(), strays.begin(), strays.end());
+    const Pose2 off(poses[i].x() + 0.2, poses[i].y() - 0.15, poses[i].theta + 0.03);
+    frames.push_back({"frame " + std::to_string(i), pixels, off});
+  }
+  const RefineResult r = refineCalibration(start, grid, frames);
+  CHECK(r.converged);
+  CHECK((r.calibration.center() - truth.center()).norm() < 0.3);
+  for (double d = 1.0; d <= 6.0; d += 0.5) {
+    const Eigen::Vector2d floor(d, 0.0);
+    const std::optional<Eigen::Vector2d> pixel = truth.floorToPixel(floor);
+    REQUIRE(pixel);
+    const std::optional<Eigen::Vector2d> seen = r.calibration.pixelToFloor(*pixel);
+    REQUIRE(seen);
+    INFO("floor distance " << d << " m");
+    CHECK((*seen - floor).norm() < 0.01);
+  }
+  REQUIRE(r.frames.size() == poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    INFO(r.frames[i].name);
+    CHECK((r.frames[i].refined.t - poses[i].t).norm() < 0.01);
+    CHECK(std::abs(wrapAngle(r.frames[i].refined.theta - poses[i].theta)) < 0.002);
+  }
+  // Lines drawn at their paint edges: Canny's blur is none here.
+  CHECK(std::abs(r.edge_spread_px) < 0.5);
+  CHECK(r.after.median_px < r.before.median_px);
+  CHECK(r.after.within_gate > 0.75);
+}
+
+TEST_CASE("refine: bad options and frames off the field are refused by name") {
+  const FieldModel field(loadFieldSpec(test::sourcePath("scenes/fields/msl2023.json")));
+  const NearestLineGrid grid(field);
+  const OmniCamera camera(loadMirrorSpec(test::sourcePath("scenes/mirrors/default.json")));
+  const RadialCalibration c = calibrateCamera(camera).calibration;
+  RefineOptions o;
+  o.gates_px = {4, 8};
+  CHECK_THROWS_WITH(o.check(), Catch::Contains("gates_px"));
+  o = {};
+  o.fit_center = o.fit_radial = false;
+  CHECK_THROWS_WITH(o.check(), Catch::Contains("nothing to fit"));
+  CHECK_THROWS_WITH(refineCalibration(c, grid, std::vector<RefineFrame>{}),
+                    Catch::Contains("no frames"));
+  // A frame whose pixels all lie inside the calibration's smallest radius or off the field.
+  const RefineFrame nowhere{"lost", {c.center()}, Pose2(50, 50, 0)};
+  CHECK_THROWS_WITH(refineCalibration(c, grid, {nowhere}), Catch::Contains("no frame"));
+}

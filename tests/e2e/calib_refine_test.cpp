@@ -1,0 +1,119 @@
+// Self-calibration end to end (calib/refine.hpp): frames rendered through a mirror that
+// the starting calibration does not match, localized at the calibration so far and refitted
+// on the field's lines, round by round. The refined calibration is scored against the true
+// camera's floor distances, the refined poses against the renderer's ground truth.
+//
+// Not gated, because not met: a mirror tilted 1 degree. A tilt bends the floor's image
+// out of any radial model (the best degree-8 fit about the image center is 24 cm off at
+// 1-2 m and 1.45 m at 4-6 m, `omnipitch mirror info` on it); the refit moves the center
+// 27 px and halves the error, no more. The calibration needs a tilt of its own for that.
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <vector>
+
+#include "omnipitch/calib/refine.hpp"
+#include "omnipitch/localizer/localizer.hpp"
+#include "omnipitch/sim/omni_renderer.hpp"
+#include "test_paths.hpp"
+
+using namespace omnipitch;
+
+namespace {
+
+// The largest floor-distance error of `calibration` against `camera` over the floor it
+// was refined on: every 0.25 m from `from_m` out to `to_m`, on 16 azimuths.
+double floorErrorM(const OmniCamera& camera, const RadialCalibration& calibration, double from_m,
+                   double to_m) {
+  double worst = 0;
+  for (double d = from_m; d <= to_m + 1e-9; d += 0.25) {
+    for (int k = 0; k < 16; ++k) {
+      const double a = 2 * M_PI * k / 16;
+      const Eigen::Vector2d floor(d * std::cos(a), d * std::sin(a));
+      const std::optional<Eigen::Vector2d> pixel = camera.project({floor.x(), floor.y(), 0.0});
+      REQUIRE(pixel);
+      const std::optional<Eigen::Vector2d> seen = calibration.pixelToFloor(*pixel);
+      REQUIRE(seen);
+      worst = std::max(worst, (*seen - floor).norm());
+    }
+  }
+  return worst;
+}
+
+// Position error of a pose, the field's center twin folded in.
+double foldedErrorM(const Pose2& estimate, const Pose2& truth) {
+  return std::min((estimate.t - truth.t).norm(), (estimate.centerTwin().t - truth.t).norm());
+}
+
+}  // namespace
+
+TEST_CASE(
+    "calib refine: a calibration 15 px off, 5 cm low or 1 degree off is refitted on the field's "
+    "lines") {
+  const Scene nominal = loadScene(test::sourcePath("scenes/standard.json"));
+  const RadialCalibration start = calibrateCamera(OmniCamera(nominal.mirror)).calibration;
+  const std::vector<Pose2> truths = {{-7.0, -4.0, 10 * M_PI / 180}, {-2.5, 3.0, 75 * M_PI / 180},
+                                     {1.0, -1.5, 200 * M_PI / 180}, {5.0, 4.5, -30 * M_PI / 180},
+                                     {8.5, -3.0, 130 * M_PI / 180}, {-4.0, 0.5, 260 * M_PI / 180},
+                                     {3.0, 0.8, 45 * M_PI / 180},   {-8.0, 5.0, -100 * M_PI / 180}};
+  struct Case {
+    const char* what;
+    std::function<void(MirrorSpec&)> change;
+    bool gated;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"center 15 px off", [](MirrorSpec& m) { m.cx += 15; }, true},
+           {"viewpoint 5 cm higher", [](MirrorSpec& m) { m.viewpoint_height_m += 0.05; }, true},
+           {"mirror tilted 1 degree", [](MirrorSpec& m) { m.mounting.tilt_rad = M_PI / 180; },
+            false},
+       }) {
+    Scene scene = nominal;
+    c.change(scene.mirror);
+    const OmniCamera camera(scene.mirror);
+    OmniRenderer renderer(scene);
+    std::vector<cv::Mat> images;
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < truths.size(); ++i) {
+      images.push_back(renderer.render(truths[i], static_cast<int>(i)).image);
+      names.push_back("frame " + std::to_string(i));
+    }
+    const cv::Size size(scene.mirror.width, scene.mirror.height);
+    const auto observe = [&](std::size_t i,
+                             const RadialCalibration& at) -> std::optional<RefineFrame> {
+      const Localizer localizer(Rectifier::fromCalibration(at), scene.field,
+                                searchMask(at, size, camera.rimRadiusPx()));
+      const Localization r = localizer.localize(images[i]);
+      if (r.hypotheses.empty()) return std::nullopt;
+      return RefineFrame{names[i], keptEdgePixels(r), r.estimate.field_from_robot};
+    };
+    const RefineResult r =
+        refineCalibration(start, NearestLineGrid(FieldModel(scene.field)), names, observe);
+
+    // The floor the frames show: from the search's inner radius out.
+    const double inner_px = kDefaultInnerRadiusFraction * camera.rimRadiusPx();
+    const double from_m = std::ceil(4 * *start.distance(inner_px)) / 4;
+    const double before_m = floorErrorM(camera, start, from_m, 6.0);
+    const double after_m = floorErrorM(camera, r.calibration, from_m, 6.0);
+    double worst_pose_m = 0;
+    for (const RefinedFrame& f : r.frames) {
+      const std::size_t i = static_cast<std::size_t>(&f - r.frames.data());
+      worst_pose_m = std::max(worst_pose_m, foldedErrorM(f.refined, truths[i]));
+    }
+    std::printf(
+        "refine, %s: floor error %.2f-6 m before %.1f cm, after %.1f cm; center moved (%+.2f, "
+        "%+.2f) px; worst pose %.1f cm; edge pixels' median %.1f -> %.1f cm\n",
+        c.what, from_m, 100 * before_m, 100 * after_m, r.center_shift_px.x(), r.center_shift_px.y(),
+        100 * worst_pose_m, 100 * r.before.median_m, 100 * r.after.median_m);
+    INFO(c.what);
+    REQUIRE(r.frames.size() == truths.size());
+    CHECK(after_m < before_m);
+    if (!c.gated) continue;
+    CHECK(r.converged);
+    CHECK(after_m <= 0.02);
+    CHECK(worst_pose_m <= 0.03);
+  }
+}
