@@ -148,6 +148,12 @@ int runRefine(const RefineCliOptions& o, const CliIo& io) {
       !o.report.empty()
           ? o.report
           : (std::filesystem::path(o.out).replace_extension("").string() + ".report.json");
+  // Both files or neither, as far as can be known before writing: their folders must be there.
+  for (const std::string& path : {o.out, report_path}) {
+    const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+    if (!folder.empty() && !std::filesystem::is_directory(folder))
+      throw std::runtime_error(path + ": folder " + folder.string() + " does not exist");
+  }
   r.calibration.save(o.out);
   writeFileAtomically(report_path, reportJson(o, r, cmp).dump(2) + "\n");
 

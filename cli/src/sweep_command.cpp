@@ -38,7 +38,9 @@ void readStudy(const std::string& path, SweepCliOptions* o) {
     if (!p.is_string()) r.fail("params", "expected strings PATH=FROM:TO:STEPS");
     o->params.push_back(p.get<std::string>());
   }
-  if (o->frames == 0) o->frames = r.integer("frames", 60);
+  // Read (and checked) even where --frames overrides it.
+  const int study_frames = r.integer("frames", 60);
+  if (o->frames == 0) o->frames = study_frames;
   r.finish();
 }
 

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "omnipitch/cli/cli.hpp"
+#include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
 #include "test_paths.hpp"
 
@@ -224,4 +225,24 @@ TEST_CASE("sweep on the command line writes its table, CSV and plot") {
     CHECK_FALSE(err2.str().empty());
   }
   CHECK_FALSE(std::filesystem::exists(bad_out));
+}
+
+TEST_CASE("sweep --study with --frames: the flag overrides the study's frames") {
+  // Every shipped study names its frames; --frames used to leave the key unread, which the
+  // reader then refused as unknown.
+  const std::filesystem::path dir = test::scratchDir("sweep_study_frames");
+  const std::string study = (dir / "study.json").string();
+  writeFileAtomically(study, nlohmann::json{{"scene", test::sourcePath("scenes/standard.json")},
+                                            {"params", {"calib.degree=8:8:1"}},
+                                            {"frames", 30}}
+                                 .dump());
+  std::istringstream in;
+  std::ostringstream out, err;
+  const int code = runCli(
+      {"sweep", "--study", study, "--frames", "1", "--out", (dir / "out").string()}, in, out, err);
+  INFO(err.str());
+  REQUIRE(code == kExitOk);
+  const nlohmann::json written =
+      nlohmann::json::parse(readText((dir / "out" / "sweep.json").string()));
+  CHECK(written["frames"].get<int>() == 1);
 }
