@@ -54,6 +54,10 @@ const char* lineKindName(LineKind kind) {
       return "penalty_mark";
     case LineKind::kCenterMark:
       return "center_mark";
+    case LineKind::kPenaltyArc:
+      return "penalty_arc";
+    case LineKind::kMarking:
+      return "marking";
   }
   return "unknown";
 }
@@ -128,6 +132,22 @@ FieldModel::FieldModel(const FieldSpec& spec) : spec_(spec) {
                            Arc{{sx * hl, sy * hw}, spec.corner_arc_radius_m, start, M_PI / 2}});
     }
   }
+
+  if (spec.penalty_arc) {
+    // The circle's part beyond the area's front line, towards the field's center.
+    const PenaltyArcSpec& a = *spec.penalty_arc;
+    const double k = (a.center_from_goal_line_m - spec.penalty_area.depth_m) / a.radius_m;
+    const double half_inside = std::acos(k);  // the part inside, about the goal's direction
+    for (const double side : {1.0, -1.0}) {
+      const Eigen::Vector2d center(side * (hl - a.center_from_goal_line_m), 0.0);
+      const double towards_goal = side > 0 ? 0.0 : M_PI;
+      elements_.push_back(
+          {LineKind::kPenaltyArc,
+           Arc{center, a.radius_m, towards_goal + half_inside, 2.0 * M_PI - 2.0 * half_inside}});
+    }
+  }
+  for (const MarkingSpec& m : spec.markings)
+    segment(LineKind::kMarking, m.from_x_m, m.from_y_m, m.to_x_m, m.to_y_m);
 
   const double mark_r = spec.mark_diameter_m / 2;
   for (const double side : {1.0, -1.0}) {

@@ -1,7 +1,9 @@
 #include "omnipitch/field/field_spec.hpp"
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "omnipitch/common/json_reader.hpp"
 
@@ -56,6 +58,47 @@ void FieldSpec::check() const {
   requireBelow("goal.width_m", goal.width_m, "width_m", width_m);
   requireBelow("corner_arc_radius_m", corner_arc_radius_m, "width_m / 2 - penalty_area.width_m / 2",
                width_m / 2 - penalty_area.width_m / 2);
+  if (penalty_arc) {
+    const PenaltyArcSpec& a = *penalty_arc;
+    requirePositive("penalty_arc.radius_m", a.radius_m);
+    requirePositive("penalty_arc.center_from_goal_line_m", a.center_from_goal_line_m);
+    // Part of the circle inside the area, part outside: the arc is the part outside.
+    requireBelow("penalty_arc.center_from_goal_line_m - penalty_arc.radius_m",
+                 a.center_from_goal_line_m - a.radius_m, "penalty_area.depth_m",
+                 penalty_area.depth_m);
+    requireBelow("penalty_area.depth_m", penalty_area.depth_m,
+                 "penalty_arc.center_from_goal_line_m + penalty_arc.radius_m",
+                 a.center_from_goal_line_m + a.radius_m);
+    requireBelow("penalty_arc.center_from_goal_line_m + penalty_arc.radius_m",
+                 a.center_from_goal_line_m + a.radius_m, "length_m / 2 - center_circle_radius_m",
+                 length_m / 2 - center_circle_radius_m);
+    requireBelow("penalty_arc.radius_m", a.radius_m, "width_m / 2", width_m / 2);
+  }
+  if (markings.size() > static_cast<std::size_t>(kMaxMarkings)) {
+    throw std::invalid_argument("field 'markings' holds " + std::to_string(markings.size()) +
+                                " lines, at most " + std::to_string(kMaxMarkings) +
+                                " expected (the renderer draws 48 straight lines)");
+  }
+  for (std::size_t i = 0; i < markings.size(); ++i) {
+    const MarkingSpec& m = markings[i];
+    const std::string at = "markings[" + std::to_string(i) + "]";
+    for (const double v : {m.from_x_m, m.from_y_m, m.to_x_m, m.to_y_m}) {
+      if (!std::isfinite(v))
+        throw std::invalid_argument("field '" + at + "': a coordinate is not finite");
+    }
+    const double hx = length_m / 2 + border_m, hy = width_m / 2 + border_m;
+    for (const auto& [x, y] : {std::pair{m.from_x_m, m.from_y_m}, std::pair{m.to_x_m, m.to_y_m}}) {
+      if (std::abs(x) > hx || std::abs(y) > hy) {
+        std::ostringstream s;
+        s << "field '" << at << "': (" << x << ", " << y << ") lies off the carpet (|x| <= " << hx
+          << ", |y| <= " << hy << " m)";
+        throw std::invalid_argument(s.str());
+      }
+    }
+    if (std::hypot(m.to_x_m - m.from_x_m, m.to_y_m - m.from_y_m) < line_width_m) {
+      throw std::invalid_argument("field '" + at + "': shorter than the line width");
+    }
+  }
 }
 
 FieldSpec fieldSpecFromJson(const nlohmann::json& json, const std::string& source) {
@@ -87,6 +130,24 @@ FieldSpec fieldSpecFromJson(const nlohmann::json& json, const std::string& sourc
     g.finish();
   }
   s.border_m = r.number("border_m", s.border_m);
+  if (r.has("penalty_arc")) {
+    JsonObjectReader a = r.object("penalty_arc");
+    s.penalty_arc = PenaltyArcSpec{a.number("radius_m"), a.number("center_from_goal_line_m")};
+    a.finish();
+  }
+  if (r.has("markings")) {
+    const nlohmann::json& list = r.raw("markings");
+    if (!list.is_array())
+      r.fail("markings", "expected a list of {\"from\": [X, Y], \"to\": [X, Y]}");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      JsonObjectReader m(list[i], source, "markings[" + std::to_string(i) + "]");
+      const std::vector<double> from = m.numbers("from"), to = m.numbers("to");
+      if (from.size() != 2) m.fail("from", "expected [X, Y] in metres");
+      if (to.size() != 2) m.fail("to", "expected [X, Y] in metres");
+      m.finish();
+      s.markings.push_back({from[0], from[1], to[0], to[1]});
+    }
+  }
   r.finish();
   checkSpec(s, source);
   return s;
@@ -97,7 +158,7 @@ FieldSpec loadFieldSpec(const std::string& path) {
 }
 
 nlohmann::json toJson(const FieldSpec& s) {
-  return {
+  nlohmann::json j = {
       {"name", s.name},
       {"length_m", s.length_m},
       {"width_m", s.width_m},
@@ -111,6 +172,17 @@ nlohmann::json toJson(const FieldSpec& s) {
       {"goal",
        {{"width_m", s.goal.width_m}, {"depth_m", s.goal.depth_m}, {"height_m", s.goal.height_m}}},
       {"border_m", s.border_m}};
+  if (s.penalty_arc) {
+    j["penalty_arc"] = {{"radius_m", s.penalty_arc->radius_m},
+                        {"center_from_goal_line_m", s.penalty_arc->center_from_goal_line_m}};
+  }
+  if (!s.markings.empty()) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const MarkingSpec& m : s.markings)
+      list.push_back({{"from", {m.from_x_m, m.from_y_m}}, {"to", {m.to_x_m, m.to_y_m}}});
+    j["markings"] = list;
+  }
+  return j;
 }
 
 }  // namespace omnipitch

@@ -108,6 +108,17 @@ void scaleField(nlohmann::json& field, double s) {
   for (const char* area : {"penalty_area", "goal_area"}) {
     for (const char* k : {"width_m", "depth_m"}) field[area][k] = field[area][k].get<double>() * s;
   }
+  if (field.contains("penalty_arc")) {
+    for (const char* k : {"radius_m", "center_from_goal_line_m"})
+      field["penalty_arc"][k] = field["penalty_arc"][k].get<double>() * s;
+  }
+  if (field.contains("markings")) {
+    for (auto& m : field["markings"]) {
+      for (const char* end : {"from", "to"}) {
+        for (auto& v : m[end]) v = v.get<double>() * s;
+      }
+    }
+  }
 }
 
 std::string number(double v) { return fmt::format("{:.6g}", v); }

@@ -92,3 +92,35 @@ TEST_CASE("the line model is symmetric about the center spot") {
     CHECK(field.distanceToNearestLine(p) == Approx(field.distanceToNearestLine(-p)).margin(1e-12));
   }
 }
+
+TEST_CASE("penalty arcs leave the penalty area's front line and markings are lines") {
+  omnipitch::FieldSpec spec =
+      omnipitch::loadFieldSpec(omnipitch::test::sourcePath("scenes/fields/lab6x4.json"));
+  spec.markings.push_back({-1.0, 1.5, 1.0, 1.5});
+  const FieldModel field(spec);
+  int arcs = 0, markings = 0;
+  for (const auto& e : field.elements()) {
+    if (e.kind == LineKind::kMarking) {
+      ++markings;
+      CHECK(field.distanceToNearestLine({0.3, 1.5}) < kTol);
+    }
+    if (e.kind != LineKind::kPenaltyArc) continue;
+    ++arcs;
+    const auto& a = std::get<omnipitch::Arc>(e.shape);
+    // A semicircle (centered on the area's front line, 0.8 m from the goal line) whose ends
+    // lie on that line and whose middle is 0.6 m beyond it, towards the center spot.
+    CHECK(a.radius_m == 0.6);
+    CHECK(std::abs(a.sweep_rad - M_PI) < 1e-12);
+    const double front = a.center.x() > 0 ? 3.0 - 0.8 : -3.0 + 0.8;
+    CHECK(std::abs(a.center.x() - front) < kTol);
+    for (const double phi : {a.start_rad, a.start_rad + a.sweep_rad}) {
+      CHECK(std::abs(a.center.x() + a.radius_m * std::cos(phi) - front) < 1e-12);
+    }
+    const double mid = a.start_rad + a.sweep_rad / 2;
+    CHECK(std::abs(std::abs(a.center.x() + a.radius_m * std::cos(mid)) - (std::abs(front) - 0.6)) <
+          1e-12);
+    CHECK(lineKindName(e.kind) == std::string("penalty_arc"));
+  }
+  CHECK(arcs == 2);
+  CHECK(markings == 1);
+}

@@ -68,3 +68,48 @@ TEST_CASE("bad field specs name the file and the field") {
     REQUIRE_THROWS_AS(fieldSpecFromJson(j, "f.json"), omnipitch::SpecError);
   }
 }
+
+TEST_CASE("penalty arcs and markings: read, checked by name and written back") {
+  const auto lab = loadFieldSpec(omnipitch::test::sourcePath("scenes/fields/lab6x4.json"));
+  REQUIRE(lab.penalty_arc);
+  CHECK(lab.penalty_arc->radius_m == 0.6);
+  CHECK(lab.penalty_arc->center_from_goal_line_m == 0.8);
+  CHECK(lab.center_circle_radius_m == 0.6);
+  nlohmann::json j = omnipitch::toJson(lab);
+  j["markings"] = {{{"from", {-1.0, 1.5}}, {"to", {1.0, 1.5}}}};
+  const auto back = fieldSpecFromJson(j, "f.json");
+  REQUIRE(back.markings.size() == 1);
+  CHECK(back.markings[0].from_x_m == -1.0);
+  CHECK(back.markings[0].to_y_m == 1.5);
+  CHECK(omnipitch::toJson(back) == j);  // a round trip
+
+  SECTION("an arc wholly inside the penalty area") {
+    j["penalty_arc"]["center_from_goal_line_m"] = 0.1;
+    j["penalty_arc"]["radius_m"] = 0.05;
+    REQUIRE_THROWS_WITH(fieldSpecFromJson(j, "f.json"),
+                        Contains("f.json") && Contains("penalty_area.depth_m"));
+  }
+  SECTION("an arc reaching the center circle") {
+    j["penalty_arc"]["radius_m"] = 1.7;
+    REQUIRE_THROWS_WITH(fieldSpecFromJson(j, "f.json"), Contains("center_circle_radius_m"));
+  }
+  SECTION("an unknown key in the arc") {
+    j["penalty_arc"]["radius"] = 0.6;
+    REQUIRE_THROWS_WITH(fieldSpecFromJson(j, "f.json"),
+                        Contains("penalty_arc.radius") && Contains("unknown"));
+  }
+  SECTION("a marking off the carpet") {
+    j["markings"][0]["to"] = {9.0, 0.0};
+    REQUIRE_THROWS_WITH(fieldSpecFromJson(j, "f.json"),
+                        Contains("markings[0]") && Contains("off the carpet"));
+  }
+  SECTION("a marking that is no pair of points") {
+    j["markings"][0]["from"] = {1.0};
+    REQUIRE_THROWS_WITH(fieldSpecFromJson(j, "f.json"),
+                        Contains("markings[0].from") && Contains("[X, Y]"));
+  }
+  SECTION("more markings than the renderer draws") {
+    for (int i = 0; i < omnipitch::kMaxMarkings; ++i) j["markings"].push_back(j["markings"][0]);
+    REQUIRE_THROWS_WITH(fieldSpecFromJson(j, "f.json"), Contains("at most 24"));
+  }
+}

@@ -23,6 +23,8 @@ enum class LineKind {
   kCornerArc,
   kPenaltyMark,
   kCenterMark,
+  kPenaltyArc,  // optional (FieldSpec::penalty_arc)
+  kMarking,     // optional (FieldSpec::markings)
 };
 
 /// "touch_line", "center_circle", ...

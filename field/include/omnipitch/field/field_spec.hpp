@@ -13,10 +13,17 @@
 //   |  |-+      \ | /      +-|  |        penalty mark: distance_m from the goal line
 //   |--+          |          +--|        corner arcs of corner_arc_radius_m
 //   +-------------+-------------+
+//
+// Optional, for fields that have them: a penalty arc ("D") in front of each penalty area,
+// the part of a circle outside the area, centered on the x axis `center_from_goal_line_m`
+// from the goal line (a semicircle when that is the area's depth); and extra straight
+// markings, each drawn where it is given (not mirrored).
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace omnipitch {
 
@@ -31,6 +38,21 @@ struct GoalSpec {
   double height_m = 1.0;  // inner height under the crossbar
 };
 
+struct PenaltyArcSpec {
+  double radius_m = 0.0;
+  double center_from_goal_line_m = 0.0;  // along the x axis, into the field
+};
+
+/// A straight marking between two field points (metres, field frame).
+struct MarkingSpec {
+  double from_x_m = 0.0, from_y_m = 0.0;
+  double to_x_m = 0.0, to_y_m = 0.0;
+};
+
+/// The most extra markings a field spec may hold: the renderer draws 48 straight lines
+/// and a field has 17 of its own.
+constexpr int kMaxMarkings = 24;
+
 struct FieldSpec {
   std::string name;
   double length_m = 22.0;               // goal line to goal line
@@ -44,6 +66,8 @@ struct FieldSpec {
   double mark_diameter_m = 0.15;         // penalty marks and the center spot
   GoalSpec goal;
   double border_m = 1.5;  // run-off floor outside the lines (carpet beyond the touch lines)
+  std::optional<PenaltyArcSpec> penalty_arc;
+  std::vector<MarkingSpec> markings;
 
   /// Throws std::invalid_argument naming the first field that is out of range.
   void check() const;
