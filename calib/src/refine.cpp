@@ -15,7 +15,10 @@ namespace omnipitch {
 
 void RefineOptions::check() const {
   const auto bad = [](const std::string& what) { throw std::invalid_argument("refine: " + what); };
-  if (!fit_center && !fit_radial) bad("nothing to fit (neither the center nor the polynomial)");
+  if (!fit_center && !fit_radial && !fit_tilt)
+    bad("nothing to fit (neither the center, the polynomial nor the tilt)");
+  if (!(viewpoint_height_m >= 0) || !std::isfinite(viewpoint_height_m))
+    bad("viewpoint_height_m must be >= 0, got " + std::to_string(viewpoint_height_m));
   if (gates_px.empty()) bad("gates_px is empty");
   for (std::size_t i = 0; i < gates_px.size(); ++i) {
     if (!(gates_px[i] > 0) || !std::isfinite(gates_px[i]) ||
@@ -65,15 +68,56 @@ struct State {
   double spread_px = 1.0;  // Canny's edge offset beyond a line's half width, see edgeOffsetPx
   Eigen::Vector2d center;
   Eigen::VectorXd coeffs;
+  Eigen::Vector2d tilt{0, 0};  // about x, about y (radians)
   std::vector<Pose2> poses;
 
   static State at(const RadialCalibration& c, double spread_px, std::vector<Pose2> poses) {
+    const Eigen::Vector2d tilt = c.tilt()
+                                     ? Eigen::Vector2d(c.tilt()->about_x_rad, c.tilt()->about_y_rad)
+                                     : Eigen::Vector2d::Zero();
     return {spread_px, c.center(),
             Eigen::Map<const Eigen::VectorXd>(c.coefficients().data(),
                                               static_cast<Eigen::Index>(c.coefficients().size())),
-            std::move(poses)};
+            tilt, std::move(poses)};
   }
 };
+
+// The view tilt's map from the untilted floor point v (robot frame) to the tilted one, and
+// its derivatives by v and by the two angles (calibration/radial_calibration.hpp).
+struct TiltMap {
+  bool ok = false;
+  Eigen::Vector2d q{0, 0};
+  Eigen::Matrix2d dq_dv = Eigen::Matrix2d::Identity();
+  Eigen::Matrix2d dq_dangles = Eigen::Matrix2d::Zero();
+};
+
+TiltMap tiltMap(const Eigen::Vector2d& v, double height_m, const Eigen::Vector2d& angles) {
+  TiltMap t;
+  if (height_m <= 0) {  // no tilt
+    t.ok = true;
+    t.q = v;
+    return t;
+  }
+  const Eigen::Matrix3d x_turn =
+      Eigen::AngleAxisd(angles.x(), Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d y_turn =
+      Eigen::AngleAxisd(angles.y(), Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Vector3d v3(v.x(), v.y(), -height_m);
+  const Eigen::Vector3d w = x_turn * y_turn * v3;
+  if (!(w.z() < 0)) return t;
+  Eigen::Matrix<double, 2, 3> dq_dw;
+  dq_dw << -height_m / w.z(), 0, height_m * w.x() / (w.z() * w.z()), 0, -height_m / w.z(),
+      height_m * w.y() / (w.z() * w.z());
+  Eigen::Matrix3d kx, ky;  // the generators: d/da exp(a K) = exp(a K) K
+  kx << 0, 0, 0, 0, 0, -1, 0, 1, 0;
+  ky << 0, 0, 1, 0, 0, 0, -1, 0, 0;
+  t.ok = true;
+  t.q = Eigen::Vector2d(-height_m * w.x() / w.z(), -height_m * w.y() / w.z());
+  t.dq_dv = dq_dw * (x_turn * y_turn).leftCols<2>();
+  t.dq_dangles.col(0) = dq_dw * (x_turn * kx * y_turn * v3);
+  t.dq_dangles.col(1) = dq_dw * (x_turn * y_turn * ky * v3);
+  return t;
+}
 
 // One edge pixel at a state: its residual and what its Jacobian row needs.
 struct Observation {
@@ -87,7 +131,9 @@ struct Observation {
   Eigen::Vector2d n_robot{0, 0};
   Eigen::Vector2d u{0, 0};  // (p - c) / rho
   Eigen::Vector2d q_robot{0, 0};
-  Eigen::Matrix2d floor_per_px;  // d q_robot / d p (symmetric)
+  Eigen::Matrix2d floor_per_px;  // d q_robot / d p
+  Eigen::Matrix2d dq_dv;         // d q_robot / d (the untilted floor point)
+  Eigen::Matrix2d dq_dangles;    // d q_robot / d (the tilt's angles)
   double half_px = 0;            // half the line's width, pixels
 };
 
@@ -121,7 +167,12 @@ class Problem {
     center_offset_ = 1;
     coeff_offset_ = center_offset_ + (o.fit_center ? 2 : 0);
     const int coeffs = static_cast<int>(start.coefficients().size());
-    pose_offset_ = coeff_offset_ + (o.fit_radial ? coeffs : 0);
+    tilt_offset_ = coeff_offset_ + (o.fit_radial ? coeffs : 0);
+    pose_offset_ = tilt_offset_ + (o.fit_tilt ? 2 : 0);
+    height_m_ = start.tilt() ? start.tilt()->viewpoint_height_m
+                : o.fit_tilt ? o.viewpoint_height_m
+                             : 0.0;
+    if (start.tilt()) start_tilt_ = {start.tilt()->about_x_rad, start.tilt()->about_y_rad};
     params_ = pose_offset_ + 3 * static_cast<int>(frames.size());
     start_coeffs_ = Eigen::Map<const Eigen::VectorXd>(start.coefficients().data(), coeffs);
     const Eigen::VectorXd& c0 = start_coeffs_;
@@ -132,6 +183,7 @@ class Problem {
   }
 
   int params() const { return params_; }
+  double heightM() const { return height_m_; }
   std::size_t frames() const { return pixels_.size(); }
   const std::vector<Eigen::Vector2d>& pixels(std::size_t f) const { return pixels_[f]; }
 
@@ -146,7 +198,11 @@ class Problem {
     if (!(rad.value > 0)) return ob;
     ob.u = offset / rho;
     ob.x = rho / scale_;
-    ob.q_robot = rad.value * ob.u;
+    const TiltMap tilted = tiltMap(rad.value * ob.u, height_m_, s.tilt);
+    if (!tilted.ok) return ob;
+    ob.q_robot = tilted.q;
+    ob.dq_dv = tilted.dq_dv;
+    ob.dq_dangles = tilted.dq_dangles;
     const Pose2& pose = s.poses[f];
     const Eigen::Vector2d q = pose * ob.q_robot;
     if (!field_.covers(q)) return ob;
@@ -159,13 +215,17 @@ class Problem {
     ob.n_field = (q - nearest) / d;
     ob.n_robot = pose.rotation().transpose() * ob.n_field;
     const Eigen::Matrix2d uu = ob.u * ob.u.transpose();
-    ob.floor_per_px = rad.slope * uu + (rad.value / rho) * (Eigen::Matrix2d::Identity() - uu);
-    // The pixel scale from the start's polynomial, not the state's: a scale that moved with
-    // the fit would let it shrink residuals by stretching D(rho) where the floor is coarse.
+    ob.floor_per_px =
+        ob.dq_dv * (rad.slope * uu + (rad.value / rho) * (Eigen::Matrix2d::Identity() - uu));
+    // The pixel scale from the start's polynomial and tilt, not the state's: a scale that
+    // moved with the fit would let it shrink residuals by stretching D(rho) where the floor
+    // is coarse.
     const Radial ref = radialAt(start_coeffs_, scale_, rho);
+    const TiltMap ref_tilt = tiltMap(ref.value * ob.u, height_m_, start_tilt_);
+    if (!ref_tilt.ok) return ob;
     const Eigen::Matrix2d ref_per_px =
-        ref.slope * uu + (ref.value / rho) * (Eigen::Matrix2d::Identity() - uu);
-    ob.sigma = (ref_per_px * ob.n_robot).norm();
+        ref_tilt.dq_dv * (ref.slope * uu + (ref.value / rho) * (Eigen::Matrix2d::Identity() - uu));
+    ob.sigma = (ref_per_px.transpose() * ob.n_robot).norm();
     if (!(ob.sigma > 0)) return ob;
     // The paint edge's offset from the centerline where Canny sees both edges.
     ob.half_px = half_width_m_ / ob.sigma;
@@ -173,7 +233,7 @@ class Problem {
     const double e = edges ? e_px * ob.sigma : 0.0;
     ob.residual_px = (d - e) / ob.sigma;
     ob.abs_m = std::abs(d - e);
-    ob.distance_m = rad.value;
+    ob.distance_m = ob.q_robot.norm();
     ob.valid = true;
     return ob;
   }
@@ -213,18 +273,23 @@ class Problem {
         if (edges)
           row.emplace_back(spread_offset_, -s.spread_px / std::hypot(ob.half_px, s.spread_px));
         if (o_.fit_center) {
-          // d q / d c = -R floor_per_px, so d r / d c = -(floor_per_px n_robot) / sigma.
-          const Eigen::Vector2d dc = -(ob.floor_per_px * ob.n_robot) / ob.sigma;
+          // d q / d c = -R floor_per_px, so d r / d c = -(floor_per_px^T n_robot) / sigma.
+          const Eigen::Vector2d dc = -(ob.floor_per_px.transpose() * ob.n_robot) / ob.sigma;
           row.emplace_back(center_offset_, dc.x());
           row.emplace_back(center_offset_ + 1, dc.y());
         }
         if (o_.fit_radial) {
-          const double along = ob.n_field.dot(rot * ob.u) / ob.sigma;
+          const double along = ob.n_robot.dot(ob.dq_dv * ob.u) / ob.sigma;
           double power = 1.0;
           for (Eigen::Index k = 0; k < s.coeffs.size(); ++k) {
             row.emplace_back(coeff_offset_ + static_cast<int>(k), along * power);
             power *= ob.x;
           }
+        }
+        if (o_.fit_tilt) {
+          const Eigen::Vector2d dt = ob.dq_dangles.transpose() * ob.n_robot / ob.sigma;
+          row.emplace_back(tilt_offset_, dt.x());
+          row.emplace_back(tilt_offset_ + 1, dt.y());
         }
         const int pf = pose_offset_ + 3 * static_cast<int>(f);
         row.emplace_back(pf, ob.n_field.x() / ob.sigma);
@@ -262,6 +327,7 @@ class Problem {
     out.spread_px += delta[spread_offset_];
     if (o_.fit_center) out.center += delta.segment<2>(center_offset_);
     if (o_.fit_radial) out.coeffs += delta.segment(coeff_offset_, s.coeffs.size());
+    if (o_.fit_tilt) out.tilt += delta.segment<2>(tilt_offset_);
     for (std::size_t f = 0; f < out.poses.size(); ++f) {
       const int pf = pose_offset_ + 3 * static_cast<int>(f);
       out.poses[f].t += delta.segment<2>(pf);
@@ -275,16 +341,17 @@ class Problem {
   double calibrationMovePx(const Eigen::VectorXd& delta) const {
     double move = o_.fit_center ? delta.segment<2>(center_offset_).norm() : 0.0;
     if (o_.fit_radial) {
-      const Eigen::VectorXd dc = delta.segment(coeff_offset_, pose_offset_ - coeff_offset_);
+      const Eigen::VectorXd dc = delta.segment(coeff_offset_, tilt_offset_ - coeff_offset_);
       for (const PriorPoint& q : prior_)
         move = std::max(move, std::abs(radialAt(dc, scale_, q.rho).value) / q.slope);
     }
     return move;
   }
 
-  // The largest pose change of a step: translation (metres) and rotation (radians).
+  // The largest pose change of a step: translation (metres) and rotation (radians, the
+  // tilt's angles too).
   std::pair<double, double> poseMove(const Eigen::VectorXd& delta) const {
-    double t = 0, r = 0;
+    double t = 0, r = o_.fit_tilt ? delta.segment<2>(tilt_offset_).cwiseAbs().maxCoeff() : 0.0;
     for (std::size_t f = 0; f < pixels_.size(); ++f) {
       const int pf = pose_offset_ + 3 * static_cast<int>(f);
       t = std::max(t, delta.segment<2>(pf).norm());
@@ -328,6 +395,9 @@ class Problem {
   std::vector<Eigen::Vector2d> marks_;
   std::vector<std::vector<Eigen::Vector2d>> pixels_;
   std::vector<PriorPoint> prior_;
+  double height_m_ = 0;  // the tilt's viewpoint height; 0: no tilt
+  Eigen::Vector2d start_tilt_{0, 0};
+  int tilt_offset_ = 0;
   int spread_offset_ = 0, center_offset_ = 0, coeff_offset_ = 0, pose_offset_ = 0, params_ = 0;
 };
 
@@ -372,11 +442,12 @@ struct Round {
 
 // The state's calibration over the start's radii, held to where D(rho) stops growing if
 // it does (near the horizon, where the floor runs away per pixel, a refit can turn it).
-RadialCalibration calibrationOf(const State& s, const RadialCalibration& start) {
+RadialCalibration calibrationOf(const State& s, const RadialCalibration& start, double height_m) {
   RadialCalibration c(s.center, start.maxRadiusPx(),
                       std::vector<double>(s.coeffs.data(), s.coeffs.data() + s.coeffs.size()));
   c.setMinRadiusPx(start.minRadiusPx());
   c.setMaskPath(start.maskPath());
+  if (height_m > 0) c.setTilt(ViewTilt{height_m, s.tilt.x(), s.tilt.y()});
   if (const std::optional<double> fall = c.firstFallPx()) {
     if (*fall <= c.minRadiusPx() + 1.0) {
       throw std::runtime_error(
@@ -450,7 +521,7 @@ Round fitRound(const RadialCalibration& start, double spread_px, const NearestLi
     round.gates.push_back(report);
   }
   round.state = s;
-  round.calibration = calibrationOf(s, start);
+  round.calibration = calibrationOf(s, start, problem.heightM());
   round.after = observeAll(problem, s);
   return round;
 }
@@ -471,6 +542,11 @@ RefineResult refineCalibration(const RadialCalibration& start, const NearestLine
                                const RefineOptions& options) {
   options.check();
   if (names.empty()) throw std::invalid_argument("refine: no frames");
+  if (options.fit_tilt && !start.tilt() && !(options.viewpoint_height_m > 0)) {
+    throw std::invalid_argument(
+        "refine: fitting the tilt needs the viewpoint's height above the floor "
+        "(viewpoint_height_m), the starting calibration has no tilt to take it from");
+  }
   std::vector<Round> rounds;
   RadialCalibration current = start;
   double spread_px = 1.0;

@@ -10,6 +10,7 @@
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "commands.hpp"
 #include "omnipitch/calib/calibrate.hpp"
@@ -125,6 +126,11 @@ int runCompare(const CompareOptions& o, const CliIo& io) {
   for (const CalibrationComparison::Row& row : cmp.rows) {
     io.out << fmt::format("{:.1f},{:.3f},{:.3f},{:+.1f}\n", row.radius_px, row.a_m, row.b_m,
                           100 * (row.b_m - row.a_m));
+  }
+  for (const auto& [name, c] : {std::pair{"A", &a}, std::pair{"B", &b}}) {
+    if (c->tilt())
+      io.out << name
+             << " carries a view tilt, which this comparison of radial profiles leaves out\n";
   }
   io.out << fmt::format(
       "both hold from {:.1f} to {:.1f} px; the largest difference: {:+.1f} cm at {:.1f} px (A "

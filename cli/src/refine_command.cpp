@@ -25,11 +25,12 @@ struct RefineCliOptions {
   FrameSourceOptions source;
   std::vector<std::string> frames;
   std::string out, report, fit = "center,radial";
+  double height_m = 0;
 };
 
-// "center,radial" into the options; throws std::invalid_argument for anything else.
+// "center,radial,tilt" into the options; throws std::invalid_argument for anything else.
 void parseFitList(const std::string& text, RefineOptions* options) {
-  options->fit_center = options->fit_radial = false;
+  options->fit_center = options->fit_radial = options->fit_tilt = false;
   std::istringstream s(text);
   std::string item;
   while (std::getline(s, item, ',')) {
@@ -37,12 +38,14 @@ void parseFitList(const std::string& text, RefineOptions* options) {
       options->fit_center = true;
     } else if (item == "radial") {
       options->fit_radial = true;
+    } else if (item == "tilt") {
+      options->fit_tilt = true;
     } else {
-      throw std::invalid_argument("'" + item + "': expected center or radial");
+      throw std::invalid_argument("'" + item + "': expected center, radial or tilt");
     }
   }
-  if (!options->fit_center && !options->fit_radial)
-    throw std::invalid_argument("'" + text + "': expected center, radial or both");
+  if (!options->fit_center && !options->fit_radial && !options->fit_tilt)
+    throw std::invalid_argument("'" + text + "': expected center, radial or tilt, comma-separated");
 }
 
 nlohmann::json poseJson(const Pose2& p) {
@@ -100,6 +103,10 @@ nlohmann::json reportJson(const RefineCliOptions& o, const RefineResult& r,
           {"fit", o.fit},
           {"center_px", {r.calibration.center().x(), r.calibration.center().y()}},
           {"center_shift_px", {r.center_shift_px.x(), r.center_shift_px.y()}},
+          {"tilt_deg", r.calibration.tilt()
+                           ? nlohmann::json{r.calibration.tilt()->about_x_rad * 180 / M_PI,
+                                            r.calibration.tilt()->about_y_rad * 180 / M_PI}
+                           : nlohmann::json()},
           {"converged", r.converged},
           {"edge_spread_px", r.edge_spread_px},
           {"left_out", r.left_out},
@@ -114,6 +121,7 @@ nlohmann::json reportJson(const RefineCliOptions& o, const RefineResult& r,
 int runRefine(const RefineCliOptions& o, const CliIo& io) {
   RefineOptions options;
   parseFitList(o.fit, &options);
+  options.viewpoint_height_m = o.height_m;
   FrameSource source(o.source);
   const RadialCalibration start = source.calibration();
   std::size_t calls = 0;
@@ -172,6 +180,11 @@ int runRefine(const RefineCliOptions& o, const CliIo& io) {
         "distance stops growing\n",
         r.calibration.maxRadiusPx(), start.maxRadiusPx());
   }
+  if (const std::optional<ViewTilt>& t = r.calibration.tilt()) {
+    io.out << fmt::format(
+        "view tilt {:+.3f} deg about x, {:+.3f} deg about y (viewpoint {:.3f} m)\n",
+        t->about_x_rad * 180 / M_PI, t->about_y_rad * 180 / M_PI, t->viewpoint_height_m);
+  }
   for (const std::string& name : r.left_out) io.out << name << ": left out (no pose)\n";
   io.out << "line edge pixels off the field's lines, before -> after:\n";
   io.out << "  all frames  " << residualsText(r.before) << "\n           -> "
@@ -210,7 +223,13 @@ void addCalibRefineCommand(CLI::App* calib, const CliIo& io, CliAction& action) 
   cmd->add_option("--out", o->out, "refined calibration file to write")->required();
   cmd->add_option("--report", o->report,
                   "report JSON to write (default: beside --out, OUT.report.json)");
-  cmd->add_option("--fit", o->fit, "what to refit: center, radial or center,radial")
+  cmd->add_option("--height", o->height_m,
+                  "the viewpoint's height above the floor, metres: for --fit ...,tilt when the "
+                  "calibration has no tilt yet")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--fit", o->fit,
+                  "what to refit, comma-separated: center, radial, tilt (the view's tilt, for "
+                  "a mirror or camera mounted askew; needs --height)")
       ->check(checkedBy(
           [](const std::string& value) {
             RefineOptions unused;

@@ -51,6 +51,41 @@ void RadialCalibration::setMinRadiusPx(double radius_px) {
   min_radius_px_ = radius_px;
 }
 
+Eigen::Matrix3d tiltRotation(double about_x_rad, double about_y_rad) {
+  return (Eigen::AngleAxisd(about_x_rad, Eigen::Vector3d::UnitX()) *
+          Eigen::AngleAxisd(about_y_rad, Eigen::Vector3d::UnitY()))
+      .toRotationMatrix();
+}
+
+void RadialCalibration::setTilt(std::optional<ViewTilt> tilt) {
+  if (tilt) {
+    constexpr double kMaxRad = 20.0 * M_PI / 180.0;
+    if (!(tilt->viewpoint_height_m > 0.0) || !std::isfinite(tilt->viewpoint_height_m))
+      throw std::invalid_argument("calibration tilt: viewpoint_height_m must be > 0");
+    if (!(std::abs(tilt->about_x_rad) < kMaxRad) || !(std::abs(tilt->about_y_rad) < kMaxRad))
+      throw std::invalid_argument("calibration tilt: angles must be finite and under 20 degrees");
+  }
+  tilt_ = tilt;
+}
+
+std::optional<Eigen::Vector2d> RadialCalibration::tiltFloor(const Eigen::Vector2d& untilted) const {
+  if (!tilt_) return untilted;
+  const double h = tilt_->viewpoint_height_m;
+  const Eigen::Vector3d w = tiltRotation(tilt_->about_x_rad, tilt_->about_y_rad) *
+                            Eigen::Vector3d(untilted.x(), untilted.y(), -h);
+  if (!(w.z() < 0.0)) return std::nullopt;
+  return Eigen::Vector2d(-h * w.x() / w.z(), -h * w.y() / w.z());
+}
+
+std::optional<Eigen::Vector2d> RadialCalibration::untilt(const Eigen::Vector2d& p_on_floor) const {
+  if (!tilt_) return p_on_floor;
+  const double h = tilt_->viewpoint_height_m;
+  const Eigen::Vector3d d = tiltRotation(tilt_->about_x_rad, tilt_->about_y_rad).transpose() *
+                            Eigen::Vector3d(p_on_floor.x(), p_on_floor.y(), -h);
+  if (!(d.z() < 0.0)) return std::nullopt;
+  return Eigen::Vector2d(-h * d.x() / d.z(), -h * d.y() / d.z());
+}
+
 RadialCalibration RadialCalibration::truncated(double max_radius_px) const {
   if (!(max_radius_px > min_radius_px_ && max_radius_px <= max_radius_px_))
     throw std::invalid_argument("calibration reach " + std::to_string(max_radius_px) +
@@ -65,6 +100,7 @@ RadialCalibration RadialCalibration::truncated(double max_radius_px) const {
   RadialCalibration out(center_px_, max_radius_px, std::move(c));
   out.min_radius_px_ = min_radius_px_;
   out.mask_path_ = mask_path_;
+  out.tilt_ = tilt_;
   return out;
 }
 
@@ -86,12 +122,15 @@ std::optional<Eigen::Vector2d> RadialCalibration::pixelToFloor(const Eigen::Vect
   const double rho = offset.norm();
   const std::optional<double> d = distance(rho);
   if (!d) return std::nullopt;
-  if (rho == 0.0) return Eigen::Vector2d::Zero();  // only with min_radius_px 0
-  return *d / rho * offset;
+  if (rho == 0.0) return tiltFloor(Eigen::Vector2d::Zero());  // only with min_radius_px 0
+  return tiltFloor(*d / rho * offset);
 }
 
 std::optional<Eigen::Vector2d> RadialCalibration::floorToPixel(
-    const Eigen::Vector2d& p_on_floor) const {
+    const Eigen::Vector2d& p_tilted) const {
+  const std::optional<Eigen::Vector2d> untilted = untilt(p_tilted);
+  if (!untilted) return std::nullopt;
+  const Eigen::Vector2d& p_on_floor = *untilted;
   const double d = p_on_floor.norm();
   if (d == 0.0 && min_radius_px_ == 0.0) return center_px_;
   double lo = min_radius_px_, hi = max_radius_px_;
@@ -110,6 +149,11 @@ nlohmann::json RadialCalibration::toJson(const std::string& json_folder) const {
                       {"degree", degree()},
                       {"coefficients_m", coefficients_}};
   if (min_radius_px_ > 0.0) j["min_radius_px"] = min_radius_px_;
+  if (tilt_) {
+    j["tilt"] = {{"viewpoint_height_m", tilt_->viewpoint_height_m},
+                 {"about_x_deg", tilt_->about_x_rad * 180.0 / M_PI},
+                 {"about_y_deg", tilt_->about_y_rad * 180.0 / M_PI}};
+  }
   if (!mask_path_.empty()) {
     namespace fs = std::filesystem;
     const fs::path folder = fs::absolute(json_folder.empty() ? "." : json_folder);
@@ -139,9 +183,21 @@ RadialCalibration RadialCalibration::fromJson(const nlohmann::json& json,
   const double min_radius = r.number("min_radius_px", 0.0);
   if (!(min_radius >= 0.0 && min_radius < max_radius))
     r.fail("min_radius_px", "expected a radius in [0, max_radius_px)");
+  std::optional<ViewTilt> tilt;
+  if (r.has("tilt")) {
+    JsonObjectReader t = r.object("tilt");
+    tilt = ViewTilt{t.number("viewpoint_height_m"), t.number("about_x_deg") * M_PI / 180.0,
+                    t.number("about_y_deg") * M_PI / 180.0};
+    t.finish();
+  }
   r.finish();
   RadialCalibration calibration({center[0], center[1]}, max_radius, std::move(coefficients));
   calibration.setMinRadiusPx(min_radius);
+  try {
+    calibration.setTilt(tilt);
+  } catch (const std::invalid_argument& e) {
+    r.fail("tilt", e.what());
+  }
   if (!mask.empty()) {
     const std::filesystem::path folder = std::filesystem::path(source).parent_path();
     calibration.setMaskPath((folder / mask).lexically_normal().generic_string());

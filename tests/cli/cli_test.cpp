@@ -592,9 +592,8 @@ TEST_CASE("calib refine: the lab's frames bring a calibration 10 px off back to 
   std::vector<std::string> args = {"calib", "refine"};
   for (const char* f : {"0001", "0002", "0003", "0004"})
     args.push_back(real + "log-image-" + f + ".png");
-  for (const std::string& a :
-       {std::string("--field"), ours + "field.json", std::string("--calib"), start,
-        std::string("--out"), out})
+  for (const std::string& a : {std::string("--field"), ours + "field.json", std::string("--calib"),
+                               start, std::string("--out"), out})
     args.push_back(a);
   const Result r = run(args);
   INFO(r.err);
@@ -611,9 +610,14 @@ TEST_CASE("calib refine: the lab's frames bring a calibration 10 px off back to 
   // Usage errors, before anything is read or written.
   const std::string never = (dir / "never.json").string();
   CHECK(run({"calib", "refine", real + "log-image-0001.png", "--field", ours + "field.json",
-             "--calib", start, "--out", never, "--fit", "center,tilt"})
+             "--calib", start, "--out", never, "--fit", "center,skew"})
             .code == kExitUsage);
   CHECK(run({"calib", "refine", real + "log-image-0001.png", "--calib", start, "--out", never})
             .code == kExitUsage);
+  // A tilt needs the viewpoint's height, which this calibration does not carry.
+  const Result tilt = run({"calib", "refine", real + "log-image-0001.png", "--field",
+                           ours + "field.json", "--calib", start, "--out", never, "--fit", "tilt"});
+  CHECK(tilt.code == kExitFailure);
+  CHECK_THAT(tilt.err, Contains("height"));
   CHECK_FALSE(std::filesystem::exists(never));
 }

@@ -3,10 +3,12 @@
 // on the field's lines, round by round. The refined calibration is scored against the true
 // camera's floor distances, the refined poses against the renderer's ground truth.
 //
-// Not gated, because not met: a mirror tilted 1 degree. A tilt bends the floor's image
-// out of any radial model (the best degree-8 fit about the image center is 24 cm off at
-// 1-2 m and 1.45 m at 4-6 m, `omnipitch mirror info` on it); the refit moves the center
-// 27 px and halves the error, no more. The calibration needs a tilt of its own for that.
+// A mirror tilted 1 degree bends the floor's image out of any radial model (the best
+// degree-8 fit about the image center is 24 cm off at 1-2 m and 1.45 m at 4-6 m, `omnipitch
+// mirror info` on it), so that case fits the view's tilt too. Its poses meet the 3 cm; its
+// floor error (3.2 cm) does not meet the 2 cm and is not gated: the tilt model itself,
+// least-squares fitted to the exact camera's floor points over 0.7-6 m, is 2.2 cm off at
+// worst (a mirror tilt is not quite a turn of the view about the viewpoint).
 
 #include <catch2/catch.hpp>
 
@@ -63,13 +65,13 @@ TEST_CASE(
   struct Case {
     const char* what;
     std::function<void(MirrorSpec&)> change;
-    bool gated;
+    bool tilt;  // fit the view's tilt (the floor error is then not gated, see above)
   };
   for (const Case& c : std::vector<Case>{
-           {"center 15 px off", [](MirrorSpec& m) { m.cx += 15; }, true},
-           {"viewpoint 5 cm higher", [](MirrorSpec& m) { m.viewpoint_height_m += 0.05; }, true},
+           {"center 15 px off", [](MirrorSpec& m) { m.cx += 15; }, false},
+           {"viewpoint 5 cm higher", [](MirrorSpec& m) { m.viewpoint_height_m += 0.05; }, false},
            {"mirror tilted 1 degree", [](MirrorSpec& m) { m.mounting.tilt_rad = M_PI / 180; },
-            false},
+            true},
        }) {
     Scene scene = nominal;
     c.change(scene.mirror);
@@ -90,8 +92,11 @@ TEST_CASE(
       if (r.hypotheses.empty()) return std::nullopt;
       return RefineFrame{names[i], keptEdgePixels(r), r.estimate.field_from_robot};
     };
+    RefineOptions options;
+    options.fit_tilt = c.tilt;
+    options.viewpoint_height_m = nominal.mirror.viewpoint_height_m;  // as the robot's drawings say
     const RefineResult r =
-        refineCalibration(start, NearestLineGrid(FieldModel(scene.field)), names, observe);
+        refineCalibration(start, NearestLineGrid(FieldModel(scene.field)), names, observe, options);
 
     // The floor the frames show: from the search's inner radius out.
     const double inner_px = kDefaultInnerRadiusFraction * camera.rimRadiusPx();
@@ -111,9 +116,8 @@ TEST_CASE(
     INFO(c.what);
     REQUIRE(r.frames.size() == truths.size());
     CHECK(after_m < before_m);
-    if (!c.gated) continue;
     CHECK(r.converged);
-    CHECK(after_m <= 0.02);
     CHECK(worst_pose_m <= 0.03);
+    if (!c.tilt) CHECK(after_m <= 0.02);
   }
 }

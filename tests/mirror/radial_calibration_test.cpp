@@ -6,9 +6,13 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <Eigen/Geometry>
+
 #include "mirror_test_util.hpp"
 #include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/mirror/mirror_spec.hpp"
 #include "omnipitch/mirror/omni_camera.hpp"
+#include "test_paths.hpp"
 
 using namespace omnipitch;
 using Catch::Matchers::Contains;
@@ -184,4 +188,36 @@ TEST_CASE("a calibration holds only over its radii: a smallest radius, a truncat
   const RadialCalibration turning({0, 0}, 100.0, {0.0, 4.0, -4.0});
   REQUIRE(turning.firstFallPx(0.25));
   CHECK(*turning.firstFallPx(0.25) == Approx(50.0).margin(0.3));
+}
+
+TEST_CASE("a calibration's view tilt: the two maps invert each other and the file keeps it") {
+  const OmniCamera camera(loadMirrorSpec(test::sourcePath("scenes/mirrors/default.json")));
+  RadialCalibration c = calibrateCamera(camera).calibration;
+  const Eigen::Vector2d floor(3.0, -1.5);
+  const Eigen::Vector2d untilted_pixel = *c.floorToPixel(floor);
+  c.setTilt(ViewTilt{0.75, 0.01, -0.02});
+  const std::optional<Eigen::Vector2d> pixel = c.floorToPixel(floor);
+  REQUIRE(pixel);
+  CHECK((*pixel - untilted_pixel).norm() > 1.0);  // the tilt moves where the floor is seen
+  CHECK((*c.pixelToFloor(*pixel) - floor).norm() < 1e-6);
+  // A ray turned by the tilt, by hand: the floor point of the untilted ray (D u, -h) turned
+  // about y by -0.02 and about x by 0.01.
+  const Eigen::Vector2d v =
+      *c.distance((*pixel - c.center()).norm()) * (*pixel - c.center()).normalized();
+  const Eigen::Vector3d w =
+      Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitX()) *
+      (Eigen::AngleAxisd(-0.02, Eigen::Vector3d::UnitY()) * Eigen::Vector3d(v.x(), v.y(), -0.75));
+  CHECK((Eigen::Vector2d(-0.75 * w.x() / w.z(), -0.75 * w.y() / w.z()) - floor).norm() < 1e-6);
+
+  const auto dir = test::scratchDir("calib_tilt");
+  c.save((dir / "c.json").string());
+  const RadialCalibration back = RadialCalibration::load((dir / "c.json").string());
+  REQUIRE(back.tilt());
+  CHECK(std::abs(back.tilt()->about_y_rad + 0.02) < 1e-12);
+  CHECK((*back.floorToPixel(floor) - *pixel).norm() < 1e-9);
+
+  nlohmann::json j = c.toJson();
+  j["tilt"]["viewpoint_height_m"] = -1;
+  CHECK_THROWS_WITH(RadialCalibration::fromJson(j, "c.json"),
+                    Contains("c.json") && Contains("tilt") && Contains("viewpoint_height_m"));
 }

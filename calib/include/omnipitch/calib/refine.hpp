@@ -3,11 +3,16 @@
 // radial polynomial of a RadialCalibration refitted, together with every frame's pose, to
 // the edge pixels of the field lines in frames taken on a known field. No carpet, no table.
 //
-// Unknowns: the center c (pixels), the coefficients c_k of D(rho) (radial_calibration.hpp)
-// and each frame's pose field_from_robot (x, y, theta). An edge pixel p of frame f lands at
+// Unknowns: the center c (pixels), the coefficients c_k of D(rho) (radial_calibration.hpp),
+// if asked the view's tilt (two angles), and each frame's pose field_from_robot (x, y,
+// theta). An edge pixel p of frame f lands at
 //
-//   q = pose_f * (D(rho) (p - c) / rho),   rho = |p - c|,
+//   q = pose_f * T(D(rho) (p - c) / rho),   rho = |p - c|,
 //
+// where T is the tilt's map (the identity without one). A 1-degree mirror tilt bends the
+// floor's image out of every radial profile (24 cm off at 1-2 m, 1.45 m at 4-6 m, about
+// the best center); with the tilt fitted too, 3.2 cm on rendered frames out to 6 m (the
+// tilt model's own best on the exact floor points: 2.2 cm).
 // and its residual is q's distance d to the nearest line centerline less the offset e of a
 // Canny edge from it, in pixels: divided by sigma, how far q moves on the floor per pixel
 // along the line's normal there (from the round's starting polynomial, so that the fit
@@ -57,8 +62,10 @@ struct RefineFrame {
 };
 
 struct RefineOptions {
-  bool fit_center = true;                             // else the center stays
-  bool fit_radial = true;                             // else the polynomial stays
+  bool fit_center = true;         // else the center stays
+  bool fit_radial = true;         // else the polynomial stays
+  bool fit_tilt = false;          // the view's tilt (radial_calibration.hpp)
+  double viewpoint_height_m = 0;  // the tilt's; 0: the starting calibration's tilt has it
   std::vector<double> gates_px{16.0, 8.0, 4.0, 2.5};  // residual gates, coarse to fine
   int centerline_gates = 2;    // the first ones fit the lines' centerlines, not their edges
   double loss_scale_px = 1.0;  // the Cauchy loss's scale

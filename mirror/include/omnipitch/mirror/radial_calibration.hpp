@@ -7,6 +7,12 @@
 //   D(rho) = sum_k c_k (rho / rho_max)^k,   rho in [0, rho_max],
 //   floor point = D(rho) (pixel - center) / rho   (robot frame, see omni_camera.hpp).
 //
+// Optionally the calibration holds a tilt of the view (a mirror or camera mounted a little
+// askew, which no radial profile can follow): the radial model gives the ray an untilted
+// mirror would see, (D(rho) (pixel - center) / rho, -h) from the viewpoint at height h, and
+// the tilt turns it, by `about_x` about the robot's x axis after `about_y` about its y
+// axis, before it meets the floor. Without a tilt both maps are the radial model's alone.
+//
 // The radius is scaled by rho_max so that the normal equations stay well conditioned at
 // degree 8 and above (a raw Vandermonde matrix in pixels spans 1 ... 350^8). The fit uses
 // a column-pivoting QR, not the normal equations. The calibration is valid only on the
@@ -26,6 +32,13 @@ class OmniCamera;
 struct RadialSample {
   double radius_px;   // distance from the calibration center, pixels
   double distance_m;  // floor distance from the robot, metres
+};
+
+/// The tilt of the view (see above).
+struct ViewTilt {
+  double viewpoint_height_m = 0;  // the viewpoint's height above the floor
+  double about_x_rad = 0;
+  double about_y_rad = 0;
 };
 
 class RadialCalibration {
@@ -50,10 +63,21 @@ class RadialCalibration {
   int degree() const { return static_cast<int>(coefficients_.size()) - 1; }
   const std::vector<double>& coefficients() const { return coefficients_; }
 
-  /// D(rho), metres; none outside [minRadiusPx(), maxRadiusPx()].
+  const std::optional<ViewTilt>& tilt() const { return tilt_; }
+  /// Throws std::invalid_argument unless the height is > 0 and both angles are finite
+  /// and under 20 degrees.
+  void setTilt(std::optional<ViewTilt> tilt);
+
+  /// D(rho), metres; none outside [minRadiusPx(), maxRadiusPx()]. The radial profile
+  /// alone: with a tilt, the floor points are pixelToFloor's.
   std::optional<double> distance(double radius_px) const;
-  /// Floor point (robot frame, metres) at a pixel; none outside the fitted radii.
+  /// Floor point (robot frame, metres) at a pixel; none outside the fitted radii (or, with
+  /// a tilt, where the turned ray misses the floor).
   std::optional<Eigen::Vector2d> pixelToFloor(const Eigen::Vector2d& pixel) const;
+  /// The tilt's map from the untilted floor point to the tilted one (the identity without
+  /// a tilt); none where the turned ray misses the floor. Its inverse: untilt().
+  std::optional<Eigen::Vector2d> tiltFloor(const Eigen::Vector2d& untilted) const;
+  std::optional<Eigen::Vector2d> untilt(const Eigen::Vector2d& p_on_floor) const;
   /// The inverse: the pixel that sees a floor point, by bisection on the radius (D(rho)
   /// rises over the fitted range for any sane calibration); none beyond the fitted range.
   std::optional<Eigen::Vector2d> floorToPixel(const Eigen::Vector2d& p_on_floor) const;
@@ -80,7 +104,11 @@ class RadialCalibration {
   double min_radius_px_ = 0.0;
   std::vector<double> coefficients_;
   std::string mask_path_;
+  std::optional<ViewTilt> tilt_;
 };
+
+/// The rotation of a ViewTilt: about x after about y.
+Eigen::Matrix3d tiltRotation(double about_x_rad, double about_y_rad);
 
 struct CalibrationFit {
   RadialCalibration calibration;
