@@ -65,7 +65,7 @@ Radial radialAt(const Eigen::VectorXd& c, double scale, double rho) {
 }
 
 struct State {
-  double spread_px = 1.0;  // Canny's edge offset beyond a line's half width, see edgeOffsetPx
+  double spread_px = 1.0;  // s of the edge model, pixels (refine.hpp)
   Eigen::Vector2d center;
   Eigen::VectorXd coeffs;
   Eigen::Vector2d tilt{0, 0};  // about x, about y (radians)

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -46,6 +47,16 @@ void parseFitList(const std::string& text, RefineOptions* options) {
   }
   if (!options->fit_center && !options->fit_radial && !options->fit_tilt)
     throw std::invalid_argument("'" + text + "': expected center, radial or tilt, comma-separated");
+}
+
+bool sameCalibration(const RadialCalibration& a, const RadialCalibration& b) {
+  const auto tilt = [](const RadialCalibration& c) {
+    return c.tilt() ? std::array<double, 3>{c.tilt()->viewpoint_height_m, c.tilt()->about_x_rad,
+                                            c.tilt()->about_y_rad}
+                    : std::array<double, 3>{0, 0, 0};
+  };
+  return a.center() == b.center() && a.coefficients() == b.coefficients() &&
+         a.maxRadiusPx() == b.maxRadiusPx() && tilt(a) == tilt(b);
 }
 
 nlohmann::json poseJson(const Pose2& p) {
@@ -122,6 +133,17 @@ int runRefine(const RefineCliOptions& o, const CliIo& io) {
   RefineOptions options;
   parseFitList(o.fit, &options);
   options.viewpoint_height_m = o.height_m;
+  const std::string report_path =
+      !o.report.empty()
+          ? o.report
+          : (std::filesystem::path(o.out).replace_extension("").string() + ".report.json");
+  // Both files or neither, as far as can be known before the fit: their folders must be there.
+  for (const std::string& path : {o.out, report_path}) {
+    const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+    if (!folder.empty() && !std::filesystem::is_directory(folder))
+      throw std::runtime_error(path + ": folder " + folder.string() + " does not exist");
+  }
+
   FrameSource source(o.source);
   const RadialCalibration start = source.calibration();
   std::size_t calls = 0;
@@ -131,9 +153,7 @@ int runRefine(const RefineCliOptions& o, const CliIo& io) {
                                      const RadialCalibration& c) -> std::optional<RefineFrame> {
     const std::string& path = o.frames[i];
     const int round = static_cast<int>(calls++ / o.frames.size()) + 1;
-    if (c.center() != source.calibration().center() ||
-        c.coefficients() != source.calibration().coefficients())
-      source.useCalibration(c);
+    if (!sameCalibration(c, source.calibration())) source.useCalibration(c);
     const cv::Mat image = source.read(path);
     const Localization r = source.localizer().localize(image);
     if (r.hypotheses.empty()) {
@@ -152,16 +172,6 @@ int runRefine(const RefineCliOptions& o, const CliIo& io) {
   const NearestLineGrid grid(source.fieldModel());
   const RefineResult r = refineCalibration(start, grid, o.frames, observe, options);
   const CalibrationComparison cmp = compareCalibrations(start, r.calibration, 10.0);
-  const std::string report_path =
-      !o.report.empty()
-          ? o.report
-          : (std::filesystem::path(o.out).replace_extension("").string() + ".report.json");
-  // Both files or neither, as far as can be known before writing: their folders must be there.
-  for (const std::string& path : {o.out, report_path}) {
-    const std::filesystem::path folder = std::filesystem::path(path).parent_path();
-    if (!folder.empty() && !std::filesystem::is_directory(folder))
-      throw std::runtime_error(path + ": folder " + folder.string() + " does not exist");
-  }
   r.calibration.save(o.out);
   writeFileAtomically(report_path, reportJson(o, r, cmp).dump(2) + "\n");
 
