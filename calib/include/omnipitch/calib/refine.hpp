@@ -9,20 +9,17 @@
 //
 //   q = pose_f * T(D(rho) (p - c) / rho),   rho = |p - c|,
 //
-// where T is the tilt's map (the identity without one). A 1-degree mirror tilt bends the
-// floor's image out of every radial profile (24 cm off at 1-2 m, 1.45 m at 4-6 m, about
-// the best center); with the tilt fitted too, 3.2 cm on rendered frames out to 6 m (the
-// tilt model's own best on the exact floor points: 2.2 cm).
-// and its residual is q's distance d to the nearest line centerline less the offset e of a
-// Canny edge from it, in pixels: divided by sigma, how far q moves on the floor per pixel
-// along the line's normal there (from the round's starting polynomial, so that the fit
-// cannot shrink residuals by stretching D where the floor is coarse). Canny finds both
-// sides of every line, wide or thin, at
+// where T is the tilt's map (the identity without one), and its residual is q's distance d
+// to the nearest line centerline less the offset e of a Canny edge from it, in pixels:
+// divided by sigma, how far q moves on the floor per pixel along the line's normal there
+// (from the round's starting polynomial and tilt, so that the fit cannot shrink residuals
+// by stretching D where the floor is coarse). Canny finds both sides of every line, wide or
+// thin, at
 //
 //   e = sqrt(h^2 + s^2) pixels,   h: half the line's width in the image, pixels,
 //
 // where s, the edge spread of the image's blur and of Canny's own smoothing, is fitted
-// too (about 1.3 px on rendered frames). Taking e = h, or 0 for thin far lines, biased
+// too (about 1.1 px on rendered frames). Taking e = h, or 0 for thin far lines, biased
 // D(rho) 3-6 cm long at 5-6 m.
 //
 // The fit minimizes a truncated Cauchy loss of these residuals by Levenberg-Marquardt,
@@ -31,9 +28,13 @@
 // their edges, and what is left outside the last gate (the edges of robots, people, goals,
 // the carpet's border) does not pull. The coarse gates fit the edges to the centerlines
 // (e = 0): with the edge model, a pose one line width off along both axes is a minimum
-// too, every edge on the other side of its line. A weak prior holds D(rho) to the start's where no
-// line is seen: one pixel's worth of evidence every `prior_step_px` of radius, which a
-// frame's hundreds of line pixels there outweigh.
+// too, every edge on the other side of its line. A weak prior holds D(rho) to the start's
+// where no line is seen (one pixel's worth of evidence every `prior_step_px` of radius,
+// which a frame's hundreds of line pixels there outweigh), and a barrier keeps it growing.
+//
+// A 1-degree mirror tilt bends the floor's image out of every radial profile (24 cm off
+// at 1-2 m, 1.45 m at 4-6 m, about the best center); with the tilt fitted too, 3.2 cm on
+// rendered frames out to 6 m (the tilt model's own best on the exact floor points: 2.2 cm).
 //
 // Starting poses come from the localizer at the starting calibration, and with a
 // calibration 15 px off some are wrong by a metre and more. So the fit runs in rounds:
