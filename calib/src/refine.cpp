@@ -370,8 +370,9 @@ class Problem {
   }
 
   // A barrier that keeps D growing: where its slope falls under half the start's, a
-  // residual of kGrowthWeight per start's slope lost (0 elsewhere). Edges of the robot's
-  // body at the smallest radii, with no line near, could otherwise turn D there.
+  // residual of kGrowthWeight per start's slope lost (0 elsewhere). Without it, the lab
+  // frames' refit from the carpet calibration moved 10 px stopped growing right at its
+  // smallest radius and could not be used.
   static constexpr double kGrowthWeight = 100.0;
   double growthResidual(const State& s, const PriorPoint& q) const {
     const double slope = radialAt(s.coeffs, scale_, q.rho).slope;

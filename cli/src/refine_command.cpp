@@ -87,6 +87,7 @@ nlohmann::json reportJson(const RefineCliOptions& o, const RefineResult& r,
   for (const RefineResult::Gate& g : r.gates) {
     gates.push_back({{"round", g.round},
                      {"gate_px", g.gate_px},
+                     {"edges", g.edges},
                      {"steps", g.steps},
                      {"converged", g.converged},
                      {"last_step_px", g.last_step_px},
