@@ -26,10 +26,10 @@ void addFrameSourceOptions(CLI::App* cmd, FrameSourceOptions& o) {
   cmd->add_option("--mask", o.mask_path,
                   "PNG, 0 where pixels are never searched (struts, the robot's body); "
                   "`calib mask` derives one from frames; and-ed with the calibration's own");
-  cmd->add_option("--inner-radius", o.inner_radius_px,
-                  "pixels around the center hidden by the robot's own body (default: a quarter of "
-                  "the mirror rim's radius, or of the calibration's reach with --calib; the "
-                  "smallest radius of a calibration that carries its mask)")
+  cmd->add_option("--body-radius", o.body_radius_m,
+                  "metres: the floor the robot's own body hides around it, not searched "
+                  "(default 0.7, the rendered robot's 0.64 and a margin; with a calibration "
+                  "that carries its mask: 0, the mask holds the body)")
       ->check(CLI::NonNegativeNumber);
 }
 
@@ -73,7 +73,7 @@ void FrameSource::useCalibration(RadialCalibration calibration) {
 std::unique_ptr<Localizer> FrameSource::makeLocalizer() const {
   return std::make_unique<Localizer>(
       Rectifier::fromCalibration(*calibration_), field_,
-      calibrationSearchMask(*calibration_, size_, rim_px_, options_.inner_radius_px,
+      calibrationSearchMask(*calibration_, size_, rim_px_, options_.body_radius_m,
                             options_.mask_path),
       localizer_options_);
 }

@@ -16,11 +16,11 @@ namespace omnipitch {
 
 struct FrameSourceOptions {
   std::string mirror_path, calib_path, field_path, canny = "cpu", canny_thresholds, mask_path;
-  double inner_radius_px = 0.0;
+  std::optional<double> body_radius_m;  // none: the default of calibrationSearchMask
 };
 
 /// --mirror | --calib (exactly one), --field, --canny, --canny-thresholds, --mask,
-/// --inner-radius.
+/// --body-radius.
 void addFrameSourceOptions(CLI::App* cmd, FrameSourceOptions& o);
 
 class FrameSource {

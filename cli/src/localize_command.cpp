@@ -65,6 +65,8 @@ Table<LocalizeRow> localizeTable() {
       {"fit_within_15cm", fit(&ModelFit::within_15cm, 3)},
       {"line_support",
        [](const R& row) { return row.r.estimate.ok ? Cell(row.r.support.share, 3) : Cell(); }},
+      {"near_lines",
+       [](const R& row) { return row.r.estimate.ok ? Cell::whole(row.r.near_lines) : Cell(); }},
       {"reason", [](const R& row) { return Cell::text(poseFailureText(row.r.estimate.failure)); }},
       {"canny_device", [](const R& row) { return Cell::text(row.r.device); }},
       {"canny_ms", ms(&StageTimes::canny)},

@@ -76,6 +76,7 @@ void localizeInto(const Localizer& localizer, const cv::Mat& image, FrameRecord*
   r->fit_inlier_fraction = l.fit.on_field_inlier_fraction;
   r->lines_beyond = l.lines_beyond;
   r->line_support = l.support.share;
+  r->near_lines = l.near_lines;
   if (r->ok) {
     r->estimate = l.estimate.field_from_robot;
     r->twin = l.estimate.twin;
@@ -200,10 +201,11 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
                             options.calib_degree, options.calib_max_distance_m)
                 .calibration;
   const cv::Size size(scene.mirror.width, scene.mirror.height);
-  const Localizer localizer(
-      Rectifier::fromCalibration(calibration), options.assumed_field.value_or(scene.field),
-      calibrationSearchMask(calibration, size, camera.rimRadiusPx(), 0, options.mask_path),
-      options.localizer);
+  const Localizer localizer(Rectifier::fromCalibration(calibration),
+                            options.assumed_field.value_or(scene.field),
+                            calibrationSearchMask(calibration, size, camera.rimRadiusPx(),
+                                                  std::nullopt, options.mask_path),
+                            options.localizer);
 
   EvalResult result;
   result.scene_path = scene.source;
@@ -444,6 +446,7 @@ std::string framesCsv(const EvalResult& r) {
       {"fit_inlier_fraction", [](const F& f) { return Cell(f.fit_inlier_fraction, 3); }},
       {"lines_beyond_field", [](const F& f) { return Cell::whole(f.lines_beyond); }},
       {"line_support", [](const F& f) { return Cell(f.line_support, 3); }},
+      {"near_lines", [](const F& f) { return Cell::whole(f.near_lines); }},
   });
   return table.csv(r.records);
 }

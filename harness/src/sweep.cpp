@@ -53,6 +53,7 @@ const std::map<std::string, Setter>& localizerSetters() {
       {"min_inlier_fraction", [](LocalizerOptions& o, double v) { o.min_inlier_fraction = v; }},
       {"min_line_support", [](LocalizerOptions& o, double v) { o.min_line_support = v; }},
       {"model_fit", [](LocalizerOptions& o, double v) { o.model_fit = v != 0.0; }},
+      {"near_lines", [](LocalizerOptions& o, double v) { o.near_lines = v != 0.0; }},
   };
   return setters;
 }

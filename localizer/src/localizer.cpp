@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -68,12 +69,20 @@ std::vector<Eigen::Vector2d> keptEdgePixels(const Localization& observation) {
 }
 
 cv::Mat searchMask(const RadialCalibration& calibration, cv::Size size, double rim_px,
-                   double inner_px) {
+                   double body_radius_m) {
   const double reach = calibration.maxRadiusPx();
   const double outer = rim_px > 0 ? std::min(reach, rim_px - 3.0) : reach;
-  const double inner = std::max(
-      calibration.minRadiusPx(),
-      inner_px > 0 ? inner_px : kDefaultInnerRadiusFraction * (rim_px > 0 ? rim_px : reach));
+  const double nearest_m = *calibration.distance(calibration.minRadiusPx());
+  const double farthest_m = *calibration.distance(reach);
+  if (!(body_radius_m >= 0) || !(body_radius_m < farthest_m)) {
+    std::ostringstream s;
+    s << "the robot's body radius " << body_radius_m
+      << " m: expected >= 0 and within the calibration's reach (" << farthest_m << " m)";
+    throw std::invalid_argument(s.str());
+  }
+  const double inner = body_radius_m == 0 || body_radius_m <= nearest_m
+                           ? calibration.minRadiusPx()
+                           : *calibration.radiusAt(body_radius_m);
   return annulusMask(size, calibration.center(), inner, outer);
 }
 
@@ -203,6 +212,12 @@ void Localizer::chooseByModelFit(Localization* r) const {
         fitFieldModel(points, grid_, r->hypotheses[k].field_from_robot, options_.fit);
     if (k > 0 && fit.inliers <= r->fit.inliers) continue;
     r->fit = fit;
+  }
+  if (refined > 0 && options_.near_lines) {
+    r->near_lines = admitNearLines(&r->hough, grid_, r->fit.field_from_robot, options_.fit);
+    if (r->near_lines > 0)
+      r->fit = fitFieldModel(samplePoints(r->hough.kept, options_.fit.sample_step_m), grid_,
+                             r->fit.field_from_robot, options_.fit);
   }
   if (refined > 0) {
     const double floor_grey = medianFloorGrey(r->frame, detector_.mask());

@@ -111,6 +111,43 @@ int linesBeyondField(const std::vector<HoughSegment>& kept, const NearestLineGri
   return count;
 }
 
+int admitNearLines(HoughSegments* hough, const NearestLineGrid& model,
+                   const Pose2& field_from_robot, const ModelFitOptions& o) {
+  const double max_turn = o.support_angle_deg * M_PI / 180;
+  const auto on_a_line = [&](const HoughSegment& s) {
+    const auto near = [&](const Eigen::Vector2d& p) {
+      const Eigen::Vector2d q = field_from_robot * p;
+      return model.covers(q) &&
+             model.distanceToNearestLine(q) <= o.inlier_base_m + o.inlier_per_m * p.norm();
+    };
+    if (!near(s.floor.a_m) || !near(s.floor.b_m)) return false;
+    for (const Eigen::Vector2d& p : samplePoints({s}, o.sample_step_m))
+      if (!near(p)) return false;
+    // One line all along, not a crossing: the ends' nearest centerline points run the
+    // segment's way.
+    const Eigen::Vector2d a = model.nearestCenterlinePoint(field_from_robot * s.floor.a_m);
+    const Eigen::Vector2d b = model.nearestCenterlinePoint(field_from_robot * s.floor.b_m);
+    const Eigen::Vector2d along = field_from_robot.rotation() * (s.floor.b_m - s.floor.a_m);
+    const Eigen::Vector2d d = b - a;
+    if (!(d.norm() >= 0.5 * s.length_m)) return false;
+    const double turn =
+        std::abs(wrapAngle(2 * (std::atan2(d.y(), d.x()) - std::atan2(along.y(), along.x())))) / 2;
+    return turn <= max_turn;
+  };
+  int admitted = 0;
+  std::vector<std::pair<HoughSegment, HoughRejection>> still;
+  for (const auto& [s, why] : hough->rejected) {
+    if (why == HoughRejection::kThroughRobot && on_a_line(s)) {
+      hough->kept.push_back(s);
+      ++admitted;
+    } else {
+      still.emplace_back(s, why);
+    }
+  }
+  hough->rejected = std::move(still);
+  return admitted;
+}
+
 std::vector<ModelLinePoint> modelLinePoints(const FieldModel& model, double step_m) {
   std::vector<ModelLinePoint> out;
   for (const LineElement& e : model.elements()) {

@@ -22,14 +22,14 @@ cv::Mat readMaskPng(const std::string& path, cv::Size size) {
 }
 
 cv::Mat calibrationSearchMask(const RadialCalibration& calibration, cv::Size size, double rim_px,
-                              double inner_px, const std::string& extra_mask_path) {
+                              std::optional<double> body_radius_m,
+                              const std::string& extra_mask_path) {
   // A calibration that carries its mask has the robot's body in it (`calib mask`): the
-  // annulus then starts at the calibration's smallest radius, not at the default share of
-  // the rim, which on a small field hid its whole 0.6 m circle (at 0.76 m).
-  const double inner = inner_px > 0 || calibration.maskPath().empty()
-                           ? inner_px
-                           : std::max(calibration.minRadiusPx(), 0.5);
-  cv::Mat mask = searchMask(calibration, size, rim_px, inner);
+  // annulus then starts at the calibration's smallest radius, not at a default body, which
+  // on a small field can hide its whole 0.6 m circle.
+  const double body_m =
+      body_radius_m.value_or(calibration.maskPath().empty() ? kDefaultBodyRadiusM : 0.0);
+  cv::Mat mask = searchMask(calibration, size, rim_px, body_m);
   for (const std::string& path : {calibration.maskPath(), extra_mask_path}) {
     if (!path.empty()) mask &= readMaskPng(path, size);
   }

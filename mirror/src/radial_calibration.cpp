@@ -133,13 +133,19 @@ std::optional<Eigen::Vector2d> RadialCalibration::floorToPixel(
   const Eigen::Vector2d& p_on_floor = *untilted;
   const double d = p_on_floor.norm();
   if (d == 0.0 && min_radius_px_ == 0.0) return center_px_;
+  const std::optional<double> rho = radiusAt(d);
+  if (!rho) return std::nullopt;
+  return center_px_ + *rho / d * p_on_floor;
+}
+
+std::optional<double> RadialCalibration::radiusAt(double distance_m) const {
   double lo = min_radius_px_, hi = max_radius_px_;
-  if (!(d >= *distance(lo) && d <= *distance(hi))) return std::nullopt;
+  if (!(distance_m >= *distance(lo) && distance_m <= *distance(hi))) return std::nullopt;
   for (int it = 0; it < 60 && hi - lo > 1e-9; ++it) {
     const double mid = 0.5 * (lo + hi);
-    (*distance(mid) < d ? lo : hi) = mid;
+    (*distance(mid) < distance_m ? lo : hi) = mid;
   }
-  return center_px_ + 0.5 * (lo + hi) / d * p_on_floor;
+  return 0.5 * (lo + hi);
 }
 
 nlohmann::json RadialCalibration::toJson(const std::string& json_folder) const {

@@ -98,9 +98,8 @@ TEST_CASE(
     const RefineResult r =
         refineCalibration(start, NearestLineGrid(FieldModel(scene.field)), names, observe, options);
 
-    // The floor the frames show: from the search's inner radius out.
-    const double inner_px = kDefaultInnerRadiusFraction * camera.rimRadiusPx();
-    const double from_m = std::ceil(4 * *start.distance(inner_px)) / 4;
+    // The floor the frames show: from the robot's body out.
+    const double from_m = std::ceil(4 * kDefaultBodyRadiusM) / 4;
     const double before_m = floorErrorM(camera, start, from_m, 6.0);
     const double after_m = floorErrorM(camera, r.calibration, from_m, 6.0);
     double worst_pose_m = 0;

@@ -170,3 +170,34 @@ TEST_CASE(
   CHECK(linesBeyondField({along(11.0, 0)}, grid, pose, o) == 0);   // on the goal line
   CHECK(linesBeyondField({along(9.0, 0)}, grid, pose, o) == 0);    // on the field
 }
+
+TEST_CASE("lines near the robot are admitted when they lie on a line at the pose, streaks not") {
+  const NearestLineGrid grid(mslField());
+  const Pose2 pose(0.08, -3.0, 0.4);  // 8 cm beside the center line x = 0, turned 23 degrees
+  const Pose2 robot_from_field = pose.inverse();
+  const ModelFitOptions o;
+  const auto segment = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return houghParameters({robot_from_field * a, robot_from_field * b, 0});
+  };
+  HoughSegments h;
+  // The center line's edge from 0.8 m to 2.5 m ahead: on a line all along.
+  h.rejected.emplace_back(segment({0.06, -2.2}, {0.06, -0.5}), HoughRejection::kThroughRobot);
+  // A streak through the robot across the center line: its ends are 0.7 m and more from
+  // any line.
+  h.rejected.emplace_back(segment({-0.8, -2.6}, {1.0, -3.4}), HoughRejection::kThroughRobot);
+  // Across the center line, both ends near it (7 cm either side): a crossing, not one line.
+  h.rejected.emplace_back(segment({-0.07, -1.5}, {0.07, -1.5}), HoughRejection::kThroughRobot);
+  // On a line, but rejected for another reason: left alone.
+  h.rejected.emplace_back(segment({0.0, 1.0}, {0.0, 4.0}), HoughRejection::kTooLong);
+  REQUIRE(h.rejected[0].first.distance_m < 0.3);
+  REQUIRE(h.rejected[1].first.distance_m < 0.3);
+  CHECK(admitNearLines(&h, grid, pose, o) == 1);
+  REQUIRE(h.kept.size() == 1);
+  CHECK(h.kept[0].floor.a_m.isApprox(robot_from_field * Eigen::Vector2d(0.06, -2.2)));
+  REQUIRE(h.rejected.size() == 3);
+  CHECK(h.rejected[2].second == HoughRejection::kTooLong);
+  // At a pose 0.4 m off along x the same edge lies on no line: not admitted.
+  HoughSegments off;
+  off.rejected.emplace_back(segment({0.06, -2.2}, {0.06, -0.5}), HoughRejection::kThroughRobot);
+  CHECK(admitNearLines(&off, grid, Pose2(pose.x() + 0.4, pose.y(), pose.theta), o) == 0);
+}

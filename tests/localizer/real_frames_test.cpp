@@ -30,7 +30,7 @@ TEST_CASE("real lab frames: a pose whose segment points lie on the field's lines
     const RadialCalibration calibration = RadialCalibration::load(ours + calib);
     REQUIRE(!calibration.maskPath().empty());  // the robot's body and the struts
     return Localizer(Rectifier::fromCalibration(calibration), field,
-                     calibrationSearchMask(calibration, {640, 480}, 0, 0, ""));
+                     calibrationSearchMask(calibration, {640, 480}, 0, std::nullopt, ""));
   };
   const Localizer carpet = localizerWith("calib-carpet.json");
   const Localizer table = localizerWith("calib-table.json");
@@ -76,7 +76,7 @@ TEST_CASE("real lab frames in dim, uneven light: thresholds from the image keep 
   const std::string ours = test::sourcePath("scenes/real/cnc-lab-2015/");
   const FieldSpec field = loadFieldSpec(ours + "field.json");
   const RadialCalibration calibration = RadialCalibration::load(ours + "calib-carpet.json");
-  const cv::Mat mask = calibrationSearchMask(calibration, {640, 480}, 0, 0, "");
+  const cv::Mat mask = calibrationSearchMask(calibration, {640, 480}, 0, std::nullopt, "");
   const Localizer full_light(Rectifier::fromCalibration(calibration), field, mask);
   LocalizerOptions options;
   options.canny.thresholds_from_image = true;

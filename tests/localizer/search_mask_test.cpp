@@ -11,6 +11,9 @@
 #include <fstream>
 #include <vector>
 
+#include "omnipitch/localizer/localizer.hpp"
+#include "omnipitch/mirror/mirror_spec.hpp"
+#include "omnipitch/mirror/omni_camera.hpp"
 #include "test_paths.hpp"
 
 using namespace omnipitch;
@@ -73,11 +76,45 @@ TEST_CASE("a calibration that carries its mask is searched from its smallest rad
   j.erase("mask");
   const RadialCalibration without = RadialCalibration::fromJson(j, source);
   const Eigen::Vector2d c = with_mask.center();
-  // 30 px from the center: inside the default inner quarter of the reach (177 px).
+  // 30 px from the center: inside the default body (0.7 m; the polynomial, fitted to the
+  // carpet's rings from 97 px out, is below 0 m there).
   const int u = static_cast<int>(std::lround(c.x() + 30)), v = static_cast<int>(std::lround(c.y()));
-  CHECK(calibrationSearchMask(with_mask, {640, 480}, 0, 0, "").at<std::uint8_t>(v, u) == 255);
-  CHECK(calibrationSearchMask(without, {640, 480}, 0, 0, "").at<std::uint8_t>(v, u) == 0);
+  CHECK(calibrationSearchMask(with_mask, {640, 480}, 0, std::nullopt, "").at<std::uint8_t>(v, u) ==
+        255);
+  CHECK(calibrationSearchMask(without, {640, 480}, 0, std::nullopt, "").at<std::uint8_t>(v, u) ==
+        0);
   // 15 px: inside the calibration's smallest radius, never searched.
   const int u15 = static_cast<int>(std::lround(c.x() + 15));
-  CHECK(calibrationSearchMask(with_mask, {640, 480}, 0, 0, "").at<std::uint8_t>(v, u15) == 0);
+  CHECK(
+      calibrationSearchMask(with_mask, {640, 480}, 0, std::nullopt, "").at<std::uint8_t>(v, u15) ==
+      0);
+}
+
+TEST_CASE("the robot's own body is a floor distance, whatever the mirror") {
+  // The floor out to 0.7 m (kDefaultBodyRadiusM) is not searched under either shipped
+  // mirror; a quarter of the rim's radius, the rule before, hid 0.70 m under one and
+  // 0.44 m under the other.
+  for (const char* mirror : {"scenes/mirrors/default.json", "scenes/mirrors/narrow_lens.json"}) {
+    CAPTURE(mirror);
+    const OmniCamera camera(loadMirrorSpec(test::sourcePath(mirror)));
+    const RadialCalibration calibration = calibrateCamera(camera).calibration;
+    const cv::Size size(camera.spec().width, camera.spec().height);
+    const auto searched = [&](const cv::Mat& mask, double distance_m) {
+      const Eigen::Vector2d px = *calibration.floorToPixel({distance_m, 0.0});
+      return mask.at<std::uint8_t>(static_cast<int>(std::lround(px.y())),
+                                   static_cast<int>(std::lround(px.x()))) != 0;
+    };
+    const cv::Mat by_default =
+        calibrationSearchMask(calibration, size, camera.rimRadiusPx(), std::nullopt, "");
+    CHECK_FALSE(searched(by_default, 0.66));
+    CHECK(searched(by_default, 0.74));
+    const cv::Mat small = calibrationSearchMask(calibration, size, camera.rimRadiusPx(), 0.4, "");
+    CHECK_FALSE(searched(small, 0.36));
+    CHECK(searched(small, 0.44));
+    CHECK(searched(small, 0.66));
+    CHECK_THROWS_WITH(searchMask(calibration, size, camera.rimRadiusPx(), 80.0),
+                      Catch::Contains("body radius 80 m") && Catch::Contains("reach"));
+    CHECK_THROWS_AS(searchMask(calibration, size, camera.rimRadiusPx(), -0.1),
+                    std::invalid_argument);
+  }
 }

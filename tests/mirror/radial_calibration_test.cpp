@@ -221,3 +221,14 @@ TEST_CASE("a calibration's view tilt: the two maps invert each other and the fil
   CHECK_THROWS_WITH(RadialCalibration::fromJson(j, "c.json"),
                     Contains("c.json") && Contains("tilt") && Contains("viewpoint_height_m"));
 }
+
+TEST_CASE("radiusAt inverts the radial profile within its range") {
+  const RadialCalibration calib = calibrateCamera(OmniCamera(test::defaultMirror())).calibration;
+  for (const double d : {0.3, 0.7, 2.0, 6.0, 9.5}) {
+    const std::optional<double> rho = calib.radiusAt(d);
+    REQUIRE(rho);
+    CHECK(*calib.distance(*rho) == Approx(d).margin(1e-9));
+  }
+  CHECK_FALSE(calib.radiusAt(-1.0));
+  CHECK_FALSE(calib.radiusAt(*calib.distance(calib.maxRadiusPx()) + 0.1));
+}

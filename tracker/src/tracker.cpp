@@ -206,8 +206,11 @@ TrackResult Tracker::track(const cv::Mat& frame, const std::optional<Pose2>& odo
   double solve_ms = 0.0;
   if (started_) {
     predict(odometry);
-    const std::vector<Eigen::Vector2d> points =
-        samplePoints(observation.hough.kept, lo.fit.sample_step_m);
+    // Lines through or near the robot that lie on a line at the prediction count too; a
+    // copy, so that the localizer below starts from what the noise filter kept.
+    HoughSegments seen = observation.hough;
+    if (lo.model_fit && lo.near_lines) admitNearLines(&seen, localizer_.grid(), pose_, lo.fit);
+    const std::vector<Eigen::Vector2d> points = samplePoints(seen.kept, lo.fit.sample_step_m);
     const ModelFit at_prediction = fitFieldModel(points, localizer_.grid(), pose_, lo.fit);
     const Eigen::Matrix3d r_prediction = measurementCovariance(at_prediction);
     if (good(at_prediction) && withinGate(at_prediction.field_from_robot, r_prediction)) {

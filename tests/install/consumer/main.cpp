@@ -21,8 +21,9 @@ int main(int argc, char** argv) {
     const RadialCalibration calibration = RadialCalibration::load(argv[1]);
     const cv::Mat frame = cv::imread(argv[3], cv::IMREAD_COLOR);
     if (frame.empty()) throw std::runtime_error(std::string(argv[3]) + ": cannot read");
-    const Localizer localizer(Rectifier::fromCalibration(calibration), loadFieldSpec(argv[2]),
-                              calibrationSearchMask(calibration, frame.size(), 0, 0, ""));
+    const Localizer localizer(
+        Rectifier::fromCalibration(calibration), loadFieldSpec(argv[2]),
+        calibrationSearchMask(calibration, frame.size(), 0, std::nullopt, ""));
     const Localization r = localizer.localize(frame);
     // A symbol of the calibration library, so the link of both components is exercised.
     const std::vector<RadialSample> radii = radialSamples({{{3.0, 4.0}, 1.0}}, {0.0, 0.0});

@@ -58,6 +58,7 @@ struct FrameRecord {
   // frame's segments support.
   double fit_inlier_fraction = 0, line_support = 0;
   int lines_beyond = 0;
+  int near_lines = 0;  // segments near the robot admitted at the pose (admitNearLines)
   FrameScore score;
   Eigen::Vector2d true_center_m{0, 0};                  // the center spot in the robot frame
   Eigen::Vector2d estimated_center_m{0, 0};             // where the estimate puts it (when ok)

@@ -63,9 +63,6 @@ class EdgeDetector {
 std::string openClDeviceName();
 
 /// CV_8U mask of the annulus inner_px <= |pixel - center| <= outer_px.
-/// The robot's own body hides the middle of the frame: by default the inner quarter of
-/// the mirror's rim radius is not searched.
-constexpr double kDefaultInnerRadiusFraction = 0.25;
 
 cv::Mat annulusMask(cv::Size size, const Eigen::Vector2d& center_px, double inner_px,
                     double outer_px);

@@ -54,6 +54,9 @@ struct LocalizerOptions {
   // refused ("field lines unseen"). Right poses have 0.77 or more (rendered scenes, the
   // lab's real frames); the wrong poses of a field spec a third of the size 0.28 or less.
   double min_line_support = 0.5;
+  // With the model fit: segments through or near the robot that lie on a line at the
+  // chosen pose are admitted (admitNearLines) and the pose refined on them too.
+  bool near_lines = true;
 
   /// Every stage's options and the two above; throws std::invalid_argument naming the
   /// option and the value. The Localizer calls it; a sweep calls it before its first point.
@@ -93,6 +96,7 @@ struct Localization {
   ModelFit fit;          // of the chosen pose (empty without the model fit or without a pose)
   LineSupport support;   // of the chosen pose: the model's lines in clear view, seen or not
   int lines_beyond = 0;  // of the chosen pose: linesBeyondField()
+  int near_lines = 0;    // segments near the robot admitted at the chosen pose
   StageTimes ms;
 };
 
@@ -100,12 +104,23 @@ struct Localization {
 /// by chain point: what a calibration is refined on (calib/refine.hpp).
 std::vector<Eigen::Vector2d> keptEdgePixels(const Localization& observation);
 
-/// The search annulus of a frame: from the robot's own body (`inner_px`, or by default
-/// kDefaultInnerRadiusFraction of `rim_px`) or the calibration's smallest radius,
-/// whichever is farther, out to the calibration's reach or 3 px inside the mirror's rim,
-/// whichever is nearer. `rim_px` 0: the calibration's reach stands in.
+/// The floor the robot's own body hides by default, as a distance from the robot (the
+/// center of the view): the body of scenes/assets/camera_robot_body.gltf under the default
+/// mirror hides it out to 0.64 m (its mast's top, 2.5 cm under the viewpoint), which is
+/// 85 px of the 1024 x 768 frame; 0.7 m leaves the body's outline out with 6 px to spare.
+/// A robot's own body is a length, not a share of the mirror: a quarter of the rim's
+/// radius, the default before, hid 0.70 m under the default mirror and 0.44 m under
+/// scenes/mirrors/narrow_lens.json, whichever robot stood under it.
+constexpr double kDefaultBodyRadiusM = 0.7;
+
+/// The search annulus of a frame: from where the calibration maps `body_radius_m` (the
+/// floor hidden by the robot's own body) or its smallest radius, whichever is farther,
+/// out to the calibration's reach or 3 px inside the mirror's rim, whichever is nearer.
+/// `rim_px` 0: the calibration's reach alone; `body_radius_m` 0: no body, the annulus
+/// starts at the calibration's smallest radius. Throws std::invalid_argument when
+/// `body_radius_m` is negative, NaN or beyond the calibration's reach.
 cv::Mat searchMask(const RadialCalibration& calibration, cv::Size size, double rim_px,
-                   double inner_px = 0);
+                   double body_radius_m = kDefaultBodyRadiusM);
 
 class Localizer {
  public:

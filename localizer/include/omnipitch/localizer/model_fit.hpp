@@ -77,6 +77,17 @@ int linesBeyondField(const std::vector<HoughSegment>& kept, const NearestLineGri
                      const Pose2& field_from_robot, const ModelFitOptions& options,
                      double max_turn_deg = 5.0);
 
+/// Lines near the robot: segments the noise filter dropped as passing within
+/// min_line_distance_m of the robot (HoughRejection::kThroughRobot, the radial streaks of
+/// robots and posts) that lie on one line of the model at `field_from_robot` all along:
+/// both ends and every sample point within the inlier tolerance of the nearest centerline,
+/// the ends' nearest centerline points in the segment's direction (within
+/// support_angle_deg) and at least half its length apart. A robot standing on a line sees
+/// that line run through the middle of its view; a streak seldom lies on a line's whole
+/// length. They move from `hough->rejected` to the end of `hough->kept`; returns how many.
+int admitNearLines(HoughSegments* hough, const NearestLineGrid& model,
+                   const Pose2& field_from_robot, const ModelFitOptions& options);
+
 /// A point of a line's centerline (field frame) and the line's direction there.
 struct ModelLinePoint {
   Eigen::Vector2d p;

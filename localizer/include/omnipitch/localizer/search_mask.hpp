@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,10 +20,11 @@ cv::Mat readMaskPng(const std::string& path, cv::Size size);
 
 /// The mask a localizer with `calibration` searches `size` frames through: searchMask's
 /// annulus, and-ed with the calibration's own mask if it has one and with the PNG at
-/// `extra_mask_path` if that is not empty. With its own mask (which holds the robot's
-/// body) and no `inner_px`, the annulus starts at the calibration's smallest radius.
+/// `extra_mask_path` if that is not empty. No `body_radius_m`: kDefaultBodyRadiusM, or,
+/// when the calibration carries its own mask (which holds the robot's body), none.
 cv::Mat calibrationSearchMask(const RadialCalibration& calibration, cv::Size size, double rim_px,
-                              double inner_px, const std::string& extra_mask_path);
+                              std::optional<double> body_radius_m,
+                              const std::string& extra_mask_path);
 
 /// The static pixels of recorded frames, to leave out of the search: those dark in every
 /// frame (a black body, black struts), with `static_edges` and three frames or more also

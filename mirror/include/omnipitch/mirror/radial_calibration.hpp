@@ -71,6 +71,9 @@ class RadialCalibration {
   /// D(rho), metres; none outside [minRadiusPx(), maxRadiusPx()]. The radial profile
   /// alone: with a tilt, the floor points are pixelToFloor's.
   std::optional<double> distance(double radius_px) const;
+  /// Its inverse: the radius at which D reaches `distance_m`, by bisection (D rises over
+  /// the fitted range for any sane calibration); none outside [D(min), D(max)].
+  std::optional<double> radiusAt(double distance_m) const;
   /// Floor point (robot frame, metres) at a pixel; none outside the fitted radii (or, with
   /// a tilt, where the turned ray misses the floor).
   std::optional<Eigen::Vector2d> pixelToFloor(const Eigen::Vector2d& pixel) const;
