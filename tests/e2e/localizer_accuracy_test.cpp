@@ -63,3 +63,48 @@ TEST_CASE("the localizer finds the pose on rendered frames all over the field") 
   CHECK(s.position_m.median <= gates::kMaxPositionMedianM);
   CHECK(s.heading_deg.median <= gates::kMaxHeadingMedianDeg);
 }
+
+TEST_CASE("a robot standing on a line: the line through it is admitted and the pose holds") {
+  const Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
+  OmniRenderer renderer(scene);
+  const OmniCamera camera(scene.mirror);
+  const RadialCalibration calibration = calibrateCamera(camera).calibration;
+  const cv::Mat mask =
+      searchMask(calibration, {scene.mirror.width, scene.mirror.height}, camera.rimRadiusPx());
+  LocalizerOptions without_near;
+  without_near.near_lines = false;
+  const Localizer with(Rectifier::fromCalibration(calibration), scene.field, mask);
+  const Localizer without(Rectifier::fromCalibration(calibration), scene.field, mask, without_near);
+  // On the center line, a touch line and a penalty line, 0 to 20 cm beside it, any heading:
+  // the line passes nearer than the noise filter's 0.3 m.
+  std::mt19937 rng(20261216);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const SuccessThresholds right;
+  std::vector<FrameScore> with_scores, without_scores;
+  int admitting = 0;
+  for (int k = 0; k < 30; ++k) {
+    const double beside = 0.2 * unit(rng), along = unit(rng), heading = M_PI * (2 * unit(rng) - 1);
+    const Pose2 truth = k % 3 == 0   ? Pose2(beside, -6 + 12 * along, heading)
+                        : k % 3 == 1 ? Pose2(-10 + 20 * along, 7.0 - beside, heading)
+                                     : Pose2(8.75 + beside, -3.2 + 6.4 * along, heading);
+    const cv::Mat image = renderer.render(truth, k).image;
+    const Localization a = with.localize(image), b = without.localize(image);
+    admitting += a.estimate.ok && a.near_lines > 0;
+    with_scores.push_back(scoreFrame(
+        truth, a.estimate.ok ? std::optional<Pose2>(a.estimate.field_from_robot) : std::nullopt));
+    without_scores.push_back(scoreFrame(
+        truth, b.estimate.ok ? std::optional<Pose2>(b.estimate.field_from_robot) : std::nullopt));
+  }
+  const ScoreSummary s = summarize(with_scores, right), s0 = summarize(without_scores, right);
+  std::printf(
+      "standing on a line, 30 frames: %d admit a near line; success %.1f %% (without near lines "
+      "%.1f %%), position median %.2f cm (%.2f), p95 %.2f cm (%.2f)\n",
+      admitting, 100 * s.success_rate, 100 * s0.success_rate, 100 * s.position_m.median,
+      100 * s0.position_m.median, 100 * s.position_m.p95, 100 * s0.position_m.p95);
+  CHECK(admitting >= 24);
+  CHECK(s.success_rate >= 0.95);
+  // Near lines are the finest the camera sees (1 cm per pixel at 1 m): they must not make
+  // the pose worse.
+  CHECK(s.position_m.median <= s0.position_m.median + 0.002);
+  CHECK(s.position_m.p95 <= s0.position_m.p95 + 0.005);
+}
