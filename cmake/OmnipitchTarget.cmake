@@ -10,8 +10,12 @@ function(omnipitch_configure_target target)
   if(OMNIPITCH_SANITIZE)
     # -g1 (line tables) after the build type's -g: a sanitizer report needs files and lines,
     # not variables, and full debug information doubles the compile time under the sanitizers.
+    # Assertions on, whatever the build type's NDEBUG: the sanitizers then also see the
+    # checks of libstdc++ (_GLIBCXX_ASSERTIONS: bounds of operator[], front() of an empty
+    # vector), of nlohmann::json (a const operator[] on a missing key) and of Eigen.
     target_compile_options(${target} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer
-                                            -fno-sanitize-recover=undefined -g1)
+                                            -fno-sanitize-recover=undefined -g1 -UNDEBUG
+                                            -D_GLIBCXX_ASSERTIONS)
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
   endif()
 endfunction()

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <random>
 
+#include "omnipitch/common/random.hpp"
+
 namespace omnipitch {
 namespace {
 
@@ -36,7 +38,6 @@ std::vector<Pose2> simulateOdometry(const std::vector<Pose2>& path,
                                     const std::vector<KidnapEvent>& kidnaps,
                                     const OdometryModel& model, std::uint64_t seed) {
   std::mt19937_64 rng(seed ^ kOdometryStream);
-  std::normal_distribution<double> normal(0.0, 1.0);
   std::vector<Pose2> out;
   for (std::size_t i = 0; i < path.size(); ++i) {
     const bool carried = std::any_of(kidnaps.begin(), kidnaps.end(), [&](const KidnapEvent& k) {
@@ -56,7 +57,7 @@ std::vector<Pose2> simulateOdometry(const std::vector<Pose2>& path,
     const double st = model.translation_sigma_per_m * distance;
     const double sr = model.rotation_sigma_per_rad * turn + model.rotation_sigma_per_m * distance;
     // Draw all three every frame, so that a reading does not shift the stream of the next.
-    const double nx = normal(rng), ny = normal(rng), nt = normal(rng);
+    const double nx = standardNormal(rng), ny = standardNormal(rng), nt = standardNormal(rng);
     out.emplace_back(scale * d.x() + st * nx, scale * d.y() + st * ny,
                      d.theta + model.drift_deg_per_m * kRadPerDeg * distance + sr * nt);
   }
@@ -66,11 +67,10 @@ std::vector<Pose2> simulateOdometry(const std::vector<Pose2>& path,
 std::vector<double> simulateHeading(const std::vector<Pose2>& path, const HeadingSensorModel& model,
                                     std::uint64_t seed) {
   std::mt19937_64 rng(seed ^ kHeadingStream);
-  std::normal_distribution<double> normal(0.0, 1.0);
   std::vector<double> out;
   for (const Pose2& p : path) {
     out.push_back(
-        wrapAngle(p.theta + (model.bias_deg + model.sigma_deg * normal(rng)) * kRadPerDeg));
+        wrapAngle(p.theta + (model.bias_deg + model.sigma_deg * standardNormal(rng)) * kRadPerDeg));
   }
   return out;
 }

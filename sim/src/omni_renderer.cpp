@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "gl.hpp"
+#include "omnipitch/common/random.hpp"
 #include "omnipitch/field/field_model.hpp"
 #include "omnipitch/mirror/omni_camera.hpp"
 #include "omnipitch/sim/gl_context.hpp"
@@ -468,7 +469,6 @@ struct OmniRenderer::Impl {
     const auto octaves = [&](std::uint64_t seed,
                              const std::vector<std::pair<double, double>>& cells_weights) {
       std::mt19937_64 rng(seed);
-      std::uniform_real_distribution<double> unit(-1.0, 1.0);
       std::vector<Octave> out;
       for (const auto& [cell, weight] : cells_weights) {
         out.push_back({cell, weight, 0, 0, {}});
@@ -476,7 +476,7 @@ struct OmniRenderer::Impl {
         o.nx = static_cast<int>(std::ceil(2 * hx / o.cell)) + 2;
         o.ny = static_cast<int>(std::ceil(2 * hy / o.cell)) + 2;
         o.values.resize(static_cast<std::size_t>(o.nx) * o.ny);
-        for (double& v : o.values) v = unit(rng);
+        for (double& v : o.values) v = uniformIn(rng, -1.0, 1.0);
       }
       return out;
     };

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/common/random.hpp"
 #include "omnipitch/sim/scene.hpp"
 
 namespace omnipitch {
@@ -92,8 +93,8 @@ nlohmann::json makeStressScene(const StressSceneOptions& options, const std::str
   out["seed"] = options.seed;
 
   std::mt19937_64 rng(options.seed);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const auto angle = [&] { return M_PI * (2.0 * unit(rng) - 1.0); };
+  const auto unit = [&rng] { return uniform01(rng); };
+  const auto angle = [&] { return M_PI * (2.0 * unit() - 1.0); };
   const int n = options.robots, frames = options.frames;
   std::vector<Pose2> camera(static_cast<std::size_t>(frames));
   std::vector<std::vector<Pose2>> robots(static_cast<std::size_t>(n),
@@ -104,17 +105,16 @@ nlohmann::json makeStressScene(const StressSceneOptions& options, const std::str
 
   if (options.mode == StressMode::kRing) {
     for (int f = 0; f < frames; ++f) {
-      const double r = 3.0 + 3.0 * unit(rng), a = angle();
+      const double r = 3.0 + 3.0 * unit(), a = angle();
       const Pose2 cam(r * std::cos(a), r * std::sin(a), angle());
       camera[static_cast<std::size_t>(f)] = cam;
-      const int standing = static_cast<int>(unit(rng) * (n + 1)) % (n + 1);
+      const int standing = static_cast<int>(unit() * (n + 1)) % (n + 1);
       std::vector<Eigen::Vector2d> placed;
       for (int i = 0; i < n; ++i) {
         Pose2 p = waiting(i);
         for (int attempt = 0; i < standing && attempt < 100; ++attempt) {
           // Around the circle's line, where a robot hides most of it.
-          const double rr = std::sqrt(1.5 * 1.5 + (2.5 * 2.5 - 1.5 * 1.5) * unit(rng)),
-                       aa = angle();
+          const double rr = std::sqrt(1.5 * 1.5 + (2.5 * 2.5 - 1.5 * 1.5) * unit()), aa = angle();
           const Eigen::Vector2d q(rr * std::cos(aa), rr * std::sin(aa));
           bool free = (q - cam.t).norm() >= kCameraClearance;
           for (const Eigen::Vector2d& o : placed) free = free && (q - o).norm() >= kRobotClearance;
@@ -138,13 +138,13 @@ nlohmann::json makeStressScene(const StressSceneOptions& options, const std::str
     }
     for (int i = 0; i < n; ++i) {
       // A chord: the line through a point within 1.5 m of the center, in a random direction.
-      const double qr = 1.5 * std::sqrt(unit(rng)), qa = angle(), dir = angle();
+      const double qr = 1.5 * std::sqrt(unit()), qa = angle(), dir = angle();
       const Eigen::Vector2d q(qr * std::cos(qa), qr * std::sin(qa));
       const Eigen::Vector2d d(std::cos(dir), std::sin(dir));
       const double along0 = q.dot(d);
       const Eigen::Vector2d foot = q - along0 * d;  // nearest point of the line to the center
       const double half = std::sqrt(kChordRadius * kChordRadius - foot.squaredNorm());
-      const double start = 2.0 * half * unit(rng);  // where on the round trip it starts
+      const double start = 2.0 * half * unit();  // where on the round trip it starts
       for (int f = 0; f < frames; ++f) {
         // Back and forth along [-half, half]: a triangle wave of period 4 half.
         double s = std::fmod(start + kRobotSpeed * f / kFps, 4.0 * half);
