@@ -152,10 +152,15 @@ CalibrationComparison compareCalibrations(const RadialCalibration& a, const Radi
   out.to_px = std::min(a.maxRadiusPx(), b.maxRadiusPx());
   if (!(out.from_px < out.to_px))
     throw std::runtime_error("the two calibrations' radius ranges do not overlap");
+  // At most 100000 rows: a step of 1e-20 px never advanced r and filled the memory.
+  if ((out.to_px - out.from_px) / step_px > 1e5)
+    throw std::invalid_argument("calibration comparison: a step of " + std::to_string(step_px) +
+                                " px gives more than 100000 rows from " +
+                                std::to_string(out.from_px) + " to " + std::to_string(out.to_px) +
+                                " px");
   std::vector<double> radii;
-  for (double r = std::max(step_px, std::ceil(out.from_px / step_px) * step_px); r < out.to_px;
-       r += step_px)
-    radii.push_back(r);
+  const double first = std::max(step_px, std::ceil(out.from_px / step_px) * step_px);
+  for (int k = 0; first + k * step_px < out.to_px; ++k) radii.push_back(first + k * step_px);
   radii.push_back(out.to_px);  // the common reach itself, where calibrations part most
   for (const double r : radii) out.rows.push_back({r, *a.distance(r), *b.distance(r)});
   out.largest =

@@ -5,13 +5,13 @@
 #include <limits>
 #include <sstream>
 
+#include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
 
 namespace omnipitch {
 
 std::vector<RadialSample> readRadialSamplesCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw SpecError(path + ": cannot open");
+  std::ifstream in = openInputFile(path);
   std::string line;
   if (!std::getline(in, line) || line.rfind("radius_px,distance_m", 0) != 0)
     throw SpecError(path + ": line 1: expected the header radius_px,distance_m");
@@ -43,8 +43,7 @@ std::vector<PixelSample> readDistanceTablePixels(const std::string& path,
                                                  std::optional<Eigen::Vector2d> origin_px,
                                                  const Eigen::Vector2d& center_px, double unit_m,
                                                  double max_distance_m) {
-  std::ifstream in(path);
-  if (!in) throw SpecError(path + ": cannot open");
+  std::ifstream in = openInputFile(path);
   std::vector<std::vector<double>> rows;
   std::string line;
   while (std::getline(in, line)) {

@@ -4,7 +4,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/mirror/mirror_spec.hpp"
 
 namespace omnipitch {
 
@@ -23,8 +25,7 @@ Eigen::Vector3d OcamModel::ray(const Eigen::Vector2d& pixel) const {
 }
 
 OcamModel readOcamModel(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw SpecError(path + ": cannot open");
+  std::ifstream in = openInputFile(path);
   // The data lines in the toolbox's order, comments (#) and blank lines skipped.
   std::vector<std::vector<double>> lines;
   std::string line;
@@ -63,6 +64,14 @@ OcamModel readOcamModel(const std::string& path) {
   m.c = affine[0];
   m.d = affine[1];
   m.e = affine[2];
+  for (const double side : size) {
+    if (!(side >= 1 && side <= kMaxImageSidePx && side == std::floor(side))) {
+      std::ostringstream msg;
+      msg << path << ": the image size (height, width): expected whole pixel counts 1 .. "
+          << kMaxImageSidePx << ", got " << side;
+      throw SpecError(msg.str());
+    }
+  }
   m.height = static_cast<int>(size[0]);
   m.width = static_cast<int>(size[1]);
   if (std::abs(m.c - m.d * m.e) < 1e-12) throw SpecError(path + ": the affine matrix is singular");

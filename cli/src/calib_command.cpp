@@ -233,7 +233,7 @@ void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
         ->check(CLI::IsMember({"mm", "m"}));
     cmd->add_option("--degree", o->degree, "polynomial degree")->check(CLI::Range(1, 20));
     cmd->add_option("--max-distance", o->max_distance_m, "fit floor distances up to this, metres")
-        ->check(CLI::PositiveNumber);
+        ->check(positiveUpTo(100));
     cmd->add_option("--mask", o->mask,
                     "a search mask PNG (`calib mask`) the calibration carries: localize and eval "
                     "use it with the calibration (kept as a path relative to --out)");
@@ -246,7 +246,7 @@ void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
         "compare", "Floor distances of two calibrations side by side, radius by radius");
     cmd->add_option("A", o->a, "a calibration file")->required();
     cmd->add_option("B", o->b, "another calibration file")->required();
-    cmd->add_option("--step", o->step_px, "radius step, pixels")->check(CLI::PositiveNumber);
+    cmd->add_option("--step", o->step_px, "radius step, pixels")->check(finiteIn(0.01, 100));
     cmd->callback([&action, &io, o] { action = [&io, o] { return runCompare(*o, io); }; });
   }
   {
@@ -257,10 +257,10 @@ void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
         ->required();
     cmd->add_option("--height", o->height_m, "the mirror viewpoint's height above the floor, m")
         ->required()
-        ->check(CLI::PositiveNumber);
+        ->check(positiveUpTo(10));
     cmd->add_option("--degree", o->degree, "polynomial degree")->check(CLI::Range(1, 20));
     cmd->add_option("--max-distance", o->max_distance_m, "fit floor distances up to this, metres")
-        ->check(CLI::PositiveNumber);
+        ->check(positiveUpTo(100));
     cmd->add_option("--out", o->out, "calibration file to write")->required();
     cmd->callback([&action, &io, o] { action = [&io, o] { return runImportOcam(*o, io); }; });
   }
@@ -276,7 +276,7 @@ void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
         ->check(kPixelValidator);
     cmd->add_option("--radius", o->radius_px, "the mirror's useful radius, pixels")
         ->required()
-        ->check(CLI::PositiveNumber);
+        ->check(positiveUpTo(1e5));
     cmd->add_option("--dark-below", o->dark_below, "grey level under which a pixel is dark")
         ->check(CLI::Range(1, 255));
     cmd->add_flag("--no-static-edges", o->no_static_edges,

@@ -1,6 +1,10 @@
 #include "omnipitch/cli/cli.hpp"
 
+#include <fmt/format.h>
+#include <opencv2/core/utils/logger.hpp>
+
 #include <algorithm>
+#include <cmath>
 #include <exception>
 #include <ostream>
 #include <sstream>
@@ -45,6 +49,32 @@ CLI::Validator checkedBy(std::function<void(const std::string&)> parse, const st
       name);
 }
 
+namespace {
+
+CLI::Validator finiteNumber(double lo, double hi, bool open_below) {
+  const std::string name = fmt::format("{}{}, {}]", open_below ? "(" : "[", lo, hi);
+  return checkedBy(
+      [=](const std::string& text) {
+        std::size_t used = 0;
+        double v = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != text.size() || !std::isfinite(v))
+          throw std::invalid_argument("'" + text + "': expected a finite number");
+        if (v < lo || v > hi || (open_below && v == lo))
+          throw std::invalid_argument("'" + text + "': expected a number in " + name);
+      },
+      "NUMBER in " + name);
+}
+
+}  // namespace
+
+CLI::Validator finiteIn(double lo, double hi) { return finiteNumber(lo, hi, false); }
+CLI::Validator positiveUpTo(double hi) { return finiteNumber(0, hi, true); }
+
 CLI::Option* addCannyThresholdsOption(CLI::App* cmd, std::string& text) {
   return cmd->add_option("--canny-thresholds", text, kCannyThresholdsHelp)
       ->check(checkedBy(
@@ -57,6 +87,9 @@ CLI::Option* addCannyThresholdsOption(CLI::App* cmd, std::string& text) {
 
 int runCli(const std::vector<std::string>& args, std::istream& in, std::ostream& out,
            std::ostream& err) {
+  // OpenCV's own warnings (imread's "can't open/read file") would come before the one line
+  // that says what is wrong, and in words that name no option.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
   CLI::App app{
       "omnipitch: RoboCup MSL omnidirectional-camera simulator, localizer and test harness"};
   app.name("omnipitch");
@@ -71,6 +104,18 @@ int runCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   addSweepCommands(app, io, action);
   addCalibCommands(app, io, action);
 
+  // CLI11 answers a misspelt command with "A subcommand is required", which names nothing.
+  std::string known;
+  bool is_command = false;
+  for (const CLI::App* c : app.get_subcommands({})) {
+    known += (known.empty() ? "" : ", ") + c->get_name();
+    is_command = is_command || (!args.empty() && c->get_name() == args.front());
+  }
+  if (!args.empty() && !args.front().empty() && args.front()[0] != '-' && !is_command) {
+    err << "unknown command '" << args.front() << "'; the commands: " << known << "\n"
+        << "Run with --help for more information.\n";
+    return kExitUsage;
+  }
   try {
     std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 wants them reversed
     app.parse(reversed);

@@ -29,6 +29,12 @@ void parseCannyThresholds(const std::string& text, CannyOptions& canny);
 /// error with its message.
 CLI::Validator checkedBy(std::function<void(const std::string&)> parse, const std::string& name);
 
+/// A number flag's check: the whole text a finite number within [lo, hi]. CLI11's
+/// PositiveNumber and Range let NaN through (every comparison with it is false).
+CLI::Validator finiteIn(double lo, double hi);
+/// The same within (0, hi].
+CLI::Validator positiveUpTo(double hi);
+
 /// Adds `--canny-thresholds` to `cmd`, into `text`; a value parseCannyThresholds refuses is
 /// a usage error.
 CLI::Option* addCannyThresholdsOption(CLI::App* cmd, std::string& text);

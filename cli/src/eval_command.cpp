@@ -196,7 +196,8 @@ void addEvalCommands(CLI::App& app, const CliIo& io, CliAction& action) {
                     "drive: N robots driving through the circle while the camera robot circles it")
         ->check(CLI::IsMember({"ring", "drive"}));
     cmd->add_option("--robots", o->scene.robots, "robots, 1 .. 20")->check(CLI::Range(1, 20));
-    cmd->add_option("--frames", o->scene.frames, "frames")->check(CLI::PositiveNumber);
+    cmd->add_option("--frames", o->scene.frames, "frames, 1 .. 100000")
+        ->check(CLI::Range(1, 100000));
     cmd->add_option("--seed", o->seed, "random seed")->check(CLI::NonNegativeNumber);
     cmd->callback([&action, &io, o] { action = [&io, o] { return runStressScene(*o, io); }; });
   }

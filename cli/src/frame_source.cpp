@@ -30,7 +30,7 @@ void addFrameSourceOptions(CLI::App* cmd, FrameSourceOptions& o) {
                   "metres: the floor the robot's own body hides around it, not searched "
                   "(default 0.7, the rendered robot's 0.64 and a margin; with a calibration "
                   "that carries its mask: 0, the mask holds the body)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finiteIn(0, 100));
 }
 
 FrameSource::FrameSource(const FrameSourceOptions& options)

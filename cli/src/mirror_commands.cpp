@@ -75,7 +75,7 @@ void addMirrorCommands(CLI::App& app, const CliIo& io, CliAction& action) {
     cmd->add_option("--calib-range", calib->calib_max_distance_m,
                     "floor distance the fit covers, metres")
         ->default_val(10.0)
-        ->check(CLI::PositiveNumber);
+        ->check(positiveUpTo(100));
     cmd->callback([&action, &io, opts, json, calib] {
       action = [&io, opts, json, calib] {
         const OmniCamera camera(loadMirrorSpec(opts->mirror_path));
@@ -135,7 +135,7 @@ void addMirrorCommands(CLI::App& app, const CliIo& io, CliAction& action) {
         ->check(CLI::Range(1, 20));
     cmd->add_option("--max-distance", opts->max_distance_m, "floor distance the fit covers, metres")
         ->default_val(10.0)
-        ->check(CLI::PositiveNumber);
+        ->check(positiveUpTo(100));
     cmd->callback([&action, &io, opts] {
       action = [&io, opts] {
         const OmniCamera camera(loadMirrorSpec(opts->mirror_path));

@@ -237,7 +237,7 @@ void addCalibRefineCommand(CLI::App* calib, const CliIo& io, CliAction& action) 
   cmd->add_option("--height", o->height_m,
                   "the viewpoint's height above the floor, metres: for --fit ...,tilt when the "
                   "calibration has no tilt yet")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveUpTo(10));
   cmd->add_option("--fit", o->fit,
                   "what to refit, comma-separated: center, radial, tilt (the view's tilt, for "
                   "a mirror or camera mounted askew; needs --height)")

@@ -45,9 +45,15 @@ int runRender(const RenderOptions& o, const CliIo& io) {
     }
     poses.resize(static_cast<std::size_t>(o.frames));
   }
-  std::filesystem::create_directories(o.out_dir);
-
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    if (!withinSurroundings(scene.field, poses[i].t))
+      throw std::runtime_error(
+          fmt::format("pose {} ({}, {}): outside the field's surroundings |x| <= {}, |y| <= {}", i,
+                      poses[i].x(), poses[i].y(), scene.field.length_m / 2 + scene.field.border_m,
+                      scene.field.width_m / 2 + scene.field.border_m));
+  }
   OmniRenderer renderer(scene);
+  OutputFolder folder(o.out_dir);
   std::ostringstream truth;
   truth << "frame,x_m,y_m,theta_deg,circle_visible\n";
   const auto start = std::chrono::steady_clock::now();
@@ -72,7 +78,6 @@ int runRender(const RenderOptions& o, const CliIo& io) {
     }
   }
   const std::filesystem::path dir(o.out_dir);
-  writeFileAtomically((dir / "truth.csv").string(), truth.str());
   std::string wrote = "truth.csv";
   // The robot's other sensors along the scene's own path (not along --pose or --poses).
   const bool own_path = o.poses.empty() && o.poses_csv.empty();
@@ -91,6 +96,9 @@ int runRender(const RenderOptions& o, const CliIo& io) {
                         headingCsv(headings, scene.heading_sensor->sigma_deg * M_PI / 180));
     wrote += ", heading.csv";
   }
+  // Last: `score` and `eval` take a folder with its truth.csv for a finished render.
+  writeFileAtomically((dir / "truth.csv").string(), truth.str());
+  folder.keep();
   io.out << "wrote " << poses.size() << " frames, masks and " << wrote << " to " << o.out_dir
          << "\n";
   return kExitOk;

@@ -92,7 +92,9 @@ void addSweepCommands(CLI::App& app, const CliIo& io, CliAction& action) {
     CLI::Option* scene = cmd->add_option("SCENE", o->scene, "scene file (JSON), with --param");
     CLI::Option* param =
         cmd->add_option("--param", o->params,
-                        "PATH=FROM:TO:STEPS, once or twice (a grid); PATH is one of:" + paths);
+                        "PATH=FROM:TO:STEPS, once or twice (a grid); PATH is one of:" + paths)
+            ->check(
+                checkedBy([](const std::string& v) { parseSweepParam(v); }, "PATH=FROM:TO:STEPS"));
     cmd->add_option("--study", o->study,
                     "a study file (scenes/studies/*.json) in place of SCENE and --param")
         ->excludes(scene)

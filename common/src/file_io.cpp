@@ -3,14 +3,22 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <unistd.h>
+
+#include "omnipitch/common/json_reader.hpp"
 
 namespace omnipitch {
 
 void writeFileAtomically(const std::string& path, const std::string& content) {
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw std::runtime_error(path + ": exists and is not a regular file; not replaced");
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (f == nullptr) {
@@ -29,6 +37,34 @@ void writeFileAtomically(const std::string& path, const std::string& content) {
     std::remove(tmp.c_str());
     throw std::runtime_error(path + ": cannot replace (" + why + ")");
   }
+}
+
+OutputFolder::OutputFolder(std::string path) : path_(std::move(path)) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(path_, ec);
+  if (fs::exists(status)) {
+    if (!fs::is_directory(status)) throw std::runtime_error(path_ + ": exists and is not a folder");
+    return;
+  }
+  if (!fs::create_directories(path_, ec) && ec)
+    throw std::runtime_error(path_ + ": cannot create the folder (" + ec.message() + ")");
+  created_ = true;
+}
+
+OutputFolder::~OutputFolder() {
+  if (!created_) return;
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);  // best effort: a destructor does not throw
+}
+
+std::ifstream openInputFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw SpecError(path + ": is a folder, expected a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SpecError(path + ": cannot open (" + std::strerror(errno) + ")");
+  return in;
 }
 
 }  // namespace omnipitch

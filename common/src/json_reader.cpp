@@ -5,14 +5,16 @@
 #include <limits>
 #include <sstream>
 
+#include "omnipitch/common/file_io.hpp"
+
 namespace omnipitch {
 
 nlohmann::json readJsonFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw SpecError(path + ": cannot open file");
+  std::ifstream in = openInputFile(path);
   try {
     return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for a number too large for a double (1e999).
     throw SpecError(path + ": malformed JSON (" + e.what() + ")");
   }
 }

@@ -45,6 +45,10 @@ void FieldSpec::check() const {
   requirePositive("goal.depth_m", goal.depth_m);
   requirePositive("goal.height_m", goal.height_m);
   if (!(border_m >= 0.0)) throw std::invalid_argument("field 'border_m' must be >= 0");
+  // Bounds: the localizer's nearest-line grid has a cell per 10 cm of the field and its
+  // surroundings (a 4000 x 2000 m spec asked for 8e8 cells); a football pitch is 105 m.
+  requireBelow("length_m", length_m, "the largest field", kMaxFieldLengthM);
+  requireBelow("border_m", border_m, "the largest border", kMaxFieldBorderM);
   requireBelow("width_m", width_m, "length_m", length_m);
   requireBelow("center_circle_radius_m", center_circle_radius_m, "width_m / 2", width_m / 2);
   requireBelow("penalty_area.width_m", penalty_area.width_m, "width_m", width_m);
@@ -151,6 +155,11 @@ FieldSpec fieldSpecFromJson(const nlohmann::json& json, const std::string& sourc
   r.finish();
   checkSpec(s, source);
   return s;
+}
+
+bool withinSurroundings(const FieldSpec& spec, const Eigen::Vector2d& p) {
+  return std::abs(p.x()) <= spec.length_m / 2 + spec.border_m &&
+         std::abs(p.y()) <= spec.width_m / 2 + spec.border_m;
 }
 
 FieldSpec loadFieldSpec(const std::string& path) {

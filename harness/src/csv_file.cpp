@@ -4,6 +4,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "omnipitch/common/file_io.hpp"
+
 namespace omnipitch {
 namespace {
 
@@ -58,8 +60,7 @@ double CsvFile::number(int line, const std::string& cell, const std::string& col
 }
 
 CsvFile readCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open file");
+  std::ifstream in = openInputFile(path);
   CsvFile f;
   f.path = path;
   std::string line;

@@ -198,8 +198,7 @@ std::string summaryRows(const ScoreSummary& s, const std::string& what) {
 
 void writeEvalReport(const EvalResult& r, const FieldSpec& field, const std::string& dir_name) {
   const fs::path dir(dir_name);
-  fs::create_directories(dir);
-  writeFileAtomically((dir / "summary.json").string(), summaryJson(r).dump(2) + "\n");
+  OutputFolder folder(dir_name);
   writeFileAtomically((dir / "frames.csv").string(), framesCsv(r));
   writePlots(r, field, dir);
   if (r.track) writeTrackPlot(r, dir);
@@ -276,6 +275,9 @@ void writeEvalReport(const EvalResult& r, const FieldSpec& field, const std::str
     << "![paths](paths.png)\n\n![center](center.png)\n\n![errors](errors.png)\n\n"
     << "![visibility](visibility.png)\n";
   writeFileAtomically((dir / "report.md").string(), m.str());
+  // Last: summary.json is the contract other tools read, so a folder that has it is whole.
+  writeFileAtomically((dir / "summary.json").string(), summaryJson(r).dump(2) + "\n");
+  folder.keep();
 }
 
 std::string comparisonMarkdown(const std::vector<EvalResult>& results) {

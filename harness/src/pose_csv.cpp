@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "omnipitch/common/file_io.hpp"
+
 namespace omnipitch {
 
 Pose2 parsePoseTriple(const std::string& text, const std::string& what) {
@@ -21,8 +23,7 @@ Pose2 parsePoseTriple(const std::string& text, const std::string& what) {
 }
 
 std::vector<Pose2> readPoseCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open file");
+  std::ifstream in = openInputFile(path);
   std::string line;
   if (!std::getline(in, line))
     throw std::runtime_error(path + ": empty file, expected the header x_m,y_m,theta_deg");

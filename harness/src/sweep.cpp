@@ -431,7 +431,9 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
         throw std::invalid_argument(what + " = " + number(v) + ": expected a whole degree 1 .. 20");
       eval.calib_degree = static_cast<int>(v);
     } else if (path == "calib.max_distance_m") {
-      if (!(v > 0)) throw std::invalid_argument(what + " = " + number(v) + ": expected > 0");
+      if (!(v > 0 && v <= kMaxCalibrationDistanceM))
+        throw std::invalid_argument(what + " = " + number(v) + ": expected (0, " +
+                                    number(kMaxCalibrationDistanceM) + "] metres");
       eval.calib_max_distance_m = v;
     } else if (startsWith(path, "scene.")) {
       setNumeric(scene_json, path.substr(6), v, what);
@@ -510,9 +512,14 @@ SweepPointResult sweepPointFromJson(const nlohmann::json& j, const std::string& 
   const auto fail = [&](const std::string& key, const std::string& expected) {
     throw SpecError(where + ": '" + key + "' " + expected);
   };
+  const auto whole = [&](const std::string& key) {
+    const nlohmann::json& v = need(key);
+    if (!v.is_number_integer() || std::abs(v.get<double>()) > 1e9)
+      fail(key, "expected a whole number (at most 1e9 in size)");
+    return v.get<int>();
+  };
   SweepPointResult p;
-  if (!need("index").is_number_integer()) fail("index", "expected a whole number");
-  p.index = j["index"].get<int>();
+  p.index = whole("index");
   if (!need("values").is_array()) fail("values", "expected a list of numbers");
   for (const auto& v : j["values"]) {
     if (!v.is_number()) fail("values", "expected a list of numbers");
@@ -521,8 +528,7 @@ SweepPointResult sweepPointFromJson(const nlohmann::json& j, const std::string& 
   for (const SweepColumn& c : sweepColumns()) {
     const nlohmann::json& v = need(c.name);
     if (const auto* i = std::get_if<int SweepPointResult::*>(&c.field)) {
-      if (!v.is_number_integer()) fail(c.name, "expected a whole number");
-      p.** i = v.get<int>();
+      p.** i = whole(c.name);
     } else {
       if (!v.is_number() && !v.is_null()) fail(c.name, "expected a number or null");
       p.*std::get<double SweepPointResult::*>(c.field) =
@@ -584,12 +590,11 @@ nlohmann::json sweepJson(const SweepDefinition& sweep) {
 void writeSweep(const nlohmann::json& definition, std::vector<SweepPointResult> points,
                 const std::string& dir_name) {
   const fs::path dir(dir_name);
-  fs::create_directories(dir);
+  OutputFolder folder(dir_name);
   std::sort(points.begin(), points.end(),
             [](const SweepPointResult& a, const SweepPointResult& b) { return a.index < b.index; });
   nlohmann::json list = nlohmann::json::array();
   for (const SweepPointResult& p : points) list.push_back(toJson(p));
-  writeFileAtomically((dir / "sweep.json").string(), definition.dump(2) + "\n");
   writeFileAtomically((dir / "points.json").string(), list.dump(1) + "\n");
   writeFileAtomically((dir / "sweep.csv").string(), csvTable(definition).csv(points));
   writeFileAtomically((dir / "sweep.md").string(), markdownText(definition, points));
@@ -599,7 +604,47 @@ void writeSweep(const nlohmann::json& definition, std::vector<SweepPointResult> 
   } else {
     lineChart(definition, points, (dir / "sweep.png").string());
   }
+  // Last: sweep-merge takes a folder with its sweep.json for a finished shard, so a run that
+  // fails before here (a plot that cannot be written) leaves none.
+  writeFileAtomically((dir / "sweep.json").string(), definition.dump(2) + "\n");
+  folder.keep();
 }
+
+namespace {
+
+// A shard's sweep.json as sweepJson() writes it, checked key by key before anything reads
+// it: a damaged one is an error that names the file and the key, never a division by a
+// zero step count or an index past the parameters.
+void checkSweepDefinition(const nlohmann::json& def, const std::string& path) {
+  JsonObjectReader r(def, path);
+  r.string("scene");
+  const nlohmann::json& params = r.raw("params");
+  if (!params.is_array() || params.empty() || params.size() > 2)
+    r.fail("params", "expected a list of one or two parameters");
+  long long points = 1;
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    JsonObjectReader p(params[i], path, "params." + std::to_string(i));
+    p.string("path");
+    p.number("from");
+    p.number("to");
+    const int steps = p.integer("steps");
+    if (steps < 1 || steps > 1000)
+      p.fail("steps", "expected 1 .. 1000, got " + std::to_string(steps));
+    p.finish();
+    points *= steps;
+  }
+  if (r.integer("points") != points)
+    r.fail("points", "expected " + std::to_string(points) + ", the product of the steps");
+  if (r.integer("frames") < 1) r.fail("frames", "expected >= 1");
+  const nlohmann::json& seed = r.raw("seed");
+  if (!seed.is_null() && !seed.is_number_unsigned())
+    r.fail("seed", "expected null or an integer >= 0");
+  r.string("canny_backend");
+  if (!r.raw("model_fit").is_boolean()) r.fail("model_fit", "expected true or false");
+  r.finish();
+}
+
+}  // namespace
 
 void mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir) {
   if (dirs.empty()) throw std::invalid_argument("sweep-merge: no shard folders given");
@@ -609,6 +654,7 @@ void mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_di
   for (const std::string& d : dirs) {
     const std::string def_path = (fs::path(d) / "sweep.json").string();
     const nlohmann::json def = readJsonFile(def_path);
+    checkSweepDefinition(def, def_path);
     if (definition.is_null()) {
       definition = def;
     } else if (def != definition) {
@@ -618,8 +664,15 @@ void mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_di
     const nlohmann::json ps = readJsonFile(points_path);
     if (!ps.is_array()) throw SpecError(points_path + ": expected a list of points");
     for (std::size_t k = 0; k < ps.size(); ++k) {
-      SweepPointResult p =
-          sweepPointFromJson(ps[k], points_path + ": point " + std::to_string(k) + " of the list");
+      const std::string where = points_path + ": point " + std::to_string(k) + " of the list";
+      SweepPointResult p = sweepPointFromJson(ps[k], where);
+      if (p.index < 0 || p.index >= definition["points"].get<int>())
+        throw SpecError(where + ": 'index' " + std::to_string(p.index) + ": expected 0 .. " +
+                        std::to_string(definition["points"].get<int>() - 1));
+      if (p.values.size() != definition["params"].size())
+        throw SpecError(where + ": 'values' holds " + std::to_string(p.values.size()) +
+                        " numbers, the sweep has " + std::to_string(definition["params"].size()) +
+                        " parameters");
       if (!seen.emplace(p.index, d).second)
         throw SpecError(points_path + ": point " + std::to_string(p.index) + " is also in " +
                         seen[p.index]);

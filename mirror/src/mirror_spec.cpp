@@ -37,8 +37,10 @@ void MirrorSpec::check() const {
   positive("rim_radius_m", rim_radius_m);
   positive("viewpoint_height_m", viewpoint_height_m);
   positive("focal_px", focal_px);
-  if (width <= 0) bad("width", width, "a positive pixel count");
-  if (height <= 0) bad("height", height, "a positive pixel count");
+  // Bounded: the renderer's buffers and the localizer's images are width x height; 16384
+  // is what OpenGL implementations guarantee at most for a texture's side.
+  if (width <= 0 || width > kMaxImageSidePx) bad("width", width, "a pixel count 1 .. 16384");
+  if (height <= 0 || height > kMaxImageSidePx) bad("height", height, "a pixel count 1 .. 16384");
   // Pixel centers sit at integer coordinates, so the image spans [-0.5, width - 0.5].
   if (!(cx >= -0.5 && cx <= width - 0.5)) bad("cx", cx, "a column inside the image");
   if (!(cy >= -0.5 && cy <= height - 0.5)) bad("cy", cy, "a row inside the image");

@@ -32,9 +32,13 @@ RadialCalibration::RadialCalibration(Eigen::Vector2d center_px, double max_radiu
     : center_px_(std::move(center_px)),
       max_radius_px_(max_radius_px),
       coefficients_(std::move(coefficients)) {
-  if (!(max_radius_px_ > 0.0) || !std::isfinite(max_radius_px_)) {
-    throw std::invalid_argument("calibration max_radius_px must be > 0, got " +
-                                std::to_string(max_radius_px_));
+  // Bounded by the diagonal of the largest image a mirror spec may give: the radius is
+  // walked in quarter pixels (firstFallPx, calib compare), 1e300 never ended.
+  if (!(max_radius_px_ > 0.0 && max_radius_px_ <= kMaxCalibrationRadiusPx)) {
+    std::ostringstream msg;
+    msg << "calibration max_radius_px must be in (0, " << kMaxCalibrationRadiusPx << "], got "
+        << max_radius_px_;
+    throw std::invalid_argument(msg.str());
   }
   if (coefficients_.size() < 2) throw std::invalid_argument("calibration needs degree >= 1");
   for (double c : coefficients_) {
@@ -184,7 +188,11 @@ RadialCalibration RadialCalibration::fromJson(const nlohmann::json& json,
     r.fail("coefficients_m", "expected degree + 1 = " + std::to_string(degree + 1) +
                                  " coefficients, got " + std::to_string(coefficients.size()));
   }
-  if (!(max_radius > 0.0)) r.fail("max_radius_px", "expected a radius > 0");
+  if (!(max_radius > 0.0 && max_radius <= kMaxCalibrationRadiusPx)) {
+    std::ostringstream msg;
+    msg << "expected a radius in (0, " << kMaxCalibrationRadiusPx << "] px, got " << max_radius;
+    r.fail("max_radius_px", msg.str());
+  }
   const std::string mask = r.string("mask", "");
   const double min_radius = r.number("min_radius_px", 0.0);
   if (!(min_radius >= 0.0 && min_radius < max_radius))
@@ -197,7 +205,13 @@ RadialCalibration RadialCalibration::fromJson(const nlohmann::json& json,
     t.finish();
   }
   r.finish();
-  RadialCalibration calibration({center[0], center[1]}, max_radius, std::move(coefficients));
+  RadialCalibration calibration = [&] {
+    try {
+      return RadialCalibration({center[0], center[1]}, max_radius, std::move(coefficients));
+    } catch (const std::invalid_argument& e) {
+      throw SpecError(source + ": " + e.what());  // a center or coefficient that is not finite
+    }
+  }();
   calibration.setMinRadiusPx(min_radius);
   try {
     calibration.setTilt(tilt);
@@ -302,6 +316,9 @@ std::vector<RadialSample> sampleRadialProfile(const OmniCamera& camera, double m
 }
 
 CalibrationFit calibrateCamera(const OmniCamera& camera, int degree, double max_distance_m) {
+  if (!(max_distance_m > 0 && max_distance_m <= kMaxCalibrationDistanceM))
+    throw std::invalid_argument("calibration distance " + std::to_string(max_distance_m) +
+                                " m: expected (0, 100]");
   const int azimuths = camera.spec().mounting.isIdeal() ? 1 : 16;
   return fitRadialCalibration(sampleRadialProfile(camera, max_distance_m, 400, azimuths), degree,
                               camera.center());

@@ -4,8 +4,12 @@
 
 #include <Eigen/Geometry>
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <cstring>
 #include <functional>
+#include <vector>
 
 #include "omnipitch/common/json_reader.hpp"
 
@@ -45,49 +49,75 @@ void appendBox(Mesh& mesh, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
 
 namespace {
 
+// Element `i` of the glTF array `what` (nodes, meshes, accessors, ...), or an error naming
+// the file, the array and the index.
+template <typename T>
+const T& element(const std::vector<T>& items, int i, const char* what, const std::string& path) {
+  if (i < 0 || static_cast<std::size_t>(i) >= items.size())
+    throw SpecError(
+        fmt::format("{}: {} index {} out of range (the file has {})", path, what, i, items.size()));
+  return items[static_cast<std::size_t>(i)];
+}
+
+// The byte offset of element `i` of an accessor: `width` bytes from it must lie in its
+// buffer. Computed without overflow, whatever the file's offsets and counts.
+std::size_t elementOffset(const tinygltf::Model& model, const tinygltf::Accessor& acc,
+                          std::size_t i, std::size_t stride, std::size_t width,
+                          const std::string& path, const std::vector<unsigned char>** data) {
+  const tinygltf::BufferView& view = element(model.bufferViews, acc.bufferView, "bufferView", path);
+  const tinygltf::Buffer& buf = element(model.buffers, view.buffer, "buffer", path);
+  const std::size_t size = buf.data.size();
+  const bool fits = view.byteOffset <= size && acc.byteOffset <= size - view.byteOffset &&
+                    width <= size - view.byteOffset - acc.byteOffset &&
+                    i <= (size - view.byteOffset - acc.byteOffset - width) / stride;
+  if (!fits) throw SpecError(path + ": accessor '" + acc.name + "' reads past its buffer");
+  *data = &buf.data;
+  return view.byteOffset + acc.byteOffset + i * stride;
+}
+
 // Reads element i of a float VEC3 accessor.
 Eigen::Vector3d readVec3(const tinygltf::Model& model, const tinygltf::Accessor& acc, std::size_t i,
                          const std::string& path) {
   if (acc.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || acc.type != TINYGLTF_TYPE_VEC3) {
     throw SpecError(path + ": accessor '" + acc.name + "' must be float VEC3");
   }
-  const tinygltf::BufferView& view = model.bufferViews.at(static_cast<std::size_t>(acc.bufferView));
-  const tinygltf::Buffer& buf = model.buffers.at(static_cast<std::size_t>(view.buffer));
-  const std::size_t stride = view.byteStride ? view.byteStride : 3 * sizeof(float);
-  const std::size_t offset = view.byteOffset + acc.byteOffset + i * stride;
-  if (offset + 3 * sizeof(float) > buf.data.size())
-    throw SpecError(path + ": accessor reads past its buffer");
+  const int view_stride = element(model.bufferViews, acc.bufferView, "bufferView", path).byteStride;
+  const std::size_t stride =
+      view_stride > 0 ? static_cast<std::size_t>(view_stride) : 3 * sizeof(float);
+  const std::vector<unsigned char>* data = nullptr;
+  const std::size_t offset = elementOffset(model, acc, i, stride, 3 * sizeof(float), path, &data);
   float v[3];
-  std::memcpy(v, buf.data.data() + offset, sizeof v);
+  std::memcpy(v, data->data() + offset, sizeof v);
   return {v[0], v[1], v[2]};
 }
 
 std::size_t readIndex(const tinygltf::Model& model, const tinygltf::Accessor& acc, std::size_t i,
                       const std::string& path) {
-  const tinygltf::BufferView& view = model.bufferViews.at(static_cast<std::size_t>(acc.bufferView));
-  const tinygltf::Buffer& buf = model.buffers.at(static_cast<std::size_t>(view.buffer));
-  const unsigned char* base = buf.data.data() + view.byteOffset + acc.byteOffset;
-  const std::size_t end = view.byteOffset + acc.byteOffset;
+  std::size_t width = 0;
   switch (acc.componentType) {
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-      if (end + i + 1 > buf.data.size()) break;
-      return base[i];
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-      if (end + 2 * (i + 1) > buf.data.size()) break;
-      std::uint16_t v;
-      std::memcpy(&v, base + 2 * i, 2);
-      return v;
-    }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
-      if (end + 4 * (i + 1) > buf.data.size()) break;
-      std::uint32_t v;
-      std::memcpy(&v, base + 4 * i, 4);
-      return v;
-    }
+      width = 1;
+      break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      width = 2;
+      break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+      width = 4;
+      break;
     default:
       throw SpecError(path + ": index accessor of unsupported component type");
   }
-  throw SpecError(path + ": index accessor reads past its buffer");
+  const std::vector<unsigned char>* data = nullptr;
+  const std::size_t offset = elementOffset(model, acc, i, width, width, path, &data);
+  std::uint32_t v = 0;
+  if (width == 1) return (*data)[offset];
+  if (width == 2) {
+    std::uint16_t s;
+    std::memcpy(&s, data->data() + offset, 2);
+    return s;
+  }
+  std::memcpy(&v, data->data() + offset, 4);
+  return v;
 }
 
 Eigen::Matrix4d nodeTransform(const tinygltf::Node& node) {
@@ -121,51 +151,60 @@ Mesh loadGltfMesh(const std::string& path) {
     throw SpecError(path + ": cannot load glTF (" + (err.empty() ? "unknown error" : err) + ")");
 
   Mesh out;
+  // A node on the path from the scene's root down to the one visited: a node that lists one
+  // of them among its children makes a cycle, which would be drawn without end.
+  std::vector<bool> on_path(model.nodes.size(), false);
   const std::function<void(int, const Eigen::Matrix4d&)> visit =
       [&](int node_index, const Eigen::Matrix4d& parent) {
-        const tinygltf::Node& node = model.nodes.at(static_cast<std::size_t>(node_index));
+        const tinygltf::Node& node = element(model.nodes, node_index, "node", path);
+        if (on_path[static_cast<std::size_t>(node_index)])
+          throw SpecError(
+              fmt::format("{}: node {} is its own ancestor (a cycle in the nodes' children)", path,
+                          node_index));
+        on_path[static_cast<std::size_t>(node_index)] = true;
         const Eigen::Matrix4d world = parent * nodeTransform(node);
-        if (node.mesh >= 0) {
-          const Eigen::Matrix3d normal_matrix = world.topLeftCorner<3, 3>().inverse().transpose();
+        if (node.mesh >= 0 || node.mesh < -1) {
           for (const tinygltf::Primitive& prim :
-               model.meshes.at(static_cast<std::size_t>(node.mesh)).primitives) {
+               element(model.meshes, node.mesh, "mesh", path).primitives) {
             if (prim.mode != TINYGLTF_MODE_TRIANGLES) continue;
             const auto pos_it = prim.attributes.find("POSITION");
             if (pos_it == prim.attributes.end())
               throw SpecError(path + ": primitive without POSITION");
             const tinygltf::Accessor& pos =
-                model.accessors.at(static_cast<std::size_t>(pos_it->second));
+                element(model.accessors, pos_it->second, "accessor", path);
             Eigen::Vector3d color(0.8, 0.8, 0.8);
-            if (prim.material >= 0) {
-              const auto& f = model.materials.at(static_cast<std::size_t>(prim.material))
-                                  .pbrMetallicRoughness.baseColorFactor;
+            if (prim.material >= 0 || prim.material < -1) {
+              const std::vector<double>& f =
+                  element(model.materials, prim.material, "material", path)
+                      .pbrMetallicRoughness.baseColorFactor;
+              if (f.size() < 3)
+                throw SpecError(path + ": material " + std::to_string(prim.material) +
+                                ": baseColorFactor needs 4 numbers");
               color = {f[0], f[1], f[2]};
             }
-            const std::size_t count =
-                prim.indices >= 0 ? model.accessors.at(static_cast<std::size_t>(prim.indices)).count
-                                  : pos.count;
+            const tinygltf::Accessor* indices =
+                prim.indices == -1 ? nullptr
+                                   : &element(model.accessors, prim.indices, "accessor", path);
+            const std::size_t count = indices ? indices->count : pos.count;
+            if (count / 3 > kMaxTriangles - out.vertices.size() / 3)
+              throw SpecError(fmt::format("{}: more than {} triangles", path, kMaxTriangles));
             for (std::size_t t = 0; t + 2 < count; t += 3) {
               Eigen::Vector3d p[3];
               for (int k = 0; k < 3; ++k) {
-                const std::size_t idx =
-                    prim.indices >= 0
-                        ? readIndex(model,
-                                    model.accessors.at(static_cast<std::size_t>(prim.indices)),
-                                    t + k, path)
-                        : t + k;
+                const std::size_t idx = indices ? readIndex(model, *indices, t + k, path) : t + k;
                 if (idx >= pos.count) throw SpecError(path + ": index out of range of POSITION");
                 p[k] = (world * readVec3(model, pos, idx, path).homogeneous()).head<3>();
               }
-              (void)normal_matrix;
               appendTriangle(out, p[0], p[1], p[2], color);
             }
           }
         }
         for (int child : node.children) visit(child, world);
+        on_path[static_cast<std::size_t>(node_index)] = false;
       };
   const int scene = model.defaultScene >= 0 ? model.defaultScene : 0;
   if (model.scenes.empty()) throw SpecError(path + ": glTF has no scene");
-  for (int n : model.scenes.at(static_cast<std::size_t>(scene)).nodes)
+  for (int n : element(model.scenes, scene, "scene", path).nodes)
     visit(n, Eigen::Matrix4d::Identity());
   if (out.vertices.empty()) throw SpecError(path + ": glTF holds no triangles");
   return out;

@@ -1,5 +1,7 @@
 #include "omnipitch/sim/scene.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -86,7 +88,14 @@ std::vector<Pose2> trajectoryFromWaypoints(const std::vector<Pose2>& waypoints, 
     const Pose2& b = waypoints[i];
     const double dtheta = wrapAngle(b.theta - a.theta);
     const double seconds = std::max((b.t - a.t).norm() / speed_m_s, std::abs(dtheta) / turn_rad_s);
-    const int steps = std::max(1, static_cast<int>(std::ceil(seconds * fps)));
+    // Counted in double before any cast: a crawl (5e-7 m/s) or 1e8 frames/s asked for more
+    // poses than an int holds, and for hours of expansion.
+    const double steps_needed = std::max(1.0, std::ceil(seconds * fps));
+    if (!(steps_needed + static_cast<double>(out.size()) <= static_cast<double>(kMaxFrames)))
+      throw std::invalid_argument(fmt::format(
+          "waypoints {} to {} take {:.6g} s at {:.6g} frames/s: more than {} frames in all", i - 1,
+          i, seconds, fps, kMaxFrames));
+    const int steps = static_cast<int>(steps_needed);
     for (int k = 1; k <= steps; ++k) {
       const double u = static_cast<double>(k) / steps;
       Pose2 p;
@@ -199,6 +208,8 @@ Scene sceneFromJson(const nlohmann::json& json, const std::string& path) {
     }
     if (cam.has("poses")) {
       s.trajectory = poseList(cam, "poses", cam.raw("poses"));
+      if (s.trajectory.size() > static_cast<std::size_t>(kMaxFrames))
+        cam.fail("poses", "more than " + std::to_string(kMaxFrames) + " poses");
     } else {
       JsonObjectReader w = cam.object("waypoints");
       const std::vector<Pose2> points = poseList(w, "points", w.raw("points"));
@@ -206,7 +217,11 @@ Scene sceneFromJson(const nlohmann::json& json, const std::string& path) {
       const double turn = positive(w, "turn_deg_s", 90.0) * kRadPerDeg;
       s.fps = positive(w, "fps", 30.0);
       w.finish();
-      s.trajectory = trajectoryFromWaypoints(points, speed, turn, s.fps);
+      try {
+        s.trajectory = trajectoryFromWaypoints(points, speed, turn, s.fps);
+      } catch (const std::invalid_argument& e) {
+        cam.fail("waypoints", e.what());
+      }
     }
     cam.finish();
   }
@@ -215,9 +230,7 @@ Scene sceneFromJson(const nlohmann::json& json, const std::string& path) {
   // Poses must stay on the field's surroundings: the lines plus the border.
   const double max_x = s.field.length_m / 2 + s.field.border_m;
   const double max_y = s.field.width_m / 2 + s.field.border_m;
-  const auto onSurroundings = [&](const Pose2& p) {
-    return std::abs(p.x()) <= max_x && std::abs(p.y()) <= max_y;
-  };
+  const auto onSurroundings = [&](const Pose2& p) { return withinSurroundings(s.field, p.t); };
   for (std::size_t i = 0; i < s.trajectory.size(); ++i) {
     if (!onSurroundings(s.trajectory[i])) {
       std::ostringstream msg;

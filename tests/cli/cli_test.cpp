@@ -120,12 +120,16 @@ TEST_CASE("exit codes: 0 help, 2 usage, 1 failure with one clear message") {
   CHECK(bad_line.code == kExitFailure);
   CHECK_THAT(bad_line.err, Contains("stdin line 2") && Contains("x y z"));
 
-  // A failed calibrate leaves no file behind.
+  // A failed calibrate leaves no file behind: the default mirror sees the floor to 46.5 m.
   const auto dir = test::scratchDir("cli_calibrate_fail");
-  const Result far = run({"mirror", "calibrate", kMirror, "--out", (dir / "c.json").string(),
-                          "--max-distance", "5000"});
+  const Result far = run(
+      {"mirror", "calibrate", kMirror, "--out", (dir / "c.json").string(), "--max-distance", "60"});
   CHECK(far.code == kExitFailure);
   CHECK_FALSE(std::filesystem::exists(dir / "c.json"));
+  // Beyond 100 m it is a usage error, before anything is read.
+  CHECK(run({"mirror", "calibrate", kMirror, "--out", (dir / "c.json").string(), "--max-distance",
+             "5000"})
+            .code == kExitUsage);
 }
 
 TEST_CASE("render writes frames, masks and truth for exact poses") {

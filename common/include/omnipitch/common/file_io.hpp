@@ -1,12 +1,39 @@
 #pragma once
 
+#include <fstream>
 #include <string>
 
 namespace omnipitch {
 
 /// Writes `content` to `path` whole or not at all: the bytes go to a temporary file in the
 /// same folder, which is renamed over `path` only once it is complete. Throws
-/// std::runtime_error naming the path when any step fails; `path` is then untouched.
+/// std::runtime_error naming the path when any step fails; `path` is then untouched. A
+/// `path` that exists and is not a regular file (a folder, a device such as /dev/full) is
+/// refused: the rename would put a file in its place.
 void writeFileAtomically(const std::string& path, const std::string& content);
+
+/// Opens a file to read; throws SpecError naming it when it is missing, a folder, or
+/// cannot be read (a folder opens as a stream that fails at the first read, with a
+/// message that names neither the file nor the cause).
+std::ifstream openInputFile(const std::string& path);
+
+/// An output folder that a failed run does not leave behind: created if missing, and
+/// removed with what was written into it when the guard goes out of scope before keep()
+/// (a folder that existed before is left as it is). Throws std::runtime_error naming the
+/// path when it exists and is not a folder, or cannot be created.
+class OutputFolder {
+ public:
+  explicit OutputFolder(std::string path);
+  ~OutputFolder();
+  OutputFolder(const OutputFolder&) = delete;
+  OutputFolder& operator=(const OutputFolder&) = delete;
+
+  /// The run is complete: the folder stays.
+  void keep() { created_ = false; }
+
+ private:
+  std::string path_;
+  bool created_ = false;
+};
 
 }  // namespace omnipitch

@@ -19,6 +19,7 @@
 // from the goal line (a semicircle when that is the area's depth); and extra straight
 // markings, each drawn where it is given (not mirrored).
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include <optional>
@@ -52,6 +53,9 @@ struct MarkingSpec {
 /// The most extra markings a field spec may hold: the renderer draws 48 straight lines
 /// and a field has 17 of its own.
 constexpr int kMaxMarkings = 24;
+/// The largest field a spec may describe, and its largest border (scenes/README.md).
+constexpr double kMaxFieldLengthM = 120.0;
+constexpr double kMaxFieldBorderM = 20.0;
 
 struct FieldSpec {
   std::string name;
@@ -75,6 +79,10 @@ struct FieldSpec {
 
 /// Builds a FieldSpec from JSON; unknown keys and bad values throw SpecError naming
 /// `source` and the field.
+/// Whether a floor point (field frame) lies on the field's surroundings: the outer lines
+/// plus border_m, where a scene's poses must stay.
+bool withinSurroundings(const FieldSpec& spec, const Eigen::Vector2d& p);
+
 FieldSpec fieldSpecFromJson(const nlohmann::json& json, const std::string& source);
 FieldSpec loadFieldSpec(const std::string& path);
 nlohmann::json toJson(const FieldSpec& spec);

@@ -22,6 +22,9 @@ struct Mounting {
   bool isIdeal() const;
 };
 
+/// The largest image side a mirror spec may give (scenes/README.md).
+constexpr int kMaxImageSidePx = 16384;
+
 struct MirrorSpec {
   std::string name;
   double a_m = 0.0;                 // hyperboloid z^2/a^2 - r^2/b^2 = 1: semi-axis along z

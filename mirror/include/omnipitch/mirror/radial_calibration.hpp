@@ -41,6 +41,9 @@ struct ViewTilt {
   double about_y_rad = 0;
 };
 
+/// The largest radius a calibration may hold for: the diagonal of a kMaxImageSidePx square.
+constexpr double kMaxCalibrationRadiusPx = 23170.0;
+
 class RadialCalibration {
  public:
   /// Coefficients of the polynomial in rho / max_radius_px, lowest power first.
@@ -145,8 +148,13 @@ std::vector<RadialSample> sampleRadialProfile(const OmniCamera& camera, double m
 double calibrationFloorErrorM(const OmniCamera& camera, const RadialCalibration& calibration,
                               double max_distance_m);
 
+/// The farthest floor distance a calibration is fitted to (a field's far corner from its
+/// other end is 30 m; beyond 100 m a pixel spans metres).
+constexpr double kMaxCalibrationDistanceM = 100.0;
+
 /// The calibration the localizer uses by default for a camera: degree `degree`, fitted
-/// on sampleRadialProfile(camera, max_distance_m, 400, azimuths).
+/// on sampleRadialProfile(camera, max_distance_m, 400, azimuths). Throws
+/// std::invalid_argument unless 0 < max_distance_m <= kMaxCalibrationDistanceM.
 CalibrationFit calibrateCamera(const OmniCamera& camera, int degree = 8,
                                double max_distance_m = 10.0);
 

@@ -3,6 +3,7 @@
 // color per vertex, in the mesh's own frame (metres, z up).
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -38,9 +39,14 @@ constexpr std::uint16_t kFirstClutter = 1000;
 void appendBox(Mesh& mesh, const Eigen::Vector3d& min_corner, const Eigen::Vector3d& max_corner,
                const Eigen::Vector3d& color);
 
+/// The most triangles one glTF file may give (a robot model has thousands; a node used
+/// many times over, or a huge count, would exhaust memory before the renderer ran).
+constexpr std::size_t kMaxTriangles = 2'000'000;
+
 /// Loads the triangles of a glTF 2.0 file (its default scene, node transforms applied,
 /// base color factors as vertex colors). Throws SpecError naming the file and what is
-/// wrong (missing file, no triangles, an accessor of an unsupported type).
+/// wrong (missing file, no triangles, an accessor of an unsupported type, an index out of
+/// range, a node that is its own ancestor, more than kMaxTriangles).
 Mesh loadGltfMesh(const std::string& path);
 
 }  // namespace omnipitch

@@ -114,8 +114,12 @@ Scene loadScene(const std::string& path);
 /// relative to its folder) and what messages name.
 Scene sceneFromJson(const nlohmann::json& json, const std::string& path);
 
+/// The most frames a scene's path may have: an hour at 100 frames/s (scenes/README.md).
+constexpr int kMaxFrames = 360'000;
+
 /// Poses at `fps` along straight legs between waypoints, each leg taking as long as the
-/// slower of its translation (`speed_m_s`) and its rotation (`turn_rad_s`).
+/// slower of its translation (`speed_m_s`) and its rotation (`turn_rad_s`). Throws
+/// std::invalid_argument when that makes more than kMaxFrames poses.
 std::vector<Pose2> trajectoryFromWaypoints(const std::vector<Pose2>& waypoints, double speed_m_s,
                                            double turn_rad_s, double fps);
 

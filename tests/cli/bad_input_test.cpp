@@ -1,0 +1,667 @@
+// Bad input, as a new user gives it: every case runs the real `omnipitch` binary in a
+// process of its own, in a fresh folder, under a memory limit and a hang guard, and must
+// end with its exit code (2: usage, 1: bad data), one line on stderr that names what is
+// wrong (CLI11 adds "Run with --help ..." to a usage error), and nothing left behind.
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "test_paths.hpp"
+
+namespace fs = std::filesystem;
+using omnipitch::test::sourcePath;
+
+namespace {
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;  // ASan reserves terabytes of address space: no limit then
+#else
+constexpr bool kSanitized = false;
+#endif
+// A hang guard, not a timing: a case that runs this long has hung (the slowest case takes
+// under a second in Release; the sanitizers make it ten times slower).
+constexpr int kHangSeconds = kSanitized ? 120 : 30;
+constexpr rlim_t kMemoryLimitBytes = 3ull << 30;
+
+struct Outcome {
+  int code = -1;  // exit status, or 128 + signal
+  bool hung = false;
+  std::string err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Runs the binary with `args` in `cwd`, stdin from `input`; stdout is dropped.
+Outcome runBinary(const std::vector<std::string>& args, const fs::path& cwd,
+                  const std::string& input) {
+  const fs::path scratch = cwd.parent_path() / (cwd.filename().string() + ".io");
+  fs::create_directories(scratch);
+  { std::ofstream(scratch / "stdin") << input; }
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    if (chdir(cwd.c_str()) != 0) _exit(120);
+    const int in = open((scratch / "stdin").c_str(), O_RDONLY);
+    const int out = open("/dev/null", O_WRONLY);
+    const int err = open((scratch / "stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (in < 0 || out < 0 || err < 0) _exit(121);
+    dup2(in, 0);
+    dup2(out, 1);
+    dup2(err, 2);
+    if (!kSanitized) {
+      const rlimit memory{kMemoryLimitBytes, kMemoryLimitBytes};
+      setrlimit(RLIMIT_AS, &memory);
+    }
+    std::vector<std::string> argv_s = {OMNIPITCH_CLI_BINARY};
+    argv_s.insert(argv_s.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& a : argv_s) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(122);
+  }
+  Outcome o;
+  int status = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(kHangSeconds);
+  while (waitpid(pid, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      o.hung = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  o.err = slurp(scratch / "stderr");
+  fs::remove_all(scratch);
+  return o;
+}
+
+std::set<std::string> listing(const fs::path& dir) {
+  std::set<std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    out.insert(fs::relative(e.path(), dir).string());
+  return out;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);)
+    if (!l.empty()) out.push_back(l);
+  return out;
+}
+
+// What a case writes into its folder before the run.
+using Setup = std::function<void(const fs::path& dir)>;
+
+void write(const fs::path& p, const std::string& content) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p, std::ios::binary) << content;
+}
+
+nlohmann::json shipped(const std::string& relative) {
+  return nlohmann::json::parse(std::ifstream(sourcePath(relative)));
+}
+
+// A shipped JSON file, changed by `edit`, written as `name`.
+Setup edited(const std::string& relative, const std::string& name,
+             std::function<void(nlohmann::json&)> edit) {
+  return [=](const fs::path& dir) {
+    nlohmann::json j = shipped(relative);
+    edit(j);
+    write(dir / name, j.dump(1));
+  };
+}
+
+// The standard scene with absolute paths and no robots (quick to load), changed by `edit`,
+// as s.json.
+Setup scene(std::function<void(nlohmann::json&)> edit) {
+  return [=](const fs::path& dir) {
+    nlohmann::json j = shipped("scenes/standard.json");
+    j["field"] = sourcePath("scenes/fields/msl2023.json");
+    j["mirror"] = sourcePath("scenes/mirrors/default.json");
+    j["camera_robot"]["body_asset"] = sourcePath("scenes/assets/camera_robot_body.gltf");
+    j["goal_asset"] = sourcePath("scenes/assets/goal.gltf");
+    j["robots"] = nlohmann::json::array();
+    edit(j);
+    write(dir / "s.json", j.dump(1));
+  };
+}
+
+Setup files(std::vector<std::pair<std::string, std::string>> named) {
+  return [=](const fs::path& dir) {
+    for (const auto& [name, content] : named) write(dir / name, content);
+  };
+}
+
+Setup both(Setup a, Setup b) {
+  return [=](const fs::path& dir) {
+    a(dir);
+    b(dir);
+  };
+}
+
+// A shard folder `sw` whose sweep.json is a real one changed by `edit`.
+Setup sweepFolder(std::function<void(nlohmann::json& definition, nlohmann::json& points)> edit) {
+  return [=](const fs::path& dir) {
+    nlohmann::json def = {
+        {"scene", "scenes/standard.json"},
+        {"params", {{{"path", "mirror.a_m"}, {"from", 0.002}, {"to", 0.003}, {"steps", 2}}}},
+        {"points", 2},
+        {"frames", 10},
+        {"seed", nullptr},
+        {"canny_backend", "cpu"},
+        {"model_fit", true}};
+    nlohmann::json points = nlohmann::json::array();
+    edit(def, points);
+    write(dir / "sw" / "sweep.json", def.dump(1));
+    write(dir / "sw" / "points.json", points.dump(1));
+  };
+}
+
+struct BadCase {
+  std::string name;
+  Setup setup;  // may be empty
+  std::vector<std::string> args;
+  int code;
+  std::string says;  // the first line of stderr holds this
+  std::string input = "";
+};
+
+constexpr int kUsage = 2, kData = 1;
+
+const std::string kField = sourcePath("scenes/fields/msl2023.json");
+const std::string kMirror = sourcePath("scenes/mirrors/default.json");
+const std::string kScene = sourcePath("scenes/standard.json");
+const std::string kLabFrame = sourcePath("data/real/cnc-lab-2015/log-image-0001.png");
+const std::string kCarpet = sourcePath("scenes/real/cnc-lab-2015/calib-carpet.json");
+
+std::vector<std::string> localize(const std::vector<std::string>& more) {
+  std::vector<std::string> a = {"localize", "--mirror", kMirror, "--field", kField};
+  a.insert(a.end(), more.begin(), more.end());
+  return a;
+}
+
+void runCases(const std::vector<BadCase>& cases, const std::string& group) {
+  for (const BadCase& c : cases) {
+    const fs::path dir = omnipitch::test::scratchDir("bad_input/" + group + "/" + c.name);
+    if (c.setup) c.setup(dir);
+    const std::set<std::string> before = listing(dir);
+    const Outcome o = runBinary(c.args, dir, c.input);
+    const std::vector<std::string> err = lines(o.err);
+    INFO(c.name << ": exit " << o.code << ", stderr:\n" << o.err);
+    CHECK_FALSE(o.hung);
+    CHECK(o.code == c.code);
+    REQUIRE_FALSE(err.empty());
+    CHECK_THAT(err.front(), Catch::Contains(c.says));
+    // One line that says it; a usage error's hint to --help aside.
+    CHECK((err.size() == 1 ||
+           (err.size() == 2 && err[1] == "Run with --help for more information.")));
+    CHECK(listing(dir) == before);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("bad input: field, mirror and scene specs") {
+  runCases(
+      {
+          {"field missing",
+           {},
+           {"localize", "--mirror", kMirror, "--field", "nope.json", "x.png"},
+           kData,
+           "nope.json: cannot open"},
+          {"field is a folder",
+           [](const fs::path& d) { fs::create_directories(d / "f.json"); },
+           {"localize", "--mirror", kMirror, "--field", "f.json", "x.png"},
+           kData,
+           "f.json: is a folder"},
+          {"field malformed",
+           files({{"f.json", "{\"length_m\": "}}),
+           {"localize", "--mirror", kMirror, "--field", "f.json", "x.png"},
+           kData,
+           "f.json: malformed JSON"},
+          {"field number overflow",
+           files({{"f.json", "{\"length_m\": 1e999}"}}),
+           {"localize", "--mirror", kMirror, "--field", "f.json", "x.png"},
+           kData,
+           "f.json: malformed JSON"},
+          {"field unknown key",
+           edited("scenes/fields/msl2023.json", "f.json", [](auto& j) { j["lenght_m"] = 22; }),
+           {"localize", "--mirror", kMirror, "--field", "f.json", "x.png"},
+           kData,
+           "'lenght_m': unknown key"},
+          {"field 4000 m long",
+           edited("scenes/fields/msl2023.json", "f.json",
+                  [](auto& j) {
+                    j["length_m"] = 4000;
+                    j["width_m"] = 2000;
+                  }),
+           {"localize", "--mirror", kMirror, "--field", "f.json", "x.png"},
+           kData,
+           "'length_m' = 4000 must be smaller than the largest field"},
+          {"field width a string",
+           edited("scenes/fields/msl2023.json", "f.json", [](auto& j) { j["width_m"] = "14"; }),
+           {"localize", "--mirror", kMirror, "--field", "f.json", "x.png"},
+           kData,
+           "'width_m': expected a number"},
+          {"field negative line width",
+           edited("scenes/fields/msl2023.json", "f.json",
+                  [](auto& j) { j["line_width_m"] = -0.1; }),
+           {"localize", "--mirror", kMirror, "--field", "f.json", "x.png"},
+           kData,
+           "line_width_m"},
+          {"field 25 markings",
+           edited("scenes/fields/msl2023.json", "f.json",
+                  [](auto& j) {
+                    for (int i = 0; i < 25; ++i)
+                      j["markings"].push_back({{"from", {0, 0}}, {"to", {1, 0}}});
+                  }),
+           {"localize", "--mirror", kMirror, "--field", "f.json", "x.png"},
+           kData,
+           "markings"},
+          {"mirror 100000 px wide",
+           edited("scenes/mirrors/default.json", "m.json", [](auto& j) { j["width"] = 100000; }),
+           {"mirror", "info", "m.json"},
+           kData,
+           "'width' = 100000: expected a pixel count 1 .. 16384"},
+          {"mirror without a_m",
+           edited("scenes/mirrors/default.json", "m.json", [](auto& j) { j.erase("a_m"); }),
+           {"mirror", "info", "m.json"},
+           kData,
+           "'a_m': missing"},
+          {"mirror focal length 0",
+           edited("scenes/mirrors/default.json", "m.json", [](auto& j) { j["focal_px"] = 0; }),
+           {"mirror", "info", "m.json"},
+           kData,
+           "focal_px"},
+          {"scene unknown key",
+           scene([](auto& j) { j["colour"] = 1; }),
+           {"render", "s.json", "--out", "o"},
+           kData,
+           "'colour': unknown key"},
+          {"scene crawling at 5e-7 m/s",
+           scene([](auto& j) { j["camera_robot"]["waypoints"]["speed_m_s"] = 5e-7; }),
+           {"render", "s.json", "--out", "o", "--frames", "1"},
+           kData,
+           "more than 360000 frames"},
+          {"scene at 1e8 frames/s",
+           scene([](auto& j) { j["camera_robot"]["waypoints"]["fps"] = 1e8; }),
+           {"render", "s.json", "--out", "o", "--frames", "1"},
+           kData,
+           "more than 360000 frames"},
+          {"scene pose off the field",
+           scene([](auto& j) {
+             j["camera_robot"].erase("waypoints");
+             j["camera_robot"]["poses"] = {{1e30, 0, 0}};
+           }),
+           {"render", "s.json", "--out", "o"},
+           kData,
+           "outside the field's surroundings"},
+          {"scene pose of two numbers",
+           scene([](auto& j) {
+             j["camera_robot"].erase("waypoints");
+             j["camera_robot"]["poses"] = {{1, 2}};
+           }),
+           {"render", "s.json", "--out", "o"},
+           kData,
+           "is not [x_m, y_m, theta_deg]"},
+          {"scene field missing",
+           scene([](auto& j) { j["field"] = "nope.json"; }),
+           {"render", "s.json", "--out", "o"},
+           kData,
+           "nope.json"},
+          {"scene seed negative",
+           scene([](auto& j) { j["seed"] = -1; }),
+           {"render", "s.json", "--out", "o"},
+           kData,
+           "seed"},
+          {"scene is a list",
+           files({{"s.json", "[1, 2]"}}),
+           {"render", "s.json", "--out", "o"},
+           kData,
+           "s.json: the document must be a JSON object"},
+      },
+      "specs");
+}
+
+TEST_CASE("bad input: glTF assets") {
+  const auto body = [](std::function<void(nlohmann::json&)> edit) {
+    return both(edited("scenes/assets/camera_robot_body.gltf", "body.gltf", edit),
+                scene([](auto& j) { j["camera_robot"]["body_asset"] = "body.gltf"; }));
+  };
+  const std::vector<std::string> render = {"render", "s.json", "--out", "o", "--frames", "1"};
+  runCases(
+      {
+          {"a node that is its own child", body([](auto& j) { j["nodes"][0]["children"] = {0}; }),
+           render, kData, "node 0 is its own ancestor"},
+          {"two nodes in a cycle", body([](auto& j) {
+             j["nodes"][0]["children"] = {1};
+             j["nodes"].push_back({{"children", {0}}});
+           }),
+           render, kData, "is its own ancestor"},
+          {"a mesh index out of range", body([](auto& j) { j["nodes"][0]["mesh"] = 99; }), render,
+           kData, "body.gltf: mesh index 99 out of range"},
+          {"an accessor index out of range",
+           body([](auto& j) { j["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 99; }),
+           render, kData, "accessor index 99 out of range"},
+          {"a count past the buffer",
+           body([](auto& j) { j["accessors"][0]["count"] = 1000000000; }), render, kData,
+           "body.gltf"},
+          {"not JSON", both(files({{"body.gltf", "glTF?"}}), scene([](auto& j) {
+                              j["camera_robot"]["body_asset"] = "body.gltf";
+                            })),
+           render, kData, "body.gltf: cannot load glTF"},
+          {"no scene", body([](auto& j) {
+             j.erase("scenes");
+             j.erase("scene");
+           }),
+           render, kData, "body.gltf: glTF has no scene"},
+      },
+      "gltf");
+}
+
+TEST_CASE("bad input: images, masks and CSV files") {
+  runCases(
+      {
+          {"frame missing", {}, localize({"x.png"}), kData, "x.png: cannot read the image"},
+          {"frame is text", files({{"x.png", "not a picture"}}), localize({"x.png"}), kData,
+           "x.png: cannot read the image"},
+          {"frame of another size than the mirror's",
+           {},
+           localize({kLabFrame}),
+           kData,
+           "the mirror spec says 1024x768"},
+          {"mask of another size",
+           [](const fs::path& d) {
+             cv::imwrite((d / "m.png").string(), cv::Mat(48, 64, CV_8U, cv::Scalar(255)));
+           },
+           {"localize", "--calib", kCarpet, "--field", kField, "--mask", "m.png", kLabFrame},
+           kData,
+           "m.png: the mask is 64x48, the images 640x480"},
+          {"poses CSV with a fourth column",
+           files({{"p.csv", "x_m,y_m,theta_deg\n1,2,3,4\n"}}),
+           {"render", kScene, "--out", "o", "--poses", "p.csv"},
+           kData,
+           "p.csv: line 2"},
+          {"poses CSV without its header",
+           files({{"p.csv", "1,2,3\n"}}),
+           {"render", kScene, "--out", "o", "--poses", "p.csv"},
+           kData,
+           "p.csv: line 1: expected the header"},
+          {"poses CSV empty",
+           files({{"p.csv", ""}}),
+           {"render", kScene, "--out", "o", "--poses", "p.csv"},
+           kData,
+           "p.csv: empty file"},
+          {"poses CSV with a word",
+           files({{"p.csv", "x_m,y_m,theta_deg\n1,two,3\n"}}),
+           {"render", kScene, "--out", "o", "--poses", "p.csv"},
+           kData,
+           "p.csv: line 2"},
+          {"odometry CSV with a word",
+           files({{"o.csv", "frame,dx_m,dy_m,dtheta_deg\n0,a,0,0\n"}}),
+           {"track", "--calib", kCarpet, "--field", kField, "--odometry", "o.csv", kLabFrame},
+           kData,
+           "o.csv"},
+          {"odometry CSV of fewer rows than frames",
+           files({{"o.csv", "frame,dx_m,dy_m,dtheta_deg\n"}}),
+           {"track", "--calib", kCarpet, "--field", kField, "--odometry", "o.csv", kLabFrame},
+           kData,
+           "o.csv"},
+          {"radial samples CSV with text",
+           files({{"s.csv", "radius_px,distance_m\n10,x\n"}}),
+           {"calib", "fit", "--samples", "s.csv", "--center", "320,240", "--out", "c.json"},
+           kData,
+           "s.csv"},
+          {"radial samples CSV without its header",
+           files({{"s.csv", "10,0.5\n"}}),
+           {"calib", "fit", "--samples", "s.csv", "--center", "320,240", "--out", "c.json"},
+           kData,
+           "s.csv"},
+      },
+      "images_csv");
+}
+
+TEST_CASE("bad input: calibrations, distance tables and OCamCalib files") {
+  const auto carpet = [](std::function<void(nlohmann::json&)> edit) {
+    return edited("scenes/real/cnc-lab-2015/calib-carpet.json", "c.json", [=](auto& j) {
+      j.erase("mask");
+      edit(j);
+    });
+  };
+  const std::vector<std::string> compare = {"calib", "compare", "c.json", kCarpet};
+  const std::vector<std::string> ocam = {"calib", "import-ocam", "o.txt", "--height",
+                                         "0.7",   "--out",       "c.json"};
+  const std::string ocam_good_head =
+      "5 -150 0 0.002 0 0\n"
+      "3 100 10 1\n"
+      "240 320\n"
+      "1 0 0\n";
+  runCases(
+      {
+          {"calibration reach 1e300 px", carpet([](auto& j) { j["max_radius_px"] = 1e300; }),
+           compare, kData, "c.json: field 'max_radius_px': expected a radius in (0, 23170]"},
+          {"calibration of another type", carpet([](auto& j) { j["type"] = "ocam"; }), compare,
+           kData, "c.json: field 'type'"},
+          {"calibration with too few coefficients",
+           carpet([](auto& j) { j["coefficients_m"] = {1.0}; }), compare, kData,
+           "'coefficients_m'"},
+          {"calibration center of one number", carpet([](auto& j) { j["center_px"] = {1.0}; }),
+           compare, kData, "'center_px'"},
+          {"calibration mask missing",
+           edited("scenes/real/cnc-lab-2015/calib-carpet.json", "c.json",
+                  [](auto& j) { j["mask"] = "nope.png"; }),
+           {"localize", "--calib", "c.json", "--field", kField, kLabFrame},
+           kData,
+           "nope.png"},
+          {"calibration tilt of 45 degrees", carpet([](auto& j) {
+             j["tilt"] = {{"viewpoint_height_m", 0.7}, {"about_x_deg", 45}, {"about_y_deg", 0}};
+           }),
+           compare, kData, "'tilt'"},
+          {"compare step 1e-20 px",
+           {},
+           {"calib", "compare", "--step", "1e-20", kCarpet, kCarpet},
+           kUsage,
+           "--step: '1e-20': expected a number in [0.01, 100]"},
+          {"distance table empty",
+           files({{"t.txt", ""}}),
+           {"calib", "fit", "--table", "t.txt", "--center", "320,240", "--out", "c.json"},
+           kData,
+           "t.txt"},
+          {"distance table with a word",
+           files({{"t.txt", "1 2 3\n4 five 6\n"}}),
+           {"calib", "fit", "--table", "t.txt", "--center", "320,240", "--out", "c.json"},
+           kData,
+           "t.txt"},
+          {"distance table ragged",
+           files({{"t.txt", "1 2 3\n4 5\n"}}),
+           {"calib", "fit", "--table", "t.txt", "--center", "320,240", "--out", "c.json"},
+           kData,
+           "t.txt"},
+          {"OCamCalib file truncated", files({{"o.txt", "5 -150 0 0.002 0 0\n"}}), ocam, kData,
+           "o.txt: the inverse polynomial is missing"},
+          {"OCamCalib image of 1e10 rows", files({{"o.txt", ocam_good_head + "1e10 640\n"}}), ocam,
+           kData, "o.txt: the image size (height, width): expected whole pixel counts"},
+          {"OCamCalib with a word", files({{"o.txt", "5 -150 zero 0.002 0 0\n"}}), ocam, kData,
+           "o.txt: line 1: expected numbers"},
+          {"OCamCalib file missing", {}, ocam, kData, "o.txt: cannot open"},
+      },
+      "calibrations");
+}
+
+TEST_CASE("bad input: sweep folders") {
+  const std::vector<std::string> merge = {"sweep-merge", "sw", "--out", "m"};
+  runCases(
+      {
+          {"no sweep.json", files({{"sw/points.json", "[]"}}), merge, kData,
+           "sw/sweep.json: cannot open"},
+          {"steps 0", sweepFolder([](auto& d, auto&) { d["params"][0]["steps"] = 0; }), merge,
+           kData, "field 'params.0.steps': expected 1 .. 1000"},
+          {"no parameters",
+           sweepFolder([](auto& d, auto&) { d["params"] = nlohmann::json::array(); }), merge, kData,
+           "field 'params': expected a list of one or two parameters"},
+          {"points not the product of the steps",
+           sweepFolder([](auto& d, auto&) { d["points"] = 7; }), merge, kData,
+           "field 'points': expected 2"},
+          {"a parameter without its path",
+           sweepFolder([](auto& d, auto&) { d["params"][0].erase("path"); }), merge, kData,
+           "'params.0.path': missing"},
+          {"points.json not a list",
+           sweepFolder([](auto&, auto& p) { p = nlohmann::json::object(); }), merge, kData,
+           "points.json: expected a list of points"},
+          {"a point index out of range", sweepFolder([](auto&, auto& p) {
+             p.push_back({{"index", 5}, {"values", {0.002}}});
+           }),
+           merge, kData, "point 0 of the list"},
+          {"a point missing", sweepFolder([](auto&, auto&) {}), merge, kData,
+           "point 0 of 2 is in none of the folders"},
+          {"sweep.json malformed", files({{"sw/sweep.json", "{"}, {"sw/points.json", "[]"}}), merge,
+           kData, "sw/sweep.json: malformed JSON"},
+      },
+      "sweeps");
+}
+
+TEST_CASE("bad input: flags, standard input and outputs") {
+  runCases(
+      {
+          {"NaN body radius",
+           {},
+           localize({"--body-radius", "nan", "x.png"}),
+           kUsage,
+           "--body-radius: 'nan': expected a finite number"},
+          {"body radius beyond the reach",
+           {},
+           {"localize", "--calib", kCarpet, "--field", kField, "--body-radius", "90", kLabFrame},
+           kData,
+           "the robot's body radius 90 m"},
+          {"frames not a number",
+           {},
+           {"eval", kScene, "--out", "o", "--frames", "nan"},
+           kUsage,
+           "--frames"},
+          {"shard with trailing text",
+           {},
+           {"sweep", kScene, "--param", "mirror.a_m=0.002:0.003:2", "--shard", "0/4x", "--out",
+            "s"},
+           kUsage,
+           "--shard: '0/4x'"},
+          {"sweep calibration to 1e12 m",
+           {},
+           {"sweep", kScene, "--param", "calib.max_distance_m=1e12:1e12:1", "--out", "s"},
+           kData,
+           "expected (0, 100] metres"},
+          {"sweep of an unknown path",
+           {},
+           {"sweep", kScene, "--param", "mirror.colour=1:2:2", "--out", "s"},
+           kData,
+           "colour"},
+          {"sweep steps not whole",
+           {},
+           {"sweep", kScene, "--param", "mirror.a_m=0.002:0.003:2.5", "--out", "s"},
+           kUsage,
+           "STEPS must be a whole number"},
+          {"Canny thresholds with a word",
+           {},
+           localize({"--canny-thresholds", "10,abc", "x.png"}),
+           kUsage,
+           "--canny-thresholds: '10,abc'"},
+          {"mask radius 1e30 px",
+           {},
+           {"calib", "mask", kLabFrame, "--center", "320,240", "--radius", "1e30", "--out",
+            "m.png"},
+           kUsage,
+           "--radius: '1e30'"},
+          {"render pose 1e30 m away",
+           {},
+           {"render", kScene, "--out", "o", "--pose", "1e30,0,0"},
+           kData,
+           "outside the field's surroundings"},
+          {"render pose NaN",
+           {},
+           {"render", kScene, "--out", "o", "--pose", "nan,0,0"},
+           kData,
+           "--pose: expected X,Y,THETA_DEG"},
+          {"render more frames than poses",
+           {},
+           {"render", kScene, "--out", "o", "--pose", "0,0,0", "--frames", "2"},
+           kData,
+           "--frames 2: only 1 poses"},
+          {"stress scene of 1e6 frames",
+           {},
+           {"stress-scene", kScene, "--out", "x.json", "--frames", "1000000"},
+           kUsage,
+           "--frames"},
+          {"eval threads 100",
+           {},
+           {"eval", kScene, "--out", "o", "--threads", "100"},
+           kUsage,
+           "--threads"},
+          {"unknown command", {}, {"localise"}, kUsage, "'localise'"},
+          {"project: two numbers",
+           {},
+           {"mirror", "project", kMirror},
+           kData,
+           "stdin line 1: expected three numbers",
+           "1 2\n"},
+          {"project: words",
+           {},
+           {"mirror", "project", kMirror},
+           kData,
+           "stdin line 1: expected three numbers",
+           "a b c\n"},
+          {"ground: a number too large",
+           {},
+           {"mirror", "ground", kMirror},
+           kData,
+           "stdin line 1: expected two numbers",
+           "1e400 2\n"},
+          {"ground: a third number",
+           {},
+           {"mirror", "ground", kMirror},
+           kData,
+           "stdin line 2",
+           "500 300\n500 300 1\n"},
+          {"output folder is a file",
+           files({{"o", "mine"}}),
+           {"render", kScene, "--out", "o", "--pose", "0,0,0"},
+           kData,
+           "o: exists and is not a folder"},
+          {"output onto a device",
+           {},
+           {"mirror", "calibrate", kMirror, "--out", "/dev/full"},
+           kData,
+           "/dev/full: exists and is not a regular file"},
+          {"output into a missing folder",
+           {},
+           {"mirror", "calibrate", kMirror, "--out", "no/such/c.json"},
+           kData,
+           "no/such/c.json: cannot write"},
+      },
+      "flags");
+}
