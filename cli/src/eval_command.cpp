@@ -55,6 +55,7 @@ int runEval(const EvalCliOptions& o, const CliIo& io) {
     stems.push_back(stem);
   }
 
+  OutputFolder folder(o.out_dir, /*lock=*/true);
   std::vector<EvalResult> results;
   for (std::size_t i = 0; i < o.scenes.size(); ++i) {
     double last_report = -10.0;
@@ -79,6 +80,7 @@ int runEval(const EvalCliOptions& o, const CliIo& io) {
     writeFileAtomically((std::filesystem::path(o.out_dir) / "report.md").string(),
                         comparisonMarkdown(results));
   }
+  folder.keep();
   io.out << summaryTable(results);
   io.out << "report: " << (std::filesystem::path(o.out_dir) / "report.md").string() << "\n";
   return kExitOk;

@@ -53,7 +53,7 @@ int runRender(const RenderOptions& o, const CliIo& io) {
                       scene.field.width_m / 2 + scene.field.border_m));
   }
   OmniRenderer renderer(scene);
-  OutputFolder folder(o.out_dir);
+  OutputFolder folder(o.out_dir, /*lock=*/true);
   std::ostringstream truth;
   truth << "frame,x_m,y_m,theta_deg,circle_visible\n";
   const auto start = std::chrono::steady_clock::now();

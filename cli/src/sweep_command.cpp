@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "omnipitch/cli/cli.hpp"
+#include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/harness/sweep.hpp"
 
@@ -71,10 +72,12 @@ int runSweepCommand(SweepCliOptions o, const CliIo& io) {
   sweep.eval.mask_path = o.mask;
   sweep.eval.localizer.model_fit = !o.paper_only;
   const auto [shard, shards] = *parseShard(o.shard);  // checked while parsing
+  OutputFolder folder(o.out, /*lock=*/true);
   const std::vector<SweepPointResult> points = runSweep(
       sweep, shard, shards, [&](const std::string& line) { io.err << line << "\n"
                                                                   << std::flush; });
   writeSweep(sweepJson(sweep), points, o.out);
+  folder.keep();
   io.out << "wrote " << points.size() << " point" << (points.size() == 1 ? "" : "s") << " to "
          << (std::filesystem::path(o.out) / "sweep.md").string() << "\n";
   return kExitOk;

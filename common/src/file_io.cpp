@@ -8,6 +8,8 @@
 #include <string>
 #include <utility>
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include "omnipitch/common/json_reader.hpp"
@@ -39,23 +41,38 @@ void writeFileAtomically(const std::string& path, const std::string& content) {
   }
 }
 
-OutputFolder::OutputFolder(std::string path) : path_(std::move(path)) {
+OutputFolder::OutputFolder(std::string path, bool lock) : path_(std::move(path)) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status status = fs::status(path_, ec);
   if (fs::exists(status)) {
     if (!fs::is_directory(status)) throw std::runtime_error(path_ + ": exists and is not a folder");
-    return;
+  } else {
+    if (!fs::create_directories(path_, ec) && ec)
+      throw std::runtime_error(path_ + ": cannot create the folder (" + ec.message() + ")");
+    created_ = true;
   }
-  if (!fs::create_directories(path_, ec) && ec)
-    throw std::runtime_error(path_ + ": cannot create the folder (" + ec.message() + ")");
-  created_ = true;
+  if (!lock) return;
+  const std::string lock_path = (fs::path(path_) / kLockFileName).string();
+  lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd_ < 0 || ::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    const std::string why = std::strerror(errno);
+    if (lock_fd_ >= 0) ::close(lock_fd_);
+    lock_fd_ = -1;
+    if (created_) fs::remove_all(path_, ec);
+    created_ = false;
+    throw std::runtime_error(path_ + ": in use by another run (" + why + "); not written");
+  }
 }
 
 OutputFolder::~OutputFolder() {
-  if (!created_) return;
   std::error_code ec;
-  std::filesystem::remove_all(path_, ec);  // best effort: a destructor does not throw
+  if (lock_fd_ >= 0) {
+    std::filesystem::remove(std::filesystem::path(path_) / kLockFileName, ec);
+    ::close(lock_fd_);  // releases the flock
+  }
+  // Best effort: a destructor does not throw.
+  if (created_) std::filesystem::remove_all(path_, ec);
 }
 
 std::ifstream openInputFile(const std::string& path) {

@@ -26,80 +26,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "subprocess.hpp"
 #include "test_paths.hpp"
 
 namespace fs = std::filesystem;
+using omnipitch::test::Outcome;
+using omnipitch::test::runBinary;
+using omnipitch::test::slurp;
 using omnipitch::test::sourcePath;
 
 namespace {
-
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;  // ASan reserves terabytes of address space: no limit then
-#else
-constexpr bool kSanitized = false;
-#endif
-// A hang guard, not a timing: a case that runs this long has hung (the slowest case takes
-// under a second in Release; the sanitizers make it ten times slower).
-constexpr int kHangSeconds = kSanitized ? 120 : 30;
-constexpr rlim_t kMemoryLimitBytes = 3ull << 30;
-
-struct Outcome {
-  int code = -1;  // exit status, or 128 + signal
-  bool hung = false;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-// Runs the binary with `args` in `cwd`, stdin from `input`; stdout is dropped.
-Outcome runBinary(const std::vector<std::string>& args, const fs::path& cwd,
-                  const std::string& input) {
-  const fs::path scratch = cwd.parent_path() / (cwd.filename().string() + ".io");
-  fs::create_directories(scratch);
-  { std::ofstream(scratch / "stdin") << input; }
-  const pid_t pid = fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    if (chdir(cwd.c_str()) != 0) _exit(120);
-    const int in = open((scratch / "stdin").c_str(), O_RDONLY);
-    const int out = open("/dev/null", O_WRONLY);
-    const int err = open((scratch / "stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (in < 0 || out < 0 || err < 0) _exit(121);
-    dup2(in, 0);
-    dup2(out, 1);
-    dup2(err, 2);
-    if (!kSanitized) {
-      const rlimit memory{kMemoryLimitBytes, kMemoryLimitBytes};
-      setrlimit(RLIMIT_AS, &memory);
-    }
-    std::vector<std::string> argv_s = {OMNIPITCH_CLI_BINARY};
-    argv_s.insert(argv_s.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (std::string& a : argv_s) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(122);
-  }
-  Outcome o;
-  int status = 0;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(kHangSeconds);
-  while (waitpid(pid, &status, WNOHANG) == 0) {
-    if (std::chrono::steady_clock::now() > deadline) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      o.hung = true;
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  o.err = slurp(scratch / "stderr");
-  fs::remove_all(scratch);
-  return o;
-}
 
 std::set<std::string> listing(const fs::path& dir) {
   std::set<std::string> out;

@@ -35,3 +35,45 @@ TEST_CASE("atomic write into a missing folder fails with the path and writes not
                       Catch::Matchers::Contains(path.string()));
   CHECK_FALSE(fs::exists(path));
 }
+
+TEST_CASE("atomic write refuses a path that is not a regular file") {
+  const fs::path dir = omnipitch::test::scratchDir("atomic_not_regular");
+  fs::create_directories(dir / "sub");
+  CHECK_THROWS_WITH(omnipitch::writeFileAtomically((dir / "sub").string(), "x"),
+                    Catch::Contains("is not a regular file"));
+  CHECK(fs::is_directory(dir / "sub"));
+  CHECK_THROWS_WITH(omnipitch::writeFileAtomically("/dev/null", "x"),
+                    Catch::Contains("/dev/null: exists and is not a regular file"));
+}
+
+TEST_CASE("an output folder goes when its run fails, stays when kept, and has one run at a time") {
+  const fs::path dir = omnipitch::test::scratchDir("output_folder");
+  const fs::path out = dir / "run";
+  try {
+    omnipitch::OutputFolder folder(out.string(), true);
+    omnipitch::writeFileAtomically((out / "part.txt").string(), "half");
+    throw std::runtime_error("the run failed");
+  } catch (const std::runtime_error&) {
+  }
+  CHECK_FALSE(fs::exists(out));  // it made the folder: it takes it away
+  {
+    omnipitch::OutputFolder folder(out.string(), true);
+    CHECK(fs::exists(out / omnipitch::OutputFolder::kLockFileName));
+    // A second run on the same folder, while the first holds it.
+    CHECK_THROWS_WITH(omnipitch::OutputFolder(out.string(), true),
+                      Catch::Contains("in use by another run"));
+    CHECK(fs::exists(out));  // the refused run does not take the first one's folder
+    omnipitch::writeFileAtomically((out / "done.txt").string(), "whole");
+    folder.keep();
+  }
+  CHECK(slurp(out / "done.txt") == "whole");
+  CHECK_FALSE(fs::exists(out / omnipitch::OutputFolder::kLockFileName));
+  {
+    // A folder that was there before is left, whatever happens to the run.
+    omnipitch::OutputFolder again(out.string(), true);
+  }
+  CHECK(fs::exists(out / "done.txt"));
+  omnipitch::writeFileAtomically((dir / "file").string(), "x");
+  CHECK_THROWS_WITH(omnipitch::OutputFolder((dir / "file").string()),
+                    Catch::Contains("exists and is not a folder"));
+}

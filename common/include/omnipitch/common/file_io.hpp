@@ -19,11 +19,16 @@ std::ifstream openInputFile(const std::string& path);
 
 /// An output folder that a failed run does not leave behind: created if missing, and
 /// removed with what was written into it when the guard goes out of scope before keep()
-/// (a folder that existed before is left as it is). Throws std::runtime_error naming the
-/// path when it exists and is not a folder, or cannot be created.
+/// (a folder that existed before is left as it is). With `lock`, the run holds the folder
+/// (an flock on its file kLockFileName, removed when the guard goes) and a second run
+/// given the same folder is refused rather than interleaved with it. Throws
+/// std::runtime_error naming the path when it exists and is not a folder, cannot be
+/// created, or is held by another run.
 class OutputFolder {
  public:
-  explicit OutputFolder(std::string path);
+  static constexpr const char* kLockFileName = ".omnipitch-lock";
+
+  explicit OutputFolder(std::string path, bool lock = false);
   ~OutputFolder();
   OutputFolder(const OutputFolder&) = delete;
   OutputFolder& operator=(const OutputFolder&) = delete;
@@ -34,6 +39,7 @@ class OutputFolder {
  private:
   std::string path_;
   bool created_ = false;
+  int lock_fd_ = -1;
 };
 
 }  // namespace omnipitch
