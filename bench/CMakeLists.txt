@@ -24,3 +24,8 @@ add_executable(tracker_bench tracker_bench.cpp)
 target_link_libraries(tracker_bench PRIVATE omnipitch::tracker omnipitch::sim opencv_imgproc)
 target_compile_definitions(tracker_bench PRIVATE OMNIPITCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 omnipitch_configure_target(tracker_bench)
+
+add_executable(soak_bench soak_bench.cpp)
+target_link_libraries(soak_bench PRIVATE omnipitch::localizer omnipitch::sim)
+target_compile_definitions(soak_bench PRIVATE OMNIPITCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+omnipitch_configure_target(soak_bench)
