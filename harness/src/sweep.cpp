@@ -551,9 +551,28 @@ std::vector<SweepPointResult> runSweep(const SweepDefinition& sweep, int shard, 
     PointSetup setup = setupPoint(sweep, p);  // every point: a bad value fails now
     if (p.index % shards == shard) mine.emplace_back(p, std::move(setup));
   }
+  if (log && mine.empty())
+    log(
+        fmt::format("sweep: shard {}/{} holds none of the {} points (more shards than points); "
+                    "it writes an empty shard folder",
+                    shard, shards, points.size()));
+  else if (log && static_cast<std::size_t>(shards) > points.size())
+    log(fmt::format("sweep: warning: {} shards for {} points; shards {} .. {} will be empty",
+                    shards, points.size(), points.size(), shards - 1));
   std::vector<SweepPointResult> out;
   for (const auto& [point, setup] : mine) {
-    const EvalResult r = evaluateScene(setup.scene, setup.eval);
+    EvalOptions eval = setup.eval;
+    // Progress within a point: a 2048 px point runs for a minute or more.
+    double last_report = 0.0;
+    if (log) {
+      eval.progress = [&, index = point.index](int done, int total, double seconds) {
+        if (seconds - last_report < 10.0 || done == total) return;
+        last_report = seconds;
+        log(fmt::format("sweep point {}/{}: {}/{} frames, {:.1f} frames/s", index + 1,
+                        points.size(), done, total, done / std::max(seconds, 1e-9)));
+      };
+    }
+    const EvalResult r = evaluateScene(setup.scene, eval);
     out.push_back(pointResult(point, setup, r));
     if (log) {
       std::string line = fmt::format("sweep point {}/{} (", point.index + 1, points.size());

@@ -246,3 +246,18 @@ TEST_CASE("sweep --study with --frames: the flag overrides the study's frames") 
       nlohmann::json::parse(readText((dir / "out" / "sweep.json").string()));
   CHECK(written["frames"].get<int>() == 1);
 }
+
+TEST_CASE("a shard with no points says so; a point reports its frames as it goes") {
+  SweepDefinition s = sweepOf("calib.degree=3:4:2");
+  s.frames = 2;
+  std::vector<std::string> lines;
+  const auto log = [&](const std::string& line) { lines.push_back(line); };
+  CHECK(runSweep(s, 3, 4, log).empty());
+  REQUIRE(lines.size() == 1);
+  CHECK_THAT(lines[0], Contains("shard 3/4 holds none of the 2 points"));
+  lines.clear();
+  CHECK(runSweep(s, 0, 4, log).size() == 1);
+  REQUIRE(lines.size() >= 2);
+  CHECK_THAT(lines[0], Contains("warning: 4 shards for 2 points"));
+  CHECK_THAT(lines.back(), Contains("sweep point 1/2"));
+}
