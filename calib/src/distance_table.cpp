@@ -54,13 +54,9 @@ std::vector<PixelSample> readDistanceTablePixels(const std::string& path,
       // inf: no floor there; nan: none either (the center pixel, where a table's distance
       // formula divides by zero).
       if (cell != "inf" && cell != "nan" && cell != "-nan") {
-        std::size_t used = 0;
-        try {
-          v = std::stod(cell, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != cell.size() || !(v >= 0))
+        const std::optional<double> parsed = parseNumber(cell);
+        v = parsed.value_or(-1.0);
+        if (!(v >= 0))
           throw SpecError(path + ": line " + std::to_string(rows.size() + 1) + ", column " +
                           std::to_string(row.size() + 1) +
                           ": expected a distance >= 0, inf or nan, got '" + cell + "'");

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "omnipitch/common/json_reader.hpp"
 
 namespace omnipitch {
 
@@ -55,15 +56,9 @@ CLI::Validator finiteNumber(double lo, double hi, bool open_below) {
   const std::string name = fmt::format("{}{}, {}]", open_below ? "(" : "[", lo, hi);
   return checkedBy(
       [=](const std::string& text) {
-        std::size_t used = 0;
-        double v = 0;
-        try {
-          v = std::stod(text, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used == 0 || used != text.size() || !std::isfinite(v))
-          throw std::invalid_argument("'" + text + "': expected a finite number");
+        const std::optional<double> parsed = parseNumber(text);
+        if (!parsed) throw std::invalid_argument("'" + text + "': expected a finite number");
+        const double v = *parsed;
         if (v < lo || v > hi || (open_below && v == lo))
           throw std::invalid_argument("'" + text + "': expected a number in " + name);
       },

@@ -9,6 +9,18 @@
 
 namespace omnipitch {
 
+std::optional<double> parseNumber(const std::string& text) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;  // not a number, or out of a double's range
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
 nlohmann::json readJsonFile(const std::string& path) {
   std::ifstream in = openInputFile(path);
   try {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "omnipitch/common/file_io.hpp"
+#include "omnipitch/common/json_reader.hpp"
 
 namespace omnipitch {
 namespace {
@@ -46,17 +47,11 @@ std::size_t CsvFile::column(const std::string& name) const {
 std::string CsvFile::where(int line) const { return path + ": line " + std::to_string(line); }
 
 double CsvFile::number(int line, const std::string& cell, const std::string& column) const {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(cell, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (cell.empty() || used != cell.size() || !std::isfinite(v))
+  const std::optional<double> v = parseNumber(cell);
+  if (!v)
     throw std::runtime_error(where(line) + ": column " + column + ": expected a number, got '" +
                              cell + "'");
-  return v;
+  return *v;
 }
 
 CsvFile readCsv(const std::string& path) {

@@ -345,16 +345,9 @@ SweepParam parseSweepParam(const std::string& text) {
   for (std::string part; std::getline(rest, part, ':');) parts.push_back(part);
   if (parts.size() != 3) throw std::invalid_argument(usage);
   const auto number = [&](const std::string& s) {
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != s.size() || s.empty() || !std::isfinite(v))
-      throw std::invalid_argument(usage + " ('" + s + "' is not a number)");
-    return v;
+    const std::optional<double> v = parseNumber(s);
+    if (!v) throw std::invalid_argument(usage + " ('" + s + "' is not a number)");
+    return *v;
   };
   p.from = number(parts[0]);
   p.to = number(parts[1]);

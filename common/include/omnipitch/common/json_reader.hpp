@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -27,6 +28,11 @@ void checkSpec(const Spec& spec, const std::string& source) {
     throw SpecError(source + ": " + e.what());
   }
 }
+
+/// The whole of `text` as a finite number ("1e3", "-0.5"); none for "", "nan", "inf",
+/// "1.5x" or a number too large for a double. What every number typed on a command line
+/// or read from a CSV cell goes through.
+std::optional<double> parseNumber(const std::string& text);
 
 /// Parses a JSON file; throws SpecError naming the file (and the parse position) on failure.
 nlohmann::json readJsonFile(const std::string& path);
