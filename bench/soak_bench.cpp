@@ -71,8 +71,8 @@ int main(int argc, char** argv) {
       ok += localizer.localize(frames[static_cast<std::size_t>(i) % frames.size()]).estimate.ok;
       if (i + 1 == std::min(localized, 100)) first_mib = residentMiB();
       if ((i + 1) % every == 0 || i + 1 == localized)
-        std::printf("localized %6d frames (%d with a pose), %.0f s: resident %.1f MiB\n", i + 1,
-                    ok, secondsSince(t0), residentMiB());
+        std::printf("localized %6d frames (%d with a pose), %.0f s: resident %.1f MiB\n", i + 1, ok,
+                    secondsSince(t0), residentMiB());
     }
     const double localized_mib = residentMiB();
     std::printf("localizer: resident %.1f MiB after 100 frames, %.1f MiB after %d (%+.1f MiB)\n",
