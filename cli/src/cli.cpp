@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/common/version.hpp"
 
 namespace omnipitch {
 
@@ -89,6 +90,7 @@ int runCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
       "omnipitch: RoboCup MSL omnidirectional-camera simulator, localizer and test harness"};
   app.name("omnipitch");
   app.require_subcommand(1);
+  app.set_version_flag("--version", versionText());
   const CliIo io{in, out, err};
   CliAction action;
   addMirrorCommands(app, io, action);

@@ -22,7 +22,7 @@ struct SweepCliOptions {
   std::vector<std::string> params;
   int frames = 0;
   std::int64_t seed = -1;
-  bool paper_only = false;
+  bool paper_only = false, resume = false;
 };
 
 // A study file: {"scene": ..., "params": ["PATH=FROM:TO:STEPS", ...], "frames": N}, its
@@ -72,14 +72,26 @@ int runSweepCommand(SweepCliOptions o, const CliIo& io) {
   sweep.eval.mask_path = o.mask;
   sweep.eval.localizer.model_fit = !o.paper_only;
   const auto [shard, shards] = *parseShard(o.shard);  // checked while parsing
-  OutputFolder folder(o.out, /*lock=*/true);
-  const std::vector<SweepPointResult> points = runSweep(
-      sweep, shard, shards, [&](const std::string& line) { io.err << line << "\n"
-                                                                  << std::flush; });
-  writeSweep(sweepJson(sweep), points, o.out);
-  folder.keep();
-  io.out << "wrote " << points.size() << " point" << (points.size() == 1 ? "" : "s") << " to "
+  SweepRunOptions run;
+  run.shard = shard;
+  run.shards = shards;
+  run.out_dir = o.out;
+  run.resume = o.resume;
+  run.log = [&](const std::string& line) { io.err << line << "\n" << std::flush; };
+  const std::vector<SweepPointResult> points = runSweep(sweep, run);
+  std::vector<const SweepPointResult*> failed;
+  for (const SweepPointResult& p : points) {
+    if (!p.error.empty()) failed.push_back(&p);
+  }
+  io.out << "wrote " << points.size() - failed.size() << " point"
+         << (points.size() - failed.size() == 1 ? "" : "s") << " to "
          << (std::filesystem::path(o.out) / "sweep.md").string() << "\n";
+  if (!failed.empty()) {
+    io.err << "omnipitch: sweep: " << failed.size() << " of " << points.size()
+           << " points failed (points.json records each error; --resume runs them again); "
+           << "point " << failed.front()->index << ": " << failed.front()->error << "\n";
+    return kExitFailure;
+  }
   return kExitOk;
 }
 
@@ -120,6 +132,9 @@ void addSweepCommands(CLI::App& app, const CliIo& io, CliAction& action) {
     addCannyThresholdsOption(cmd, o->canny_thresholds);
     cmd->add_option("--mask", o->mask, "a search mask PNG (`calib mask`) for every point");
     cmd->add_flag("--paper-only", o->paper_only, "the reference paper's pipeline alone");
+    cmd->add_flag("--resume", o->resume,
+                  "keep the points --out already holds from the same sweep and shard (its "
+                  "sweep.json must match) and run the rest, failed ones again");
     cmd->callback([&action, &io, o] {
       if (o->scene.empty() && o->study.empty())
         throw CLI::RequiredError("a SCENE with --param, or --study");
@@ -129,15 +144,24 @@ void addSweepCommands(CLI::App& app, const CliIo& io, CliAction& action) {
   {
     auto dirs = std::make_shared<std::vector<std::string>>();
     auto out = std::make_shared<std::string>();
+    auto partial = std::make_shared<bool>(false);
     CLI::App* cmd = app.add_subcommand(
         "sweep-merge", "Merge the folders of a sharded sweep into the outputs of a whole run");
     cmd->add_option("DIR", *dirs, "shard output folders")->required();
     cmd->add_option("--out", *out, "merged output folder")->required();
-    cmd->callback([&action, &io, dirs, out] {
-      action = [&io, dirs, out] {
-        mergeSweeps(*dirs, *out);
+    cmd->add_flag("--allow-partial", *partial,
+                  "merge even when points failed or are missing (sweep.md lists them)");
+    cmd->callback([&action, &io, dirs, out, partial] {
+      action = [&io, dirs, out, partial] {
+        OutputFolder folder(*out, /*lock=*/true);
+        const SweepMergeSummary s = mergeSweeps(*dirs, *out, *partial);
+        folder.keep();
         io.out << "merged " << dirs->size() << " folders into "
-               << (std::filesystem::path(*out) / "sweep.md").string() << "\n";
+               << (std::filesystem::path(*out) / "sweep.md").string() << ": "
+               << s.points - s.failed - s.missing << " of " << s.points << " points";
+        if (s.failed + s.missing > 0)
+          io.out << " (" << s.failed << " failed, " << s.missing << " missing)";
+        io.out << "\n";
         return kExitOk;
       };
     });

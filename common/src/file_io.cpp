@@ -1,6 +1,8 @@
 #include "omnipitch/common/file_io.hpp"
 
+#include <array>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -82,6 +84,24 @@ std::ifstream openInputFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SpecError(path + ": cannot open (" + std::strerror(errno) + ")");
   return in;
+}
+
+std::string fileDigest(const std::string& path) {
+  std::ifstream in = openInputFile(path);
+  constexpr std::uint64_t kOffsetBasis = 14695981039346656037ull, kPrime = 1099511628211ull;
+  std::uint64_t h = kOffsetBasis;
+  std::array<char, 1 << 16> buffer{};
+  while (in) {
+    in.read(buffer.data(), buffer.size());
+    for (std::streamsize i = 0; i < in.gcount(); ++i) {
+      h ^= static_cast<unsigned char>(buffer[static_cast<std::size_t>(i)]);
+      h *= kPrime;
+    }
+  }
+  if (in.bad()) throw SpecError(path + ": read failed");
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
 }
 
 }  // namespace omnipitch

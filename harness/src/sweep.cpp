@@ -10,11 +10,16 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <optional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
+#include <utility>
 
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/common/version.hpp"
 #include "omnipitch/field/field_spec.hpp"
 #include "omnipitch/harness/mirror_info.hpp"
 #include "omnipitch/harness/plot.hpp"
@@ -25,37 +30,64 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Localizer options a sweep may set, by name.
-using Setter = std::function<void(LocalizerOptions&, double)>;
-const std::map<std::string, Setter>& localizerSetters() {
-  static const std::map<std::string, Setter> setters = {
-      {"canny.blur_sigma_px", [](LocalizerOptions& o, double v) { o.canny.blur_sigma_px = v; }},
-      {"canny.low_threshold", [](LocalizerOptions& o, double v) { o.canny.low_threshold = v; }},
-      {"canny.high_threshold", [](LocalizerOptions& o, double v) { o.canny.high_threshold = v; }},
-      {"segments.max_deviation_px",
-       [](LocalizerOptions& o, double v) { o.segments.max_deviation_px = v; }},
-      {"segments.min_length_px",
-       [](LocalizerOptions& o, double v) { o.segments.min_length_px = v; }},
-      {"hough.max_range_m", [](LocalizerOptions& o, double v) { o.hough.max_range_m = v; }},
-      {"hough.min_length_m", [](LocalizerOptions& o, double v) { o.hough.min_length_m = v; }},
-      {"hough.max_length_m", [](LocalizerOptions& o, double v) { o.hough.max_length_m = v; }},
-      {"hough.min_line_distance_m",
-       [](LocalizerOptions& o, double v) { o.hough.min_line_distance_m = v; }},
-      {"circle.radius_tolerance_m",
-       [](LocalizerOptions& o, double v) { o.circle.radius_tolerance_m = v; }},
-      {"circle.vote_radius_m", [](LocalizerOptions& o, double v) { o.circle.vote_radius_m = v; }},
-      {"circle.min_votes", [](LocalizerOptions& o,
-                              double v) { o.circle.min_votes = static_cast<int>(std::lround(v)); }},
-      {"fit.inlier_base_m", [](LocalizerOptions& o, double v) { o.fit.inlier_base_m = v; }},
-      {"fit.inlier_per_m", [](LocalizerOptions& o, double v) { o.fit.inlier_per_m = v; }},
-      {"fit.iterations",
-       [](LocalizerOptions& o, double v) { o.fit.iterations = static_cast<int>(std::lround(v)); }},
-      {"min_inlier_fraction", [](LocalizerOptions& o, double v) { o.min_inlier_fraction = v; }},
-      {"min_line_support", [](LocalizerOptions& o, double v) { o.min_line_support = v; }},
-      {"model_fit", [](LocalizerOptions& o, double v) { o.model_fit = v != 0.0; }},
-      {"near_lines", [](LocalizerOptions& o, double v) { o.near_lines = v != 0.0; }},
+// A localizer option a sweep may set, and read back (the base value sweep.json records).
+struct LocalizerKnob {
+  std::function<double(const LocalizerOptions&)> get;
+  std::function<void(LocalizerOptions&, double)> set;
+};
+
+// The option `field` of the stage `stage` (or of the options themselves); whole numbers are
+// rounded, flags are set by any value but 0.
+template <typename T>
+LocalizerKnob knob(T LocalizerOptions::*field) {
+  return {[field](const LocalizerOptions& o) { return static_cast<double>(o.*field); },
+          [field](LocalizerOptions& o, double v) {
+            if constexpr (std::is_same_v<T, bool>) {
+              o.*field = v != 0.0;
+            } else if constexpr (std::is_integral_v<T>) {
+              o.*field = static_cast<T>(std::lround(v));
+            } else {
+              o.*field = v;
+            }
+          }};
+}
+template <typename Stage, typename T>
+LocalizerKnob knob(Stage LocalizerOptions::*stage, T Stage::*field) {
+  return {
+      [stage, field](const LocalizerOptions& o) { return static_cast<double>(o.*stage.*field); },
+      [stage, field](LocalizerOptions& o, double v) {
+        if constexpr (std::is_integral_v<T>) {
+          o.*stage.*field = static_cast<T>(std::lround(v));
+        } else {
+          o.*stage.*field = v;
+        }
+      }};
+}
+
+const std::map<std::string, LocalizerKnob>& localizerKnobs() {
+  using L = LocalizerOptions;
+  static const std::map<std::string, LocalizerKnob> knobs = {
+      {"canny.blur_sigma_px", knob(&L::canny, &CannyOptions::blur_sigma_px)},
+      {"canny.low_threshold", knob(&L::canny, &CannyOptions::low_threshold)},
+      {"canny.high_threshold", knob(&L::canny, &CannyOptions::high_threshold)},
+      {"segments.max_deviation_px", knob(&L::segments, &LineSegmentOptions::max_deviation_px)},
+      {"segments.min_length_px", knob(&L::segments, &LineSegmentOptions::min_length_px)},
+      {"hough.max_range_m", knob(&L::hough, &HoughFilterOptions::max_range_m)},
+      {"hough.min_length_m", knob(&L::hough, &HoughFilterOptions::min_length_m)},
+      {"hough.max_length_m", knob(&L::hough, &HoughFilterOptions::max_length_m)},
+      {"hough.min_line_distance_m", knob(&L::hough, &HoughFilterOptions::min_line_distance_m)},
+      {"circle.radius_tolerance_m", knob(&L::circle, &CenterCircleOptions::radius_tolerance_m)},
+      {"circle.vote_radius_m", knob(&L::circle, &CenterCircleOptions::vote_radius_m)},
+      {"circle.min_votes", knob(&L::circle, &CenterCircleOptions::min_votes)},
+      {"fit.inlier_base_m", knob(&L::fit, &ModelFitOptions::inlier_base_m)},
+      {"fit.inlier_per_m", knob(&L::fit, &ModelFitOptions::inlier_per_m)},
+      {"fit.iterations", knob(&L::fit, &ModelFitOptions::iterations)},
+      {"min_inlier_fraction", knob(&L::min_inlier_fraction)},
+      {"min_line_support", knob(&L::min_line_support)},
+      {"model_fit", knob(&L::model_fit)},
+      {"near_lines", knob(&L::near_lines)},
   };
-  return setters;
+  return knobs;
 }
 
 bool startsWith(const std::string& s, const std::string& prefix) {
@@ -186,6 +218,50 @@ std::string markdownText(const nlohmann::json& definition,
       << " / " << orDash(p.radial_cm_per_px_at_8m, 1) << " |\n";
   }
   m << "\n![sweep](sweep.png)\n";
+  return m.str();
+}
+
+// The indices of the sweep's points that belong to the folder's shard.
+std::vector<int> shardIndices(const nlohmann::json& definition) {
+  const int index = definition["shard"]["index"].get<int>();
+  const int count = definition["shard"]["count"].get<int>();
+  std::vector<int> mine;
+  for (int i = index; i < definition["points"].get<int>(); i += count) mine.push_back(i);
+  return mine;
+}
+
+// "3, 7, 11" (at most ten, then how many more).
+std::string indexList(const std::vector<int>& indices) {
+  std::string text;
+  for (std::size_t i = 0; i < indices.size() && i < 10; ++i)
+    text += (i ? ", " : "") + std::to_string(indices[i]);
+  if (indices.size() > 10) text += fmt::format(" and {} more", indices.size() - 10);
+  return text;
+}
+
+// sweep.md's sections on the points that failed and on those the shard has not run yet.
+std::string incompleteText(const nlohmann::json& definition,
+                           const std::vector<SweepPointResult>& points) {
+  std::ostringstream m;
+  std::set<int> there;
+  bool failed = false;
+  for (const SweepPointResult& p : points) {
+    there.insert(p.index);
+    if (p.error.empty()) continue;
+    if (!failed) m << "\n## Failed points\n\n";
+    failed = true;
+    m << "- point " << p.index << " (";
+    for (std::size_t i = 0; i < p.values.size(); ++i) m << (i ? ", " : "") << number(p.values[i]);
+    m << "): " << p.error << "\n";
+  }
+  std::vector<int> missing;
+  for (const int i : shardIndices(definition)) {
+    if (there.count(i) == 0) missing.push_back(i);
+  }
+  if (!missing.empty())
+    m << "\n## Not run yet\n\n"
+      << missing.size() << " point" << (missing.size() == 1 ? "" : "s") << ": "
+      << indexList(missing) << "\n";
   return m.str();
 }
 
@@ -362,7 +438,7 @@ std::vector<std::string> sweepPaths() {
   std::vector<std::string> paths = {
       "mirror.KEY",  "assumed.mirror.KEY", "assumed.field.KEY",    "assumed.field.scale",
       "image.width", "calib.degree",       "calib.max_distance_m", "scene.A.B"};
-  for (const auto& [name, setter] : localizerSetters()) paths.push_back("localizer." + name);
+  for (const auto& [name, knob] : localizerKnobs()) paths.push_back("localizer." + name);
   return paths;
 }
 
@@ -430,8 +506,8 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
       eval.calib_max_distance_m = v;
     } else if (startsWith(path, "scene.")) {
       setNumeric(scene_json, path.substr(6), v, what);
-    } else if (startsWith(path, "localizer.") && localizerSetters().count(path.substr(10)) > 0) {
-      localizerSetters().at(path.substr(10))(eval.localizer, v);
+    } else if (startsWith(path, "localizer.") && localizerKnobs().count(path.substr(10)) > 0) {
+      localizerKnobs().at(path.substr(10)).set(eval.localizer, v);
     } else {
       std::string known;
       for (const std::string& p : sweepPaths()) known += (known.empty() ? "" : ", ") + p;
@@ -484,6 +560,10 @@ const std::vector<SweepColumn>& sweepColumns() {
 
 nlohmann::json toJson(const SweepPointResult& p) {
   nlohmann::json j = {{"index", p.index}, {"values", p.values}};
+  if (!p.error.empty()) {
+    j["error"] = p.error;
+    return j;
+  }
   for (const SweepColumn& c : sweepColumns()) {
     const double v = valueOf(p, c);
     j[c.name] = std::holds_alternative<int SweepPointResult::*>(c.field)
@@ -518,6 +598,12 @@ SweepPointResult sweepPointFromJson(const nlohmann::json& j, const std::string& 
     if (!v.is_number()) fail("values", "expected a list of numbers");
     p.values.push_back(v.get<double>());
   }
+  if (j.contains("error")) {
+    if (!j["error"].is_string() || j["error"].get<std::string>().empty())
+      fail("error", "expected the message of the point's failure");
+    p.error = j["error"].get<std::string>();
+    return p;
+  }
   for (const SweepColumn& c : sweepColumns()) {
     const nlohmann::json& v = need(c.name);
     if (const auto* i = std::get_if<int SweepPointResult::*>(&c.field)) {
@@ -533,96 +619,40 @@ SweepPointResult sweepPointFromJson(const nlohmann::json& j, const std::string& 
   return p;
 }
 
-std::vector<SweepPointResult> runSweep(const SweepDefinition& sweep, int shard, int shards,
-                                       const std::function<void(const std::string&)>& log) {
-  if (shards < 1 || shard < 0 || shard >= shards)
-    throw std::invalid_argument("shard " + std::to_string(shard) + " of " + std::to_string(shards) +
-                                ": expected 0 <= I < N");
-  const std::vector<SweepPoint> points = sweepPoints(sweep);
-  std::vector<std::pair<SweepPoint, PointSetup>> mine;
-  for (const SweepPoint& p : points) {
-    PointSetup setup = setupPoint(sweep, p);  // every point: a bad value fails now
-    if (p.index % shards == shard) mine.emplace_back(p, std::move(setup));
-  }
-  if (log && mine.empty())
-    log(
-        fmt::format("sweep: shard {}/{} holds none of the {} points (more shards than points); "
-                    "it writes an empty shard folder",
-                    shard, shards, points.size()));
-  else if (log && static_cast<std::size_t>(shards) > points.size())
-    log(fmt::format("sweep: warning: {} shards for {} points; shards {} .. {} will be empty",
-                    shards, points.size(), points.size(), shards - 1));
-  std::vector<SweepPointResult> out;
-  for (const auto& [point, setup] : mine) {
-    EvalOptions eval = setup.eval;
-    // Progress within a point: a 2048 px point runs for a minute or more.
-    double last_report = 0.0;
-    if (log) {
-      eval.progress = [&, index = point.index](int done, int total, double seconds) {
-        if (seconds - last_report < 10.0 || done == total) return;
-        last_report = seconds;
-        log(fmt::format("sweep point {}/{}: {}/{} frames, {:.1f} frames/s", index + 1,
-                        points.size(), done, total, done / std::max(seconds, 1e-9)));
-      };
-    }
-    const EvalResult r = evaluateScene(setup.scene, eval);
-    out.push_back(pointResult(point, setup, r));
-    if (log) {
-      std::string line = fmt::format("sweep point {}/{} (", point.index + 1, points.size());
-      for (std::size_t i = 0; i < point.values.size(); ++i)
-        line +=
-            fmt::format("{}{} = {}", i ? ", " : "", sweep.params[i].path, number(point.values[i]));
-      const SweepPointResult& p = out.back();
-      line += fmt::format(
-          "): success {:.1f} %, position median {}, {:.1f} s", 100 * r.summary.success_rate,
-          std::isfinite(p.position_median_m) ? fmt::format("{:.1f} cm", 100 * p.position_median_m)
-                                             : std::string("–"),
-          r.wall_s);
-      log(line);
-    }
-  }
-  return out;
-}
-
-nlohmann::json sweepJson(const SweepDefinition& sweep) {
-  nlohmann::json params = nlohmann::json::array();
-  for (const SweepParam& p : sweep.params)
-    params.push_back({{"path", p.path}, {"from", p.from}, {"to", p.to}, {"steps", p.steps}});
-  int points = 1;
-  for (const SweepParam& p : sweep.params) points *= p.steps;
-  return {{"scene", sweep.scene_path},
-          {"params", params},
-          {"points", points},
-          {"frames", sweep.frames},
-          {"seed", sweep.eval.seed ? nlohmann::json(*sweep.eval.seed) : nlohmann::json(nullptr)},
-          {"canny_backend", cannyBackendName(sweep.eval.localizer.canny.backend)},
-          {"model_fit", sweep.eval.localizer.model_fit}};
-}
-
-void writeSweep(const nlohmann::json& definition, std::vector<SweepPointResult> points,
-                const std::string& dir_name) {
-  const fs::path dir(dir_name);
-  OutputFolder folder(dir_name);
-  std::sort(points.begin(), points.end(),
-            [](const SweepPointResult& a, const SweepPointResult& b) { return a.index < b.index; });
-  nlohmann::json list = nlohmann::json::array();
-  for (const SweepPointResult& p : points) list.push_back(toJson(p));
-  writeFileAtomically((dir / "points.json").string(), list.dump(1) + "\n");
-  writeFileAtomically((dir / "sweep.csv").string(), csvTable(definition).csv(points));
-  writeFileAtomically((dir / "sweep.md").string(), markdownText(definition, points));
-  const bool complete = static_cast<int>(points.size()) == definition["points"].get<int>();
-  if (definition["params"].size() == 2 && complete) {
-    heatMaps(definition, points, (dir / "sweep.png").string());
-  } else {
-    lineChart(definition, points, (dir / "sweep.png").string());
-  }
-  // Last: sweep-merge takes a folder with its sweep.json for a finished shard, so a run that
-  // fails before here (a plot that cannot be written) leaves none.
-  writeFileAtomically((dir / "sweep.json").string(), definition.dump(2) + "\n");
-  folder.keep();
-}
-
 namespace {
+
+// A file as sweep.json records it: its canonical path and its content's digest.
+void recordFile(nlohmann::json& files, const std::string& path) {
+  if (path.empty()) return;
+  files[fs::weakly_canonical(path).string()] = fileDigest(path);
+}
+
+// The first key at which `b` differs from `a` ("frames", "inputs.localizer.near_lines"),
+// with both values; nullopt when they are equal.
+struct JsonDifference {
+  std::string key, a, b;
+};
+std::optional<JsonDifference> firstDifference(const nlohmann::json& a, const nlohmann::json& b,
+                                              const std::string& key = "") {
+  if (a == b) return std::nullopt;
+  if (a.is_object() && b.is_object()) {
+    std::set<std::string> keys;
+    for (const auto& [k, v] : a.items()) keys.insert(k);
+    for (const auto& [k, v] : b.items()) keys.insert(k);
+    for (const std::string& k : keys) {
+      const std::string sub = key.empty() ? k : key + "." + k;
+      if (!a.contains(k) || !b.contains(k))
+        return JsonDifference{sub, a.contains(k) ? a[k].dump() : "absent",
+                              b.contains(k) ? b[k].dump() : "absent"};
+      if (auto d = firstDifference(a[k], b[k], sub)) return d;
+    }
+  }
+  const auto shortDump = [](const nlohmann::json& j) {
+    std::string text = j.dump();
+    return text.size() > 200 ? text.substr(0, 200) + "..." : text;
+  };
+  return JsonDifference{key.empty() ? "(the whole file)" : key, shortDump(a), shortDump(b)};
+}
 
 // A shard's sweep.json as sweepJson() writes it, checked key by key before anything reads
 // it: a damaged one is an error that names the file and the key, never a division by a
@@ -651,53 +681,334 @@ void checkSweepDefinition(const nlohmann::json& def, const std::string& path) {
   const nlohmann::json& seed = r.raw("seed");
   if (!seed.is_null() && !seed.is_number_unsigned())
     r.fail("seed", "expected null or an integer >= 0");
-  r.string("canny_backend");
-  if (!r.raw("model_fit").is_boolean()) r.fail("model_fit", "expected true or false");
+  JsonObjectReader shard = r.object("shard");
+  const int count = shard.integer("count");
+  if (count < 1) shard.fail("count", "expected >= 1");
+  const int index = shard.integer("index");
+  if (index < 0 || index >= count)
+    shard.fail("index", fmt::format("expected 0 .. {}, got {}", count - 1, index));
+  shard.finish();
+  if (!r.raw("inputs").is_object()) r.fail("inputs", "expected an object");
   r.finish();
+}
+
+// A shard folder read back: its checked sweep.json and its points, each checked against it
+// (index in the sweep and in the folder's shard, the grid's values, at most once).
+struct ShardFolder {
+  std::string dir;
+  nlohmann::json definition;
+  std::vector<SweepPointResult> points;
+};
+ShardFolder readShardFolder(const std::string& dir) {
+  ShardFolder f{dir, {}, {}};
+  const std::string def_path = (fs::path(dir) / "sweep.json").string();
+  f.definition = readJsonFile(def_path);
+  checkSweepDefinition(f.definition, def_path);
+  const nlohmann::json& def = f.definition;
+  std::vector<std::vector<double>> grid;  // the values of each point, by index
+  {
+    SweepDefinition s;
+    for (const auto& p : def["params"])
+      s.params.push_back({p["path"].get<std::string>(), p["from"].get<double>(),
+                          p["to"].get<double>(), p["steps"].get<int>()});
+    if (s.params.size() == 2 && s.params[0].path == s.params[1].path)
+      throw SpecError(def_path + ": field 'params': both parameters are " + s.params[0].path);
+    for (const SweepPoint& p : sweepPoints(s)) grid.push_back(p.values);
+  }
+  const int shard = def["shard"]["index"].get<int>(), shards = def["shard"]["count"].get<int>();
+  const std::string points_path = (fs::path(dir) / "points.json").string();
+  const nlohmann::json ps = readJsonFile(points_path);
+  if (!ps.is_array()) throw SpecError(points_path + ": expected a list of points");
+  std::set<int> seen;
+  for (std::size_t k = 0; k < ps.size(); ++k) {
+    const std::string where = points_path + ": point " + std::to_string(k) + " of the list";
+    SweepPointResult p = sweepPointFromJson(ps[k], where);
+    if (p.index < 0 || p.index >= static_cast<int>(grid.size()))
+      throw SpecError(
+          fmt::format("{}: 'index' {}: expected 0 .. {}", where, p.index, grid.size() - 1));
+    if (p.index % shards != shard)
+      throw SpecError(fmt::format("{}: 'index' {} is not a point of shard {}/{}", where, p.index,
+                                  shard, shards));
+    if (p.values != grid[static_cast<std::size_t>(p.index)])
+      throw SpecError(fmt::format("{}: 'values' {} are not the grid's {} at point {}", where,
+                                  nlohmann::json(p.values).dump(),
+                                  nlohmann::json(grid[static_cast<std::size_t>(p.index)]).dump(),
+                                  p.index));
+    if (!seen.insert(p.index).second)
+      throw SpecError(fmt::format("{}: point {} is there twice", points_path, p.index));
+    f.points.push_back(std::move(p));
+  }
+  return f;
+}
+
+std::string valuesText(const SweepDefinition& sweep, const SweepPoint& point) {
+  std::string text;
+  for (std::size_t i = 0; i < point.values.size(); ++i)
+    text += fmt::format("{}{} = {}", i ? ", " : "", sweep.params[i].path, number(point.values[i]));
+  return text;
 }
 
 }  // namespace
 
-void mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir) {
+std::vector<SweepPointResult> runSweep(const SweepDefinition& sweep, int shard, int shards,
+                                       const std::function<void(const std::string&)>& log) {
+  SweepRunOptions options;
+  options.shard = shard;
+  options.shards = shards;
+  options.log = log;
+  return runSweep(sweep, options);
+}
+
+std::vector<SweepPointResult> runSweep(const SweepDefinition& sweep, const SweepRunOptions& o) {
+  const auto log = [&o](const std::string& line) {
+    if (o.log) o.log(line);
+  };
+  if (o.shards < 1 || o.shard < 0 || o.shard >= o.shards)
+    throw std::invalid_argument(
+        fmt::format("shard {} of {}: expected 0 <= I < N", o.shard, o.shards));
+  const std::vector<SweepPoint> points = sweepPoints(sweep);
+  std::vector<std::pair<SweepPoint, PointSetup>> mine;
+  for (const SweepPoint& p : points) {
+    PointSetup setup = setupPoint(sweep, p);  // every point: a bad value fails now
+    if (p.index % o.shards == o.shard) mine.emplace_back(p, std::move(setup));
+  }
+  const nlohmann::json definition = sweepJson(sweep, o.shard, o.shards);
+
+  std::map<int, SweepPointResult> done;  // by index: the points finished or failed
+  const auto doneList = [&done] {
+    std::vector<SweepPointResult> list;
+    for (const auto& [index, p] : done) list.push_back(p);
+    return list;
+  };
+  std::optional<OutputFolder> folder;
+  if (!o.out_dir.empty()) {
+    folder.emplace(o.out_dir, /*lock=*/true);
+    const std::string def_path = (fs::path(o.out_dir) / "sweep.json").string();
+    const bool earlier = fs::exists(def_path);
+    if (o.resume && earlier) {
+      const ShardFolder before = readShardFolder(o.out_dir);
+      if (const auto d = firstDifference(before.definition, definition))
+        throw SpecError(
+            fmt::format("--resume: {} is another sweep or shard: '{}' is {} there, {} in this run",
+                        def_path, d->key, d->a, d->b));
+      for (const SweepPointResult& p : before.points) {
+        if (p.error.empty()) done.emplace(p.index, p);
+      }
+      log(fmt::format("sweep: resuming {}: {} of the shard's {} points done, {} to run", o.out_dir,
+                      done.size(), mine.size(), mine.size() - done.size()));
+    } else if (o.resume) {
+      log(fmt::format("sweep: --resume: {} holds no sweep yet; starting it", o.out_dir));
+    } else if (earlier) {
+      log(fmt::format("sweep: {} held an earlier run; starting over (--resume keeps its points)",
+                      o.out_dir));
+    }
+    writeSweep(definition, doneList(), o.out_dir);
+    folder->keep();  // from now on the folder is a valid partial result
+  }
+  if (mine.empty())
+    log(
+        fmt::format("sweep: shard {}/{} holds none of the {} points (more shards than points); "
+                    "it writes an empty shard folder",
+                    o.shard, o.shards, points.size()));
+  else if (static_cast<std::size_t>(o.shards) > points.size())
+    log(fmt::format("sweep: warning: {} shards for {} points; shards {} .. {} will be empty",
+                    o.shards, points.size(), points.size(), o.shards - 1));
+
+  for (const auto& [point, setup] : mine) {
+    if (done.count(point.index) > 0) continue;
+    EvalOptions eval = setup.eval;
+    // Progress within a point: a 2048 px point runs for a minute or more.
+    double last_report = 0.0;
+    if (o.log) {
+      eval.progress = [&, index = point.index](int frames_done, int total, double seconds) {
+        if (seconds - last_report < 10.0 || frames_done == total) return;
+        last_report = seconds;
+        log(fmt::format("sweep point {}/{}: {}/{} frames, {:.1f} frames/s", index + 1,
+                        points.size(), frames_done, total, frames_done / std::max(seconds, 1e-9)));
+      };
+    }
+    SweepPointResult result;
+    try {
+      const EvalResult r = evaluateScene(setup.scene, eval);
+      result = pointResult(point, setup, r);
+      log(fmt::format("sweep point {}/{} ({}): success {:.1f} %, position median {}, {:.1f} s",
+                      point.index + 1, points.size(), valuesText(sweep, point),
+                      100 * r.summary.success_rate,
+                      std::isfinite(result.position_median_m)
+                          ? fmt::format("{:.1f} cm", 100 * result.position_median_m)
+                          : std::string("–"),
+                      r.wall_s));
+    } catch (const std::exception& e) {
+      result = SweepPointResult{};
+      result.index = point.index;
+      result.values = point.values;
+      result.error = e.what();
+      log(fmt::format("sweep point {}/{} ({}) failed: {}", point.index + 1, points.size(),
+                      valuesText(sweep, point), result.error));
+    }
+    done[point.index] = std::move(result);
+    if (!o.out_dir.empty()) writeSweep(definition, doneList(), o.out_dir);
+  }
+  return doneList();
+}
+
+nlohmann::json sweepJson(const SweepDefinition& sweep, int shard, int shards) {
+  nlohmann::json params = nlohmann::json::array();
+  for (const SweepParam& p : sweep.params)
+    params.push_back({{"path", p.path}, {"from", p.from}, {"to", p.to}, {"steps", p.steps}});
+  int points = 1;
+  for (const SweepParam& p : sweep.params) points *= p.steps;
+
+  const Scene scene = loadScene(sweep.scene_path);
+  nlohmann::json files = nlohmann::json::object();
+  for (const std::string& path :
+       {sweep.scene_path, scene.field_path, scene.mirror_path, scene.body_asset, scene.goal_asset,
+        sweep.eval.mask_path, sweep.eval.calib_path})
+    recordFile(files, path);
+  for (const PlacedAsset& robot : scene.robots) recordFile(files, robot.asset_path);
+
+  const LocalizerOptions& l = sweep.eval.localizer;
+  nlohmann::json localizer = {
+      {"canny.backend", cannyBackendName(l.canny.backend)},
+      {"canny.thresholds_from_image", l.canny.thresholds_from_image},
+      {"canny.high_factor", l.canny.high_factor},
+      {"canny.low_factor", l.canny.low_factor},
+  };
+  for (const auto& [name, knob] : localizerKnobs()) localizer[name] = knob.get(l);
+  const auto pathOrNull = [](const std::string& path) {
+    return path.empty() ? nlohmann::json(nullptr)
+                        : nlohmann::json(fs::weakly_canonical(path).string());
+  };
+  return {{"scene", fs::weakly_canonical(sweep.scene_path).string()},
+          {"params", params},
+          {"points", points},
+          {"frames", sweep.frames},
+          {"seed", sweep.eval.seed ? nlohmann::json(*sweep.eval.seed) : nlohmann::json(nullptr)},
+          {"shard", {{"index", shard}, {"count", shards}}},
+          {"inputs",
+           {{"version", versionText()},
+            {"files", files},
+            {"mask", pathOrNull(sweep.eval.mask_path)},
+            {"calibration",
+             {{"file", pathOrNull(sweep.eval.calib_path)},
+              {"degree", sweep.eval.calib_degree},
+              {"max_distance_m", sweep.eval.calib_max_distance_m}}},
+            {"localizer", localizer}}}};
+}
+
+void writeSweep(const nlohmann::json& definition, std::vector<SweepPointResult> points,
+                const std::string& dir_name) {
+  const fs::path dir(dir_name);
+  OutputFolder folder(dir_name);
+  std::sort(points.begin(), points.end(),
+            [](const SweepPointResult& a, const SweepPointResult& b) { return a.index < b.index; });
+  nlohmann::json list = nlohmann::json::array();
+  for (const SweepPointResult& p : points) list.push_back(toJson(p));
+  writeFileAtomically((dir / "points.json").string(), list.dump(1) + "\n");
+  std::vector<SweepPointResult> ran;
+  for (const SweepPointResult& p : points) {
+    if (p.error.empty()) ran.push_back(p);
+  }
+  writeFileAtomically((dir / "sweep.csv").string(), csvTable(definition).csv(ran));
+  writeFileAtomically((dir / "sweep.md").string(),
+                      markdownText(definition, ran) + incompleteText(definition, points));
+  if (definition["params"].size() == 2) {
+    heatMaps(definition, ran, (dir / "sweep.png").string());
+  } else {
+    lineChart(definition, ran, (dir / "sweep.png").string());
+  }
+  writeFileAtomically((dir / "sweep.json").string(), definition.dump(2) + "\n");
+  folder.keep();
+}
+
+SweepMergeSummary mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir,
+                              bool allow_partial) {
   if (dirs.empty()) throw std::invalid_argument("sweep-merge: no shard folders given");
-  nlohmann::json definition;
-  std::vector<SweepPointResult> points;
-  std::map<int, std::string> seen;
+  std::vector<ShardFolder> shards;
+  nlohmann::json definition;  // the first folder's, less its shard
+  std::map<int, std::pair<SweepPointResult, std::string>> found;  // index: the point, its folder
+  std::set<int> shard_counts;
   for (const std::string& d : dirs) {
-    const std::string def_path = (fs::path(d) / "sweep.json").string();
-    const nlohmann::json def = readJsonFile(def_path);
-    checkSweepDefinition(def, def_path);
+    ShardFolder f = readShardFolder(d);
+    nlohmann::json def = f.definition;
+    def.erase("shard");
     if (definition.is_null()) {
       definition = def;
-    } else if (def != definition) {
-      throw SpecError(def_path + ": a different sweep than " + dirs.front() + "/sweep.json");
+    } else if (const auto diff = firstDifference(definition, def)) {
+      throw SpecError(
+          fmt::format("{}/sweep.json is not the sweep of {}/sweep.json: '{}' is {} "
+                      "there, {} here",
+                      d, dirs.front(), diff->key, diff->a, diff->b));
     }
-    const std::string points_path = (fs::path(d) / "points.json").string();
-    const nlohmann::json ps = readJsonFile(points_path);
-    if (!ps.is_array()) throw SpecError(points_path + ": expected a list of points");
-    for (std::size_t k = 0; k < ps.size(); ++k) {
-      const std::string where = points_path + ": point " + std::to_string(k) + " of the list";
-      SweepPointResult p = sweepPointFromJson(ps[k], where);
-      if (p.index < 0 || p.index >= definition["points"].get<int>())
-        throw SpecError(where + ": 'index' " + std::to_string(p.index) + ": expected 0 .. " +
-                        std::to_string(definition["points"].get<int>() - 1));
-      if (p.values.size() != definition["params"].size())
-        throw SpecError(where + ": 'values' holds " + std::to_string(p.values.size()) +
-                        " numbers, the sweep has " + std::to_string(definition["params"].size()) +
-                        " parameters");
-      if (!seen.emplace(p.index, d).second)
-        throw SpecError(points_path + ": point " + std::to_string(p.index) + " is also in " +
-                        seen[p.index]);
-      points.push_back(std::move(p));
+    shard_counts.insert(f.definition["shard"]["count"].get<int>());
+    for (SweepPointResult& p : f.points) {
+      if (found.count(p.index) > 0)
+        throw SpecError(fmt::format("{}/points.json: point {} is also in {}", d, p.index,
+                                    found[p.index].second));
+      found.emplace(p.index, std::make_pair(std::move(p), d));
     }
+    f.points.clear();
+    shards.push_back(std::move(f));
   }
   const int expected = definition["points"].get<int>();
-  for (int i = 0; i < expected; ++i) {
-    if (seen.count(i) == 0)
-      throw SpecError("sweep-merge: point " + std::to_string(i) + " of " +
-                      std::to_string(expected) + " is in none of the folders (a shard missing?)");
+  std::vector<std::string> problems;
+  SweepMergeSummary summary;
+  summary.points = expected;
+  for (const auto& [index, entry] : found) {
+    if (entry.first.error.empty()) continue;
+    ++summary.failed;
+    if (summary.failed <= 3)
+      problems.push_back(
+          fmt::format("point {} failed in {} ({})", index, entry.second, entry.first.error));
   }
+  if (summary.failed > 3) problems.push_back(fmt::format("{} more failed", summary.failed - 3));
+  // The points no folder holds: not run yet by a shard given, or of a shard not given.
+  std::map<std::string, std::vector<int>> not_run;  // folder: its shard's missing points
+  std::vector<int> nowhere;
+  for (int i = 0; i < expected; ++i) {
+    if (found.count(i) > 0) continue;
+    ++summary.missing;
+    const ShardFolder* owner = nullptr;
+    for (const ShardFolder& f : shards) {
+      if (i % f.definition["shard"]["count"].get<int>() ==
+          f.definition["shard"]["index"].get<int>())
+        owner = &f;
+    }
+    if (owner) {
+      not_run[owner->dir].push_back(i);
+    } else {
+      nowhere.push_back(i);
+    }
+  }
+  for (const auto& [dir, indices] : not_run)
+    problems.push_back(
+        fmt::format("{} not run yet in {}",
+                    (indices.size() == 1 ? "point " : "points ") + indexList(indices), dir));
+  if (!nowhere.empty()) {
+    std::string which = (nowhere.size() == 1 ? "point " : "points ") + indexList(nowhere) +
+                        " in none of the folders";
+    if (shard_counts.size() == 1) {
+      std::set<int> absent;
+      for (const int i : nowhere) absent.insert(i % *shard_counts.begin());
+      std::vector<int> list(absent.begin(), absent.end());
+      which += fmt::format(" (no folder of shard{} {} of {} given)", list.size() == 1 ? "" : "s",
+                           indexList(list), *shard_counts.begin());
+    }
+    problems.push_back(which);
+  }
+  if (!problems.empty() && !allow_partial) {
+    std::string text;
+    for (const std::string& p : problems) text += (text.empty() ? "" : "; ") + p;
+    throw SpecError(
+        fmt::format("sweep-merge: {} of {} points are missing or failed: {}; "
+                    "--allow-partial merges the points there are",
+                    summary.failed + summary.missing, expected, text));
+  }
+  std::vector<SweepPointResult> points;
+  for (auto& [index, entry] : found) points.push_back(std::move(entry.first));
+  definition["shard"] = {{"index", 0}, {"count", 1}};
   writeSweep(definition, std::move(points), out_dir);
+  return summary;
 }
 
 const std::vector<std::string>& sweepTimingColumns() {

@@ -111,8 +111,8 @@ Setup sweepFolder(std::function<void(nlohmann::json& definition, nlohmann::json&
         {"points", 2},
         {"frames", 10},
         {"seed", nullptr},
-        {"canny_backend", "cpu"},
-        {"model_fit", true}};
+        {"shard", {{"index", 0}, {"count", 1}}},
+        {"inputs", {{"version", "0.1.0"}}}};
     nlohmann::json points = nlohmann::json::array();
     edit(def, points);
     write(dir / "sw" / "sweep.json", def.dump(1));
@@ -475,8 +475,19 @@ TEST_CASE("bad input: sweep folders") {
              p.push_back({{"index", 5}, {"values", {0.002}}});
            }),
            merge, kData, "point 0 of the list"},
-          {"a point missing", sweepFolder([](auto&, auto&) {}), merge, kData,
-           "point 0 of 2 is in none of the folders"},
+          {"points not run yet", sweepFolder([](auto&, auto&) {}), merge, kData,
+           "2 of 2 points are missing or failed: points 0, 1 not run yet in sw"},
+          {"a shard index past the count",
+           sweepFolder([](auto& d, auto&) { d["shard"]["index"] = 4; }), merge, kData,
+           "field 'shard.index': expected 0 .. 0, got 4"},
+          {"a point's values off the grid", sweepFolder([](auto&, auto& p) {
+             p.push_back({{"index", 1}, {"values", {0.0025}}, {"error", "x"}});
+           }),
+           merge, kData, "'values' [0.0025] are not the grid's [0.003] at point 1"},
+          {"a failed point without its message", sweepFolder([](auto&, auto& p) {
+             p.push_back({{"index", 0}, {"values", {0.002}}, {"error", ""}});
+           }),
+           merge, kData, "'error' expected the message of the point's failure"},
           {"sweep.json malformed", files({{"sw/sweep.json", "{"}, {"sw/points.json", "[]"}}), merge,
            kData, "sw/sweep.json: malformed JSON"},
       },

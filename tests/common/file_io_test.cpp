@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "test_paths.hpp"
 
@@ -76,4 +78,21 @@ TEST_CASE("an output folder goes when its run fails, stays when kept, and has on
   omnipitch::writeFileAtomically((dir / "file").string(), "x");
   CHECK_THROWS_WITH(omnipitch::OutputFolder((dir / "file").string()),
                     Catch::Contains("exists and is not a folder"));
+}
+
+TEST_CASE("a file's digest is 64-bit FNV-1a of its bytes") {
+  const fs::path dir = omnipitch::test::scratchDir("file_digest");
+  // The published FNV-1a test vectors, and a file longer than the read buffer.
+  const std::vector<std::pair<std::string, std::string>> vectors = {
+      {"", "cbf29ce484222325"}, {"a", "af63dc4c8601ec8c"}, {"foobar", "85944171f73967e8"}};
+  for (const auto& [content, digest] : vectors) {
+    omnipitch::writeFileAtomically((dir / "f").string(), content);
+    CHECK(omnipitch::fileDigest((dir / "f").string()) == digest);
+  }
+  const std::string big(200000, 'x');
+  omnipitch::writeFileAtomically((dir / "big").string(), big);
+  const std::string d = omnipitch::fileDigest((dir / "big").string());
+  omnipitch::writeFileAtomically((dir / "big").string(), big.substr(0, big.size() - 1) + "y");
+  CHECK(omnipitch::fileDigest((dir / "big").string()) != d);
+  CHECK_THROWS_WITH(omnipitch::fileDigest((dir / "missing").string()), Catch::Contains("missing"));
 }

@@ -1,7 +1,9 @@
 #include "omnipitch/harness/sweep.hpp"
 
 #include <catch2/catch.hpp>
+#include <opencv2/core.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,10 +14,14 @@
 #include "omnipitch/cli/cli.hpp"
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/common/version.hpp"
+#include "omnipitch/harness/plot.hpp"
+#include "sweep_compare.hpp"
 #include "test_paths.hpp"
 
 using namespace omnipitch;
 using Catch::Matchers::Contains;
+using test::withoutTiming;
 
 namespace {
 
@@ -48,29 +54,6 @@ std::string readText(const std::string& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-// sweep.csv without its timing columns.
-std::string withoutTiming(const std::string& csv) {
-  std::stringstream in(csv), out;
-  std::vector<bool> keep;
-  for (std::string line; std::getline(in, line);) {
-    std::stringstream cells(line);
-    std::vector<std::string> row;
-    for (std::string c; std::getline(cells, c, ',');) row.push_back(c);
-    if (keep.empty()) {
-      for (const std::string& c : row) {
-        bool timing = false;
-        for (const std::string& t : sweepTimingColumns()) timing = timing || c == t;
-        keep.push_back(!timing);
-      }
-    }
-    for (std::size_t i = 0; i < row.size(); ++i) {
-      if (i < keep.size() && keep[i]) out << row[i] << ",";
-    }
-    out << "\n";
-  }
-  return out.str();
 }
 
 }  // namespace
@@ -157,10 +140,14 @@ TEST_CASE("merging the shards of a sweep gives the whole run, timing aside") {
   const std::filesystem::path dir = test::scratchDir("sweep_merge");
   SweepDefinition s = sweepOf("calib.degree=3:6:4");
   s.frames = 4;
-  writeSweep(sweepJson(s), runSweep(s, 0, 1, nullptr), (dir / "whole").string());
+  SweepRunOptions run;
+  run.out_dir = (dir / "whole").string();
+  runSweep(s, run);
   for (int shard = 0; shard < 3; ++shard) {
-    writeSweep(sweepJson(s), runSweep(s, shard, 3, nullptr),
-               (dir / ("shard" + std::to_string(shard))).string());
+    run.shard = shard;
+    run.shards = 3;
+    run.out_dir = (dir / ("shard" + std::to_string(shard))).string();
+    runSweep(s, run);
   }
   const std::vector<std::string> shards = {(dir / "shard2").string(), (dir / "shard0").string(),
                                            (dir / "shard1").string()};
@@ -260,4 +247,158 @@ TEST_CASE("a shard with no points says so; a point reports its frames as it goes
   REQUIRE(lines.size() >= 2);
   CHECK_THAT(lines[0], Contains("warning: 4 shards for 2 points"));
   CHECK_THAT(lines.back(), Contains("sweep point 1/2"));
+}
+
+TEST_CASE("a failed point is recorded, the others run, and a merge refuses it unless partial") {
+  // A search mask of the scene's 1024 x 768 image: the point at 512 px fails on it (a
+  // mask of another size), the point at 1024 px runs.
+  const std::filesystem::path dir = test::scratchDir("sweep_failed_point");
+  const std::string mask = (dir / "mask.png").string();
+  writePng(mask, cv::Mat(768, 1024, CV_8U, cv::Scalar(255)));
+  const std::string out = (dir / "out").string();
+  std::istringstream in;
+  std::ostringstream sout, err;
+  const int code = runCli({"sweep", test::sourcePath("scenes/standard.json"), "--param",
+                           "image.width=512:1024:2", "--frames", "1", "--mask", mask, "--out", out},
+                          in, sout, err);
+  INFO(err.str());
+  CHECK(code == kExitFailure);
+  CHECK_THAT(err.str(), Contains("sweep point 1/2 (image.width = 512) failed") &&
+                            Contains("1 of 2 points failed") && Contains("1024x768"));
+  const nlohmann::json points = readJsonFile(out + "/points.json");
+  REQUIRE(points.size() == 2);
+  CHECK_THAT(points[0]["error"].get<std::string>(), Contains("mask"));
+  CHECK(points[1]["frames"].get<int>() == 1);
+  CHECK_THAT(readText(out + "/sweep.md"), Contains("## Failed points") && Contains("- point 0"));
+  // sweep.csv: the header and the point that ran.
+  const std::string csv = readText(out + "/sweep.csv");
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 2);
+
+  const std::string merged = (dir / "merged").string();
+  CHECK_THROWS_WITH(mergeSweeps({out}, merged),
+                    Contains("point 0 failed in " + out) && Contains("--allow-partial"));
+  CHECK_FALSE(std::filesystem::exists(merged));
+  const SweepMergeSummary partial = mergeSweeps({out}, merged, /*allow_partial=*/true);
+  CHECK(partial.points == 2);
+  CHECK(partial.failed == 1);
+  CHECK(partial.missing == 0);
+  CHECK_THAT(readText(merged + "/sweep.md"), Contains("## Failed points"));
+}
+
+TEST_CASE("a resumed sweep keeps the finished points and runs the rest; another sweep is refused") {
+  const std::filesystem::path dir = test::scratchDir("sweep_resume");
+  SweepDefinition s = sweepOf("calib.degree=3:5:3");
+  s.frames = 2;
+  SweepRunOptions run;
+  run.out_dir = (dir / "whole").string();
+  runSweep(s, run);
+  // A run stopped after its first point: its points.json as it was then.
+  const std::filesystem::path cut = dir / "cut";
+  std::filesystem::copy(dir / "whole", cut);
+  nlohmann::json points = readJsonFile((cut / "points.json").string());
+  points.erase(points.begin() + 1, points.end());
+  writeFileAtomically((cut / "points.json").string(), points.dump());
+
+  std::vector<std::string> lines;
+  run.out_dir = cut.string();
+  run.resume = true;
+  run.log = [&](const std::string& line) { lines.push_back(line); };
+  const std::vector<SweepPointResult> resumed = runSweep(s, run);
+  REQUIRE(resumed.size() == 3);
+  REQUIRE_FALSE(lines.empty());
+  CHECK_THAT(lines.front(), Contains("1 of the shard's 3 points done, 2 to run"));
+  CHECK(lines.size() == 3);  // that line, and one per point run
+  CHECK(resumed[0].wall_s == points[0]["wall_s"].get<double>());  // kept, not run again
+  CHECK(withoutTiming(readText((cut / "sweep.csv").string())) ==
+        withoutTiming(readText((dir / "whole" / "sweep.csv").string())));
+
+  // The folder of another sweep (other frames) or another shard: refused, nothing changed.
+  const std::string kept = readText((cut / "points.json").string());
+  SweepDefinition other = s;
+  other.frames = 3;
+  CHECK_THROWS_WITH(runSweep(other, run),
+                    Contains("--resume") && Contains("'frames' is 2 there, 3 in this run"));
+  SweepRunOptions shard = run;
+  shard.shards = 2;
+  CHECK_THROWS_WITH(runSweep(s, shard), Contains("'shard.count' is 1 there, 2 in this run"));
+  CHECK(readText((cut / "points.json").string()) == kept);
+}
+
+TEST_CASE("sweep-merge refuses shards whose inputs differ, naming the key and both values") {
+  const std::filesystem::path dir = test::scratchDir("sweep_merge_inputs");
+  // The scene copied where the test may change it, its paths made absolute.
+  const std::string scene = (dir / "scene.json").string();
+  nlohmann::json scene_json = readJsonFile(test::sourcePath("scenes/standard.json"));
+  const std::filesystem::path scenes = test::sourcePath("scenes");
+  const auto absolute = [&](nlohmann::json& path) {
+    path = (scenes / path.get<std::string>()).string();
+  };
+  for (const char* key : {"field", "mirror", "goal_asset"}) absolute(scene_json[key]);
+  absolute(scene_json["camera_robot"]["body_asset"]);
+  for (auto& robot : scene_json["robots"]) absolute(robot["asset"]);
+  writeFileAtomically(scene, scene_json.dump(2));
+
+  SweepDefinition s;
+  s.scene_path = scene;
+  s.params = {parseSweepParam("calib.degree=4:5:2")};
+  s.frames = 1;
+  SweepRunOptions run;
+  run.shards = 2;
+  const std::string a = (dir / "a").string(), b = (dir / "b").string();
+  run.out_dir = a;
+  runSweep(s, run);
+  run.shard = 1;
+  run.out_dir = b;
+  // The same scene typed another way: the same sweep.
+  SweepDefinition typed = s;
+  typed.scene_path = (dir / "." / ".." / dir.filename() / "scene.json").string();
+  const std::vector<SweepPointResult> points_b = runSweep(typed, run);
+  CHECK(mergeSweeps({a, b}, (dir / "merged").string()).points == 2);
+
+  // Shard 1's points under a definition that differs in one input.
+  const auto refused = [&](const SweepDefinition& variant, const std::string& key) {
+    const std::string c = (dir / "c").string();
+    std::filesystem::remove_all(c);
+    writeSweep(sweepJson(variant, 1, 2), points_b, c);
+    const std::string bad = (dir / "bad").string();
+    INFO(key);
+    CHECK_THROWS_WITH(mergeSweeps({a, c}, bad),
+                      Contains("'" + key + "' is ") && Contains(" there, ") && Contains(" here"));
+    CHECK_FALSE(std::filesystem::exists(bad));
+  };
+  SweepDefinition v = s;
+  v.frames = 2;
+  refused(v, "frames");
+  v = s;
+  v.eval.seed = 7;
+  refused(v, "seed");
+  v = s;
+  v.eval.localizer.canny.low_threshold = 30;
+  refused(v, "inputs.localizer.canny.low_threshold");
+  v = s;
+  v.eval.localizer.canny.backend = CannyBackend::kOpenCl;
+  refused(v, "inputs.localizer.canny.backend");
+  v = s;
+  v.eval.localizer.near_lines = false;
+  refused(v, "inputs.localizer.near_lines");
+  v = s;
+  v.eval.calib_max_distance_m = 8;
+  refused(v, "inputs.calibration.max_distance_m");
+  v = s;
+  v.eval.mask_path = (dir / "mask.png").string();
+  writePng(v.eval.mask_path, cv::Mat(768, 1024, CV_8U, cv::Scalar(255)));
+  // A mask: the file (its digest) is the first key that differs.
+  refused(v, "inputs.files." + std::filesystem::weakly_canonical(v.eval.mask_path).string());
+  // The scene's content changed under the same path.
+  scene_json["sensor"]["noise_sigma"] = 3.0;
+  writeFileAtomically(scene, scene_json.dump(2));
+  refused(s, "inputs.files." + std::filesystem::weakly_canonical(scene).string());
+  // Another build of the program.
+  const std::string c = (dir / "c").string();
+  nlohmann::json def = readJsonFile(b + "/sweep.json");
+  def["inputs"]["version"] = "0.0.9 (git 000000000000)";
+  writeFileAtomically(b + "/sweep.json", def.dump());
+  CHECK_THROWS_WITH(mergeSweeps({a, b}, (dir / "bad").string()),
+                    Contains("'inputs.version' is \"" + versionText() + "\" there") &&
+                        Contains("\"0.0.9 (git 000000000000)\" here"));
 }

@@ -41,9 +41,16 @@ inline std::string slurp(const std::filesystem::path& p) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-// Runs the binary with `args` in `cwd`, stdin from `input`; stdout is dropped.
-inline Outcome runBinary(const std::vector<std::string>& args, const std::filesystem::path& cwd,
-                         const std::string& input) {
+// A run of the binary started by startBinary: its process and the folder of its stdin and
+// stderr (beside its working folder).
+struct Running {
+  pid_t pid = -1;
+  std::filesystem::path scratch;
+};
+
+// Starts the binary with `args` in `cwd`, stdin from `input`; stdout is dropped.
+inline Running startBinary(const std::vector<std::string>& args, const std::filesystem::path& cwd,
+                           const std::string& input = "") {
   const std::filesystem::path scratch = cwd.parent_path() / (cwd.filename().string() + ".io");
   std::filesystem::create_directories(scratch);
   { std::ofstream(scratch / "stdin") << input; }
@@ -70,22 +77,33 @@ inline Outcome runBinary(const std::vector<std::string>& args, const std::filesy
     execv(argv[0], argv.data());
     _exit(122);
   }
+  return {pid, scratch};
+}
+
+// Waits for a started run to end, killing it after `hang_seconds`.
+inline Outcome finishBinary(const Running& run, int hang_seconds = kHangSeconds) {
   Outcome o;
   int status = 0;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(kHangSeconds);
-  while (waitpid(pid, &status, WNOHANG) == 0) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(hang_seconds);
+  while (waitpid(run.pid, &status, WNOHANG) == 0) {
     if (std::chrono::steady_clock::now() > deadline) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
+      kill(run.pid, SIGKILL);
+      waitpid(run.pid, &status, 0);
       o.hung = true;
       break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   o.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  o.err = slurp(scratch / "stderr");
-  std::filesystem::remove_all(scratch);
+  o.err = slurp(run.scratch / "stderr");
+  std::filesystem::remove_all(run.scratch);
   return o;
+}
+
+// Runs the binary with `args` in `cwd`, stdin from `input`; stdout is dropped.
+inline Outcome runBinary(const std::vector<std::string>& args, const std::filesystem::path& cwd,
+                         const std::string& input) {
+  return finishBinary(startBinary(args, cwd, input));
 }
 
 }  // namespace omnipitch::test

@@ -17,6 +17,12 @@ void writeFileAtomically(const std::string& path, const std::string& content);
 /// message that names neither the file nor the cause).
 std::ifstream openInputFile(const std::string& path);
 
+/// A file's content as 16 hex digits (64-bit FNV-1a over its bytes): the same bytes give
+/// the same digest on every machine. It tells copies apart that should be equal (a sweep's
+/// inputs, compared on merge); it is no defence against a forger. Throws SpecError as
+/// openInputFile does.
+std::string fileDigest(const std::string& path);
+
 /// An output folder that a failed run does not leave behind: created if missing, and
 /// removed with what was written into it when the guard goes out of scope before keep()
 /// (a folder that existed before is left as it is). With `lock`, the run holds the folder

@@ -23,6 +23,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <limits>
 #include <string>
 #include <variant>
@@ -91,6 +92,8 @@ struct SweepPointResult {
   double radial_cm_per_px_at_2m = kNone, radial_cm_per_px_at_4m = kNone,
          radial_cm_per_px_at_8m = kNone;
   double wall_s = kNone, render_ms = kNone, localize_ms = kNone;  // timing: differs run to run
+  // Non-empty: the point failed with this error, and the figures are kNone.
+  std::string error;
   // Kept whole in points.json for whoever wants more; no writer reads them.
   nlohmann::json summary;     // the point's summary.json (see README)
   nlohmann::json resolution;  // `mirror info` of the swept mirror, calibration aside
@@ -106,27 +109,59 @@ struct SweepColumn {
 /// The figures, in sweep.csv's order (after index and the parameters).
 const std::vector<SweepColumn>& sweepColumns();
 
-/// A point as points.json holds it, and back; fromJson throws SpecError naming `where` and
-/// the key that is missing or not a number.
+/// A point as points.json holds it (a failed point: index, values and error), and back;
+/// fromJson throws SpecError naming `where` and the key that is missing or not a number.
 nlohmann::json toJson(const SweepPointResult& point);
 SweepPointResult sweepPointFromJson(const nlohmann::json& j, const std::string& where);
 
-/// Runs the points with index % shards == shard (all: 0 of 1); `log` gets a line per point.
-/// Every point is set up (and so checked) before the first runs.
+/// How a shard runs. With `out_dir`, its folder is written before the first point and again
+/// after every point, so that it always holds a valid partial result (sweep.json, then
+/// points.json with every point finished so far); the folder is held by a lock while the
+/// shard runs.
+struct SweepRunOptions {
+  int shard = 0, shards = 1;  // the points with index % shards == shard (all: 0 of 1)
+  std::string out_dir;        // empty: nothing written
+  // Keep the points out_dir already holds from a run of the same sweep and shard (its
+  // sweep.json must equal this run's, or it is an error naming the key), and run the rest;
+  // points recorded as failed run again.
+  bool resume = false;
+  std::function<void(const std::string&)> log;  // a line per point, progress, warnings
+};
+
+/// Runs a shard's points in index order and returns them, those kept by --resume included.
+/// Every point is set up (and so checked) before the first runs. A point whose evaluation
+/// throws is recorded with its error (SweepPointResult::error) and the sweep goes on.
+std::vector<SweepPointResult> runSweep(const SweepDefinition& sweep,
+                                       const SweepRunOptions& options);
+/// The same without a folder.
 std::vector<SweepPointResult> runSweep(const SweepDefinition& sweep, int shard, int shards,
                                        const std::function<void(const std::string&)>& log);
 
-/// The sweep's description, written beside its points so that shards can be merged.
-nlohmann::json sweepJson(const SweepDefinition& sweep);
+/// The sweep's description, written beside its points so that shards can be merged: the
+/// grid, frames, seed, the shard, and under "inputs" everything else that changes a result
+/// (the canonical paths and digests of the scene and of the field, mirror, assets and mask
+/// it uses, the Canny backend and thresholds, the localizer and calibration options, the
+/// program's version). Throws SpecError for a scene that cannot be read.
+nlohmann::json sweepJson(const SweepDefinition& sweep, int shard = 0, int shards = 1);
 
-/// Writes DIR/sweep.json (definition), DIR/points.json (what ran), sweep.csv, sweep.md and
-/// sweep.png. A shard's folder holds only its points.
+/// Writes DIR/points.json (every point, failed ones with their error), sweep.csv, sweep.md
+/// and sweep.png (the points that ran; sweep.md also lists failed points and those not run
+/// yet), then DIR/sweep.json.
 void writeSweep(const nlohmann::json& definition, std::vector<SweepPointResult> points,
                 const std::string& dir);
 
-/// Reads shard folders written by writeSweep, checks they belong to one sweep and cover
-/// each point once, and writes the merged outputs into `out_dir`.
-void mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir);
+/// What a merge found: the sweep's points, and of them the failed and the missing ones.
+struct SweepMergeSummary {
+  int points = 0, failed = 0, missing = 0;
+};
+
+/// Reads shard folders written by runSweep, checks they belong to one sweep (their
+/// sweep.json equal but for the shard; the error names the first key that differs and
+/// both values) and hold each point at most once, and writes the merged outputs into
+/// `out_dir`. A point that failed or that no folder holds is an error that lists them,
+/// unless `allow_partial`: then what there is is merged.
+SweepMergeSummary mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir,
+                              bool allow_partial = false);
 
 /// sweep.csv's columns that are timing (they differ from run to run).
 const std::vector<std::string>& sweepTimingColumns();
