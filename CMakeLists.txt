@@ -7,10 +7,17 @@ option(OMNIPITCH_BUILD_TESTS "Build the Catch2 test executables" ON)
 option(OMNIPITCH_BUILD_BENCH "Build the Google Benchmark executables" ON)
 option(OMNIPITCH_WERROR "Treat compiler warnings as errors" OFF)
 option(OMNIPITCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(OMNIPITCH_FUZZ "Build the libFuzzer targets of fuzz/ (clang, with OMNIPITCH_SANITIZE)" OFF)
 
 if(OMNIPITCH_BUILD_CLI AND NOT OMNIPITCH_BUILD_SIM)
   message(FATAL_ERROR "OMNIPITCH_BUILD_CLI needs OMNIPITCH_BUILD_SIM (render, eval and sweep "
                       "are commands); give -DOMNIPITCH_BUILD_CLI=OFF with -DOMNIPITCH_BUILD_SIM=OFF")
+endif()
+
+if(OMNIPITCH_FUZZ AND NOT (CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND OMNIPITCH_SANITIZE
+                            AND OMNIPITCH_BUILD_SIM))
+  message(FATAL_ERROR "OMNIPITCH_FUZZ needs clang (libFuzzer), OMNIPITCH_SANITIZE and "
+                      "OMNIPITCH_BUILD_SIM; give -DCMAKE_CXX_COMPILER=clang++-14 -DOMNIPITCH_SANITIZE=ON")
 endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -59,6 +66,9 @@ include(cmake/OmnipitchInstall.cmake)
 if(OMNIPITCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(OMNIPITCH_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(OMNIPITCH_BUILD_BENCH AND OMNIPITCH_BUILD_SIM)
   add_subdirectory(bench)

@@ -18,6 +18,10 @@ function(omnipitch_configure_target target)
                                             -D_GLIBCXX_ASSERTIONS)
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
   endif()
+  if(OMNIPITCH_FUZZ)
+    # Coverage for libFuzzer in every target the fuzz targets link (fuzz/CMakeLists.txt).
+    target_compile_options(${target} PUBLIC -fsanitize=fuzzer-no-link)
+  endif()
 endfunction()
 
 # The installed components, in dependency order; filled by omnipitch_library(... INSTALL).

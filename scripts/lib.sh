@@ -10,6 +10,11 @@ OMNIPITCH_PACKAGES=(
   libosmesa6-dev libglm-dev libtinygltf-dev
   pocl-opencl-icd
 )
+# The sanitizer build and the fuzzers (./scripts/test --sanitize, scripts/fuzz): clang and
+# its runtime (libFuzzer, ASan, UBSan).
+OMNIPITCH_SANITIZER_PACKAGES=(clang-14 libclang-rt-14-dev)
+# The one-node Slurm cluster of scripts/slurm-local.
+OMNIPITCH_SLURM_PACKAGES=(slurm-wlm munge)
 
 log() { printf '== %s\n' "$*" >&2; }
 
@@ -38,7 +43,8 @@ build_tree() {
   local args="$*"
   if [ ! -f "$dir/CMakeCache.txt" ] || [ "$(cat "$stamp" 2>/dev/null)" != "$args" ]; then
     log "configuring $dir ($args)"
-    cmake -S . -B "$dir" "$@" >/dev/null
+    # --fresh: a new cache, as a cache keeps the compiler and options it was made with.
+    cmake --fresh -S . -B "$dir" "$@" >/dev/null
     printf '%s' "$args" >"$stamp"
   fi
   log "building $dir"

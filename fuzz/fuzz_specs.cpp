@@ -1,0 +1,36 @@
+// The JSON readers of specs and scenes: the first byte picks the reader (field spec,
+// mirror spec, scene, radial calibration), the rest is the file. A scene is read as if it
+// stood in the project's scenes/ folder, so that its fields, mirrors and assets resolve.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "fuzz_input.hpp"
+#include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/field/field_spec.hpp"
+#include "omnipitch/mirror/mirror_spec.hpp"
+#include "omnipitch/mirror/radial_calibration.hpp"
+#include "omnipitch/sim/scene.hpp"
+
+using namespace omnipitch;
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size < 1) return 0;
+  const std::string path = fuzz::writeInput(data + 1, size - 1, "spec.json");
+  fuzz::expectCleanErrors([&] {
+    switch (data[0] % 4) {
+      case 0:
+        loadFieldSpec(path);
+        break;
+      case 1:
+        loadMirrorSpec(path);
+        break;
+      case 2:
+        sceneFromJson(readJsonFile(path), OMNIPITCH_SOURCE_DIR "/scenes/fuzzed.json");
+        break;
+      default:
+        RadialCalibration::load(path);
+    }
+  });
+  return 0;
+}
