@@ -45,8 +45,8 @@ OcamModel readOcamModel(const std::string& path) {
     throw SpecError(path + ": " + what[lines.size()] + " is missing (expected 5 data lines)");
   const auto counted = [&](std::size_t i) {
     const std::vector<double>& v = lines[i];
-    if (v.empty() || v[0] < 1 || v[0] != std::floor(v[0]) ||
-        v.size() != 1 + static_cast<std::size_t>(v[0]))
+    // The count compared as a number: a count of 1e19 is no size_t (found by fuzzing).
+    if (v.size() < 2 || v[0] != static_cast<double>(v.size() - 1))
       throw SpecError(path + ": " + what[i] + ": expected a count and that many coefficients");
     return std::vector<double>(v.begin() + 1, v.end());
   };

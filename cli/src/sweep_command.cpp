@@ -156,8 +156,8 @@ void addSweepCommands(CLI::App& app, const CliIo& io, CliAction& action) {
         OutputFolder folder(*out, /*lock=*/true);
         const SweepMergeSummary s = mergeSweeps(*dirs, *out, *partial);
         folder.keep();
-        io.out << "merged " << dirs->size() << " folders into "
-               << (std::filesystem::path(*out) / "sweep.md").string() << ": "
+        io.out << "merged " << dirs->size() << (dirs->size() == 1 ? " folder" : " folders")
+               << " into " << (std::filesystem::path(*out) / "sweep.md").string() << ": "
                << s.points - s.failed - s.missing << " of " << s.points << " points";
         if (s.failed + s.missing > 0)
           io.out << " (" << s.failed << " failed, " << s.missing << " missing)";

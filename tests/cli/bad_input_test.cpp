@@ -446,6 +446,11 @@ TEST_CASE("bad input: calibrations, distance tables and OCamCalib files") {
            kData, "o.txt: the image size (height, width): expected whole pixel counts"},
           {"OCamCalib with a word", files({{"o.txt", "5 -150 zero 0.002 0 0\n"}}), ocam, kData,
            "o.txt: line 1: expected numbers"},
+          {"OCamCalib count of 1e19 coefficients",
+           files({{"o.txt", "1e19 -150 0\n" + ocam_good_head.substr(ocam_good_head.find('\n') + 1) +
+                                "480 640\n"}}),
+           ocam, kData,
+           "o.txt: the direct polynomial: expected a count and that many coefficients"},
           {"OCamCalib file missing", {}, ocam, kData, "o.txt: cannot open"},
       },
       "calibrations");
