@@ -9,6 +9,7 @@
 #include <limits>
 #include <stdexcept>
 #include <variant>
+#include <vector>
 
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/field/field_polylines.hpp"
@@ -44,9 +45,28 @@ void text(cv::Mat& img, const std::string& s, cv::Point at, double scale, cv::Sc
 }
 
 std::pair<double, double> padded(double lo, double hi) {
-  if (!(hi > lo)) return {lo - 1.0, hi + 1.0};
+  // One value: a range around it, wide enough to be a range at its magnitude (1e17 +- 1
+  // is one double).
+  if (!(hi > lo))
+    return {lo - std::max(1.0, 1e-3 * std::abs(lo)), hi + std::max(1.0, 1e-3 * std::abs(hi))};
   const double pad = 0.04 * (hi - lo);
   return {lo - pad, hi + pad};
+}
+
+// The multiples of `step` within [lo, hi], at most 100 of them: none where the range or the
+// step is not finite and positive (a plot of absurd values gets no grid, and never a
+// loop that adds a step too small to change its value).
+std::vector<double> ticks(double lo, double hi, double step) {
+  std::vector<double> out;
+  if (!(step > 0 && std::isfinite(step) && std::isfinite(lo) && std::isfinite(hi) && hi > lo))
+    return out;
+  const double first = std::ceil(lo / step), last = std::floor(hi / step + 1e-9);
+  if (!(last - first < 100)) return out;
+  for (int i = 0; i <= static_cast<int>(last - first); ++i) {
+    const double v = (first + i) * step;
+    if (out.empty() || v > out.back()) out.push_back(v);
+  }
+  return out;
 }
 
 }  // namespace
@@ -123,12 +143,12 @@ cv::Mat Plot::render(int width, int height) const {
 
   // Grid and ticks.
   const double xs = niceStep(x1 - x0, 8), ys = niceStep(y1 - y0, 6);
-  for (double v = std::ceil(x0 / xs) * xs; v <= x1 + 1e-9 * xs; v += xs) {
+  for (const double v : ticks(x0, x1, xs)) {
     const int u = to({v, y0}).x;
     cv::line(img, {u, area.y}, {u, area.y + area.height}, kGrid, 1);
     text(img, tickLabel(v, xs), {u, area.y + area.height + 6}, 0.45, kInk, 0, 1);
   }
-  for (double v = std::ceil(y0 / ys) * ys; v <= y1 + 1e-9 * ys; v += ys) {
+  for (const double v : ticks(y0, y1, ys)) {
     const int w = to({x0, v}).y;
     cv::line(img, {area.x, w}, {area.x + area.width, w}, kGrid, 1);
     text(img, tickLabel(v, ys), {area.x - 6, w}, 0.45, kInk, 1, 0);

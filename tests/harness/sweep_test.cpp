@@ -402,3 +402,15 @@ TEST_CASE("sweep-merge refuses shards whose inputs differ, naming the key and bo
                     Contains("'inputs.version' is \"" + versionText() + "\" there") &&
                         Contains("\"0.0.9 (git 000000000000)\" here"));
 }
+
+TEST_CASE("a plot of one absurd value ends and draws no grid it cannot space") {
+  // A sweep folder whose parameter is 1e17 (found by fuzzing sweep-merge): 1e17 +- 1 is one
+  // double, and the tick loop never moved.
+  for (const double v : {1e17, -3e200, 0.0}) {
+    Plot plot("one point", "x", "y");
+    plot.add({"series", {{v, v}}, plot_colors::kBlue, PlotSeries::Style::kLine, 2});
+    const cv::Mat img = plot.render(320, 240);
+    CHECK(img.cols == 320);
+    CHECK(img.rows == 240);
+  }
+}
