@@ -3,8 +3,7 @@
 # (scripts/slurm-local): a 4-task job array over a small study and its afterok merge; the
 # merge must equal an unsharded run but for the timing columns. Then a study whose every
 # shard fails: its merge must be cancelled (--kill-on-invalid-dep), not left pending. The
-# cluster is torn down however the test ends. Exit 77 (skipped) where Slurm cannot be
-# installed (no root).
+# cluster is torn down however the test ends. Exit 77 (skipped) when not run as root.
 #
 #   recipe_test.sh SOURCE_DIR OMNIPITCH_BINARY WORK_DIR
 set -euo pipefail
@@ -12,8 +11,8 @@ src=$1 bin=$2 work=$3
 rm -rf "$work"
 mkdir -p "$work"
 export OMNIPITCH_SLURM_DIR=$work/cluster OMNIPITCH_SLURM_PORT=16827
-if ! command -v slurmctld >/dev/null && [ "$(id -u)" -ne 0 ] && ! sudo -n true 2>/dev/null; then
-  echo "recipe_test: Slurm is not installed and there is no root to install it; skipped"
+if [ "$(id -u)" -ne 0 ]; then
+  echo "recipe_test: needs root (to install Slurm, and for slurmd to run jobs); skipped"
   exit 77
 fi
 trap '"$src/scripts/slurm-local" down' EXIT
