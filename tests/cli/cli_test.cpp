@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/common/version.hpp"
 #include "omnipitch/mirror/omni_camera.hpp"
 #include "omnipitch/mirror/radial_calibration.hpp"
 #include "omnipitch/sim/scene.hpp"
@@ -106,6 +107,9 @@ TEST_CASE("exit codes: 0 help, 2 usage, 1 failure with one clear message") {
   CHECK(help.code == kExitOk);
   CHECK_THAT(help.out, Contains("--json"));
   CHECK(run({"--help"}).code == kExitOk);
+  const Result version = run({"--version"});
+  CHECK(version.code == kExitOk);
+  CHECK_THAT(version.out, Contains(versionText()) && Contains("0.1.0 ("));
 
   CHECK(run({}).code == kExitUsage);
   CHECK(run({"mirror", "frobnicate"}).code == kExitUsage);
