@@ -34,6 +34,7 @@ namespace fs = std::filesystem;
 struct LocalizerKnob {
   std::function<double(const LocalizerOptions&)> get;
   std::function<void(LocalizerOptions&, double)> set;
+  bool flag = false;  // an on/off option: recorded as true or false
 };
 
 // The option `field` of the stage `stage` (or of the options themselves); whole numbers are
@@ -49,7 +50,8 @@ LocalizerKnob knob(T LocalizerOptions::*field) {
             } else {
               o.*field = v;
             }
-          }};
+          },
+          std::is_same_v<T, bool>};
 }
 template <typename Stage, typename T>
 LocalizerKnob knob(Stage LocalizerOptions::*stage, T Stage::*field) {
@@ -874,7 +876,10 @@ nlohmann::json sweepJson(const SweepDefinition& sweep, int shard, int shards) {
       {"canny.high_factor", l.canny.high_factor},
       {"canny.low_factor", l.canny.low_factor},
   };
-  for (const auto& [name, knob] : localizerKnobs()) localizer[name] = knob.get(l);
+  for (const auto& [name, knob] : localizerKnobs()) {
+    const double v = knob.get(l);
+    localizer[name] = knob.flag ? nlohmann::json(v != 0.0) : nlohmann::json(v);
+  }
   const auto pathOrNull = [](const std::string& path) {
     return path.empty() ? nlohmann::json(nullptr)
                         : nlohmann::json(fs::weakly_canonical(path).string());
