@@ -14,8 +14,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "omnipitch/common/json_reader.hpp"
-
 namespace omnipitch::fuzz {
 
 // A folder of this process's own for the inputs: in memory where there is /dev/shm.
@@ -39,14 +37,13 @@ inline std::string writeInput(const std::uint8_t* data, std::size_t size, const 
   return path;
 }
 
-// Runs `read` and lets only the errors of the project's contract end it quietly: SpecError
-// (bad data, naming the file and field) and std::invalid_argument / std::runtime_error
-// (a bad value or an unreadable file, named too).
+// Runs `read` and lets only the errors of the project's contract end it quietly:
+// std::runtime_error (SpecError, bad data naming the file and field, is one; an unreadable
+// file) and std::invalid_argument (a bad value, named).
 template <typename Read>
 void expectCleanErrors(Read read) {
   try {
     read();
-  } catch (const SpecError&) {
   } catch (const std::invalid_argument&) {
   } catch (const std::runtime_error&) {
   }

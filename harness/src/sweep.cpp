@@ -713,9 +713,11 @@ ShardFolder readShardFolder(const std::string& dir) {
     for (const auto& p : def["params"])
       s.params.push_back({p["path"].get<std::string>(), p["from"].get<double>(),
                           p["to"].get<double>(), p["steps"].get<int>()});
-    if (s.params.size() == 2 && s.params[0].path == s.params[1].path)
-      throw SpecError(def_path + ": field 'params': both parameters are " + s.params[0].path);
-    for (const SweepPoint& p : sweepPoints(s)) grid.push_back(p.values);
+    try {
+      for (const SweepPoint& p : sweepPoints(s)) grid.push_back(p.values);
+    } catch (const std::invalid_argument& e) {  // SweepDefinition::check(): one path twice
+      throw SpecError(def_path + ": field 'params': " + e.what());
+    }
   }
   const int shard = def["shard"]["index"].get<int>(), shards = def["shard"]["count"].get<int>();
   const std::string points_path = (fs::path(dir) / "points.json").string();
