@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(omnipitch VERSION 0.1.0 LANGUAGES CXX)
 
-option(OMNIPITCH_BUILD_SIM "Build the renderer (OSMesa, GLM, tinygltf) and the harness on it" ON)
+option(OMNIPITCH_BUILD_SIM "Build the renderer (OSMesa or EGL, GLM, tinygltf) and the harness on it" ON)
 option(OMNIPITCH_BUILD_CLI "Build the omnipitch command line (needs OMNIPITCH_BUILD_SIM)" ON)
 option(OMNIPITCH_BUILD_TESTS "Build the Catch2 test executables" ON)
 option(OMNIPITCH_BUILD_BENCH "Build the Google Benchmark executables" ON)
@@ -35,8 +35,11 @@ if(OMNIPITCH_BUILD_SIM)
   find_package(fmt 9 REQUIRED)  # text output of the renderer, the harness and the CLI
   find_package(glm REQUIRED)
   find_package(TinyGLTF REQUIRED)
-  find_package(PkgConfig REQUIRED)
-  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+  # OSMesa and EGL are opened at run time (sim/src/gl_context.cpp); the build needs only
+  # their headers, and GL's for the types of the functions it loads.
+  find_path(OMNIPITCH_OSMESA_INCLUDE GL/osmesa.h REQUIRED)
+  find_path(OMNIPITCH_EGL_INCLUDE EGL/egl.h REQUIRED)
+  find_path(OMNIPITCH_GLCOREARB_INCLUDE GL/glcorearb.h REQUIRED)
 endif()
 if(OMNIPITCH_BUILD_CLI)
   find_package(CLI11 REQUIRED)

@@ -7,7 +7,7 @@ OMNIPITCH_PACKAGES=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   catch2 libbenchmark-dev
   libopencv-dev
-  libosmesa6-dev libglm-dev libtinygltf-dev
+  libosmesa6-dev libegl-dev libegl-mesa0 libglm-dev libtinygltf-dev
   pocl-opencl-icd
 )
 # The sanitizer build and the fuzzers (./scripts/test --sanitize, scripts/fuzz): clang and

@@ -7,6 +7,30 @@
 
 namespace omnipitch::gl {
 
+namespace {
+thread_local const Functions* t_current = nullptr;
+}  // namespace
+
+Functions loadFunctions(const std::function<void*(const char*)>& lookup, const char* backend) {
+  Functions f;
+#define OMNIPITCH_GL_LOAD(name, type)                                                      \
+  f.name = reinterpret_cast<type>(lookup(#name));                                          \
+  if (f.name == nullptr) {                                                                 \
+    throw std::runtime_error(fmt::format("{} has no OpenGL function {}", backend, #name)); \
+  }
+  OMNIPITCH_GL_FUNCTIONS(OMNIPITCH_GL_LOAD)
+#undef OMNIPITCH_GL_LOAD
+  return f;
+}
+
+const Functions& current() {
+  if (t_current == nullptr) throw std::logic_error("no OpenGL context is current on this thread");
+  return *t_current;
+}
+
+void setCurrent(const Functions* table) { t_current = table; }
+bool isCurrent(const Functions* table) { return t_current == table; }
+
 void check(const char* where) {
   const GLenum e = glGetError();
   if (e != GL_NO_ERROR) {
@@ -72,9 +96,9 @@ H generate(void (*gen)(GLsizei, GLuint*)) {
 }
 }  // namespace
 
-Texture makeTexture() { return generate<Texture>(glGenTextures); }
-Buffer makeBuffer() { return generate<Buffer>(glGenBuffers); }
-Framebuffer makeFramebuffer() { return generate<Framebuffer>(glGenFramebuffers); }
-VertexArray makeVertexArray() { return generate<VertexArray>(glGenVertexArrays); }
+Texture makeTexture() { return generate<Texture>(current().glGenTextures); }
+Buffer makeBuffer() { return generate<Buffer>(current().glGenBuffers); }
+Framebuffer makeFramebuffer() { return generate<Framebuffer>(current().glGenFramebuffers); }
+VertexArray makeVertexArray() { return generate<VertexArray>(current().glGenVertexArrays); }
 
 }  // namespace omnipitch::gl

@@ -147,8 +147,9 @@ struct OmniRenderer::Impl {
   std::vector<std::uint16_t> id_readback;
   RenderTiming timing;
 
-  explicit Impl(const Scene& s)
-      : scene(s),
+  Impl(const Scene& s, std::optional<GlBackend> gl)
+      : context(gl),
+        scene(s),
         camera(s.mirror),
         field(s.field),
         width(s.mirror.width),
@@ -169,6 +170,9 @@ struct OmniRenderer::Impl {
     gain = sensorGain();
     gl::check("renderer setup");
   }
+
+  // The GL objects below are deleted in this context, whichever was current before.
+  ~Impl() { context.makeCurrent(); }
 
   void upload(const Mesh& mesh, DrawItem& item) {
     item.vao = gl::makeVertexArray();
@@ -838,7 +842,8 @@ struct OmniRenderer::Impl {
   }
 };
 
-OmniRenderer::OmniRenderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
+OmniRenderer::OmniRenderer(const Scene& scene, std::optional<GlBackend> gl)
+    : impl_(std::make_unique<Impl>(scene, gl)) {}
 OmniRenderer::~OmniRenderer() = default;
 
 RenderedFrame OmniRenderer::render(const Pose2& field_from_robot, int frame_index,
@@ -865,5 +870,6 @@ RenderedFrame OmniRenderer::render(const Pose2& field_from_robot, int frame_inde
 const RenderTiming& OmniRenderer::lastTiming() const { return impl_->timing; }
 int OmniRenderer::cubeFacePx() const { return impl_->face_px; }
 std::string OmniRenderer::glDescription() const { return impl_->context.description(); }
+GlBackend OmniRenderer::glBackend() const { return impl_->context.backend(); }
 
 }  // namespace omnipitch

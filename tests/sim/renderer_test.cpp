@@ -64,7 +64,7 @@ void saveOnFailure(bool ok, const RenderedFrame& f, const std::string& name) {
 
 }  // namespace
 
-TEST_CASE("line mask pixels back-project onto painted lines") {
+TEST_CASE("line mask pixels back-project onto painted lines", "[gl]") {
   // Within half a line width plus one pixel's footprint of a field line, i.e. a paint
   // distance of at most one footprint; for the ideal mounting and a misaligned one
   // (exact reflection, no single viewpoint).
@@ -101,7 +101,7 @@ TEST_CASE("line mask pixels back-project onto painted lines") {
   }
 }
 
-TEST_CASE("field-line points the mirror model projects land on mask pixels") {
+TEST_CASE("field-line points the mirror model projects land on mask pixels", "[gl]") {
   const Scene scene = bareScene();
   OmniRenderer renderer(scene);
   const OmniCamera cam(scene.mirror);
@@ -146,7 +146,7 @@ TEST_CASE("field-line points the mirror model projects land on mask pixels") {
   }
 }
 
-TEST_CASE("a robot standing on a line removes its pixels from the mask") {
+TEST_CASE("a robot standing on a line removes its pixels from the mask", "[gl]") {
   Scene scene = bareScene();
   const Pose2 camera_pose(-3.0, 1.0, 0.3);
   const Eigen::Vector2d on_center_line(0.0, 3.0);
@@ -172,7 +172,7 @@ TEST_CASE("a robot standing on a line removes its pixels from the mask") {
   CHECK(cv::countNonZero(b.line_mask) < cv::countNonZero(a.line_mask));
 }
 
-TEST_CASE("robots on the center circle lower its visibility") {
+TEST_CASE("robots on the center circle lower its visibility", "[gl]") {
   Scene scene = bareScene();
   const Pose2 camera_pose(-4.0, 0.0, 0.0);
   OmniRenderer open(scene);
@@ -190,7 +190,7 @@ TEST_CASE("robots on the center circle lower its visibility") {
   CHECK(hidden_view < free_view - 0.1);
 }
 
-TEST_CASE("a moving robot stands at its pose of each frame") {
+TEST_CASE("a moving robot stands at its pose of each frame", "[gl]") {
   Scene scene = bareScene();
   const Pose2 camera_pose(-4.0, 0.0, 0.0);
   // Frame 0: on the circle between the camera and the center; frame 1: behind the camera.
@@ -208,7 +208,7 @@ TEST_CASE("a moving robot stands at its pose of each frame") {
   CHECK(wrapped == on_circle);
 }
 
-TEST_CASE("same scene, seed and frame give the same bytes") {
+TEST_CASE("same scene, seed and frame give the same bytes", "[gl]") {
   const Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
   OmniRenderer first(scene);
   OmniRenderer second(scene);
@@ -226,7 +226,7 @@ TEST_CASE("same scene, seed and frame give the same bytes") {
   CHECK(cv::norm(a.image, c.image, cv::NORM_INF) > 0);
 }
 
-TEST_CASE("a broken asset fails the renderer with the file's name") {
+TEST_CASE("a broken asset fails the renderer with the file's name", "[gl]") {
   Scene scene = bareScene();
   const auto dir = test::scratchDir("renderer_broken_asset");
   const std::string asset = (dir / "empty.gltf").string();
@@ -238,7 +238,7 @@ TEST_CASE("a broken asset fails the renderer with the file's name") {
                                                Catch::Matchers::Contains("no triangles"));
 }
 
-TEST_CASE("the occlusion scenes hide about the fraction of the circle they are named for") {
+TEST_CASE("the occlusion scenes hide about the fraction of the circle they are named for", "[gl]") {
   // Robots were placed by hand to hide about 25, 50, 75 and 100 %: within 5 points.
   constexpr double kTolerance = 0.05;
   double previous = 1.0;
@@ -254,7 +254,8 @@ TEST_CASE("the occlusion scenes hide about the fraction of the circle they are n
   }
 }
 
-TEST_CASE("mirror struts are dark bars fixed in the image that hide the lines behind them") {
+TEST_CASE("mirror struts are dark bars fixed in the image that hide the lines behind them",
+          "[gl]") {
   Scene scene = bareScene();
   const Pose2 pose(0.5, 0.3, 0.17);  // the center circle all around
   OmniRenderer plain(scene);
@@ -279,7 +280,8 @@ TEST_CASE("mirror struts are dark bars fixed in the image that hide the lines be
   CHECK(b.circle_visible < a.circle_visible);
 }
 
-TEST_CASE("uneven floor light darkens the floor and worn paint lowers the lines' contrast") {
+TEST_CASE("uneven floor light darkens the floor and worn paint lowers the lines' contrast",
+          "[gl]") {
   Scene scene = bareScene();
   const Pose2 pose(-3.0, 1.0, 0.3);
   const RenderedFrame even = OmniRenderer(scene).render(pose, 0);

@@ -34,8 +34,10 @@
 #include <opencv2/core.hpp>
 
 #include <memory>
+#include <optional>
 
 #include "omnipitch/field/pose2.hpp"
+#include "omnipitch/sim/gl_context.hpp"
 #include "omnipitch/sim/scene.hpp"
 
 namespace omnipitch {
@@ -59,9 +61,10 @@ struct RenderTiming {
 
 class OmniRenderer {
  public:
-  /// Creates its own GL context; throws std::runtime_error (no OSMesa, shader errors) or
+  /// Creates its own GL context of `gl` (without one, GlContext's default: OMNIPITCH_GL,
+  /// else OSMesa, else EGL); throws std::runtime_error (no context, shader errors) or
   /// SpecError (an asset that does not load).
-  explicit OmniRenderer(const Scene& scene);
+  explicit OmniRenderer(const Scene& scene, std::optional<GlBackend> gl = std::nullopt);
   ~OmniRenderer();
   OmniRenderer(const OmniRenderer&) = delete;
   OmniRenderer& operator=(const OmniRenderer&) = delete;
@@ -75,6 +78,7 @@ class OmniRenderer {
   int cubeFacePx() const;
   /// The GL implementation in use, for logs.
   std::string glDescription() const;
+  GlBackend glBackend() const;
 
  private:
   struct Impl;
