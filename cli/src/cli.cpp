@@ -81,6 +81,20 @@ CLI::Option* addCannyThresholdsOption(CLI::App* cmd, std::string& text) {
           "LOW,HIGH|auto"));
 }
 
+CLI::Option* addGlOption(CLI::App* cmd, std::string& text) {
+  return cmd
+      ->add_option("--gl", text,
+                   "the renderer's OpenGL backend: osmesa (software, llvmpipe), egl (a GPU "
+                   "when there is one, else llvmpipe without a window: the same bytes as "
+                   "osmesa) or auto (default: OMNIPITCH_GL's, else osmesa, else egl)")
+      ->check(checkedBy([](const std::string& value) { parseGlBackend(value, ""); },
+                        "osmesa|egl|auto"));
+}
+
+std::optional<GlBackend> glBackendOption(const std::string& text) {
+  return text.empty() ? std::nullopt : parseGlBackend(text, "--gl");
+}
+
 int runCli(const std::vector<std::string>& args, std::istream& in, std::ostream& out,
            std::ostream& err) {
   // OpenCV's own warnings (imread's "can't open/read file") would come before the one line

@@ -5,9 +5,11 @@
 
 #include <functional>
 #include <iosfwd>
+#include <optional>
 #include <string>
 
 #include "omnipitch/localizer/edge_detector.hpp"
+#include "omnipitch/sim/gl_context.hpp"
 
 namespace omnipitch {
 
@@ -38,6 +40,11 @@ CLI::Validator positiveUpTo(double hi);
 /// Adds `--canny-thresholds` to `cmd`, into `text`; a value parseCannyThresholds refuses is
 /// a usage error.
 CLI::Option* addCannyThresholdsOption(CLI::App* cmd, std::string& text);
+
+/// Adds `--gl osmesa|egl|auto` (the renderer's OpenGL backend) to `cmd`, into `text`.
+CLI::Option* addGlOption(CLI::App* cmd, std::string& text);
+/// What `--gl` asks for: a backend, or nullopt for the default ("auto" or not given).
+std::optional<GlBackend> glBackendOption(const std::string& text);
 
 void addMirrorCommands(CLI::App& app, const CliIo& io, CliAction& action);
 void addRenderCommand(CLI::App& app, const CliIo& io, CliAction& action);

@@ -21,7 +21,7 @@ namespace {
 
 struct EvalCliOptions {
   std::vector<std::string> scenes;
-  std::string out_dir, canny = "cpu", calib, field, mask, canny_thresholds, start_half = "own";
+  std::string out_dir, canny = "cpu", calib, field, mask, canny_thresholds, start_half = "own", gl;
   int frames = 0, threads = 1;
   std::int64_t seed = -1;
   bool paper_only = false, track = false;
@@ -34,6 +34,7 @@ int runEval(const EvalCliOptions& o, const CliIo& io) {
   eo.localizer.canny.backend = parseCannyBackend(o.canny);
   parseCannyThresholds(o.canny_thresholds, eo.localizer.canny);
   eo.mask_path = o.mask;
+  eo.gl = glBackendOption(o.gl);
   eo.localizer.model_fit = !o.paper_only;
   eo.calib_path = o.calib;
   if (!o.field.empty()) eo.assumed_field = loadFieldSpec(o.field);
@@ -140,6 +141,7 @@ void addEvalCommands(CLI::App& app, const CliIo& io, CliAction& action) {
     cmd->add_option("--mask", o->mask,
                     "a search mask PNG (`calib mask`), and-ed with the calibration's own");
     addCannyThresholdsOption(cmd, o->canny_thresholds);
+    addGlOption(cmd, o->gl);
     cmd->add_option("--threads", o->threads,
                     "localizer threads beside the renderer (0: one thread for everything)")
         ->check(CLI::Range(0, 64));

@@ -21,7 +21,7 @@ namespace omnipitch {
 namespace {
 
 struct RenderOptions {
-  std::string scene_path, out_dir, poses_csv;
+  std::string scene_path, out_dir, poses_csv, gl;
   std::vector<std::string> poses;
   int frames = 0;
 };
@@ -52,7 +52,7 @@ int runRender(const RenderOptions& o, const CliIo& io) {
                       poses[i].x(), poses[i].y(), scene.field.length_m / 2 + scene.field.border_m,
                       scene.field.width_m / 2 + scene.field.border_m));
   }
-  OmniRenderer renderer(scene);
+  OmniRenderer renderer(scene, glBackendOption(o.gl));
   OutputFolder folder(o.out_dir, /*lock=*/true);
   std::ostringstream truth;
   truth << "frame,x_m,y_m,theta_deg,circle_visible\n";
@@ -112,6 +112,7 @@ void addRenderCommand(CLI::App& app, const CliIo& io, CliAction& action) {
       app.add_subcommand("render", "Render a scene's omni frames with line masks and ground truth");
   cmd->add_option("SCENE", o->scene_path, "scene file (JSON, see scenes/README.md)")->required();
   cmd->add_option("--out", o->out_dir, "output folder (created if missing)")->required();
+  addGlOption(cmd, o->gl);
   cmd->add_option("--frames", o->frames, "render only the first N poses")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--pose", o->poses,

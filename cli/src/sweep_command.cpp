@@ -18,7 +18,7 @@ namespace omnipitch {
 namespace {
 
 struct SweepCliOptions {
-  std::string scene, study, out, shard = "0/1", canny = "cpu", canny_thresholds, mask;
+  std::string scene, study, out, shard = "0/1", canny = "cpu", canny_thresholds, mask, gl;
   std::vector<std::string> params;
   int frames = 0;
   std::int64_t seed = -1;
@@ -70,6 +70,7 @@ int runSweepCommand(SweepCliOptions o, const CliIo& io) {
   sweep.eval.localizer.canny.backend = parseCannyBackend(o.canny);
   parseCannyThresholds(o.canny_thresholds, sweep.eval.localizer.canny);
   sweep.eval.mask_path = o.mask;
+  sweep.eval.gl = glBackendOption(o.gl);
   sweep.eval.localizer.model_fit = !o.paper_only;
   const auto [shard, shards] = *parseShard(o.shard);  // checked while parsing
   SweepRunOptions run;
@@ -130,6 +131,7 @@ void addSweepCommands(CLI::App& app, const CliIo& io, CliAction& action) {
     cmd->add_option("--canny", o->canny, "Canny backend: cpu or opencl")
         ->check(CLI::IsMember({"cpu", "opencl"}));
     addCannyThresholdsOption(cmd, o->canny_thresholds);
+    addGlOption(cmd, o->gl);
     cmd->add_option("--mask", o->mask, "a search mask PNG (`calib mask`) for every point");
     cmd->add_flag("--paper-only", o->paper_only, "the reference paper's pipeline alone");
     cmd->add_flag("--resume", o->resume,

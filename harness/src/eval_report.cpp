@@ -210,7 +210,8 @@ void writeEvalReport(const EvalResult& r, const FieldSpec& field, const std::str
       << " frames of the truth, each scored with the pose the file gives for it";
   } else {
     m << "# Evaluation of `" << r.scene_path << "`\n\n"
-      << r.summary.frames << " frames, seed " << r.seed << ", Canny on " << r.canny_device;
+      << r.summary.frames << " frames, seed " << r.seed << ", rendered with OpenGL " << r.gl
+      << ", Canny on " << r.canny_device;
   }
   m << ". A frame is a success when the localizer gives a pose within "
     << fmt::format("{:.{}f}", r.right.position_m, 2) << " m and "

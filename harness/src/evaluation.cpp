@@ -229,7 +229,8 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
     r.true_center_m = r.truth.inverse() * Eigen::Vector2d::Zero();
   }
 
-  OmniRenderer renderer(scene);
+  OmniRenderer renderer(scene, options.gl);
+  result.gl = renderer.glDescription();
   std::vector<std::string> devices(n);
   const auto renderFrame = [&](std::size_t k) {
     FrameRecord& r = result.records[k];
@@ -359,6 +360,7 @@ nlohmann::json summaryJson(const EvalResult& r) {
       {"canny_device", r.canny_device},
       {"opencl_device",
        r.opencl_device.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.opencl_device)},
+      {"gl", r.gl.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.gl)},
       {"success_thresholds",
        {{"position_m", r.right.position_m}, {"heading_deg", r.right.heading_deg}}},
       {"with_pose", r.summary.with_pose},

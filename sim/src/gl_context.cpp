@@ -25,8 +25,9 @@ std::optional<GlBackend> parseGlBackend(const std::string& text, const std::stri
   if (text == "osmesa") return GlBackend::kOsmesa;
   if (text == "egl") return GlBackend::kEgl;
   if (text == "auto") return std::nullopt;
-  throw std::invalid_argument(
-      fmt::format("{}: '{}' is no OpenGL backend; expected osmesa, egl or auto", what, text));
+  const std::string message =
+      fmt::format("'{}' is no OpenGL backend; expected osmesa, egl or auto", text);
+  throw std::invalid_argument(what.empty() ? message : what + ": " + message);
 }
 
 std::optional<GlBackend> glBackendFromEnvironment() {

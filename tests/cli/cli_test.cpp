@@ -12,6 +12,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/common/version.hpp"
 #include "omnipitch/mirror/omni_camera.hpp"
@@ -160,6 +161,26 @@ TEST_CASE("render writes frames, masks and truth for exact poses") {
   CHECK(header == "frame,x_m,y_m,theta_deg,circle_visible");
   CHECK_THAT(first, Catch::Matchers::StartsWith("0,1.500000,-2.000000,45.000000,"));
   CHECK_THAT(second, Catch::Matchers::StartsWith("1,-3.000000,1.000000,-90.000000,"));
+}
+
+TEST_CASE("render --gl egl and --gl osmesa write the same files, and eval records which ran") {
+  const auto dir = test::scratchDir("cli_render_gl");
+  const std::string scene = test::sourcePath("scenes/standard.json");
+  for (const char* gl : {"osmesa", "egl"}) {
+    const Result r =
+        run({"render", scene, "--out", (dir / gl).string(), "--pose", "1.5,-2,45", "--gl", gl});
+    INFO(gl << ": " << r.err);
+    REQUIRE(r.code == kExitOk);
+  }
+  for (const char* f : {"frame_000000.png", "mask_000000.png", "truth.csv"}) {
+    INFO(f);
+    CHECK(fileDigest((dir / "osmesa" / f).string()) == fileDigest((dir / "egl" / f).string()));
+  }
+  const Result e = run({"eval", scene, "--out", (dir / "eval").string(), "--frames", "1", "--gl",
+                        "egl", "--threads", "0"});
+  REQUIRE(e.code == kExitOk);
+  const nlohmann::json j = readJsonFile((dir / "eval" / "summary.json").string());
+  CHECK_THAT(j["gl"].get<std::string>(), Contains("4.5") && Contains(", egl "));
 }
 
 TEST_CASE("render refuses bad poses and frame counts before writing anything") {
@@ -436,8 +457,8 @@ TEST_CASE("eval writes the report files and a summary.json with the contract key
   std::ifstream in(dir / "summary.json");
   const nlohmann::json j = nlohmann::json::parse(in);
   for (const char* key :
-       {"scene", "frames", "canny_backend", "opencl_device", "success_rate", "position_error_m",
-        "heading_error_deg", "folded", "by_visibility", "timing_ms"}) {
+       {"scene", "frames", "canny_backend", "opencl_device", "gl", "success_rate",
+        "position_error_m", "heading_error_deg", "folded", "by_visibility", "timing_ms"}) {
     INFO(key);
     CHECK(j.contains(key));
   }

@@ -15,6 +15,7 @@
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/mirror/mirror_spec.hpp"
 #include "omnipitch/scoring/scoring.hpp"
+#include "omnipitch/sim/gl_context.hpp"
 #include "omnipitch/sim/scene.hpp"
 #include "omnipitch/tracker/tracker.hpp"
 
@@ -25,6 +26,7 @@ struct EvalOptions {
   std::optional<std::uint64_t> seed;  // replaces the scene's (sensor noise, carpet)
   LocalizerOptions localizer;         // the Canny backend, model_fit = false for the paper alone
   std::string mask_path;              // a search mask PNG and-ed in (struts); empty: none
+  std::optional<GlBackend> gl;        // the renderer's OpenGL backend; none: GlContext's default
   std::string calib_path;             // a calibration file; empty: fitted to a mirror, that is
   std::optional<MirrorSpec> assumed_mirror;  // this one (the localizer's belief), or the
                                              // scene's when none
@@ -105,6 +107,7 @@ struct EvalResult {
   std::string canny_backend;  // "cpu" or "opencl"
   std::string canny_device;   // what ran Canny, as the localizer reports it
   std::string opencl_device;  // the OpenCL device, empty when none
+  std::string gl;             // what rendered: OmniRenderer::glDescription()
   std::uint64_t seed = 0;
   SuccessThresholds right;
   std::vector<FrameRecord> records;

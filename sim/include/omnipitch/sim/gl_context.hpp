@@ -19,7 +19,7 @@ enum class GlBackend { kOsmesa, kEgl };
 const char* glBackendName(GlBackend backend);
 
 /// "osmesa" or "egl"; std::nullopt for "auto". Anything else throws std::invalid_argument
-/// naming `what` (the option or variable it came from) and the choices.
+/// naming `what` (the option or variable it came from, unless empty) and the choices.
 std::optional<GlBackend> parseGlBackend(const std::string& text, const std::string& what);
 
 /// The backend a context takes when it is given none: the one the environment variable
