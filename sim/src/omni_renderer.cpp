@@ -20,6 +20,7 @@
 #include "omnipitch/mirror/omni_camera.hpp"
 #include "omnipitch/sim/gl_context.hpp"
 #include "omnipitch/sim/mesh.hpp"
+#include "sensor_noise.hpp"
 #include "shaders.hpp"
 
 namespace omnipitch {
@@ -142,7 +143,7 @@ struct OmniRenderer::Impl {
   gl::VertexArray empty_vao;
   std::array<FaceUse, 6> faces{};
   cv::Mat gain;  // sensorGain(), computed once
-  cv::Mat work_bgr_ss, work_bgr8, work_bgr, work_noise;
+  cv::Mat work_bgr_ss, work_bgr8, work_bgr;
   std::vector<std::uint8_t> color_readback;
   std::vector<std::uint16_t> id_readback;
   RenderTiming timing;
@@ -834,10 +835,8 @@ struct OmniRenderer::Impl {
     cv::multiply(bgr, gain, bgr);
     if (s.blur_sigma_px > 0) cv::GaussianBlur(bgr, bgr, cv::Size(0, 0), s.blur_sigma_px);
     if (s.noise_sigma > 0) {
-      cv::RNG rng(scene.seed * 1000003ull + static_cast<std::uint64_t>(frame_index));
-      work_noise.create(bgr.size(), CV_32FC3);
-      rng.fill(work_noise, cv::RNG::NORMAL, 0.0, s.noise_sigma / 255.0);
-      bgr += work_noise;
+      addGaussianNoise(bgr, s.noise_sigma / 255.0,
+                       scene.seed * 1000003ull + static_cast<std::uint64_t>(frame_index));
     }
   }
 };

@@ -312,3 +312,64 @@ TEST_CASE("uneven floor light darkens the floor and worn paint lowers the lines'
   // The carpet itself is untouched by the wear.
   CHECK(mean_green(w, floor_near) == Approx(mean_green(even, floor_near)).epsilon(0.02));
 }
+
+TEST_CASE(
+    "sensor noise has the scene's sigma and is unrelated between neighbours, channels "
+    "and frames",
+    "[gl]") {
+  // The same view rendered without noise and with sigma = 4 grey levels at two frame
+  // indices: the differences are the noise, plus the 8-bit rounding of both images
+  // (variance 1/12 each). Pixels near black or white are left out (clipping).
+  constexpr double kSigma = 4.0;
+  Scene clean_scene = bareScene();
+  clean_scene.sensor = SensorEffects{1.0, 0.2, 0.5, 0.0};
+  Scene noisy_scene = clean_scene;
+  noisy_scene.sensor.noise_sigma = kSigma;
+  OmniRenderer clean(clean_scene), noisy(noisy_scene);
+  const Pose2 pose(0.5, 0.3, 0.17);
+  cv::Mat n0, n1;
+  cv::subtract(noisy.render(pose, 0).image, clean.render(pose, 0).image, n0, cv::noArray(), CV_32F);
+  cv::subtract(noisy.render(pose, 1).image, clean.render(pose, 1).image, n1, cv::noArray(), CV_32F);
+  const cv::Mat c = clean.render(pose, 0).image;
+  double sum = 0, sum2 = 0, beyond_2_sigma = 0, right = 0, channel = 0, frames = 0;
+  long count = 0;
+  for (int v = 0; v < c.rows; ++v) {
+    for (int u = 0; u + 1 < c.cols; ++u) {
+      const cv::Vec3b p = c.at<cv::Vec3b>(v, u), q = c.at<cv::Vec3b>(v, u + 1);
+      bool unclipped = true;
+      for (int k = 0; k < 3; ++k)
+        unclipped = unclipped && p[k] >= 24 && p[k] <= 231 && q[k] >= 24 && q[k] <= 231;
+      if (!unclipped) continue;
+      const cv::Vec3f a = n0.at<cv::Vec3f>(v, u), b = n0.at<cv::Vec3f>(v, u + 1),
+                      f = n1.at<cv::Vec3f>(v, u);
+      for (int k = 0; k < 3; ++k) {
+        sum += a[k];
+        sum2 += a[k] * a[k];
+        beyond_2_sigma += std::abs(a[k]) > 2 * kSigma + 0.5 ? 1 : 0;  // past the rounding
+        right += a[k] * b[k];
+        frames += a[k] * f[k];
+      }
+      channel += a[0] * a[1] + a[1] * a[2];
+      ++count;
+    }
+  }
+  const double n = 3.0 * count;
+  const double mean = sum / n, var = sum2 / n - mean * mean;
+  const double expected_sd = std::sqrt(kSigma * kSigma + 1.0 / 6.0);
+  std::printf(
+      "noise over %ld pixels: mean %.4f, sd %.4f (expected %.4f), beyond 2 sigma "
+      "%.3f %%, correlation right %.4f, channel %.4f, frame %.4f\n",
+      count, mean, std::sqrt(var), expected_sd, 100 * beyond_2_sigma / n, right / n / var,
+      channel / (2 * count) / var, frames / n / var);
+  REQUIRE(count > 200000);
+  // The clean image's own rounding is not centred (its fractions are not uniform): it moves
+  // the mean by about 0.02 levels, with cv::RNG's normal fill as with this generator.
+  CHECK(std::abs(mean) < 0.05);
+  CHECK(std::abs(std::sqrt(var) / expected_sd - 1.0) < 0.01);
+  // P(|N| > 2 sigma + 0.5 level) for sigma 4: 2 Q(2.125) = 3.36 %, a little more with the
+  // rounding.
+  CHECK(std::abs(100 * beyond_2_sigma / n - 3.4) < 0.3);
+  CHECK(std::abs(right / n / var) < 0.01);
+  CHECK(std::abs(channel / (2 * count) / var) < 0.01);
+  CHECK(std::abs(frames / n / var) < 0.01);
+}

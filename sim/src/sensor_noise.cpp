@@ -1,0 +1,70 @@
+#include "sensor_noise.hpp"
+
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+namespace omnipitch {
+namespace {
+
+constexpr int kBits = 16;
+constexpr std::size_t kQuantiles = std::size_t{1} << kBits;
+
+// The inverse of the standard normal's CDF at (k + 0.5) / 2^16, by bisection on erfc (the
+// lower half; the upper half is its mirror image).
+const std::array<float, kQuantiles>& quantiles() {
+  static const std::array<float, kQuantiles> table = [] {
+    std::array<float, kQuantiles> t{};
+    for (std::size_t k = 0; k < kQuantiles / 2; ++k) {
+      const double p = (static_cast<double>(k) + 0.5) / kQuantiles;
+      double lo = -6.0, hi = 0.0;  // Phi(lo) < p <= Phi(hi)
+      for (int it = 0; it < 48; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+      }
+      t[k] = static_cast<float>(0.5 * (lo + hi));
+      t[kQuantiles - 1 - k] = -t[k];
+    }
+    return t;
+  }();
+  return table;
+}
+
+constexpr std::uint64_t kGamma = 0x9e3779b97f4a7c15ull;
+
+std::uint64_t splitMix64(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+}  // namespace
+
+void addGaussianNoise(cv::Mat& image, double sigma, std::uint64_t key) {
+  if (image.depth() != CV_32F || !image.isContinuous())
+    throw std::invalid_argument("addGaussianNoise: a continuous CV_32F image is needed");
+  const std::array<float, kQuantiles>& q = quantiles();
+  const std::uint64_t base = splitMix64(key);  // neighbouring keys: unrelated streams
+  const auto scale = static_cast<float>(sigma);
+  float* data = image.ptr<float>();
+  const std::size_t n = image.total() * static_cast<std::size_t>(image.channels());
+  const std::size_t groups = (n + 3) / 4;  // one SplitMix64 output per four values
+  // Fixed blocks of groups, so that the bytes do not depend on how many threads run them.
+  constexpr std::size_t kBlock = 1 << 14;
+  const int blocks = static_cast<int>((groups + kBlock - 1) / kBlock);
+  cv::parallel_for_(cv::Range(0, blocks), [&](const cv::Range& range) {
+    for (int b = range.start; b < range.end; ++b) {
+      const std::size_t g0 = static_cast<std::size_t>(b) * kBlock;
+      const std::size_t g1 = std::min(groups, g0 + kBlock);
+      for (std::size_t g = g0; g < g1; ++g) {
+        const std::uint64_t z = splitMix64(base + (g + 1) * kGamma);
+        const std::size_t i = 4 * g;
+        for (std::size_t k = 0; k < 4 && i + k < n; ++k) {
+          data[i + k] += scale * q[(z >> (kBits * k)) & (kQuantiles - 1)];
+        }
+      }
+    }
+  });
+}
+
+}  // namespace omnipitch
