@@ -3,7 +3,9 @@
 //
 //   build/bin/render_bench [SCENE.json] [FRAMES]      (default scenes/standard.json, 60)
 //
-// Prints medians over the frames (the first two are warm-up and not counted).
+// Prints medians over the frames (the first two are warm-up and not counted), and each
+// pass's fastest frame: on a shared machine the minimum moves less with the neighbours'
+// load than the median, so compare changes by both, measured in one run.
 
 #include <algorithm>
 #include <chrono>
@@ -18,6 +20,9 @@ namespace {
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
+}
+double fastest(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end());
 }
 }  // namespace
 
@@ -56,6 +61,10 @@ int main(int argc, char** argv) {
         "= %.1f frames/s\n",
         total.size(), median(cube), median(warp), median(readback), median(post), median(total),
         1000.0 / median(total));
+    std::printf(
+        "fastest frame: cube %.1f ms, warp %.1f ms, read-back %.1f ms, post %.1f ms, "
+        "total %.1f ms\n",
+        fastest(cube), fastest(warp), fastest(readback), fastest(post), fastest(total));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "render_bench: %s\n", e.what());
     return 1;

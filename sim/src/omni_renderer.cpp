@@ -276,8 +276,12 @@ struct OmniRenderer::Impl {
       glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, filter);
     };
     // Objects are flat-shaded solids: supersampling anti-aliases their edges, so the cube
-    // needs no mipmaps (which cost more than drawing it).
-    cubeTexture(cube_color, GL_RGBA8, GL_LINEAR);
+    // needs no mipmaps (which cost more than drawing it). The color is read at the nearest
+    // texel, the one whose depth and id decided that the sample sees an object: a linear
+    // look-up at an edge would blend in the texels beside it, which hold no object of this
+    // frame (the color is not cleared) but an earlier frame's or nothing, so a frame's
+    // bytes would depend on the frames rendered before it, and edges would get a dark rim.
+    cubeTexture(cube_color, GL_RGBA8, GL_NEAREST);
     cubeTexture(cube_ids, GL_R16UI, GL_NEAREST);
     cubeTexture(cube_depth, GL_DEPTH_COMPONENT32F, GL_NEAREST);
     cube_fbo = gl::makeFramebuffer();
@@ -671,8 +675,9 @@ struct OmniRenderer::Impl {
       glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, face, cube_depth.get(), 0);
       glDrawBuffers(2, buffers);
       // Only the depth is cleared: the warp reads color and id only where the depth says
-      // something was drawn. The clear is whole-face: llvmpipe clears a full surface by
-      // marking its tiles, a scissored one pixel by pixel.
+      // something was drawn, and only that texel (nearest, as the depth). The clear is
+      // whole-face: llvmpipe clears a full surface by marking its tiles, a scissored one
+      // pixel by pixel.
       glDisable(GL_SCISSOR_TEST);
       glClear(GL_DEPTH_BUFFER_BIT);
       glEnable(GL_SCISSOR_TEST);

@@ -226,6 +226,22 @@ TEST_CASE("same scene, seed and frame give the same bytes", "[gl]") {
   CHECK(cv::norm(a.image, c.image, cv::NORM_INF) > 0);
 }
 
+TEST_CASE("a frame's bytes do not depend on the frames rendered before it", "[gl]") {
+  // The cube keeps what earlier frames drew where this one draws nothing: none of it may
+  // reach the image (eval spreads frames, track mode runs them in order).
+  const Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
+  OmniRenderer fresh(scene), used(scene);
+  const Pose2 pose = scene.trajectory.at(100);
+  const RenderedFrame a = fresh.render(pose, 100, true);
+  for (const int k : {0, 7, 300, 450, 99}) used.render(scene.trajectory.at(k), k);
+  const RenderedFrame b = used.render(pose, 100, true);
+  const cv::Mat differs = a.image != b.image;  // per channel
+  INFO(cv::countNonZero(differs.reshape(1)) << " channel values differ");
+  CHECK(cv::countNonZero(differs.reshape(1)) == 0);
+  CHECK(cv::countNonZero(a.line_mask != b.line_mask) == 0);
+  CHECK(cv::countNonZero(a.sample_ids != b.sample_ids) == 0);
+}
+
 TEST_CASE("a broken asset fails the renderer with the file's name", "[gl]") {
   Scene scene = bareScene();
   const auto dir = test::scratchDir("renderer_broken_asset");
