@@ -138,7 +138,14 @@ struct OmniRenderer::Impl {
   std::vector<DrawItem> items;
   gl::Texture cube_color, cube_ids, cube_depth, rays, floor_table_texture, out_color, out_ids;
   gl::Texture grid, carpet_texture;
-  GLint loc_field_t = -1, loc_field_r = -1;
+  GLint loc_field_t = -1, loc_field_r = -1, loc_warp_depth_base = -1;
+  // The cube's depth is cleared once every kDepthSlices frames: frame k after a clear
+  // draws its depth into slice [1 - (k + 1) / n, 1 - k / n) of the depth range, nearer
+  // than every earlier frame's, so those neither hide this frame's objects nor count as
+  // objects (DEPTH_TO_DISTANCE). A full clear writes every texel of five 1920 px faces,
+  // about 8 ms a frame on llvmpipe.
+  int depth_slot = 0;
+  float depth_base = 0.0f;
   gl::Framebuffer cube_fbo, warp_fbo;
   gl::VertexArray empty_vao;
   std::array<FaceUse, 6> faces{};
@@ -453,6 +460,7 @@ struct OmniRenderer::Impl {
     glUniform1ui(loc("u_carpet_id"), surface_id::kCarpet);
     loc_field_t = loc("u_field_t");
     loc_field_r = loc("u_field_r");
+    loc_warp_depth_base = loc("u_depth_base");
     gl::check("warp uniforms");
   }
 
@@ -643,9 +651,17 @@ struct OmniRenderer::Impl {
     glViewport(0, 0, face_px, face_px);
     const GLuint prog = object_program.get();
     glUseProgram(prog);
+    // The body's bake: the usual depth after a clear, and the next frame starts a cycle.
+    const bool clear = camera_body || depth_slot == 0;
+    depth_base =
+        camera_body ? -1.0f : 1.0f - static_cast<float>(depth_slot + 1) / shaders::kDepthSlices;
+    depth_slot = camera_body ? 0 : (depth_slot + 1) % shaders::kDepthSlices;
+    glUniform1f(glGetUniformLocation(prog, "u_depth_base"), depth_base);
+    glUniform2f(glGetUniformLocation(prog, "u_near_far"), kNear, kFar);
     const GLint loc_clip = glGetUniformLocation(prog, "u_clip_from_model");
     const GLint loc_view = glGetUniformLocation(prog, "u_viewpoint_from_model");
     const GLint loc_id = glGetUniformLocation(prog, "u_id");
+    const GLint loc_axis = glGetUniformLocation(prog, "u_face_axis");
     // The light's direction, turned into robot axes.
     const Lighting& lit = scene.lighting;
     const Eigen::Vector2d light_xy =
@@ -674,15 +690,18 @@ struct OmniRenderer::Impl {
       glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, face, cube_ids.get(), 0);
       glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, face, cube_depth.get(), 0);
       glDrawBuffers(2, buffers);
-      // Only the depth is cleared: the warp reads color and id only where the depth says
-      // something was drawn, and only that texel (nearest, as the depth). The clear is
-      // whole-face: llvmpipe clears a full surface by marking its tiles, a scissored one
-      // pixel by pixel.
-      glDisable(GL_SCISSOR_TEST);
-      glClear(GL_DEPTH_BUFFER_BIT);
+      // Only the depth is cleared, and only at the start of a cycle of depth slices: the
+      // warp reads color and id only where the depth says this frame drew something, and
+      // only that texel (nearest, as the depth). The clear is whole-face: a scissored one
+      // costs llvmpipe more.
+      if (clear) {
+        glDisable(GL_SCISSOR_TEST);
+        glClear(GL_DEPTH_BUFFER_BIT);
+      }
       glEnable(GL_SCISSOR_TEST);
       glScissor(use.x0, use.y0, use.x1 - use.x0, use.y1 - use.y0);
       const auto& [dir, up] = kFaces[static_cast<std::size_t>(f)];
+      glUniform3f(loc_axis, dir.x, dir.y, dir.z);
       const Eigen::Matrix4d clip_from_viewpoint =
           fromGlm(proj * glm::lookAt(glm::vec3(0), dir, up));
       for (const DrawItem& item : items) {
@@ -717,6 +736,7 @@ struct OmniRenderer::Impl {
     glUniform2f(loc_field_t, float(field_from_robot.x()), float(field_from_robot.y()));
     glUniform2f(loc_field_r, float(std::cos(field_from_robot.theta)),
                 float(std::sin(field_from_robot.theta)));
+    glUniform1f(loc_warp_depth_base, depth_base);
     bindWarpInputs();
     glBindVertexArray(empty_vao.get());
     glDrawArrays(GL_TRIANGLES, 0, 3);

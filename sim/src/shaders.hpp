@@ -6,7 +6,11 @@
 namespace omnipitch::shaders {
 
 // Robots, goals, ball, clutter and the camera robot's body into one cube face: color and
-// surface id (the depth attachment gives the distance).
+// surface id, and as depth the distance from the viewpoint along the face's axis, in this
+// frame's slice of the depth range (see OmniRenderer::Impl::drawCube):
+// u_depth_base + x / kDepthSlices, x that distance over the far plane, rounded to 2^-20
+// (0.4 mm). Every such sum is exact in a float, so the distance read back is the same
+// in every slice.
 inline constexpr const char* kObjectVertex = R"(#version 450 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
@@ -15,17 +19,26 @@ uniform mat4 u_clip_from_model;
 uniform mat4 u_viewpoint_from_model;  // robot axes, origin at the viewpoint
 out vec3 v_normal;
 out vec3 v_color;
+out vec3 v_position;  // viewpoint frame
 void main() {
   gl_Position = u_clip_from_model * vec4(a_position, 1.0);
   v_normal = mat3(u_viewpoint_from_model) * a_normal;
   v_color = a_color;
+  v_position = (u_viewpoint_from_model * vec4(a_position, 1.0)).xyz;
 }
 )";
 
-inline constexpr const char* kObjectFragment = R"(#version 450 core
+inline constexpr int kDepthSlices = 8;
+#define DEPTH_SLICES_DEFINE "#define DEPTH_SLICES 8\n"
+
+inline constexpr const char* kObjectFragment = "#version 450 core\n" DEPTH_SLICES_DEFINE R"(
 in vec3 v_normal;
 in vec3 v_color;
+in vec3 v_position;
 uniform uint u_id;
+uniform float u_depth_base;  // this frame's slice: [base, base + 1 / slices)
+uniform vec2 u_near_far;
+uniform vec3 u_face_axis;    // the face's view direction, viewpoint frame
 uniform vec3 u_light;  // unit vector towards the light, robot axes
 uniform float u_ambient;
 layout(location = 0) out vec4 o_color;
@@ -33,13 +46,34 @@ layout(location = 1) out uint o_id;
 void main() {
   o_color = vec4(v_color * (u_ambient + (1.0 - u_ambient) * abs(dot(normalize(v_normal), u_light))), 1.0);
   o_id = u_id;
+  float x = min(round(dot(v_position, u_face_axis) / u_near_far.y * 1048576.0), 1048575.0) /
+            1048576.0;
+  // A negative base: the usual depth (the camera robot's body, baked once, wants its
+  // precision near the viewpoint).
+  gl_FragDepth = u_depth_base < 0.0 ? gl_FragCoord.z : u_depth_base + x * (1.0 / float(DEPTH_SLICES));
 }
 )";
 
 // Distance from the viewpoint along unit direction `dir` of what the cube's depth holds,
-// or 1e9 where nothing was drawn (only the depth is cleared per frame, so color and id
-// count only where the depth says something is there).
-#define DEPTH_TO_DISTANCE                                                \
+// or 1e9 where this frame drew nothing: a depth at or past the top of its slice is an
+// earlier frame's or the clear's. (Color and id are not cleared either; they count only
+// where the depth says this frame drew something.)
+#define DEPTH_TO_DISTANCE                                                   \
+  DEPTH_SLICES_DEFINE                                                       \
+  "uniform samplerCube u_depth;\n"                                          \
+  "uniform vec2 u_near_far;\n"                                              \
+  "uniform float u_depth_base;\n"                                           \
+  "float objectDistance(vec3 dir) {\n"                                      \
+  "  float d = texture(u_depth, dir).r;\n"                                  \
+  "  if (d >= u_depth_base + 1.0 / float(DEPTH_SLICES)) return 1e9;\n"      \
+  "  float axial = (d - u_depth_base) * float(DEPTH_SLICES) * u_near_far.y;\n" \
+  "  vec3 a = abs(dir);\n"                                                  \
+  "  return axial / max(a.x, max(a.y, a.z));\n"                             \
+  "}\n"
+
+// The same from the usual perspective depth (near 0.02 m, far 400 m; 1: nothing drawn), as
+// the camera robot's body is drawn once.
+#define PERSPECTIVE_DEPTH_TO_DISTANCE                                    \
   "uniform samplerCube u_depth;\n"                                       \
   "uniform vec2 u_near_far;\n"                                           \
   "float objectDistance(vec3 dir) {\n"                                   \
@@ -53,7 +87,7 @@ void main() {
 
 // Once per renderer: the camera robot's own body is fixed in the robot frame, so its
 // color, id and distance along every sample's ray are baked into textures the warp reads.
-inline constexpr const char* kBakeFragment = "#version 450 core\n" DEPTH_TO_DISTANCE R"(
+inline constexpr const char* kBakeFragment = "#version 450 core\n" PERSPECTIVE_DEPTH_TO_DISTANCE R"(
 uniform sampler2D u_rays;
 uniform samplerCube u_color;
 uniform usamplerCube u_ids;
