@@ -134,7 +134,7 @@ struct OmniRenderer::Impl {
   std::uint16_t circle_id = 0;
 
   gl::Program object_program, warp_program, bake_program;
-  gl::Texture body_color, body_ids, body_distance;
+  gl::Texture samples;  // kBakeFragment's table
   std::vector<DrawItem> items;
   gl::Texture cube_color, cube_ids, cube_depth, rays, floor_table_texture, out_color, out_ids;
   gl::Texture grid, carpet_texture;
@@ -402,15 +402,12 @@ struct OmniRenderer::Impl {
       glUniform3f(loc(name), float(v.x()), float(v.y()), float(v.z()));
     };
     glUniform1i(loc("u_rays"), 0);
-    glUniform1i(loc("u_floor"), 1);
     glUniform1i(loc("u_color"), 2);
     glUniform1i(loc("u_ids"), 3);
     glUniform1i(loc("u_depth"), 4);
     glUniform2f(loc("u_near_far"), kNear, kFar);
     glUniform1i(loc("u_grid"), 5);
-    glUniform1i(loc("u_body_color"), 6);
-    glUniform1i(loc("u_body_ids"), 7);
-    glUniform1i(loc("u_body_distance"), 8);
+    glUniform1i(loc("u_samples"), 6);
     const FieldSpec& f = scene.field;
     glUniform2f(loc("u_carpet_half"), float(f.length_m / 2 + f.border_m),
                 float(f.width_m / 2 + f.border_m));
@@ -456,7 +453,7 @@ struct OmniRenderer::Impl {
     vec3("u_outside_color", scene.colors.outside_mirror);
     vec3("u_sky_color", scene.colors.sky);
     buildCarpetTexture();
-    glUniform1i(loc("u_carpet_texture"), 9);
+    glUniform1i(loc("u_carpet_texture"), 7);
     glUniform1ui(loc("u_carpet_id"), surface_id::kCarpet);
     loc_field_t = loc("u_field_t");
     loc_field_r = loc("u_field_r");
@@ -598,23 +595,18 @@ struct OmniRenderer::Impl {
   // frame, so any pose will do) and keeps what each sample sees of it.
   void bakeBody() {
     const int sw = width * ss, sh = height * ss;
-    body_color = sampleTexture(sw, sh, GL_RGBA8);
-    body_ids = sampleTexture(sw, sh, GL_R16UI);
-    body_distance = sampleTexture(sw, sh, GL_R32F);
+    samples = sampleTexture(sw, sh, GL_RGBA32UI);
     drawCube(Pose2(), 0, /*camera_body=*/true);
     gl::Framebuffer fbo = gl::makeFramebuffer();
     glBindFramebuffer(GL_FRAMEBUFFER, fbo.get());
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, body_color.get(),
-                           0);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, body_ids.get(), 0);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, GL_TEXTURE_2D, body_distance.get(),
-                           0);
-    const GLenum buffers[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
-    glDrawBuffers(3, buffers);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, samples.get(), 0);
+    const GLenum buffers[1] = {GL_COLOR_ATTACHMENT0};
+    glDrawBuffers(1, buffers);
     glViewport(0, 0, sw, sh);
     const GLuint prog = bake_program.get();
     glUseProgram(prog);
     glUniform1i(glGetUniformLocation(prog, "u_rays"), 0);
+    glUniform1i(glGetUniformLocation(prog, "u_floor"), 1);
     glUniform1i(glGetUniformLocation(prog, "u_color"), 2);
     glUniform1i(glGetUniformLocation(prog, "u_ids"), 3);
     glUniform1i(glGetUniformLocation(prog, "u_depth"), 4);
@@ -633,9 +625,7 @@ struct OmniRenderer::Impl {
                                                 {GL_TEXTURE_CUBE_MAP, cube_ids.get()},
                                                 {GL_TEXTURE_CUBE_MAP, cube_depth.get()},
                                                 {GL_TEXTURE_2D, grid.get()},
-                                                {GL_TEXTURE_2D, body_color.get()},
-                                                {GL_TEXTURE_2D, body_ids.get()},
-                                                {GL_TEXTURE_2D, body_distance.get()},
+                                                {GL_TEXTURE_2D, samples.get()},
                                                 {GL_TEXTURE_2D, carpet_texture.get()}};
     for (std::size_t unit = 0; unit < std::size(inputs); ++unit) {
       glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(unit));

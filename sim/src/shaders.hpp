@@ -85,21 +85,31 @@ void main() {
   "  return z_eye / max(a.x, max(a.y, a.z));\n"                          \
   "}\n"
 
-// Once per renderer: the camera robot's own body is fixed in the robot frame, so its
-// color, id and distance along every sample's ray are baked into textures the warp reads.
+// Once per renderer, the table of what each sample sees that never changes (the warp's
+// u_samples): the camera robot's own body is fixed in the robot frame, so a sample sees it
+// or it does not. Where it does (nearer than the floor; nothing else can come between the
+// mirror and the robot's own body): its color (packed RGBA8), its id, 0 and the marker -1
+// as the last float. Elsewhere the sample's floor point (x, y), its distance and its
+// footprint, -2 where the sample sees no floor. Floats are stored as their bits.
 inline constexpr const char* kBakeFragment = "#version 450 core\n" PERSPECTIVE_DEPTH_TO_DISTANCE R"(
 uniform sampler2D u_rays;
+uniform sampler2D u_floor;
 uniform samplerCube u_color;
 uniform usamplerCube u_ids;
-layout(location = 0) out vec4 o_color;
-layout(location = 1) out uint o_id;
-layout(location = 2) out float o_distance;
+layout(location = 0) out uvec4 o_sample;
 void main() {
-  vec4 ray = texelFetch(u_rays, ivec2(gl_FragCoord.xy), 0);
+  ivec2 px = ivec2(gl_FragCoord.xy);
+  vec4 ray = texelFetch(u_rays, px, 0);
+  vec4 fl = texelFetch(u_floor, px, 0);
   vec3 dir = ray.w > 0.5 ? ray.xyz : vec3(0.0, 0.0, -1.0);
-  o_color = texture(u_color, dir);
-  o_id = ray.w > 0.5 ? texture(u_ids, dir).r : 0u;
-  o_distance = ray.w > 0.5 ? objectDistance(dir) : 1e9;
+  float body = ray.w > 0.5 ? objectDistance(dir) : 1e9;
+  bool floor_seen = fl.w > 0.0;
+  if (body < 1e8 && (!floor_seen || body < fl.z)) {
+    o_sample = uvec4(packUnorm4x8(texture(u_color, dir)), texture(u_ids, dir).r, 0u,
+                     floatBitsToUint(-1.0));
+  } else {
+    o_sample = uvec4(floatBitsToUint(fl.xyz), floatBitsToUint(floor_seen ? fl.w : -2.0));
+  }
 }
 )";
 
@@ -131,13 +141,11 @@ inline std::string warpFragment() {
 #define MAX_DISKS )" +
          std::to_string(kMaxDisks) + R"(
 uniform sampler2D u_rays;    // xyz: ray direction (robot frame); w: 1 where the mirror is seen
-uniform sampler2D u_floor;   // xy: floor point (robot frame); z: its distance from the viewpoint;
-                             // w: the sample's footprint on the floor (metres), 0: no floor
+uniform usampler2D u_samples;  // kBakeFragment's table: the own body's color and id, or the
+                               // floor point (robot frame), its distance from the viewpoint
+                               // and the sample's footprint on the floor (metres)
 uniform samplerCube u_color;
 uniform usamplerCube u_ids;
-uniform sampler2D u_body_color;   // the baked own body (kBakeFragment)
-uniform usampler2D u_body_ids;
-uniform sampler2D u_body_distance;
 uniform vec2 u_field_t;      // field_from_robot
 uniform vec2 u_field_r;      // (cos theta, sin theta)
 uniform vec2 u_carpet_half;  // half extent of the carpet (field plus border)
@@ -211,18 +219,18 @@ void main() {
     o_id = 0u;
     return;
   }
+  uvec4 fixed_part = texelFetch(u_samples, px, 0);
+  vec4 fl = uintBitsToFloat(fixed_part);
+  if (fl.w == -1.0) {  // the camera robot's own body
+    o_color = unpackUnorm4x8(fixed_part.x);
+    o_id = fixed_part.y;
+    return;
+  }
   // Color and id are fetched only where the depth holds an object (no mipmaps: level 0).
   float object_distance = objectDistance(ray.xyz);
   bool object = object_distance < 1e8;
   vec4 object_color = object ? textureLod(u_color, ray.xyz, 0.0) : vec4(0.0);
   uint object_id = object ? textureLod(u_ids, ray.xyz, 0.0).r : 0u;
-  float body_distance = texelFetch(u_body_distance, px, 0).r;
-  if (body_distance < object_distance) {
-    object_color = texelFetch(u_body_color, px, 0);
-    object_id = texelFetch(u_body_ids, px, 0).r;
-    object_distance = body_distance;
-  }
-  vec4 fl = texelFetch(u_floor, px, 0);
   if (fl.w <= 0.0 || object_distance < fl.z) {
     // An object, or nothing (the hall's walls are clutter; the clear color is the sky).
     o_color = object_id != 0u ? object_color : vec4(u_sky_color, 1.0);
