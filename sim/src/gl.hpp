@@ -22,6 +22,8 @@
   X(glBufferData, PFNGLBUFFERDATAPROC)                           \
   X(glCheckFramebufferStatus, PFNGLCHECKFRAMEBUFFERSTATUSPROC)   \
   X(glClear, PFNGLCLEARPROC)                                     \
+  X(glClearBufferfv, PFNGLCLEARBUFFERFVPROC)                     \
+  X(glClearBufferuiv, PFNGLCLEARBUFFERUIVPROC)                   \
   X(glCompileShader, PFNGLCOMPILESHADERPROC)                     \
   X(glCreateProgram, PFNGLCREATEPROGRAMPROC)                     \
   X(glCreateShader, PFNGLCREATESHADERPROC)                       \

@@ -139,6 +139,8 @@ struct OmniRenderer::Impl {
   gl::Texture cube_color, cube_ids, cube_depth, rays, floor_table_texture, out_color, out_ids;
   gl::Texture grid, carpet_texture;
   GLint loc_field_t = -1, loc_field_r = -1, loc_warp_depth_base = -1;
+  Eigen::Vector2d disk_center = Eigen::Vector2d::Zero();  // the warp's disk, window coordinates
+  double disk_radius = 0.0;
   // The cube's depth is cleared once every kDepthSlices frames: frame k after a clear
   // draws its depth into slice [1 - (k + 1) / n, 1 - k / n) of the depth range, nearer
   // than every earlier frame's, so those neither hide this frame's objects nor count as
@@ -168,7 +170,7 @@ struct OmniRenderer::Impl {
     object_program =
         gl::Program(gl::buildProgram("objects", shaders::kObjectVertex, shaders::kObjectFragment));
     warp_program =
-        gl::Program(gl::buildProgram("warp", shaders::kWarpVertex, shaders::warpFragment()));
+        gl::Program(gl::buildProgram("warp", shaders::kWarpDiskVertex, shaders::warpFragment()));
     bake_program =
         gl::Program(gl::buildProgram("bake", shaders::kWarpVertex, shaders::kBakeFragment));
     buildGeometry();
@@ -315,12 +317,18 @@ struct OmniRenderer::Impl {
     std::array<std::array<float, 4>, 6> box;
     for (auto& b : box) b = {1e9f, 1e9f, -1e9f, -1e9f};
     const Eigen::Vector3d viewpoint = camera.viewpoint();
+    // The warp's disk (kWarpDiskVertex): around the image center, out to the farthest
+    // sample that sees the mirror, one sample more.
+    disk_center = (camera.center().array() + 0.5) * ss;
+    disk_radius = 0.0;
     for (int j = 0; j < sh; ++j) {
       for (int i = 0; i < sw; ++i) {
         const std::size_t k = static_cast<std::size_t>(j) * sw + i;
         const Eigen::Vector2d px((i + 0.5) / ss - 0.5, (j + 0.5) / ss - 0.5);
         const std::optional<Ray> ray = camera.backProject(px);
         if (!ray) continue;
+        disk_radius =
+            std::max(disk_radius, (Eigen::Vector2d(i + 0.5, j + 0.5) - disk_center).norm() + 1.0);
         const Eigen::Vector3f d = ray->direction.cast<float>();
         ray_table[4 * k + 0] = d.x();
         ray_table[4 * k + 1] = d.y();
@@ -385,6 +393,12 @@ struct OmniRenderer::Impl {
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
       throw std::runtime_error("warp framebuffer incomplete");
     }
+    // Outside the warp's disk for good: what the warp writes where the mirror is not seen.
+    const Eigen::Vector3f outside = scene.colors.outside_mirror.cast<float>();
+    const GLfloat outside_rgba[4] = {outside.x(), outside.y(), outside.z(), 1.0f};
+    const GLuint no_id[4] = {0, 0, 0, 0};
+    glClearBufferfv(GL_COLOR, 0, outside_rgba);
+    glClearBufferuiv(GL_COLOR, 1, no_id);
     empty_vao = gl::makeVertexArray();
     color_readback.resize(static_cast<std::size_t>(sw) * sh * 4);
     id_readback.resize(static_cast<std::size_t>(sw) * sh);
@@ -458,6 +472,8 @@ struct OmniRenderer::Impl {
     loc_field_t = loc("u_field_t");
     loc_field_r = loc("u_field_r");
     loc_warp_depth_base = loc("u_depth_base");
+    glUniform3f(loc("u_disk"), float(disk_center.x()), float(disk_center.y()), float(disk_radius));
+    glUniform2f(loc("u_viewport"), float(width * ss), float(height * ss));
     gl::check("warp uniforms");
   }
 
@@ -729,7 +745,7 @@ struct OmniRenderer::Impl {
     glUniform1f(loc_warp_depth_base, depth_base);
     bindWarpInputs();
     glBindVertexArray(empty_vao.get());
-    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDrawArrays(GL_TRIANGLES, 0, 3 * shaders::kDiskSegments);
     gl::check("warp pass");
   }
 

@@ -121,6 +121,24 @@ void main() {
 }
 )";
 
+// The warp's geometry: a fan of kDiskSegments triangles around the disk that holds every
+// sample that sees the mirror (u_disk: center and radius in window coordinates). The
+// samples outside it never change and keep what the output was cleared to; llvmpipe would
+// run the whole shader on them, as it runs every branch of a block of samples.
+inline constexpr int kDiskSegments = 96;
+inline constexpr const char* kWarpDiskVertex = R"(#version 450 core
+uniform vec3 u_disk;      // center x, y and radius, window coordinates
+uniform vec2 u_viewport;  // width and height, samples
+void main() {
+  int corner = gl_VertexID % 3;
+  float step = 6.283185307179586 / 96.0;
+  float a = step * float(gl_VertexID / 3 + (corner == 2 ? 1 : 0));
+  // The polygon's edges touch the circle from outside.
+  vec2 p = u_disk.xy + (corner == 0 ? vec2(0.0) : u_disk.z / cos(0.5 * step) * vec2(cos(a), sin(a)));
+  gl_Position = vec4(2.0 * p / u_viewport - 1.0, 0.0, 1.0);
+}
+)";
+
 // Each output sample. The floor is shaded here, exactly: the sample's floor point (fixed
 // in the robot frame, precomputed from the mirror model) is moved into the field frame
 // and the paint distance of the field's lines is evaluated there, anti-aliased over the
