@@ -183,8 +183,11 @@ uniform vec3 u_hall_color;
 uniform vec3 u_line_color;
 uniform vec3 u_outside_color;
 uniform vec3 u_sky_color;
-uniform sampler2D u_carpet_texture;  // over the carpet: r the carpet's relative brightness,
-                                     // g the light on the floor, b the paint left on a line
+uniform sampler2D u_carpet_texture;  // over the carpet, each in [0, 1]: r the carpet's
+                                     // brightness, g the light on the floor, b the paint
+                                     // a line lost; offset + scale x texel gives each factor
+uniform vec3 u_carpet_offset;
+uniform vec3 u_carpet_scale;
 uniform uint u_carpet_id;
 // Which elements can touch each 0.25 m cell of the floor (bit i: element i, counting the
 // segments, then the arcs, then the disks): samples whose footprint is at most twice
@@ -291,7 +294,8 @@ void main() {
     }
   }
   bool on_carpet = abs(p.x) <= u_carpet_half.x && abs(p.y) <= u_carpet_half.y;
-  vec3 floor_look = on_carpet ? texture(u_carpet_texture, 0.5 + 0.5 * p / u_carpet_half).rgb
+  vec3 floor_look = on_carpet ? u_carpet_offset + u_carpet_scale *
+                                  texture(u_carpet_texture, 0.5 + 0.5 * p / u_carpet_half).rgb
                               : vec3(1.0);
   vec3 base = on_carpet ? u_carpet_color * floor_look.r : u_hall_color;
   covered *= floor_look.b;
