@@ -7,7 +7,10 @@
 // 1. Objects (robots, goals, ball, clutter) are drawn into a cubemap at the mirror's
 //    viewpoint: color, surface id, depth. Only the cube faces and face areas the rays use
 //    are drawn. The camera robot's own body does not move in the robot frame: it is drawn
-//    once and baked into per-sample textures.
+//    once and baked, with each sample's floor point, into one per-sample table. The depth
+//    is cleared once every 8 frames; each frame draws into its own slice of the depth
+//    range, nearer than the earlier ones', so that what they left neither hides nor
+//    counts (the distance read back is exact in every slice).
 // 2. A warp pass shades each sample. Where the floor is nearer than any object along the
 //    ray, the floor point is moved into the field frame by the pose and the field's lines
 //    are evaluated there analytically (paint distance of every nearby line element,
@@ -16,15 +19,17 @@
 //    cell. Otherwise the sample shows the object (or the own body).
 //    With a non-ideal mounting the floor is still exact; objects are sampled from the
 //    viewpoint's cubemap, a parallax of at most the rays' distance from the viewpoint
-//    (sub-millimetre for the mountings a what-if study sweeps).
+//    (sub-millimetre for the mountings a what-if study sweeps). Only a polygon around the
+//    mirror's disk is shaded; the samples outside it keep the color they were cleared to.
 // 3. Samples are averaged into pixels; the line mask marks a pixel when any of its
 //    samples shows a line.
 // The ray tables and the read-back buffers are both in OpenCV row order, so the GL's
 // bottom-up row numbering never reaches an image: that is the one flip.
 //
-// Sensor effects (exposure, vignetting, blur, noise) follow on the CPU with OpenCV,
-// seeded by the scene's seed and the frame index: the same scene, seed and frame give
-// the same bytes.
+// Sensor effects (exposure, vignetting, blur, noise) follow on the CPU with OpenCV and a
+// counter-based Gaussian generator (sensor_noise.hpp), seeded by the scene's seed and the
+// frame index: the same scene, seed and frame give the same bytes, whatever was rendered
+// before.
 //
 // Departure from DESIGN.md, which draws the floor into the cubemap too: a cubemap texel
 // at the rim spans a pixel, so far lines thinner than a texel vanished from it and the
