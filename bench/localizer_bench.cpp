@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
         median(canny_ref), median(canny), median(chains), median(segments), median(rectify),
         median(hough), median(principal), median(circle), median(pose), median(lines), median(fit));
     std::printf(
-        "localizer after Canny: %.2f ms = %.2f x the cv::Canny time (target <= 0.5); poses found "
+        "localizer after Canny: %.2f ms = %.2f x the cv::Canny time (target <= 0.25); poses found "
         "%d/%d\n",
         median(after), median(after) / median(canny_ref), ok, frames);
     std::printf(
