@@ -212,15 +212,17 @@ float segmentPaint(vec2 p, vec4 s) {
 }
 float arcPaint(vec2 p, vec4 arc, vec2 angles) {
   vec2 d = p - arc.xy;
-  float phi = atan(d.y, d.x) - angles.x;
-  phi -= 6.283185307179586 * floor(phi / 6.283185307179586);
-  float centerline;
-  if (angles.y >= 6.2831853 || phi <= angles.y) {
-    centerline = abs(length(d) - arc.z);
-  } else {
-    vec2 e0 = arc.xy + arc.z * vec2(cos(angles.x), sin(angles.x));
-    vec2 e1 = arc.xy + arc.z * vec2(cos(angles.x + angles.y), sin(angles.x + angles.y));
-    centerline = min(length(p - e0), length(p - e1));
+  float centerline = abs(length(d) - arc.z);
+  // Only a part of a circle needs the angle (beyond its ends: the nearer end); a whole
+  // one skips the arctangent, and llvmpipe skips a branch no sample of a block takes.
+  if (angles.y < 6.2831853) {
+    float phi = atan(d.y, d.x) - angles.x;
+    phi -= 6.283185307179586 * floor(phi / 6.283185307179586);
+    if (phi > angles.y) {
+      vec2 e0 = arc.xy + arc.z * vec2(cos(angles.x), sin(angles.x));
+      vec2 e1 = arc.xy + arc.z * vec2(cos(angles.x + angles.y), sin(angles.x + angles.y));
+      centerline = min(length(p - e0), length(p - e1));
+    }
   }
   return centerline - u_half_width;
 }
