@@ -2,7 +2,10 @@ omnipitch_test(sim SOURCES scene_test.cpp renderer_test.cpp gl_backend_test.cpp
                motion_sensors_test.cpp
                DEPS omnipitch::sim opencv_imgcodecs opencv_imgproc)
 # The renderer's tests once more on the other backend: surfaceless EGL, where the default
-# run takes OSMesa (GlContext's default). Tag [gl]: the tests that draw.
+# run takes OSMesa (GlContext's default). Tag [gl]: the tests that draw. Label long: the
+# sanitizer run leaves them to the Release run; it still draws on EGL in
+# "sim/OSMesa and EGL render the same bytes...".
 catch_discover_tests(omnipitch_sim_tests TEST_SPEC "[gl]" TEST_PREFIX "sim-egl/"
                      PROPERTIES ENVIRONMENT "OMNIPITCH_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp-egl"
-                                ENVIRONMENT_MODIFICATION "OMNIPITCH_GL=set:egl")
+                                ENVIRONMENT_MODIFICATION "OMNIPITCH_GL=set:egl"
+                                LABELS long)
