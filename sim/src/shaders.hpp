@@ -123,8 +123,8 @@ void main() {
 
 // The warp's geometry: a fan of kDiskSegments triangles around the disk that holds every
 // sample that sees the mirror (u_disk: center and radius in window coordinates). The
-// samples outside it never change and keep what the output was cleared to; llvmpipe would
-// run the whole shader on them, as it runs every branch of a block of samples.
+// samples outside it never change and keep what the output was cleared to; shading them,
+// up to their early return, was a sixth of the warp pass.
 inline constexpr int kDiskSegments = 96;
 inline constexpr const char* kWarpDiskVertex = R"(#version 450 core
 uniform vec3 u_disk;      // center x, y and radius, window coordinates
