@@ -58,17 +58,17 @@ void main() {
 // or 1e9 where this frame drew nothing: a depth at or past the top of its slice is an
 // earlier frame's or the clear's. (Color and id are not cleared either; they count only
 // where the depth says this frame drew something.)
-#define DEPTH_TO_DISTANCE                                                   \
-  DEPTH_SLICES_DEFINE                                                       \
-  "uniform samplerCube u_depth;\n"                                          \
-  "uniform vec2 u_near_far;\n"                                              \
-  "uniform float u_depth_base;\n"                                           \
-  "float objectDistance(vec3 dir) {\n"                                      \
-  "  float d = texture(u_depth, dir).r;\n"                                  \
-  "  if (d >= u_depth_base + 1.0 / float(DEPTH_SLICES)) return 1e9;\n"      \
+#define DEPTH_TO_DISTANCE                                                      \
+  DEPTH_SLICES_DEFINE                                                          \
+  "uniform samplerCube u_depth;\n"                                             \
+  "uniform vec2 u_near_far;\n"                                                 \
+  "uniform float u_depth_base;\n"                                              \
+  "float objectDistance(vec3 dir) {\n"                                         \
+  "  float d = texture(u_depth, dir).r;\n"                                     \
+  "  if (d >= u_depth_base + 1.0 / float(DEPTH_SLICES)) return 1e9;\n"         \
   "  float axial = (d - u_depth_base) * float(DEPTH_SLICES) * u_near_far.y;\n" \
-  "  vec3 a = abs(dir);\n"                                                  \
-  "  return axial / max(a.x, max(a.y, a.z));\n"                             \
+  "  vec3 a = abs(dir);\n"                                                     \
+  "  return axial / max(a.x, max(a.y, a.z));\n"                                \
   "}\n"
 
 // The same from the usual perspective depth (near 0.02 m, far 400 m; 1: nothing drawn), as
