@@ -7,6 +7,7 @@ option(OMNIPITCH_BUILD_TESTS "Build the Catch2 test executables" ON)
 option(OMNIPITCH_BUILD_BENCH "Build the Google Benchmark executables" ON)
 option(OMNIPITCH_WERROR "Treat compiler warnings as errors" OFF)
 option(OMNIPITCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(OMNIPITCH_PCH "Precompile the third-party headers most files include (build time)" ON)
 option(OMNIPITCH_FUZZ "Build the libFuzzer targets of fuzz/ (clang, with OMNIPITCH_SANITIZE)" OFF)
 
 if(OMNIPITCH_BUILD_CLI AND NOT OMNIPITCH_BUILD_SIM)

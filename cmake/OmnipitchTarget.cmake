@@ -24,6 +24,42 @@ function(omnipitch_configure_target target)
   endif()
 endfunction()
 
+# Precompiled headers. The third-party headers nearly every file includes took 5 to 9 s of
+# each file's compile (clang -ftime-trace; nlohmann/json.hpp 3.2 s, Eigen 2.5 s, OpenCV
+# 1.9 s, Catch2 1.6 s), in both of CI's builds. They are parsed once per build instead:
+# once for the libraries (standard library, Eigen and nlohmann::json, which every library
+# has through field/ or common/; not OpenCV, which the mirror and field libraries do not
+# link) and once for the tests (those and OpenCV and Catch2). Each is a small library
+# that only compiles the header; the other targets reuse its result, so they must be built
+# with the same flags (omnipitch_configure_target). OMNIPITCH_PCH=OFF builds without them,
+# as a team's own project builds the installed headers.
+set(OMNIPITCH_PCH_LIBRARY_HEADERS
+    <algorithm> <cmath> <cstdint> <functional> <memory> <optional> <sstream> <stdexcept>
+    <string> <utility> <variant> <vector> <Eigen/Core> <nlohmann/json.hpp>)
+set(OMNIPITCH_PCH_TEST_HEADERS ${OMNIPITCH_PCH_LIBRARY_HEADERS} <filesystem> <fstream>
+    <opencv2/core.hpp> <opencv2/imgproc.hpp> <catch2/catch.hpp>)
+
+# omnipitch_precompiled_headers(TARGET library|test): TARGET reuses that precompiled header.
+function(omnipitch_precompiled_headers target kind)
+  if(NOT OMNIPITCH_PCH)
+    return()
+  endif()
+  set(host omnipitch_pch_${kind})
+  if(NOT TARGET ${host})
+    add_library(${host} STATIC ${PROJECT_SOURCE_DIR}/cmake/pch_host.cpp)
+    omnipitch_configure_target(${host})
+    if(kind STREQUAL "library")
+      target_link_libraries(${host} PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
+      target_precompile_headers(${host} PRIVATE ${OMNIPITCH_PCH_LIBRARY_HEADERS})
+    else()
+      target_link_libraries(${host} PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json opencv_core
+                                            opencv_imgproc Catch2::Catch2)
+      target_precompile_headers(${host} PRIVATE ${OMNIPITCH_PCH_TEST_HEADERS})
+    endif()
+  endif()
+  target_precompile_headers(${target} REUSE_FROM ${host})
+endfunction()
+
 # The installed components, in dependency order; filled by omnipitch_library(... INSTALL).
 set_property(GLOBAL PROPERTY OMNIPITCH_COMPONENTS "")
 
@@ -41,6 +77,7 @@ function(omnipitch_library name)
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(omnipitch_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   omnipitch_configure_target(omnipitch_${name})
+  omnipitch_precompiled_headers(omnipitch_${name} library)
   if(ARG_INSTALL)
     set_property(GLOBAL APPEND PROPERTY OMNIPITCH_COMPONENTS ${name})
     install(TARGETS omnipitch_${name} EXPORT omnipitch_${name}Targets

@@ -1,5 +1,9 @@
 #include "omnipitch/localizer/edge_chains.hpp"
 
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -20,21 +24,27 @@ void EdgeChainOptions::check() const {
 EdgeChains parseEdgeChains(const cv::Mat& edges, const EdgeChainOptions& options) {
   options.check();
   if (edges.type() != CV_8U) throw std::invalid_argument("edge image must be CV_8U");
-  // A flat copy with a one-pixel frame of zeros: neighbours are fixed offsets and need no
+  // A copy with a one-pixel frame of zeros: neighbours are fixed offsets and need no
   // bounds check (this stage is most of the localizer's time after Canny).
-  const int w = edges.cols + 2, h = edges.rows + 2;
-  std::vector<std::uint8_t> on(static_cast<std::size_t>(w) * h, 0);
-  // The edge pixels in raster order (cv::findNonZero is vectorised); the passes below
-  // visit only these.
-  std::vector<cv::Point> nonzero;
-  cv::findNonZero(edges, nonzero);
+  cv::Mat framed;
+  cv::copyMakeBorder(edges, framed, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  const int w = framed.cols;
+  std::uint8_t* const on = framed.ptr<std::uint8_t>();
+  // The edge pixels in raster order, the passes below visit only these. Edges are a few
+  // percent of the image: the scan skips eight zero pixels at a time (cv::findNonZero,
+  // which looks at every pixel, was two thirds of this stage).
   std::vector<int> edge_pixels;
-  edge_pixels.reserve(nonzero.size());
-  for (const cv::Point& q : nonzero) {
-    const int i = (q.y + 1) * w + q.x + 1;
-    on[static_cast<std::size_t>(i)] = 1;
-    edge_pixels.push_back(i);
+  const std::size_t total = framed.total();
+  std::size_t i = 0;
+  for (; i + 8 <= total; i += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, on + i, 8);
+    if (word == 0) continue;
+    for (std::size_t b = i; b < i + 8; ++b)
+      if (on[b] != 0) edge_pixels.push_back(static_cast<int>(b));
   }
+  for (; i < total; ++i)
+    if (on[i] != 0) edge_pixels.push_back(static_cast<int>(i));
   int offset[8];
   for (int k = 0; k < 8; ++k) offset[k] = kSteps[k].y * w + kSteps[k].x;
   const auto toPoint = [w](int i) { return cv::Point(i % w - 1, i / w - 1); };
@@ -43,19 +53,19 @@ EdgeChains parseEdgeChains(const cv::Mat& edges, const EdgeChainOptions& options
   const auto trace = [&](int start) {
     EdgeChain chain;
     int p = start;
-    on[static_cast<std::size_t>(p)] = 0;
+    on[p] = 0;
     chain.points.push_back(toPoint(p));
     for (;;) {
       int next = -1;
       for (const int o : offset) {
-        if (on[static_cast<std::size_t>(p + o)]) {
+        if (on[p + o] != 0) {
           next = p + o;
           break;
         }
       }
       if (next < 0) break;
       p = next;
-      on[static_cast<std::size_t>(p)] = 0;
+      on[p] = 0;
       chain.points.push_back(toPoint(p));
     }
     const cv::Point gap = chain.points.back() - chain.points.front();
@@ -69,14 +79,14 @@ EdgeChains parseEdgeChains(const cv::Mat& edges, const EdgeChainOptions& options
 
   // Chain ends first, so that open curves are traced end to end; then what is left
   // (closed curves).
-  for (const int i : edge_pixels) {
-    if (!on[static_cast<std::size_t>(i)]) continue;
+  for (const int k : edge_pixels) {
+    if (on[k] == 0) continue;
     int n = 0;
-    for (const int o : offset) n += on[static_cast<std::size_t>(i + o)];
-    if (n == 1) trace(i);
+    for (const int o : offset) n += on[k + o] != 0;
+    if (n == 1) trace(k);
   }
-  for (const int i : edge_pixels) {
-    if (on[static_cast<std::size_t>(i)]) trace(i);
+  for (const int k : edge_pixels) {
+    if (on[k] != 0) trace(k);
   }
   return out;
 }

@@ -3,6 +3,13 @@
 
 #include <string>
 
+// Numbers that the C++ code and the GLSL sources share, written once: as macros, so that
+// they paste into the sources' string literals.
+#define OMNIPITCH_SHADER_TEXT(x) OMNIPITCH_SHADER_TEXT_(x)
+#define OMNIPITCH_SHADER_TEXT_(x) #x
+#define OMNIPITCH_DEPTH_SLICES 8
+#define OMNIPITCH_DISK_SEGMENTS 96
+
 namespace omnipitch::shaders {
 
 // Robots, goals, ball, clutter and the camera robot's body into one cube face: color and
@@ -28,8 +35,9 @@ void main() {
 }
 )";
 
-inline constexpr int kDepthSlices = 8;
-#define DEPTH_SLICES_DEFINE "#define DEPTH_SLICES 8\n"
+inline constexpr int kDepthSlices = OMNIPITCH_DEPTH_SLICES;
+#define DEPTH_SLICES_DEFINE \
+  "#define DEPTH_SLICES " OMNIPITCH_SHADER_TEXT(OMNIPITCH_DEPTH_SLICES) "\n"
 
 inline constexpr const char* kObjectFragment = "#version 450 core\n" DEPTH_SLICES_DEFINE R"(
 in vec3 v_normal;
@@ -125,13 +133,14 @@ void main() {
 // sample that sees the mirror (u_disk: center and radius in window coordinates). The
 // samples outside it never change and keep what the output was cleared to; shading them,
 // up to their early return, was a sixth of the warp pass.
-inline constexpr int kDiskSegments = 96;
-inline constexpr const char* kWarpDiskVertex = R"(#version 450 core
+inline constexpr int kDiskSegments = OMNIPITCH_DISK_SEGMENTS;
+inline constexpr const char* kWarpDiskVertex =
+    "#version 450 core\n#define DISK_SEGMENTS " OMNIPITCH_SHADER_TEXT(OMNIPITCH_DISK_SEGMENTS) R"(
 uniform vec3 u_disk;      // center x, y and radius, window coordinates
 uniform vec2 u_viewport;  // width and height, samples
 void main() {
   int corner = gl_VertexID % 3;
-  float step = 6.283185307179586 / 96.0;
+  float step = 6.283185307179586 / float(DISK_SEGMENTS);
   float a = step * float(gl_VertexID / 3 + (corner == 2 ? 1 : 0));
   // The polygon's edges touch the circle from outside.
   vec2 p = u_disk.xy + (corner == 0 ? vec2(0.0) : u_disk.z / cos(0.5 * step) * vec2(cos(a), sin(a)));

@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <random>
 #include <vector>
 
 using namespace omnipitch;
@@ -20,4 +22,19 @@ TEST_CASE("quantiles interpolate between order statistics (type 7)") {
   CHECK_THROWS_WITH(quantile({1}, 1.5), Catch::Contains("[0, 1]"));
   CHECK(medianOrZero({}) == 0.0);
   CHECK(quantileOfSorted({1, 2, 3, 4}, 0.5) == Approx(2.5));
+}
+
+TEST_CASE("quantile selects what sorting the whole list gives, ties and all") {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> grey(0, 40);  // few distinct values: many ties
+  for (const std::size_t n : {2u, 3u, 10u, 1001u, 4096u}) {
+    std::vector<double> v(n);
+    for (double& x : v) x = 0.5 * grey(rng);
+    std::vector<double> sorted = v;
+    std::sort(sorted.begin(), sorted.end());
+    for (const double q : {0.0, 0.1, 0.5, 0.9, 0.95, 1.0}) {
+      INFO("n " << n << ", q " << q);
+      CHECK(quantile(v, q) == quantileOfSorted(sorted, q));
+    }
+  }
 }

@@ -1,4 +1,4 @@
-omnipitch_test(e2e SOURCES localizer_accuracy_test.cpp eval_gates_test.cpp canny_backends_test.cpp
+omnipitch_test(e2e LONG_CASES SOURCES localizer_accuracy_test.cpp eval_gates_test.cpp canny_backends_test.cpp
   DEPS omnipitch::localizer omnipitch::sim omnipitch::harness)
 # The tracker's gates (150 to 300 consecutive frames each), the confidence bar's misfit
 # gate (510 frames) and the self-calibration's rendered cases (48 localizations and three

@@ -43,7 +43,9 @@ bool openClRequired() {
 
 }  // namespace
 
-TEST_CASE("standard scene: accuracy gates with CPU and OpenCL Canny") {
+// [long]: the sanitizers see both Canny backends in "CPU and OpenCL Canny agree..." and
+// eval in "a fully hidden circle is no crash...".
+TEST_CASE("standard scene: accuracy gates with CPU and OpenCL Canny", "[long]") {
   EvalOptions o;
   o.frames = 40;
   const EvalResult cpu = evaluateScene(test::sourcePath("scenes/standard.json"), o);
@@ -71,7 +73,9 @@ TEST_CASE("standard scene: accuracy gates with CPU and OpenCL Canny") {
   CHECK(compared >= 35);
 }
 
-TEST_CASE("occlusion stress: the paper's pipeline fails as the circle disappears") {
+// [long]: eval on a stress scene runs under the sanitizers in "a fully hidden circle is no
+// crash...".
+TEST_CASE("occlusion stress: the paper's pipeline fails as the circle disappears", "[long]") {
   EvalOptions o;
   o.frames = 60;
   o.localizer.model_fit = false;
@@ -109,7 +113,9 @@ TEST_CASE("a fully hidden circle is no crash: every frame is scored with a reaso
   CHECK(r.summary.frames == 1);
 }
 
-TEST_CASE("lab-like frames (struts, uneven light, worn lines): the accuracy gates hold") {
+// [long]: struts, uneven light and worn lines are drawn under the sanitizers in the
+// renderer's tests, and localized on the real lab frames of the localizer's tests.
+TEST_CASE("lab-like frames (struts, uneven light, worn lines): the accuracy gates hold", "[long]") {
   // As a team would: a mask from five frames at different poses (`calib mask`'s rules:
   // dark in all, an edge in all), then the scene evaluated through it.
   const std::string path = test::sourcePath("scenes/robustness/lab_like.json");
@@ -133,7 +139,10 @@ TEST_CASE("lab-like frames (struts, uneven light, worn lines): the accuracy gate
   checkGates(r.summary);
 }
 
-TEST_CASE("a 6 x 4 m lab field with a 0.6 m circle and penalty arcs: the accuracy gates hold") {
+// [long]: the lab field's model is under the sanitizers in the field's tests and the real
+// lab frames of the localizer's tests.
+TEST_CASE("a 6 x 4 m lab field with a 0.6 m circle and penalty arcs: the accuracy gates hold",
+          "[long]") {
   // scenes/lab6x4.json: a field 0.27 times the MSL field's length, its circle seen from
   // 0.6 m inside the default search annulus, the penalty arcs in the field model. Without
   // them in the field spec the arcs are clutter: the same 60 frames succeed, at a median

@@ -17,7 +17,9 @@
 
 using namespace omnipitch;
 
-TEST_CASE("the localizer finds the pose on rendered frames all over the field") {
+// [long]: the sanitizers see the same code in "a fully hidden circle is no crash..." and
+// in the localizer's own tests.
+TEST_CASE("the localizer finds the pose on rendered frames all over the field", "[long]") {
   constexpr double kMinCircleVisible = 0.7;
   const Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
   OmniRenderer renderer(scene);
@@ -64,7 +66,10 @@ TEST_CASE("the localizer finds the pose on rendered frames all over the field") 
   CHECK(s.heading_deg.median <= gates::kMaxHeadingMedianDeg);
 }
 
-TEST_CASE("a robot standing on a line: the line through it is admitted and the pose holds") {
+// [long]: the near-line admission runs under the sanitizers in the localizer's model fit
+// tests.
+TEST_CASE("a robot standing on a line: the line through it is admitted and the pose holds",
+          "[long]") {
   const Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
   OmniRenderer renderer(scene);
   const OmniCamera camera(scene.mirror);

@@ -113,7 +113,8 @@ TEST_CASE("image.width scales the whole image with the same optics") {
   CHECK(big.scene.mirror.cy == Approx(767.5));
 }
 
-TEST_CASE("error falls as the calibration polynomial's degree rises") {
+// [long]: a sweep runs under the sanitizers in "sweep on the command line...".
+TEST_CASE("error falls as the calibration polynomial's degree rises", "[long]") {
   const std::vector<double> m = medians(runSweep(sweepOf("calib.degree=2:6:3"), 0, 1, nullptr));
   // Degree 2 misplaces far floor points by metres; degree 4 by centimetres, degree 6 by
   // millimetres. Allowed: the higher degree may be up to 5 mm worse (noise, 16 frames).
@@ -123,7 +124,8 @@ TEST_CASE("error falls as the calibration polynomial's degree rises") {
   CHECK(m[2] < 0.05);
 }
 
-TEST_CASE("error rises with mirror tilt and with a wrong assumed height") {
+// [long]: a sweep runs under the sanitizers in "sweep on the command line...".
+TEST_CASE("error rises with mirror tilt and with a wrong assumed height", "[long]") {
   const std::vector<double> tilt =
       medians(runSweep(sweepOf("mirror.tilt_deg=0:2:2"), 0, 1, nullptr));
   // 2 degrees of tilt shift the floor by decimetres at a few metres: no radial calibration
@@ -136,7 +138,9 @@ TEST_CASE("error rises with mirror tilt and with a wrong assumed height") {
   CHECK(height[1] > height[0] + 0.02);
 }
 
-TEST_CASE("merging the shards of a sweep gives the whole run, timing aside") {
+// [long]: shards are merged under the sanitizers in "a failed point is recorded..." and
+// "sweep-merge refuses shards...".
+TEST_CASE("merging the shards of a sweep gives the whole run, timing aside", "[long]") {
   const std::filesystem::path dir = test::scratchDir("sweep_merge");
   SweepDefinition s = sweepOf("calib.degree=3:6:4");
   s.frames = 4;

@@ -12,7 +12,10 @@
 
 using namespace omnipitch;
 
-TEST_CASE("track mode: consecutive frames, unfolded scores, the kidnap and its recovery") {
+// [long]: track mode runs under the sanitizers in the CLI's "track follows rendered
+// consecutive frames...".
+TEST_CASE("track mode: consecutive frames, unfolded scores, the kidnap and its recovery",
+          "[long]") {
   EvalOptions o;
   o.track = true;
   o.frames = 75;  // the kidnap of scenes/tracking/kidnaps.json is at frame 60

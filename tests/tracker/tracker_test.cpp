@@ -101,7 +101,8 @@ TEST_CASE("tracker options are checked and statuses have stable names") {
   CHECK(std::string(trackStatusText(TrackStatus::kRelocalized)) == "relocalized");
 }
 
-TEST_CASE("on the standard path with noisy odometry the tracker keeps the right half") {
+// [long]: the tracker runs under the sanitizers in "a robot carried elsewhere...".
+TEST_CASE("on the standard path with noisy odometry the tracker keeps the right half", "[long]") {
   // The first 2 s of the standard path (from (-9, -5) along the touch line), started on
   // the own half: every frame a pose, unfolded errors p95 within issue 13's gates (5 cm,
   // 0.5 degrees; the single-frame localizer's folded p95 on the demo: 7.1 cm, 0.26
@@ -157,7 +158,8 @@ TEST_CASE("a robot carried elsewhere is found again within 10 frames") {
   CHECK(relocalized);
 }
 
-TEST_CASE("the mirrored kidnap is seen through the heading sensor alone") {
+// [long]: the tracker runs under the sanitizers in "a robot carried elsewhere...".
+TEST_CASE("the mirrored kidnap is seen through the heading sensor alone", "[long]") {
   // Carried onto the twin pose: the image is the same; only the heading tells.
   std::vector<Pose2> truth(setup().scene.trajectory.begin(), setup().scene.trajectory.begin() + 20);
   const Pose2 twin = truth.back().centerTwin();
