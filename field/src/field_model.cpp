@@ -9,13 +9,6 @@
 namespace omnipitch {
 namespace {
 
-Eigen::Vector2d closestOnSegment(const Segment& s, const Eigen::Vector2d& p) {
-  const Eigen::Vector2d ab = s.b - s.a;
-  const double len2 = ab.squaredNorm();
-  const double u = len2 > 0.0 ? std::clamp((p - s.a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return s.a + u * ab;
-}
-
 Eigen::Vector2d closestOnArc(const Arc& arc, const Eigen::Vector2d& p) {
   const Eigen::Vector2d d = p - arc.center;
   const auto at = [&](double angle) -> Eigen::Vector2d {
@@ -63,7 +56,7 @@ const char* lineKindName(LineKind kind) {
 }
 
 Eigen::Vector2d closestCenterlinePoint(const LineElement& element, const Eigen::Vector2d& p) {
-  if (const auto* s = std::get_if<Segment>(&element.shape)) return closestOnSegment(*s, p);
+  if (const auto* s = std::get_if<Segment>(&element.shape)) return closestOnSegment(s->a, s->b, p);
   if (const auto* a = std::get_if<Arc>(&element.shape)) return closestOnArc(*a, p);
   return std::get<Disk>(element.shape).center;
 }

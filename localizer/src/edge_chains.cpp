@@ -31,17 +31,20 @@ EdgeChains parseEdgeChains(const cv::Mat& edges, const EdgeChainOptions& options
   const int w = framed.cols;
   std::uint8_t* const on = framed.ptr<std::uint8_t>();
   // The edge pixels in raster order, the passes below visit only these. Edges are a few
-  // percent of the image: the scan skips eight zero pixels at a time (cv::findNonZero,
-  // which looks at every pixel, was two thirds of this stage).
+  // percent of the image: the scan skips 32 zero pixels at a time, four 64-bit words
+  // (cv::findNonZero, which looks at every pixel, was two thirds of this stage).
   std::vector<int> edge_pixels;
   const std::size_t total = framed.total();
   std::size_t i = 0;
-  for (; i + 8 <= total; i += 8) {
-    std::uint64_t word;
-    std::memcpy(&word, on + i, 8);
-    if (word == 0) continue;
-    for (std::size_t b = i; b < i + 8; ++b)
-      if (on[b] != 0) edge_pixels.push_back(static_cast<int>(b));
+  for (; i + 32 <= total; i += 32) {
+    std::uint64_t words[4];
+    std::memcpy(words, on + i, sizeof words);
+    if ((words[0] | words[1] | words[2] | words[3]) == 0) continue;
+    for (std::size_t k = 0; k < 4; ++k) {
+      if (words[k] == 0) continue;
+      for (std::size_t b = i + 8 * k; b < i + 8 * k + 8; ++b)
+        if (on[b] != 0) edge_pixels.push_back(static_cast<int>(b));
+    }
   }
   for (; i < total; ++i)
     if (on[i] != 0) edge_pixels.push_back(static_cast<int>(i));

@@ -28,8 +28,9 @@ std::vector<AxisLine> modelLines(const FieldModel& model, int axis) {
   return out;
 }
 
-// The vote over (t_x, t_y): strips are added to per-row (along x) and per-column (along
-// y) difference arrays, summed once at the end.
+// The vote over (t_x, t_y): strips are added to two difference arrays, one along the rows
+// of cells (strips along x) and one down the columns (strips along y), summed once at the
+// end. Both are row-major, so the sum is one pass over the rows.
 class Vote {
  public:
   Vote(double half_x, double half_y, double bin)
@@ -41,7 +42,8 @@ class Vote {
         rows_(static_cast<std::size_t>(nx_ + 1) * static_cast<std::size_t>(ny_), 0.0f),
         cols_(static_cast<std::size_t>(ny_ + 1) * static_cast<std::size_t>(nx_), 0.0f) {}
 
-  // Along x: t_y in [y0, y1], t_x in [x0, x1].
+  // Along x (axis 0): t_y in [across0, across1], t_x in [along0, along1]; along y the
+  // other way round.
   void strip(int axis, double across0, double across1, double along0, double along1, float w) {
     const int n_across = axis == 0 ? ny_ : nx_, n_along = axis == 0 ? nx_ : ny_;
     const double h_across = axis == 0 ? half_y_ : half_x_, h_along = axis == 0 ? half_x_ : half_y_;
@@ -50,31 +52,29 @@ class Vote {
     const int b0 = std::max(0, cell(along0, h_along)),
               b1 = std::min(n_along - 1, cell(along1, h_along));
     if (a0 > a1 || b0 > b1) return;
-    std::vector<float>& diff = axis == 0 ? rows_ : cols_;
     for (int a = a0; a <= a1; ++a) {
-      const std::size_t base = static_cast<std::size_t>(a) * static_cast<std::size_t>(n_along + 1);
-      diff[base + static_cast<std::size_t>(b0)] += w;
-      diff[base + static_cast<std::size_t>(b1) + 1] -= w;
+      if (axis == 0) {
+        const std::size_t row = static_cast<std::size_t>(a) * static_cast<std::size_t>(nx_ + 1);
+        rows_[row + static_cast<std::size_t>(b0)] += w;
+        rows_[row + static_cast<std::size_t>(b1) + 1] -= w;
+      } else {
+        cols_[index(a, b0)] += w;
+        cols_[index(a, b1 + 1)] -= w;
+      }
     }
   }
 
   // The summed vote, row-major (t_y rows, t_x columns).
   std::vector<float> total() const {
-    std::vector<float> v(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_), 0.0f);
+    std::vector<float> v(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_));
+    std::vector<float> down(static_cast<std::size_t>(nx_), 0.0f);  // the columns' running sums
     for (int y = 0; y < ny_; ++y) {
+      const float* row = &rows_[static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_ + 1)];
       float run = 0.0f;
       for (int x = 0; x < nx_; ++x) {
-        run += rows_[static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_ + 1) +
-                     static_cast<std::size_t>(x)];
-        v[index(x, y)] += run;
-      }
-    }
-    for (int x = 0; x < nx_; ++x) {
-      float run = 0.0f;
-      for (int y = 0; y < ny_; ++y) {
-        run += cols_[static_cast<std::size_t>(x) * static_cast<std::size_t>(ny_ + 1) +
-                     static_cast<std::size_t>(y)];
-        v[index(x, y)] += run;
+        run += row[x];
+        down[static_cast<std::size_t>(x)] += cols_[index(x, y)];
+        v[index(x, y)] = run + down[static_cast<std::size_t>(x)];
       }
     }
     return v;
@@ -95,7 +95,38 @@ class Vote {
 
   double half_x_, half_y_, bin_;
   int nx_, ny_;
-  std::vector<float> rows_, cols_;
+  std::vector<float> rows_;  // ny rows of nx + 1
+  std::vector<float> cols_;  // ny + 1 rows of nx
+};
+
+// The largest vote and the first cell that holds it in row-major order, as
+// std::max_element finds it. Each row's maximum is kept, so that after a peak's
+// neighbourhood is cleared only its rows are searched again.
+class Peaks {
+ public:
+  Peaks(const std::vector<float>& total, int nx, int ny)
+      : total_(total), nx_(static_cast<std::size_t>(nx)), row_max_(static_cast<std::size_t>(ny)) {
+    for (int y = 0; y < ny; ++y) update(y);
+  }
+  // Row `y` of the vote changed.
+  void update(int y) {
+    const float* row = rowStart(static_cast<std::size_t>(y));
+    row_max_[static_cast<std::size_t>(y)] = *std::max_element(row, row + nx_);
+  }
+  float value() const { return *std::max_element(row_max_.begin(), row_max_.end()); }
+  std::size_t index() const {
+    const std::size_t y = static_cast<std::size_t>(
+        std::max_element(row_max_.begin(), row_max_.end()) - row_max_.begin());
+    const float* row = rowStart(y);
+    return y * nx_ + static_cast<std::size_t>(std::find(row, row + nx_, row_max_[y]) - row);
+  }
+
+ private:
+  const float* rowStart(std::size_t y) const { return total_.data() + y * nx_; }
+
+  const std::vector<float>& total_;
+  std::size_t nx_;
+  std::vector<float> row_max_;
 };
 
 }  // namespace
@@ -131,10 +162,10 @@ std::vector<Pose2> lineHypotheses(const std::vector<HoughSegment>& kept,
   for (const double quarter : {0.0, M_PI / 2}) {
     // The heading that turns the principal direction onto the field's x or y axis.
     const double theta = wrapAngle(quarter - principal.angle_rad);
-    const Pose2 rotation(0.0, 0.0, theta);
+    const PointMap rotation(Pose2(0.0, 0.0, theta));
     Vote vote(half_x, half_y, options.bin_m);
     for (const HoughSegment& s : kept) {
-      const Eigen::Vector2d a = rotation * s.floor.a_m, b = rotation * s.floor.b_m;
+      const Eigen::Vector2d a = rotation(s.floor.a_m), b = rotation(s.floor.b_m);
       const Eigen::Vector2d d = (b - a) / s.length_m;
       for (int axis = 0; axis < 2; ++axis) {
         const int across = 1 - axis;
@@ -148,17 +179,19 @@ std::vector<Pose2> lineHypotheses(const std::vector<HoughSegment>& kept,
       }
     }
     std::vector<float> total = vote.total();
+    Peaks peaks(total, vote.nx(), vote.ny());
     const int sep = static_cast<int>(std::ceil(options.min_peak_separation_m / options.bin_m));
     for (int k = 0; k < options.peaks_per_heading; ++k) {
-      const auto peak = std::max_element(total.begin(), total.end());
-      if (*peak <= 0.0f) break;
-      const int px = static_cast<int>((peak - total.begin()) % vote.nx());
-      const int py = static_cast<int>((peak - total.begin()) / vote.nx());
+      const float peak = peaks.value();
+      if (peak <= 0.0f) break;
+      const std::size_t at = peaks.index();
+      const int px = static_cast<int>(at % static_cast<std::size_t>(vote.nx()));
+      const int py = static_cast<int>(at / static_cast<std::size_t>(vote.nx()));
       // The middle of the peak's plateau (strips agree over a match-wide area).
       double sx = 0, sy = 0, n = 0;
       for (int y = std::max(0, py - sep); y <= std::min(vote.ny() - 1, py + sep); ++y) {
         for (int x = std::max(0, px - sep); x <= std::min(vote.nx() - 1, px + sep); ++x) {
-          if (total[vote.index(x, y)] >= *peak) {
+          if (total[vote.index(x, y)] >= peak) {
             sx += x;
             sy += y;
             n += 1;
@@ -170,6 +203,7 @@ std::vector<Pose2> lineHypotheses(const std::vector<HoughSegment>& kept,
       for (int y = std::max(0, py - sep); y <= std::min(vote.ny() - 1, py + sep); ++y) {
         for (int x = std::max(0, px - sep); x <= std::min(vote.nx() - 1, px + sep); ++x)
           total[vote.index(x, y)] = 0.0f;
+        peaks.update(y);
       }
     }
   }

@@ -38,9 +38,12 @@ double greyAt(const cv::Mat& frame, int u, int v) {
 // empty): the floor's brightness, as the carpet covers most of it.
 double medianFloorGrey(const cv::Mat& frame, const cv::Mat& mask) {
   std::vector<double> g;
+  g.reserve(static_cast<std::size_t>((frame.rows / 8 + 1) * (frame.cols / 8 + 1)));
+  const bool everywhere = mask.empty();
   for (int v = 4; v < frame.rows; v += 8) {
+    const std::uint8_t* in_mask = everywhere ? nullptr : mask.ptr<std::uint8_t>(v);
     for (int u = 4; u < frame.cols; u += 8) {
-      if (mask.empty() || mask.at<std::uint8_t>(v, u) != 0) g.push_back(greyAt(frame, u, v));
+      if (everywhere || in_mask[u] != 0) g.push_back(greyAt(frame, u, v));
     }
   }
   return medianOrZero(std::move(g));

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <variant>
@@ -26,27 +27,40 @@ struct Score {
 // truth, had lost 3 of 394 points at the tolerance's edge.
 bool better(const Score& a, const Score& b) { return a.cost < b.cost; }
 
+// Each point's inlier tolerance squared: the floor's resolution coarsens with range.
+std::vector<double> squaredTolerances(const std::vector<Eigen::Vector2d>& points,
+                                      const ModelFitOptions& o) {
+  std::vector<double> tol2;
+  tol2.reserve(points.size());
+  for (const Eigen::Vector2d& p : points) {
+    const double tol = o.inlier_base_m + o.inlier_per_m * p.norm();
+    tol2.push_back(tol * tol);
+  }
+  return tol2;
+}
+
 // One pass over the points at `pose`: its score and, if asked, the Gauss-Newton normal
 // equations of the inliers' distances to their nearest centerline, each weighted by
-// 1 / tolerance^2. The distance's gradient is the unit vector n from the nearest
-// centerline point to q = R p + t, so d dist / d(t, theta) = (n, n . perp(q - t)).
-Score evaluate(const std::vector<Eigen::Vector2d>& points, const NearestLineGrid& model,
-               const Pose2& pose, const ModelFitOptions& o, Eigen::Matrix3d* jtj,
+// 1 / tolerance^2 (`tol2`, squaredTolerances). The distance's gradient is the unit vector
+// n from the nearest centerline point to q = R p + t, so
+// d dist / d(t, theta) = (n, n . perp(q - t)).
+Score evaluate(const std::vector<Eigen::Vector2d>& points, const std::vector<double>& tol2,
+               const NearestLineGrid& model, const Pose2& pose, Eigen::Matrix3d* jtj,
                Eigen::Vector3d* jtr) {
   Score s;
-  const Eigen::Matrix2d rotation = pose.rotation();
-  for (const Eigen::Vector2d& p : points) {
-    const Eigen::Vector2d q = rotation * p + pose.t;
+  const PointMap to_field(pose);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector2d q = to_field(points[i]);
     // Off the grid a point is metres from every line: an outlier, not worth the search.
-    if (!model.covers(q)) {
+    const std::optional<Eigen::Vector2d> nearest = model.nearestOnGrid(q);
+    if (!nearest) {
       s.cost += 1.0;
       continue;
     }
-    const Eigen::Vector2d v = q - model.nearestCenterlinePoint(q);
+    const Eigen::Vector2d v = q - *nearest;
     const double d2 = v.squaredNorm();
-    const double tol = o.inlier_base_m + o.inlier_per_m * p.norm();
-    s.cost += std::min(d2 / (tol * tol), 1.0);
-    if (d2 > tol * tol) continue;
+    s.cost += std::min(d2 / tol2[i], 1.0);
+    if (d2 > tol2[i]) continue;
     ++s.inliers;
     s.inlier_ss += d2;
     if (jtj == nullptr || d2 < 1e-24) continue;
@@ -54,7 +68,7 @@ Score evaluate(const std::vector<Eigen::Vector2d>& points, const NearestLineGrid
     const Eigen::Vector2d n = v / d;
     const Eigen::Vector2d r = q - pose.t;
     const Eigen::Vector3d j(n.x(), n.y(), n.y() * r.x() - n.x() * r.y());
-    const double w = 1.0 / (tol * tol);
+    const double w = 1.0 / tol2[i];
     *jtj += w * j * j.transpose();
     *jtr += w * j * d;
   }
@@ -93,15 +107,16 @@ int linesBeyondField(const std::vector<HoughSegment>& kept, const NearestLineGri
   const FieldSpec& f = model.model().spec();
   const double hx = f.length_m / 2 + kOnFieldMarginM, hy = f.width_m / 2 + kOnFieldMarginM;
   const double bx = f.length_m / 2 + f.border_m, by = f.width_m / 2 + f.border_m;
+  const PointMap to_field(field_from_robot);
   int count = 0;
   for (const HoughSegment& s : kept) {
-    const Eigen::Vector2d a = field_from_robot * s.floor.a_m, b = field_from_robot * s.floor.b_m;
+    const Eigen::Vector2d a = to_field(s.floor.a_m), b = to_field(s.floor.b_m);
     const double angle = std::atan2(b.y() - a.y(), b.x() - a.x());
     // Along x or y: the angle modulo a quarter turn is near 0.
     const double turn = std::abs(wrapAngle(4 * angle)) / 4;
     if (turn > max_turn_deg * M_PI / 180) continue;
     for (const Eigen::Vector2d& p : samplePoints({s}, o.sample_step_m)) {
-      const Eigen::Vector2d q = field_from_robot * p;
+      const Eigen::Vector2d q = to_field(p);
       const bool on_field = std::abs(q.x()) <= hx && std::abs(q.y()) <= hy;
       const bool on_border = std::abs(q.x()) <= bx && std::abs(q.y()) <= by;
       if (on_field || !on_border) continue;
@@ -114,9 +129,10 @@ int linesBeyondField(const std::vector<HoughSegment>& kept, const NearestLineGri
 int admitNearLines(HoughSegments* hough, const NearestLineGrid& model,
                    const Pose2& field_from_robot, const ModelFitOptions& o) {
   const double max_turn = o.support_angle_deg * M_PI / 180;
+  const PointMap to_field(field_from_robot);
   const auto on_a_line = [&](const HoughSegment& s) {
     const auto near = [&](const Eigen::Vector2d& p) {
-      const Eigen::Vector2d q = field_from_robot * p;
+      const Eigen::Vector2d q = to_field(p);
       return model.covers(q) &&
              model.distanceToNearestLine(q) <= o.inlier_base_m + o.inlier_per_m * p.norm();
     };
@@ -125,8 +141,8 @@ int admitNearLines(HoughSegments* hough, const NearestLineGrid& model,
       if (!near(p)) return false;
     // One line all along, not a crossing: the ends' nearest centerline points run the
     // segment's way.
-    const Eigen::Vector2d a = model.nearestCenterlinePoint(field_from_robot * s.floor.a_m);
-    const Eigen::Vector2d b = model.nearestCenterlinePoint(field_from_robot * s.floor.b_m);
+    const Eigen::Vector2d a = model.nearestCenterlinePoint(to_field(s.floor.a_m));
+    const Eigen::Vector2d b = model.nearestCenterlinePoint(to_field(s.floor.b_m));
     const Eigen::Vector2d along = field_from_robot.rotation() * (s.floor.b_m - s.floor.a_m);
     const Eigen::Vector2d d = b - a;
     if (!(d.norm() >= 0.5 * s.length_m)) return false;
@@ -168,27 +184,21 @@ std::vector<ModelLinePoint> modelLinePoints(const FieldModel& model, double step
   return out;
 }
 
-namespace {
-
-double distanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                         const Eigen::Vector2d& b) {
-  const Eigen::Vector2d d = b - a;
-  const double len2 = d.squaredNorm();
-  const double u = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
-  return (a + u * d - p).norm();
-}
-
-}  // namespace
-
 LineSupport lineSupport(const std::vector<ModelLinePoint>& model_points,
                         const std::vector<HoughSegment>& kept, const Pose2& field_from_robot,
                         const std::function<bool(const Eigen::Vector2d&)>& in_view,
                         double min_line_distance_m, const ModelFitOptions& o) {
   LineSupport s;
-  const Pose2 robot_from_field = field_from_robot.inverse();
-  const double max_angle = o.support_angle_deg * M_PI / 180;
+  const PointMap to_robot(field_from_robot.inverse());
+  // Two lines meet within the support angle when |cos| of the angle between them is at
+  // least its cosine (directions modulo pi).
+  const double min_cos = std::cos(o.support_angle_deg * M_PI / 180);
+  std::vector<Eigen::Vector2d> kept_directions;
+  kept_directions.reserve(kept.size());
+  for (const HoughSegment& h : kept)
+    kept_directions.emplace_back(std::cos(h.angle_rad), std::sin(h.angle_rad));
   for (const ModelLinePoint& m : model_points) {
-    const Eigen::Vector2d p = robot_from_field * m.p;
+    const Eigen::Vector2d p = to_robot(m.p);
     const double range = p.norm();
     if (range > o.support_range_m) continue;
     const double direction = m.direction_rad - field_from_robot.theta;
@@ -196,9 +206,10 @@ LineSupport lineSupport(const std::vector<ModelLinePoint>& model_points,
     if (std::abs(u.x() * p.y() - u.y() * p.x()) < min_line_distance_m || !in_view(p)) continue;
     ++s.in_view;
     const double tol = o.inlier_base_m + o.inlier_per_m * range;
-    for (const HoughSegment& h : kept) {
-      const double turn = std::abs(wrapAngle(2 * (h.angle_rad - direction))) / 2;
-      if (turn <= max_angle && distanceToSegment(p, h.floor.a_m, h.floor.b_m) <= tol) {
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+      const HoughSegment& h = kept[k];
+      if (std::abs(u.dot(kept_directions[k])) >= min_cos &&
+          (closestOnSegment(h.floor.a_m, h.floor.b_m, p) - p).norm() <= tol) {
         ++s.supported;
         break;
       }
@@ -223,7 +234,8 @@ std::vector<Eigen::Vector2d> samplePoints(const std::vector<HoughSegment>& kept,
 
 int countInliers(const std::vector<Eigen::Vector2d>& points, const NearestLineGrid& model,
                  const Pose2& pose, const ModelFitOptions& options) {
-  return evaluate(points, model, pose, options, nullptr, nullptr).inliers;
+  return evaluate(points, squaredTolerances(points, options), model, pose, nullptr, nullptr)
+      .inliers;
 }
 
 ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const NearestLineGrid& model,
@@ -233,12 +245,13 @@ ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const Nearest
   Score best_score;
   Eigen::Matrix3d best_information = Eigen::Matrix3d::Zero();
   Pose2 pose = initial;
+  const std::vector<double> tol2 = squaredTolerances(points, options);
   const int passes = options.refine ? options.iterations + 1 : 1;
   for (int it = 0; it < passes; ++it) {
     Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
     Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
     const bool last = it + 1 == passes;
-    const Score s = evaluate(points, model, pose, options, &jtj, &jtr);
+    const Score s = evaluate(points, tol2, model, pose, &jtj, &jtr);
     if (it == 0 || better(s, best_score)) {
       best = pose;
       best_score = s;
@@ -266,8 +279,9 @@ ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const Nearest
   std::vector<double> d;
   d.reserve(points.size());
   int on_field_inliers = 0;
+  const PointMap to_field(best);
   for (const Eigen::Vector2d& p : points) {
-    const Eigen::Vector2d q = best * p;
+    const Eigen::Vector2d q = to_field(p);
     if (std::abs(q.x()) > hx || std::abs(q.y()) > hy) continue;
     d.push_back(model.distanceToNearestLine(q));
     on_field_inliers += d.back() <= options.inlier_base_m + options.inlier_per_m * p.norm();

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
@@ -20,6 +21,16 @@ double horner(const std::vector<double>& c, double x) {
   double y = 0.0;
   for (auto it = c.rbegin(); it != c.rend(); ++it) y = y * x + *it;
   return y;
+}
+
+// The polynomial and its derivative at x.
+std::pair<double, double> hornerWithSlope(const std::vector<double>& c, double x) {
+  double y = 0.0, slope = 0.0;
+  for (auto it = c.rbegin(); it != c.rend(); ++it) {
+    slope = slope * x + y;
+    y = y * x + *it;
+  }
+  return {y, slope};
 }
 
 // Slack on the fitted range, so that the outermost sample evaluates.
@@ -144,12 +155,25 @@ std::optional<Eigen::Vector2d> RadialCalibration::floorToPixel(
 
 std::optional<double> RadialCalibration::radiusAt(double distance_m) const {
   double lo = min_radius_px_, hi = max_radius_px_;
-  if (!(distance_m >= *distance(lo) && distance_m <= *distance(hi))) return std::nullopt;
-  for (int it = 0; it < 60 && hi - lo > 1e-9; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (*distance(mid) < distance_m ? lo : hi) = mid;
+  const double d_lo = *distance(lo), d_hi = *distance(hi);
+  if (!(distance_m >= d_lo && distance_m <= d_hi)) return std::nullopt;
+  // Newton's steps on D(rho) - d inside a bracket that each step narrows: a step that
+  // would leave the bracket, or a D that does not rise there, bisects instead. It takes a
+  // handful of evaluations where bisection to the same 1e-9 px took about forty.
+  double rho = d_hi > d_lo ? lo + (distance_m - d_lo) / (d_hi - d_lo) * (hi - lo) : 0.5 * (lo + hi);
+  for (int it = 0; it < 100 && hi - lo > 1e-9; ++it) {
+    const auto [d, slope_per_unit] = hornerWithSlope(coefficients_, rho / max_radius_px_);
+    const double f = d - distance_m;
+    if (f == 0.0) return rho;
+    (f < 0.0 ? lo : hi) = rho;
+    const double slope = slope_per_unit / max_radius_px_;
+    double next = rho - f / slope;
+    if (!(slope > 0.0) || !(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const bool converged = std::abs(next - rho) <= 1e-9;
+    rho = next;
+    if (converged) break;
   }
-  return 0.5 * (lo + hi);
+  return rho;
 }
 
 nlohmann::json RadialCalibration::toJson(const std::string& json_folder) const {

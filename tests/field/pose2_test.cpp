@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+using omnipitch::PointMap;
 using omnipitch::Pose2;
 using omnipitch::wrapAngle;
 
@@ -43,6 +44,8 @@ TEST_CASE("pose composition, inverse and point mapping agree") {
     CHECK(identity.t.norm() < 1e-10);
     CHECK(std::abs(identity.theta) < 1e-12);
     CHECK((a_from_b.inverse() * (a_from_b * p_in_c) - p_in_c).norm() < 1e-10);
+    // The map with its rotation worked out once gives the very same point.
+    CHECK(PointMap(a_from_b)(p_in_c) == a_from_b * p_in_c);
   }
 }
 

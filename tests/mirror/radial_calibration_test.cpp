@@ -232,3 +232,22 @@ TEST_CASE("radiusAt inverts the radial profile within its range") {
   CHECK_FALSE(calib.radiusAt(-1.0));
   CHECK_FALSE(calib.radiusAt(*calib.distance(calib.maxRadiusPx()) + 0.1));
 }
+
+TEST_CASE("radiusAt finds the radius that a plain bisection finds, to 1e-9 px") {
+  const RadialCalibration calib = calibrateCamera(OmniCamera(test::defaultMirror())).calibration;
+  const double d_min = *calib.distance(calib.minRadiusPx());
+  const double d_max = *calib.distance(calib.maxRadiusPx());
+  for (int i = 0; i <= 200; ++i) {
+    // Both ends of the range included.
+    const double d = d_min + (d_max - d_min) * i / 200.0;
+    double lo = calib.minRadiusPx(), hi = calib.maxRadiusPx();
+    while (hi - lo > 1e-11) {
+      const double mid = 0.5 * (lo + hi);
+      (*calib.distance(mid) < d ? lo : hi) = mid;
+    }
+    const std::optional<double> rho = calib.radiusAt(d);
+    INFO("distance " << d << " m");
+    REQUIRE(rho);
+    CHECK(std::abs(*rho - 0.5 * (lo + hi)) < 1e-9);
+  }
+}

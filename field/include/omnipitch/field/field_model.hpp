@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <string>
 #include <variant>
 #include <vector>
@@ -53,6 +54,16 @@ struct LineElement {
   LineKind kind;
   std::variant<Segment, Arc, Disk> shape;
 };
+
+/// The point of the segment from `a` to `b` nearest to `p` (inline: the localizer's model
+/// fit asks it some ten thousand times a frame).
+inline Eigen::Vector2d closestOnSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                        const Eigen::Vector2d& p) {
+  const Eigen::Vector2d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double u = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return a + u * ab;
+}
 
 /// The point of the element's centerline nearest to `p`; for a disk, its center.
 Eigen::Vector2d closestCenterlinePoint(const LineElement& element, const Eigen::Vector2d& p);

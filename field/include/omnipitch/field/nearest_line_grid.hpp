@@ -8,7 +8,9 @@
 
 #include <Eigen/Core>
 
+#include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "omnipitch/field/field_model.hpp"
@@ -24,24 +26,41 @@ class NearestLineGrid {
 
   /// Whether `p_in_field` lies on the grid; a point off it is more than the field's
   /// border plus the margin from every line.
-  bool covers(const Eigen::Vector2d& p_in_field) const {
-    const Eigen::Vector2d g = (p_in_field - origin_) / cell_m_;
-    return g.x() >= 0 && g.y() >= 0 && g.x() < nx_ && g.y() < ny_;
-  }
+  bool covers(const Eigen::Vector2d& p_in_field) const { return cellOf(p_in_field) >= 0; }
   /// The nearest point of any line's centerline: FieldModel::nearestCenterlinePoint.
   Eigen::Vector2d nearestCenterlinePoint(const Eigen::Vector2d& p_in_field) const;
+  /// The same for a point on the grid, none for one off it: covers() and the query in one.
+  std::optional<Eigen::Vector2d> nearestOnGrid(const Eigen::Vector2d& p_in_field) const;
   /// FieldModel::distanceToNearestLine.
   double distanceToNearestLine(const Eigen::Vector2d& p_in_field) const {
     return (nearestCenterlinePoint(p_in_field) - p_in_field).norm();
   }
 
  private:
+  // The cell of a point, row-major; -1 off the grid.
+  std::ptrdiff_t cellOf(const Eigen::Vector2d& p) const {
+    const Eigen::Vector2d g = (p - origin_) / cell_m_;
+    if (!(g.x() >= 0 && g.y() >= 0 && g.x() < nx_ && g.y() < ny_)) return -1;
+    return static_cast<std::ptrdiff_t>(g.y()) * nx_ + static_cast<std::ptrdiff_t>(g.x());
+  }
+  // An element as a query measures it: a straight segment's ends inline (all but the
+  // arcs and marks), so the common case needs neither the variant nor a call.
+  struct Shape {
+    bool segment;
+    Eigen::Vector2d a, b;
+  };
+
   FieldModel model_;
   Eigen::Vector2d origin_;  // the grid's lower-left corner, field frame
   double cell_m_;
   int nx_ = 0, ny_ = 0;
-  std::vector<std::uint32_t> first_;    // per cell, into elements_; one more at the end
-  std::vector<std::uint8_t> elements_;  // element indices, cell after cell
+  // Per cell, its candidates' element indices in one word, so that a query makes one
+  // memory access before the shapes (which stay in the cache): the count in the top byte;
+  // up to 3 indices in the low bytes (99.9 % of the cells of an MSL field), else the low
+  // 24 bits are where they start in overflow_.
+  std::vector<std::uint32_t> cells_;
+  std::vector<std::uint8_t> overflow_;
+  std::vector<Shape> shapes_;  // per element
 };
 
 }  // namespace omnipitch

@@ -26,7 +26,8 @@ struct Pose2 {
 
   /// a_from_b * b_from_c = a_from_c.
   Pose2 operator*(const Pose2& b_from_c) const;
-  /// p_in_a = a_from_b * p_in_b.
+  /// p_in_a = a_from_b * p_in_b. Each call works out the rotation (a cosine and a sine);
+  /// a loop over many points takes a PointMap instead.
   Eigen::Vector2d operator*(const Eigen::Vector2d& p_in_b) const;
   /// b_from_a.
   Pose2 inverse() const;
@@ -34,6 +35,20 @@ struct Pose2 {
   /// The pose that looks the same on a field that is symmetric about its center spot:
   /// the point reflection (x, y, theta) -> (-x, -y, theta + pi), heading wrapped.
   Pose2 centerTwin() const;
+};
+
+/// A pose's map of points with its rotation worked out once: the same points as
+/// Pose2::operator*, for loops over many of them.
+class PointMap {
+ public:
+  explicit PointMap(const Pose2& a_from_b) : rotation_(a_from_b.rotation()), t_(a_from_b.t) {}
+  Eigen::Vector2d operator()(const Eigen::Vector2d& p_in_b) const {
+    return rotation_ * p_in_b + t_;
+  }
+
+ private:
+  Eigen::Matrix2d rotation_;
+  Eigen::Vector2d t_;
 };
 
 }  // namespace omnipitch

@@ -74,8 +74,9 @@ class RadialCalibration {
   /// D(rho), metres; none outside [minRadiusPx(), maxRadiusPx()]. The radial profile
   /// alone: with a tilt, the floor points are pixelToFloor's.
   std::optional<double> distance(double radius_px) const;
-  /// Its inverse: the radius at which D reaches `distance_m`, by bisection (D rises over
-  /// the fitted range for any sane calibration); none outside [D(min), D(max)].
+  /// Its inverse: the radius at which D reaches `distance_m`, within 1e-9 px, by Newton's
+  /// steps kept inside a bisection bracket (D rises over the fitted range for any sane
+  /// calibration); none outside [D(min), D(max)].
   std::optional<double> radiusAt(double distance_m) const;
   /// Floor point (robot frame, metres) at a pixel; none outside the fitted radii (or, with
   /// a tilt, where the turned ray misses the floor).
@@ -84,8 +85,8 @@ class RadialCalibration {
   /// a tilt); none where the turned ray misses the floor. Its inverse: untilt().
   std::optional<Eigen::Vector2d> tiltFloor(const Eigen::Vector2d& untilted) const;
   std::optional<Eigen::Vector2d> untilt(const Eigen::Vector2d& p_on_floor) const;
-  /// The inverse: the pixel that sees a floor point, by bisection on the radius (D(rho)
-  /// rises over the fitted range for any sane calibration); none beyond the fitted range.
+  /// The inverse: the pixel that sees a floor point, its radius from radiusAt; none
+  /// beyond the fitted range.
   std::optional<Eigen::Vector2d> floorToPixel(const Eigen::Vector2d& p_on_floor) const;
 
   /// The image mask that goes with this calibration (a PNG, 0 at the static pixels to
