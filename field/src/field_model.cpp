@@ -16,11 +16,11 @@ Eigen::Vector2d closestOnArc(const Arc& arc, const Eigen::Vector2d& p) {
   };
   // At the center every point of a full circle is nearest; take the one at angle 0.
   if (d.norm() == 0.0) return at(arc.start_rad);
-  if (arc.sweep_rad >= 2.0 * M_PI) return arc.center + arc.radius_m * d.normalized();
+  if (arc.sweep_rad >= 2.0 * M_PI) return closestOnCircle(arc.center, arc.radius_m, p);
   // Angle of p measured from the arc's start, in [0, 2 pi).
   double phi = std::atan2(d.y(), d.x()) - arc.start_rad;
   phi -= 2.0 * M_PI * std::floor(phi / (2.0 * M_PI));
-  if (phi <= arc.sweep_rad) return arc.center + arc.radius_m * d.normalized();
+  if (phi <= arc.sweep_rad) return closestOnCircle(arc.center, arc.radius_m, p);
   const Eigen::Vector2d first = at(arc.start_rad), last = at(arc.start_rad + arc.sweep_rad);
   return (first - p).squaredNorm() <= (last - p).squaredNorm() ? first : last;
 }

@@ -8,11 +8,6 @@
 #include <variant>
 
 namespace omnipitch {
-namespace {
-
-constexpr std::size_t kInline = 3;  // element indices a cell's word holds itself
-
-}  // namespace
 
 NearestLineGrid::NearestLineGrid(const FieldModel& model, double cell_m, double margin_m)
     : model_(model), cell_m_(cell_m) {
@@ -57,35 +52,20 @@ NearestLineGrid::NearestLineGrid(const FieldModel& model, double cell_m, double 
   }
   for (const LineElement& e : model.elements()) {
     const auto* segment = std::get_if<Segment>(&e.shape);
-    shapes_.push_back(segment ? Shape{true, segment->a, segment->b} : Shape{false, {}, {}});
+    const auto* arc = std::get_if<Arc>(&e.shape);
+    if (segment) {
+      shapes_.push_back({Shape::kSegment, segment->a, segment->b});
+    } else if (arc && arc->sweep_rad >= 2.0 * M_PI) {
+      shapes_.push_back({Shape::kCircle, arc->center, {arc->radius_m, 0.0}});
+    } else {
+      shapes_.push_back({Shape::kOther, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()});
+    }
   }
 }
 
 Eigen::Vector2d NearestLineGrid::nearestCenterlinePoint(const Eigen::Vector2d& p) const {
   if (const std::optional<Eigen::Vector2d> q = nearestOnGrid(p)) return *q;
   return model_.nearestCenterlinePoint(p);
-}
-
-std::optional<Eigen::Vector2d> NearestLineGrid::nearestOnGrid(const Eigen::Vector2d& p) const {
-  const std::ptrdiff_t cell = cellOf(p);
-  if (cell < 0) return std::nullopt;
-  const std::uint32_t word = cells_[static_cast<std::size_t>(cell)];
-  const std::uint32_t count = word >> 24;
-  const std::uint8_t* more = count > kInline ? &overflow_[word & 0xffffffu] : nullptr;
-  Eigen::Vector2d best = p;
-  double best_d2 = std::numeric_limits<double>::infinity();
-  for (std::uint32_t k = 0; k < count; ++k) {
-    const std::uint32_t e = more ? more[k] : (word >> (8 * k)) & 0xffu;
-    const Shape& shape = shapes_[e];
-    const Eigen::Vector2d q = shape.segment ? closestOnSegment(shape.a, shape.b, p)
-                                            : closestCenterlinePoint(model_.elements()[e], p);
-    const double d2 = (q - p).squaredNorm();
-    if (d2 < best_d2) {
-      best_d2 = d2;
-      best = q;
-    }
-  }
-  return best;
 }
 
 }  // namespace omnipitch

@@ -24,72 +24,90 @@ void EdgeChainOptions::check() const {
 EdgeChains parseEdgeChains(const cv::Mat& edges, const EdgeChainOptions& options) {
   options.check();
   if (edges.type() != CV_8U) throw std::invalid_argument("edge image must be CV_8U");
-  // A copy with a one-pixel frame of zeros: neighbours are fixed offsets and need no
-  // bounds check (this stage is most of the localizer's time after Canny).
-  cv::Mat framed;
-  cv::copyMakeBorder(edges, framed, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
-  const int w = framed.cols;
-  std::uint8_t* const on = framed.ptr<std::uint8_t>();
+  // The edge pixels as one bit each, in an image with a one-pixel frame of zeros:
+  // neighbours are fixed offsets and need no bounds check, and the bits (100 kB for
+  // 1024 x 768) stay in the cache while chains are traced. A byte copy (cv::copyMakeBorder,
+  // 790 kB written a frame) made the stage about a tenth slower.
+  const int w = edges.cols + 2;
+  const std::size_t framed_pixels = static_cast<std::size_t>(w) * (edges.rows + 2);
+  std::vector<std::uint64_t> bits((framed_pixels + 63) / 64, 0);
+  const auto on = [&bits](int i) { return ((bits[i >> 6] >> (i & 63)) & 1u) != 0; };
+  const auto clear = [&bits](int i) { bits[i >> 6] &= ~(std::uint64_t{1} << (i & 63)); };
   // The edge pixels in raster order, the passes below visit only these. Edges are a few
   // percent of the image: the scan skips 32 zero pixels at a time, four 64-bit words
   // (cv::findNonZero, which looks at every pixel, was two thirds of this stage).
   std::vector<int> edge_pixels;
-  const std::size_t total = framed.total();
-  std::size_t i = 0;
-  for (; i + 32 <= total; i += 32) {
-    std::uint64_t words[4];
-    std::memcpy(words, on + i, sizeof words);
-    if ((words[0] | words[1] | words[2] | words[3]) == 0) continue;
-    for (std::size_t k = 0; k < 4; ++k) {
-      if (words[k] == 0) continue;
-      for (std::size_t b = i + 8 * k; b < i + 8 * k + 8; ++b)
-        if (on[b] != 0) edge_pixels.push_back(static_cast<int>(b));
+  const auto add = [&](int v, int u) {
+    const int i = (v + 1) * w + u + 1;
+    bits[i >> 6] |= std::uint64_t{1} << (i & 63);
+    edge_pixels.push_back(i);
+  };
+  for (int v = 0; v < edges.rows; ++v) {
+    const std::uint8_t* row = edges.ptr<std::uint8_t>(v);
+    int u = 0;
+    for (; u + 32 <= edges.cols; u += 32) {
+      std::uint64_t words[4];
+      std::memcpy(words, row + u, sizeof words);
+      if ((words[0] | words[1] | words[2] | words[3]) == 0) continue;
+      for (int k = 0; k < 4; ++k) {
+        if (words[k] == 0) continue;
+        for (int b = u + 8 * k; b < u + 8 * k + 8; ++b)
+          if (row[b] != 0) add(v, b);
+      }
     }
+    for (; u < edges.cols; ++u)
+      if (row[u] != 0) add(v, u);
   }
-  for (; i < total; ++i)
-    if (on[i] != 0) edge_pixels.push_back(static_cast<int>(i));
   int offset[8];
   for (int k = 0; k < 8; ++k) offset[k] = kSteps[k].y * w + kSteps[k].x;
   const auto toPoint = [w](int i) { return cv::Point(i % w - 1, i / w - 1); };
 
   EdgeChains out;
+  // A chain is traced into `path`, which keeps its capacity from chain to chain, and
+  // copied out at its length: one allocation per kept chain, none for a short one.
+  std::vector<cv::Point> path;
   const auto trace = [&](int start) {
-    EdgeChain chain;
+    path.clear();
     int p = start;
-    on[p] = 0;
-    chain.points.push_back(toPoint(p));
+    clear(p);
+    path.push_back(toPoint(p));
     for (;;) {
       int next = -1;
       for (const int o : offset) {
-        if (on[p + o] != 0) {
+        if (on(p + o)) {
           next = p + o;
           break;
         }
       }
       if (next < 0) break;
       p = next;
-      on[p] = 0;
-      chain.points.push_back(toPoint(p));
+      clear(p);
+      path.push_back(toPoint(p));
     }
-    const cv::Point gap = chain.points.back() - chain.points.front();
-    chain.closed = chain.points.size() > 2 && std::abs(gap.x) <= 1 && std::abs(gap.y) <= 1;
-    if (static_cast<int>(chain.points.size()) < options.min_points) {
+    if (static_cast<int>(path.size()) < options.min_points) {
       ++out.dropped_short;
-    } else {
-      out.chains.push_back(std::move(chain));
+      return;
     }
+    EdgeChain chain;
+    const cv::Point gap = path.back() - path.front();
+    chain.closed = path.size() > 2 && std::abs(gap.x) <= 1 && std::abs(gap.y) <= 1;
+    chain.points.assign(path.begin(), path.end());
+    out.chains.push_back(std::move(chain));
   };
 
   // Chain ends first, so that open curves are traced end to end; then what is left
   // (closed curves).
+  // An end has one neighbour; the count stops at a second (most pixels are inside a chain).
   for (const int k : edge_pixels) {
-    if (on[k] == 0) continue;
+    if (!on(k)) continue;
     int n = 0;
-    for (const int o : offset) n += on[k + o] != 0;
+    for (const int o : offset) {
+      if (on(k + o) && ++n == 2) break;
+    }
     if (n == 1) trace(k);
   }
   for (const int k : edge_pixels) {
-    if (on[k] != 0) trace(k);
+    if (on(k)) trace(k);
   }
   return out;
 }

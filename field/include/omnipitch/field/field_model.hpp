@@ -65,6 +65,12 @@ inline Eigen::Vector2d closestOnSegment(const Eigen::Vector2d& a, const Eigen::V
   return a + u * ab;
 }
 
+/// The point of the circle about `center` nearest to `p`, for a `p` off the center.
+inline Eigen::Vector2d closestOnCircle(const Eigen::Vector2d& center, double radius_m,
+                                       const Eigen::Vector2d& p) {
+  return center + radius_m * (p - center).normalized();
+}
+
 /// The point of the element's centerline nearest to `p`; for a disk, its center.
 Eigen::Vector2d closestCenterlinePoint(const LineElement& element, const Eigen::Vector2d& p);
 /// Distance (metres) from `p` to the element's centerline; for a disk, to its center.

@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -30,25 +31,56 @@ class NearestLineGrid {
   /// The nearest point of any line's centerline: FieldModel::nearestCenterlinePoint.
   Eigen::Vector2d nearestCenterlinePoint(const Eigen::Vector2d& p_in_field) const;
   /// The same for a point on the grid, none for one off it: covers() and the query in one.
-  std::optional<Eigen::Vector2d> nearestOnGrid(const Eigen::Vector2d& p_in_field) const;
+  /// Inline: the model fit asks it some ten thousand times a frame.
+  std::optional<Eigen::Vector2d> nearestOnGrid(const Eigen::Vector2d& p_in_field) const {
+    const std::ptrdiff_t cell = cellOf(p_in_field);
+    if (cell < 0) return std::nullopt;
+    const std::uint32_t word = cells_[static_cast<std::size_t>(cell)];
+    const std::uint32_t count = word >> 24;
+    const std::uint8_t* more = count > kInline ? &overflow_[word & 0xffffffu] : nullptr;
+    Eigen::Vector2d best = p_in_field;
+    double best_d2 = std::numeric_limits<double>::infinity();
+    for (std::uint32_t k = 0; k < count; ++k) {
+      const std::uint32_t e = more ? more[k] : (word >> (8 * k)) & 0xffu;
+      const Eigen::Vector2d q = closest(e, p_in_field);
+      const double d2 = (q - p_in_field).squaredNorm();
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        best = q;
+      }
+    }
+    return best;
+  }
   /// FieldModel::distanceToNearestLine.
   double distanceToNearestLine(const Eigen::Vector2d& p_in_field) const {
     return (nearestCenterlinePoint(p_in_field) - p_in_field).norm();
   }
 
  private:
+  static constexpr std::uint32_t kInline = 3;  // element indices a cell's word holds itself
+
   // The cell of a point, row-major; -1 off the grid.
   std::ptrdiff_t cellOf(const Eigen::Vector2d& p) const {
     const Eigen::Vector2d g = (p - origin_) / cell_m_;
     if (!(g.x() >= 0 && g.y() >= 0 && g.x() < nx_ && g.y() < ny_)) return -1;
     return static_cast<std::ptrdiff_t>(g.y()) * nx_ + static_cast<std::ptrdiff_t>(g.x());
   }
-  // An element as a query measures it: a straight segment's ends inline (all but the
-  // arcs and marks), so the common case needs neither the variant nor a call.
+  // An element as a query measures it: a straight segment's ends, or a full circle's
+  // center and radius, inline (all but the corner and penalty arcs and the marks), so
+  // the common cases need neither the variant nor a call.
   struct Shape {
-    bool segment;
-    Eigen::Vector2d a, b;
+    enum Kind : std::uint8_t { kSegment, kCircle, kOther } kind;
+    Eigen::Vector2d a, b;  // a segment's ends; a circle's center and (radius, 0)
   };
+
+  // closestCenterlinePoint(model_.elements()[e], p).
+  Eigen::Vector2d closest(std::uint32_t e, const Eigen::Vector2d& p) const {
+    const Shape& shape = shapes_[e];
+    if (shape.kind == Shape::kSegment) return closestOnSegment(shape.a, shape.b, p);
+    if (shape.kind == Shape::kCircle && p != shape.a)
+      return closestOnCircle(shape.a, shape.b.x(), p);
+    return closestCenterlinePoint(model_.elements()[e], p);
+  }
 
   FieldModel model_;
   Eigen::Vector2d origin_;  // the grid's lower-left corner, field frame
