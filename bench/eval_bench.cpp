@@ -7,12 +7,19 @@
 #include <cstdlib>
 #include <exception>
 
+#include "bench_args.hpp"
 #include "omnipitch/harness/evaluation.hpp"
 
 int main(int argc, char** argv) {
   using namespace omnipitch;
-  const std::string path = argc > 1 ? argv[1] : OMNIPITCH_SOURCE_DIR "/scenes/standard.json";
-  const int frames = argc > 2 ? std::atoi(argv[2]) : 120;
+  const omnipitch::bench::Args args = omnipitch::bench::parseArgs(
+      argc, argv,
+      "usage: eval_bench [SCENE.json] [FRAMES]     (default scenes/standard.json, 120)\n"
+      "End-to-end frames per second on this machine: render + Canny + localize + score, with the\n"
+      "localizer on the rendering thread and on one or two threads beside it.\n",
+      OMNIPITCH_SOURCE_DIR "/scenes/standard.json", {{"FRAMES", 120}});
+  const std::string& path = args.scene;
+  const int frames = args.counts[0];
   try {
     std::printf("scene %s, %d frames evenly spread\n", path.c_str(), frames);
     for (const int threads : {0, 1, 2}) {

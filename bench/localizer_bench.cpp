@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <vector>
 
+#include "bench_args.hpp"
 #include "omnipitch/common/statistics.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
@@ -27,8 +28,15 @@ double median(std::vector<double> v) { return omnipitch::medianOrZero(std::move(
 
 int main(int argc, char** argv) {
   using namespace omnipitch;
-  const std::string path = argc > 1 ? argv[1] : OMNIPITCH_SOURCE_DIR "/scenes/standard.json";
-  const int frames = argc > 2 ? std::atoi(argv[2]) : 30;
+  const omnipitch::bench::Args args = omnipitch::bench::parseArgs(
+      argc, argv,
+      "usage: localizer_bench [SCENE.json] [FRAMES]     (default scenes/standard.json, 30)\n"
+      "The localizer's cost per stage on rendered frames, next to single-threaded\n"
+      "cv::Canny on the same frames in the same run (medians), and the Canny edges'\n"
+      "precision and recall against the renderer's line mask.\n",
+      OMNIPITCH_SOURCE_DIR "/scenes/standard.json", {{"FRAMES", 30}});
+  const std::string& path = args.scene;
+  const int frames = args.counts[0];
   try {
     cv::setNumThreads(1);  // single-threaded: the figure the localizer is measured against
     const Scene scene = loadScene(path);

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
 
 namespace {
@@ -27,8 +28,15 @@ double fastest(const std::vector<double>& v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string path = argc > 1 ? argv[1] : OMNIPITCH_SOURCE_DIR "/scenes/standard.json";
-  const int frames = argc > 2 ? std::atoi(argv[2]) : 60;
+  const omnipitch::bench::Args args = omnipitch::bench::parseArgs(
+      argc, argv,
+      "usage: render_bench [SCENE.json] [FRAMES]     (default scenes/standard.json, 60)\n"
+      "Frames per second of the renderer at the scene's image size, split into cube pass, warp\n"
+      "pass, read-back and post-processing: medians over the frames (the first two are warm-up)\n"
+      "and each pass's fastest frame.\n",
+      OMNIPITCH_SOURCE_DIR "/scenes/standard.json", {{"FRAMES", 60}});
+  const std::string& path = args.scene;
+  const int frames = args.counts[0];
   try {
     const omnipitch::Scene scene = omnipitch::loadScene(path);
     const auto t0 = std::chrono::steady_clock::now();

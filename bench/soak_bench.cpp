@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
 
@@ -39,13 +40,17 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 
 int main(int argc, char** argv) {
   using namespace omnipitch;
-  const std::string path = argc > 1 ? argv[1] : OMNIPITCH_SOURCE_DIR "/scenes/standard.json";
-  const int localized = argc > 2 ? std::atoi(argv[2]) : 20000;
-  const int rendered = argc > 3 ? std::atoi(argv[3]) : 5000;
-  if (localized < 1 || rendered < 1) {
-    std::fprintf(stderr, "usage: soak_bench [SCENE.json] [LOCALIZED >= 1] [RENDERED >= 1]\n");
-    return 2;
-  }
+  const omnipitch::bench::Args args = omnipitch::bench::parseArgs(
+      argc, argv,
+      "usage: soak_bench [SCENE.json] [LOCALIZED] [RENDERED]\n"
+      "    (default scenes/standard.json, 20000 frames localized, 5000 rendered)\n"
+      "The localizer and the renderer over many frames in one process, with the resident memory\n"
+      "printed as they go: memory that keeps rising after the first hundreds of frames is a "
+      "leak.\n",
+      OMNIPITCH_SOURCE_DIR "/scenes/standard.json", {{"LOCALIZED", 20000}, {"RENDERED", 5000}});
+  const std::string& path = args.scene;
+  const int localized = args.counts[0];
+  const int rendered = args.counts[1];
   try {
     std::printf("soak of %s: start, resident %.1f MiB\n", path.c_str(), residentMiB());
     const Scene scene = loadScene(path);

@@ -16,14 +16,21 @@
 #include <numeric>
 #include <vector>
 
+#include "bench_args.hpp"
 #include "omnipitch/common/statistics.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
 #include "omnipitch/tracker/tracker.hpp"
 
 int main(int argc, char** argv) {
   using namespace omnipitch;
-  const std::string path = argc > 1 ? argv[1] : OMNIPITCH_SOURCE_DIR "/scenes/standard.json";
-  const int frames = argc > 2 ? std::atoi(argv[2]) : 90;
+  const omnipitch::bench::Args args = omnipitch::bench::parseArgs(
+      argc, argv,
+      "usage: tracker_bench [SCENE.json] [FRAMES]     (default scenes/standard.json, 90)\n"
+      "The tracker's cost per frame after Canny, next to the single-frame localizer's and to\n"
+      "single-threaded cv::Canny on the same consecutive frames, in one run.\n",
+      OMNIPITCH_SOURCE_DIR "/scenes/standard.json", {{"FRAMES", 90}});
+  const std::string& path = args.scene;
+  const int frames = args.counts[0];
   try {
     cv::setNumThreads(1);
     const Scene scene = loadScene(path);
