@@ -45,13 +45,16 @@ EdgeChains parseEdgeChains(const cv::Mat& edges, const EdgeChainOptions& options
   for (int v = 0; v < edges.rows; ++v) {
     const std::uint8_t* row = edges.ptr<std::uint8_t>(v);
     int u = 0;
+    const auto word = [row](int at) {
+      std::uint64_t w;
+      std::memcpy(&w, row + at, sizeof w);
+      return w;
+    };
     for (; u + 32 <= edges.cols; u += 32) {
-      std::uint64_t words[4];
-      std::memcpy(words, row + u, sizeof words);
-      if ((words[0] | words[1] | words[2] | words[3]) == 0) continue;
-      for (int k = 0; k < 4; ++k) {
-        if (words[k] == 0) continue;
-        for (int b = u + 8 * k; b < u + 8 * k + 8; ++b)
+      if ((word(u) | word(u + 8) | word(u + 16) | word(u + 24)) == 0) continue;
+      for (int k = u; k < u + 32; k += 8) {
+        if (word(k) == 0) continue;
+        for (int b = k; b < k + 8; ++b)
           if (row[b] != 0) add(v, b);
       }
     }
