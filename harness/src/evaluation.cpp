@@ -229,15 +229,39 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
     r.true_center_m = r.truth.inverse() * Eigen::Vector2d::Zero();
   }
 
-  OmniRenderer renderer(scene, options.gl);
-  result.gl = renderer.glDescription();
+  std::vector<int> frames;
+  for (const FrameRecord& r : result.records) frames.push_back(r.frame);
+  const RenderedFrames* const held =
+      options.reuse && options.reuse->key == options.scene_key && options.reuse->frames == frames
+          ? options.reuse
+          : nullptr;
+  std::optional<OmniRenderer> renderer;
+  RenderedFrames fresh;
+  if (held) {
+    result.gl = held->gl;
+  } else {
+    renderer.emplace(scene, options.gl);
+    result.gl = renderer->glDescription();
+    if (options.reuse) fresh = {options.scene_key, frames, {}, {}, {}, result.gl};
+  }
   std::vector<std::string> devices(n);
   const auto renderFrame = [&](std::size_t k) {
     FrameRecord& r = result.records[k];
+    if (held) {
+      r.render_ms = held->render_ms[k];
+      r.circle_visible = held->circle_visible[k];
+      return held->images[k];
+    }
     const auto t0 = Clock::now();
-    RenderedFrame f = renderer.render(r.truth, r.frame);
+    RenderedFrame f = renderer->render(r.truth, r.frame);
     r.render_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     r.circle_visible = f.circle_visible;
+    ++result.frames_rendered;
+    if (options.reuse) {
+      fresh.images.push_back(f.image);
+      fresh.render_ms.push_back(r.render_ms);
+      fresh.circle_visible.push_back(r.circle_visible);
+    }
     return std::move(f.image);
   };
   const auto report = [&](std::size_t done) {
@@ -326,6 +350,7 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
   result.canny_ms = medianOrZero(canny);
   result.localize_ms = medianOrZero(loc);
   if (options.track) result.track_summary = trackSummary(result, scene);
+  if (options.reuse && !held) *options.reuse = std::move(fresh);
   result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
 }

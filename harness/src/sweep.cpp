@@ -518,7 +518,8 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
   }
   const std::string label = " at point " + std::to_string(point.index);
   PointSetup setup{sceneFromJson(scene_json, sweep.scene_path), eval,
-                   mirrorSpecFromJson(assumed, base.mirror_path + " (assumed" + label + ")")};
+                   mirrorSpecFromJson(assumed, base.mirror_path + " (assumed" + label + ")"),
+                   scene_json.dump() + "\n" + world.dump()};
   setup.scene.mirror = mirrorSpecFromJson(world, base.mirror_path + " (swept" + label + ")");
   setup.eval.assumed_mirror = setup.assumed;
   if (field_assumed) {
@@ -818,9 +819,13 @@ std::vector<SweepPointResult> runSweep(const SweepDefinition& sweep, const Sweep
     log(fmt::format("sweep: warning: {} shards for {} points; shards {} .. {} will be empty",
                     o.shards, points.size(), points.size(), o.shards - 1));
 
+  // The last point's frames, for the next point if its true scene is the same.
+  RenderedFrames rendered;
   for (const auto& [point, setup] : mine) {
     if (done.count(point.index) > 0) continue;
     EvalOptions eval = setup.eval;
+    eval.reuse = &rendered;
+    eval.scene_key = setup.scene_key;
     // Progress within a point: a 2048 px point runs for a minute or more.
     double last_report = 0.0;
     if (o.log) {
@@ -835,13 +840,13 @@ std::vector<SweepPointResult> runSweep(const SweepDefinition& sweep, const Sweep
     try {
       const EvalResult r = evaluateScene(setup.scene, eval);
       result = pointResult(point, setup, r);
-      log(fmt::format("sweep point {}/{} ({}): success {:.1f} %, position median {}, {:.1f} s",
-                      point.index + 1, points.size(), valuesText(sweep, point),
-                      100 * r.summary.success_rate,
-                      std::isfinite(result.position_median_m)
-                          ? fmt::format("{:.1f} cm", 100 * result.position_median_m)
-                          : std::string("–"),
-                      r.wall_s));
+      log(fmt::format(
+          "sweep point {}/{} ({}): success {:.1f} %, position median {}, {:.1f} s{}",
+          point.index + 1, points.size(), valuesText(sweep, point), 100 * r.summary.success_rate,
+          std::isfinite(result.position_median_m)
+              ? fmt::format("{:.1f} cm", 100 * result.position_median_m)
+              : std::string("–"),
+          r.wall_s, r.frames_rendered == 0 ? " (the last point's frames: the same scene)" : ""));
     } catch (const std::exception& e) {
       result = SweepPointResult{};
       result.index = point.index;

@@ -253,6 +253,57 @@ TEST_CASE("a shard with no points says so; a point reports its frames as it goes
   CHECK_THAT(lines.back(), Contains("sweep point 1/2"));
 }
 
+TEST_CASE("frames kept for the same true scene are localized again, not rendered again") {
+  const Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
+  EvalOptions o;
+  o.frames = 3;
+  o.threads = 0;
+  const EvalResult fresh = evaluateScene(scene, o);
+  CHECK(fresh.frames_rendered == 3);
+  RenderedFrames kept;
+  o.reuse = &kept;
+  o.scene_key = "standard";
+  const EvalResult first = evaluateScene(scene, o);
+  CHECK(first.frames_rendered == 3);
+  REQUIRE(kept.images.size() == 3);
+  const EvalResult again = evaluateScene(scene, o);
+  CHECK(again.frames_rendered == 0);
+  REQUIRE(again.records.size() == fresh.records.size());
+  for (std::size_t k = 0; k < fresh.records.size(); ++k) {
+    const FrameRecord &a = fresh.records[k], &b = again.records[k];
+    CHECK(a.frame == b.frame);
+    CHECK(a.ok == b.ok);
+    CHECK(a.circle_visible == b.circle_visible);
+    CHECK(a.estimate.t == b.estimate.t);
+    CHECK(a.estimate.theta == b.estimate.theta);
+    CHECK(a.confidence == b.confidence);
+  }
+  CHECK(again.gl == fresh.gl);
+  // Another key, or other frames: rendered, and kept in place of the old ones.
+  o.scene_key = "another scene";
+  CHECK(evaluateScene(scene, o).frames_rendered == 3);
+  o.frames = 2;
+  CHECK(evaluateScene(scene, o).frames_rendered == 2);
+  CHECK(kept.images.size() == 2);
+}
+
+TEST_CASE("a sweep renders once for points that differ only in what the localizer assumes") {
+  const auto reused = [](const std::string& param) {
+    SweepDefinition s = sweepOf(param);
+    s.frames = 2;
+    int count = 0;
+    runSweep(s, 0, 1, [&](const std::string& line) {
+      count += line.find("the last point's frames") != std::string::npos;
+    });
+    return count;
+  };
+  CHECK(reused("assumed.field.scale=0.9:1.1:3") == 2);
+  CHECK(reused("localizer.fit.iterations=2:4:2") == 1);
+  // The true scene changes: every point renders.
+  CHECK(reused("mirror.viewpoint_height_m=0.74:0.76:2") == 0);
+  CHECK(reused("scene.seed=1:2:2") == 0);
+}
+
 TEST_CASE("a failed point is recorded, the others run, and a merge refuses it unless partial") {
   // A search mask of the scene's 1024 x 768 image: the point at 512 px fails on it (a
   // mask of another size), the point at 1024 px runs.

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 
 #include <cstdint>
 #include <functional>
@@ -20,6 +21,19 @@
 #include "omnipitch/tracker/tracker.hpp"
 
 namespace omnipitch {
+
+/// The frames one evaluateScene rendered, kept for the next over the same true scene. The
+/// renderer is deterministic (the same scene, seed and frame give the same bytes), so a
+/// sweep's points that differ only in what the localizer is told or how it is set
+/// (assumed.*, calib.*, localizer.*) render their frames once.
+struct RenderedFrames {
+  std::string key;          // the true scene the frames are of, as the caller names it
+  std::vector<int> frames;  // trajectory indices, in the records' order
+  std::vector<cv::Mat> images;
+  std::vector<double> render_ms;       // each frame's render time when it was rendered
+  std::vector<double> circle_visible;  // FrameRecord::circle_visible
+  std::string gl;                      // what rendered them
+};
 
 struct EvalOptions {
   int frames = 0;                     // 0: every frame; else this many, evenly spread
@@ -42,6 +56,12 @@ struct EvalOptions {
   SuccessThresholds right;
   // Called after each frame from the rendering thread: frames done, of total, seconds so far.
   std::function<void(int, int, double)> progress;
+  // With `reuse` set: the frames it holds under `scene_key`, when they are this run's
+  // frames, are used instead of rendered; otherwise this run's frames are left there under
+  // `scene_key` once it succeeds. The caller answers for the key: equal keys must mean
+  // the same true scene (Scene, seed, GL backend), whatever the localizer assumes.
+  RenderedFrames* reuse = nullptr;
+  std::string scene_key;
 
   void check() const;
 };
@@ -116,6 +136,7 @@ struct EvalResult {
   std::vector<VisibilityBin> by_visibility;
   double render_ms = 0, canny_ms = 0, localize_ms = 0;  // medians
   double wall_s = 0;                                    // the whole run
+  int frames_rendered = 0;  // 0 when the frames came from EvalOptions::reuse
   // The calibration against the scene's true mirror: the largest floor distance error
   // over the pixels that see the floor up to the calibration's reach.
   double calib_max_error_m = 0;

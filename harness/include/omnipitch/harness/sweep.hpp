@@ -69,6 +69,10 @@ struct PointSetup {
   Scene scene;
   EvalOptions eval;
   MirrorSpec assumed;
+  // The true scene as rendered (the scene file and the mirror, with the point's mirror.*,
+  // image.* and scene.* values): points with the same key see the same frames, which
+  // runSweep renders once (EvalOptions::reuse).
+  std::string scene_key;
 };
 PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point);
 
