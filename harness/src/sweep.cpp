@@ -24,6 +24,7 @@
 #include "omnipitch/harness/mirror_info.hpp"
 #include "omnipitch/harness/plot.hpp"
 #include "omnipitch/harness/table.hpp"
+#include "omnipitch/sim/gl_context.hpp"
 
 namespace omnipitch {
 namespace {
@@ -887,6 +888,9 @@ nlohmann::json sweepJson(const SweepDefinition& sweep, int shard, int shards) {
     const double v = knob.get(l);
     localizer[name] = knob.flag ? nlohmann::json(v != 0.0) : nlohmann::json(v);
   }
+  // The OpenGL backend asked for (--gl, else OMNIPITCH_GL); none: GlContext's default.
+  // llvmpipe gives the same bytes through either, a GPU need not.
+  const std::optional<GlBackend> gl = sweep.eval.gl ? sweep.eval.gl : glBackendFromEnvironment();
   const auto pathOrNull = [](const std::string& path) {
     return path.empty() ? nlohmann::json(nullptr)
                         : nlohmann::json(fs::weakly_canonical(path).string());
@@ -905,7 +909,8 @@ nlohmann::json sweepJson(const SweepDefinition& sweep, int shard, int shards) {
              {{"file", pathOrNull(sweep.eval.calib_path)},
               {"degree", sweep.eval.calib_degree},
               {"max_distance_m", sweep.eval.calib_max_distance_m}}},
-            {"localizer", localizer}}}};
+            {"localizer", localizer},
+            {"gl", gl ? nlohmann::json(glBackendName(*gl)) : nlohmann::json(nullptr)}}}};
 }
 
 void writeSweep(const nlohmann::json& definition, std::vector<SweepPointResult> points,

@@ -440,6 +440,9 @@ TEST_CASE("sweep-merge refuses shards whose inputs differ, naming the key and bo
   v.eval.calib_max_distance_m = 8;
   refused(v, "inputs.calibration.max_distance_m");
   v = s;
+  v.eval.gl = glBackendFromEnvironment() == GlBackend::kEgl ? GlBackend::kOsmesa : GlBackend::kEgl;
+  refused(v, "inputs.gl");
+  v = s;
   v.eval.mask_path = (dir / "mask.png").string();
   writePng(v.eval.mask_path, cv::Mat(768, 1024, CV_8U, cv::Scalar(255)));
   // A mask: the file (its digest) is the first key that differs.

@@ -73,7 +73,7 @@ class NearestLineGrid {
     Eigen::Vector2d a, b;  // a segment's ends; a circle's center and (radius, 0)
   };
 
-  // closestCenterlinePoint(model_.elements()[e], p).
+  // The point closestCenterlinePoint(model_.elements()[e], p) gives, the same bits.
   Eigen::Vector2d closest(std::uint32_t e, const Eigen::Vector2d& p) const {
     const Shape& shape = shapes_[e];
     if (shape.kind == Shape::kSegment) return closestOnSegment(shape.a, shape.b, p);
