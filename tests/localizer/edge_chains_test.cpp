@@ -66,3 +66,34 @@ TEST_CASE("a T junction splits into chains that together cover every pixel once"
   }
   CHECK(static_cast<int>(total) == cv::countNonZero(edges));
 }
+
+TEST_CASE("edges on the image's border and in a view into a larger image are traced like any") {
+  cv::Mat big = cv::Mat::zeros(140, 260, CV_8U);
+  // A view whose rows are not contiguous, 203 px wide: no multiple of the scan's 32.
+  cv::Mat edges = big(cv::Rect(17, 9, 203, 97));
+  cv::rectangle(edges, {0, 0}, {202, 96}, 255, 1, cv::LINE_8);  // along the view's border
+  cv::line(edges, {5, 50}, {195, 60}, 255, 1, cv::LINE_8);
+  big.at<std::uint8_t>(8, 30) = 255;  // just above the view: not one of its pixels
+  const EdgeChains chains = parseEdgeChains(edges, {2});
+  REQUIRE(chains.chains.size() == 2);
+  CHECK(chains.dropped_short == 0);
+  // Every edge pixel of the view in exactly one chain.
+  cv::Mat seen = cv::Mat::zeros(edges.size(), CV_8U);
+  int points = 0;
+  for (const EdgeChain& c : chains.chains) {
+    checkOrdered(c, edges);
+    for (const cv::Point& p : c.points) {
+      CHECK(seen.at<std::uint8_t>(p) == 0);
+      seen.at<std::uint8_t>(p) = 1;
+      ++points;
+    }
+  }
+  CHECK(points == cv::countNonZero(edges));
+  // The same chains from a contiguous copy.
+  const EdgeChains copy = parseEdgeChains(edges.clone(), {2});
+  REQUIRE(copy.chains.size() == chains.chains.size());
+  for (std::size_t i = 0; i < copy.chains.size(); ++i) {
+    CHECK(copy.chains[i].points == chains.chains[i].points);
+    CHECK(copy.chains[i].closed == chains.chains[i].closed);
+  }
+}
