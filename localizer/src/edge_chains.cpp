@@ -99,8 +99,8 @@ EdgeChains parseEdgeChains(const cv::Mat& edges, const EdgeChainOptions& options
   };
 
   // Chain ends first, so that open curves are traced end to end; then what is left
-  // (closed curves).
-  // An end has one neighbour; the count stops at a second (most pixels are inside a chain).
+  // (closed curves). An end has one neighbour: the count stops at a second, as most
+  // pixels lie inside a chain.
   for (const int k : edge_pixels) {
     if (!on(k)) continue;
     int n = 0;
