@@ -1,6 +1,7 @@
 #pragma once
-// The benches' command line: an optional scene, then optional counts, each a whole number
-// >= 1; -h or --help prints the usage. A bad argument is one clear error and exit code 2.
+// The benches' command line: an optional scene (default scenes/standard.json), then
+// optional counts, each a whole number >= 1; -h or --help prints the usage. A bad argument
+// is one clear error and exit code 2.
 
 #include <cerrno>
 #include <cstdio>
@@ -10,6 +11,10 @@
 #include <utility>
 #include <vector>
 
+#ifndef OMNIPITCH_SOURCE_DIR
+#error "a bench is compiled with OMNIPITCH_SOURCE_DIR (bench/CMakeLists.txt)"
+#endif
+
 namespace omnipitch::bench {
 
 struct Args {
@@ -17,14 +22,22 @@ struct Args {
   std::vector<int> counts;  // in the order of `counts` given to parseArgs
 };
 
-/// `counts`: each count's name and default. Exits on --help (0) and on a bad argument (2).
-inline Args parseArgs(int argc, char** argv, const char* usage, std::string default_scene,
+/// `about`: what the bench prints; `counts`: each count's name and default. The usage line
+/// is made from the program's name and the counts. Exits on --help (0) and on a bad
+/// argument (2).
+inline Args parseArgs(int argc, char** argv, const char* about,
                       const std::vector<std::pair<const char*, int>>& counts) {
   const char* name = argc > 0 ? argv[0] : "bench";
   if (const char* slash = std::strrchr(name, '/')) name = slash + 1;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "-h") == 0 || std::strcmp(argv[i], "--help") == 0) {
-      std::printf("%s", usage);
+      std::string names, defaults;
+      for (const auto& [count, value] : counts) {
+        names += std::string(" [") + count + "]";
+        defaults += std::string(", ") + count + " " + std::to_string(value);
+      }
+      std::printf("usage: %s [SCENE.json]%s\n    (default scenes/standard.json%s)\n%s", name,
+                  names.c_str(), defaults.c_str(), about);
       std::exit(0);
     }
   }
@@ -33,7 +46,7 @@ inline Args parseArgs(int argc, char** argv, const char* usage, std::string defa
                  counts.size() + 1);
     std::exit(2);
   }
-  Args out{argc > 1 ? argv[1] : std::move(default_scene), {}};
+  Args out{argc > 1 ? argv[1] : OMNIPITCH_SOURCE_DIR "/scenes/standard.json", {}};
   for (std::size_t k = 0; k < counts.size(); ++k) {
     const int i = static_cast<int>(k) + 2;
     if (i >= argc) {

@@ -14,10 +14,9 @@ int main(int argc, char** argv) {
   using namespace omnipitch;
   const omnipitch::bench::Args args = omnipitch::bench::parseArgs(
       argc, argv,
-      "usage: eval_bench [SCENE.json] [FRAMES]     (default scenes/standard.json, 120)\n"
       "End-to-end frames per second on this machine: render + Canny + localize + score, with the\n"
       "localizer on the rendering thread and on one or two threads beside it.\n",
-      OMNIPITCH_SOURCE_DIR "/scenes/standard.json", {{"FRAMES", 120}});
+      {{"FRAMES", 120}});
   const std::string& path = args.scene;
   const int frames = args.counts[0];
   try {

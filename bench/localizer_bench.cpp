@@ -30,11 +30,10 @@ int main(int argc, char** argv) {
   using namespace omnipitch;
   const omnipitch::bench::Args args = omnipitch::bench::parseArgs(
       argc, argv,
-      "usage: localizer_bench [SCENE.json] [FRAMES]     (default scenes/standard.json, 30)\n"
       "The localizer's cost per stage on rendered frames, next to single-threaded\n"
       "cv::Canny on the same frames in the same run (medians), and the Canny edges'\n"
       "precision and recall against the renderer's line mask.\n",
-      OMNIPITCH_SOURCE_DIR "/scenes/standard.json", {{"FRAMES", 30}});
+      {{"FRAMES", 30}});
   const std::string& path = args.scene;
   const int frames = args.counts[0];
   try {

@@ -30,11 +30,10 @@ double fastest(const std::vector<double>& v) {
 int main(int argc, char** argv) {
   const omnipitch::bench::Args args = omnipitch::bench::parseArgs(
       argc, argv,
-      "usage: render_bench [SCENE.json] [FRAMES]     (default scenes/standard.json, 60)\n"
       "Frames per second of the renderer at the scene's image size, split into cube pass, warp\n"
       "pass, read-back and post-processing: medians over the frames (the first two are warm-up)\n"
       "and each pass's fastest frame.\n",
-      OMNIPITCH_SOURCE_DIR "/scenes/standard.json", {{"FRAMES", 60}});
+      {{"FRAMES", 60}});
   const std::string& path = args.scene;
   const int frames = args.counts[0];
   try {

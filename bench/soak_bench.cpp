@@ -42,12 +42,10 @@ int main(int argc, char** argv) {
   using namespace omnipitch;
   const omnipitch::bench::Args args = omnipitch::bench::parseArgs(
       argc, argv,
-      "usage: soak_bench [SCENE.json] [LOCALIZED] [RENDERED]\n"
-      "    (default scenes/standard.json, 20000 frames localized, 5000 rendered)\n"
-      "The localizer and the renderer over many frames in one process, with the resident memory\n"
-      "printed as they go: memory that keeps rising after the first hundreds of frames is a "
-      "leak.\n",
-      OMNIPITCH_SOURCE_DIR "/scenes/standard.json", {{"LOCALIZED", 20000}, {"RENDERED", 5000}});
+      "The localizer and the renderer over many frames in one process, with the resident\n"
+      "memory printed as they go: memory that keeps rising after the first hundreds of\n"
+      "frames is a leak.\n",
+      {{"LOCALIZED", 20000}, {"RENDERED", 5000}});
   const std::string& path = args.scene;
   const int localized = args.counts[0];
   const int rendered = args.counts[1];

@@ -25,10 +25,9 @@ int main(int argc, char** argv) {
   using namespace omnipitch;
   const omnipitch::bench::Args args = omnipitch::bench::parseArgs(
       argc, argv,
-      "usage: tracker_bench [SCENE.json] [FRAMES]     (default scenes/standard.json, 90)\n"
       "The tracker's cost per frame after Canny, next to the single-frame localizer's and to\n"
       "single-threaded cv::Canny on the same consecutive frames, in one run.\n",
-      OMNIPITCH_SOURCE_DIR "/scenes/standard.json", {{"FRAMES", 90}});
+      {{"FRAMES", 90}});
   const std::string& path = args.scene;
   const int frames = args.counts[0];
   try {

@@ -54,11 +54,11 @@ NearestLineGrid::NearestLineGrid(const FieldModel& model, double cell_m, double 
     const auto* segment = std::get_if<Segment>(&e.shape);
     const auto* arc = std::get_if<Arc>(&e.shape);
     if (segment) {
-      shapes_.push_back({Shape::kSegment, segment->a, segment->b});
+      shapes_.push_back({Shape::kSegment, segment->a, segment->b, 0.0});
     } else if (arc && arc->sweep_rad >= 2.0 * M_PI) {
-      shapes_.push_back({Shape::kCircle, arc->center, {arc->radius_m, 0.0}});
+      shapes_.push_back({Shape::kCircle, arc->center, Eigen::Vector2d::Zero(), arc->radius_m});
     } else {
-      shapes_.push_back({Shape::kOther, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()});
+      shapes_.push_back({Shape::kOther, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), 0.0});
     }
   }
 }

@@ -70,7 +70,8 @@ class NearestLineGrid {
   // the common cases need neither the variant nor a call.
   struct Shape {
     enum Kind : std::uint8_t { kSegment, kCircle, kOther } kind;
-    Eigen::Vector2d a, b;  // a segment's ends; a circle's center and (radius, 0)
+    Eigen::Vector2d a, b;  // a segment's ends; a circle's center in a
+    double radius_m;       // a circle's
   };
 
   // The point closestCenterlinePoint(model_.elements()[e], p) gives, the same bits.
@@ -78,7 +79,7 @@ class NearestLineGrid {
     const Shape& shape = shapes_[e];
     if (shape.kind == Shape::kSegment) return closestOnSegment(shape.a, shape.b, p);
     if (shape.kind == Shape::kCircle && p != shape.a)
-      return closestOnCircle(shape.a, shape.b.x(), p);
+      return closestOnCircle(shape.a, shape.radius_m, p);
     return closestCenterlinePoint(model_.elements()[e], p);
   }
 
