@@ -6,6 +6,9 @@ omnipitch_library(cli
           src/sweep_command.cpp src/calib_command.cpp src/refine_command.cpp
   PUBLIC_DEPS omnipitch::harness
   PRIVATE_DEPS CLI11::CLI11 fmt::fmt opencv_imgcodecs opencv_imgproc)
+# CLI11 is header-only: each file that includes it compiled all of it (20-36 s a file).
+# Two batches of 5 compile it twice, on CI's two cores at once.
+set_target_properties(omnipitch_cli PROPERTIES UNITY_BUILD_BATCH_SIZE 5)
 
 add_executable(omnipitch src/main.cpp)
 target_link_libraries(omnipitch PRIVATE omnipitch::cli)

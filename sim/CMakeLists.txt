@@ -3,5 +3,8 @@ omnipitch_library(sim INSTALL
           src/stress_scene.cpp src/motion_sensors.cpp
   PUBLIC_DEPS omnipitch::field omnipitch::mirror opencv_core
   PRIVATE_DEPS fmt::fmt ${CMAKE_DL_LIBS} glm::glm TinyGLTF::TinyGLTF opencv_imgproc)
+# On its own: its Impl holds types of its anonymous namespace, which g++ refuses
+# (-Wsubobject-linkage) once the file is included into a batch.
+set_source_files_properties(src/omni_renderer.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(omnipitch_sim PRIVATE ${OMNIPITCH_OSMESA_INCLUDE} ${OMNIPITCH_EGL_INCLUDE}
                                                  ${OMNIPITCH_GLCOREARB_INCLUDE})

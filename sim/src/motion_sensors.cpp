@@ -9,7 +9,6 @@
 namespace omnipitch {
 namespace {
 
-constexpr double kRadPerDeg = M_PI / 180.0;
 // Streams apart from the renderer's (which uses the seed itself).
 constexpr std::uint64_t kOdometryStream = 0x6f646f6d65747279ULL;
 constexpr std::uint64_t kHeadingStream = 0x68656164696e6721ULL;

@@ -14,8 +14,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kRadPerDeg = M_PI / 180.0;
-
 std::string resolve(const fs::path& base_dir, const std::string& p) {
   const fs::path path(p);
   return (path.is_absolute() ? path : base_dir / path).lexically_normal().string();

@@ -1,8 +1,8 @@
 #include "sensor_noise.hpp"
 
-#include <array>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 namespace omnipitch {
 namespace {
@@ -11,22 +11,26 @@ constexpr int kBits = 16;
 constexpr std::size_t kQuantiles = std::size_t{1} << kBits;
 
 // The inverse of the standard normal's CDF at (k + 0.5) / 2^16, by bisection on erfc (the
-// lower half; the upper half is its mirror image).
-const std::array<float, kQuantiles>& quantiles() {
-  static const std::array<float, kQuantiles> table = [] {
-    std::array<float, kQuantiles> t{};
-    for (std::size_t k = 0; k < kQuantiles / 2; ++k) {
-      const double p = (static_cast<double>(k) + 0.5) / kQuantiles;
-      double lo = -6.0, hi = 0.0;  // Phi(lo) < p <= Phi(hi)
-      for (int it = 0; it < 48; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
-      }
-      t[k] = static_cast<float>(0.5 * (lo + hi));
-      t[kQuantiles - 1 - k] = -t[k];
+// lower half; the upper half is its mirror image). A plain function, not a lambda in the
+// static's initializer: g++ tries to evaluate such a lambda (implicitly constexpr) at
+// compile time, which took it 70 s of its 65 536 x 48 steps before it gave up at erfc.
+std::vector<float> makeQuantiles() {
+  std::vector<float> t(kQuantiles);
+  for (std::size_t k = 0; k < kQuantiles / 2; ++k) {
+    const double p = (static_cast<double>(k) + 0.5) / kQuantiles;
+    double lo = -6.0, hi = 0.0;  // Phi(lo) < p <= Phi(hi)
+    for (int it = 0; it < 48; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
     }
-    return t;
-  }();
+    t[k] = static_cast<float>(0.5 * (lo + hi));
+    t[kQuantiles - 1 - k] = -t[k];
+  }
+  return t;
+}
+
+const std::vector<float>& quantiles() {
+  static const std::vector<float> table = makeQuantiles();
   return table;
 }
 
@@ -43,7 +47,7 @@ std::uint64_t splitMix64(std::uint64_t z) {
 void addGaussianNoise(cv::Mat& image, double sigma, std::uint64_t key) {
   if (image.depth() != CV_32F || !image.isContinuous())
     throw std::invalid_argument("addGaussianNoise: a continuous CV_32F image is needed");
-  const std::array<float, kQuantiles>& q = quantiles();
+  const std::vector<float>& q = quantiles();
   const std::uint64_t base = splitMix64(key);  // neighbouring keys: unrelated streams
   const auto scale = static_cast<float>(sigma);
   float* data = image.ptr<float>();

@@ -10,7 +10,7 @@ using omnipitch::Pose2;
 using omnipitch::wrapAngle;
 
 namespace {
-constexpr double kTol = 1e-12;  // closed-form SE(2) arithmetic, only rounding error
+constexpr double kSe2Tol = 1e-12;  // closed-form SE(2) arithmetic, only rounding error
 }
 
 TEST_CASE("wrapAngle maps the degenerate angles into the half-open range from -pi to pi") {
@@ -25,8 +25,8 @@ TEST_CASE("wrapAngle maps the degenerate angles into the half-open range from -p
 }
 
 TEST_CASE("wrapAngle keeps +pi and turns -pi into +pi") {
-  CHECK(wrapAngle(M_PI) == Approx(M_PI).margin(kTol));
-  CHECK(wrapAngle(-M_PI) == Approx(M_PI).margin(kTol));
+  CHECK(wrapAngle(M_PI) == Approx(M_PI).margin(kSe2Tol));
+  CHECK(wrapAngle(-M_PI) == Approx(M_PI).margin(kSe2Tol));
   CHECK(wrapAngle(1e-9) == Approx(1e-9).margin(1e-18));
 }
 
@@ -52,8 +52,8 @@ TEST_CASE("pose composition, inverse and point mapping agree") {
 TEST_CASE("a robot at (1, 0) facing +y sees the field origin behind its right side") {
   const Pose2 field_from_robot(1.0, 0.0, M_PI / 2);
   const Eigen::Vector2d origin_in_robot = field_from_robot.inverse() * Eigen::Vector2d(0, 0);
-  CHECK(origin_in_robot.x() == Approx(0.0).margin(kTol));
-  CHECK(origin_in_robot.y() == Approx(1.0).margin(kTol));
+  CHECK(origin_in_robot.x() == Approx(0.0).margin(kSe2Tol));
+  CHECK(origin_in_robot.y() == Approx(1.0).margin(kSe2Tol));
 }
 
 TEST_CASE("the center twin is the point reflection through the center spot") {
@@ -67,6 +67,6 @@ TEST_CASE("the center twin is the point reflection through the center spot") {
   CHECK((twin * seen + p * seen).norm() < 1e-12);
   // Twice is the identity.
   const Pose2 back = twin.centerTwin();
-  CHECK((back.t - p.t).norm() < kTol);
-  CHECK(wrapAngle(back.theta - p.theta) == Approx(0.0).margin(kTol));
+  CHECK((back.t - p.t).norm() < kSe2Tol);
+  CHECK(wrapAngle(back.theta - p.theta) == Approx(0.0).margin(kSe2Tol));
 }

@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # The installed omnipitch as another project uses it: the core built without the renderer
 # and the CLI, installed, and a consumer project built against the installed tree alone.
-# It must find no OSMesa or GL, link none, and localize a real frame of data/.
+# It must find no OSMesa or GL, link none, and localize a real frame of data/. The core is
+# compiled file by file (OMNIPITCH_UNITY=OFF): the other builds compile in unity batches,
+# where a file can use a header that only an earlier file of its batch includes; here
+# each core file must include what it uses.
 #   consumer_test.sh SOURCE_DIR WORK_DIR BUILD_TYPE
 set -euo pipefail
 src=$1 work=$2 type=$3
@@ -10,7 +13,8 @@ core=$work/core prefix=$work/prefix consumer=$work/consumer
 rm -rf "$prefix" "$consumer"
 echo "== omnipitch core (OMNIPITCH_BUILD_SIM=OFF, OMNIPITCH_BUILD_CLI=OFF)"
 cmake -S "$src" -B "$core" -DCMAKE_BUILD_TYPE="$type" -DOMNIPITCH_BUILD_SIM=OFF \
-  -DOMNIPITCH_BUILD_CLI=OFF -DOMNIPITCH_BUILD_TESTS=OFF -DOMNIPITCH_BUILD_BENCH=OFF >/dev/null
+  -DOMNIPITCH_BUILD_CLI=OFF -DOMNIPITCH_BUILD_TESTS=OFF -DOMNIPITCH_BUILD_BENCH=OFF \
+  -DOMNIPITCH_UNITY=OFF >/dev/null
 cmake --build "$core" -j2 >/dev/null
 cmake --install "$core" --prefix "$prefix" >/dev/null
 echo "installed: $(cd "$prefix" && find . -name '*.a' -o -name '*Config.cmake' | sort | tr '\n' ' ')"

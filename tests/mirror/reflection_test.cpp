@@ -11,8 +11,8 @@
 using namespace omnipitch;
 
 namespace {
-constexpr double kAgreePx = 1e-6;      // two exact models of one mirror
-constexpr double kRoundTripPx = 1e-6;  // Newton inversion converges far below this
+constexpr double kAgreePx = 1e-6;            // two exact models of one mirror
+constexpr double kNewtonRoundTripPx = 1e-6;  // Newton inversion converges far below this
 
 double focalHalfDistance(const MirrorSpec& s) { return std::hypot(s.a_m, s.b_m); }
 }  // namespace
@@ -84,7 +84,7 @@ TEST_CASE("a camera off the focus sees the floor where the reflection law puts i
   // And projecting that floor point lands on the principal point.
   const auto px = cam.floorToPixel(expected);
   REQUIRE(px);
-  CHECK((*px - cam.center()).norm() < kRoundTripPx);
+  CHECK((*px - cam.center()).norm() < kNewtonRoundTripPx);
 }
 
 TEST_CASE("a tilted mirror moves the image by the first-order amount") {
@@ -130,7 +130,7 @@ TEST_CASE("non-ideal mountings still round-trip through Newton's projection") {
     const auto back = cam.floorToPixel(*floor);
     INFO("pixel " << px.transpose() << " floor " << floor->transpose());
     REQUIRE(back);
-    CHECK((*back - px).norm() < kRoundTripPx);
+    CHECK((*back - px).norm() < kNewtonRoundTripPx);
     ++checked;
   }
   CHECK(checked > 200);

@@ -7,7 +7,12 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
+
 namespace omnipitch {
+
+/// Radians per degree: scene files, CSVs and options give angles in degrees.
+inline constexpr double kRadPerDeg = M_PI / 180.0;
 
 /// Wraps an angle (radians) into (-pi, pi].
 double wrapAngle(double angle_rad);
