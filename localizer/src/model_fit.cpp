@@ -39,26 +39,33 @@ std::vector<double> squaredTolerances(const std::vector<Eigen::Vector2d>& points
   return tol2;
 }
 
+// Marks a point off the nearest-line grid in evaluate()'s squared distances.
+constexpr double kOffGrid = -1.0;
+
 // One pass over the points at `pose`: its score and, if asked, the Gauss-Newton normal
 // equations of the inliers' distances to their nearest centerline, each weighted by
 // 1 / tolerance^2 (`tol2`, squaredTolerances). The distance's gradient is the unit vector
 // n from the nearest centerline point to q = R p + t, so
-// d dist / d(t, theta) = (n, n . perp(q - t)).
+// d dist / d(t, theta) = (n, n . perp(q - t)). `d2_out`, if given: each point's squared
+// distance to its nearest centerline, kOffGrid off the grid.
 Score evaluate(const std::vector<Eigen::Vector2d>& points, const std::vector<double>& tol2,
                const NearestLineGrid& model, const Pose2& pose, Eigen::Matrix3d* jtj,
-               Eigen::Vector3d* jtr) {
+               Eigen::Vector3d* jtr, std::vector<double>* d2_out = nullptr) {
   Score s;
   const PointMap to_field(pose);
+  if (d2_out != nullptr) d2_out->resize(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector2d q = to_field(points[i]);
     // Off the grid a point is metres from every line: an outlier, not worth the search.
     const std::optional<Eigen::Vector2d> nearest = model.nearestOnGrid(q);
     if (!nearest) {
       s.cost += 1.0;
+      if (d2_out != nullptr) (*d2_out)[i] = kOffGrid;
       continue;
     }
     const Eigen::Vector2d v = q - *nearest;
     const double d2 = v.squaredNorm();
+    if (d2_out != nullptr) (*d2_out)[i] = d2;
     s.cost += std::min(d2 / tol2[i], 1.0);
     if (d2 > tol2[i]) continue;
     ++s.inliers;
@@ -246,16 +253,20 @@ ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const Nearest
   Eigen::Matrix3d best_information = Eigen::Matrix3d::Zero();
   Pose2 pose = initial;
   const std::vector<double> tol2 = squaredTolerances(points, options);
+  // The best pose's squared distances, kept for the statistics below (the grid gives the
+  // same distances as distanceToNearestLine, so they need no second query).
+  std::vector<double> best_d2, pass_d2;
   const int passes = options.refine ? options.iterations + 1 : 1;
   for (int it = 0; it < passes; ++it) {
     Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
     Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
     const bool last = it + 1 == passes;
-    const Score s = evaluate(points, tol2, model, pose, &jtj, &jtr);
+    const Score s = evaluate(points, tol2, model, pose, &jtj, &jtr, &pass_d2);
     if (it == 0 || better(s, best_score)) {
       best = pose;
       best_score = s;
       best_information = jtj;
+      best_d2.swap(pass_d2);
     }
     if (last) break;
     // A lone direction of lines (all parallel) leaves the fit free along them: the
@@ -280,10 +291,11 @@ ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const Nearest
   d.reserve(points.size());
   int on_field_inliers = 0;
   const PointMap to_field(best);
-  for (const Eigen::Vector2d& p : points) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector2d& p = points[i];
     const Eigen::Vector2d q = to_field(p);
     if (std::abs(q.x()) > hx || std::abs(q.y()) > hy) continue;
-    d.push_back(model.distanceToNearestLine(q));
+    d.push_back(best_d2[i] != kOffGrid ? std::sqrt(best_d2[i]) : model.distanceToNearestLine(q));
     on_field_inliers += d.back() <= options.inlier_base_m + options.inlier_per_m * p.norm();
   }
   fit.on_field = static_cast<int>(d.size());
