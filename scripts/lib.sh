@@ -3,7 +3,7 @@
 
 # Debian packages the build and the tests need. Keep this list the single source.
 OMNIPITCH_PACKAGES=(
-  cmake g++ make pkg-config
+  cmake g++ make ninja-build pkg-config
   libeigen3-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   catch2 libbenchmark-dev
   libopencv-dev
@@ -36,9 +36,13 @@ ensure_packages() {
 }
 
 # build_tree DIR CMAKE_ARGS...: configures DIR when it is new or its options changed,
-# then builds it incrementally with two jobs.
+# then builds it incrementally with two jobs. Ninja, not make: make builds a target only
+# once the targets it links are built, so with one unity batch per library (most of them)
+# one core waited while the other compiled; Ninja compiles a target's files as soon as the
+# headers they include exist (the sanitizer build 5 min 52 s with make, 5 min 20 s here).
 build_tree() {
   local dir=$1; shift
+  set -- -G Ninja "$@"
   local stamp="$dir/.omnipitch-configure-args"
   local args="$*"
   if [ ! -f "$dir/CMakeCache.txt" ] || [ "$(cat "$stamp" 2>/dev/null)" != "$args" ]; then
