@@ -9,7 +9,7 @@ option(OMNIPITCH_WERROR "Treat compiler warnings as errors" OFF)
 option(OMNIPITCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(OMNIPITCH_PCH "Precompile the third-party headers most files include (build time)" ON)
 option(OMNIPITCH_FUZZ "Build the libFuzzer targets of fuzz/ (clang, with OMNIPITCH_SANITIZE)" OFF)
-option(OMNIPITCH_UNITY "Compile each target's sources in batches of 8, one file each (build time)" ON)
+option(OMNIPITCH_UNITY "Compile each target's sources in unity batches of 8 files (build time)" ON)
 
 if(OMNIPITCH_BUILD_CLI AND NOT OMNIPITCH_BUILD_SIM)
   message(FATAL_ERROR "OMNIPITCH_BUILD_CLI needs OMNIPITCH_BUILD_SIM (render, eval and sweep "
@@ -28,8 +28,8 @@ endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # Unity batches: the same Eigen, nlohmann::json and CLI11 code, instantiated and optimized
-# in nearly every file, is compiled once per batch. A fresh build takes about half the
-# time (both of CI's builds). Files of a batch share one translation unit, so names with
+# in nearly every file, is compiled once per batch: a fresh Release build 24 % faster, the
+# sanitizer build 12 % (README). Files of a batch share one translation unit, so names with
 # internal linkage must differ between the files of a target. OMNIPITCH_UNITY=OFF compiles
 # every file on its own (an edit then rebuilds one file, not its batch).
 set(CMAKE_UNITY_BUILD ${OMNIPITCH_UNITY})

@@ -12,8 +12,8 @@ constexpr std::size_t kQuantiles = std::size_t{1} << kBits;
 
 // The inverse of the standard normal's CDF at (k + 0.5) / 2^16, by bisection on erfc (the
 // lower half; the upper half is its mirror image). A plain function, not a lambda in the
-// static's initializer: g++ tries to evaluate such a lambda (implicitly constexpr) at
-// compile time, which took it 70 s of its 65 536 x 48 steps before it gave up at erfc.
+// static's initializer: g++ tried to evaluate that lambda (implicitly constexpr) at
+// compile time, 65 536 x 48 bisection steps, and spent 70 s before it gave up at erfc.
 std::vector<float> makeQuantiles() {
   std::vector<float> t(kQuantiles);
   for (std::size_t k = 0; k < kQuantiles / 2; ++k) {
