@@ -4,7 +4,6 @@
 //   build/bin/eval_bench [SCENE.json] [FRAMES]     (default scenes/standard.json, 120)
 
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 
 #include "bench_args.hpp"
