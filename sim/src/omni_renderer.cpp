@@ -2,6 +2,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <Eigen/Geometry>
@@ -152,7 +153,7 @@ struct OmniRenderer::Impl {
   gl::VertexArray empty_vao;
   std::array<FaceUse, 6> faces{};
   cv::Mat gain;  // sensorGain(), computed once
-  cv::Mat work_bgr_ss, work_bgr8, work_bgr;
+  cv::Mat work_bgr_ss, work_bgr8;
   std::vector<std::uint8_t> color_readback;
   std::vector<std::uint16_t> id_readback;
   RenderTiming timing;
@@ -812,17 +813,19 @@ struct OmniRenderer::Impl {
     RenderedFrame out;
     out.field_from_robot = field_from_robot;
 
-    // Line mask: a pixel shows a line when any of its samples does.
+    // Line mask: a pixel shows a line when any of its samples does (rows in parallel).
     const auto first = surface_id::kFirstLine;
     const auto last = static_cast<std::uint16_t>(surface_id::kFirstLine + field.elements().size());
     out.line_mask = cv::Mat::zeros(height, width, CV_8U);
-    for (int j = 0; j < sh; ++j) {
-      const std::uint16_t* row = &id_readback[static_cast<std::size_t>(j) * sw];
-      std::uint8_t* mask = out.line_mask.ptr<std::uint8_t>(j / ss);
-      for (int i = 0; i < sw; ++i) {
-        if (row[i] >= first && row[i] < last) mask[i / ss] = 255;
+    cv::parallel_for_(cv::Range(0, height), [&](const cv::Range& rows) {
+      for (int j = rows.start * ss; j < rows.end * ss; ++j) {
+        const std::uint16_t* row = &id_readback[static_cast<std::size_t>(j) * sw];
+        std::uint8_t* mask = out.line_mask.ptr<std::uint8_t>(j / ss);
+        for (int i = 0; i < sw; ++i) {
+          if (row[i] >= first && row[i] < last) mask[i / ss] = 255;
+        }
       }
-    }
+    });
 
     // Circle visibility: points along the circle's centerline whose pixel shows it.
     constexpr int kCirclePoints = 720;
@@ -843,14 +846,12 @@ struct OmniRenderer::Impl {
     if (keep_sample_ids) out.sample_ids = cv::Mat(sh, sw, CV_16U, id_readback.data()).clone();
 
     // Color: average the samples (in 8 bits, exact to rounding), then the sensor.
-    // The work images are members: reusing them saves the page faults of ~30 MB of fresh
-    // buffers per frame, which cost more than the arithmetic.
+    // The work images are members: reusing them saves the page faults of fresh buffers
+    // every frame, which cost more than the arithmetic.
     const cv::Mat rgba(sh, sw, CV_8UC4, color_readback.data());
     cv::cvtColor(rgba, work_bgr_ss, cv::COLOR_RGBA2BGR);
-    cv::resize(work_bgr_ss, work_bgr8, cv::Size(width, height), 0, 0, cv::INTER_AREA);
-    work_bgr8.convertTo(work_bgr, CV_32FC3, 1.0 / 255.0);
-    applySensor(work_bgr, frame_index);
-    work_bgr.convertTo(out.image, CV_8UC3, 255.0);
+    if (ss > 1) cv::resize(work_bgr_ss, work_bgr8, cv::Size(width, height), 0, 0, cv::INTER_AREA);
+    applySensor(ss > 1 ? work_bgr8 : work_bgr_ss, frame_index, &out.image);
     return out;
   }
 
@@ -871,14 +872,47 @@ struct OmniRenderer::Impl {
     return gain;
   }
 
-  void applySensor(cv::Mat& bgr, int frame_index) {
+  // The sensor's view of the averaged 8-bit BGR image: gain, blur and noise in floats,
+  // back to 8 bits. OpenCV runs convertTo, multiply and a float GaussianBlur on one
+  // thread, each over the whole image (four passes through 9 MB). Here each band of
+  // rows goes through all of them at once, in the cache, on OpenCV's threads: the band
+  // with the rows the blur reaches around it (no more than the image has, so that the
+  // image's own edges are where the whole image's are), the blur of the band's rows
+  // reading those, the noise of the band's values from the frame's stream. Every output
+  // value is computed as the whole-image calls compute it: the same bytes.
+  void applySensor(const cv::Mat& bgr8, int frame_index, cv::Mat* image) const {
+    constexpr int kBandRows = 32;
     const SensorEffects& s = scene.sensor;
-    cv::multiply(bgr, gain, bgr);
-    if (s.blur_sigma_px > 0) cv::GaussianBlur(bgr, bgr, cv::Size(0, 0), s.blur_sigma_px);
-    if (s.noise_sigma > 0) {
-      addGaussianNoise(bgr, s.noise_sigma / 255.0,
-                       scene.seed * 1000003ull + static_cast<std::uint64_t>(frame_index));
-    }
+    const bool blur = s.blur_sigma_px > 0;
+    // cv::GaussianBlur's own kernel size for a float image and this sigma.
+    const int kernel = blur ? (cvRound(s.blur_sigma_px * 4 * 2 + 1) | 1) : 1;
+    const int reach = kernel / 2;
+    const std::uint64_t key = scene.seed * 1000003ull + static_cast<std::uint64_t>(frame_index);
+    const std::size_t row_values = static_cast<std::size_t>(width) * 3;
+    image->create(height, width, CV_8UC3);
+    const int bands = (height + kBandRows - 1) / kBandRows;
+    cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& range) {
+      cv::Mat linear, sensed;
+      for (int b = range.start; b < range.end; ++b) {
+        const int v0 = b * kBandRows, v1 = std::min(height, v0 + kBandRows);
+        const int h0 = std::max(0, v0 - reach), h1 = std::min(height, v1 + reach);
+        bgr8.rowRange(h0, h1).convertTo(linear, CV_32FC3, 1.0 / 255.0);
+        cv::multiply(linear, gain.rowRange(h0, h1), linear);
+        const cv::Mat rows = linear.rowRange(v0 - h0, v1 - h0);
+        if (blur) {
+          cv::GaussianBlur(rows, sensed, cv::Size(kernel, kernel), s.blur_sigma_px);
+        } else {
+          rows.copyTo(sensed);
+        }
+        if (s.noise_sigma > 0) {
+          addGaussianNoise(sensed.ptr<float>(), static_cast<std::size_t>(v0) * row_values,
+                           static_cast<std::size_t>(v1 - v0) * row_values, s.noise_sigma / 255.0,
+                           key);
+        }
+        cv::Mat out = image->rowRange(v0, v1);
+        sensed.convertTo(out, CV_8UC3, 255.0);
+      }
+    });
   }
 };
 

@@ -1,7 +1,7 @@
 #include "sensor_noise.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <stdexcept>
 #include <vector>
 
 namespace omnipitch {
@@ -44,31 +44,21 @@ std::uint64_t splitMix64(std::uint64_t z) {
 
 }  // namespace
 
-void addGaussianNoise(cv::Mat& image, double sigma, std::uint64_t key) {
-  if (image.depth() != CV_32F || !image.isContinuous())
-    throw std::invalid_argument("addGaussianNoise: a continuous CV_32F image is needed");
+void addGaussianNoise(float* values, std::size_t first, std::size_t count, double sigma,
+                      std::uint64_t key) {
   const std::vector<float>& q = quantiles();
   const std::uint64_t base = splitMix64(key);  // neighbouring keys: unrelated streams
   const auto scale = static_cast<float>(sigma);
-  float* data = image.ptr<float>();
-  const std::size_t n = image.total() * static_cast<std::size_t>(image.channels());
-  const std::size_t groups = (n + 3) / 4;  // one SplitMix64 output per four values
-  // Fixed blocks of groups, so that the bytes do not depend on how many threads run them.
-  constexpr std::size_t kBlock = 1 << 14;
-  const int blocks = static_cast<int>((groups + kBlock - 1) / kBlock);
-  cv::parallel_for_(cv::Range(0, blocks), [&](const cv::Range& range) {
-    for (int b = range.start; b < range.end; ++b) {
-      const std::size_t g0 = static_cast<std::size_t>(b) * kBlock;
-      const std::size_t g1 = std::min(groups, g0 + kBlock);
-      for (std::size_t g = g0; g < g1; ++g) {
-        const std::uint64_t z = splitMix64(base + (g + 1) * kGamma);
-        const std::size_t i = 4 * g;
-        for (std::size_t k = 0; k < 4 && i + k < n; ++k) {
-          data[i + k] += scale * q[(z >> (kBits * k)) & (kQuantiles - 1)];
-        }
-      }
-    }
-  });
+  // Value i of the stream: bits 16 (i mod 4) of output i / 4.
+  std::size_t i = first;
+  const std::size_t end = first + count;
+  while (i < end) {
+    const std::size_t g = i / 4;
+    const std::uint64_t z = splitMix64(base + (g + 1) * kGamma);
+    const std::size_t group_end = std::min(end, 4 * g + 4);
+    for (; i < group_end; ++i)
+      values[i - first] += scale * q[(z >> (kBits * (i % 4))) & (kQuantiles - 1)];
+  }
 }
 
 }  // namespace omnipitch

@@ -6,17 +6,19 @@
 // through a fixed mix; it passes BigCrush). Each output gives four values. The quantile
 // table holds the 2^16 midpoint quantiles of N(0, 1), so the values reach +-4.17 sigma and
 // their variance is 0.9994 of the normal's. Compared with cv::RNG's fill (a serial
-// generator), it needs no state between values, so rows are filled in parallel, and it
+// generator), it needs no state between values, so any piece of a frame is filled
+// alone (in parallel), and it
 // costs a table look-up per value.
 
-#include <opencv2/core.hpp>
-
+#include <cstddef>
 #include <cstdint>
 
 namespace omnipitch {
 
-/// Adds N(0, sigma^2) to every element of `image` (CV_32F, any channel count, continuous),
-/// drawn from `key`: the same key gives the same bytes.
-void addGaussianNoise(cv::Mat& image, double sigma, std::uint64_t key);
+/// Adds N(0, sigma^2) to the `count` floats at `values`, drawn from `key`: they get values
+/// `first` .. `first + count - 1` of the key's stream, so a frame's values, cut into any
+/// pieces, get the same bytes as all at once.
+void addGaussianNoise(float* values, std::size_t first, std::size_t count, double sigma,
+                      std::uint64_t key);
 
 }  // namespace omnipitch
