@@ -21,7 +21,7 @@
 #include "omnipitch/mirror/omni_camera.hpp"
 #include "omnipitch/sim/gl_context.hpp"
 #include "omnipitch/sim/mesh.hpp"
-#include "sensor_noise.hpp"
+#include "sensor.hpp"
 #include "shaders.hpp"
 
 namespace omnipitch {
@@ -851,7 +851,10 @@ struct OmniRenderer::Impl {
     const cv::Mat rgba(sh, sw, CV_8UC4, color_readback.data());
     cv::cvtColor(rgba, work_bgr_ss, cv::COLOR_RGBA2BGR);
     if (ss > 1) cv::resize(work_bgr_ss, work_bgr8, cv::Size(width, height), 0, 0, cv::INTER_AREA);
-    applySensor(ss > 1 ? work_bgr8 : work_bgr_ss, frame_index, &out.image);
+    const SensorEffects& sensor = scene.sensor;
+    applySensor(ss > 1 ? work_bgr8 : work_bgr_ss,
+                {gain, sensor.blur_sigma_px, sensor.noise_sigma / 255.0},
+                scene.seed * 1000003ull + static_cast<std::uint64_t>(frame_index), &out.image);
     return out;
   }
 
@@ -870,49 +873,6 @@ struct OmniRenderer::Impl {
       }
     }
     return gain;
-  }
-
-  // The sensor's view of the averaged 8-bit BGR image: gain, blur and noise in floats,
-  // back to 8 bits. OpenCV runs convertTo, multiply and a float GaussianBlur on one
-  // thread, each over the whole image (four passes through 9 MB). Here each band of
-  // rows goes through all of them at once, in the cache, on OpenCV's threads: the band
-  // with the rows the blur reaches around it (no more than the image has, so that the
-  // image's own edges are where the whole image's are), the blur of the band's rows
-  // reading those, the noise of the band's values from the frame's stream. Every output
-  // value is computed as the whole-image calls compute it: the same bytes.
-  void applySensor(const cv::Mat& bgr8, int frame_index, cv::Mat* image) const {
-    constexpr int kBandRows = 32;
-    const SensorEffects& s = scene.sensor;
-    const bool blur = s.blur_sigma_px > 0;
-    // cv::GaussianBlur's own kernel size for a float image and this sigma.
-    const int kernel = blur ? (cvRound(s.blur_sigma_px * 4 * 2 + 1) | 1) : 1;
-    const int reach = kernel / 2;
-    const std::uint64_t key = scene.seed * 1000003ull + static_cast<std::uint64_t>(frame_index);
-    const std::size_t row_values = static_cast<std::size_t>(width) * 3;
-    image->create(height, width, CV_8UC3);
-    const int bands = (height + kBandRows - 1) / kBandRows;
-    cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& range) {
-      cv::Mat linear, sensed;
-      for (int b = range.start; b < range.end; ++b) {
-        const int v0 = b * kBandRows, v1 = std::min(height, v0 + kBandRows);
-        const int h0 = std::max(0, v0 - reach), h1 = std::min(height, v1 + reach);
-        bgr8.rowRange(h0, h1).convertTo(linear, CV_32FC3, 1.0 / 255.0);
-        cv::multiply(linear, gain.rowRange(h0, h1), linear);
-        const cv::Mat rows = linear.rowRange(v0 - h0, v1 - h0);
-        if (blur) {
-          cv::GaussianBlur(rows, sensed, cv::Size(kernel, kernel), s.blur_sigma_px);
-        } else {
-          rows.copyTo(sensed);
-        }
-        if (s.noise_sigma > 0) {
-          addGaussianNoise(sensed.ptr<float>(), static_cast<std::size_t>(v0) * row_values,
-                           static_cast<std::size_t>(v1 - v0) * row_values, s.noise_sigma / 255.0,
-                           key);
-        }
-        cv::Mat out = image->rowRange(v0, v1);
-        sensed.convertTo(out, CV_8UC3, 255.0);
-      }
-    });
   }
 };
 

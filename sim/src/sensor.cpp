@@ -1,7 +1,11 @@
-#include "sensor_noise.hpp"
+#include "sensor.hpp"
+
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 namespace omnipitch {
@@ -59,6 +63,45 @@ void addGaussianNoise(float* values, std::size_t first, std::size_t count, doubl
     for (; i < group_end; ++i)
       values[i - first] += scale * q[(z >> (kBits * (i % 4))) & (kQuantiles - 1)];
   }
+}
+
+void applySensor(const cv::Mat& bgr8, const SensorStage& sensor, std::uint64_t key,
+                 cv::Mat* image) {
+  if (bgr8.type() != CV_8UC3 || sensor.gain.type() != CV_32FC3 || sensor.gain.size() != bgr8.size())
+    throw std::invalid_argument("applySensor: an 8-bit BGR image and a float gain of its size");
+  constexpr int kBandRows = 32;
+  const int rows = bgr8.rows;
+  const bool blur = sensor.blur_sigma_px > 0;
+  // cv::GaussianBlur's own kernel size for a float image and this sigma.
+  const int kernel = blur ? (cvRound(sensor.blur_sigma_px * 4 * 2 + 1) | 1) : 1;
+  const int reach = kernel / 2;
+  const std::size_t row_values = static_cast<std::size_t>(bgr8.cols) * 3;
+  image->create(bgr8.size(), CV_8UC3);
+  const int bands = (rows + kBandRows - 1) / kBandRows;
+  cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& range) {
+    cv::Mat linear, sensed;
+    for (int b = range.start; b < range.end; ++b) {
+      // The band's rows and those the blur reaches around them, no more than the image
+      // has: the blur of the band's rows reads them as the whole image's blur does, and
+      // meets the image's own edges where it does.
+      const int v0 = b * kBandRows, v1 = std::min(rows, v0 + kBandRows);
+      const int h0 = std::max(0, v0 - reach), h1 = std::min(rows, v1 + reach);
+      bgr8.rowRange(h0, h1).convertTo(linear, CV_32FC3, 1.0 / 255.0);
+      cv::multiply(linear, sensor.gain.rowRange(h0, h1), linear);
+      const cv::Mat band = linear.rowRange(v0 - h0, v1 - h0);
+      if (blur) {
+        cv::GaussianBlur(band, sensed, cv::Size(kernel, kernel), sensor.blur_sigma_px);
+      } else {
+        band.copyTo(sensed);
+      }
+      if (sensor.noise_sigma > 0) {
+        addGaussianNoise(sensed.ptr<float>(), static_cast<std::size_t>(v0) * row_values,
+                         static_cast<std::size_t>(v1 - v0) * row_values, sensor.noise_sigma, key);
+      }
+      cv::Mat out = image->rowRange(v0, v1);
+      sensed.convertTo(out, CV_8UC3, 255.0);
+    }
+  });
 }
 
 }  // namespace omnipitch
