@@ -2,13 +2,13 @@
 // Private: the sensor stage of the renderer (gain, blur, Gaussian noise), fast and the
 // same bytes for a key whatever the threads.
 //
-// Noise: value i of a frame's noise is a quantile of the normal distribution picked by 16 bits of
-// SplitMix64's output for the frame's key (Steele, Lea and Flood 2014: a 64-bit counter
-// through a fixed mix; it passes BigCrush). Each output gives four values. The quantile
-// table holds the 2^16 midpoint quantiles of N(0, 1), so the values reach +-4.17 sigma and
-// their variance is 0.9994 of the normal's. Compared with cv::RNG's fill (a serial
-// generator), it needs no state between values, so any piece of a frame is filled alone,
-// and it costs a table look-up per value.
+// Noise: value i of a frame's noise is a quantile of the normal distribution picked by
+// 16 bits of SplitMix64's output for the frame's key (Steele, Lea and Flood 2014: a 64-bit
+// counter through a fixed mix; it passes BigCrush). Each output gives four values. The
+// quantile table holds the 2^16 midpoint quantiles of N(0, 1), so the values reach
+// +-4.17 sigma and their variance is 0.9994 of the normal's. Compared with cv::RNG's fill
+// (a serial generator), it needs no state between values, so any piece of a frame is
+// filled alone, and it costs a table look-up per value.
 
 #include <opencv2/core.hpp>
 
