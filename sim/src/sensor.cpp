@@ -79,7 +79,7 @@ void applySensor(const cv::Mat& bgr8, const SensorStage& sensor, std::uint64_t k
   image->create(bgr8.size(), CV_8UC3);
   const int bands = (rows + kBandRows - 1) / kBandRows;
   cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& range) {
-    cv::Mat linear, sensed;
+    cv::Mat linear, blurred;
     for (int b = range.start; b < range.end; ++b) {
       // The band's rows and those the blur reaches around them, no more than the image
       // has: the blur of the band's rows reads them as the whole image's blur does, and
@@ -88,11 +88,11 @@ void applySensor(const cv::Mat& bgr8, const SensorStage& sensor, std::uint64_t k
       const int h0 = std::max(0, v0 - reach), h1 = std::min(rows, v1 + reach);
       bgr8.rowRange(h0, h1).convertTo(linear, CV_32FC3, 1.0 / 255.0);
       cv::multiply(linear, sensor.gain.rowRange(h0, h1), linear);
-      const cv::Mat band = linear.rowRange(v0 - h0, v1 - h0);
+      // Without a blur the band reaches no rows beyond its own: it takes the noise itself.
+      cv::Mat sensed = linear.rowRange(v0 - h0, v1 - h0);
       if (blur) {
-        cv::GaussianBlur(band, sensed, cv::Size(kernel, kernel), sensor.blur_sigma_px);
-      } else {
-        band.copyTo(sensed);
+        cv::GaussianBlur(sensed, blurred, cv::Size(kernel, kernel), sensor.blur_sigma_px);
+        sensed = blurred;
       }
       if (sensor.noise_sigma > 0) {
         addGaussianNoise(sensed.ptr<float>(), static_cast<std::size_t>(v0) * row_values,

@@ -27,7 +27,7 @@
 // bottom-up row numbering never reaches an image: that is the one flip.
 //
 // Sensor effects (exposure, vignetting, blur, noise) follow on the CPU with OpenCV and a
-// counter-based Gaussian generator (sensor_noise.hpp), seeded by the scene's seed and the
+// counter-based Gaussian generator (sensor.hpp), seeded by the scene's seed and the
 // frame index: the same scene, seed and frame give the same bytes, whatever was rendered
 // before.
 //
