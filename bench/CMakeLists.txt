@@ -11,7 +11,7 @@ target_compile_definitions(render_bench PRIVATE OMNIPITCH_SOURCE_DIR="${PROJECT_
 omnipitch_configure_target(render_bench)
 
 add_executable(localizer_bench localizer_bench.cpp)
-target_link_libraries(localizer_bench PRIVATE omnipitch::localizer omnipitch::sim opencv_imgproc)
+target_link_libraries(localizer_bench PRIVATE omnipitch::harness opencv_imgproc)
 target_compile_definitions(localizer_bench PRIVATE OMNIPITCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 omnipitch_configure_target(localizer_bench)
 
@@ -21,11 +21,11 @@ target_compile_definitions(eval_bench PRIVATE OMNIPITCH_SOURCE_DIR="${PROJECT_SO
 omnipitch_configure_target(eval_bench)
 
 add_executable(tracker_bench tracker_bench.cpp)
-target_link_libraries(tracker_bench PRIVATE omnipitch::tracker omnipitch::sim opencv_imgproc)
+target_link_libraries(tracker_bench PRIVATE omnipitch::harness opencv_imgproc)
 target_compile_definitions(tracker_bench PRIVATE OMNIPITCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 omnipitch_configure_target(tracker_bench)
 
 add_executable(soak_bench soak_bench.cpp)
-target_link_libraries(soak_bench PRIVATE omnipitch::localizer omnipitch::sim)
+target_link_libraries(soak_bench PRIVATE omnipitch::harness)
 target_compile_definitions(soak_bench PRIVATE OMNIPITCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 omnipitch_configure_target(soak_bench)

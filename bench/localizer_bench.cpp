@@ -18,6 +18,7 @@
 
 #include "bench_args.hpp"
 #include "omnipitch/common/statistics.hpp"
+#include "omnipitch/harness/evaluation.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
 
@@ -39,14 +40,12 @@ int main(int argc, char** argv) {
     cv::setNumThreads(1);  // single-threaded: the figure the localizer is measured against
     const Scene scene = loadScene(path);
     OmniRenderer renderer(scene);
-    const OmniCamera camera(scene.mirror);
-    const RadialCalibration calib = calibrateCamera(camera).calibration;
-    const cv::Mat mask =
-        searchMask(calib, {scene.mirror.width, scene.mirror.height}, camera.rimRadiusPx());
-    const Localizer localizer(Rectifier::fromCalibration(calib), scene.field, mask);
-    LocalizerOptions paper_options;
-    paper_options.model_fit = false;
-    const Localizer paper(Rectifier::fromCalibration(calib), scene.field, mask, paper_options);
+    const RadialCalibration calib = sceneCalibration(scene);
+    const Localizer localizer = sceneLocalizer(scene, calib);
+    const cv::Mat& mask = localizer.searchMask();
+    EvalOptions paper_options;
+    paper_options.localizer.model_fit = false;
+    const Localizer paper = sceneLocalizer(scene, calib, paper_options);
     std::vector<double> paper_after;
     int paper_ok = 0;
     std::vector<double> canny_ref, canny, chains, segments, rectify, hough, principal, circle, pose,

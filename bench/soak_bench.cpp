@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "bench_args.hpp"
+#include "omnipitch/harness/evaluation.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
 
@@ -53,11 +54,7 @@ int main(int argc, char** argv) {
     std::printf("soak of %s: start, resident %.1f MiB\n", path.c_str(), residentMiB());
     const Scene scene = loadScene(path);
     OmniRenderer renderer(scene);
-    const OmniCamera camera(scene.mirror);
-    const RadialCalibration calib = calibrateCamera(camera).calibration;
-    const Localizer localizer(
-        Rectifier::fromCalibration(calib), scene.field,
-        searchMask(calib, {scene.mirror.width, scene.mirror.height}, camera.rimRadiusPx()));
+    const Localizer localizer = sceneLocalizer(scene, sceneCalibration(scene));
     const std::size_t n = scene.trajectory.size();
     std::vector<cv::Mat> frames;
     for (std::size_t k = 0; k < 64; ++k) {

@@ -16,7 +16,9 @@
 #include <vector>
 
 #include "bench_args.hpp"
+#include "omnipitch/common/error.hpp"
 #include "omnipitch/common/statistics.hpp"
+#include "omnipitch/harness/evaluation.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
 #include "omnipitch/tracker/tracker.hpp"
 
@@ -33,14 +35,9 @@ int main(int argc, char** argv) {
     cv::setNumThreads(1);
     const Scene scene = loadScene(path);
     if (frames < 1 || frames > static_cast<int>(scene.trajectory.size()))
-      throw std::invalid_argument("FRAMES: expected 1 .. " +
-                                  std::to_string(scene.trajectory.size()));
+      throw InputError("FRAMES: expected 1 .. " + std::to_string(scene.trajectory.size()));
     OmniRenderer renderer(scene);
-    const OmniCamera camera(scene.mirror);
-    const RadialCalibration calib = calibrateCamera(camera).calibration;
-    const Localizer localizer(
-        Rectifier::fromCalibration(calib), scene.field,
-        searchMask(calib, {scene.mirror.width, scene.mirror.height}, camera.rimRadiusPx()));
+    const Localizer localizer = sceneLocalizer(scene, sceneCalibration(scene));
     Tracker tracker(localizer, TrackerOptions{}, StartHalf::kOwn);
     std::vector<double> canny_ref, single, tracked, fit_only;
     int solved = 0;

@@ -11,8 +11,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <stdexcept>
 #include <string>
+
+#include "omnipitch/common/error.hpp"
 
 namespace omnipitch::fuzz {
 
@@ -37,15 +38,15 @@ inline std::string writeInput(const std::uint8_t* data, std::size_t size, const 
   return path;
 }
 
-// Runs `read` and lets only the errors of the project's contract end it quietly:
-// std::runtime_error (SpecError, bad data naming the file and field, is one; an unreadable
-// file) and std::invalid_argument (a bad value, named).
+// Runs `read` and lets only the errors of the project's contract for bad input end it
+// quietly: InputError (SpecError is one: bad data naming the file and the field, a bad
+// value, an unreadable file). An InternalError or any other exception is a bug, and the
+// fuzzer stops on it.
 template <typename Read>
 void expectCleanErrors(Read read) {
   try {
     read();
-  } catch (const std::invalid_argument&) {
-  } catch (const std::runtime_error&) {
+  } catch (const InputError&) {
   }
 }
 

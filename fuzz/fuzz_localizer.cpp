@@ -19,6 +19,7 @@
 #include "fuzz_input.hpp"
 #include "omnipitch/field/field_spec.hpp"
 #include "omnipitch/localizer/localizer.hpp"
+#include "omnipitch/localizer/localizer_setup.hpp"
 #include "omnipitch/mirror/mirror_spec.hpp"
 #include "omnipitch/mirror/omni_camera.hpp"
 #include "omnipitch/mirror/radial_calibration.hpp"
@@ -62,13 +63,14 @@ const std::optional<Localizers>& localizersFor(const std::uint8_t* header) {
     const OmniCamera camera(mirrorSpecFromJson(toJson(mirror), "fuzzed mirror"));
     const RadialCalibration calibration =
         calibrateCamera(camera, degree, 0.98 * std::min(10.0, camera.floorRangeM())).calibration;
-    const cv::Mat mask =
-        searchMask(calibration, cv::Size(width, height), camera.rimRadiusPx(), 0.0);
-    LocalizerOptions paper;
-    paper.model_fit = false;
-    entry = Localizers{
-        std::make_unique<Localizer>(Rectifier::fromCalibration(calibration), field(), mask),
-        std::make_unique<Localizer>(Rectifier::fromCalibration(calibration), field(), mask, paper)};
+    LocalizerSetup setup;
+    setup.image_size = cv::Size(width, height);
+    setup.rim_px = camera.rimRadiusPx();
+    setup.body_radius_m = 0.0;
+    LocalizerSetup paper = setup;
+    paper.options.model_fit = false;
+    entry = Localizers{std::make_unique<Localizer>(makeLocalizer(calibration, field(), setup)),
+                       std::make_unique<Localizer>(makeLocalizer(calibration, field(), paper))};
   } catch (const std::exception&) {
   }
   return entry;

@@ -1,8 +1,9 @@
 # Evaluation on rendered scenes, reports and plots, sweeps.
 omnipitch_library(harness INSTALL
   SOURCES src/mirror_info.cpp src/pose_csv.cpp src/evaluation.cpp src/plot.cpp
-          src/eval_report.cpp src/localize_debug.cpp src/sweep.cpp src/table.cpp src/track_csv.cpp
-          src/score_estimates.cpp src/csv_file.cpp
+          src/eval_report.cpp src/localize_debug.cpp src/sweep_grid.cpp src/sweep_result.cpp src/sweep_report.cpp
+          src/sweep_folder.cpp src/sweep_run.cpp src/table.cpp src/track_csv.cpp
+          src/score_estimates.cpp
   PUBLIC_DEPS omnipitch::scoring omnipitch::sim omnipitch::localizer omnipitch::tracker
               omnipitch::calib
               nlohmann_json::nlohmann_json

@@ -4,12 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 #include <utility>
 
 #include "omnipitch/calib/carpet.hpp"
 #include "omnipitch/calib/center_fit.hpp"
 #include "omnipitch/calib/distance_table.hpp"
+#include "omnipitch/common/error.hpp"
 
 namespace omnipitch {
 namespace {
@@ -22,7 +22,7 @@ constexpr std::pair<double, double> kResidualBands[] = {{0.0, 1.0},  {1.0, 2.0},
 }  // namespace
 
 void CalibrationFitOptions::check() const {
-  const auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
+  const auto fail = [](const std::string& what) { throw InputError(what); };
   if (path.empty()) fail("calibration fit: no source file given");
   if (source == CalibrationSource::kCarpet && rings_m.empty())
     fail("calibration fit: a carpet needs its rings' distances (rings_m)");
@@ -53,7 +53,7 @@ CalibrationReport fitCalibration(const CalibrationFitOptions& o) {
   std::vector<RadialSample> rings;
   if (o.source == CalibrationSource::kCarpet) {
     const cv::Mat grey = cv::imread(o.path, cv::IMREAD_GRAYSCALE);
-    if (grey.empty()) throw std::runtime_error(o.path + ": cannot read the image");
+    if (grey.empty()) throw InputError(o.path + ": cannot read the image");
     // The carpet image is a crop around the mirror center unless its origin is given.
     const Eigen::Vector2d origin = o.origin_px.value_or(
         Eigen::Vector2d(center - Eigen::Vector2d(grey.cols / 2, grey.rows / 2)));
@@ -120,14 +120,13 @@ CalibrationReport fitCalibration(const CalibrationFitOptions& o) {
   std::optional<double> truncated_at;
   if (const std::optional<double> fall = fit.calibration.firstFallPx()) {
     if (*fall <= fit.calibration.minRadiusPx())
-      throw std::runtime_error(
-          "the fitted floor distance does not grow with the radius: lower the degree");
+      throw InputError("the fitted floor distance does not grow with the radius: lower the degree");
     fit.calibration = fit.calibration.truncated(*fall);
     truncated_at = fall;
   }
   if (!o.mask_path.empty()) {
     if (cv::imread(o.mask_path, cv::IMREAD_GRAYSCALE).empty())
-      throw std::runtime_error(o.mask_path + ": cannot read the mask (a PNG expected)");
+      throw InputError(o.mask_path + ": cannot read the mask (a PNG expected)");
     fit.calibration.setMaskPath(o.mask_path);
   }
   std::vector<DistanceBandResidual> bands;
@@ -145,19 +144,18 @@ CalibrationReport fitCalibration(const CalibrationFitOptions& o) {
 CalibrationComparison compareCalibrations(const RadialCalibration& a, const RadialCalibration& b,
                                           double step_px) {
   if (!(step_px > 0) || !std::isfinite(step_px))
-    throw std::invalid_argument("calibration comparison: the step must be a positive number");
+    throw InputError("calibration comparison: the step must be a positive number");
   CalibrationComparison out;
   out.shift_px = b.center() - a.center();
   out.from_px = std::max(a.minRadiusPx(), b.minRadiusPx());
   out.to_px = std::min(a.maxRadiusPx(), b.maxRadiusPx());
   if (!(out.from_px < out.to_px))
-    throw std::runtime_error("the two calibrations' radius ranges do not overlap");
+    throw InputError("the two calibrations' radius ranges do not overlap");
   // At most 100000 rows: a step of 1e-20 px never advanced r and filled the memory.
   if ((out.to_px - out.from_px) / step_px > 1e5)
-    throw std::invalid_argument("calibration comparison: a step of " + std::to_string(step_px) +
-                                " px gives more than 100000 rows from " +
-                                std::to_string(out.from_px) + " to " + std::to_string(out.to_px) +
-                                " px");
+    throw InputError("calibration comparison: a step of " + std::to_string(step_px) +
+                     " px gives more than 100000 rows from " + std::to_string(out.from_px) +
+                     " to " + std::to_string(out.to_px) + " px");
   std::vector<double> radii;
   const double first = std::max(step_px, std::ceil(out.from_px / step_px) * step_px);
   for (int k = 0; first + k * step_px < out.to_px; ++k) radii.push_back(first + k * step_px);

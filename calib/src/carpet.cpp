@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include "omnipitch/common/json_reader.hpp"
 
@@ -13,7 +12,7 @@ namespace omnipitch {
 std::vector<RadialSample> ringsFromCarpet(const cv::Mat& grey, const Eigen::Vector2d& center_px,
                                           const std::vector<double>& rings_m,
                                           const std::string& source) {
-  if (grey.type() != CV_8U) throw std::invalid_argument("carpet image must be 8-bit grey");
+  if (grey.type() != CV_8U) throw InputError("carpet image must be 8-bit grey");
   const int max_r =
       static_cast<int>(std::min({center_px.x(), center_px.y(), grey.cols - 1 - center_px.x(),
                                  grey.rows - 1 - center_px.y()}));

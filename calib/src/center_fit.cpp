@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
-#include <stdexcept>
+
+#include "omnipitch/common/error.hpp"
+#include "omnipitch/mirror/radial_model.hpp"
 
 namespace omnipitch {
 
@@ -43,13 +45,9 @@ CenterFit fitRadialCalibrationAndCenter(const std::vector<PixelSample>& samples,
     for (int i = 0; i < n; ++i) {
       const Eigen::Vector2d offset = samples[i].pixel_px - center;
       const double rho = offset.norm(), x = rho / scale;
-      double value = 0.0, slope = 0.0, power = 1.0;  // D(x) and dD/dx
-      for (int k = 0; k <= degree; ++k) {
-        jac(i, 2 + k) = power;
-        value += coeffs[k] * power;
-        if (k + 1 <= degree) slope += (k + 1) * coeffs[k + 1] * power;
-        power *= x;
-      }
+      const auto [value, slope] = radialPolynomial(coeffs, x);  // D(x) and dD/dx
+      double power = 1.0;
+      for (int k = 0; k <= degree; ++k, power *= x) jac(i, 2 + k) = power;  // dD/dc_k
       residual[i] = value - samples[i].distance_m;
       // d rho / d center = -offset / rho; none at the center itself.
       const Eigen::Vector2d d_center =
@@ -76,7 +74,7 @@ CenterFit fitRadialCalibrationAndCenter(const std::vector<PixelSample>& samples,
       msg << "calibration center: the fit moved it more than " << max_shift_px
           << " px from the guess (" << center_guess_px.x() << ", " << center_guess_px.y()
           << "): the samples do not fix a center";
-      throw std::invalid_argument(msg.str());
+      throw InputError(msg.str());
     }
     last_step = step.head<2>().norm();
     if (step.head<2>().norm() < 1e-4) {

@@ -5,27 +5,25 @@
 #include <limits>
 #include <sstream>
 
+#include "omnipitch/common/csv.hpp"
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
 
 namespace omnipitch {
 
 std::vector<RadialSample> readRadialSamplesCsv(const std::string& path) {
-  std::ifstream in = openInputFile(path);
-  std::string line;
-  if (!std::getline(in, line) || line.rfind("radius_px,distance_m", 0) != 0)
+  const CsvFile f = readCsv(path);
+  if (f.header.size() < 2 || f.header[0] != "radius_px" || f.header[1] != "distance_m")
     throw SpecError(path + ": line 1: expected the header radius_px,distance_m");
   std::vector<RadialSample> out;
-  for (int n = 2; std::getline(in, line); ++n) {
-    if (line.empty()) continue;
-    std::istringstream s(line);
-    RadialSample r{};
-    char comma = 0;
-    if (!(s >> r.radius_px >> comma >> r.distance_m) || comma != ',' || !(r.radius_px >= 0) ||
-        !(r.distance_m >= 0))
-      throw SpecError(path + ": line " + std::to_string(n) +
-                      ": expected radius_px,distance_m (numbers >= 0), got '" + line + "'");
-    out.push_back(r);
+  for (const CsvFile::Row& row : f.rows) {
+    const std::optional<double> radius_px = parseNumber(row.cells[0]);
+    const std::optional<double> distance_m =
+        row.cells.size() < 2 ? std::nullopt : parseNumber(row.cells[1]);
+    if (!radius_px || !distance_m || *radius_px < 0 || *distance_m < 0)
+      throw SpecError(f.where(row.line) + ": expected radius_px,distance_m (numbers >= 0), got '" +
+                      row.cells[0] + (row.cells.size() < 2 ? "" : "," + row.cells[1]) + "'");
+    out.push_back({*radius_px, *distance_m});
   }
   if (out.empty()) throw SpecError(path + ": no samples");
   return out;

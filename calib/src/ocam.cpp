@@ -34,8 +34,11 @@ OcamModel readOcamModel(const std::string& path) {
     if (first == std::string::npos || line[first] == '#') continue;
     std::istringstream s(line);
     std::vector<double> v;
-    for (double x; s >> x;) v.push_back(x);
-    if (!s.eof()) throw SpecError(path + ": line " + std::to_string(n) + ": expected numbers");
+    for (std::string word; s >> word;) {
+      const std::optional<double> x = parseNumber(word);
+      if (!x) throw SpecError(path + ": line " + std::to_string(n) + ": expected numbers");
+      v.push_back(*x);
+    }
     lines.push_back(v);
   }
   const char* what[] = {"the direct polynomial", "the inverse polynomial",
@@ -83,7 +86,7 @@ OcamModel readOcamModel(const std::string& path) {
 
 std::vector<RadialSample> ocamRadialSamples(const OcamModel& model, double height_m,
                                             double max_distance_m) {
-  if (!(height_m > 0)) throw std::invalid_argument("viewpoint height must be > 0");
+  if (!(height_m > 0)) throw InputError("viewpoint height must be > 0");
   const Eigen::Vector2d center(model.yc, model.xc);
   const double max_r = std::min(
       {center.x(), center.y(), model.width - 1 - center.x(), model.height - 1 - center.y()});

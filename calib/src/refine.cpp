@@ -5,16 +5,17 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 #include <string>
 #include <variant>
 
+#include "omnipitch/common/error.hpp"
 #include "omnipitch/common/statistics.hpp"
+#include "omnipitch/mirror/radial_model.hpp"
 
 namespace omnipitch {
 
 void RefineOptions::check() const {
-  const auto bad = [](const std::string& what) { throw std::invalid_argument("refine: " + what); };
+  const auto bad = [](const std::string& what) { throw InputError("refine: " + what); };
   if (!fit_center && !fit_radial && !fit_tilt)
     bad("nothing to fit (neither the center, the polynomial nor the tilt)");
   if (!(viewpoint_height_m >= 0) || !std::isfinite(viewpoint_height_m))
@@ -52,16 +53,8 @@ struct Radial {
 };
 
 Radial radialAt(const Eigen::VectorXd& c, double scale, double rho) {
-  const double x = rho / scale;
-  Radial r;
-  double power = 1.0;
-  for (Eigen::Index k = 0; k < c.size(); ++k) {
-    r.value += c[k] * power;
-    if (k + 1 < c.size()) r.slope += static_cast<double>(k + 1) * c[k + 1] * power;
-    power *= x;
-  }
-  r.slope /= scale;
-  return r;
+  const RadialValue<double> r = radialPolynomial(c, rho / scale);
+  return {r.value, r.slope / scale};
 }
 
 struct State {
@@ -82,41 +75,9 @@ struct State {
   }
 };
 
-// The view tilt's map from the untilted floor point v (robot frame) to the tilted one, and
-// its derivatives by v and by the two angles (calibration/radial_calibration.hpp).
-struct TiltMap {
-  bool ok = false;
-  Eigen::Vector2d q{0, 0};
-  Eigen::Matrix2d dq_dv = Eigen::Matrix2d::Identity();
-  Eigen::Matrix2d dq_dangles = Eigen::Matrix2d::Zero();
-};
-
+// The view tilt's map at the untilted floor point v (mirror/radial_model.hpp).
 TiltMap tiltMap(const Eigen::Vector2d& v, double height_m, const Eigen::Vector2d& angles) {
-  TiltMap t;
-  if (height_m <= 0) {  // no tilt
-    t.ok = true;
-    t.q = v;
-    return t;
-  }
-  const Eigen::Matrix3d x_turn =
-      Eigen::AngleAxisd(angles.x(), Eigen::Vector3d::UnitX()).toRotationMatrix();
-  const Eigen::Matrix3d y_turn =
-      Eigen::AngleAxisd(angles.y(), Eigen::Vector3d::UnitY()).toRotationMatrix();
-  const Eigen::Vector3d v3(v.x(), v.y(), -height_m);
-  const Eigen::Vector3d w = x_turn * y_turn * v3;
-  if (!(w.z() < 0)) return t;
-  Eigen::Matrix<double, 2, 3> dq_dw;
-  dq_dw << -height_m / w.z(), 0, height_m * w.x() / (w.z() * w.z()), 0, -height_m / w.z(),
-      height_m * w.y() / (w.z() * w.z());
-  Eigen::Matrix3d kx, ky;  // the generators: d/da exp(a K) = exp(a K) K
-  kx << 0, 0, 0, 0, 0, -1, 0, 1, 0;
-  ky << 0, 0, 1, 0, 0, 0, -1, 0, 0;
-  t.ok = true;
-  t.q = Eigen::Vector2d(-height_m * w.x() / w.z(), -height_m * w.y() / w.z());
-  t.dq_dv = dq_dw * (x_turn * y_turn).leftCols<2>();
-  t.dq_dangles.col(0) = dq_dw * (x_turn * kx * y_turn * v3);
-  t.dq_dangles.col(1) = dq_dw * (x_turn * y_turn * ky * v3);
-  return t;
+  return omnipitch::tiltMap(v, height_m, angles.x(), angles.y());
 }
 
 // One edge pixel at a state: its residual and what its Jacobian row needs.
@@ -451,7 +412,7 @@ RadialCalibration calibrationOf(const State& s, const RadialCalibration& start, 
   if (height_m > 0) c.setTilt(ViewTilt{height_m, s.tilt.x(), s.tilt.y()});
   if (const std::optional<double> fall = c.firstFallPx()) {
     if (*fall <= c.minRadiusPx() + 1.0) {
-      throw std::runtime_error(
+      throw InputError(
           "refine: the refined floor distance does not grow with the radius "
           "from " +
           std::to_string(c.minRadiusPx()) + " px out");
@@ -542,9 +503,9 @@ RefineResult refineCalibration(const RadialCalibration& start, const NearestLine
                                const std::vector<std::string>& names, const RefineObserver& observe,
                                const RefineOptions& options) {
   options.check();
-  if (names.empty()) throw std::invalid_argument("refine: no frames");
+  if (names.empty()) throw InputError("refine: no frames");
   if (options.fit_tilt && !start.tilt() && !(options.viewpoint_height_m > 0)) {
-    throw std::invalid_argument(
+    throw InputError(
         "refine: fitting the tilt needs the viewpoint's height above the floor "
         "(viewpoint_height_m), the starting calibration has no tilt to take it from");
   }
@@ -568,8 +529,8 @@ RefineResult refineCalibration(const RadialCalibration& start, const NearestLine
       frames.push_back(std::move(*f));
     }
     if (frames.empty()) {
-      throw std::invalid_argument("refine: no frame gives a pose at the " +
-                                  std::string(r == 0 ? "starting" : "refined") + " calibration");
+      throw InputError("refine: no frame gives a pose at the " +
+                       std::string(r == 0 ? "starting" : "refined") + " calibration");
     }
     rounds.push_back(fitRound(current, spread_px, field, indices, frames, options));
     current = rounds.back().calibration;

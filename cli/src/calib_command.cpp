@@ -7,15 +7,17 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <sstream>
-#include <stdexcept>
 #include <utility>
 
 #include "commands.hpp"
 #include "omnipitch/calib/calibrate.hpp"
 #include "omnipitch/calib/ocam.hpp"
 #include "omnipitch/cli/cli.hpp"
+#include "omnipitch/common/error.hpp"
+#include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/harness/plot.hpp"
 #include "omnipitch/localizer/search_mask.hpp"
 
@@ -23,12 +25,12 @@ namespace omnipitch {
 namespace {
 
 Eigen::Vector2d parsePixel(const std::string& text, const std::string& what) {
-  std::istringstream s(text);
-  double u = 0, v = 0;
-  char comma = 0;
-  if (!(s >> u >> comma >> v) || comma != ',' || !s.eof())
-    throw std::invalid_argument(what + " '" + text + "': expected U,V (pixels)");
-  return {u, v};
+  const std::size_t comma = text.find(',');
+  const std::optional<double> u = parseNumber(text.substr(0, comma));
+  const std::optional<double> v =
+      comma == std::string::npos ? std::nullopt : parseNumber(text.substr(comma + 1));
+  if (!u || !v) throw InputError(what + " '" + text + "': expected U,V (pixels)");
+  return {*u, *v};
 }
 
 // A U,V pixel option: what parsePixel refuses is a usage error.
@@ -38,8 +40,8 @@ const CLI::Validator kPixelValidator =
 struct FitOptions {
   std::string samples, table, carpet, center, origin, out, mask, unit = "mm";
   std::vector<double> rings_m;
-  int degree = 8;
-  double max_distance_m = 10.0;
+  int degree = kDefaultCalibrationDegree;
+  double max_distance_m = kDefaultCalibrationDistanceM;
   bool fit_center = false;
 };
 
@@ -116,8 +118,8 @@ int runCompare(const CompareOptions& o, const CliIo& io) {
   CalibrationComparison cmp;
   try {
     cmp = compareCalibrations(a, b, o.step_px);
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error(o.a + " and " + o.b + ": " + e.what());
+  } catch (const InputError& e) {
+    throw InputError(o.a + " and " + o.b + ": " + e.what());
   }
   io.out << fmt::format(
       "centers: A {}, B {} px: B - A = ({:+.2f}, {:+.2f}) px\nfloor distance by radius from each "
@@ -142,8 +144,8 @@ int runCompare(const CompareOptions& o, const CliIo& io) {
 
 struct OcamOptions {
   std::string file, out;
-  double height_m = 0, max_distance_m = 10.0;
-  int degree = 8;
+  double height_m = 0, max_distance_m = kDefaultCalibrationDistanceM;
+  int degree = kDefaultCalibrationDegree;
 };
 
 int runImportOcam(const OcamOptions& o, const CliIo& io) {
@@ -173,9 +175,9 @@ int runMask(const MaskOptions& o, const CliIo& io) {
   std::vector<cv::Mat> frames;
   for (const std::string& f : o.frames) {
     frames.push_back(cv::imread(f, cv::IMREAD_COLOR));
-    if (frames.back().empty()) throw std::runtime_error(f + ": cannot read the image");
+    if (frames.back().empty()) throw InputError(f + ": cannot read the image");
     if (frames.back().size() != frames.front().size())
-      throw std::runtime_error(f + ": its size differs from " + o.frames.front() + "'s");
+      throw InputError(f + ": its size differs from " + o.frames.front() + "'s");
   }
   const StaticMask m = staticMask(frames, parsePixel(o.center, "--center"), o.radius_px,
                                   o.dark_below, o.grow_px, !o.no_static_edges);

@@ -6,11 +6,13 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <filesystem>
+#include <optional>
 #include <ostream>
-#include <sstream>
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "omnipitch/common/error.hpp"
 #include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/common/version.hpp"
 
@@ -22,6 +24,10 @@ const char* const kCannyThresholdsHelp =
     "Canny's hysteresis thresholds: LOW,HIGH on the gradient in grey levels (default 40,100), "
     "or auto: from each frame's median gradient in the search mask (dim or unevenly lit frames)";
 
+const char* const kReportBug =
+    "This is a bug in omnipitch, not in your input: please report it with the command line "
+    "that ran, its input files and `omnipitch --version`.\n";
+
 }  // namespace
 
 void parseCannyThresholds(const std::string& text, CannyOptions& canny) {
@@ -30,10 +36,13 @@ void parseCannyThresholds(const std::string& text, CannyOptions& canny) {
     canny.thresholds_from_image = true;
     return;
   }
-  std::istringstream s(text);
-  char comma = 0;
-  if (!(s >> canny.low_threshold >> comma >> canny.high_threshold) || comma != ',' || !s.eof())
-    throw std::invalid_argument("'" + text + "': expected LOW,HIGH (grey levels) or auto");
+  const std::size_t comma = text.find(',');
+  const std::optional<double> low = parseNumber(text.substr(0, comma));
+  const std::optional<double> high =
+      comma == std::string::npos ? std::nullopt : parseNumber(text.substr(comma + 1));
+  if (!low || !high) throw InputError("'" + text + "': expected LOW,HIGH (grey levels) or auto");
+  canny.low_threshold = *low;
+  canny.high_threshold = *high;
   canny.thresholds_from_image = false;
   canny.check();
 }
@@ -58,10 +67,10 @@ CLI::Validator finiteNumber(double lo, double hi, bool open_below) {
   return checkedBy(
       [=](const std::string& text) {
         const std::optional<double> parsed = parseNumber(text);
-        if (!parsed) throw std::invalid_argument("'" + text + "': expected a finite number");
+        if (!parsed) throw InputError("'" + text + "': expected a finite number");
         const double v = *parsed;
         if (v < lo || v > hi || (open_below && v == lo))
-          throw std::invalid_argument("'" + text + "': expected a number in " + name);
+          throw InputError("'" + text + "': expected a number in " + name);
       },
       "NUMBER in " + name);
 }
@@ -93,6 +102,29 @@ CLI::Option* addGlOption(CLI::App* cmd, std::string& text) {
 
 std::optional<GlBackend> glBackendOption(const std::string& text) {
   return text.empty() ? std::nullopt : parseGlBackend(text, "--gl");
+}
+
+void addEvalFlags(CLI::App* cmd, EvalFlags& flags) {
+  cmd->add_option("--seed", flags.seed, "replace the scene's seed (sensor noise, carpet)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--canny", flags.canny, "Canny backend: cpu or opencl")
+      ->check(CLI::IsMember({"cpu", "opencl"}));
+  addCannyThresholdsOption(cmd, flags.canny_thresholds);
+  addGlOption(cmd, flags.gl);
+  cmd->add_option("--mask", flags.mask,
+                  "a search mask PNG (`calib mask`) for every frame, and-ed with the "
+                  "calibration's own");
+  cmd->add_flag("--paper-only", flags.paper_only,
+                "the reference paper's pipeline alone: no line hypotheses, no model fit");
+}
+
+void applyEvalFlags(const EvalFlags& flags, EvalOptions& options) {
+  if (flags.seed >= 0) options.seed = static_cast<std::uint64_t>(flags.seed);
+  options.localizer.canny.backend = parseCannyBackend(flags.canny);
+  parseCannyThresholds(flags.canny_thresholds, options.localizer.canny);
+  options.mask_path = flags.mask;
+  options.gl = glBackendOption(flags.gl);
+  options.localizer.model_fit = !flags.paper_only;
 }
 
 int runCli(const std::vector<std::string>& args, std::istream& in, std::ostream& out,
@@ -140,10 +172,29 @@ int runCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   }
   try {
     return action();
-  } catch (const std::exception& e) {
+  } catch (...) {
+    return reportError(std::current_exception(), err);
+  }
+}
+
+int reportError(std::exception_ptr error, std::ostream& err) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const InputError& e) {
     err << "omnipitch: " << e.what() << "\n";
     return kExitFailure;
+  } catch (const std::filesystem::filesystem_error& e) {  // names the path the system refused
+    err << "omnipitch: " << e.what() << "\n";
+    return kExitFailure;
+  } catch (const UsageError& e) {
+    err << "omnipitch: " << e.what() << "\nRun with --help for more information.\n";
+    return kExitUsage;
+  } catch (const std::exception& e) {  // InternalError, and whatever was not thrown on purpose
+    err << "omnipitch: internal error: " << e.what() << "\n" << kReportBug;
+  } catch (...) {
+    err << "omnipitch: internal error: an exception that is not a std::exception\n" << kReportBug;
   }
+  return kExitInternal;
 }
 
 }  // namespace omnipitch

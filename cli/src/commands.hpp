@@ -3,11 +3,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <functional>
 #include <iosfwd>
 #include <optional>
 #include <string>
 
+#include "omnipitch/harness/evaluation.hpp"
 #include "omnipitch/localizer/edge_detector.hpp"
 #include "omnipitch/sim/gl_context.hpp"
 
@@ -24,7 +26,7 @@ struct CliIo {
 using CliAction = std::function<int()>;
 
 /// `--canny-thresholds`: "LOW,HIGH" (grey levels) or "auto" (from each frame's median
-/// gradient) into `canny`; "" leaves it as it is. Throws std::invalid_argument.
+/// gradient) into `canny`; "" leaves it as it is. Throws InputError.
 void parseCannyThresholds(const std::string& text, CannyOptions& canny);
 
 /// A CLI11 check made of a parser that throws std::exception: a value it refuses is a usage
@@ -45,6 +47,17 @@ CLI::Option* addCannyThresholdsOption(CLI::App* cmd, std::string& text);
 CLI::Option* addGlOption(CLI::App* cmd, std::string& text);
 /// What `--gl` asks for: a backend, or nullopt for the default ("auto" or not given).
 std::optional<GlBackend> glBackendOption(const std::string& text);
+
+/// The flags `eval` and `sweep` share: how the frames are rendered and localized.
+struct EvalFlags {
+  std::int64_t seed = -1;  // -1: the scene's
+  std::string canny = "cpu", canny_thresholds, mask, gl;
+  bool paper_only = false;
+};
+/// Adds --seed, --canny, --canny-thresholds, --gl, --mask and --paper-only to `cmd`.
+void addEvalFlags(CLI::App* cmd, EvalFlags& flags);
+/// `flags` set into `options` (parsed: the values were checked while parsing).
+void applyEvalFlags(const EvalFlags& flags, EvalOptions& options);
 
 void addMirrorCommands(CLI::App& app, const CliIo& io, CliAction& action);
 void addRenderCommand(CLI::App& app, const CliIo& io, CliAction& action);

@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <memory>
 #include <ostream>
-#include <stdexcept>
 
 #include "commands.hpp"
 #include "omnipitch/cli/cli.hpp"
+#include "omnipitch/common/error.hpp"
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/harness/eval_report.hpp"
 #include "omnipitch/harness/score_estimates.hpp"
@@ -21,21 +21,16 @@ namespace {
 
 struct EvalCliOptions {
   std::vector<std::string> scenes;
-  std::string out_dir, canny = "cpu", calib, field, mask, canny_thresholds, start_half = "own", gl;
+  std::string out_dir, calib, field, start_half = "own";
   int frames = 0, threads = 1;
-  std::int64_t seed = -1;
-  bool paper_only = false, track = false;
+  bool track = false;
+  EvalFlags flags;
 };
 
 int runEval(const EvalCliOptions& o, const CliIo& io) {
   EvalOptions eo;
   eo.frames = o.frames;
-  if (o.seed >= 0) eo.seed = static_cast<std::uint64_t>(o.seed);
-  eo.localizer.canny.backend = parseCannyBackend(o.canny);
-  parseCannyThresholds(o.canny_thresholds, eo.localizer.canny);
-  eo.mask_path = o.mask;
-  eo.gl = glBackendOption(o.gl);
-  eo.localizer.model_fit = !o.paper_only;
+  applyEvalFlags(o.flags, eo);
   eo.calib_path = o.calib;
   if (!o.field.empty()) eo.assumed_field = loadFieldSpec(o.field);
   eo.threads = o.threads;
@@ -50,8 +45,7 @@ int runEval(const EvalCliOptions& o, const CliIo& io) {
     const std::string stem = std::filesystem::path(path).stem().string();
     for (const std::string& s : stems) {
       if (s == stem)
-        throw std::invalid_argument("two scenes named '" + stem +
-                                    "': their reports would share a folder");
+        throw InputError("two scenes named '" + stem + "': their reports would share a folder");
     }
     stems.push_back(stem);
   }
@@ -129,24 +123,15 @@ void addEvalCommands(CLI::App& app, const CliIo& io, CliAction& action) {
                     "with --track: own (the robot starts on its own half, x < 0; default) or any")
         ->check(CLI::IsMember({"own", "any"}))
         ->needs(track);
-    cmd->add_option("--seed", o->seed, "replace the scenes' seeds (sensor noise, carpet)")
-        ->check(CLI::NonNegativeNumber);
-    cmd->add_option("--canny", o->canny, "Canny backend: cpu or opencl")
-        ->check(CLI::IsMember({"cpu", "opencl"}));
+    addEvalFlags(cmd, o->flags);
     cmd->add_option("--calib", o->calib,
                     "localize with this calibration (default: fitted to each scene's mirror)");
     cmd->add_option("--field", o->field,
                     "localize with this field spec (default: each scene's); another than the "
                     "scene's is a misfit study: which wrong poses get past the confidence bar");
-    cmd->add_option("--mask", o->mask,
-                    "a search mask PNG (`calib mask`), and-ed with the calibration's own");
-    addCannyThresholdsOption(cmd, o->canny_thresholds);
-    addGlOption(cmd, o->gl);
     cmd->add_option("--threads", o->threads,
                     "localizer threads beside the renderer (0: one thread for everything)")
         ->check(CLI::Range(0, 64));
-    cmd->add_flag("--paper-only", o->paper_only,
-                  "the reference paper's pipeline alone: no line hypotheses, no model fit");
     cmd->callback([&action, &io, o] { action = [&io, o] { return runEval(*o, io); }; });
   }
   {

@@ -2,11 +2,10 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include <stdexcept>
 #include <utility>
 
 #include "commands.hpp"
-#include "omnipitch/localizer/search_mask.hpp"
+#include "omnipitch/common/error.hpp"
 
 namespace omnipitch {
 
@@ -49,18 +48,17 @@ FrameSource::FrameSource(const FrameSourceOptions& options)
 
 cv::Mat FrameSource::read(const std::string& path) {
   cv::Mat frame = cv::imread(path, cv::IMREAD_COLOR);
-  if (frame.empty())
-    throw std::runtime_error(path + ": cannot read the image (PNG or JPEG expected)");
+  if (frame.empty()) throw InputError(path + ": cannot read the image (PNG or JPEG expected)");
   if (!localizer_) {
     if (!size_.empty() && frame.size() != size_) {
-      throw std::runtime_error(path + ": image is " + std::to_string(frame.cols) + "x" +
-                               std::to_string(frame.rows) + ", the mirror spec says " +
-                               std::to_string(size_.width) + "x" + std::to_string(size_.height));
+      throw InputError(path + ": image is " + std::to_string(frame.cols) + "x" +
+                       std::to_string(frame.rows) + ", the mirror spec says " +
+                       std::to_string(size_.width) + "x" + std::to_string(size_.height));
     }
     size_ = frame.size();
     localizer_ = makeLocalizer();
   } else if (frame.size() != size_) {
-    throw std::runtime_error(path + ": image size differs from the first image's");
+    throw InputError(path + ": image size differs from the first image's");
   }
   return frame;
 }
@@ -70,12 +68,19 @@ void FrameSource::useCalibration(RadialCalibration calibration) {
   if (localizer_) localizer_ = makeLocalizer();
 }
 
+LocalizerSetup FrameSource::localizerSetup() const {
+  LocalizerSetup setup;
+  setup.image_size = size_;
+  setup.rim_px = rim_px_;
+  setup.body_radius_m = options_.body_radius_m;
+  setup.mask_path = options_.mask_path;
+  setup.options = localizer_options_;
+  return setup;
+}
+
 std::unique_ptr<Localizer> FrameSource::makeLocalizer() const {
   return std::make_unique<Localizer>(
-      Rectifier::fromCalibration(*calibration_), field_,
-      calibrationSearchMask(*calibration_, size_, rim_px_, options_.body_radius_m,
-                            options_.mask_path),
-      localizer_options_);
+      omnipitch::makeLocalizer(*calibration_, field_, localizerSetup()));
 }
 
 }  // namespace omnipitch

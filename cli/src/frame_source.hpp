@@ -11,6 +11,7 @@
 
 #include "omnipitch/field/field_model.hpp"
 #include "omnipitch/localizer/localizer.hpp"
+#include "omnipitch/localizer/localizer_setup.hpp"
 
 namespace omnipitch {
 
@@ -39,6 +40,10 @@ class FrameSource {
   const Localizer& localizer() const { return *localizer_; }
   const RadialCalibration& calibration() const { return *calibration_; }
   const FieldModel& fieldModel() const { return field_model_; }
+  const FieldSpec& field() const { return field_; }
+  /// How the localizer is made: the first frame's size (after the first read()), the
+  /// mirror's rim, the mask, the body and the options.
+  LocalizerSetup localizerSetup() const;
 
  private:
   FrameSourceOptions options_;

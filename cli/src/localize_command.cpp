@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "frame_source.hpp"
 #include "omnipitch/cli/cli.hpp"
+#include "omnipitch/common/units.hpp"
 #include "omnipitch/harness/localize_debug.hpp"
 #include "omnipitch/harness/table.hpp"
 #include "omnipitch/localizer/localizer.hpp"
@@ -31,7 +32,7 @@ struct LocalizeRow {
 // The output's columns, for CSV and JSON lines alike.
 Table<LocalizeRow> localizeTable() {
   using R = LocalizeRow;
-  const double deg = 180.0 / M_PI;
+  const double deg = kDegPerRad;
   // A value of the pose: empty without one.
   const auto pose = [](std::function<double(const R&)> get, int decimals) {
     return [get = std::move(get), decimals](const R& row) {

@@ -7,12 +7,13 @@
 #include <optional>
 #include <ostream>
 #include <sstream>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
 #include "omnipitch/cli/cli.hpp"
+#include "omnipitch/common/error.hpp"
+#include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/harness/mirror_info.hpp"
 #include "omnipitch/mirror/omni_camera.hpp"
 #include "omnipitch/mirror/radial_calibration.hpp"
@@ -35,13 +36,16 @@ void forEachNumberLine(std::istream& in, std::ostream& out, int n, const char* w
       continue;
     }
     std::istringstream fields(line);
-    std::vector<double> v(n);
+    std::vector<double> v;
     bool ok = true;
-    for (double& x : v) ok = ok && static_cast<bool>(fields >> x);
-    std::string extra;
-    if (!ok || (fields >> extra)) {
-      throw std::runtime_error("stdin line " + std::to_string(line_no) + ": expected " + what +
-                               ", got '" + line + "'");
+    for (std::string word; ok && fields >> word;) {
+      const std::optional<double> x = parseNumber(word);
+      ok = x.has_value() && static_cast<int>(v.size()) < n;
+      if (ok) v.push_back(*x);
+    }
+    if (!ok || static_cast<int>(v.size()) != n) {
+      throw InputError("stdin line " + std::to_string(line_no) + ": expected " + what + ", got '" +
+                       line + "'");
     }
     emit(v);
   }
@@ -122,8 +126,8 @@ void addMirrorCommands(CLI::App& app, const CliIo& io, CliAction& action) {
   {
     struct Opts {
       std::string mirror_path, out_path;
-      int degree = 8;
-      double max_distance_m = 10.0;
+      int degree = kDefaultCalibrationDegree;
+      double max_distance_m = kDefaultCalibrationDistanceM;
     };
     auto opts = std::make_shared<Opts>();
     CLI::App* cmd = mirror->add_subcommand(

@@ -4,20 +4,21 @@
 
 #include <fmt/format.h>
 
-#include <array>
 #include <cmath>
 #include <filesystem>
 #include <memory>
 #include <ostream>
 #include <sstream>
-#include <stdexcept>
 
 #include "commands.hpp"
 #include "frame_source.hpp"
 #include "omnipitch/calib/calibrate.hpp"
+#include "omnipitch/calib/localizing_observer.hpp"
 #include "omnipitch/calib/refine.hpp"
 #include "omnipitch/cli/cli.hpp"
+#include "omnipitch/common/error.hpp"
 #include "omnipitch/common/file_io.hpp"
+#include "omnipitch/common/units.hpp"
 
 namespace omnipitch {
 namespace {
@@ -29,7 +30,7 @@ struct RefineCliOptions {
   double height_m = 0;
 };
 
-// "center,radial,tilt" into the options; throws std::invalid_argument for anything else.
+// "center,radial,tilt" into the options; throws InputError for anything else.
 void parseFitList(const std::string& text, RefineOptions* options) {
   options->fit_center = options->fit_radial = options->fit_tilt = false;
   std::istringstream s(text);
@@ -42,25 +43,15 @@ void parseFitList(const std::string& text, RefineOptions* options) {
     } else if (item == "tilt") {
       options->fit_tilt = true;
     } else {
-      throw std::invalid_argument("'" + item + "': expected center, radial or tilt");
+      throw InputError("'" + item + "': expected center, radial or tilt");
     }
   }
   if (!options->fit_center && !options->fit_radial && !options->fit_tilt)
-    throw std::invalid_argument("'" + text + "': expected center, radial or tilt, comma-separated");
-}
-
-bool sameCalibration(const RadialCalibration& a, const RadialCalibration& b) {
-  const auto tilt = [](const RadialCalibration& c) {
-    return c.tilt() ? std::array<double, 3>{c.tilt()->viewpoint_height_m, c.tilt()->about_x_rad,
-                                            c.tilt()->about_y_rad}
-                    : std::array<double, 3>{0, 0, 0};
-  };
-  return a.center() == b.center() && a.coefficients() == b.coefficients() &&
-         a.maxRadiusPx() == b.maxRadiusPx() && tilt(a) == tilt(b);
+    throw InputError("'" + text + "': expected center, radial or tilt, comma-separated");
 }
 
 nlohmann::json poseJson(const Pose2& p) {
-  return {{"x_m", p.x()}, {"y_m", p.y()}, {"theta_deg", p.theta * 180.0 / M_PI}};
+  return {{"x_m", p.x()}, {"y_m", p.y()}, {"theta_deg", p.theta * kDegPerRad}};
 }
 
 nlohmann::json residualsJson(const RefineResiduals& r) {
@@ -77,7 +68,7 @@ std::string residualsText(const RefineResiduals& r) {
 }
 
 std::string poseText(const Pose2& p) {
-  return fmt::format("({:+.3f}, {:+.3f}) m, {:+.2f} deg", p.x(), p.y(), p.theta * 180.0 / M_PI);
+  return fmt::format("({:+.3f}, {:+.3f}) m, {:+.2f} deg", p.x(), p.y(), p.theta * kDegPerRad);
 }
 
 nlohmann::json reportJson(const RefineCliOptions& o, const RefineResult& r,
@@ -116,8 +107,8 @@ nlohmann::json reportJson(const RefineCliOptions& o, const RefineResult& r,
           {"center_px", {r.calibration.center().x(), r.calibration.center().y()}},
           {"center_shift_px", {r.center_shift_px.x(), r.center_shift_px.y()}},
           {"tilt_deg", r.calibration.tilt()
-                           ? nlohmann::json{r.calibration.tilt()->about_x_rad * 180 / M_PI,
-                                            r.calibration.tilt()->about_y_rad * 180 / M_PI}
+                           ? nlohmann::json{r.calibration.tilt()->about_x_rad * kDegPerRad,
+                                            r.calibration.tilt()->about_y_rad * kDegPerRad}
                            : nlohmann::json()},
           {"converged", r.converged},
           {"edge_spread_px", r.edge_spread_px},
@@ -142,34 +133,31 @@ int runRefine(const RefineCliOptions& o, const CliIo& io) {
   for (const std::string& path : {o.out, report_path}) {
     const std::filesystem::path folder = std::filesystem::path(path).parent_path();
     if (!folder.empty() && !std::filesystem::is_directory(folder))
-      throw std::runtime_error(path + ": folder " + folder.string() + " does not exist");
+      throw InputError(path + ": folder " + folder.string() + " does not exist");
   }
 
   FrameSource source(o.source);
   const RadialCalibration start = source.calibration();
+  source.read(o.frames.front());  // the frames' size, checked against the mirror's
   std::size_t calls = 0;
-  // Every round localizes each frame at the calibration so far. A refused pose is still a
-  // start: a calibration that is off is what makes the localizer refuse.
-  const RefineObserver observe = [&](std::size_t i,
-                                     const RadialCalibration& c) -> std::optional<RefineFrame> {
+  // Every round localizes each frame at the calibration so far.
+  const auto heard = [&](std::size_t i, const Localization& r) {
     const std::string& path = o.frames[i];
     const int round = static_cast<int>(calls++ / o.frames.size()) + 1;
-    if (!sameCalibration(c, source.calibration())) source.useCalibration(c);
-    const cv::Mat image = source.read(path);
-    const Localization r = source.localizer().localize(image);
     if (r.hypotheses.empty()) {
       io.err << fmt::format("round {}: {}: no pose ({}); left out\n", round, path,
                             poseFailureText(r.estimate.failure));
-      return std::nullopt;
+      return;
     }
-    RefineFrame frame{path, keptEdgePixels(r), r.estimate.field_from_robot};
     io.err << fmt::format(
         "round {}: {}: pose {}, {} edge pixels, confidence {:.2f}{}\n", round, path,
-        poseText(frame.start), frame.pixels.size(), r.estimate.confidence,
+        poseText(r.estimate.field_from_robot), keptEdgePixels(r).size(), r.estimate.confidence,
         r.estimate.ok ? ""
                       : std::string(" (refused: ") + poseFailureText(r.estimate.failure) + ")");
-    return frame;
   };
+  const RefineObserver observe =
+      localizingObserver([&](std::size_t i) { return source.read(o.frames[i]); }, source.field(),
+                         source.localizerSetup(), heard);
   const NearestLineGrid grid(source.fieldModel());
   const RefineResult r = refineCalibration(start, grid, o.frames, observe, options);
   const CalibrationComparison cmp = compareCalibrations(start, r.calibration, 10.0);
@@ -194,7 +182,7 @@ int runRefine(const RefineCliOptions& o, const CliIo& io) {
   if (const std::optional<ViewTilt>& t = r.calibration.tilt()) {
     io.out << fmt::format(
         "view tilt {:+.3f} deg about x, {:+.3f} deg about y (viewpoint {:.3f} m)\n",
-        t->about_x_rad * 180 / M_PI, t->about_y_rad * 180 / M_PI, t->viewpoint_height_m);
+        t->about_x_rad * kDegPerRad, t->about_y_rad * kDegPerRad, t->viewpoint_height_m);
   }
   for (const std::string& name : r.left_out) io.out << name << ": left out (no pose)\n";
   io.out << "line edge pixels off the field's lines, before -> after:\n";

@@ -7,11 +7,12 @@
 #include <memory>
 #include <ostream>
 #include <sstream>
-#include <stdexcept>
 
 #include "commands.hpp"
 #include "omnipitch/cli/cli.hpp"
+#include "omnipitch/common/error.hpp"
 #include "omnipitch/common/file_io.hpp"
+#include "omnipitch/common/units.hpp"
 #include "omnipitch/harness/plot.hpp"
 #include "omnipitch/harness/pose_csv.hpp"
 #include "omnipitch/harness/track_csv.hpp"
@@ -40,14 +41,14 @@ int runRender(const RenderOptions& o, const CliIo& io) {
   }
   if (o.frames > 0) {
     if (o.frames > static_cast<int>(poses.size())) {
-      throw std::runtime_error("--frames " + std::to_string(o.frames) + ": only " +
-                               std::to_string(poses.size()) + " poses to render");
+      throw InputError("--frames " + std::to_string(o.frames) + ": only " +
+                       std::to_string(poses.size()) + " poses to render");
     }
     poses.resize(static_cast<std::size_t>(o.frames));
   }
   for (std::size_t i = 0; i < poses.size(); ++i) {
     if (!withinSurroundings(scene.field, poses[i].t))
-      throw std::runtime_error(
+      throw InputError(
           fmt::format("pose {} ({}, {}): outside the field's surroundings |x| <= {}, |y| <= {}", i,
                       poses[i].x(), poses[i].y(), scene.field.length_m / 2 + scene.field.border_m,
                       scene.field.width_m / 2 + scene.field.border_m));
@@ -65,7 +66,7 @@ int runRender(const RenderOptions& o, const CliIo& io) {
     writePng((std::filesystem::path(o.out_dir) / numbered("mask", index)).string(),
              frame.line_mask);
     truth << fmt::format("{},{:.6f},{:.6f},{:.6f},{:.4f}\n", index, poses[i].x(), poses[i].y(),
-                         poses[i].theta * 180.0 / M_PI, frame.circle_visible);
+                         poses[i].theta * kDegPerRad, frame.circle_visible);
     const auto now = std::chrono::steady_clock::now();
     if (now - last_report > std::chrono::seconds(2) || i + 1 == poses.size()) {
       last_report = now;
@@ -93,7 +94,7 @@ int runRender(const RenderOptions& o, const CliIo& io) {
         simulateHeading(scene.trajectory, *scene.heading_sensor, scene.seed);
     headings.resize(poses.size());
     writeFileAtomically((dir / "heading.csv").string(),
-                        headingCsv(headings, scene.heading_sensor->sigma_deg * M_PI / 180));
+                        headingCsv(headings, scene.heading_sensor->sigma_deg * kRadPerDeg));
     wrote += ", heading.csv";
   }
   // Last: `score` and `eval` take a folder with its truth.csv for a finished render.

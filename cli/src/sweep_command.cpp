@@ -18,32 +18,12 @@ namespace omnipitch {
 namespace {
 
 struct SweepCliOptions {
-  std::string scene, study, out, shard = "0/1", canny = "cpu", canny_thresholds, mask, gl;
+  std::string scene, study, out, shard = "0/1";
   std::vector<std::string> params;
   int frames = 0;
-  std::int64_t seed = -1;
-  bool paper_only = false, resume = false;
+  bool resume = false;
+  EvalFlags flags;
 };
-
-// A study file: {"scene": ..., "params": ["PATH=FROM:TO:STEPS", ...], "frames": N}, its
-// scene path relative to the study file.
-void readStudy(const std::string& path, SweepCliOptions* o) {
-  const nlohmann::json j = readJsonFile(path);
-  JsonObjectReader r(j, path);
-  const std::string scene = r.string("scene");
-  o->scene = (std::filesystem::path(path).parent_path() / scene).lexically_normal().string();
-  const nlohmann::json& params = r.raw("params");
-  if (!params.is_array() || params.empty())
-    r.fail("params", "expected a list of PATH=FROM:TO:STEPS");
-  for (const auto& p : params) {
-    if (!p.is_string()) r.fail("params", "expected strings PATH=FROM:TO:STEPS");
-    o->params.push_back(p.get<std::string>());
-  }
-  // Read (and checked) even where --frames overrides it.
-  const int study_frames = r.integer("frames", 60);
-  if (o->frames == 0) o->frames = study_frames;
-  r.finish();
-}
 
 // "I/N" with 0 <= I < N, nothing more; nullopt otherwise.
 std::optional<std::pair<int, int>> parseShard(const std::string& text) {
@@ -61,17 +41,18 @@ std::optional<std::pair<int, int>> parseShard(const std::string& text) {
 }
 
 int runSweepCommand(SweepCliOptions o, const CliIo& io) {
-  if (!o.study.empty()) readStudy(o.study, &o);
   SweepDefinition sweep;
-  sweep.scene_path = o.scene;
-  for (const std::string& p : o.params) sweep.params.push_back(parseSweepParam(p));
-  sweep.frames = o.frames > 0 ? o.frames : 60;
-  if (o.seed >= 0) sweep.eval.seed = static_cast<std::uint64_t>(o.seed);
-  sweep.eval.localizer.canny.backend = parseCannyBackend(o.canny);
-  parseCannyThresholds(o.canny_thresholds, sweep.eval.localizer.canny);
-  sweep.eval.mask_path = o.mask;
-  sweep.eval.gl = glBackendOption(o.gl);
-  sweep.eval.localizer.model_fit = !o.paper_only;
+  if (!o.study.empty()) {
+    const SweepStudy study = readSweepStudy(o.study);
+    sweep.scene_path = study.scene_path;
+    sweep.params = study.params;
+    sweep.frames = study.frames;
+  } else {
+    sweep.scene_path = o.scene;
+    for (const std::string& p : o.params) sweep.params.push_back(parseSweepParam(p));
+  }
+  if (o.frames > 0) sweep.frames = o.frames;
+  applyEvalFlags(o.flags, sweep.eval);
   const auto [shard, shards] = *parseShard(o.shard);  // checked while parsing
   SweepRunOptions run;
   run.shard = shard;
@@ -127,13 +108,7 @@ void addSweepCommands(CLI::App& app, const CliIo& io, CliAction& action) {
                                        : "'" + value + "': expected I/N with 0 <= I < N, e.g. 0/4";
             },
             "I/N"));
-    cmd->add_option("--seed", o->seed, "replace the scene's seed")->check(CLI::NonNegativeNumber);
-    cmd->add_option("--canny", o->canny, "Canny backend: cpu or opencl")
-        ->check(CLI::IsMember({"cpu", "opencl"}));
-    addCannyThresholdsOption(cmd, o->canny_thresholds);
-    addGlOption(cmd, o->gl);
-    cmd->add_option("--mask", o->mask, "a search mask PNG (`calib mask`) for every point");
-    cmd->add_flag("--paper-only", o->paper_only, "the reference paper's pipeline alone");
+    addEvalFlags(cmd, o->flags);
     cmd->add_flag("--resume", o->resume,
                   "keep the points --out already holds from the same sweep and shard (its "
                   "sweep.json must match) and run the rest, failed ones again");

@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "frame_source.hpp"
 #include "omnipitch/cli/cli.hpp"
+#include "omnipitch/common/units.hpp"
 #include "omnipitch/harness/pose_csv.hpp"
 #include "omnipitch/harness/table.hpp"
 #include "omnipitch/harness/track_csv.hpp"
@@ -31,7 +32,7 @@ struct TrackRow {
 // The output's columns, for CSV and JSON lines alike.
 Table<TrackRow> trackTable() {
   using R = TrackRow;
-  const double deg = 180.0 / M_PI;
+  const double deg = kDegPerRad;
   const auto pose = [](std::function<double(const R&)> get, int decimals) {
     return [get = std::move(get), decimals](const R& row) {
       return row.r.ok ? Cell(get(row), decimals) : Cell();

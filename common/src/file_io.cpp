@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <stdexcept>
+#include <sstream>
 #include <string>
 #include <utility>
 
@@ -22,11 +22,11 @@ void writeFileAtomically(const std::string& path, const std::string& content) {
   std::error_code ec;
   const std::filesystem::file_status status = std::filesystem::status(path, ec);
   if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
-    throw std::runtime_error(path + ": exists and is not a regular file; not replaced");
+    throw InputError(path + ": exists and is not a regular file; not replaced");
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (f == nullptr) {
-    throw std::runtime_error(path + ": cannot write (" + std::strerror(errno) + ")");
+    throw InputError(path + ": cannot write (" + std::strerror(errno) + ")");
   }
   const bool written = std::fwrite(content.data(), 1, content.size(), f) == content.size();
   const bool flushed = std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
@@ -34,12 +34,12 @@ void writeFileAtomically(const std::string& path, const std::string& content) {
   if (!written || !flushed || !closed) {
     const std::string why = std::strerror(errno);
     std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": write failed (" + why + ")");
+    throw InputError(path + ": write failed (" + why + ")");
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string why = std::strerror(errno);
     std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot replace (" + why + ")");
+    throw InputError(path + ": cannot replace (" + why + ")");
   }
 }
 
@@ -48,10 +48,10 @@ OutputFolder::OutputFolder(std::string path, bool lock) : path_(std::move(path))
   std::error_code ec;
   const fs::file_status status = fs::status(path_, ec);
   if (fs::exists(status)) {
-    if (!fs::is_directory(status)) throw std::runtime_error(path_ + ": exists and is not a folder");
+    if (!fs::is_directory(status)) throw InputError(path_ + ": exists and is not a folder");
   } else {
     if (!fs::create_directories(path_, ec) && ec)
-      throw std::runtime_error(path_ + ": cannot create the folder (" + ec.message() + ")");
+      throw InputError(path_ + ": cannot create the folder (" + ec.message() + ")");
     created_ = true;
   }
   if (!lock) return;
@@ -63,7 +63,7 @@ OutputFolder::OutputFolder(std::string path, bool lock) : path_(std::move(path))
     lock_fd_ = -1;
     if (created_) fs::remove_all(path_, ec);
     created_ = false;
-    throw std::runtime_error(path_ + ": in use by another run (" + why + "); not written");
+    throw InputError(path_ + ": in use by another run (" + why + "); not written");
   }
 }
 
@@ -84,6 +84,13 @@ std::ifstream openInputFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SpecError(path + ": cannot open (" + std::strerror(errno) + ")");
   return in;
+}
+
+std::string readTextFile(const std::string& path) {
+  std::ifstream in = openInputFile(path);
+  std::ostringstream content;
+  content << in.rdbuf();
+  return content.str();
 }
 
 std::string fileDigest(const std::string& path) {

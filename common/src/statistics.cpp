@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
+
+#include "omnipitch/common/error.hpp"
 
 namespace omnipitch {
 
@@ -16,8 +17,8 @@ struct Rank {
 };
 
 Rank rankOf(std::size_t n, double q) {
-  if (n == 0) throw std::invalid_argument("quantile of an empty list");
-  if (!(q >= 0 && q <= 1)) throw std::invalid_argument("quantile: q must be in [0, 1]");
+  if (n == 0) throw InputError("quantile of an empty list");
+  if (!(q >= 0 && q <= 1)) throw InputError("quantile: q must be in [0, 1]");
   const double k = q * static_cast<double>(n - 1);
   return {k, static_cast<std::size_t>(std::floor(k))};
 }

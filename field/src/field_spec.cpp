@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <sstream>
-#include <stdexcept>
 #include <utility>
 
 #include "omnipitch/common/json_reader.hpp"
@@ -14,7 +13,7 @@ void requirePositive(const char* field, double value) {
   if (!(value > 0.0)) {
     std::ostringstream s;
     s << "field '" << field << "' must be > 0, got " << value;
-    throw std::invalid_argument(s.str());
+    throw InputError(s.str());
   }
 }
 
@@ -23,7 +22,7 @@ void requireBelow(const char* field, double value, const char* limit_name, doubl
     std::ostringstream s;
     s << "field '" << field << "' = " << value << " must be smaller than " << limit_name << " = "
       << limit;
-    throw std::invalid_argument(s.str());
+    throw InputError(s.str());
   }
 }
 
@@ -44,7 +43,7 @@ void FieldSpec::check() const {
   requirePositive("goal.width_m", goal.width_m);
   requirePositive("goal.depth_m", goal.depth_m);
   requirePositive("goal.height_m", goal.height_m);
-  if (!(border_m >= 0.0)) throw std::invalid_argument("field 'border_m' must be >= 0");
+  if (!(border_m >= 0.0)) throw InputError("field 'border_m' must be >= 0");
   // Bounds: the localizer's nearest-line grid has a cell per 10 cm of the field and its
   // surroundings (a 4000 x 2000 m spec asked for 8e8 cells); a football pitch is 105 m.
   requireBelow("length_m", length_m, "the largest field", kMaxFieldLengthM);
@@ -79,16 +78,15 @@ void FieldSpec::check() const {
     requireBelow("penalty_arc.radius_m", a.radius_m, "width_m / 2", width_m / 2);
   }
   if (markings.size() > static_cast<std::size_t>(kMaxMarkings)) {
-    throw std::invalid_argument("field 'markings' holds " + std::to_string(markings.size()) +
-                                " lines, at most " + std::to_string(kMaxMarkings) +
-                                " expected (the renderer draws 48 straight lines)");
+    throw InputError("field 'markings' holds " + std::to_string(markings.size()) +
+                     " lines, at most " + std::to_string(kMaxMarkings) +
+                     " expected (the renderer draws 48 straight lines)");
   }
   for (std::size_t i = 0; i < markings.size(); ++i) {
     const MarkingSpec& m = markings[i];
     const std::string at = "markings[" + std::to_string(i) + "]";
     for (const double v : {m.from_x_m, m.from_y_m, m.to_x_m, m.to_y_m}) {
-      if (!std::isfinite(v))
-        throw std::invalid_argument("field '" + at + "': a coordinate is not finite");
+      if (!std::isfinite(v)) throw InputError("field '" + at + "': a coordinate is not finite");
     }
     const double hx = length_m / 2 + border_m, hy = width_m / 2 + border_m;
     for (const auto& [x, y] : {std::pair{m.from_x_m, m.from_y_m}, std::pair{m.to_x_m, m.to_y_m}}) {
@@ -96,11 +94,11 @@ void FieldSpec::check() const {
         std::ostringstream s;
         s << "field '" << at << "': (" << x << ", " << y << ") lies off the carpet (|x| <= " << hx
           << ", |y| <= " << hy << " m)";
-        throw std::invalid_argument(s.str());
+        throw InputError(s.str());
       }
     }
     if (std::hypot(m.to_x_m - m.from_x_m, m.to_y_m - m.from_y_m) < line_width_m) {
-      throw std::invalid_argument("field '" + at + "': shorter than the line width");
+      throw InputError("field '" + at + "': shorter than the line width");
     }
   }
 }

@@ -3,20 +3,20 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 #include <string>
 #include <variant>
+
+#include "omnipitch/common/error.hpp"
 
 namespace omnipitch {
 
 NearestLineGrid::NearestLineGrid(const FieldModel& model, double cell_m, double margin_m)
     : model_(model), cell_m_(cell_m) {
   if (!(cell_m > 0) || !(margin_m >= 0))
-    throw std::invalid_argument("nearest line grid: cell " + std::to_string(cell_m) +
-                                " m, margin " + std::to_string(margin_m) +
-                                " m: expected a cell > 0 and a margin >= 0");
+    throw InputError("nearest line grid: cell " + std::to_string(cell_m) + " m, margin " +
+                     std::to_string(margin_m) + " m: expected a cell > 0 and a margin >= 0");
   if (model.elements().size() > 255)
-    throw std::invalid_argument("nearest line grid: more than 255 field elements");
+    throw InputError("nearest line grid: more than 255 field elements");
   const FieldSpec& f = model.spec();
   const Eigen::Vector2d half(f.length_m / 2 + f.border_m + margin_m,
                              f.width_m / 2 + f.border_m + margin_m);
@@ -43,7 +43,7 @@ NearestLineGrid::NearestLineGrid(const FieldModel& model, double cell_m, double 
           word |= static_cast<std::uint32_t>(candidates[i]) << (8 * i);
       } else {
         if (overflow_.size() >= (1u << 24))
-          throw std::invalid_argument("nearest line grid: too many cells, make them larger");
+          throw InputError("nearest line grid: too many cells, make them larger");
         word |= static_cast<std::uint32_t>(overflow_.size());
         overflow_.insert(overflow_.end(), candidates.begin(), candidates.end());
       }

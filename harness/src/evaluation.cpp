@@ -13,10 +13,12 @@
 #include <stdexcept>
 #include <thread>
 
+#include "omnipitch/common/error.hpp"
 #include "omnipitch/common/statistics.hpp"
+#include "omnipitch/common/units.hpp"
 #include "omnipitch/harness/table.hpp"
 #include "omnipitch/localizer/localizer.hpp"
-#include "omnipitch/localizer/search_mask.hpp"
+#include "omnipitch/localizer/localizer_setup.hpp"
 #include "omnipitch/mirror/radial_calibration.hpp"
 #include "omnipitch/sim/motion_sensors.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
@@ -178,14 +180,31 @@ void summarizeRecords(EvalResult* result) {
 }
 
 void EvalOptions::check() const {
-  if (frames < 0) throw std::invalid_argument("frames must be >= 0 (0: every frame)");
-  if (threads < 0 || threads > 64) throw std::invalid_argument("threads must be 0 .. 64");
+  if (frames < 0) throw InputError("frames must be >= 0 (0: every frame)");
+  if (threads < 0 || threads > 64) throw InputError("threads must be 0 .. 64");
   if (!(right.position_m > 0) || !(right.heading_deg > 0))
-    throw std::invalid_argument("success thresholds must be > 0");
+    throw InputError("success thresholds must be > 0");
 }
 
 EvalResult evaluateScene(const std::string& scene_path, const EvalOptions& options) {
   return evaluateScene(loadScene(scene_path), options);
+}
+
+RadialCalibration sceneCalibration(const Scene& scene, const EvalOptions& options) {
+  if (!options.calib_path.empty()) return RadialCalibration::load(options.calib_path);
+  return calibrateCamera(OmniCamera(options.assumed_mirror.value_or(scene.mirror)),
+                         options.calib_degree, options.calib_max_distance_m)
+      .calibration;
+}
+
+Localizer sceneLocalizer(const Scene& scene, const RadialCalibration& calibration,
+                         const EvalOptions& options) {
+  LocalizerSetup setup;
+  setup.image_size = {scene.mirror.width, scene.mirror.height};
+  setup.rim_px = OmniCamera(scene.mirror).rimRadiusPx();
+  setup.mask_path = options.mask_path;
+  setup.options = options.localizer;
+  return makeLocalizer(calibration, options.assumed_field.value_or(scene.field), setup);
 }
 
 EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
@@ -194,18 +213,8 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
   Scene scene = scene_in;
   if (options.seed) scene.seed = *options.seed;
   const OmniCamera camera(scene.mirror);
-  const RadialCalibration calibration =
-      !options.calib_path.empty()
-          ? RadialCalibration::load(options.calib_path)
-          : calibrateCamera(OmniCamera(options.assumed_mirror.value_or(scene.mirror)),
-                            options.calib_degree, options.calib_max_distance_m)
-                .calibration;
-  const cv::Size size(scene.mirror.width, scene.mirror.height);
-  const Localizer localizer(Rectifier::fromCalibration(calibration),
-                            options.assumed_field.value_or(scene.field),
-                            calibrationSearchMask(calibration, size, camera.rimRadiusPx(),
-                                                  std::nullopt, options.mask_path),
-                            options.localizer);
+  const RadialCalibration calibration = sceneCalibration(scene, options);
+  const Localizer localizer = sceneLocalizer(scene, calibration, options);
 
   EvalResult result;
   result.scene_path = scene.source;
@@ -290,7 +299,7 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
     if (k > 0 && !motions.empty()) odometry = motions[k];
     std::optional<HeadingReading> heading;
     if (!headings.empty())
-      heading = HeadingReading{headings[k], scene.heading_sensor->sigma_deg * M_PI / 180};
+      heading = HeadingReading{headings[k], scene.heading_sensor->sigma_deg * kRadPerDeg};
     trackInto(*tracker, image, odometry, heading, &result.records[k], &devices[k]);
   };
   if (options.threads == 0) {
@@ -430,7 +439,7 @@ nlohmann::json summaryJson(const EvalResult& r) {
 }
 
 std::string framesCsv(const EvalResult& r) {
-  const double deg = 180.0 / M_PI;
+  const double deg = kDegPerRad;
   using F = FrameRecord;
   // A value of the estimate: empty for a frame without a pose.
   const auto est = [](std::function<double(const F&)> get, int decimals) {

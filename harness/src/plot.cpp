@@ -7,10 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 #include <variant>
 #include <vector>
 
+#include "omnipitch/common/error.hpp"
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/field/field_polylines.hpp"
 
@@ -256,7 +256,7 @@ void drawFieldLines(cv::Mat& img, const FieldModel& field, const Plot::ToPixel& 
 
 void writePng(const std::string& path, const cv::Mat& image) {
   std::vector<unsigned char> bytes;
-  if (!cv::imencode(".png", image, bytes)) throw std::runtime_error(path + ": PNG encoding failed");
+  if (!cv::imencode(".png", image, bytes)) throw InputError(path + ": PNG encoding failed");
   writeFileAtomically(path, std::string(bytes.begin(), bytes.end()));
 }
 

@@ -3,9 +3,10 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
-#include <stdexcept>
 
+#include "omnipitch/common/error.hpp"
 #include "omnipitch/common/file_io.hpp"
+#include "omnipitch/common/units.hpp"
 
 namespace omnipitch {
 
@@ -16,33 +17,28 @@ Pose2 parsePoseTriple(const std::string& text, const std::string& what) {
   std::string rest;
   if (!(in >> v[0] >> comma1 >> v[1] >> comma2 >> v[2]) || comma1 != ',' || comma2 != ',' ||
       (in >> rest) || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2])) {
-    throw std::invalid_argument(what + ": expected X,Y,THETA_DEG (metres, metres, degrees), got '" +
-                                text + "'");
+    throw InputError(what + ": expected X,Y,THETA_DEG (metres, metres, degrees), got '" + text +
+                     "'");
   }
-  return Pose2(v[0], v[1], v[2] * M_PI / 180.0);
+  return Pose2(v[0], v[1], v[2] * kRadPerDeg);
 }
 
 std::vector<Pose2> readPoseCsv(const std::string& path) {
   std::ifstream in = openInputFile(path);
   std::string line;
   if (!std::getline(in, line))
-    throw std::runtime_error(path + ": empty file, expected the header x_m,y_m,theta_deg");
+    throw InputError(path + ": empty file, expected the header x_m,y_m,theta_deg");
   if (!line.empty() && line.back() == '\r') line.pop_back();
   if (line != "x_m,y_m,theta_deg") {
-    throw std::runtime_error(path + ": line 1: expected the header x_m,y_m,theta_deg, got '" +
-                             line + "'");
+    throw InputError(path + ": line 1: expected the header x_m,y_m,theta_deg, got '" + line + "'");
   }
   std::vector<Pose2> poses;
   for (int n = 2; std::getline(in, line); ++n) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find_first_not_of(" \t") == std::string::npos) continue;
-    try {
-      poses.push_back(parsePoseTriple(line, path + ": line " + std::to_string(n)));
-    } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(e.what());
-    }
+    poses.push_back(parsePoseTriple(line, path + ": line " + std::to_string(n)));
   }
-  if (poses.empty()) throw std::runtime_error(path + ": no poses after the header");
+  if (poses.empty()) throw InputError(path + ": no poses after the header");
   return poses;
 }
 

@@ -1,12 +1,13 @@
 #include "omnipitch/harness/score_estimates.hpp"
 
-#include "csv_file.hpp"
-
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <optional>
-#include <stdexcept>
+
+#include "omnipitch/common/csv.hpp"
+#include "omnipitch/common/error.hpp"
+#include "omnipitch/common/units.hpp"
 
 namespace omnipitch {
 namespace {
@@ -14,8 +15,8 @@ namespace {
 int wholeNumber(const CsvFile& f, int line, const std::string& cell, const std::string& column) {
   const double v = f.number(line, cell, column);
   if (v < 0 || v > 1e9 || v != std::floor(v))
-    throw std::runtime_error(f.path + ": line " + std::to_string(line) + ": column " + column +
-                             ": expected a frame index, got '" + cell + "'");
+    throw InputError(f.path + ": line " + std::to_string(line) + ": column " + column +
+                     ": expected a frame index, got '" + cell + "'");
   return static_cast<int>(v);
 }
 
@@ -23,8 +24,8 @@ int wholeNumber(const CsvFile& f, int line, const std::string& cell, const std::
 void requireFullRows(const CsvFile& f) {
   for (const CsvFile::Row& r : f.rows) {
     if (r.cells.size() != f.header.size())
-      throw std::runtime_error(f.where(r.line) + ": " + std::to_string(r.cells.size()) +
-                               " cells, the header has " + std::to_string(f.header.size()));
+      throw InputError(f.where(r.line) + ": " + std::to_string(r.cells.size()) +
+                       " cells, the header has " + std::to_string(f.header.size()));
   }
 }
 
@@ -34,8 +35,8 @@ int frameOfImage(const CsvFile& f, int line, const std::string& image) {
   const std::size_t digits = stem.find_last_not_of("0123456789");
   const std::string tail = digits == std::string::npos ? stem : stem.substr(digits + 1);
   if (tail.empty() || tail.size() > 9)
-    throw std::runtime_error(f.path + ": line " + std::to_string(line) + ": image '" + image +
-                             "': its name does not end in a frame index");
+    throw InputError(f.path + ": line " + std::to_string(line) + ": image '" + image +
+                     "': its name does not end in a frame index");
   return std::stoi(tail);
 }
 
@@ -62,21 +63,20 @@ EvalResult scoreEstimates(const ScoreOptions& options) {
     FrameRecord r;
     r.frame = wholeNumber(truth, line, cells[tf], "frame");
     r.truth = Pose2(truth.number(line, cells[tx], "x_m"), truth.number(line, cells[ty], "y_m"),
-                    truth.number(line, cells[tt], "theta_deg") * M_PI / 180);
+                    truth.number(line, cells[tt], "theta_deg") * kRadPerDeg);
     if (tv != truth.columns.end())
       r.circle_visible = truth.number(line, cells[tv->second], "circle_visible");
     r.true_center_m = r.truth.inverse() * Eigen::Vector2d::Zero();
     if (!by_frame.emplace(r.frame, result.records.size()).second)
-      throw std::runtime_error(truth.path + ": line " + std::to_string(line) + ": frame " +
-                               std::to_string(r.frame) + " is there twice");
+      throw InputError(truth.path + ": line " + std::to_string(line) + ": frame " +
+                       std::to_string(r.frame) + " is there twice");
     result.records.push_back(r);
   }
-  if (result.records.empty()) throw std::runtime_error(truth.path + ": no frames after the header");
+  if (result.records.empty()) throw InputError(truth.path + ": no frames after the header");
 
   const bool has_frame = est.columns.count("frame") > 0;
   if (!has_frame && est.columns.count("image") == 0)
-    throw std::runtime_error(est.path +
-                             ": line 1: the header has neither a frame nor an image column");
+    throw InputError(est.path + ": line 1: the header has neither a frame nor an image column");
   const std::size_t ex = est.column("x_m"), ey = est.column("y_m"), et = est.column("theta_deg");
   std::map<int, int> seen;  // frame -> line
   for (const auto& [line, cells] : est.rows) {
@@ -84,17 +84,17 @@ EvalResult scoreEstimates(const ScoreOptions& options) {
                                 : frameOfImage(est, line, cells[est.column("image")]);
     const auto it = by_frame.find(frame);
     if (it == by_frame.end())
-      throw std::runtime_error(est.path + ": line " + std::to_string(line) + ": frame " +
-                               std::to_string(frame) + " is not in " + truth.path);
+      throw InputError(est.path + ": line " + std::to_string(line) + ": frame " +
+                       std::to_string(frame) + " is not in " + truth.path);
     if (!seen.emplace(frame, line).second)
-      throw std::runtime_error(est.path + ": line " + std::to_string(line) + ": frame " +
-                               std::to_string(frame) + " again (first on line " +
-                               std::to_string(seen[frame]) + ")");
+      throw InputError(est.path + ": line " + std::to_string(line) + ": frame " +
+                       std::to_string(frame) + " again (first on line " +
+                       std::to_string(seen[frame]) + ")");
     FrameRecord& r = result.records[it->second];
     if (cells[ex].empty()) continue;  // no pose
     r.ok = true;
     r.estimate = Pose2(est.number(line, cells[ex], "x_m"), est.number(line, cells[ey], "y_m"),
-                       est.number(line, cells[et], "theta_deg") * M_PI / 180);
+                       est.number(line, cells[et], "theta_deg") * kRadPerDeg);
     r.twin = r.estimate.centerTwin();
     r.estimated_center_m = r.estimate.inverse() * Eigen::Vector2d::Zero();
   }

@@ -3,9 +3,10 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <stdexcept>
 
-#include "csv_file.hpp"
+#include "omnipitch/common/csv.hpp"
+#include "omnipitch/common/error.hpp"
+#include "omnipitch/common/units.hpp"
 
 namespace omnipitch {
 namespace {
@@ -24,34 +25,31 @@ std::vector<FrameRow> readFrameRows(const std::string& path,
   header.insert(header.end(), columns.begin(), columns.end());
   std::string header_text = "frame";
   for (const std::string& c : columns) header_text += "," + c;
-  if (f.header != header)
-    throw std::runtime_error(path + ": line 1: expected the header " + header_text);
+  if (f.header != header) throw InputError(path + ": line 1: expected the header " + header_text);
   std::vector<FrameRow> rows;
   for (const auto& [line, cells] : f.rows) {
     const double frame = f.number(line, cells[0], "frame");
     if (frame != static_cast<double>(rows.size()))
-      throw std::runtime_error(f.where(line) + ": frame " + cells[0] + " where frame " +
-                               std::to_string(rows.size()) +
-                               " was expected (one row per frame, in order)");
+      throw InputError(f.where(line) + ": frame " + cells[0] + " where frame " +
+                       std::to_string(rows.size()) + " was expected (one row per frame, in order)");
     if (static_cast<int>(rows.size()) >= frames)
-      throw std::runtime_error(f.where(line) + ": more rows than the " + std::to_string(frames) +
-                               " frames given");
+      throw InputError(f.where(line) + ": more rows than the " + std::to_string(frames) +
+                       " frames given");
     if (cells.size() == 1) {
       rows.push_back({line, std::nullopt});
       continue;
     }
     if (cells.size() != header.size())
-      throw std::runtime_error(f.where(line) + ": expected " + std::to_string(header.size()) +
-                               " cells (" + header_text + ") or the frame alone, got " +
-                               std::to_string(cells.size()));
+      throw InputError(f.where(line) + ": expected " + std::to_string(header.size()) + " cells (" +
+                       header_text + ") or the frame alone, got " + std::to_string(cells.size()));
     std::vector<double> values;
     for (std::size_t i = 0; i < columns.size(); ++i)
       values.push_back(f.number(line, cells[i + 1], columns[i]));
     rows.push_back({line, std::move(values)});
   }
   if (static_cast<int>(rows.size()) != frames)
-    throw std::runtime_error(path + ": " + std::to_string(rows.size()) + " rows for the " +
-                             std::to_string(frames) + " frames given (one row per frame)");
+    throw InputError(path + ": " + std::to_string(rows.size()) + " rows for the " +
+                     std::to_string(frames) + " frames given (one row per frame)");
   return rows;
 }
 
@@ -62,7 +60,7 @@ std::string odometryCsv(const std::vector<Pose2>& motions) {
   for (std::size_t i = 0; i < motions.size(); ++i) {
     out += i == 0 ? "0\n"
                   : fmt::format("{},{:.6f},{:.6f},{:.6f}\n", i, motions[i].x(), motions[i].y(),
-                                motions[i].theta * 180 / M_PI);
+                                motions[i].theta * kDegPerRad);
   }
   return out;
 }
@@ -70,7 +68,7 @@ std::string odometryCsv(const std::vector<Pose2>& motions) {
 std::string headingCsv(const std::vector<double>& theta_rad, double sigma_rad) {
   std::string out = "frame,theta_deg,sigma_deg\n";
   for (std::size_t i = 0; i < theta_rad.size(); ++i)
-    out += fmt::format("{},{:.6f},{:.6f}\n", i, theta_rad[i] * 180 / M_PI, sigma_rad * 180 / M_PI);
+    out += fmt::format("{},{:.6f},{:.6f}\n", i, theta_rad[i] * kDegPerRad, sigma_rad * kDegPerRad);
   return out;
 }
 
@@ -78,7 +76,7 @@ std::vector<std::optional<Pose2>> readOdometryCsv(const std::string& path, int f
   std::vector<std::optional<Pose2>> out;
   for (const FrameRow& row : readFrameRows(path, {"dx_m", "dy_m", "dtheta_deg"}, frames)) {
     const auto& v = row.values;
-    out.push_back(v ? std::optional<Pose2>(Pose2((*v)[0], (*v)[1], (*v)[2] * M_PI / 180))
+    out.push_back(v ? std::optional<Pose2>(Pose2((*v)[0], (*v)[1], (*v)[2] * kRadPerDeg))
                     : std::nullopt);
   }
   return out;
@@ -89,10 +87,10 @@ std::vector<std::optional<HeadingReading>> readHeadingCsv(const std::string& pat
   for (const FrameRow& row : readFrameRows(path, {"theta_deg", "sigma_deg"}, frames)) {
     const auto& v = row.values;
     if (v && !((*v)[1] > 0))
-      throw std::runtime_error(path + ": line " + std::to_string(row.line) +
-                               ": column sigma_deg: expected > 0");
+      throw InputError(path + ": line " + std::to_string(row.line) +
+                       ": column sigma_deg: expected > 0");
     out.push_back(v ? std::optional<HeadingReading>(
-                          HeadingReading{(*v)[0] * M_PI / 180, (*v)[1] * M_PI / 180})
+                          HeadingReading{(*v)[0] * kRadPerDeg, (*v)[1] * kRadPerDeg})
                     : std::nullopt);
   }
   return out;

@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <sstream>
-#include <stdexcept>
+
+#include "omnipitch/common/error.hpp"
+#include "omnipitch/common/units.hpp"
 
 namespace omnipitch {
 
@@ -24,7 +26,7 @@ void CenterCircleOptions::check() const {
     s << "'min_cluster_votes' = " << min_cluster_votes << ": expected [1, min_votes]";
   else if (max_clusters < 1)
     s << "'max_clusters' = " << max_clusters << ": expected >= 1";
-  if (!s.str().empty()) throw std::invalid_argument("center circle option " + s.str());
+  if (!s.str().empty()) throw InputError("center circle option " + s.str());
 }
 
 namespace {
@@ -62,7 +64,7 @@ CenterCircle findCenterCircle(const std::vector<HoughSegment>& kept, const LineS
                               const CenterCircleOptions& options) {
   options.check();
   CenterCircle out;
-  const double min_sin = std::sin(options.min_normal_angle_deg * M_PI / 180.0);
+  const double min_sin = std::sin(options.min_normal_angle_deg * kRadPerDeg);
   // Candidates and the pair of kept segments that made each.
   std::vector<std::pair<std::size_t, std::size_t>> makers;
   for (std::size_t i = 0; i + 1 < kept.size(); ++i) {

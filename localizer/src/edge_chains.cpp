@@ -4,8 +4,9 @@
 
 #include <cstdint>
 #include <cstring>
-#include <stdexcept>
 #include <string>
+
+#include "omnipitch/common/error.hpp"
 
 namespace omnipitch {
 namespace {
@@ -17,13 +18,13 @@ const cv::Point kSteps[8] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}, {1, 1}, {-1, 1}, 
 
 void EdgeChainOptions::check() const {
   if (min_points < 2)
-    throw std::invalid_argument("edge chain option 'min_points' = " + std::to_string(min_points) +
-                                ": expected >= 2");
+    throw InputError("edge chain option 'min_points' = " + std::to_string(min_points) +
+                     ": expected >= 2");
 }
 
 EdgeChains parseEdgeChains(const cv::Mat& edges, const EdgeChainOptions& options) {
   options.check();
-  if (edges.type() != CV_8U) throw std::invalid_argument("edge image must be CV_8U");
+  if (edges.type() != CV_8U) throw InputError("edge image must be CV_8U");
   // The edge pixels as one bit each, in an image with a one-pixel frame of zeros:
   // neighbours are fixed offsets and need no bounds check, and the bits (100 kB for
   // 1024 x 768) stay in the cache while chains are traced. A byte copy (cv::copyMakeBorder,

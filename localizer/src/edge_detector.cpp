@@ -5,8 +5,9 @@
 
 #include <algorithm>
 #include <sstream>
-#include <stdexcept>
 #include <vector>
+
+#include "omnipitch/common/error.hpp"
 
 namespace omnipitch {
 namespace {
@@ -14,7 +15,7 @@ namespace {
 [[noreturn]] void bad(const char* field, double value, const char* expected) {
   std::ostringstream s;
   s << "Canny option '" << field << "' = " << value << ": expected " << expected;
-  throw std::invalid_argument(s.str());
+  throw InputError(s.str());
 }
 
 // Median of the L2 gradient magnitude (Sobel 3x3) inside the mask.
@@ -47,7 +48,7 @@ const char* cannyBackendName(CannyBackend backend) {
 CannyBackend parseCannyBackend(const std::string& name) {
   if (name == "cpu") return CannyBackend::kCpu;
   if (name == "opencl") return CannyBackend::kOpenCl;
-  throw std::invalid_argument("Canny backend '" + name + "': expected cpu or opencl");
+  throw InputError("Canny backend '" + name + "': expected cpu or opencl");
 }
 
 void CannyOptions::check() const {
@@ -65,19 +66,18 @@ void CannyOptions::check() const {
 EdgeDetector::EdgeDetector(const CannyOptions& options, cv::Mat search_mask)
     : options_(options), mask_(std::move(search_mask)) {
   options_.check();
-  if (!mask_.empty() && mask_.type() != CV_8U)
-    throw std::invalid_argument("search mask must be CV_8U");
+  if (!mask_.empty() && mask_.type() != CV_8U) throw InputError("search mask must be CV_8U");
 }
 
 EdgeImage EdgeDetector::detect(const cv::Mat& frame) const {
   if (frame.depth() != CV_8U || (frame.channels() != 1 && frame.channels() != 3)) {
-    throw std::invalid_argument("edge detection needs an 8-bit grey or BGR frame");
+    throw InputError("edge detection needs an 8-bit grey or BGR frame");
   }
   if (!mask_.empty() && frame.size() != mask_.size()) {
     std::ostringstream s;
     s << "frame is " << frame.cols << "x" << frame.rows << " but the search mask is " << mask_.cols
       << "x" << mask_.rows;
-    throw std::invalid_argument(s.str());
+    throw InputError(s.str());
   }
   EdgeImage out;
   out.low_threshold = options_.low_threshold;

@@ -2,7 +2,8 @@
 
 #include <cmath>
 #include <sstream>
-#include <stdexcept>
+
+#include "omnipitch/common/error.hpp"
 
 namespace omnipitch {
 
@@ -16,7 +17,7 @@ void HoughFilterOptions::check() const {
     s << "'max_length_m' = " << max_length_m << ": expected > min_length_m";
   else if (!(min_line_distance_m >= 0))
     s << "'min_line_distance_m' = " << min_line_distance_m << ": expected >= 0";
-  if (!s.str().empty()) throw std::invalid_argument("Hough filter option " + s.str());
+  if (!s.str().empty()) throw InputError("Hough filter option " + s.str());
 }
 
 HoughSegment houghParameters(const FloorSegment& segment) {

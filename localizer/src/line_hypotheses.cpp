@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
-#include <stdexcept>
 #include <variant>
+
+#include "omnipitch/common/error.hpp"
+#include "omnipitch/common/units.hpp"
 
 namespace omnipitch {
 namespace {
@@ -143,7 +145,7 @@ void LineHypothesisOptions::check() const {
     s << "'peaks_per_heading' = " << peaks_per_heading << ": expected >= 1";
   else if (!(min_peak_separation_m >= 0))
     s << "'min_peak_separation_m' = " << min_peak_separation_m << ": expected >= 0";
-  if (!s.str().empty()) throw std::invalid_argument("line hypothesis option " + s.str());
+  if (!s.str().empty()) throw InputError("line hypothesis option " + s.str());
 }
 
 std::vector<Pose2> lineHypotheses(const std::vector<HoughSegment>& kept,
@@ -157,7 +159,7 @@ std::vector<Pose2> lineHypotheses(const std::vector<HoughSegment>& kept,
   const double half_x = f.length_m / 2 + f.border_m + options.match_m;
   const double half_y = f.width_m / 2 + f.border_m + options.match_m;
   const std::vector<AxisLine> lines[2] = {modelLines(model, 0), modelLines(model, 1)};
-  const double tol = std::sin(options.angle_tolerance_deg * M_PI / 180.0);
+  const double tol = std::sin(options.angle_tolerance_deg * kRadPerDeg);
   const double m = options.match_m;
   for (const double quarter : {0.0, M_PI / 2}) {
     // The heading that turns the principal direction onto the field's x or y axis.

@@ -1,7 +1,8 @@
 #include "omnipitch/localizer/line_segments.hpp"
 
 #include <sstream>
-#include <stdexcept>
+
+#include "omnipitch/common/error.hpp"
 
 namespace omnipitch {
 namespace {
@@ -42,7 +43,7 @@ void LineSegmentOptions::check() const {
     s << "segment option 'max_deviation_px' = " << max_deviation_px << ": expected > 0";
   else if (!(min_length_px >= 0.0))
     s << "segment option 'min_length_px' = " << min_length_px << ": expected >= 0";
-  if (!s.str().empty()) throw std::invalid_argument(s.str());
+  if (!s.str().empty()) throw InputError(s.str());
 }
 
 LineSegments segmentChains(const EdgeChains& chains, const LineSegmentOptions& options) {

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <cstdint>
 #include <sstream>
-#include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "omnipitch/common/error.hpp"
 #include "omnipitch/common/statistics.hpp"
 
 namespace omnipitch {
@@ -81,7 +81,7 @@ cv::Mat searchMask(const RadialCalibration& calibration, cv::Size size, double r
     std::ostringstream s;
     s << "the robot's body radius " << body_radius_m
       << " m: expected >= 0 and within the calibration's reach (" << farthest_m << " m)";
-    throw std::invalid_argument(s.str());
+    throw InputError(s.str());
   }
   const double inner = body_radius_m == 0 || body_radius_m <= nearest_m
                            ? calibration.minRadiusPx()
@@ -125,14 +125,14 @@ void LocalizerOptions::check() const {
   lines.check();
   fit.check();
   if (!(min_inlier_fraction >= 0 && min_inlier_fraction <= 1))
-    throw std::invalid_argument("localizer option 'min_inlier_fraction' = " +
-                                std::to_string(min_inlier_fraction) + ": expected [0, 1]");
+    throw InputError("localizer option 'min_inlier_fraction' = " +
+                     std::to_string(min_inlier_fraction) + ": expected [0, 1]");
   if (!(min_line_support >= 0 && min_line_support <= 1))
-    throw std::invalid_argument("localizer option 'min_line_support' = " +
-                                std::to_string(min_line_support) + ": expected [0, 1]");
+    throw InputError("localizer option 'min_line_support' = " + std::to_string(min_line_support) +
+                     ": expected [0, 1]");
   if (min_points_on_field < 0)
-    throw std::invalid_argument("localizer option 'min_points_on_field' = " +
-                                std::to_string(min_points_on_field) + ": expected >= 0");
+    throw InputError("localizer option 'min_points_on_field' = " +
+                     std::to_string(min_points_on_field) + ": expected >= 0");
 }
 
 Localization Localizer::observe(const cv::Mat& frame) const {

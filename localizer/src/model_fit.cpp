@@ -6,10 +6,11 @@
 #include <cmath>
 #include <optional>
 #include <sstream>
-#include <stdexcept>
 #include <variant>
 
+#include "omnipitch/common/error.hpp"
 #include "omnipitch/common/statistics.hpp"
+#include "omnipitch/common/units.hpp"
 
 namespace omnipitch {
 namespace {
@@ -106,7 +107,7 @@ void ModelFitOptions::check() const {
     s << "'support_range_m' = " << support_range_m << ": expected > 0";
   else if (!(support_angle_deg >= 0 && support_angle_deg <= 90))
     s << "'support_angle_deg' = " << support_angle_deg << ": expected [0, 90]";
-  if (!s.str().empty()) throw std::invalid_argument("model fit option " + s.str());
+  if (!s.str().empty()) throw InputError("model fit option " + s.str());
 }
 
 int linesBeyondField(const std::vector<HoughSegment>& kept, const NearestLineGrid& model,
@@ -121,7 +122,7 @@ int linesBeyondField(const std::vector<HoughSegment>& kept, const NearestLineGri
     const double angle = std::atan2(b.y() - a.y(), b.x() - a.x());
     // Along x or y: the angle modulo a quarter turn is near 0.
     const double turn = std::abs(wrapAngle(4 * angle)) / 4;
-    if (turn > max_turn_deg * M_PI / 180) continue;
+    if (turn > max_turn_deg * kRadPerDeg) continue;
     for (const Eigen::Vector2d& p : samplePoints({s}, o.sample_step_m)) {
       const Eigen::Vector2d q = to_field(p);
       const bool on_field = std::abs(q.x()) <= hx && std::abs(q.y()) <= hy;
@@ -135,7 +136,7 @@ int linesBeyondField(const std::vector<HoughSegment>& kept, const NearestLineGri
 
 int admitNearLines(HoughSegments* hough, const NearestLineGrid& model,
                    const Pose2& field_from_robot, const ModelFitOptions& o) {
-  const double max_turn = o.support_angle_deg * M_PI / 180;
+  const double max_turn = o.support_angle_deg * kRadPerDeg;
   const PointMap to_field(field_from_robot);
   const auto on_a_line = [&](const HoughSegment& s) {
     const auto near = [&](const Eigen::Vector2d& p) {
@@ -199,7 +200,7 @@ LineSupport lineSupport(const std::vector<ModelLinePoint>& model_points,
   const PointMap to_robot(field_from_robot.inverse());
   // Two lines meet within the support angle when |cos| of the angle between them is at
   // least its cosine (directions modulo pi).
-  const double min_cos = std::cos(o.support_angle_deg * M_PI / 180);
+  const double min_cos = std::cos(o.support_angle_deg * kRadPerDeg);
   std::vector<Eigen::Vector2d> kept_directions;
   kept_directions.reserve(kept.size());
   for (const HoughSegment& h : kept)

@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <sstream>
-#include <stdexcept>
+
+#include "omnipitch/common/error.hpp"
+#include "omnipitch/common/units.hpp"
 
 namespace omnipitch {
 
@@ -14,7 +16,7 @@ void PoseOptions::check() const {
     s << "'angle_tolerance_deg' = " << angle_tolerance_deg << ": expected (0, 45)";
   else if (!(min_center_line_m >= 0))
     s << "'min_center_line_m' = " << min_center_line_m << ": expected >= 0";
-  if (!s.str().empty()) throw std::invalid_argument("pose option " + s.str());
+  if (!s.str().empty()) throw InputError("pose option " + s.str());
 }
 
 const char* poseFailureText(PoseFailure failure) {
@@ -62,7 +64,7 @@ PoseEstimate poseFromCenter(const HoughSegments& segments, const PrincipalAngles
     out.failure = PoseFailure::kNoPrincipalAngle;
     return out;
   }
-  const double tol = options.angle_tolerance_deg * M_PI / 180.0;
+  const double tol = options.angle_tolerance_deg * kRadPerDeg;
   // Angle difference of two line directions, modulo pi.
   const auto lineAngleDiff = [](double a, double b) {
     double d = std::fmod(std::abs(a - b), M_PI);

@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <sstream>
-#include <stdexcept>
+
+#include "omnipitch/common/error.hpp"
+#include "omnipitch/common/units.hpp"
 
 namespace omnipitch {
 
@@ -14,14 +16,14 @@ void PrincipalAngleOptions::check() const {
     s << "'min_segments' = " << min_segments << ": expected >= 1";
   else if (!(min_support_m >= 0.0))
     s << "'min_support_m' = " << min_support_m << ": expected >= 0";
-  if (!s.str().empty()) throw std::invalid_argument("principal angle option " + s.str());
+  if (!s.str().empty()) throw InputError("principal angle option " + s.str());
 }
 
 PrincipalAngles findPrincipalAngles(const std::vector<HoughSegment>& segments,
                                     const PrincipalAngleOptions& options) {
   options.check();
   constexpr double kQuarter = M_PI / 2;
-  const double bin = options.bin_deg * M_PI / 180.0;
+  const double bin = options.bin_deg * kRadPerDeg;
   const int n = static_cast<int>(std::round(90.0 / options.bin_deg));
   PrincipalAngles out;
   out.histogram.assign(static_cast<std::size_t>(n), 0.0);

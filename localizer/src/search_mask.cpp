@@ -5,19 +5,19 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
+#include "omnipitch/common/error.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 
 namespace omnipitch {
 
 cv::Mat readMaskPng(const std::string& path, cv::Size size) {
   const cv::Mat mask = cv::imread(path, cv::IMREAD_GRAYSCALE);
-  if (mask.empty()) throw std::runtime_error(path + ": cannot read the mask (a PNG expected)");
+  if (mask.empty()) throw InputError(path + ": cannot read the mask (a PNG expected)");
   if (mask.size() != size)
-    throw std::runtime_error(path + ": the mask is " + std::to_string(mask.cols) + "x" +
-                             std::to_string(mask.rows) + ", the images " +
-                             std::to_string(size.width) + "x" + std::to_string(size.height));
+    throw InputError(path + ": the mask is " + std::to_string(mask.cols) + "x" +
+                     std::to_string(mask.rows) + ", the images " + std::to_string(size.width) +
+                     "x" + std::to_string(size.height));
   return mask;
 }
 
@@ -38,7 +38,7 @@ cv::Mat calibrationSearchMask(const RadialCalibration& calibration, cv::Size siz
 
 StaticMask staticMask(const std::vector<cv::Mat>& frames, const Eigen::Vector2d& center_px,
                       double radius_px, int dark_below, int grow_px, bool static_edges) {
-  if (frames.empty()) throw std::invalid_argument("static mask: no frames");
+  if (frames.empty()) throw InputError("static mask: no frames");
   cv::Mat brightest, always_edge;
   const EdgeDetector detector(CannyOptions{}, cv::Mat());
   const cv::Mat within_a_pixel = cv::getStructuringElement(cv::MORPH_RECT, {3, 3});
@@ -46,7 +46,7 @@ StaticMask staticMask(const std::vector<cv::Mat>& frames, const Eigen::Vector2d&
   out.edges_used = static_edges && frames.size() >= 3;
   for (const cv::Mat& f : frames) {
     if (f.size() != frames.front().size())
-      throw std::invalid_argument("static mask: the frames differ in size");
+      throw InputError("static mask: the frames differ in size");
     cv::Mat grey = f;
     if (f.channels() == 3) cv::cvtColor(f, grey, cv::COLOR_BGR2GRAY);
     brightest = brightest.empty() ? grey : cv::max(brightest, grey);

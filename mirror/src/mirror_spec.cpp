@@ -2,19 +2,17 @@
 
 #include <cmath>
 #include <sstream>
-#include <stdexcept>
 
 #include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/common/units.hpp"
 
 namespace omnipitch {
 namespace {
 
-constexpr double kDegPerRad = 180.0 / M_PI;
-
 [[noreturn]] void bad(const char* field, double value, const char* expected) {
   std::ostringstream s;
   s << "field '" << field << "' = " << value << ": expected " << expected;
-  throw std::invalid_argument(s.str());
+  throw InputError(s.str());
 }
 
 void positive(const char* field, double value) {

@@ -3,35 +3,21 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <set>
 #include <sstream>
-#include <stdexcept>
 #include <utility>
 
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/common/units.hpp"
 #include "omnipitch/mirror/omni_camera.hpp"
+#include "omnipitch/mirror/radial_model.hpp"
 
 namespace omnipitch {
 namespace {
-
-double horner(const std::vector<double>& c, double x) {
-  double y = 0.0;
-  for (auto it = c.rbegin(); it != c.rend(); ++it) y = y * x + *it;
-  return y;
-}
-
-// The polynomial and its derivative at x.
-std::pair<double, double> hornerWithSlope(const std::vector<double>& c, double x) {
-  double y = 0.0, slope = 0.0;
-  for (auto it = c.rbegin(); it != c.rend(); ++it) {
-    slope = slope * x + y;
-    y = y * x + *it;
-  }
-  return {y, slope};
-}
 
 // Slack on the fitted range, so that the outermost sample evaluates.
 constexpr double kRangeSlackPx = 1e-9;
@@ -49,47 +35,37 @@ RadialCalibration::RadialCalibration(Eigen::Vector2d center_px, double max_radiu
     std::ostringstream msg;
     msg << "calibration max_radius_px must be in (0, " << kMaxCalibrationRadiusPx << "], got "
         << max_radius_px_;
-    throw std::invalid_argument(msg.str());
+    throw InputError(msg.str());
   }
-  if (coefficients_.size() < 2) throw std::invalid_argument("calibration needs degree >= 1");
+  if (coefficients_.size() < 2) throw InputError("calibration needs degree >= 1");
   for (double c : coefficients_) {
-    if (!std::isfinite(c)) throw std::invalid_argument("calibration coefficient is not finite");
+    if (!std::isfinite(c)) throw InputError("calibration coefficient is not finite");
   }
-  if (!center_px_.allFinite()) throw std::invalid_argument("calibration center is not finite");
+  if (!center_px_.allFinite()) throw InputError("calibration center is not finite");
 }
 
 void RadialCalibration::setMinRadiusPx(double radius_px) {
   if (!(radius_px >= 0.0 && radius_px < max_radius_px_))
-    throw std::invalid_argument("calibration min_radius_px must be in [0, " +
-                                std::to_string(max_radius_px_) + "), got " +
-                                std::to_string(radius_px));
+    throw InputError("calibration min_radius_px must be in [0, " + std::to_string(max_radius_px_) +
+                     "), got " + std::to_string(radius_px));
   min_radius_px_ = radius_px;
-}
-
-Eigen::Matrix3d tiltRotation(double about_x_rad, double about_y_rad) {
-  return (Eigen::AngleAxisd(about_x_rad, Eigen::Vector3d::UnitX()) *
-          Eigen::AngleAxisd(about_y_rad, Eigen::Vector3d::UnitY()))
-      .toRotationMatrix();
 }
 
 void RadialCalibration::setTilt(std::optional<ViewTilt> tilt) {
   if (tilt) {
-    constexpr double kMaxRad = 20.0 * M_PI / 180.0;
+    constexpr double kMaxRad = 20.0 * kRadPerDeg;
     if (!(tilt->viewpoint_height_m > 0.0) || !std::isfinite(tilt->viewpoint_height_m))
-      throw std::invalid_argument("calibration tilt: viewpoint_height_m must be > 0");
+      throw InputError("calibration tilt: viewpoint_height_m must be > 0");
     if (!(std::abs(tilt->about_x_rad) < kMaxRad) || !(std::abs(tilt->about_y_rad) < kMaxRad))
-      throw std::invalid_argument("calibration tilt: angles must be finite and under 20 degrees");
+      throw InputError("calibration tilt: angles must be finite and under 20 degrees");
   }
   tilt_ = tilt;
 }
 
 std::optional<Eigen::Vector2d> RadialCalibration::tiltFloor(const Eigen::Vector2d& untilted) const {
   if (!tilt_) return untilted;
-  const double h = tilt_->viewpoint_height_m;
-  const Eigen::Vector3d w = tiltRotation(tilt_->about_x_rad, tilt_->about_y_rad) *
-                            Eigen::Vector3d(untilted.x(), untilted.y(), -h);
-  if (!(w.z() < 0.0)) return std::nullopt;
-  return Eigen::Vector2d(-h * w.x() / w.z(), -h * w.y() / w.z());
+  return tiltFloorPoint(untilted, tilt_->viewpoint_height_m,
+                        tiltRotation(tilt_->about_x_rad, tilt_->about_y_rad));
 }
 
 std::optional<Eigen::Vector2d> RadialCalibration::untilt(const Eigen::Vector2d& p_on_floor) const {
@@ -103,8 +79,8 @@ std::optional<Eigen::Vector2d> RadialCalibration::untilt(const Eigen::Vector2d& 
 
 RadialCalibration RadialCalibration::truncated(double max_radius_px) const {
   if (!(max_radius_px > min_radius_px_ && max_radius_px <= max_radius_px_))
-    throw std::invalid_argument("calibration reach " + std::to_string(max_radius_px) +
-                                " px: expected in (min_radius_px, max_radius_px]");
+    throw InputError("calibration reach " + std::to_string(max_radius_px) +
+                     " px: expected in (min_radius_px, max_radius_px]");
   std::vector<double> c = coefficients_;
   const double ratio = max_radius_px / max_radius_px_;
   double power = 1.0;
@@ -129,7 +105,7 @@ std::optional<double> RadialCalibration::firstFallPx(double step_px) const {
 std::optional<double> RadialCalibration::distance(double radius_px) const {
   if (!(radius_px >= min_radius_px_ - kRangeSlackPx && radius_px <= max_radius_px_ + kRangeSlackPx))
     return std::nullopt;
-  return horner(coefficients_, radius_px / max_radius_px_);
+  return radialPolynomial(coefficients_, radius_px / max_radius_px_).value;
 }
 
 std::optional<Eigen::Vector2d> RadialCalibration::pixelToFloor(const Eigen::Vector2d& pixel) const {
@@ -162,7 +138,7 @@ std::optional<double> RadialCalibration::radiusAt(double distance_m) const {
   // handful of evaluations where bisection to the same 1e-9 px took about forty.
   double rho = d_hi > d_lo ? lo + (distance_m - d_lo) / (d_hi - d_lo) * (hi - lo) : 0.5 * (lo + hi);
   for (int it = 0; it < 100 && hi - lo > 1e-9; ++it) {
-    const auto [d, slope_per_unit] = hornerWithSlope(coefficients_, rho / max_radius_px_);
+    const auto [d, slope_per_unit] = radialPolynomial(coefficients_, rho / max_radius_px_);
     const double f = d - distance_m;
     if (f == 0.0) return rho;
     (f < 0.0 ? lo : hi) = rho;
@@ -185,8 +161,8 @@ nlohmann::json RadialCalibration::toJson(const std::string& json_folder) const {
   if (min_radius_px_ > 0.0) j["min_radius_px"] = min_radius_px_;
   if (tilt_) {
     j["tilt"] = {{"viewpoint_height_m", tilt_->viewpoint_height_m},
-                 {"about_x_deg", tilt_->about_x_rad * 180.0 / M_PI},
-                 {"about_y_deg", tilt_->about_y_rad * 180.0 / M_PI}};
+                 {"about_x_deg", tilt_->about_x_rad * kDegPerRad},
+                 {"about_y_deg", tilt_->about_y_rad * kDegPerRad}};
   }
   if (!mask_path_.empty()) {
     namespace fs = std::filesystem;
@@ -224,22 +200,22 @@ RadialCalibration RadialCalibration::fromJson(const nlohmann::json& json,
   std::optional<ViewTilt> tilt;
   if (r.has("tilt")) {
     JsonObjectReader t = r.object("tilt");
-    tilt = ViewTilt{t.number("viewpoint_height_m"), t.number("about_x_deg") * M_PI / 180.0,
-                    t.number("about_y_deg") * M_PI / 180.0};
+    tilt = ViewTilt{t.number("viewpoint_height_m"), t.number("about_x_deg") * kRadPerDeg,
+                    t.number("about_y_deg") * kRadPerDeg};
     t.finish();
   }
   r.finish();
   RadialCalibration calibration = [&] {
     try {
       return RadialCalibration({center[0], center[1]}, max_radius, std::move(coefficients));
-    } catch (const std::invalid_argument& e) {
+    } catch (const InputError& e) {
       throw SpecError(source + ": " + e.what());  // a center or coefficient that is not finite
     }
   }();
   calibration.setMinRadiusPx(min_radius);
   try {
     calibration.setTilt(tilt);
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     r.fail("tilt", e.what());
   }
   if (!mask.empty()) {
@@ -271,13 +247,12 @@ std::optional<double> CalibrationFit::maxAbsResidual(double from_m, double to_m)
 CalibrationFit fitRadialCalibration(const std::vector<RadialSample>& samples, int degree,
                                     const Eigen::Vector2d& center_px) {
   if (degree < 1)
-    throw std::invalid_argument("calibration degree must be >= 1, got " + std::to_string(degree));
+    throw InputError("calibration degree must be >= 1, got " + std::to_string(degree));
   std::set<double> radii;
   double max_radius = 0.0;
   for (const RadialSample& s : samples) {
     if (!std::isfinite(s.radius_px) || !std::isfinite(s.distance_m) || s.radius_px < 0.0) {
-      throw std::invalid_argument(
-          "calibration sample is not a finite (radius >= 0, distance) pair");
+      throw InputError("calibration sample is not a finite (radius >= 0, distance) pair");
     }
     radii.insert(s.radius_px);
     max_radius = std::max(max_radius, s.radius_px);
@@ -286,7 +261,7 @@ CalibrationFit fitRadialCalibration(const std::vector<RadialSample>& samples, in
     std::ostringstream msg;
     msg << "calibration degree " << degree << " needs samples at >= " << degree + 1
         << " distinct radii, got " << radii.size();
-    throw std::invalid_argument(msg.str());
+    throw InputError(msg.str());
   }
 
   const int n = static_cast<int>(samples.size());
@@ -310,13 +285,12 @@ CalibrationFit fitRadialCalibration(const std::vector<RadialSample>& samples, in
 
 std::vector<RadialSample> sampleRadialProfile(const OmniCamera& camera, double max_distance_m,
                                               int radii, int azimuths) {
-  if (radii < 2 || azimuths < 1)
-    throw std::invalid_argument("sampleRadialProfile: radii >= 2, azimuths >= 1");
+  if (radii < 2 || azimuths < 1) throw InputError("sampleRadialProfile: radii >= 2, azimuths >= 1");
   if (!(max_distance_m > 0.0) || !(max_distance_m <= camera.floorRangeM())) {
     std::ostringstream msg;
     msg << "calibration range " << max_distance_m << " m: the floor is seen all around only out to "
         << camera.floorRangeM() << " m";
-    throw std::invalid_argument(msg.str());
+    throw InputError(msg.str());
   }
   // The radius where the floor is max_distance_m away, along each azimuth.
   std::vector<RadialSample> samples;
@@ -325,7 +299,7 @@ std::vector<RadialSample> sampleRadialProfile(const OmniCamera& camera, double m
     const double phi = 2.0 * M_PI * a / azimuths;
     const Eigen::Vector2d dir(std::cos(phi), std::sin(phi));
     const std::optional<Eigen::Vector2d> far = camera.floorToPixel(max_distance_m * dir);
-    if (!far) throw std::invalid_argument("sampleRadialProfile: the far floor point is not seen");
+    if (!far) throw InputError("sampleRadialProfile: the far floor point is not seen");
     const double rho_max = (*far - camera.center()).norm();
     const Eigen::Vector2d pixel_dir = (*far - camera.center()) / rho_max;
     for (int i = 0; i < radii; ++i) {
@@ -341,8 +315,8 @@ std::vector<RadialSample> sampleRadialProfile(const OmniCamera& camera, double m
 
 CalibrationFit calibrateCamera(const OmniCamera& camera, int degree, double max_distance_m) {
   if (!(max_distance_m > 0 && max_distance_m <= kMaxCalibrationDistanceM))
-    throw std::invalid_argument("calibration distance " + std::to_string(max_distance_m) +
-                                " m: expected (0, 100]");
+    throw InputError("calibration distance " + std::to_string(max_distance_m) +
+                     " m: expected (0, 100]");
   const int azimuths = camera.spec().mounting.isIdeal() ? 1 : 16;
   return fitRadialCalibration(sampleRadialProfile(camera, max_distance_m, 400, azimuths), degree,
                               camera.center());
@@ -361,6 +335,18 @@ double calibrationFloorErrorM(const OmniCamera& camera, const RadialCalibration&
     }
   }
   return worst;
+}
+
+bool operator==(const RadialCalibration& a, const RadialCalibration& b) {
+  const auto tilt = [](const RadialCalibration& c) {
+    return c.tilt_ ? std::array<double, 3>{c.tilt_->viewpoint_height_m, c.tilt_->about_x_rad,
+                                           c.tilt_->about_y_rad}
+                   : std::array<double, 3>{0, 0, 0};
+  };
+  return a.center_px_ == b.center_px_ && a.max_radius_px_ == b.max_radius_px_ &&
+         a.min_radius_px_ == b.min_radius_px_ && a.coefficients_ == b.coefficients_ &&
+         a.tilt_.has_value() == b.tilt_.has_value() && tilt(a) == tilt(b) &&
+         a.mask_path_ == b.mask_path_;
 }
 
 }  // namespace omnipitch

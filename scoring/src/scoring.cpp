@@ -1,6 +1,7 @@
 #include "omnipitch/scoring/scoring.hpp"
 
 #include "omnipitch/common/statistics.hpp"
+#include "omnipitch/common/units.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +11,7 @@ namespace omnipitch {
 
 PoseErrors poseErrors(const Pose2& estimate, const Pose2& truth) {
   return {(estimate.t - truth.t).norm(),
-          std::abs(wrapAngle(estimate.theta - truth.theta)) * 180.0 / M_PI};
+          std::abs(wrapAngle(estimate.theta - truth.theta)) * kDegPerRad};
 }
 
 FrameScore scoreFrame(const Pose2& truth, const std::optional<Pose2>& estimate) {

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "omnipitch/common/error.hpp"
+
 namespace omnipitch::gl {
 
 namespace {
@@ -13,10 +15,10 @@ thread_local const Functions* t_current = nullptr;
 
 Functions loadFunctions(const std::function<void*(const char*)>& lookup, const char* backend) {
   Functions f;
-#define OMNIPITCH_GL_LOAD(name, type)                                                      \
-  f.name = reinterpret_cast<type>(lookup(#name));                                          \
-  if (f.name == nullptr) {                                                                 \
-    throw std::runtime_error(fmt::format("{} has no OpenGL function {}", backend, #name)); \
+#define OMNIPITCH_GL_LOAD(name, type)                                              \
+  f.name = reinterpret_cast<type>(lookup(#name));                                  \
+  if (f.name == nullptr) {                                                         \
+    throw InputError(fmt::format("{} has no OpenGL function {}", backend, #name)); \
   }
   OMNIPITCH_GL_FUNCTIONS(OMNIPITCH_GL_LOAD)
 #undef OMNIPITCH_GL_LOAD
@@ -34,7 +36,7 @@ bool isCurrent(const Functions* table) { return t_current == table; }
 void check(const char* where) {
   const GLenum e = glGetError();
   if (e != GL_NO_ERROR) {
-    throw std::runtime_error(fmt::format("{}: GL error {:#06x}", where, e));
+    throw InternalError(fmt::format("{}: GL error {:#06x}", where, e));
   }
 }
 
@@ -52,7 +54,7 @@ GLuint compile(const char* name, GLenum type, const std::string& src) {
     std::vector<char> log(static_cast<std::size_t>(len) + 1);
     glGetShaderInfoLog(s, len, nullptr, log.data());
     glDeleteShader(s);
-    throw std::runtime_error(std::string("shader '") + name + "' does not compile: " + log.data());
+    throw InternalError(std::string("shader '") + name + "' does not compile: " + log.data());
   }
   return s;
 }
@@ -76,7 +78,7 @@ GLuint buildProgram(const char* name, const std::string& vertex_src,
     std::vector<char> log(static_cast<std::size_t>(len) + 1);
     glGetProgramInfoLog(p, len, nullptr, log.data());
     glDeleteProgram(p);
-    throw std::runtime_error(std::string("program '") + name + "' does not link: " + log.data());
+    throw InternalError(std::string("program '") + name + "' does not link: " + log.data());
   }
   return p;
 }

@@ -81,7 +81,7 @@ struct Functions {
 #undef OMNIPITCH_GL_MEMBER
 };
 
-/// Fills a table from `lookup` (a GetProcAddress); throws std::runtime_error naming the
+/// Fills a table from `lookup` (a GetProcAddress); throws InputError naming the
 /// first function `backend` does not have.
 Functions loadFunctions(const std::function<void*(const char*)>& lookup, const char* backend);
 
@@ -107,7 +107,7 @@ OMNIPITCH_GL_FUNCTIONS(OMNIPITCH_GL_FORWARD)
 
 namespace omnipitch::gl {
 
-/// Throws std::runtime_error("<where>: GL error 0x...") if the GL error flag is set.
+/// Throws InternalError("<where>: GL error 0x...") if the GL error flag is set.
 void check(const char* where);
 
 /// A linked program from vertex + fragment source; throws with the info log.

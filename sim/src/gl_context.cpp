@@ -12,8 +12,9 @@
 
 #include <cstdlib>
 #include <cstring>
-#include <stdexcept>
 #include <vector>
+
+#include "omnipitch/common/error.hpp"
 
 namespace omnipitch {
 
@@ -27,7 +28,7 @@ std::optional<GlBackend> parseGlBackend(const std::string& text, const std::stri
   if (text == "auto") return std::nullopt;
   const std::string message =
       fmt::format("'{}' is no OpenGL backend; expected osmesa, egl or auto", text);
-  throw std::invalid_argument(what.empty() ? message : what + ": " + message);
+  throw InputError(what.empty() ? message : what + ": " + message);
 }
 
 std::optional<GlBackend> glBackendFromEnvironment() {
@@ -44,7 +45,7 @@ void* openLibrary(const char* soname) {
   void* handle = dlopen(soname, RTLD_NOW | RTLD_LOCAL);
   if (handle == nullptr) {
     const char* why = dlerror();
-    throw std::runtime_error(fmt::format("cannot load {}: {}", soname, why ? why : "?"));
+    throw InputError(fmt::format("cannot load {}: {}", soname, why ? why : "?"));
   }
   return handle;
 }
@@ -52,7 +53,7 @@ void* openLibrary(const char* soname) {
 template <typename F>
 F symbol(void* library, const char* library_name, const char* name) {
   void* p = dlsym(library, name);
-  if (p == nullptr) throw std::runtime_error(fmt::format("{} has no {}", library_name, name));
+  if (p == nullptr) throw InputError(fmt::format("{} has no {}", library_name, name));
   return reinterpret_cast<F>(p);
 }
 
@@ -119,7 +120,7 @@ struct OsmesaContext final : GlContext::Impl {
                            0};
     ctx = api.create(attribs, nullptr);
     if (ctx == nullptr) {
-      throw std::runtime_error(
+      throw InputError(
           "OSMesa could not create an OpenGL 4.5 core context (is libosmesa6 from Mesa >= 20 "
           "installed?)");
     }
@@ -134,7 +135,7 @@ struct OsmesaContext final : GlContext::Impl {
 
   void makeCurrentHere() override {
     if (!api.make_current(ctx, buffer.data(), GL_UNSIGNED_BYTE, 4, 4)) {
-      throw std::runtime_error("OSMesaMakeCurrent failed");
+      throw InputError("OSMesaMakeCurrent failed");
     }
   }
 };
@@ -188,7 +189,7 @@ struct EglApi {
   }
 
   [[noreturn]] void fail(const char* what) const {
-    throw std::runtime_error(fmt::format("EGL: {} failed (error {:#06x})", what, get_error()));
+    throw InputError(fmt::format("EGL: {} failed (error {:#06x})", what, get_error()));
   }
 };
 
@@ -210,7 +211,7 @@ struct EglContext final : GlContext::Impl {
     }
     const char* extensions = api.query_string(display, EGL_EXTENSIONS);
     if (!hasExtension(extensions, "EGL_KHR_surfaceless_context")) {
-      throw std::runtime_error(
+      throw InputError(
           fmt::format("EGL: the display of {} cannot make a context current without a surface "
                       "(no EGL_KHR_surfaceless_context)",
                       where));
@@ -291,12 +292,11 @@ GlContext::GlContext(std::optional<GlBackend> backend) {
   } else {
     try {
       impl_ = create(GlBackend::kOsmesa);
-    } catch (const std::runtime_error& osmesa) {
+    } catch (const InputError& osmesa) {
       try {
         impl_ = create(GlBackend::kEgl);
-      } catch (const std::runtime_error& egl) {
-        throw std::runtime_error(
-            fmt::format("no OpenGL 4.5 context: {}; {}", osmesa.what(), egl.what()));
+      } catch (const InputError& egl) {
+        throw InputError(fmt::format("no OpenGL 4.5 context: {}; {}", osmesa.what(), egl.what()));
       }
     }
   }

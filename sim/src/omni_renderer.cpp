@@ -13,9 +13,9 @@
 #include <cmath>
 #include <cstring>
 #include <random>
-#include <stdexcept>
 
 #include "gl.hpp"
+#include "omnipitch/common/error.hpp"
 #include "omnipitch/common/random.hpp"
 #include "omnipitch/field/field_model.hpp"
 #include "omnipitch/mirror/omni_camera.hpp"
@@ -392,7 +392,7 @@ struct OmniRenderer::Impl {
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, out_color.get(), 0);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, out_ids.get(), 0);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-      throw std::runtime_error("warp framebuffer incomplete");
+      throw InternalError("warp framebuffer incomplete");
     }
     // Outside the warp's disk for good: what the warp writes where the mirror is not seen.
     const Eigen::Vector3f outside = scene.colors.outside_mirror.cast<float>();
@@ -433,14 +433,14 @@ struct OmniRenderer::Impl {
       const auto id = static_cast<GLuint>(surface_id::kFirstLine + i);
       if (const auto* s = std::get_if<Segment>(&e.shape)) {
         if (segments == shaders::kMaxSegments)
-          throw std::runtime_error("field has more straight lines than the renderer draws");
+          throw InputError("field has more straight lines than the renderer draws");
         const std::string at = "[" + std::to_string(segments++) + "]";
         glUniform4f(loc("u_segments" + at), float(s->a.x()), float(s->a.y()), float(s->b.x()),
                     float(s->b.y()));
         glUniform1ui(loc("u_segment_ids" + at), id);
       } else if (const auto* a = std::get_if<Arc>(&e.shape)) {
         if (arcs == shaders::kMaxArcs)
-          throw std::runtime_error("field has more arcs than the renderer draws");
+          throw InputError("field has more arcs than the renderer draws");
         const std::string at = "[" + std::to_string(arcs++) + "]";
         glUniform4f(loc("u_arcs" + at), float(a->center.x()), float(a->center.y()),
                     float(a->radius_m), 0.0f);
@@ -449,15 +449,14 @@ struct OmniRenderer::Impl {
       } else {
         const Disk& d = std::get<Disk>(e.shape);
         if (disks == shaders::kMaxDisks)
-          throw std::runtime_error("field has more marks than the renderer draws");
+          throw InputError("field has more marks than the renderer draws");
         const std::string at = "[" + std::to_string(disks++) + "]";
         glUniform3f(loc("u_disks" + at), float(d.center.x()), float(d.center.y()),
                     float(d.radius_m));
         glUniform1ui(loc("u_disk_ids" + at), id);
       }
     }
-    if (segments + arcs + disks > 64)
-      throw std::runtime_error("field has more than 64 line elements");
+    if (segments + arcs + disks > 64) throw InputError("field has more than 64 line elements");
     buildGrid(loc);
     glUniform1i(loc("u_num_segments"), segments);
     glUniform1i(loc("u_num_arcs"), arcs);

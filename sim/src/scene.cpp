@@ -90,7 +90,7 @@ std::vector<Pose2> trajectoryFromWaypoints(const std::vector<Pose2>& waypoints, 
     // poses than an int holds, and for hours of expansion.
     const double steps_needed = std::max(1.0, std::ceil(seconds * fps));
     if (!(steps_needed + static_cast<double>(out.size()) <= static_cast<double>(kMaxFrames)))
-      throw std::invalid_argument(fmt::format(
+      throw InputError(fmt::format(
           "waypoints {} to {} take {:.6g} s at {:.6g} frames/s: more than {} frames in all", i - 1,
           i, seconds, fps, kMaxFrames));
     const int steps = static_cast<int>(steps_needed);
@@ -217,7 +217,7 @@ Scene sceneFromJson(const nlohmann::json& json, const std::string& path) {
       w.finish();
       try {
         s.trajectory = trajectoryFromWaypoints(points, speed, turn, s.fps);
-      } catch (const std::invalid_argument& e) {
+      } catch (const InputError& e) {
         cam.fail("waypoints", e.what());
       }
     }

@@ -5,8 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 #include <vector>
+
+#include "omnipitch/common/error.hpp"
 
 namespace omnipitch {
 namespace {
@@ -68,7 +69,7 @@ void addGaussianNoise(float* values, std::size_t first, std::size_t count, doubl
 void applySensor(const cv::Mat& bgr8, const SensorStage& sensor, std::uint64_t key,
                  cv::Mat* image) {
   if (bgr8.type() != CV_8UC3 || sensor.gain.type() != CV_32FC3 || sensor.gain.size() != bgr8.size())
-    throw std::invalid_argument("applySensor: an 8-bit BGR image and a float gain of its size");
+    throw InputError("applySensor: an 8-bit BGR image and a float gain of its size");
   constexpr int kBandRows = 32;
   const int rows = bgr8.rows;
   const bool blur = sensor.blur_sigma_px > 0;

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <filesystem>
 #include <random>
-#include <stdexcept>
 
 #include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/common/random.hpp"
+#include "omnipitch/common/units.hpp"
 #include "omnipitch/sim/scene.hpp"
 
 namespace omnipitch {
@@ -23,7 +23,7 @@ constexpr double kFps = 30.0;
 nlohmann::json poseJson(const Pose2& p) {
   // Millimetres and hundredths of a degree: short files, exact enough.
   const auto round = [](double v, double unit) { return std::round(v / unit) * unit; };
-  return {round(p.x(), 1e-3), round(p.y(), 1e-3), round(wrapAngle(p.theta) * 180.0 / M_PI, 1e-2)};
+  return {round(p.x(), 1e-3), round(p.y(), 1e-3), round(wrapAngle(p.theta) * kDegPerRad, 1e-2)};
 }
 
 std::string poseLines(const nlohmann::json& poses, const std::string& indent) {
@@ -43,13 +43,11 @@ std::string relativeTo(const std::string& path, const std::string& out_dir) {
 }  // namespace
 
 void StressSceneOptions::check() const {
-  if (base_scene.empty()) throw std::invalid_argument("stress scene: no base scene given");
+  if (base_scene.empty()) throw InputError("stress scene: no base scene given");
   if (robots < 1 || robots > 20)
-    throw std::invalid_argument("stress scene: " + std::to_string(robots) +
-                                " robots; expected 1 .. 20");
+    throw InputError("stress scene: " + std::to_string(robots) + " robots; expected 1 .. 20");
   if (frames < 1 || frames > 100000)
-    throw std::invalid_argument("stress scene: " + std::to_string(frames) +
-                                " frames; expected 1 .. 100000");
+    throw InputError("stress scene: " + std::to_string(frames) + " frames; expected 1 .. 100000");
 }
 
 std::string sceneText(const nlohmann::json& scene) {
@@ -76,7 +74,7 @@ std::string sceneText(const nlohmann::json& scene) {
 StressMode parseStressMode(const std::string& text) {
   if (text == "ring") return StressMode::kRing;
   if (text == "drive") return StressMode::kDrive;
-  throw std::invalid_argument("stress mode '" + text + "': expected ring or drive");
+  throw InputError("stress mode '" + text + "': expected ring or drive");
 }
 
 nlohmann::json makeStressScene(const StressSceneOptions& options, const std::string& out_dir) {

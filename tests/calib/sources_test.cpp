@@ -64,7 +64,7 @@ TEST_CASE("an OCamCalib file in the toolbox's format gives the floor distances o
   CHECK_THROWS_WITH(readOcamModel(bad_count), Contains("direct polynomial"));
 }
 
-TEST_CASE("a per-pixel distance table gives radial samples; nan and inf are no floor") {
+TEST_CASE("a per-pixel distance table gives radial samples, nan and inf no floor") {
   const std::filesystem::path dir = test::scratchDir("table");
   // 21 x 21, centered on image pixel (110, 60): 10 mm per pixel of radius.
   std::ostringstream t;

@@ -12,6 +12,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "omnipitch/common/error.hpp"
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/common/version.hpp"
@@ -135,6 +136,36 @@ TEST_CASE("exit codes: 0 help, 2 usage, 1 failure with one clear message") {
   CHECK(run({"mirror", "calibrate", kMirror, "--out", (dir / "c.json").string(), "--max-distance",
              "5000"})
             .code == kExitUsage);
+}
+
+TEST_CASE(
+    "an error's kind decides the exit code, and a bug asks for a report, never blaming the input") {
+  const auto exitFor = [](std::exception_ptr e) {
+    std::ostringstream err;
+    const int code = reportError(std::move(e), err);
+    return std::make_pair(code, err.str());
+  };
+  const auto input = exitFor(std::make_exception_ptr(SpecError("f.json: field 'x': expected 1")));
+  CHECK(input.first == kExitFailure);
+  CHECK(input.second == "omnipitch: f.json: field 'x': expected 1\n");
+  const auto fs_refused = exitFor(std::make_exception_ptr(std::filesystem::filesystem_error(
+      "cannot create", "/x/y", std::make_error_code(std::errc::permission_denied))));
+  CHECK(fs_refused.first == kExitFailure);
+  CHECK_THAT(fs_refused.second, Contains("/x/y"));
+  const auto usage = exitFor(std::make_exception_ptr(UsageError("--a and --b exclude each other")));
+  CHECK(usage.first == kExitUsage);
+  CHECK_THAT(usage.second, Contains("--a and --b") && Contains("--help"));
+  for (const std::exception_ptr& bug :
+       {std::make_exception_ptr(InternalError("a table of 3 rows for 4 frames")),
+        std::make_exception_ptr(std::out_of_range("vector::at")), std::make_exception_ptr(42)}) {
+    const auto internal = exitFor(bug);
+    CHECK(internal.first == kExitInternal);
+    CHECK_THAT(internal.second, Contains("internal error") && Contains("please report"));
+  }
+  // The invariant check names its condition and its place.
+  const auto demanded = [] { OMNIPITCH_DEMAND(1 + 1 == 3); };
+  CHECK_THROWS_AS(demanded(), InternalError);
+  CHECK_THROWS_WITH(demanded(), Contains("1 + 1 == 3") && Contains("cli_test.cpp"));
 }
 
 TEST_CASE("render writes frames, masks and truth for exact poses") {
@@ -428,8 +459,20 @@ TEST_CASE("score reads localize's own output and writes eval's report") {
   CHECK(j["mode"] == "score");
   CHECK(j["folded"] == true);
   CHECK(j["position_error_m"]["max"].get<double>() < 0.10);
-  for (const char* f : {"report.md", "frames.csv", "paths.png", "errors.png"})
-    CHECK(std::filesystem::exists(dir / "folded" / f));
+  // The report names the scores' source; the table has a row per frame; the plots are
+  // images that draw something.
+  CHECK_THAT(readTextFile((dir / "folded" / "report.md").string()),
+             Contains("# Scores of") && Contains("3 frames of the truth"));
+  const std::string frames_csv = readTextFile((dir / "folded" / "frames.csv").string());
+  CHECK(std::count(frames_csv.begin(), frames_csv.end(), '\n') == 4);  // header + 3 frames
+  for (const char* f : {"paths.png", "errors.png"}) {
+    INFO(f);
+    const cv::Mat plot = cv::imread((dir / "folded" / f).string(), cv::IMREAD_GRAYSCALE);
+    REQUIRE(!plot.empty());
+    double lo = 0, hi = 0;
+    cv::minMaxLoc(plot, &lo, &hi);
+    CHECK(hi - lo > 100);
+  }
   // Unfolded, the single-frame localizer names either half: the share is what it is, and
   // every frame is either right or on the twin.
   const Result unfolded =

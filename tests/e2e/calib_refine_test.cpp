@@ -18,6 +18,7 @@
 #include <functional>
 #include <vector>
 
+#include "omnipitch/calib/localizing_observer.hpp"
 #include "omnipitch/calib/refine.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
@@ -83,15 +84,12 @@ TEST_CASE(
       images.push_back(renderer.render(truths[i], static_cast<int>(i)).image);
       names.push_back("frame " + std::to_string(i));
     }
-    const cv::Size size(scene.mirror.width, scene.mirror.height);
-    const auto observe = [&](std::size_t i,
-                             const RadialCalibration& at) -> std::optional<RefineFrame> {
-      const Localizer localizer(Rectifier::fromCalibration(at), scene.field,
-                                searchMask(at, size, camera.rimRadiusPx()));
-      const Localization r = localizer.localize(images[i]);
-      if (r.hypotheses.empty()) return std::nullopt;
-      return RefineFrame{names[i], keptEdgePixels(r), r.estimate.field_from_robot};
-    };
+    LocalizerSetup setup;
+    setup.image_size = {scene.mirror.width, scene.mirror.height};
+    setup.rim_px = camera.rimRadiusPx();
+    // What `calib refine` observes: each frame localized at the round's calibration.
+    const RefineObserver observe =
+        localizingObserver([&](std::size_t i) { return images[i]; }, scene.field, setup);
     RefineOptions options;
     options.fit_tilt = c.tilt;
     options.viewpoint_height_m = nominal.mirror.viewpoint_height_m;  // as the robot's drawings say

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "accuracy_gates.hpp"
+#include "omnipitch/harness/evaluation.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/scoring/scoring.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
@@ -23,11 +24,7 @@ TEST_CASE("the localizer finds the pose on rendered frames all over the field", 
   constexpr double kMinCircleVisible = 0.7;
   const Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
   OmniRenderer renderer(scene);
-  const OmniCamera camera(scene.mirror);
-  const RadialCalibration calibration = calibrateCamera(camera).calibration;
-  const Localizer localizer(
-      Rectifier::fromCalibration(calibration), scene.field,
-      searchMask(calibration, {scene.mirror.width, scene.mirror.height}, camera.rimRadiusPx()));
+  const Localizer localizer = sceneLocalizer(scene, sceneCalibration(scene));
 
   // One pose in each cell of a 12 x 10 grid over the field, at a random spot of the cell
   // and a random heading.
@@ -72,14 +69,11 @@ TEST_CASE("a robot standing on a line: the line through it is admitted and the p
           "[long]") {
   const Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
   OmniRenderer renderer(scene);
-  const OmniCamera camera(scene.mirror);
-  const RadialCalibration calibration = calibrateCamera(camera).calibration;
-  const cv::Mat mask =
-      searchMask(calibration, {scene.mirror.width, scene.mirror.height}, camera.rimRadiusPx());
-  LocalizerOptions without_near;
-  without_near.near_lines = false;
-  const Localizer with(Rectifier::fromCalibration(calibration), scene.field, mask);
-  const Localizer without(Rectifier::fromCalibration(calibration), scene.field, mask, without_near);
+  const RadialCalibration calibration = sceneCalibration(scene);
+  EvalOptions without_near;
+  without_near.localizer.near_lines = false;
+  const Localizer with = sceneLocalizer(scene, calibration);
+  const Localizer without = sceneLocalizer(scene, calibration, without_near);
   // On the center line, a touch line and a penalty line, 0 to 20 cm beside it, any heading:
   // the line passes nearer than the noise filter's 0.3 m.
   std::mt19937 rng(20261216);

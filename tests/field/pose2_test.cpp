@@ -49,7 +49,7 @@ TEST_CASE("pose composition, inverse and point mapping agree") {
   }
 }
 
-TEST_CASE("a robot at (1, 0) facing +y sees the field origin behind its right side") {
+TEST_CASE("a robot at (1, 0) facing +y sees the field origin on its left, 1 m away") {
   const Pose2 field_from_robot(1.0, 0.0, M_PI / 2);
   const Eigen::Vector2d origin_in_robot = field_from_robot.inverse() * Eigen::Vector2d(0, 0);
   CHECK(origin_in_robot.x() == Approx(0.0).margin(kSe2Tol));

@@ -238,7 +238,7 @@ TEST_CASE("sweep --study with --frames: the flag overrides the study's frames") 
   CHECK(written["frames"].get<int>() == 1);
 }
 
-TEST_CASE("a shard with no points says so; a point reports its frames as it goes") {
+TEST_CASE("a shard with no points says so, and a point reports its frames as it goes") {
   SweepDefinition s = sweepOf("calib.degree=3:4:2");
   s.frames = 2;
   std::vector<std::string> lines;
@@ -340,7 +340,7 @@ TEST_CASE("a failed point is recorded, the others run, and a merge refuses it un
   CHECK_THAT(readText(merged + "/sweep.md"), Contains("## Failed points"));
 }
 
-TEST_CASE("a resumed sweep keeps the finished points and runs the rest; another sweep is refused") {
+TEST_CASE("a resumed sweep keeps the finished points and runs the rest, and another sweep is refused") {
   const std::filesystem::path dir = test::scratchDir("sweep_resume");
   SweepDefinition s = sweepOf("calib.degree=3:5:3");
   s.frames = 2;

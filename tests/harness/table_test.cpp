@@ -40,7 +40,7 @@ TEST_CASE("a table writes CSV and JSON from one list of columns") {
   CHECK(j["count"] == -7);
   CHECK(j["none"].is_null());
   CHECK(j.size() == table().columns().size());
-  CHECK(table().header(TableFormat::kCsv) == table().csvHeader());
+  CHECK(table().header(TableFormat::kCsv) == "name,value_m,ok,count,none\n");
   CHECK(table().header(TableFormat::kJsonLines).empty());
   CHECK(table().line(plain, TableFormat::kJsonLines) == j.dump() + "\n");
 }

@@ -4,13 +4,19 @@
 
 #include <catch2/catch.hpp>
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include <filesystem>
 
+#include "omnipitch/common/file_io.hpp"
+#include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/harness/eval_report.hpp"
 #include "omnipitch/harness/evaluation.hpp"
 #include "test_paths.hpp"
 
 using namespace omnipitch;
+using Catch::Matchers::Contains;
 
 // [long]: track mode runs under the sanitizers in the CLI's "track follows rendered
 // consecutive frames...".
@@ -46,6 +52,20 @@ TEST_CASE("track mode: consecutive frames, unfolded scores, the kidnap and its r
   CHECK(j["track"].contains("right_half_share_after_1s"));
   const auto dir = test::scratchDir("track_mode");
   writeEvalReport(r, scene.field, dir.string());
-  for (const char* f : {"summary.json", "frames.csv", "report.md", "track.png"})
-    CHECK(std::filesystem::exists(dir / f));
+  // The files hold this run: the summary and the table as the library makes them, the
+  // report's kidnap row, and a track plot of its size that draws something.
+  CHECK(readJsonFile((dir / "summary.json").string()) == j);
+  CHECK(readTextFile((dir / "frames.csv").string()) == framesCsv(r));
+  const std::string report = readTextFile((dir / "report.md").string());
+  CHECK_THAT(report, Contains("| kidnap at frame | onto | frames to recovery |") &&
+                         Contains("| 60 | ") && Contains("![track](track.png)"));
+  const cv::Mat plot = cv::imread((dir / "track.png").string(), cv::IMREAD_COLOR);
+  REQUIRE(!plot.empty());
+  CHECK(plot.cols == 1100);
+  CHECK(plot.rows == 420);
+  cv::Mat grey;
+  cv::cvtColor(plot, grey, cv::COLOR_BGR2GRAY);
+  double lo = 0, hi = 0;
+  cv::minMaxLoc(grey, &lo, &hi);
+  CHECK(hi - lo > 100);  // axes and points on the background, not a blank image
 }

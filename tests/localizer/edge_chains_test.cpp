@@ -3,6 +3,8 @@
 #include <catch2/catch.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "omnipitch/common/error.hpp"
+
 using namespace omnipitch;
 
 namespace {
@@ -50,7 +52,7 @@ TEST_CASE("speckles shorter than the minimum are dropped and counted") {
   const EdgeChains chains = parseEdgeChains(edges, {10});
   CHECK(chains.chains.size() == 1);
   CHECK(chains.dropped_short == 1);
-  REQUIRE_THROWS_AS(parseEdgeChains(edges, {1}), std::invalid_argument);
+  REQUIRE_THROWS_AS(parseEdgeChains(edges, {1}), InputError);
 }
 
 TEST_CASE("a T junction splits into chains that together cover every pixel once") {

@@ -7,6 +7,7 @@
 
 #include "omnipitch/field/field_model.hpp"
 #include "omnipitch/field/pose2.hpp"
+#include "seen_lines.hpp"
 #include "test_paths.hpp"
 
 using namespace omnipitch;
@@ -15,21 +16,8 @@ namespace {
 // The straight field lines within 6 m of a robot at `pose`, cut into 20 cm pieces, as
 // Hough segments in the robot frame.
 std::vector<HoughSegment> fieldSegmentsSeenFrom(const Pose2& field_from_robot) {
-  const FieldModel field(loadFieldSpec(test::sourcePath("scenes/fields/msl2023.json")));
-  const Pose2 robot_from_field = field_from_robot.inverse();
-  std::vector<HoughSegment> out;
-  for (const LineElement& e : field.elements()) {
-    const auto* s = std::get_if<Segment>(&e.shape);
-    if (s == nullptr) continue;
-    const int n = std::max(1, static_cast<int>((s->b - s->a).norm() / 0.2));
-    for (int i = 0; i < n; ++i) {
-      const Eigen::Vector2d a = robot_from_field * (s->a + (s->b - s->a) * i / n);
-      const Eigen::Vector2d b = robot_from_field * (s->a + (s->b - s->a) * (i + 1) / n);
-      if (a.norm() > 6.0 || b.norm() > 6.0) continue;
-      out.push_back(houghParameters({a, b, 0}));
-    }
-  }
-  return out;
+  static const FieldModel field(loadFieldSpec(test::sourcePath("scenes/fields/msl2023.json")));
+  return test::straightLinesSeenFrom(field, field_from_robot);
 }
 
 double quarterTurnError(double a, double b) {

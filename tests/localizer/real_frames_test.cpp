@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "omnipitch/localizer/localizer.hpp"
+#include "omnipitch/localizer/localizer_setup.hpp"
 #include "omnipitch/localizer/search_mask.hpp"
 #include "test_paths.hpp"
 
@@ -29,8 +30,9 @@ TEST_CASE("real lab frames: a pose whose segment points lie on the field's lines
   const auto localizerWith = [&](const char* calib) {
     const RadialCalibration calibration = RadialCalibration::load(ours + calib);
     REQUIRE(!calibration.maskPath().empty());  // the robot's body and the struts
-    return Localizer(Rectifier::fromCalibration(calibration), field,
-                     calibrationSearchMask(calibration, {640, 480}, 0, std::nullopt, ""));
+    LocalizerSetup setup;
+    setup.image_size = {640, 480};
+    return makeLocalizer(calibration, field, setup);
   };
   const Localizer carpet = localizerWith("calib-carpet.json");
   const Localizer table = localizerWith("calib-table.json");
@@ -76,12 +78,12 @@ TEST_CASE("real lab frames in dim, uneven light: thresholds from the image keep 
   const std::string ours = test::sourcePath("scenes/real/cnc-lab-2015/");
   const FieldSpec field = loadFieldSpec(ours + "field.json");
   const RadialCalibration calibration = RadialCalibration::load(ours + "calib-carpet.json");
-  const cv::Mat mask = calibrationSearchMask(calibration, {640, 480}, 0, std::nullopt, "");
-  const Localizer full_light(Rectifier::fromCalibration(calibration), field, mask);
-  LocalizerOptions options;
-  options.canny.thresholds_from_image = true;
-  const Localizer adaptive(Rectifier::fromCalibration(calibration), field, mask, options);
-  const Localizer fixed(Rectifier::fromCalibration(calibration), field, mask);
+  LocalizerSetup setup;
+  setup.image_size = {640, 480};
+  const Localizer full_light = makeLocalizer(calibration, field, setup);
+  const Localizer fixed = makeLocalizer(calibration, field, setup);
+  setup.options.canny.thresholds_from_image = true;
+  const Localizer adaptive = makeLocalizer(calibration, field, setup);
   for (const char* name :
        {"log-image-0001.png", "log-image-0002.png", "log-image-0003.png", "log-image-0004.png"}) {
     const cv::Mat frame = cv::imread(real + name, cv::IMREAD_COLOR);

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <vector>
 
+#include "omnipitch/common/error.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/mirror/mirror_spec.hpp"
 #include "omnipitch/mirror/omni_camera.hpp"
@@ -114,7 +115,6 @@ TEST_CASE("the robot's own body is a floor distance, whatever the mirror") {
     CHECK(searched(small, 0.66));
     CHECK_THROWS_WITH(searchMask(calibration, size, camera.rimRadiusPx(), 80.0),
                       Catch::Contains("body radius 80 m") && Catch::Contains("reach"));
-    CHECK_THROWS_AS(searchMask(calibration, size, camera.rimRadiusPx(), -0.1),
-                    std::invalid_argument);
+    CHECK_THROWS_AS(searchMask(calibration, size, camera.rimRadiusPx(), -0.1), InputError);
   }
 }

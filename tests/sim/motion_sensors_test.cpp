@@ -33,7 +33,7 @@ double pathLength(const std::vector<Pose2>& p) {
 
 }  // namespace
 
-TEST_CASE("noiseless odometry chains back into the true path; a scale error scales it") {
+TEST_CASE("noiseless odometry chains back into the true path, and a scale error scales it") {
   const std::vector<Pose2> path = standardPath();
   OdometryModel exact;
   exact.translation_sigma_per_m = exact.rotation_sigma_per_rad = exact.rotation_sigma_per_m = 0;
@@ -71,7 +71,7 @@ TEST_CASE("odometry noise grows with the distance travelled and is seeded") {
   CHECK(std::sqrt(var / err.size()) == Approx(0.02).epsilon(0.15));
 }
 
-TEST_CASE("a kidnap moves the rest of the path; its frame's odometry reports no motion") {
+TEST_CASE("a kidnap moves the rest of the path, and its frame's odometry reports no motion") {
   const std::vector<Pose2> path = standardPath();
   const Pose2 to(3.0, 2.0, -1.0);
   const std::vector<KidnapEvent> kidnaps = {{100, to}, {200, std::nullopt}};

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "omnipitch/common/error.hpp"
 #include "sensor.hpp"
 
 using omnipitch::addGaussianNoise;
@@ -63,10 +64,8 @@ TEST_CASE("the sensor stage in bands of rows gives the bytes of the whole-image 
 TEST_CASE("the sensor stage refuses an image it cannot read") {
   const cv::Mat gain(4, 4, CV_32FC3, cv::Scalar::all(1.0));
   cv::Mat image;
-  CHECK_THROWS_AS(applySensor(cv::Mat(4, 4, CV_8UC1), {gain, 0.5, 0.01}, 1, &image),
-                  std::invalid_argument);
-  CHECK_THROWS_AS(applySensor(cv::Mat(5, 4, CV_8UC3), {gain, 0.5, 0.01}, 1, &image),
-                  std::invalid_argument);
+  CHECK_THROWS_AS(applySensor(cv::Mat(4, 4, CV_8UC1), {gain, 0.5, 0.01}, 1, &image), InputError);
+  CHECK_THROWS_AS(applySensor(cv::Mat(5, 4, CV_8UC3), {gain, 0.5, 0.01}, 1, &image), InputError);
 }
 
 TEST_CASE("sensor noise cut into pieces is the noise drawn at once") {

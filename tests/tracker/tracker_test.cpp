@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "omnipitch/harness/evaluation.hpp"
 #include "omnipitch/scoring/scoring.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
 #include "test_paths.hpp"
@@ -24,11 +25,7 @@ constexpr double kDeg = M_PI / 180.0;
 struct Setup {
   Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
   OmniRenderer renderer{scene};
-  OmniCamera camera{scene.mirror};
-  RadialCalibration calibration = calibrateCamera(camera).calibration;
-  Localizer localizer{
-      Rectifier::fromCalibration(calibration), scene.field,
-      searchMask(calibration, {scene.mirror.width, scene.mirror.height}, camera.rimRadiusPx())};
+  Localizer localizer = sceneLocalizer(scene, sceneCalibration(scene));
 };
 
 Setup& setup() {
@@ -163,6 +160,9 @@ TEST_CASE("the mirrored kidnap is seen through the heading sensor alone", "[long
   // Carried onto the twin pose: the image is the same; only the heading tells.
   std::vector<Pose2> truth(setup().scene.trajectory.begin(), setup().scene.trajectory.begin() + 20);
   const Pose2 twin = truth.back().centerTwin();
+  // How far the pose the tracker held is from the robot once it stands on the twin.
+  const double twin_distance_m = (truth.back().t - twin.t).norm();
+  REQUIRE(twin_distance_m > 0.5);
   for (int i = 0; i < 15; ++i) truth.push_back(twin);
   for (const double sigma_deg : {5.0, 0.0}) {
     Tracker tracker(setup().localizer, TrackerOptions{}, StartHalf::kOwn);
@@ -170,10 +170,14 @@ TEST_CASE("the mirrored kidnap is seen through the heading sensor alone", "[long
     const PoseErrors last = steps.back().error;
     std::printf("mirrored kidnap, heading sensor %s: last frame %.2f m, %.1f deg off\n",
                 sigma_deg > 0 ? "on" : "off", last.position_m, last.heading_deg);
-    if (sigma_deg > 0) {
-      for (std::size_t i = 25; i < steps.size(); ++i) {
-        INFO("frame " << i);
+    for (std::size_t i = 25; i < steps.size(); ++i) {
+      INFO("frame " << i << ", heading sensor " << (sigma_deg > 0 ? "on" : "off"));
+      if (sigma_deg > 0) {
         CHECK(steps[i].error.position_m <= 0.1);
+      } else {
+        // Without it nothing tells the halves apart: the tracker keeps the pose it had, on
+        // the wrong half (or loses it), which is why the sensor alone reveals the kidnap.
+        CHECK((!steps[i].result.ok || steps[i].error.position_m >= twin_distance_m - 0.1));
       }
     }
   }

@@ -6,7 +6,8 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
-#include <stdexcept>
+
+#include "omnipitch/common/error.hpp"
 
 namespace omnipitch {
 namespace {
@@ -78,7 +79,7 @@ void TrackerOptions::check() const {
     s << "'lost_frames' = " << lost_frames << ": expected >= 1";
   if (s.str().empty() && kidnap_frames < 1)
     s << "'kidnap_frames' = " << kidnap_frames << ": expected >= 1";
-  if (!s.str().empty()) throw std::invalid_argument("tracker option " + s.str());
+  if (!s.str().empty()) throw InputError("tracker option " + s.str());
 }
 
 Tracker::Tracker(const Localizer& localizer, TrackerOptions options, StartHalf start_half)
@@ -192,7 +193,7 @@ TrackResult Tracker::result(TrackStatus status) const {
 TrackResult Tracker::track(const cv::Mat& frame, const std::optional<Pose2>& odometry,
                            const std::optional<HeadingReading>& heading) {
   if (heading && !(heading->sigma_rad > 0 && std::isfinite(heading->theta_rad)))
-    throw std::invalid_argument("heading reading: expected a finite heading and sigma > 0");
+    throw InputError("heading reading: expected a finite heading and sigma > 0");
   Localization observation = localizer_.observe(frame);
   const auto t0 = Clock::now();
   const LocalizerOptions& lo = localizer_.options();

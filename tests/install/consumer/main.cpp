@@ -8,7 +8,7 @@
 
 #include "omnipitch/calib/center_fit.hpp"
 #include "omnipitch/localizer/localizer.hpp"
-#include "omnipitch/localizer/search_mask.hpp"
+#include "omnipitch/localizer/localizer_setup.hpp"
 #include "omnipitch/tracker/tracker.hpp"
 
 int main(int argc, char** argv) {
@@ -21,9 +21,9 @@ int main(int argc, char** argv) {
     const RadialCalibration calibration = RadialCalibration::load(argv[1]);
     const cv::Mat frame = cv::imread(argv[3], cv::IMREAD_COLOR);
     if (frame.empty()) throw std::runtime_error(std::string(argv[3]) + ": cannot read");
-    const Localizer localizer(
-        Rectifier::fromCalibration(calibration), loadFieldSpec(argv[2]),
-        calibrationSearchMask(calibration, frame.size(), 0, std::nullopt, ""));
+    LocalizerSetup setup;
+    setup.image_size = frame.size();
+    const Localizer localizer = makeLocalizer(calibration, loadFieldSpec(argv[2]), setup);
     const Localization r = localizer.localize(frame);
     // A symbol of the calibration library, so the link of both components is exercised.
     const std::vector<RadialSample> radii = radialSamples({{{3.0, 4.0}, 1.0}}, {0.0, 0.0});

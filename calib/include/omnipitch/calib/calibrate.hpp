@@ -33,15 +33,16 @@ struct CalibrationFitOptions {
   // Image pixel of the table's first number or of the carpet image's corner; none: the
   // table or image is a crop centered on center_px.
   std::optional<Eigen::Vector2d> origin_px;
-  double table_unit_m = 0.001;   // the table's unit in metres (its numbers are millimetres)
-  int degree = 8;                // polynomial degree, 1 .. 20 (the paper's 8)
-  double max_distance_m = 10.0;  // samples farther than this are not fitted, metres
+  double table_unit_m = 0.001;  // the table's unit in metres (its numbers are millimetres)
+  int degree = kDefaultCalibrationDegree;  // polynomial degree, 1 .. 20 (the paper's 8)
+  double max_distance_m =
+      kDefaultCalibrationDistanceM;  // samples farther than this are not fitted, metres
   // Refits that drop samples more than 3 robust sigmas (and 5 cm) off: tables hold stray
   // values. Not for a carpet, whose handful of samples has none to spare.
   int robust_passes = 3;
   std::string mask_path;  // a search mask PNG the calibration carries; empty: none
 
-  /// Throws std::invalid_argument naming the field and the value.
+  /// Throws InputError naming the field and the value.
   void check() const;
 };
 
@@ -68,8 +69,8 @@ struct CalibrationReport {
   std::vector<DistanceBandResidual> residual_by_distance;  // bands with samples only
 };
 
-/// Throws std::invalid_argument for bad options, SpecError or std::runtime_error naming
-/// the file for bad data, std::runtime_error when the fit does not grow with the radius.
+/// Throws InputError for bad options, SpecError or InputError naming
+/// the file for bad data, InputError when the fit does not grow with the radius.
 CalibrationReport fitCalibration(const CalibrationFitOptions& options);
 
 /// Two calibrations' floor distances radius by radius over the radii both hold.
@@ -83,7 +84,7 @@ struct CalibrationComparison {
   Row largest{0, 0, 0};   // the row with the largest |b - a|
 };
 
-/// Throws std::invalid_argument unless step_px > 0, std::runtime_error when the radius
+/// Throws InputError unless step_px > 0, InputError when the radius
 /// ranges do not overlap.
 CalibrationComparison compareCalibrations(const RadialCalibration& a, const RadialCalibration& b,
                                           double step_px);

@@ -43,7 +43,7 @@ struct CenterFit {
   Eigen::Vector2d shift_px{0, 0};  // fitted center minus the guess
 };
 
-/// Throws std::invalid_argument as fitRadialCalibration does, or when the center moves
+/// Throws InputError as fitRadialCalibration does, or when the center moves
 /// more than `max_shift_px` from the guess (the samples do not fix it).
 CenterFit fitRadialCalibrationAndCenter(const std::vector<PixelSample>& samples, int degree,
                                         const Eigen::Vector2d& center_guess_px,

@@ -76,7 +76,7 @@ struct RefineOptions {
   int max_pixels_per_frame = 4000;  // more are thinned evenly (every k-th)
   int rounds = 2;                   // observe at the calibration so far, fit; again
 
-  /// Throws std::invalid_argument naming the option and the value.
+  /// Throws InputError naming the option and the value.
   void check() const;
 };
 
@@ -130,7 +130,7 @@ using RefineObserver =
     std::function<std::optional<RefineFrame>(std::size_t index, const RadialCalibration&)>;
 
 /// The frames `names` (one per index), observed afresh every round. Throws
-/// std::invalid_argument for bad options, no frames, or a round in which no frame has a
+/// InputError for bad options, no frames, or a round in which no frame has a
 /// pose with 20 pixels or more on the field.
 RefineResult refineCalibration(const RadialCalibration& start, const NearestLineGrid& field,
                                const std::vector<std::string>& names, const RefineObserver& observe,

@@ -7,7 +7,7 @@ namespace omnipitch {
 
 /// Writes `content` to `path` whole or not at all: the bytes go to a temporary file in the
 /// same folder, which is renamed over `path` only once it is complete. Throws
-/// std::runtime_error naming the path when any step fails; `path` is then untouched. A
+/// InputError naming the path when any step fails; `path` is then untouched. A
 /// `path` that exists and is not a regular file (a folder, a device such as /dev/full) is
 /// refused: the rename would put a file in its place.
 void writeFileAtomically(const std::string& path, const std::string& content);
@@ -16,6 +16,9 @@ void writeFileAtomically(const std::string& path, const std::string& content);
 /// cannot be read (a folder opens as a stream that fails at the first read, with a
 /// message that names neither the file nor the cause).
 std::ifstream openInputFile(const std::string& path);
+
+/// A whole file's bytes; throws SpecError as openInputFile does.
+std::string readTextFile(const std::string& path);
 
 /// A file's content as 16 hex digits (64-bit FNV-1a over its bytes): the same bytes give
 /// the same digest on every machine. It tells copies apart that should be equal (a sweep's
@@ -28,7 +31,7 @@ std::string fileDigest(const std::string& path);
 /// (a folder that existed before is left as it is). With `lock`, the run holds the folder
 /// (an flock on its file kLockFileName, removed when the guard goes) and a second run
 /// given the same folder is refused rather than interleaved with it. Throws
-/// std::runtime_error naming the path when it exists and is not a folder, cannot be
+/// InputError naming the path when it exists and is not a folder, cannot be
 /// created, or is held by another run.
 class OutputFolder {
  public:

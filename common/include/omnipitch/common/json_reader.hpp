@@ -6,25 +6,28 @@
 
 #include <optional>
 #include <set>
-#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "omnipitch/common/error.hpp"
 
 namespace omnipitch {
 
 /// A spec file that cannot be used. The message names the file and the field.
-class SpecError : public std::runtime_error {
+class SpecError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
-/// Runs `spec.check()` and turns its std::invalid_argument into a SpecError that names
+/// Runs `spec.check()` and turns its InputError into a SpecError that names
 /// `source`: how every spec loader reports a value that is out of range.
 template <typename Spec>
 void checkSpec(const Spec& spec, const std::string& source) {
   try {
     spec.check();
-  } catch (const std::invalid_argument& e) {
+  } catch (const SpecError&) {
+    throw;  // names its file already
+  } catch (const InputError& e) {
     throw SpecError(source + ": " + e.what());
   }
 }

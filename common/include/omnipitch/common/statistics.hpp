@@ -9,7 +9,7 @@
 
 namespace omnipitch {
 
-/// The q-quantile (q in [0, 1]) of `values`; throws std::invalid_argument on an empty
+/// The q-quantile (q in [0, 1]) of `values`; throws InputError on an empty
 /// list or q outside [0, 1].
 double quantile(std::vector<double> values, double q);
 

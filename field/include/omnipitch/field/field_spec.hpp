@@ -73,7 +73,7 @@ struct FieldSpec {
   std::optional<PenaltyArcSpec> penalty_arc;
   std::vector<MarkingSpec> markings;
 
-  /// Throws std::invalid_argument naming the first field that is out of range.
+  /// Throws InputError naming the first field that is out of range.
   void check() const;
 };
 

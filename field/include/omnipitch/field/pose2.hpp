@@ -9,10 +9,9 @@
 
 #include <cmath>
 
-namespace omnipitch {
+#include "omnipitch/common/units.hpp"
 
-/// Radians per degree: scene files, CSVs and options give angles in degrees.
-inline constexpr double kRadPerDeg = M_PI / 180.0;
+namespace omnipitch {
 
 /// Wraps an angle (radians) into (-pi, pi].
 double wrapAngle(double angle_rad);

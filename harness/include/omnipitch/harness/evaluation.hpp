@@ -15,6 +15,7 @@
 #include "omnipitch/field/pose2.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/mirror/mirror_spec.hpp"
+#include "omnipitch/mirror/radial_calibration.hpp"
 #include "omnipitch/scoring/scoring.hpp"
 #include "omnipitch/sim/gl_context.hpp"
 #include "omnipitch/sim/scene.hpp"
@@ -42,12 +43,12 @@ struct EvalOptions {
   std::string mask_path;              // a search mask PNG and-ed in (struts); empty: none
   std::optional<GlBackend> gl;        // the renderer's OpenGL backend; none: GlContext's default
   std::string calib_path;             // a calibration file; empty: fitted to a mirror, that is
-  std::optional<MirrorSpec> assumed_mirror;  // this one (the localizer's belief), or the
-                                             // scene's when none
-  std::optional<FieldSpec> assumed_field;    // the field the localizer is given; the scene's
-                                             // when none (a wrong one: misfit studies)
-  int calib_degree = 8;                      // the fitted calibration's degree
-  double calib_max_distance_m = 10.0;        // and the floor distance it covers
+  std::optional<MirrorSpec> assumed_mirror;      // this one (the localizer's belief), or the
+                                                 // scene's when none
+  std::optional<FieldSpec> assumed_field;        // the field the localizer is given; the scene's
+                                                 // when none (a wrong one: misfit studies)
+  int calib_degree = kDefaultCalibrationDegree;  // the fitted calibration's degree
+  double calib_max_distance_m = kDefaultCalibrationDistanceM;  // and the floor distance it covers
   int threads = 1;  // localizer threads beside the renderer; 0: all on one thread
   // Track mode: the first `frames` consecutive frames (0: all) in order through the tracker,
   // with the scene's odometry and heading sensor, scored unfolded (see TrackSummary).
@@ -148,7 +149,17 @@ constexpr double kVisibleCircle = 0.7;
 /// Edges of the visibility bins.
 inline const std::vector<double> kVisibilityEdges = {0.0, 0.1, 0.3, 0.5, 0.7, 0.9, 1.0};
 
-/// Throws SpecError (scene, calibration) or std::runtime_error (rendering).
+/// The calibration the harness localizes `scene` with: options.calib_path's, else one
+/// fitted to the mirror the localizer assumes (options.assumed_mirror, else the scene's)
+/// with options.calib_degree out to options.calib_max_distance_m.
+RadialCalibration sceneCalibration(const Scene& scene, const EvalOptions& options = {});
+/// The localizer of the scene's frames through `calibration`: on the field it assumes
+/// (options.assumed_field, else the scene's), searching inside the true mirror's rim,
+/// through options.mask_path, with options.localizer (makeLocalizer).
+Localizer sceneLocalizer(const Scene& scene, const RadialCalibration& calibration,
+                         const EvalOptions& options = {});
+
+/// Throws SpecError (scene, calibration) or InputError (rendering).
 EvalResult evaluateScene(const std::string& scene_path, const EvalOptions& options);
 EvalResult evaluateScene(const Scene& scene, const EvalOptions& options);
 

@@ -9,12 +9,14 @@
 #include <iosfwd>
 
 #include "omnipitch/mirror/omni_camera.hpp"
+#include "omnipitch/mirror/radial_calibration.hpp"
 
 namespace omnipitch {
 
 struct MirrorInfoOptions {
-  int calib_degree = 8;              // degree of the radial polynomial fitted
-  double calib_max_distance_m = 10;  // the fit covers floor distances 0 .. this, metres
+  int calib_degree = kDefaultCalibrationDegree;  // degree of the radial polynomial fitted
+  double calib_max_distance_m =
+      kDefaultCalibrationDistanceM;  // the fit covers floor distances 0 .. this, metres
 };
 
 /// The report as JSON; the keys `a_m`, `b_m`, `viewpoint_height_m`, `focal_px`, `cx`,

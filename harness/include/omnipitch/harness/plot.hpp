@@ -57,7 +57,7 @@ class Plot {
 void drawFieldLines(cv::Mat& img, const FieldModel& field, const Plot::ToPixel& to,
                     const cv::Scalar& color);
 
-/// Writes an image as PNG, whole or not at all; throws std::runtime_error naming `path`.
+/// Writes an image as PNG, whole or not at all; throws InputError naming `path`.
 void writePng(const std::string& path, const cv::Mat& image);
 /// Renders and writes a plot as PNG.
 void writePlot(const std::string& path, const Plot& plot, int width = 960, int height = 640);

@@ -9,10 +9,10 @@
 
 namespace omnipitch {
 
-/// Throws std::runtime_error naming the file and the line that is wrong.
+/// Throws InputError naming the file and the line that is wrong.
 std::vector<Pose2> readPoseCsv(const std::string& path);
 
-/// Parses "X,Y,THETA_DEG"; throws std::invalid_argument naming `what` when malformed.
+/// Parses "X,Y,THETA_DEG"; throws InputError naming `what` when malformed.
 Pose2 parsePoseTriple(const std::string& text, const std::string& what);
 
 }  // namespace omnipitch

@@ -22,7 +22,7 @@ struct ScoreOptions {
   SuccessThresholds right;
 };
 
-/// Throws std::runtime_error naming the file and line.
+/// Throws InputError naming the file and line.
 EvalResult scoreEstimates(const ScoreOptions& options);
 
 }  // namespace omnipitch

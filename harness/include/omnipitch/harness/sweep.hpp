@@ -40,7 +40,7 @@ struct SweepParam {
   std::vector<double> values() const;
 };
 
-/// "PATH=FROM:TO:STEPS"; throws std::invalid_argument saying what is wrong.
+/// "PATH=FROM:TO:STEPS"; throws InputError saying what is wrong.
 SweepParam parseSweepParam(const std::string& text);
 
 /// Every path a sweep knows, for --help and error messages (KEY and A.B as patterns).
@@ -55,6 +55,16 @@ struct SweepDefinition {
   void check() const;
 };
 
+/// A study file (scenes/studies/*.json): {"scene": PATH, "params": ["PATH=FROM:TO:STEPS",
+/// ...], "frames": N (default 60)}, the scene's path relative to the study file.
+struct SweepStudy {
+  std::string scene_path;
+  std::vector<SweepParam> params;
+  int frames = 60;
+};
+/// Throws SpecError naming the file and the field that is wrong.
+SweepStudy readSweepStudy(const std::string& path);
+
 /// A grid point: its index in the grid (the first parameter varies slowest) and values.
 struct SweepPoint {
   int index = 0;
@@ -63,7 +73,7 @@ struct SweepPoint {
 
 std::vector<SweepPoint> sweepPoints(const SweepDefinition& sweep);
 
-/// The scene and options one point runs with; throws SpecError or std::invalid_argument
+/// The scene and options one point runs with; throws SpecError or InputError
 /// for an unknown path or an invalid value.
 struct PointSetup {
   Scene scene;
@@ -134,7 +144,9 @@ struct SweepRunOptions {
 
 /// Runs a shard's points in index order and returns them, those kept by --resume included.
 /// Every point is set up (and so checked) before the first runs. A point whose evaluation
-/// throws is recorded with its error (SweepPointResult::error) and the sweep goes on.
+/// throws InputError (bad data at that point: a mask of another size, a mirror that sees
+/// too little) is recorded with its error (SweepPointResult::error) and the sweep goes on;
+/// any other exception is a bug and leaves runSweep, the points before it written.
 std::vector<SweepPointResult> runSweep(const SweepDefinition& sweep,
                                        const SweepRunOptions& options);
 /// The same without a folder.

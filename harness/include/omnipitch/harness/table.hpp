@@ -17,6 +17,8 @@
 #include <variant>
 #include <vector>
 
+#include "omnipitch/common/csv.hpp"
+
 namespace omnipitch {
 
 /// One cell: nothing, a number printed with fixed decimals, a whole number, a flag (1/0 in
@@ -44,9 +46,6 @@ class Cell {
   };
   std::variant<std::monostate, Number, std::int64_t, Flag, std::string> value_;
 };
-
-/// `text` as one CSV field: quoted when it holds a comma, a quote or a line break.
-std::string csvField(const std::string& text);
 
 /// How a table is written: CSV (a header line, then a line per row) or JSON lines (one
 /// object per row, no header).

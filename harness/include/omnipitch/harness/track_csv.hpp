@@ -23,7 +23,7 @@ namespace omnipitch {
 std::string odometryCsv(const std::vector<Pose2>& motions);
 std::string headingCsv(const std::vector<double>& theta_rad, double sigma_rad);
 
-/// Throws std::runtime_error.
+/// Throws InputError.
 std::vector<std::optional<Pose2>> readOdometryCsv(const std::string& path, int frames);
 std::vector<std::optional<HeadingReading>> readHeadingCsv(const std::string& path, int frames);
 

@@ -14,7 +14,7 @@ namespace omnipitch {
 
 enum class CannyBackend { kCpu, kOpenCl };
 
-/// "cpu" or "opencl"; parseCannyBackend throws std::invalid_argument for anything else.
+/// "cpu" or "opencl"; parseCannyBackend throws InputError for anything else.
 const char* cannyBackendName(CannyBackend backend);
 CannyBackend parseCannyBackend(const std::string& name);
 
@@ -29,7 +29,7 @@ struct CannyOptions {
   double high_factor = 4.0;
   double low_factor = 0.4;
 
-  /// Throws std::invalid_argument naming the field and the value.
+  /// Throws InputError naming the field and the value.
   void check() const;
 };
 
@@ -46,7 +46,7 @@ class EdgeDetector {
   /// empty for the whole frame.
   EdgeDetector(const CannyOptions& options, cv::Mat search_mask);
 
-  /// Edges of a BGR or grey 8-bit frame of the mask's size. Throws std::invalid_argument
+  /// Edges of a BGR or grey 8-bit frame of the mask's size. Throws InputError
   /// for another size or type.
   EdgeImage detect(const cv::Mat& frame) const;
 

@@ -58,7 +58,7 @@ struct LocalizerOptions {
   // chosen pose are admitted (admitNearLines) and the pose refined on them too.
   bool near_lines = true;
 
-  /// Every stage's options and the two above; throws std::invalid_argument naming the
+  /// Every stage's options and the two above; throws InputError naming the
   /// option and the value. The Localizer calls it; a sweep calls it before its first point.
   void check() const;
 };
@@ -117,7 +117,7 @@ constexpr double kDefaultBodyRadiusM = 0.7;
 /// floor hidden by the robot's own body) or its smallest radius, whichever is farther,
 /// out to the calibration's reach or 3 px inside the mirror's rim, whichever is nearer.
 /// `rim_px` 0: the calibration's reach alone; `body_radius_m` 0: no body, the annulus
-/// starts at the calibration's smallest radius. Throws std::invalid_argument when
+/// starts at the calibration's smallest radius. Throws InputError when
 /// `body_radius_m` is negative, NaN or beyond the calibration's reach.
 cv::Mat searchMask(const RadialCalibration& calibration, cv::Size size, double rim_px,
                    double body_radius_m = kDefaultBodyRadiusM);
@@ -140,6 +140,8 @@ class Localizer {
   const LocalizerOptions& options() const { return options_; }
   /// The field's nearest-line grid the model fit scores on.
   const NearestLineGrid& grid() const { return grid_; }
+  /// Where it searches a frame (CV_8U, non-zero searched; empty: everywhere).
+  const cv::Mat& searchMask() const { return detector_.mask(); }
 
  private:
   // Every hypothesis scored and the best refined by the model fit.

@@ -15,7 +15,7 @@
 namespace omnipitch {
 
 /// A search mask PNG (0: never searched) for `size` frames, as grey; throws
-/// std::runtime_error naming the file when it cannot be read or its size differs.
+/// InputError naming the file when it cannot be read or its size differs.
 cv::Mat readMaskPng(const std::string& path, cv::Size size);
 
 /// The mask a localizer with `calibration` searches `size` frames through: searchMask's

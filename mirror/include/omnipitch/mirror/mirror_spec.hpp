@@ -38,7 +38,7 @@ struct MirrorSpec {
   int height = 0;
   Mounting mounting;
 
-  /// Throws std::invalid_argument naming the first bad field and its value.
+  /// Throws InputError naming the first bad field and its value.
   void check() const;
 };
 

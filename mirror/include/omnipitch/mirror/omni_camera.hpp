@@ -55,7 +55,7 @@ struct GroundResolution {
 
 class OmniCamera {
  public:
-  /// Validates the spec (std::invalid_argument naming the field).
+  /// Validates the spec (InputError naming the field).
   explicit OmniCamera(const MirrorSpec& spec);
 
   const MirrorSpec& spec() const { return spec_; }

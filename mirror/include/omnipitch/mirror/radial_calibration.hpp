@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include "omnipitch/mirror/radial_model.hpp"
+
 namespace omnipitch {
 
 class OmniCamera;
@@ -55,10 +57,10 @@ class RadialCalibration {
   /// The smallest radius the calibration holds for (0 by default): a carpet's first ring,
   /// inside which a polynomial through the rings and the center is not to be trusted.
   double minRadiusPx() const { return min_radius_px_; }
-  /// Throws std::invalid_argument unless 0 <= radius < maxRadiusPx().
+  /// Throws InputError unless 0 <= radius < maxRadiusPx().
   void setMinRadiusPx(double radius_px);
   /// The same D(rho) held to a smaller reach (the coefficients rescaled to it). Throws
-  /// std::invalid_argument unless minRadiusPx() < radius_px <= maxRadiusPx().
+  /// InputError unless minRadiusPx() < radius_px <= maxRadiusPx().
   RadialCalibration truncated(double max_radius_px) const;
   /// The first radius from minRadiusPx() out, in `step_px` steps, where D stops growing
   /// (a floor farther out must be seen farther out); none if it grows all the way.
@@ -67,7 +69,7 @@ class RadialCalibration {
   const std::vector<double>& coefficients() const { return coefficients_; }
 
   const std::optional<ViewTilt>& tilt() const { return tilt_; }
-  /// Throws std::invalid_argument unless the height is > 0 and both angles are finite
+  /// Throws InputError unless the height is > 0 and both angles are finite
   /// and under 20 degrees.
   void setTilt(std::optional<ViewTilt> tilt);
 
@@ -105,6 +107,10 @@ class RadialCalibration {
   void save(const std::string& path) const;
   static RadialCalibration load(const std::string& path);
 
+  /// The same calibration: every parameter equal (center, reach, smallest radius,
+  /// coefficients, tilt, mask).
+  friend bool operator==(const RadialCalibration& a, const RadialCalibration& b);
+
  private:
   Eigen::Vector2d center_px_;
   double max_radius_px_;
@@ -113,9 +119,6 @@ class RadialCalibration {
   std::string mask_path_;
   std::optional<ViewTilt> tilt_;
 };
-
-/// The rotation of a ViewTilt: about x after about y.
-Eigen::Matrix3d tiltRotation(double about_x_rad, double about_y_rad);
 
 struct CalibrationFit {
   RadialCalibration calibration;
@@ -128,7 +131,7 @@ struct CalibrationFit {
   std::optional<double> maxAbsResidual(double from_m, double to_m) const;
 };
 
-/// Least-squares fit of a degree-`degree` polynomial. Throws std::invalid_argument when
+/// Least-squares fit of a degree-`degree` polynomial. Throws InputError when
 /// the degree is below 1 or the samples have fewer distinct radii than degree + 1.
 CalibrationFit fitRadialCalibration(const std::vector<RadialSample>& samples, int degree,
                                     const Eigen::Vector2d& center_px);
@@ -137,7 +140,7 @@ CalibrationFit fitRadialCalibration(const std::vector<RadialSample>& samples, in
 /// `radii` radii evenly from the center out to the radius where the floor is
 /// `max_distance_m` away, on `azimuths` directions each, floor distances from the
 /// camera model in force (exact reflection for non-ideal mountings). Throws
-/// std::invalid_argument if the floor at `max_distance_m` is not seen in every direction.
+/// InputError if the floor at `max_distance_m` is not seen in every direction.
 std::vector<RadialSample> sampleRadialProfile(const OmniCamera& camera, double max_distance_m,
                                               int radii, int azimuths);
 
@@ -153,10 +156,16 @@ double calibrationFloorErrorM(const OmniCamera& camera, const RadialCalibration&
 /// other end is 30 m; beyond 100 m a pixel spans metres).
 constexpr double kMaxCalibrationDistanceM = 100.0;
 
+/// The calibration fitted when nothing else is asked for, wherever one is (the CLI, the
+/// harness, sweeps): the paper's degree 8, out to 10 m (a robot at the center of an
+/// 18 x 12 m field sees its corners 10.8 m away; farther, a pixel spans decimetres).
+constexpr int kDefaultCalibrationDegree = 8;
+constexpr double kDefaultCalibrationDistanceM = 10.0;
+
 /// The calibration the localizer uses by default for a camera: degree `degree`, fitted
 /// on sampleRadialProfile(camera, max_distance_m, 400, azimuths). Throws
-/// std::invalid_argument unless 0 < max_distance_m <= kMaxCalibrationDistanceM.
-CalibrationFit calibrateCamera(const OmniCamera& camera, int degree = 8,
-                               double max_distance_m = 10.0);
+/// InputError unless 0 < max_distance_m <= kMaxCalibrationDistanceM.
+CalibrationFit calibrateCamera(const OmniCamera& camera, int degree = kDefaultCalibrationDegree,
+                               double max_distance_m = kDefaultCalibrationDistanceM);
 
 }  // namespace omnipitch

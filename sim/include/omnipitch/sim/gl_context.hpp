@@ -18,7 +18,7 @@ enum class GlBackend { kOsmesa, kEgl };
 /// "osmesa" or "egl".
 const char* glBackendName(GlBackend backend);
 
-/// "osmesa" or "egl"; std::nullopt for "auto". Anything else throws std::invalid_argument
+/// "osmesa" or "egl"; std::nullopt for "auto". Anything else throws InputError
 /// naming `what` (the option or variable it came from, unless empty) and the choices.
 std::optional<GlBackend> parseGlBackend(const std::string& text, const std::string& what);
 
@@ -30,7 +30,7 @@ class GlContext {
  public:
   /// Creates and makes current a 4.5 core context of `backend`. Without one, of the
   /// backend OMNIPITCH_GL names; else OSMesa when its library loads and gives a context,
-  /// else EGL. Throws std::runtime_error with the reason of every backend it tried.
+  /// else EGL. Throws InputError with the reason of every backend it tried.
   explicit GlContext(std::optional<GlBackend> backend = std::nullopt);
   ~GlContext();
   GlContext(const GlContext&) = delete;

@@ -67,7 +67,7 @@ struct RenderTiming {
 class OmniRenderer {
  public:
   /// Creates its own GL context of `gl` (without one, GlContext's default: OMNIPITCH_GL,
-  /// else OSMesa, else EGL); throws std::runtime_error (no context, shader errors) or
+  /// else OSMesa, else EGL); throws InputError (no context, shader errors) or
   /// SpecError (an asset that does not load).
   explicit OmniRenderer(const Scene& scene, std::optional<GlBackend> gl = std::nullopt);
   ~OmniRenderer();

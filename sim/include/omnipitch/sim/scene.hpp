@@ -119,7 +119,7 @@ constexpr int kMaxFrames = 360'000;
 
 /// Poses at `fps` along straight legs between waypoints, each leg taking as long as the
 /// slower of its translation (`speed_m_s`) and its rotation (`turn_rad_s`). Throws
-/// std::invalid_argument when that makes more than kMaxFrames poses.
+/// InputError when that makes more than kMaxFrames poses.
 std::vector<Pose2> trajectoryFromWaypoints(const std::vector<Pose2>& waypoints, double speed_m_s,
                                            double turn_rad_s, double fps);
 

@@ -1,7 +1,7 @@
 #pragma once
-// Private: reading the CSV files the harness takes from other programs (sensor readings,
-// another localizer's poses). RFC 4180 cells (quotes, doubled quotes); messages name the
-// file, the line and the column.
+// CSV, read and written one way everywhere: the files omnipitch takes from other programs
+// (sensor readings, another localizer's poses, radial samples) and the cells it writes.
+// RFC 4180 cells (quotes, doubled quotes); messages name the file, the line and the column.
 
 #include <map>
 #include <string>
@@ -10,6 +10,8 @@
 
 namespace omnipitch {
 
+/// A CSV file read whole: its header and its rows of cells, every number through
+/// parseNumber.
 struct CsvFile {
   std::string path;
   std::vector<std::string> header;
@@ -28,7 +30,10 @@ struct CsvFile {
   double number(int line, const std::string& cell, const std::string& column) const;
 };
 
-/// Throws std::runtime_error for a file that cannot be read or has no header.
+/// Throws InputError for a file that cannot be read or has no header.
 CsvFile readCsv(const std::string& path);
+
+/// `text` as one CSV field: quoted when it holds a comma, a quote or a line break.
+std::string csvField(const std::string& text);
 
 }  // namespace omnipitch

@@ -1,8 +1,7 @@
-#include "csv_file.hpp"
+#include "omnipitch/common/csv.hpp"
 
 #include <cmath>
 #include <fstream>
-#include <stdexcept>
 
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
@@ -39,8 +38,7 @@ std::vector<std::string> splitCsv(const std::string& line) {
 
 std::size_t CsvFile::column(const std::string& name) const {
   const auto it = columns.find(name);
-  if (it == columns.end())
-    throw std::runtime_error(path + ": line 1: the header has no column " + name);
+  if (it == columns.end()) throw InputError(path + ": line 1: the header has no column " + name);
   return it->second;
 }
 
@@ -49,8 +47,8 @@ std::string CsvFile::where(int line) const { return path + ": line " + std::to_s
 double CsvFile::number(int line, const std::string& cell, const std::string& column) const {
   const std::optional<double> v = parseNumber(cell);
   if (!v)
-    throw std::runtime_error(where(line) + ": column " + column + ": expected a number, got '" +
-                             cell + "'");
+    throw InputError(where(line) + ": column " + column + ": expected a number, got '" + cell +
+                     "'");
   return *v;
 }
 
@@ -59,7 +57,7 @@ CsvFile readCsv(const std::string& path) {
   CsvFile f;
   f.path = path;
   std::string line;
-  if (!std::getline(in, line)) throw std::runtime_error(path + ": empty file, expected a header");
+  if (!std::getline(in, line)) throw InputError(path + ": empty file, expected a header");
   if (!line.empty() && line.back() == '\r') line.pop_back();
   f.header = splitCsv(line);
   for (std::size_t i = 0; i < f.header.size(); ++i) f.columns[f.header[i]] = i;
@@ -69,6 +67,13 @@ CsvFile readCsv(const std::string& path) {
     f.rows.push_back({n, splitCsv(line)});
   }
   return f;
+}
+
+std::string csvField(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
 }
 
 }  // namespace omnipitch

@@ -1,0 +1,37 @@
+#include "omnipitch/calib/localizing_observer.hpp"
+
+#include <memory>
+#include <optional>
+#include <utility>
+
+namespace omnipitch {
+
+RefineObserver localizingObserver(std::function<cv::Mat(std::size_t)> frame, const FieldSpec& field,
+                                  LocalizerSetup setup,
+                                  std::function<void(std::size_t, const Localization&)> heard) {
+  // The observer is copied by std::function: the localizer of the last calibration is
+  // shared state, made once per calibration rather than once per frame.
+  struct State {
+    std::function<cv::Mat(std::size_t)> frame;
+    FieldSpec field;
+    LocalizerSetup setup;
+    std::function<void(std::size_t, const Localization&)> heard;
+    std::optional<RadialCalibration> calibration;
+    std::optional<Localizer> localizer;
+  };
+  auto state = std::make_shared<State>(
+      State{std::move(frame), field, std::move(setup), std::move(heard), {}, {}});
+  return [state](std::size_t i, const RadialCalibration& c) -> std::optional<RefineFrame> {
+    const cv::Mat image = state->frame(i);
+    if (!state->calibration || !(*state->calibration == c)) {
+      state->localizer.emplace(makeLocalizer(c, state->field, state->setup));
+      state->calibration = c;
+    }
+    const Localization r = state->localizer->localize(image);
+    if (state->heard) state->heard(i, r);
+    if (r.hypotheses.empty()) return std::nullopt;
+    return RefineFrame{"", keptEdgePixels(r), r.estimate.field_from_robot};
+  };
+}
+
+}  // namespace omnipitch

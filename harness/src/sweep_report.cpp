@@ -1,0 +1,253 @@
+#include "omnipitch/harness/sweep.hpp"
+
+#include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <set>
+#include <sstream>
+
+#include "omnipitch/common/file_io.hpp"
+#include "omnipitch/harness/plot.hpp"
+#include "omnipitch/harness/table.hpp"
+#include "sweep_detail.hpp"
+
+// What a sweep folder shows a person: sweep.csv, sweep.md and sweep.png, and the folder
+// written whole.
+
+namespace omnipitch {
+namespace sweep_detail {
+
+std::string number(double v) { return fmt::format("{:.6g}", v); }
+
+// The indices of the sweep's points that belong to the folder's shard.
+std::vector<int> shardIndices(const nlohmann::json& definition) {
+  const int index = definition["shard"]["index"].get<int>();
+  const int count = definition["shard"]["count"].get<int>();
+  std::vector<int> mine;
+  for (int i = index; i < definition["points"].get<int>(); i += count) mine.push_back(i);
+  return mine;
+}
+
+// "3, 7, 11" (at most ten, then how many more).
+std::string indexList(const std::vector<int>& indices) {
+  std::string text;
+  for (std::size_t i = 0; i < indices.size() && i < 10; ++i)
+    text += (i ? ", " : "") + std::to_string(indices[i]);
+  if (indices.size() > 10) text += fmt::format(" and {} more", indices.size() - 10);
+  return text;
+}
+
+}  // namespace sweep_detail
+
+namespace {
+
+namespace fs = std::filesystem;
+using sweep_detail::indexList;
+using sweep_detail::number;
+using sweep_detail::shardIndices;
+using sweep_detail::valueOf;
+
+std::vector<std::string> paramNames(const nlohmann::json& definition) {
+  std::vector<std::string> names;
+  for (const auto& p : definition["params"]) names.push_back(p["path"].get<std::string>());
+  return names;
+}
+
+// sweep.csv's table: the index, the parameters' values, the figures.
+Table<SweepPointResult> csvTable(const nlohmann::json& definition) {
+  using P = SweepPointResult;
+  std::vector<Column<P>> columns = {{"index", [](const P& p) { return Cell::whole(p.index); }}};
+  const std::vector<std::string> names = paramNames(definition);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    columns.push_back({names[i], [i](const P& p) { return Cell::text(number(p.values.at(i))); }});
+  }
+  for (const SweepColumn& c : sweepColumns())
+    columns.push_back({c.name, [&c](const P& p) { return Cell(valueOf(p, c), c.decimals); }});
+  return Table<P>(std::move(columns));
+}
+
+// "a / b" scaled, or "–" where there is none.
+std::string pair(double a, double b, double scale, int decimals) {
+  return std::isfinite(a)
+             ? fmt::format("{:.{}f} / {:.{}f}", a * scale, decimals, b * scale, decimals)
+             : std::string("–");
+}
+
+std::string orDash(double v, int decimals) {
+  return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : std::string("–");
+}
+
+std::string markdownText(const nlohmann::json& definition,
+                         const std::vector<SweepPointResult>& points) {
+  std::ostringstream m;
+  m << "# Sweep of `" << definition["scene"].get<std::string>() << "`\n\n"
+    << definition["frames"].get<int>()
+    << " frames per point, evenly spread over the trajectory. The renderer sees the swept "
+       "mirror; the localizer a calibration fitted to the mirror it assumes. Success: a pose "
+       "within the harness's thresholds; errors folded over the center symmetry, over the "
+       "frames with a pose.\n\n|";
+  for (const std::string& n : paramNames(definition)) m << " " << n << " |";
+  m << " success | with a pose | position median / p95 / worst (cm) | heading median / p95 (°) "
+       "| calibration max error (cm) | xi | radial cm/px at 2 / 4 / 8 m |\n|";
+  for (std::size_t i = 0; i < definition["params"].size() + 7; ++i) m << "---|";
+  m << "\n";
+  for (const SweepPointResult& p : points) {
+    m << "|";
+    for (const double v : p.values) m << " " << number(v) << " |";
+    m << " " << (std::isfinite(p.success_rate) ? orDash(100 * p.success_rate, 1) + " %" : "–")
+      << " | " << (std::isfinite(p.with_pose_rate) ? orDash(100 * p.with_pose_rate, 1) + " %" : "–")
+      << " | " << pair(p.position_median_m, p.position_p95_m, 100, 1) << " / "
+      << orDash(100 * p.position_max_m, 1) << " | "
+      << pair(p.heading_median_deg, p.heading_p95_deg, 1, 2) << " | "
+      << orDash(100 * p.calibration_max_error_m, 2) << " | " << orDash(p.xi, 3) << " | "
+      << orDash(p.radial_cm_per_px_at_2m, 1) << " / " << orDash(p.radial_cm_per_px_at_4m, 1)
+      << " / " << orDash(p.radial_cm_per_px_at_8m, 1) << " |\n";
+  }
+  m << "\n![sweep](sweep.png)\n";
+  return m.str();
+}
+
+// sweep.md's sections on the points that failed and on those the shard has not run yet.
+std::string incompleteText(const nlohmann::json& definition,
+                           const std::vector<SweepPointResult>& points) {
+  std::ostringstream m;
+  std::set<int> there;
+  bool failed = false;
+  for (const SweepPointResult& p : points) {
+    there.insert(p.index);
+    if (p.error.empty()) continue;
+    if (!failed) m << "\n## Failed points\n\n";
+    failed = true;
+    m << "- point " << p.index << " (";
+    for (std::size_t i = 0; i < p.values.size(); ++i) m << (i ? ", " : "") << number(p.values[i]);
+    m << "): " << p.error << "\n";
+  }
+  std::vector<int> missing;
+  for (const int i : shardIndices(definition)) {
+    if (there.count(i) == 0) missing.push_back(i);
+  }
+  if (!missing.empty())
+    m << "\n## Not run yet\n\n"
+      << missing.size() << " point" << (missing.size() == 1 ? "" : "s") << ": "
+      << indexList(missing) << "\n";
+  return m.str();
+}
+
+// One parameter: errors and success against it.
+void lineChart(const nlohmann::json& definition, const std::vector<SweepPointResult>& points,
+               const std::string& path) {
+  const std::string x = paramNames(definition).front();
+  PlotSeries pm{"position median", {}, plot_colors::kBlue, PlotSeries::Style::kLine, 2};
+  PlotSeries pp{"position p95", {}, plot_colors::kOrange, PlotSeries::Style::kLine, 2};
+  PlotSeries hm{"heading median", {}, plot_colors::kBlue, PlotSeries::Style::kLine, 2};
+  PlotSeries hp{"heading p95", {}, plot_colors::kOrange, PlotSeries::Style::kLine, 2};
+  PlotSeries sr{"success, all frames", {}, plot_colors::kGreen, PlotSeries::Style::kLine, 2};
+  PlotSeries sv{
+      "success, circle >= 70 % visible", {}, plot_colors::kPurple, PlotSeries::Style::kLine, 2};
+  for (const SweepPointResult& p : points) {
+    const double v = p.values.at(0);
+    pm.points.emplace_back(v, 100 * p.position_median_m);
+    pp.points.emplace_back(v, 100 * p.position_p95_m);
+    hm.points.emplace_back(v, p.heading_median_deg);
+    hp.points.emplace_back(v, p.heading_p95_deg);
+    sr.points.emplace_back(v, 100 * p.success_rate);
+    sv.points.emplace_back(v, 100 * p.visible_success_rate);
+  }
+  std::vector<Plot> plots;
+  plots.emplace_back("position error against " + x, x, "cm");
+  plots.back().add(pm).add(pp);
+  plots.emplace_back("heading error against " + x, x, "deg");
+  plots.back().add(hm).add(hp);
+  plots.emplace_back("success rate against " + x, x, "%");
+  plots.back().add(sr).add(sv).yRange(0, 105).legendBottom();
+  writeStackedPlots(path, plots, 960, 360);
+}
+
+// Two parameters: heat maps of success and median position error.
+void heatMaps(const nlohmann::json& definition, const std::vector<SweepPointResult>& points,
+              const std::string& path) {
+  const std::vector<std::string> names = paramNames(definition);
+  const int nx = definition["params"][1]["steps"].get<int>();
+  const int ny = definition["params"][0]["steps"].get<int>();
+  const int cw = std::max(60, 720 / nx), ch = std::max(40, 360 / ny);
+  const int left = 120, top = 50, bottom = 60;
+  const auto map = [&](const std::string& title,
+                       const std::function<double(const SweepPointResult&)>& get, double lo,
+                       double hi, const std::string& unit, int decimals) {
+    cv::Mat img(top + ny * ch + bottom, left + nx * cw + 20, CV_8UC3, cv::Scalar(255, 255, 255));
+    cv::putText(img, title, {10, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {40, 40, 40}, 1, cv::LINE_AA);
+    for (const SweepPointResult& p : points) {
+      const int row = p.index / nx, col = p.index % nx;
+      const double v = get(p);
+      cv::Scalar color(220, 220, 220);
+      if (std::isfinite(v)) {
+        const double t = std::clamp((v - lo) / std::max(hi - lo, 1e-12), 0.0, 1.0);
+        cv::Mat c(1, 1, CV_8U, cv::Scalar(static_cast<int>(255 * t)));
+        cv::applyColorMap(c, c, cv::COLORMAP_VIRIDIS);
+        const cv::Vec3b b = c.at<cv::Vec3b>(0, 0);
+        color = cv::Scalar(b[0], b[1], b[2]);
+      }
+      const cv::Rect r(left + col * cw, top + row * ch, cw - 2, ch - 2);
+      cv::rectangle(img, r, color, cv::FILLED);
+      cv::putText(img, std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : "-",
+                  {r.x + 6, r.y + ch / 2 + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1,
+                  cv::LINE_AA);
+      if (row == ny - 1)
+        cv::putText(img, number(p.values.at(1)), {r.x + 4, top + ny * ch + 20},
+                    cv::FONT_HERSHEY_SIMPLEX, 0.42, {40, 40, 40}, 1, cv::LINE_AA);
+      if (col == 0)
+        cv::putText(img, number(p.values.at(0)), {10, r.y + ch / 2 + 5}, cv::FONT_HERSHEY_SIMPLEX,
+                    0.42, {40, 40, 40}, 1, cv::LINE_AA);
+    }
+    cv::putText(img, names[1] + " (columns), " + names[0] + " (rows); " + unit,
+                {10, top + ny * ch + 48}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {40, 40, 40}, 1,
+                cv::LINE_AA);
+    return img;
+  };
+  double worst = 0.0;
+  for (const SweepPointResult& p : points) {
+    if (std::isfinite(p.position_median_m)) worst = std::max(worst, 100 * p.position_median_m);
+  }
+  cv::Mat a = map(
+      "success rate (%)", [](const SweepPointResult& p) { return 100 * p.success_rate; }, 100, 0,
+      "%", 1);
+  cv::Mat b = map(
+      "median position error (cm)",
+      [](const SweepPointResult& p) { return 100 * p.position_median_m; }, 0, worst, "cm", 1);
+  cv::Mat both;
+  cv::vconcat(a, b, both);
+  writePng(path, both);
+}
+
+}  // namespace
+
+void writeSweep(const nlohmann::json& definition, std::vector<SweepPointResult> points,
+                const std::string& dir_name) {
+  const fs::path dir(dir_name);
+  OutputFolder folder(dir_name);
+  std::sort(points.begin(), points.end(),
+            [](const SweepPointResult& a, const SweepPointResult& b) { return a.index < b.index; });
+  nlohmann::json list = nlohmann::json::array();
+  for (const SweepPointResult& p : points) list.push_back(toJson(p));
+  writeFileAtomically((dir / "points.json").string(), list.dump(1) + "\n");
+  std::vector<SweepPointResult> ran;
+  for (const SweepPointResult& p : points) {
+    if (p.error.empty()) ran.push_back(p);
+  }
+  writeFileAtomically((dir / "sweep.csv").string(), csvTable(definition).csv(ran));
+  writeFileAtomically((dir / "sweep.md").string(),
+                      markdownText(definition, ran) + incompleteText(definition, points));
+  if (definition["params"].size() == 2) {
+    heatMaps(definition, ran, (dir / "sweep.png").string());
+  } else {
+    lineChart(definition, ran, (dir / "sweep.png").string());
+  }
+  writeFileAtomically((dir / "sweep.json").string(), definition.dump(2) + "\n");
+  folder.keep();
+}
+
+}  // namespace omnipitch

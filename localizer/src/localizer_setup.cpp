@@ -1,0 +1,15 @@
+#include "omnipitch/localizer/localizer_setup.hpp"
+
+#include "omnipitch/localizer/search_mask.hpp"
+
+namespace omnipitch {
+
+Localizer makeLocalizer(const RadialCalibration& calibration, const FieldSpec& field,
+                        const LocalizerSetup& setup) {
+  return Localizer(Rectifier::fromCalibration(calibration), field,
+                   calibrationSearchMask(calibration, setup.image_size, setup.rim_px,
+                                         setup.body_radius_m, setup.mask_path),
+                   setup.options);
+}
+
+}  // namespace omnipitch
