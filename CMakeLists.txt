@@ -29,9 +29,10 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # Unity batches: the same Eigen, nlohmann::json and CLI11 code, instantiated and optimized
 # in nearly every file, is compiled once per batch: a fresh Release build 24 % faster, the
-# sanitizer build 12 % (README). Files of a batch share one translation unit, so names with
-# internal linkage must differ between the files of a target. OMNIPITCH_UNITY=OFF compiles
-# every file on its own (an edit then rebuilds one file, not its batch).
+# sanitizer build 12 % (docs/building.md). Files of a batch share one translation unit, so
+# names with internal linkage must differ between the files of a target.
+# OMNIPITCH_UNITY=OFF compiles every file on its own (an edit then rebuilds one file, not
+# its batch).
 set(CMAKE_UNITY_BUILD ${OMNIPITCH_UNITY})
 
 # What the installable core needs (field, mirror, localizer, calib, scoring): Eigen,

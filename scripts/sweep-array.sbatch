@@ -1,5 +1,5 @@
 #!/bin/bash
-# One shard of an omnipitch sweep per task of a Slurm job array (README, "Sweeps on a
+# One shard of an omnipitch sweep per task of a Slurm job array (docs/sweeps.md, "Sweeps on a
 # cluster"):
 #
 #   sbatch --array=0-15 scripts/sweep-array.sbatch OUT SWEEP-ARGUMENTS...

@@ -307,6 +307,23 @@ std::string summaryTable(const std::vector<EvalResult>& results) {
                     pct(r.summary), stat(r.summary.position_m, 100, 1),
                     stat(r.summary.heading_deg, 1, 2), r.summary.frames / std::max(1e-9, r.wall_s));
   }
+  // Tracking is scored unfolded: the half matters, and so does how soon a kidnap is over.
+  for (const EvalResult& r : results) {
+    if (!r.track) continue;
+    const TrackSummary& k = r.track_summary;
+    t += fmt::format(
+        "{}: tracked, errors unfolded; on the right half in {:.1f} % of the frames ({:.1f} % "
+        "after the first second), {} lost, {} relocalized\n",
+        r.scene_name, 100 * r.right_half_share, 100 * k.right_half_share_after_1s, k.frames_lost,
+        k.relocalizations);
+    for (const KidnapRecovery& kidnap : k.kidnaps) {
+      t += fmt::format("{}: kidnap at frame {} onto {}: {}\n", r.scene_name, kidnap.frame,
+                       kidnap.mirrored ? "the mirrored pose" : "another pose",
+                       kidnap.frames_to_recovery < 0
+                           ? std::string("never right again")
+                           : fmt::format("right again after {} frames", kidnap.frames_to_recovery));
+    }
+  }
   return t;
 }
 

@@ -185,7 +185,10 @@ void heatMaps(const nlohmann::json& definition, const std::vector<SweepPointResu
       const double v = get(p);
       cv::Scalar color(220, 220, 220);
       if (std::isfinite(v)) {
-        const double t = std::clamp((v - lo) / std::max(hi - lo, 1e-12), 0.0, 1.0);
+        // lo is the colour map's dark end, hi its bright end; either may be the larger (the
+        // success map runs from 100 down to 0). Equal ends: all dark.
+        const double span = hi - lo;
+        const double t = std::abs(span) > 1e-12 ? std::clamp((v - lo) / span, 0.0, 1.0) : 0.0;
         cv::Mat c(1, 1, CV_8U, cv::Scalar(static_cast<int>(255 * t)));
         cv::applyColorMap(c, c, cv::COLORMAP_VIRIDIS);
         const cv::Vec3b b = c.at<cv::Vec3b>(0, 0);

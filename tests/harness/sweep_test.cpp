@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -340,7 +341,8 @@ TEST_CASE("a failed point is recorded, the others run, and a merge refuses it un
   CHECK_THAT(readText(merged + "/sweep.md"), Contains("## Failed points"));
 }
 
-TEST_CASE("a resumed sweep keeps the finished points and runs the rest, and another sweep is refused") {
+TEST_CASE(
+    "a resumed sweep keeps the finished points and runs the rest, and another sweep is refused") {
   const std::filesystem::path dir = test::scratchDir("sweep_resume");
   SweepDefinition s = sweepOf("calib.degree=3:5:3");
   s.frames = 2;
@@ -471,4 +473,38 @@ TEST_CASE("a plot of one absurd value ends and draws no grid it cannot space") {
     CHECK(img.cols == 320);
     CHECK(img.rows == 240);
   }
+}
+
+TEST_CASE("a two-parameter sweep's heat maps colour a full success apart from none") {
+  // The success map runs from 100 % (the colour map's dark end) down to 0 % (its bright
+  // end); a map whose ends were taken in the wrong order painted every cell alike.
+  const std::filesystem::path dir = test::scratchDir("sweep_heat_map");
+  SweepDefinition s;
+  s.scene_path = test::sourcePath("scenes/lab6x4.json");
+  s.params = {parseSweepParam("calib.degree=4:5:2"), parseSweepParam("mirror.tilt_deg=0:1:2")};
+  std::vector<SweepPointResult> points;
+  for (const SweepPoint& p : sweepPoints(s)) {
+    SweepPointResult r;
+    r.index = p.index;
+    r.values = p.values;
+    r.frames = 4;
+    r.success_rate = p.index % 2 == 0 ? 1.0 : 0.0;
+    r.with_pose_rate = 1.0;
+    r.position_median_m = p.index % 2 == 0 ? 0.01 : 0.40;
+    points.push_back(r);
+  }
+  writeSweep(sweepJson(s, 0, 1), points, dir.string());
+  const cv::Mat png = cv::imread((dir / "sweep.png").string(), cv::IMREAD_COLOR);
+  REQUIRE(!png.empty());
+  // A cell's corner, away from its text: 2 x 2 cells of 360 x 180 px from (120, 50), the
+  // second map below the first (each 50 + 2 * 180 + 60 px high).
+  const auto cell = [&](int map, int row, int col) {
+    return png.at<cv::Vec3b>(50 + map * 470 + row * 180 + 10, 120 + col * 360 + 340);
+  };
+  const auto apart = [](const cv::Vec3b& a, const cv::Vec3b& b) {
+    return std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]);
+  };
+  CHECK(apart(cell(0, 0, 0), cell(0, 0, 1)) > 150);  // 100 % against 0 %
+  CHECK(apart(cell(0, 0, 0), cell(0, 1, 0)) < 10);   // 100 % against 100 %
+  CHECK(apart(cell(1, 0, 0), cell(1, 0, 1)) > 150);  // 1 cm against 40 cm
 }

@@ -45,6 +45,13 @@ TEST_CASE("track mode: consecutive frames, unfolded scores, the kidnap and its r
   CHECK(r.track_summary.kidnaps[0].frames_to_recovery <= 10);
   CHECK(r.track_summary.relocalizations >= 1);
 
+  // What `eval --track` prints: the half and the kidnap's recovery beside the table.
+  CHECK_THAT(
+      summaryTable({r}),
+      Contains("on the right half in") &&
+          Contains("kidnap at frame 60 onto another pose: right again "
+                   "after " +
+                   std::to_string(r.track_summary.kidnaps[0].frames_to_recovery) + " frames"));
   const nlohmann::json j = summaryJson(r);
   CHECK(j["mode"] == "track");
   CHECK(j["folded"] == false);

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README's Slurm recipe, as written, on a one-node cluster of this machine
+# The Slurm recipe of docs/sweeps.md, as written, on a one-node cluster of this machine
 # (scripts/slurm-local): a 4-task job array over a small study and its afterok merge; the
 # merge must equal an unsharded run but for the timing columns. Then a study whose every
 # shard fails: its merge must be cancelled (--kill-on-invalid-dep), not left pending. The
@@ -30,10 +30,10 @@ printf '{"scene": "%s", "params": ["calib.degree=5:8:4"], "frames": 2}\n' \
   "$src/scenes/lab6x4.json" >small.json
 printf '{"scene": "missing.json", "params": ["calib.degree=5:8:4"], "frames": 2}\n' >broken.json
 
-# The README's block, its first line (what to sweep, where to) replaced.
+# The block of docs/sweeps.md, its first line (what to sweep, where to) replaced.
 recipe=$(awk '/<!-- slurm recipe/ {on = 1; next} on && /^```sh/ {next} on && /^```/ {exit} on' \
-  "$src/README.md")
-[ -n "$recipe" ] || { echo "recipe_test: no slurm recipe block in README.md" >&2; exit 1; }
+  "$src/docs/sweeps.md")
+[ -n "$recipe" ] || { echo "recipe_test: no slurm recipe block in docs/sweeps.md" >&2; exit 1; }
 run_recipe() {  # STUDY OUT: prints the recipe's last line (the job ids)
   printf 'study=%s out=%s shards=4\n%s\n' "$1" "$2" "$(tail -n +2 <<<"$recipe")" | bash -euo pipefail
 }

@@ -172,7 +172,7 @@ inline const PoseErrors& countedErrors(const FrameRecord& f, bool unfolded) {
 /// (folded, or unfolded when `unfolded`).
 void summarizeRecords(EvalResult* result);
 
-/// The summary.json contract (see README).
+/// The summary.json contract (docs/evaluation.md).
 nlohmann::json summaryJson(const EvalResult& result);
 /// frames.csv: one row per frame.
 std::string framesCsv(const EvalResult& result);

@@ -109,7 +109,7 @@ struct SweepPointResult {
   // Non-empty: the point failed with this error, and the figures are kNone.
   std::string error;
   // Kept whole in points.json for whoever wants more; no writer reads them.
-  nlohmann::json summary;     // the point's summary.json (see README)
+  nlohmann::json summary;     // the point's summary.json (docs/evaluation.md)
   nlohmann::json resolution;  // `mirror info` of the swept mirror, calibration aside
 };
 

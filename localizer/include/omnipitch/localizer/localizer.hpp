@@ -46,7 +46,7 @@ struct LocalizerOptions {
   // and on the lab's real frames with the carpet calibration, in full and in dim light;
   // wrong ones (a field spec half to 1.5 times the field's size, a calibration center
   // 10-20 px off, a viewpoint height 5 cm off, a 2-degree tilt) under 0.75. Not yet: a
-  // center 5 px off (see README for the table).
+  // center 5 px off (docs/localizer.md has the table).
   double min_inlier_fraction = 0.75;
   int min_points_on_field = 20;
   // With the model fit: of the model's line points in clear view at the pose (within 5 m,
