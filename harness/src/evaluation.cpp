@@ -9,6 +9,7 @@
 #include <deque>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -156,6 +157,137 @@ TrackSummary trackSummary(const EvalResult& result, const Scene& scene) {
   return t;
 }
 
+// The frames of one evaluation: rendered here, or, where the last evaluation rendered the
+// same frames of the same true scene (EvalOptions::reuse), its images again; what is
+// rendered here is kept for the next one when options.reuse asks for it.
+class EvalFrames {
+ public:
+  EvalFrames(const Scene& scene, const EvalOptions& options,
+             const std::vector<FrameRecord>& records)
+      : options_(options) {
+    std::vector<int> frames;
+    for (const FrameRecord& r : records) frames.push_back(r.frame);
+    if (options.reuse && options.reuse->key == options.scene_key &&
+        options.reuse->frames == frames) {
+      held_ = options.reuse;
+      gl_ = held_->gl;
+      return;
+    }
+    renderer_.emplace(scene, options.gl);
+    gl_ = renderer_->glDescription();
+    if (options.reuse) fresh_ = {options.scene_key, frames, {}, {}, {}, gl_};
+  }
+
+  const std::string& gl() const { return gl_; }
+
+  // Frame k, its render time and circle visibility into `r`; counts what it renders.
+  cv::Mat frame(std::size_t k, FrameRecord* r, int* rendered) {
+    if (held_) {
+      r->render_ms = held_->render_ms[k];
+      r->circle_visible = held_->circle_visible[k];
+      return held_->images[k];
+    }
+    const auto t0 = Clock::now();
+    RenderedFrame f = renderer_->render(r->truth, r->frame);
+    r->render_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    r->circle_visible = f.circle_visible;
+    ++*rendered;
+    if (options_.reuse) {
+      fresh_.images.push_back(f.image);
+      fresh_.render_ms.push_back(r->render_ms);
+      fresh_.circle_visible.push_back(r->circle_visible);
+    }
+    return std::move(f.image);
+  }
+
+  // The frames rendered here, for the next evaluation (when asked for and not reused).
+  void handBack() {
+    if (options_.reuse && !held_) *options_.reuse = std::move(fresh_);
+  }
+
+ private:
+  const EvalOptions& options_;
+  const RenderedFrames* held_ = nullptr;
+  std::optional<OmniRenderer> renderer_;
+  RenderedFrames fresh_;
+  std::string gl_;
+};
+
+// The frames to evaluate: all, or `options.frames` of them, evenly spread (in track mode,
+// the first ones, in order), each with its truth.
+std::vector<FrameRecord> selectedFrames(const Scene& scene, const EvalOptions& options) {
+  const std::size_t total = scene.trajectory.size();
+  const std::size_t n =
+      options.frames > 0 ? std::min(total, static_cast<std::size_t>(options.frames)) : total;
+  std::vector<FrameRecord> records(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    FrameRecord& r = records[k];
+    r.frame = static_cast<int>(options.track ? k : k * total / n);
+    r.truth = scene.trajectory[static_cast<std::size_t>(r.frame)];
+    r.true_center_m = r.truth.inverse() * Eigen::Vector2d::Zero();
+  }
+  return records;
+}
+
+// Frames 0 .. n-1 rendered in order on this thread and processed on `threads` others (0:
+// everything on this one), `report` after each is rendered. The first exception on any
+// thread stops the others and is rethrown here.
+void renderAndProcess(std::size_t n, int threads, const std::function<cv::Mat(std::size_t)>& render,
+                      const std::function<void(std::size_t, const cv::Mat&)>& process,
+                      const std::function<void(std::size_t)>& report) {
+  if (threads == 0) {
+    for (std::size_t k = 0; k < n; ++k) {
+      process(k, render(k));
+      report(k + 1);
+    }
+    return;
+  }
+  FrameQueue queue(2 * static_cast<std::size_t>(threads));
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  std::vector<std::thread> workers;
+  for (int t = 0; t < threads; ++t) {
+    workers.emplace_back([&] {
+      std::size_t k;
+      cv::Mat image;
+      while (queue.pop(&k, &image)) {
+        try {
+          process(k, image);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+          queue.close();
+        }
+      }
+    });
+  }
+  try {
+    for (std::size_t k = 0; k < n; ++k) {
+      queue.push(k, render(k));
+      report(k + 1);
+    }
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(failure_mutex);
+    if (!failure) failure = std::current_exception();
+  }
+  queue.close();
+  for (std::thread& w : workers) w.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+// The medians of the frames' times.
+void summarizeTimes(EvalResult* result) {
+  std::vector<double> render, canny, localize;
+  for (const FrameRecord& r : result->records) {
+    render.push_back(r.render_ms);
+    canny.push_back(r.canny_ms);
+    localize.push_back(r.localize_ms);
+  }
+  result->render_ms = medianOrZero(render);
+  result->canny_ms = medianOrZero(canny);
+  result->localize_ms = medianOrZero(localize);
+}
+
 }  // namespace
 
 void summarizeRecords(EvalResult* result) {
@@ -227,51 +359,14 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
   result.seed = scene.seed;
   result.right = options.right;
 
-  const std::size_t total = scene.trajectory.size();
-  const std::size_t n =
-      options.frames > 0 ? std::min(total, static_cast<std::size_t>(options.frames)) : total;
-  result.records.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    FrameRecord& r = result.records[k];
-    r.frame = static_cast<int>(options.track ? k : k * total / n);
-    r.truth = scene.trajectory[static_cast<std::size_t>(r.frame)];
-    r.true_center_m = r.truth.inverse() * Eigen::Vector2d::Zero();
-  }
+  result.records = selectedFrames(scene, options);
+  const std::size_t n = result.records.size();
 
-  std::vector<int> frames;
-  for (const FrameRecord& r : result.records) frames.push_back(r.frame);
-  const RenderedFrames* const held =
-      options.reuse && options.reuse->key == options.scene_key && options.reuse->frames == frames
-          ? options.reuse
-          : nullptr;
-  std::optional<OmniRenderer> renderer;
-  RenderedFrames fresh;
-  if (held) {
-    result.gl = held->gl;
-  } else {
-    renderer.emplace(scene, options.gl);
-    result.gl = renderer->glDescription();
-    if (options.reuse) fresh = {options.scene_key, frames, {}, {}, {}, result.gl};
-  }
+  EvalFrames source(scene, options, result.records);
+  result.gl = source.gl();
   std::vector<std::string> devices(n);
   const auto renderFrame = [&](std::size_t k) {
-    FrameRecord& r = result.records[k];
-    if (held) {
-      r.render_ms = held->render_ms[k];
-      r.circle_visible = held->circle_visible[k];
-      return held->images[k];
-    }
-    const auto t0 = Clock::now();
-    RenderedFrame f = renderer->render(r.truth, r.frame);
-    r.render_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    r.circle_visible = f.circle_visible;
-    ++result.frames_rendered;
-    if (options.reuse) {
-      fresh.images.push_back(f.image);
-      fresh.render_ms.push_back(r.render_ms);
-      fresh.circle_visible.push_back(r.circle_visible);
-    }
-    return std::move(f.image);
+    return source.frame(k, &result.records[k], &result.frames_rendered);
   };
   const auto report = [&](std::size_t done) {
     if (options.progress)
@@ -280,16 +375,16 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
   };
 
   // Track mode: the scene's other sensors, and one tracker over the frames in order.
-  std::vector<Pose2> motions;
-  std::vector<double> headings;
+  const std::vector<Pose2> motions =
+      options.track && scene.odometry
+          ? simulateOdometry(scene.trajectory, scene.kidnaps, *scene.odometry, scene.seed)
+          : std::vector<Pose2>{};
+  const std::vector<double> headings =
+      options.track && scene.heading_sensor
+          ? simulateHeading(scene.trajectory, *scene.heading_sensor, scene.seed)
+          : std::vector<double>{};
   std::optional<Tracker> tracker;
-  if (options.track) {
-    if (scene.odometry)
-      motions = simulateOdometry(scene.trajectory, scene.kidnaps, *scene.odometry, scene.seed);
-    if (scene.heading_sensor)
-      headings = simulateHeading(scene.trajectory, *scene.heading_sensor, scene.seed);
-    tracker.emplace(localizer, TrackerOptions{}, options.start_half);
-  }
+  if (options.track) tracker.emplace(localizer, TrackerOptions{}, options.start_half);
   const auto process = [&](std::size_t k, const cv::Mat& image) {
     if (!tracker) {
       localizeInto(localizer, image, &result.records[k], &devices[k]);
@@ -302,64 +397,22 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
       heading = HeadingReading{headings[k], scene.heading_sensor->sigma_deg * kRadPerDeg};
     trackInto(*tracker, image, odometry, heading, &result.records[k], &devices[k]);
   };
-  if (options.threads == 0) {
-    for (std::size_t k = 0; k < n; ++k) {
-      process(k, renderFrame(k));
-      report(k + 1);
-    }
-  } else {
-    // The renderer (one GL context) on this thread, localizers on the others; the tracker,
-    // whose frames depend on each other, on one.
-    const int threads = options.track ? 1 : options.threads;
-    FrameQueue queue(2 * static_cast<std::size_t>(threads));
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
-    std::vector<std::thread> workers;
-    for (int t = 0; t < threads; ++t) {
-      workers.emplace_back([&] {
-        std::size_t k;
-        cv::Mat image;
-        while (queue.pop(&k, &image)) {
-          try {
-            process(k, image);
-          } catch (...) {
-            std::lock_guard<std::mutex> lock(failure_mutex);
-            if (!failure) failure = std::current_exception();
-            queue.close();
-          }
-        }
-      });
-    }
-    try {
-      for (std::size_t k = 0; k < n; ++k) {
-        queue.push(k, renderFrame(k));
-        report(k + 1);
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(failure_mutex);
-      if (!failure) failure = std::current_exception();
-    }
-    queue.close();
-    for (std::thread& w : workers) w.join();
-    if (failure) std::rethrow_exception(failure);
-  }
+  // The renderer (one GL context) on this thread, localizers on the others; the tracker,
+  // whose frames depend on each other, on one.
+  renderAndProcess(n,
+                   options.threads == 0 ? 0
+                   : options.track      ? 1
+                                        : options.threads,
+                   renderFrame, process, report);
   if (!devices.empty()) result.canny_device = devices.front();
 
   result.track = options.track;
   result.unfolded = options.track;
   result.mode = options.track ? "track" : "frames";
   summarizeRecords(&result);
-  std::vector<double> render, canny, loc;
-  for (const FrameRecord& r : result.records) {
-    render.push_back(r.render_ms);
-    canny.push_back(r.canny_ms);
-    loc.push_back(r.localize_ms);
-  }
-  result.render_ms = medianOrZero(render);
-  result.canny_ms = medianOrZero(canny);
-  result.localize_ms = medianOrZero(loc);
+  summarizeTimes(&result);
   if (options.track) result.track_summary = trackSummary(result, scene);
-  if (options.reuse && !held) *options.reuse = std::move(fresh);
+  source.handBack();
   result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
 }

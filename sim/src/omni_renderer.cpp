@@ -21,6 +21,7 @@
 #include "omnipitch/mirror/omni_camera.hpp"
 #include "omnipitch/sim/gl_context.hpp"
 #include "omnipitch/sim/mesh.hpp"
+#include "sample_tables.hpp"
 #include "sensor.hpp"
 #include "shaders.hpp"
 
@@ -43,48 +44,6 @@ const std::array<std::pair<glm::vec3, glm::vec3>, 6> kFaces = {{
     {{0, 0, 1}, {0, -1, 0}},
     {{0, 0, -1}, {0, -1, 0}},
 }};
-
-// Which face a direction samples and where on it, in [0, 1]^2 (OpenGL 4.5, table 8.19).
-int cubeFace(const Eigen::Vector3f& d, float* s, float* t) {
-  const Eigen::Vector3f a = d.cwiseAbs();
-  int axis = 0;
-  if (a.y() >= a.x() && a.y() >= a.z())
-    axis = 1;
-  else if (a.z() >= a.x() && a.z() >= a.y())
-    axis = 2;
-  const bool negative = d[axis] < 0;
-  const float ma = a[axis];
-  float sc = 0, tc = 0;
-  switch (2 * axis + (negative ? 1 : 0)) {
-    case 0:
-      sc = -d.z();
-      tc = -d.y();
-      break;
-    case 1:
-      sc = d.z();
-      tc = -d.y();
-      break;
-    case 2:
-      sc = d.x();
-      tc = d.z();
-      break;
-    case 3:
-      sc = d.x();
-      tc = -d.z();
-      break;
-    case 4:
-      sc = d.x();
-      tc = -d.y();
-      break;
-    default:
-      sc = -d.x();
-      tc = -d.y();
-      break;
-  }
-  *s = 0.5f * (sc / ma + 1.0f);
-  *t = 0.5f * (tc / ma + 1.0f);
-  return 2 * axis + (negative ? 1 : 0);
-}
 
 Eigen::Matrix4d liftPose(const Pose2& p) {
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
@@ -112,12 +71,6 @@ struct DrawItem {
 // Cube projection planes, metres.
 constexpr float kNear = 0.02f;
 constexpr float kFar = 400.0f;
-
-// Face rectangle actually sampled by the warp, in texels, and whether at all.
-struct FaceUse {
-  bool used = false;
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-};
 
 }  // namespace
 
@@ -310,76 +263,12 @@ struct OmniRenderer::Impl {
 
   void buildWarp() {
     const int sw = width * ss, sh = height * ss;
-    // Per sample, rows in OpenCV order: its ray, and where the ray meets the floor.
-    std::vector<float> ray_table(static_cast<std::size_t>(sw) * sh * 4, 0.0f);
-    std::vector<Eigen::Vector2d> floor_points(static_cast<std::size_t>(sw) * sh);
-    std::vector<float> floor_dist(static_cast<std::size_t>(sw) * sh, -1.0f);
-    constexpr int kMarginTexels = 4;  // linear filtering and seams reach past the sampled area
-    std::array<std::array<float, 4>, 6> box;
-    for (auto& b : box) b = {1e9f, 1e9f, -1e9f, -1e9f};
-    const Eigen::Vector3d viewpoint = camera.viewpoint();
-    // The warp's disk (kWarpDiskVertex): around the image center, out to the farthest
-    // sample that sees the mirror, one sample more.
-    disk_center = (camera.center().array() + 0.5) * ss;
-    disk_radius = 0.0;
-    for (int j = 0; j < sh; ++j) {
-      for (int i = 0; i < sw; ++i) {
-        const std::size_t k = static_cast<std::size_t>(j) * sw + i;
-        const Eigen::Vector2d px((i + 0.5) / ss - 0.5, (j + 0.5) / ss - 0.5);
-        const std::optional<Ray> ray = camera.backProject(px);
-        if (!ray) continue;
-        disk_radius =
-            std::max(disk_radius, (Eigen::Vector2d(i + 0.5, j + 0.5) - disk_center).norm() + 1.0);
-        const Eigen::Vector3f d = ray->direction.cast<float>();
-        ray_table[4 * k + 0] = d.x();
-        ray_table[4 * k + 1] = d.y();
-        ray_table[4 * k + 2] = d.z();
-        ray_table[4 * k + 3] = 1.0f;
-        if (ray->direction.z() < 0.0) {  // exact floor hit, also for a non-ideal mounting
-          const Eigen::Vector3d hit =
-              ray->origin - ray->origin.z() / ray->direction.z() * ray->direction;
-          floor_points[k] = hit.head<2>();
-          floor_dist[k] = static_cast<float>((hit - viewpoint).norm());
-        }
-        float s = 0, t = 0;
-        auto& b = box[static_cast<std::size_t>(cubeFace(d, &s, &t))];
-        b = {std::min(b[0], s), std::min(b[1], t), std::max(b[2], s), std::max(b[3], t)};
-      }
-    }
-    // The floor table: point, distance, and the sample's footprint on the floor (the
-    // largest step to a neighbouring sample that also sees the floor).
-    std::vector<float> floor_table(static_cast<std::size_t>(sw) * sh * 4, 0.0f);
-    for (int j = 0; j < sh; ++j) {
-      for (int i = 0; i < sw; ++i) {
-        const std::size_t k = static_cast<std::size_t>(j) * sw + i;
-        if (floor_dist[k] < 0) continue;
-        double footprint = 0.0;
-        for (const auto& [di, dj] :
-             {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
-          const int ni = i + di, nj = j + dj;
-          if (ni < 0 || nj < 0 || ni >= sw || nj >= sh) continue;
-          const std::size_t n = static_cast<std::size_t>(nj) * sw + ni;
-          if (floor_dist[n] >= 0)
-            footprint = std::max(footprint, (floor_points[n] - floor_points[k]).norm());
-        }
-        floor_table[4 * k + 0] = static_cast<float>(floor_points[k].x());
-        floor_table[4 * k + 1] = static_cast<float>(floor_points[k].y());
-        floor_table[4 * k + 2] = floor_dist[k];
-        floor_table[4 * k + 3] = static_cast<float>(footprint);
-      }
-    }
-    for (int f = 0; f < 6; ++f) {
-      const auto& b = box[static_cast<std::size_t>(f)];
-      FaceUse& u = faces[static_cast<std::size_t>(f)];
-      u.used = b[0] <= b[2];
-      if (!u.used) continue;
-      u.x0 = std::max(0, static_cast<int>(std::floor(b[0] * face_px)) - kMarginTexels);
-      u.y0 = std::max(0, static_cast<int>(std::floor(b[1] * face_px)) - kMarginTexels);
-      u.x1 = std::min(face_px, static_cast<int>(std::ceil(b[2] * face_px)) + kMarginTexels);
-      u.y1 = std::min(face_px, static_cast<int>(std::ceil(b[3] * face_px)) + kMarginTexels);
-    }
-    rays = floatTexture(sw, sh, ray_table);
-    floor_table_texture = floatTexture(sw, sh, floor_table);
+    const SampleTables tables(camera, ss, face_px);
+    disk_center = tables.diskCenter();
+    disk_radius = tables.diskRadius();
+    faces = tables.faces();
+    rays = floatTexture(sw, sh, tables.rays());
+    floor_table_texture = floatTexture(sw, sh, tables.floor());
 
     out_color = gl::makeTexture();
     glBindTexture(GL_TEXTURE_2D, out_color.get());

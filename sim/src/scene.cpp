@@ -172,6 +172,175 @@ void readMotionSensors(JsonObjectReader& r, const std::string& path, Scene* s) {
   }
 }
 
+// The camera robot: its own body and where it goes (poses, or waypoints driven through).
+void readCameraRobot(JsonObjectReader& r, const fs::path& base, Scene* s) {
+  JsonObjectReader cam = r.object("camera_robot");
+  s->body_asset = resolve(base, cam.string("body_asset"));
+  requireAsset(cam, "body_asset", s->body_asset);
+  if (cam.has("poses") == cam.has("waypoints")) {
+    cam.fail("poses", "give exactly one of 'poses' and 'waypoints'");
+  }
+  if (cam.has("poses")) {
+    s->trajectory = poseList(cam, "poses", cam.raw("poses"));
+    if (s->trajectory.size() > static_cast<std::size_t>(kMaxFrames))
+      cam.fail("poses", "more than " + std::to_string(kMaxFrames) + " poses");
+  } else {
+    JsonObjectReader w = cam.object("waypoints");
+    const std::vector<Pose2> points = poseList(w, "points", w.raw("points"));
+    const double speed = positive(w, "speed_m_s", 1.5);
+    const double turn = positive(w, "turn_deg_s", 90.0) * kRadPerDeg;
+    s->fps = positive(w, "fps", 30.0);
+    w.finish();
+    try {
+      s->trajectory = trajectoryFromWaypoints(points, speed, turn, s->fps);
+    } catch (const InputError& e) {
+      cam.fail("waypoints", e.what());
+    }
+  }
+  cam.finish();
+}
+
+// Every pose of the camera robot on the field's surroundings: the lines plus the border.
+void checkTrajectory(const JsonObjectReader& r, const Scene& s) {
+  const double max_x = s.field.length_m / 2 + s.field.border_m;
+  const double max_y = s.field.width_m / 2 + s.field.border_m;
+  for (std::size_t i = 0; i < s.trajectory.size(); ++i) {
+    if (!withinSurroundings(s.field, s.trajectory[i].t)) {
+      std::ostringstream msg;
+      msg << "pose " << i << " (" << s.trajectory[i].x() << ", " << s.trajectory[i].y()
+          << ") is outside the field's surroundings |x| <= " << max_x << ", |y| <= " << max_y;
+      r.fail("camera_robot", msg.str());
+    }
+  }
+}
+
+// The other robots: each at a pose, or at one pose a frame.
+void readRobots(JsonObjectReader& r, const fs::path& base, const std::string& path, Scene* s) {
+  const auto onSurroundings = [&](const Pose2& p) { return withinSurroundings(s->field, p.t); };
+  if (r.has("robots")) {
+    const nlohmann::json& robots = r.raw("robots");
+    if (!robots.is_array()) r.fail("robots", "expected a list of {asset, pose}");
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      JsonObjectReader rr(robots[i], path, "robots[" + std::to_string(i) + "]");
+      PlacedAsset a;
+      a.asset_path = resolve(base, rr.string("asset"));
+      requireAsset(rr, "asset", a.asset_path);
+      if (rr.has("pose") == rr.has("poses"))
+        rr.fail("pose", "give exactly one of 'pose' and 'poses'");
+      if (rr.has("pose")) {
+        a.field_from_asset = pose3(rr, "pose", rr.numbers("pose"));
+        if (!onSurroundings(a.field_from_asset))
+          rr.fail("pose", "outside the field's surroundings");
+      } else {
+        a.poses_per_frame = poseList(rr, "poses", rr.raw("poses"));
+        if (a.poses_per_frame.size() != s->trajectory.size()) {
+          rr.fail("poses", "expected one pose per frame of the camera robot (" +
+                               std::to_string(s->trajectory.size()) + "), got " +
+                               std::to_string(a.poses_per_frame.size()));
+        }
+        for (std::size_t k = 0; k < a.poses_per_frame.size(); ++k) {
+          if (!onSurroundings(a.poses_per_frame[k]))
+            rr.fail("poses", "pose " + std::to_string(k) + " is outside the field's surroundings");
+        }
+        a.field_from_asset = a.poses_per_frame.front();
+      }
+      rr.finish();
+      s->robots.push_back(a);
+    }
+  }
+}
+
+// What else stands on the field: the goals, the ball, clutter around it.
+void readObjects(JsonObjectReader& r, const fs::path& base, const std::string& path, Scene* s) {
+  if (r.has("goal_asset")) {
+    s->goal_asset = resolve(base, r.string("goal_asset"));
+    requireAsset(r, "goal_asset", s->goal_asset);
+  }
+  if (r.has("ball")) {
+    JsonObjectReader b = r.object("ball");
+    const std::vector<double> p = b.numbers("position_m");
+    if (p.size() != 2) b.fail("position_m", "expected [x, y]");
+    s->ball_m = Eigen::Vector2d(p[0], p[1]);
+    s->ball_radius_m = positive(b, "radius_m", s->ball_radius_m);
+    b.finish();
+  }
+  if (r.has("clutter")) {
+    const nlohmann::json& clutter = r.raw("clutter");
+    if (!clutter.is_array()) r.fail("clutter", "expected a list of boxes");
+    for (std::size_t i = 0; i < clutter.size(); ++i) {
+      JsonObjectReader c(clutter[i], path, "clutter[" + std::to_string(i) + "]");
+      ClutterBox box;
+      const std::vector<double> center = c.numbers("center_m");
+      const std::vector<double> size = c.numbers("size_m");
+      if (center.size() != 2) c.fail("center_m", "expected [x, y]");
+      if (size.size() != 3) c.fail("size_m", "expected [length, width, height]");
+      for (double v : size) {
+        if (!(v > 0.0)) c.fail("size_m", "sizes must be > 0");
+      }
+      box.center_m = {center[0], center[1]};
+      box.size_m = {size[0], size[1], size[2]};
+      box.yaw_rad = c.number("yaw_deg", 0.0) * kRadPerDeg;
+      box.color = color3(c, "color", {0.5, 0.5, 0.5});
+      c.finish();
+      s->clutter.push_back(box);
+    }
+  }
+}
+
+// How it looks: colours, light, the mirror's struts, the sensor.
+void readAppearance(JsonObjectReader& r, Scene* s) {
+  if (r.has("colors")) {
+    JsonObjectReader c = r.object("colors");
+    s->colors.carpet = color3(c, "carpet", s->colors.carpet);
+    s->colors.carpet_texture = nonNegative(c, "carpet_texture", s->colors.carpet_texture);
+    s->colors.lines = color3(c, "lines", s->colors.lines);
+    s->colors.line_wear = nonNegative(c, "line_wear", s->colors.line_wear);
+    if (s->colors.line_wear > 1.0) c.fail("line_wear", "expected a share in [0, 1]");
+    s->colors.outside_mirror = color3(c, "outside_mirror", s->colors.outside_mirror);
+    s->colors.sky = color3(c, "sky", s->colors.sky);
+    c.finish();
+  }
+  if (r.has("lighting")) {
+    JsonObjectReader l = r.object("lighting");
+    s->lighting.azimuth_rad =
+        l.number("azimuth_deg", s->lighting.azimuth_rad / kRadPerDeg) * kRadPerDeg;
+    s->lighting.elevation_rad =
+        l.number("elevation_deg", s->lighting.elevation_rad / kRadPerDeg) * kRadPerDeg;
+    if (!(s->lighting.elevation_rad > 0.0 && s->lighting.elevation_rad <= M_PI / 2)) {
+      l.fail("elevation_deg", "expected an angle in (0, 90]");
+    }
+    s->lighting.ambient = nonNegative(l, "ambient", s->lighting.ambient);
+    if (s->lighting.ambient > 1.0) l.fail("ambient", "expected a share in [0, 1]");
+    l.finish();
+  }
+  if (r.has("floor_light")) {
+    JsonObjectReader l = r.object("floor_light");
+    s->floor_light.min = nonNegative(l, "min", s->floor_light.min);
+    if (s->floor_light.min > 1.0) l.fail("min", "expected a brightness factor in [0, 1]");
+    s->floor_light.cell_m = positive(l, "cell_m", s->floor_light.cell_m);
+    l.finish();
+  }
+  if (r.has("mirror_struts")) {
+    JsonObjectReader t = r.object("mirror_struts");
+    for (const double a : t.numbers("azimuths_deg"))
+      s->struts.azimuths_rad.push_back(a * kRadPerDeg);
+    if (s->struts.azimuths_rad.empty()) t.fail("azimuths_deg", "expected one azimuth or more");
+    s->struts.width_px = positive(t, "width_px", s->struts.width_px);
+    s->struts.from_px = nonNegative(t, "from_px", s->struts.from_px);
+    s->struts.color = color3(t, "color", s->struts.color);
+    t.finish();
+  }
+  if (r.has("sensor")) {
+    JsonObjectReader c = r.object("sensor");
+    s->sensor.exposure = positive(c, "exposure", s->sensor.exposure);
+    s->sensor.vignetting = nonNegative(c, "vignetting", s->sensor.vignetting);
+    if (s->sensor.vignetting >= 1.0) c.fail("vignetting", "expected a fraction below 1");
+    s->sensor.blur_sigma_px = nonNegative(c, "blur_sigma_px", s->sensor.blur_sigma_px);
+    s->sensor.noise_sigma = nonNegative(c, "noise_sigma", s->sensor.noise_sigma);
+    c.finish();
+  }
+}
+
 }  // namespace
 
 Scene loadScene(const std::string& path) { return sceneFromJson(readJsonFile(path), path); }
@@ -196,162 +365,13 @@ Scene sceneFromJson(const nlohmann::json& json, const std::string& path) {
     r.fail("cube_face_px", "expected 0 (automatic) or 64 .. 4096");
   }
 
-  // The camera robot: its own body and where it goes.
-  {
-    JsonObjectReader cam = r.object("camera_robot");
-    s.body_asset = resolve(base, cam.string("body_asset"));
-    requireAsset(cam, "body_asset", s.body_asset);
-    if (cam.has("poses") == cam.has("waypoints")) {
-      cam.fail("poses", "give exactly one of 'poses' and 'waypoints'");
-    }
-    if (cam.has("poses")) {
-      s.trajectory = poseList(cam, "poses", cam.raw("poses"));
-      if (s.trajectory.size() > static_cast<std::size_t>(kMaxFrames))
-        cam.fail("poses", "more than " + std::to_string(kMaxFrames) + " poses");
-    } else {
-      JsonObjectReader w = cam.object("waypoints");
-      const std::vector<Pose2> points = poseList(w, "points", w.raw("points"));
-      const double speed = positive(w, "speed_m_s", 1.5);
-      const double turn = positive(w, "turn_deg_s", 90.0) * kRadPerDeg;
-      s.fps = positive(w, "fps", 30.0);
-      w.finish();
-      try {
-        s.trajectory = trajectoryFromWaypoints(points, speed, turn, s.fps);
-      } catch (const InputError& e) {
-        cam.fail("waypoints", e.what());
-      }
-    }
-    cam.finish();
-  }
+  readCameraRobot(r, base, &s);
   readMotionSensors(r, path, &s);
   s.trajectory = applyKidnaps(std::move(s.trajectory), s.kidnaps);
-  // Poses must stay on the field's surroundings: the lines plus the border.
-  const double max_x = s.field.length_m / 2 + s.field.border_m;
-  const double max_y = s.field.width_m / 2 + s.field.border_m;
-  const auto onSurroundings = [&](const Pose2& p) { return withinSurroundings(s.field, p.t); };
-  for (std::size_t i = 0; i < s.trajectory.size(); ++i) {
-    if (!onSurroundings(s.trajectory[i])) {
-      std::ostringstream msg;
-      msg << "pose " << i << " (" << s.trajectory[i].x() << ", " << s.trajectory[i].y()
-          << ") is outside the field's surroundings |x| <= " << max_x << ", |y| <= " << max_y;
-      r.fail("camera_robot", msg.str());
-    }
-  }
-
-  if (r.has("robots")) {
-    const nlohmann::json& robots = r.raw("robots");
-    if (!robots.is_array()) r.fail("robots", "expected a list of {asset, pose}");
-    for (std::size_t i = 0; i < robots.size(); ++i) {
-      JsonObjectReader rr(robots[i], path, "robots[" + std::to_string(i) + "]");
-      PlacedAsset a;
-      a.asset_path = resolve(base, rr.string("asset"));
-      requireAsset(rr, "asset", a.asset_path);
-      if (rr.has("pose") == rr.has("poses"))
-        rr.fail("pose", "give exactly one of 'pose' and 'poses'");
-      if (rr.has("pose")) {
-        a.field_from_asset = pose3(rr, "pose", rr.numbers("pose"));
-        if (!onSurroundings(a.field_from_asset))
-          rr.fail("pose", "outside the field's surroundings");
-      } else {
-        a.poses_per_frame = poseList(rr, "poses", rr.raw("poses"));
-        if (a.poses_per_frame.size() != s.trajectory.size()) {
-          rr.fail("poses", "expected one pose per frame of the camera robot (" +
-                               std::to_string(s.trajectory.size()) + "), got " +
-                               std::to_string(a.poses_per_frame.size()));
-        }
-        for (std::size_t k = 0; k < a.poses_per_frame.size(); ++k) {
-          if (!onSurroundings(a.poses_per_frame[k]))
-            rr.fail("poses", "pose " + std::to_string(k) + " is outside the field's surroundings");
-        }
-        a.field_from_asset = a.poses_per_frame.front();
-      }
-      rr.finish();
-      s.robots.push_back(a);
-    }
-  }
-  if (r.has("goal_asset")) {
-    s.goal_asset = resolve(base, r.string("goal_asset"));
-    requireAsset(r, "goal_asset", s.goal_asset);
-  }
-  if (r.has("ball")) {
-    JsonObjectReader b = r.object("ball");
-    const std::vector<double> p = b.numbers("position_m");
-    if (p.size() != 2) b.fail("position_m", "expected [x, y]");
-    s.ball_m = Eigen::Vector2d(p[0], p[1]);
-    s.ball_radius_m = positive(b, "radius_m", s.ball_radius_m);
-    b.finish();
-  }
-  if (r.has("clutter")) {
-    const nlohmann::json& clutter = r.raw("clutter");
-    if (!clutter.is_array()) r.fail("clutter", "expected a list of boxes");
-    for (std::size_t i = 0; i < clutter.size(); ++i) {
-      JsonObjectReader c(clutter[i], path, "clutter[" + std::to_string(i) + "]");
-      ClutterBox box;
-      const std::vector<double> center = c.numbers("center_m");
-      const std::vector<double> size = c.numbers("size_m");
-      if (center.size() != 2) c.fail("center_m", "expected [x, y]");
-      if (size.size() != 3) c.fail("size_m", "expected [length, width, height]");
-      for (double v : size) {
-        if (!(v > 0.0)) c.fail("size_m", "sizes must be > 0");
-      }
-      box.center_m = {center[0], center[1]};
-      box.size_m = {size[0], size[1], size[2]};
-      box.yaw_rad = c.number("yaw_deg", 0.0) * kRadPerDeg;
-      box.color = color3(c, "color", {0.5, 0.5, 0.5});
-      c.finish();
-      s.clutter.push_back(box);
-    }
-  }
-  if (r.has("colors")) {
-    JsonObjectReader c = r.object("colors");
-    s.colors.carpet = color3(c, "carpet", s.colors.carpet);
-    s.colors.carpet_texture = nonNegative(c, "carpet_texture", s.colors.carpet_texture);
-    s.colors.lines = color3(c, "lines", s.colors.lines);
-    s.colors.line_wear = nonNegative(c, "line_wear", s.colors.line_wear);
-    if (s.colors.line_wear > 1.0) c.fail("line_wear", "expected a share in [0, 1]");
-    s.colors.outside_mirror = color3(c, "outside_mirror", s.colors.outside_mirror);
-    s.colors.sky = color3(c, "sky", s.colors.sky);
-    c.finish();
-  }
-  if (r.has("lighting")) {
-    JsonObjectReader l = r.object("lighting");
-    s.lighting.azimuth_rad =
-        l.number("azimuth_deg", s.lighting.azimuth_rad / kRadPerDeg) * kRadPerDeg;
-    s.lighting.elevation_rad =
-        l.number("elevation_deg", s.lighting.elevation_rad / kRadPerDeg) * kRadPerDeg;
-    if (!(s.lighting.elevation_rad > 0.0 && s.lighting.elevation_rad <= M_PI / 2)) {
-      l.fail("elevation_deg", "expected an angle in (0, 90]");
-    }
-    s.lighting.ambient = nonNegative(l, "ambient", s.lighting.ambient);
-    if (s.lighting.ambient > 1.0) l.fail("ambient", "expected a share in [0, 1]");
-    l.finish();
-  }
-  if (r.has("floor_light")) {
-    JsonObjectReader l = r.object("floor_light");
-    s.floor_light.min = nonNegative(l, "min", s.floor_light.min);
-    if (s.floor_light.min > 1.0) l.fail("min", "expected a brightness factor in [0, 1]");
-    s.floor_light.cell_m = positive(l, "cell_m", s.floor_light.cell_m);
-    l.finish();
-  }
-  if (r.has("mirror_struts")) {
-    JsonObjectReader t = r.object("mirror_struts");
-    for (const double a : t.numbers("azimuths_deg"))
-      s.struts.azimuths_rad.push_back(a * kRadPerDeg);
-    if (s.struts.azimuths_rad.empty()) t.fail("azimuths_deg", "expected one azimuth or more");
-    s.struts.width_px = positive(t, "width_px", s.struts.width_px);
-    s.struts.from_px = nonNegative(t, "from_px", s.struts.from_px);
-    s.struts.color = color3(t, "color", s.struts.color);
-    t.finish();
-  }
-  if (r.has("sensor")) {
-    JsonObjectReader c = r.object("sensor");
-    s.sensor.exposure = positive(c, "exposure", s.sensor.exposure);
-    s.sensor.vignetting = nonNegative(c, "vignetting", s.sensor.vignetting);
-    if (s.sensor.vignetting >= 1.0) c.fail("vignetting", "expected a fraction below 1");
-    s.sensor.blur_sigma_px = nonNegative(c, "blur_sigma_px", s.sensor.blur_sigma_px);
-    s.sensor.noise_sigma = nonNegative(c, "noise_sigma", s.sensor.noise_sigma);
-    c.finish();
-  }
+  checkTrajectory(r, s);
+  readRobots(r, base, path, &s);
+  readObjects(r, base, path, &s);
+  readAppearance(r, &s);
   r.finish();
   return s;
 }

@@ -1,7 +1,8 @@
 omnipitch_test(sim SOURCES scene_test.cpp renderer_test.cpp gl_backend_test.cpp
-               motion_sensors_test.cpp sensor_test.cpp
+               motion_sensors_test.cpp sensor_test.cpp sample_tables_test.cpp
                DEPS omnipitch::sim opencv_imgcodecs opencv_imgproc)
-# sensor_test.cpp checks the renderer's private sensor stage (sim/src/sensor.hpp).
+# sensor_test.cpp and sample_tables_test.cpp check the renderer's private sensor stage and
+# CPU tables (sim/src/sensor.hpp, sample_tables.hpp).
 target_include_directories(omnipitch_sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
 # The renderer's tests once more on the other backend: surfaceless EGL, where the default
 # run takes OSMesa (GlContext's default). Tag [gl]: the tests that draw. Label long: the

@@ -1,0 +1,62 @@
+#pragma once
+// Private to the renderer: what it works out once per scene on the CPU, before any GL
+// call, as plain data that the tests check without a GL context.
+//
+// The image is sampled `ss` x `ss` times a pixel. For every sample (rows in OpenCV order,
+// the sample's center at ((i + 0.5) / ss - 0.5, (j + 0.5) / ss - 0.5) in pixels) the
+// camera model's exact ray (OmniCamera::backProject; mounting errors included) gives
+//   - the ray table: its direction in the robot frame (w = 1 where the mirror is seen),
+//   - the floor table: where the ray meets the floor (x, y in the robot frame), its
+//     distance from the viewpoint, and its footprint: the largest step to a neighbouring
+//     sample that also sees the floor (what the floor's shading filters over);
+// and over all samples the rectangle of each cube face the warp reads (the cube pass
+// draws only those), and the disk of samples that see the mirror (the warp's extent).
+
+#include <Eigen/Core>
+
+#include <array>
+#include <vector>
+
+#include "omnipitch/mirror/omni_camera.hpp"
+
+namespace omnipitch {
+
+/// Which face of a cube map a direction samples and where on it, in [0, 1]^2 (OpenGL 4.5,
+/// table 8.19); faces in GL order +X, -X, +Y, -Y, +Z, -Z.
+int cubeFace(const Eigen::Vector3f& d, float* s, float* t);
+
+/// The rectangle of a cube face the warp samples, in texels, and whether at all.
+struct FaceUse {
+  bool used = false;
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+class SampleTables {
+ public:
+  /// Linear filtering and the faces' seams reach this far past the sampled area.
+  static constexpr int kMarginTexels = 4;
+
+  /// `supersample` samples a pixel along each axis; faces of `face_px` texels.
+  SampleTables(const OmniCamera& camera, int supersample, int face_px);
+
+  int width() const { return width_; }    // samples
+  int height() const { return height_; }  // samples
+  /// RGBA per sample: the ray's direction and 1, or 0 where the mirror is not seen.
+  const std::vector<float>& rays() const { return rays_; }
+  /// RGBA per sample: floor x, y (metres, robot frame), distance from the viewpoint
+  /// (metres) and footprint (metres); all 0 where the ray does not meet the floor.
+  const std::vector<float>& floor() const { return floor_; }
+  const std::array<FaceUse, 6>& faces() const { return faces_; }
+  /// The disk, in sample coordinates, that holds every sample that sees the mirror.
+  const Eigen::Vector2d& diskCenter() const { return disk_center_; }
+  double diskRadius() const { return disk_radius_; }
+
+ private:
+  int width_, height_;
+  std::vector<float> rays_, floor_;
+  std::array<FaceUse, 6> faces_{};
+  Eigen::Vector2d disk_center_ = Eigen::Vector2d::Zero();
+  double disk_radius_ = 0.0;
+};
+
+}  // namespace omnipitch
