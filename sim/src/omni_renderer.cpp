@@ -12,11 +12,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <random>
 
+#include "floor_tables.hpp"
 #include "gl.hpp"
 #include "omnipitch/common/error.hpp"
-#include "omnipitch/common/random.hpp"
 #include "omnipitch/field/field_model.hpp"
 #include "omnipitch/mirror/omni_camera.hpp"
 #include "omnipitch/sim/gl_context.hpp"
@@ -316,40 +315,30 @@ struct OmniRenderer::Impl {
     glUniform2f(loc("u_carpet_half"), float(f.length_m / 2 + f.border_m),
                 float(f.width_m / 2 + f.border_m));
     glUniform1f(loc("u_half_width"), float(f.line_width_m / 2));
-    int segments = 0, arcs = 0, disks = 0;
-    for (std::size_t i = 0; i < field.elements().size(); ++i) {
-      const LineElement& e = field.elements()[i];
-      const auto id = static_cast<GLuint>(surface_id::kFirstLine + i);
-      if (const auto* s = std::get_if<Segment>(&e.shape)) {
-        if (segments == shaders::kMaxSegments)
-          throw InputError("field has more straight lines than the renderer draws");
-        const std::string at = "[" + std::to_string(segments++) + "]";
-        glUniform4f(loc("u_segments" + at), float(s->a.x()), float(s->a.y()), float(s->b.x()),
-                    float(s->b.y()));
-        glUniform1ui(loc("u_segment_ids" + at), id);
-      } else if (const auto* a = std::get_if<Arc>(&e.shape)) {
-        if (arcs == shaders::kMaxArcs)
-          throw InputError("field has more arcs than the renderer draws");
-        const std::string at = "[" + std::to_string(arcs++) + "]";
-        glUniform4f(loc("u_arcs" + at), float(a->center.x()), float(a->center.y()),
-                    float(a->radius_m), 0.0f);
-        glUniform2f(loc("u_arc_angles" + at), float(a->start_rad), float(a->sweep_rad));
-        glUniform1ui(loc("u_arc_ids" + at), id);
-      } else {
-        const Disk& d = std::get<Disk>(e.shape);
-        if (disks == shaders::kMaxDisks)
-          throw InputError("field has more marks than the renderer draws");
-        const std::string at = "[" + std::to_string(disks++) + "]";
-        glUniform3f(loc("u_disks" + at), float(d.center.x()), float(d.center.y()),
-                    float(d.radius_m));
-        glUniform1ui(loc("u_disk_ids" + at), id);
-      }
+    const FieldLineTable lines(field);
+    for (std::size_t k = 0; k < lines.segments.size(); ++k) {
+      const std::string at = "[" + std::to_string(k) + "]";
+      const FieldLineTable::Segment& e = lines.segments[k];
+      glUniform4f(loc("u_segments" + at), e.ends[0], e.ends[1], e.ends[2], e.ends[3]);
+      glUniform1ui(loc("u_segment_ids" + at), e.id);
     }
-    if (segments + arcs + disks > 64) throw InputError("field has more than 64 line elements");
+    for (std::size_t k = 0; k < lines.arcs.size(); ++k) {
+      const std::string at = "[" + std::to_string(k) + "]";
+      const FieldLineTable::Arc& e = lines.arcs[k];
+      glUniform4f(loc("u_arcs" + at), e.circle[0], e.circle[1], e.circle[2], e.circle[3]);
+      glUniform2f(loc("u_arc_angles" + at), e.angles[0], e.angles[1]);
+      glUniform1ui(loc("u_arc_ids" + at), e.id);
+    }
+    for (std::size_t k = 0; k < lines.disks.size(); ++k) {
+      const std::string at = "[" + std::to_string(k) + "]";
+      const FieldLineTable::Disk& e = lines.disks[k];
+      glUniform3f(loc("u_disks" + at), e.disk[0], e.disk[1], e.disk[2]);
+      glUniform1ui(loc("u_disk_ids" + at), e.id);
+    }
     buildGrid(loc);
-    glUniform1i(loc("u_num_segments"), segments);
-    glUniform1i(loc("u_num_arcs"), arcs);
-    glUniform1i(loc("u_num_disks"), disks);
+    glUniform1i(loc("u_num_segments"), static_cast<GLint>(lines.segments.size()));
+    glUniform1i(loc("u_num_arcs"), static_cast<GLint>(lines.arcs.size()));
+    glUniform1i(loc("u_num_disks"), static_cast<GLint>(lines.disks.size()));
     vec3("u_carpet_color", scene.colors.carpet);
     vec3("u_hall_color", {0.35, 0.35, 0.33});
     vec3("u_line_color", scene.colors.lines);
@@ -366,135 +355,37 @@ struct OmniRenderer::Impl {
     gl::check("warp uniforms");
   }
 
-  // The floor's look over the whole carpet, at 1.5 cm per texel, sampled bilinearly (one
-  // texture fetch per sample instead of eight hashes, a fifth of the warp pass):
-  //  r: the carpet's brightness, value noise on a 3 cm lattice plus a 20 cm one around 1;
-  //  g: the light on the floor, between floor_light.min and 1 (value noise on its lattice);
-  //  b: the paint a line keeps, 1 - line_wear x (value noise in [0, 1] on 25 cm and 8 cm).
-  // Each from the scene's seed (the light and the wear from seeds of their own, so that
-  // the carpet stays the same when they change).
+  // The floor's look (CarpetTexture), sampled bilinearly.
   template <typename Loc>
   void buildCarpetTexture(const Loc& loc) {
-    constexpr double kTexel = 0.015;  // metres
-    const double hx = scene.field.length_m / 2 + scene.field.border_m;
-    const double hy = scene.field.width_m / 2 + scene.field.border_m;
-    const int nx = static_cast<int>(std::ceil(2 * hx / kTexel)),
-              ny = static_cast<int>(std::ceil(2 * hy / kTexel));
-    struct Octave {
-      double cell, weight;
-      int nx = 0, ny = 0;
-      std::vector<double> values;
-    };
-    // Lattice values in [-1, 1], octave after octave, from `seed`.
-    const auto octaves = [&](std::uint64_t seed,
-                             const std::vector<std::pair<double, double>>& cells_weights) {
-      std::mt19937_64 rng(seed);
-      std::vector<Octave> out;
-      for (const auto& [cell, weight] : cells_weights) {
-        out.push_back({cell, weight, 0, 0, {}});
-        Octave& o = out.back();
-        o.nx = static_cast<int>(std::ceil(2 * hx / o.cell)) + 2;
-        o.ny = static_cast<int>(std::ceil(2 * hy / o.cell)) + 2;
-        o.values.resize(static_cast<std::size_t>(o.nx) * o.ny);
-        for (double& v : o.values) v = uniformIn(rng, -1.0, 1.0);
-      }
-      return out;
-    };
-    const auto smooth = [](double f) { return f * f * (3 - 2 * f); };
-    // The weighted sum of the octaves at texel (i, j), smoothly interpolated.
-    const auto noise = [&](const std::vector<Octave>& os, int i, int j) {
-      double n = 0.0;
-      for (const Octave& o : os) {
-        const double qx = (i + 0.5) * kTexel / o.cell, qy = (j + 0.5) * kTexel / o.cell;
-        const int ix = static_cast<int>(qx), iy = static_cast<int>(qy);
-        const double fx = smooth(qx - ix), fy = smooth(qy - iy);
-        const auto at = [&](int x, int y) {
-          return o.values[static_cast<std::size_t>(y) * o.nx + x];
-        };
-        const double a = at(ix, iy) + fx * (at(ix + 1, iy) - at(ix, iy));
-        const double b = at(ix, iy + 1) + fx * (at(ix + 1, iy + 1) - at(ix, iy + 1));
-        n += o.weight * (a + fy * (b - a));
-      }
-      return n;
-    };
-    const std::vector<Octave> carpet = octaves(scene.seed, {{0.03, 0.6}, {0.2, 0.4}});
-    const FloorLight& light = scene.floor_light;
-    const double wear = scene.colors.line_wear;
-    const std::vector<Octave> lamps =
-        light.min < 1.0 ? octaves(scene.seed ^ 0x6c69676874ull, {{light.cell_m, 1.0}})
-                        : std::vector<Octave>{};
-    const std::vector<Octave> worn =
-        wear > 0.0 ? octaves(scene.seed ^ 0x77656172ull, {{0.25, 0.7}, {0.08, 0.3}})
-                   : std::vector<Octave>{};
-    // The texture holds each noise mapped to [0, 1] in 8 bits (llvmpipe filters RGBA8 on
-    // its fast path: the warp pass 6 % faster than with RGB16F), and
-    // u_carpet_offset + u_carpet_scale x texel gives the three factors: brightness
-    // 1 + carpet_texture x (2 t - 1), light min + (1 - min) t, paint 1 - wear t (filtering
-    // commutes with that map). The image moves by at most one grey level (0.35 % of the
-    // values), the line mask not at all (20 frames of the standard scene).
-    const auto unit = [](double noise_value) {
-      return static_cast<std::uint8_t>(
-          std::lround(255.0 * std::clamp(0.5 * (1.0 + noise_value), 0.0, 1.0)));
-    };
-    std::vector<std::uint8_t> texels(static_cast<std::size_t>(nx) * ny * 4, 255);
-    for (int j = 0; j < ny; ++j) {
-      for (int i = 0; i < nx; ++i) {
-        std::uint8_t* t = &texels[(static_cast<std::size_t>(j) * nx + i) * 4];
-        t[0] = unit(noise(carpet, i, j));
-        t[1] = lamps.empty() ? 255 : unit(noise(lamps, i, j));
-        t[2] = worn.empty() ? 0 : unit(noise(worn, i, j));
-      }
-    }
-    const double texture = scene.colors.carpet_texture;
-    const double light_min = lamps.empty() ? 1.0 : light.min;
-    glUniform3f(loc("u_carpet_offset"), float(1.0 - texture), float(light_min), 1.0f);
-    glUniform3f(loc("u_carpet_scale"), float(2.0 * texture), float(1.0 - light_min), float(-wear));
+    const CarpetTexture carpet(scene);
+    glUniform3f(loc("u_carpet_offset"), carpet.offset[0], carpet.offset[1], carpet.offset[2]);
+    glUniform3f(loc("u_carpet_scale"), carpet.scale[0], carpet.scale[1], carpet.scale[2]);
     carpet_texture = gl::makeTexture();
     glBindTexture(GL_TEXTURE_2D, carpet_texture.get());
-    glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA8, nx, ny);
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, nx, ny, GL_RGBA, GL_UNSIGNED_BYTE, texels.data());
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA8, carpet.nx, carpet.ny);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, carpet.nx, carpet.ny, GL_RGBA, GL_UNSIGNED_BYTE,
+                    carpet.texels.data());
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   }
 
-  // The candidate grid of the warp shader (see shaders.hpp): for every cell, the elements
-  // whose paint comes within the margin of it, in the shader's element order.
+  // The warp shader's candidate grid (LineGrid), looked up texel by texel.
   template <typename Loc>
   void buildGrid(const Loc& loc) {
-    constexpr double kCell = 0.25, kMargin = 0.5;  // metres
-    const double hx = scene.field.length_m / 2 + scene.field.border_m + 1.0;
-    const double hy = scene.field.width_m / 2 + scene.field.border_m + 1.0;
-    const int nx = static_cast<int>(std::ceil(2 * hx / kCell)),
-              ny = static_cast<int>(std::ceil(2 * hy / kCell));
-    std::vector<const LineElement*> order;
-    for (const auto kind : {0, 1, 2}) {
-      for (const LineElement& e : field.elements()) {
-        if (static_cast<int>(e.shape.index()) == kind) order.push_back(&e);
-      }
-    }
-    const double reach = kMargin + std::sqrt(2.0) * kCell / 2;
-    std::vector<std::uint32_t> bits(static_cast<std::size_t>(nx) * ny * 2, 0u);
-    for (int j = 0; j < ny; ++j) {
-      for (int i = 0; i < nx; ++i) {
-        const Eigen::Vector2d center(-hx + (i + 0.5) * kCell, -hy + (j + 0.5) * kCell);
-        for (std::size_t k = 0; k < order.size(); ++k) {
-          if (distanceToPaint(*order[k], center, scene.field.line_width_m) <= reach) {
-            bits[(static_cast<std::size_t>(j) * nx + i) * 2 + k / 32] |= 1u << (k % 32);
-          }
-        }
-      }
-    }
+    const LineGrid cells(field, scene.field);
     grid = gl::makeTexture();
     glBindTexture(GL_TEXTURE_2D, grid.get());
-    glTexStorage2D(GL_TEXTURE_2D, 1, GL_RG32UI, nx, ny);
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, nx, ny, GL_RG_INTEGER, GL_UNSIGNED_INT, bits.data());
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_RG32UI, cells.nx, cells.ny);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, cells.nx, cells.ny, GL_RG_INTEGER, GL_UNSIGNED_INT,
+                    cells.bits.data());
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glUniform2f(loc("u_grid_origin"), float(-hx), float(-hy));
-    glUniform1f(loc("u_grid_cell"), float(kCell));
-    glUniform1f(loc("u_grid_margin"), float(kMargin));
+    glUniform2f(loc("u_grid_origin"), float(cells.origin_m.x()), float(cells.origin_m.y()));
+    glUniform1f(loc("u_grid_cell"), float(LineGrid::kCellM));
+    glUniform1f(loc("u_grid_margin"), float(LineGrid::kMarginM));
   }
 
   static gl::Texture sampleTexture(int w, int h, GLenum format) {
