@@ -193,102 +193,113 @@ int runMask(const MaskOptions& o, const CliIo& io) {
   return kExitOk;
 }
 
+// fit
+void addFitCommand(CLI::App* calib, const CliIo& io, CliAction& action) {
+  auto o = std::make_shared<FitOptions>();
+  CLI::App* cmd = calib->add_subcommand(
+      "fit",
+      "Fit the radial polynomial calibration to (radius, distance) samples or a "
+      "per-pixel distance table");
+  CLI::Option_group* source = cmd->add_option_group("source", "what the fit reads: exactly one of");
+  CLI::Option* samples =
+      source->add_option("--samples", o->samples, "CSV with header radius_px,distance_m");
+  source->add_option("--table", o->table,
+                     "per-pixel floor distances: rows of numbers, inf outside the mirror");
+  CLI::Option* carpet =
+      source->add_option("--carpet", o->carpet,
+                         "a calibration-carpet image (grey, concentric rings at known distances)");
+  source->require_option(1);
+  CLI::Option* rings =
+      cmd->add_option("--rings", o->rings_m, "the carpet's ring distances, metres, increasing")
+          ->delimiter(',');
+  carpet->needs(rings);
+  cmd->add_option("--center", o->center,
+                  "the mirror center in the image: U,V pixels (with --fit-center: the guess)")
+      ->required()
+      ->check(kPixelValidator);
+  cmd->add_flag("--fit-center", o->fit_center,
+                "fit the center with the polynomial (robustly): the point about which the "
+                "table's distances or the carpet's rings are concentric; it needs pixels "
+                "(--table or --carpet)")
+      ->excludes(samples);
+  cmd->add_option("--table-origin", o->origin,
+                  "image pixel of the table's first number or the carpet image's corner: "
+                  "U,V (default: centered on --center)")
+      ->check(kPixelValidator);
+  cmd->add_option("--unit", o->unit, "the table's unit: mm or m")
+      ->check(CLI::IsMember({"mm", "m"}));
+  cmd->add_option("--degree", o->degree, "polynomial degree")->check(CLI::Range(1, 20));
+  cmd->add_option("--max-distance", o->max_distance_m, "fit floor distances up to this, metres")
+      ->check(positiveUpTo(100));
+  cmd->add_option("--mask", o->mask,
+                  "a search mask PNG (`calib mask`) the calibration carries: localize and eval "
+                  "use it with the calibration (kept as a path relative to --out)");
+  cmd->add_option("--out", o->out, "calibration file to write")->required();
+  cmd->callback([&action, &io, o] { action = [&io, o] { return runFit(*o, io); }; });
+}
+
+// compare
+void addCompareCommand(CLI::App* calib, const CliIo& io, CliAction& action) {
+  auto o = std::make_shared<CompareOptions>();
+  CLI::App* cmd = calib->add_subcommand(
+      "compare", "Floor distances of two calibrations side by side, radius by radius");
+  cmd->add_option("A", o->a, "a calibration file")->required();
+  cmd->add_option("B", o->b, "another calibration file")->required();
+  cmd->add_option("--step", o->step_px, "radius step, pixels")->check(finiteIn(0.01, 100));
+  cmd->callback([&action, &io, o] { action = [&io, o] { return runCompare(*o, io); }; });
+}
+
+// import-ocam
+void addImportOcamCommand(CLI::App* calib, const CliIo& io, CliAction& action) {
+  auto o = std::make_shared<OcamOptions>();
+  CLI::App* cmd = calib->add_subcommand(
+      "import-ocam", "Turn an OCamCalib calib_results.txt into the radial calibration");
+  cmd->add_option("FILE", o->file, "calib_results.txt of Scaramuzza's OCamCalib toolbox")
+      ->required();
+  cmd->add_option("--height", o->height_m, "the mirror viewpoint's height above the floor, m")
+      ->required()
+      ->check(positiveUpTo(10));
+  cmd->add_option("--degree", o->degree, "polynomial degree")->check(CLI::Range(1, 20));
+  cmd->add_option("--max-distance", o->max_distance_m, "fit floor distances up to this, metres")
+      ->check(positiveUpTo(100));
+  cmd->add_option("--out", o->out, "calibration file to write")->required();
+  cmd->callback([&action, &io, o] { action = [&io, o] { return runImportOcam(*o, io); }; });
+}
+
+// mask
+void addMaskCommand(CLI::App* calib, const CliIo& io, CliAction& action) {
+  auto o = std::make_shared<MaskOptions>();
+  CLI::App* cmd = calib->add_subcommand(
+      "mask",
+      "Derive a search mask from frames of a moving robot: pixels dark in all of them, "
+      "edges found in all of them (body, struts) and outside the mirror are left out");
+  cmd->add_option("FRAME", o->frames, "recorded frames (PNG or JPEG), a few")->required();
+  cmd->add_option("--center", o->center, "the mirror center: U,V pixels")
+      ->required()
+      ->check(kPixelValidator);
+  cmd->add_option("--radius", o->radius_px, "the mirror's useful radius, pixels")
+      ->required()
+      ->check(positiveUpTo(1e5));
+  cmd->add_option("--dark-below", o->dark_below, "grey level under which a pixel is dark")
+      ->check(CLI::Range(1, 255));
+  cmd->add_flag("--no-static-edges", o->no_static_edges,
+                "do not leave out the edges found in every frame (the rule runs with 3 "
+                "frames or more: the outlines of a body or struts that are not dark)");
+  cmd->add_option("--grow", o->grow_px, "grow the left-out areas by this many pixels")
+      ->check(CLI::Range(0, 50));
+  cmd->add_option("--out", o->out, "mask PNG to write (255: searched)")->required();
+  cmd->callback([&action, &io, o] { action = [&io, o] { return runMask(*o, io); }; });
+}
+
 }  // namespace
 
 void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
   CLI::App* calib = app.add_subcommand("calib", "Calibrations and masks from recorded data");
   calib->require_subcommand(1);
-  {
-    auto o = std::make_shared<FitOptions>();
-    CLI::App* cmd = calib->add_subcommand(
-        "fit",
-        "Fit the radial polynomial calibration to (radius, distance) samples or a "
-        "per-pixel distance table");
-    CLI::Option_group* source =
-        cmd->add_option_group("source", "what the fit reads: exactly one of");
-    CLI::Option* samples =
-        source->add_option("--samples", o->samples, "CSV with header radius_px,distance_m");
-    source->add_option("--table", o->table,
-                       "per-pixel floor distances: rows of numbers, inf outside the mirror");
-    CLI::Option* carpet = source->add_option(
-        "--carpet", o->carpet,
-        "a calibration-carpet image (grey, concentric rings at known distances)");
-    source->require_option(1);
-    CLI::Option* rings =
-        cmd->add_option("--rings", o->rings_m, "the carpet's ring distances, metres, increasing")
-            ->delimiter(',');
-    carpet->needs(rings);
-    cmd->add_option("--center", o->center,
-                    "the mirror center in the image: U,V pixels (with --fit-center: the guess)")
-        ->required()
-        ->check(kPixelValidator);
-    cmd->add_flag("--fit-center", o->fit_center,
-                  "fit the center with the polynomial (robustly): the point about which the "
-                  "table's distances or the carpet's rings are concentric; it needs pixels "
-                  "(--table or --carpet)")
-        ->excludes(samples);
-    cmd->add_option("--table-origin", o->origin,
-                    "image pixel of the table's first number or the carpet image's corner: "
-                    "U,V (default: centered on --center)")
-        ->check(kPixelValidator);
-    cmd->add_option("--unit", o->unit, "the table's unit: mm or m")
-        ->check(CLI::IsMember({"mm", "m"}));
-    cmd->add_option("--degree", o->degree, "polynomial degree")->check(CLI::Range(1, 20));
-    cmd->add_option("--max-distance", o->max_distance_m, "fit floor distances up to this, metres")
-        ->check(positiveUpTo(100));
-    cmd->add_option("--mask", o->mask,
-                    "a search mask PNG (`calib mask`) the calibration carries: localize and eval "
-                    "use it with the calibration (kept as a path relative to --out)");
-    cmd->add_option("--out", o->out, "calibration file to write")->required();
-    cmd->callback([&action, &io, o] { action = [&io, o] { return runFit(*o, io); }; });
-  }
-  {
-    auto o = std::make_shared<CompareOptions>();
-    CLI::App* cmd = calib->add_subcommand(
-        "compare", "Floor distances of two calibrations side by side, radius by radius");
-    cmd->add_option("A", o->a, "a calibration file")->required();
-    cmd->add_option("B", o->b, "another calibration file")->required();
-    cmd->add_option("--step", o->step_px, "radius step, pixels")->check(finiteIn(0.01, 100));
-    cmd->callback([&action, &io, o] { action = [&io, o] { return runCompare(*o, io); }; });
-  }
-  {
-    auto o = std::make_shared<OcamOptions>();
-    CLI::App* cmd = calib->add_subcommand(
-        "import-ocam", "Turn an OCamCalib calib_results.txt into the radial calibration");
-    cmd->add_option("FILE", o->file, "calib_results.txt of Scaramuzza's OCamCalib toolbox")
-        ->required();
-    cmd->add_option("--height", o->height_m, "the mirror viewpoint's height above the floor, m")
-        ->required()
-        ->check(positiveUpTo(10));
-    cmd->add_option("--degree", o->degree, "polynomial degree")->check(CLI::Range(1, 20));
-    cmd->add_option("--max-distance", o->max_distance_m, "fit floor distances up to this, metres")
-        ->check(positiveUpTo(100));
-    cmd->add_option("--out", o->out, "calibration file to write")->required();
-    cmd->callback([&action, &io, o] { action = [&io, o] { return runImportOcam(*o, io); }; });
-  }
-  {
-    auto o = std::make_shared<MaskOptions>();
-    CLI::App* cmd = calib->add_subcommand(
-        "mask",
-        "Derive a search mask from frames of a moving robot: pixels dark in all of them, "
-        "edges found in all of them (body, struts) and outside the mirror are left out");
-    cmd->add_option("FRAME", o->frames, "recorded frames (PNG or JPEG), a few")->required();
-    cmd->add_option("--center", o->center, "the mirror center: U,V pixels")
-        ->required()
-        ->check(kPixelValidator);
-    cmd->add_option("--radius", o->radius_px, "the mirror's useful radius, pixels")
-        ->required()
-        ->check(positiveUpTo(1e5));
-    cmd->add_option("--dark-below", o->dark_below, "grey level under which a pixel is dark")
-        ->check(CLI::Range(1, 255));
-    cmd->add_flag("--no-static-edges", o->no_static_edges,
-                  "do not leave out the edges found in every frame (the rule runs with 3 "
-                  "frames or more: the outlines of a body or struts that are not dark)");
-    cmd->add_option("--grow", o->grow_px, "grow the left-out areas by this many pixels")
-        ->check(CLI::Range(0, 50));
-    cmd->add_option("--out", o->out, "mask PNG to write (255: searched)")->required();
-    cmd->callback([&action, &io, o] { action = [&io, o] { return runMask(*o, io); }; });
-  }
+  addFitCommand(calib, io, action);
+  addCompareCommand(calib, io, action);
+  addImportOcamCommand(calib, io, action);
+  addMaskCommand(calib, io, action);
   addCalibRefineCommand(calib, io, action);
 }
 

@@ -99,97 +99,103 @@ int runStressScene(StressCliOptions o, const CliIo& io) {
   return kExitOk;
 }
 
+// eval
+void addEvalCommand(CLI::App& app, const CliIo& io, CliAction& action) {
+  auto o = std::make_shared<EvalCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "eval", "Render scenes, localize every frame, score against ground truth and report");
+  cmd->add_option("SCENE", o->scenes, "scene files (JSON, see scenes/README.md)")->required();
+  cmd->add_option("--out", o->out_dir,
+                  "report folder: summary.json, frames.csv, report.md and plots (one "
+                  "subfolder per scene when there are several)")
+      ->required();
+  cmd->add_option("--frames", o->frames,
+                  "this many frames, evenly spread (default: all); with --track the first "
+                  "this many, in order")
+      ->check(CLI::PositiveNumber);
+  CLI::Option* track =
+      cmd->add_flag("--track", o->track,
+                    "track mode: every frame in order at the scene's frame rate through the "
+                    "tracker, with the scene's odometry and heading sensor, scored unfolded");
+  cmd->add_option("--start-half", o->start_half,
+                  "with --track: own (the robot starts on its own half, x < 0; default) or any")
+      ->check(CLI::IsMember({"own", "any"}))
+      ->needs(track);
+  addEvalFlags(cmd, o->flags);
+  cmd->add_option("--calib", o->calib,
+                  "localize with this calibration (default: fitted to each scene's mirror)");
+  cmd->add_option("--field", o->field,
+                  "localize with this field spec (default: each scene's); another than the "
+                  "scene's is a misfit study: which wrong poses get past the confidence bar");
+  cmd->add_option("--threads", o->threads,
+                  "localizer threads beside the renderer (0: one thread for everything)")
+      ->check(CLI::Range(0, 64));
+  cmd->callback([&action, &io, o] { action = [&io, o] { return runEval(*o, io); }; });
+}
+
+// score
+void addScoreCommand(CLI::App& app, const CliIo& io, CliAction& action) {
+  auto o = std::make_shared<ScoreOptions>();
+  auto field = std::make_shared<std::string>(), out = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand(
+      "score",
+      "Score poses another program produced from render's frames against render's truth: "
+      "the same summary.json, report.md and plots as eval");
+  cmd->add_option("--truth", o->truth_csv, "render's truth.csv")->required();
+  cmd->add_option("--estimates", o->estimates_csv,
+                  "CSV with x_m, y_m, theta_deg and frame (or image, e.g. localize's or "
+                  "track's output); an empty x_m: no pose")
+      ->required();
+  cmd->add_option("--field", *field, "the field spec the frames were rendered on (the plots)")
+      ->required();
+  cmd->add_option("--out", *out, "report folder")->required();
+  cmd->add_flag("--folded", o->folded,
+                "fold the errors over the field's center symmetry, as eval does (default: "
+                "the pose itself, a pose on the wrong half is metres off)");
+  cmd->callback([&action, &io, o, field, out] {
+    action = [&io, o, field, out] {
+      const FieldSpec spec = loadFieldSpec(*field);
+      const EvalResult r = scoreEstimates(*o);
+      writeEvalReport(r, spec, *out);
+      const ScoreSummary& m = r.summary;
+      io.out << fmt::format("scored {} frames ({}): {} with a pose, success {:.1f} %", m.frames,
+                            r.unfolded ? "unfolded" : "folded", m.with_pose, 100 * m.success_rate);
+      if (m.position_m.count)
+        io.out << fmt::format(", position median {:.1f} / p95 {:.1f} cm, heading p95 {:.2f} deg",
+                              100 * m.position_m.median, 100 * m.position_m.p95, m.heading_deg.p95);
+      if (r.unfolded) io.out << fmt::format(", right half {:.1f} %", 100 * r.right_half_share);
+      io.out << "\nreport: " << (std::filesystem::path(*out) / "report.md").string() << "\n";
+      return kExitOk;
+    };
+  });
+}
+
+// stress-scene
+void addStressSceneCommand(CLI::App& app, const CliIo& io, CliAction& action) {
+  auto o = std::make_shared<StressCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "stress-scene",
+      "Write an occlusion stress scene: robots around or through the center circle");
+  cmd->add_option("--base", o->scene.base_scene,
+                  "scene whose field, mirror, assets and looks are kept")
+      ->required();
+  cmd->add_option("--out", o->out, "scene file to write")->required();
+  cmd->add_option("--mode", o->mode,
+                  "ring: random robots (0 .. N) 1.5 to 2.5 m from the center, every frame new; "
+                  "drive: N robots driving through the circle while the camera robot circles it")
+      ->check(CLI::IsMember({"ring", "drive"}));
+  cmd->add_option("--robots", o->scene.robots, "robots, 1 .. 20")->check(CLI::Range(1, 20));
+  cmd->add_option("--frames", o->scene.frames, "frames, 1 .. 100000")->check(CLI::Range(1, 100000));
+  cmd->add_option("--seed", o->seed, "random seed")->check(CLI::NonNegativeNumber);
+  cmd->callback([&action, &io, o] { action = [&io, o] { return runStressScene(*o, io); }; });
+}
+
 }  // namespace
 
 void addEvalCommands(CLI::App& app, const CliIo& io, CliAction& action) {
-  {
-    auto o = std::make_shared<EvalCliOptions>();
-    CLI::App* cmd = app.add_subcommand(
-        "eval", "Render scenes, localize every frame, score against ground truth and report");
-    cmd->add_option("SCENE", o->scenes, "scene files (JSON, see scenes/README.md)")->required();
-    cmd->add_option("--out", o->out_dir,
-                    "report folder: summary.json, frames.csv, report.md and plots (one "
-                    "subfolder per scene when there are several)")
-        ->required();
-    cmd->add_option("--frames", o->frames,
-                    "this many frames, evenly spread (default: all); with --track the first "
-                    "this many, in order")
-        ->check(CLI::PositiveNumber);
-    CLI::Option* track =
-        cmd->add_flag("--track", o->track,
-                      "track mode: every frame in order at the scene's frame rate through the "
-                      "tracker, with the scene's odometry and heading sensor, scored unfolded");
-    cmd->add_option("--start-half", o->start_half,
-                    "with --track: own (the robot starts on its own half, x < 0; default) or any")
-        ->check(CLI::IsMember({"own", "any"}))
-        ->needs(track);
-    addEvalFlags(cmd, o->flags);
-    cmd->add_option("--calib", o->calib,
-                    "localize with this calibration (default: fitted to each scene's mirror)");
-    cmd->add_option("--field", o->field,
-                    "localize with this field spec (default: each scene's); another than the "
-                    "scene's is a misfit study: which wrong poses get past the confidence bar");
-    cmd->add_option("--threads", o->threads,
-                    "localizer threads beside the renderer (0: one thread for everything)")
-        ->check(CLI::Range(0, 64));
-    cmd->callback([&action, &io, o] { action = [&io, o] { return runEval(*o, io); }; });
-  }
-  {
-    auto o = std::make_shared<ScoreOptions>();
-    auto field = std::make_shared<std::string>(), out = std::make_shared<std::string>();
-    CLI::App* cmd = app.add_subcommand(
-        "score",
-        "Score poses another program produced from render's frames against render's truth: "
-        "the same summary.json, report.md and plots as eval");
-    cmd->add_option("--truth", o->truth_csv, "render's truth.csv")->required();
-    cmd->add_option("--estimates", o->estimates_csv,
-                    "CSV with x_m, y_m, theta_deg and frame (or image, e.g. localize's or "
-                    "track's output); an empty x_m: no pose")
-        ->required();
-    cmd->add_option("--field", *field, "the field spec the frames were rendered on (the plots)")
-        ->required();
-    cmd->add_option("--out", *out, "report folder")->required();
-    cmd->add_flag("--folded", o->folded,
-                  "fold the errors over the field's center symmetry, as eval does (default: "
-                  "the pose itself, a pose on the wrong half is metres off)");
-    cmd->callback([&action, &io, o, field, out] {
-      action = [&io, o, field, out] {
-        const FieldSpec spec = loadFieldSpec(*field);
-        const EvalResult r = scoreEstimates(*o);
-        writeEvalReport(r, spec, *out);
-        const ScoreSummary& m = r.summary;
-        io.out << fmt::format("scored {} frames ({}): {} with a pose, success {:.1f} %", m.frames,
-                              r.unfolded ? "unfolded" : "folded", m.with_pose,
-                              100 * m.success_rate);
-        if (m.position_m.count)
-          io.out << fmt::format(", position median {:.1f} / p95 {:.1f} cm, heading p95 {:.2f} deg",
-                                100 * m.position_m.median, 100 * m.position_m.p95,
-                                m.heading_deg.p95);
-        if (r.unfolded) io.out << fmt::format(", right half {:.1f} %", 100 * r.right_half_share);
-        io.out << "\nreport: " << (std::filesystem::path(*out) / "report.md").string() << "\n";
-        return kExitOk;
-      };
-    });
-  }
-  {
-    auto o = std::make_shared<StressCliOptions>();
-    CLI::App* cmd = app.add_subcommand(
-        "stress-scene",
-        "Write an occlusion stress scene: robots around or through the center circle");
-    cmd->add_option("--base", o->scene.base_scene,
-                    "scene whose field, mirror, assets and looks are kept")
-        ->required();
-    cmd->add_option("--out", o->out, "scene file to write")->required();
-    cmd->add_option("--mode", o->mode,
-                    "ring: random robots (0 .. N) 1.5 to 2.5 m from the center, every frame new; "
-                    "drive: N robots driving through the circle while the camera robot circles it")
-        ->check(CLI::IsMember({"ring", "drive"}));
-    cmd->add_option("--robots", o->scene.robots, "robots, 1 .. 20")->check(CLI::Range(1, 20));
-    cmd->add_option("--frames", o->scene.frames, "frames, 1 .. 100000")
-        ->check(CLI::Range(1, 100000));
-    cmd->add_option("--seed", o->seed, "random seed")->check(CLI::NonNegativeNumber);
-    cmd->callback([&action, &io, o] { action = [&io, o] { return runStressScene(*o, io); }; });
-  }
+  addEvalCommand(app, io, action);
+  addScoreCommand(app, io, action);
+  addStressSceneCommand(app, io, action);
 }
 
 }  // namespace omnipitch

@@ -55,46 +55,40 @@ struct FileArg {
   std::string mirror_path;
 };
 
-}  // namespace
+// mirror info
+void addMirrorInfo(CLI::App* mirror, const CliIo& io, CliAction& action) {
+  auto opts = std::make_shared<FileArg>();
+  auto json = std::make_shared<bool>(false);
+  auto calib = std::make_shared<MirrorInfoOptions>();
+  CLI::App* cmd = mirror->add_subcommand(
+      "info",
+      "Parameters, unified model, horizon, floor range, ground resolution and calibration fit");
+  cmd->add_option("MIRROR", opts->mirror_path, "mirror spec (JSON, see scenes/mirrors/)")
+      ->required();
+  cmd->add_flag("--json", *json, "print one JSON object instead of text");
+  cmd->add_option("--degree", calib->calib_degree, "degree of the radial polynomial fitted")
+      ->default_val(kDefaultCalibrationDegree)
+      ->check(CLI::Range(1, 20));
+  cmd->add_option("--calib-range", calib->calib_max_distance_m,
+                  "floor distance the fit covers, metres")
+      ->default_val(kDefaultCalibrationDistanceM)
+      ->check(positiveUpTo(100));
+  cmd->callback([&action, &io, opts, json, calib] {
+    action = [&io, opts, json, calib] {
+      const OmniCamera camera(loadMirrorSpec(opts->mirror_path));
+      const nlohmann::json info = mirrorInfo(camera, *calib);
+      if (*json) {
+        io.out << info.dump(2) << "\n";
+      } else {
+        printMirrorInfo(info, io.out);
+      }
+      return kExitOk;
+    };
+  });
+}
 
-void addMirrorCommands(CLI::App& app, const CliIo& io, CliAction& action) {
-  CLI::App* mirror = app.add_subcommand(
-      "mirror", "The omnidirectional camera model (hyperbolic mirror + pinhole)");
-  mirror->require_subcommand(1);
-
-  // mirror info
-  {
-    auto opts = std::make_shared<FileArg>();
-    auto json = std::make_shared<bool>(false);
-    auto calib = std::make_shared<MirrorInfoOptions>();
-    CLI::App* cmd = mirror->add_subcommand(
-        "info",
-        "Parameters, unified model, horizon, floor range, ground resolution and calibration fit");
-    cmd->add_option("MIRROR", opts->mirror_path, "mirror spec (JSON, see scenes/mirrors/)")
-        ->required();
-    cmd->add_flag("--json", *json, "print one JSON object instead of text");
-    cmd->add_option("--degree", calib->calib_degree, "degree of the radial polynomial fitted")
-        ->default_val(8)
-        ->check(CLI::Range(1, 20));
-    cmd->add_option("--calib-range", calib->calib_max_distance_m,
-                    "floor distance the fit covers, metres")
-        ->default_val(10.0)
-        ->check(positiveUpTo(100));
-    cmd->callback([&action, &io, opts, json, calib] {
-      action = [&io, opts, json, calib] {
-        const OmniCamera camera(loadMirrorSpec(opts->mirror_path));
-        const nlohmann::json info = mirrorInfo(camera, *calib);
-        if (*json) {
-          io.out << info.dump(2) << "\n";
-        } else {
-          printMirrorInfo(info, io.out);
-        }
-        return kExitOk;
-      };
-    });
-  }
-
-  // mirror project, mirror ground: a camera query per stdin line.
+// mirror project, mirror ground: a camera query per stdin line.
+void addMirrorQueries(CLI::App* mirror, const CliIo& io, CliAction& action) {
   const auto addLineCommand = [&](const char* name, const char* help, int count, const char* what,
                                   auto query) {
     auto opts = std::make_shared<FileArg>();
@@ -121,38 +115,49 @@ void addMirrorCommands(CLI::App& app, const CliIo& io, CliAction& action) {
       2, "two numbers 'u v'", [](const OmniCamera& camera, const std::vector<double>& q) {
         return camera.pixelToFloor({q[0], q[1]});
       });
+}
 
-  // mirror calibrate
-  {
-    struct Opts {
-      std::string mirror_path, out_path;
-      int degree = kDefaultCalibrationDegree;
-      double max_distance_m = kDefaultCalibrationDistanceM;
+// mirror calibrate
+void addMirrorCalibrate(CLI::App* mirror, const CliIo& io, CliAction& action) {
+  struct Opts {
+    std::string mirror_path, out_path;
+    int degree = kDefaultCalibrationDegree;
+    double max_distance_m = kDefaultCalibrationDistanceM;
+  };
+  auto opts = std::make_shared<Opts>();
+  CLI::App* cmd = mirror->add_subcommand(
+      "calibrate", "Fit the radial polynomial calibration of a mirror and save it as JSON");
+  cmd->add_option("MIRROR", opts->mirror_path, "mirror spec (JSON)")->required();
+  cmd->add_option("--out", opts->out_path, "calibration file to write")->required();
+  cmd->add_option("--degree", opts->degree, "polynomial degree")
+      ->default_val(kDefaultCalibrationDegree)
+      ->check(CLI::Range(1, 20));
+  cmd->add_option("--max-distance", opts->max_distance_m, "floor distance the fit covers, metres")
+      ->default_val(kDefaultCalibrationDistanceM)
+      ->check(positiveUpTo(100));
+  cmd->callback([&action, &io, opts] {
+    action = [&io, opts] {
+      const OmniCamera camera(loadMirrorSpec(opts->mirror_path));
+      const CalibrationFit fit = calibrateCamera(camera, opts->degree, opts->max_distance_m);
+      fit.calibration.save(opts->out_path);
+      io.out << fmt::format(
+          "wrote {}: degree {}, 0 .. {:.2f} m ({:.1f} px), rms {:.2f} cm, max {:.2f} cm\n",
+          opts->out_path, opts->degree, opts->max_distance_m, fit.calibration.maxRadiusPx(),
+          100 * fit.rms_m, 100 * fit.max_abs_m);
+      return kExitOk;
     };
-    auto opts = std::make_shared<Opts>();
-    CLI::App* cmd = mirror->add_subcommand(
-        "calibrate", "Fit the radial polynomial calibration of a mirror and save it as JSON");
-    cmd->add_option("MIRROR", opts->mirror_path, "mirror spec (JSON)")->required();
-    cmd->add_option("--out", opts->out_path, "calibration file to write")->required();
-    cmd->add_option("--degree", opts->degree, "polynomial degree")
-        ->default_val(8)
-        ->check(CLI::Range(1, 20));
-    cmd->add_option("--max-distance", opts->max_distance_m, "floor distance the fit covers, metres")
-        ->default_val(10.0)
-        ->check(positiveUpTo(100));
-    cmd->callback([&action, &io, opts] {
-      action = [&io, opts] {
-        const OmniCamera camera(loadMirrorSpec(opts->mirror_path));
-        const CalibrationFit fit = calibrateCamera(camera, opts->degree, opts->max_distance_m);
-        fit.calibration.save(opts->out_path);
-        io.out << fmt::format(
-            "wrote {}: degree {}, 0 .. {:.2f} m ({:.1f} px), rms {:.2f} cm, max {:.2f} cm\n",
-            opts->out_path, opts->degree, opts->max_distance_m, fit.calibration.maxRadiusPx(),
-            100 * fit.rms_m, 100 * fit.max_abs_m);
-        return kExitOk;
-      };
-    });
-  }
+  });
+}
+
+}  // namespace
+
+void addMirrorCommands(CLI::App& app, const CliIo& io, CliAction& action) {
+  CLI::App* mirror = app.add_subcommand(
+      "mirror", "The omnidirectional camera model (hyperbolic mirror + pinhole)");
+  mirror->require_subcommand(1);
+  addMirrorInfo(mirror, io, action);
+  addMirrorQueries(mirror, io, action);
+  addMirrorCalibrate(mirror, io, action);
 }
 
 }  // namespace omnipitch

@@ -75,116 +75,127 @@ void writeTrackPlot(const EvalResult& r, const fs::path& dir) {
   writePlot((dir / "track.png").string(), p, 1100, 420);
 }
 
-void writePlots(const EvalResult& r, const FieldSpec& field, const fs::path& dir) {
+// The field from above: true path, estimates, frames without a pose.
+void writePathsPlot(const EvalResult& r, const FieldSpec& field, const fs::path& dir) {
   const std::string name = r.scene_name;
-  // The field from above: true path, estimates, frames without a pose.
-  {
-    PlotSeries truth{"true path", {}, plot_colors::kBlack, Style::kLine, 2};
-    PlotSeries est{r.unfolded ? "estimate" : "estimate (nearer of the pair)",
-                   {},
-                   plot_colors::kBlue,
-                   Style::kDots,
-                   2};
-    PlotSeries miss{"no pose (at the true pose)", {}, plot_colors::kRed, Style::kDots, 3};
-    for (const FrameRecord& f : r.records) {
-      // Break the path where the robot jumps (independent frames, as in a stress scene).
-      if (!truth.points.empty() && truth.points.back().allFinite() &&
-          (f.truth.t - truth.points.back()).norm() > 1.0)
-        truth.points.emplace_back(kNaN, kNaN);
-      truth.points.push_back(f.truth.t);
-      if (f.ok)
-        est.points.push_back(r.unfolded ? f.estimate.t : nearerOfPair(f).t);
-      else
-        miss.points.push_back(f.truth.t);
-    }
-    const double hx = field.length_m / 2 + field.border_m, hy = field.width_m / 2 + field.border_m;
-    Plot p(name + ": paths on the field", "x (m)", "y (m)");
-    // Two metres of headroom above the field keep the legend off its lines.
-    p.xRange(-hx, hx).yRange(-hy, hy + 2.0).equalAspect().backdrop(fieldPainter(field));
-    p.add(truth).add(est).add(miss);
-    writePlot((dir / "paths.png").string(), p, 1100, 760);
+  PlotSeries truth{"true path", {}, plot_colors::kBlack, Style::kLine, 2};
+  PlotSeries est{r.unfolded ? "estimate" : "estimate (nearer of the pair)",
+                 {},
+                 plot_colors::kBlue,
+                 Style::kDots,
+                 2};
+  PlotSeries miss{"no pose (at the true pose)", {}, plot_colors::kRed, Style::kDots, 3};
+  for (const FrameRecord& f : r.records) {
+    // Break the path where the robot jumps (independent frames, as in a stress scene).
+    if (!truth.points.empty() && truth.points.back().allFinite() &&
+        (f.truth.t - truth.points.back()).norm() > 1.0)
+      truth.points.emplace_back(kNaN, kNaN);
+    truth.points.push_back(f.truth.t);
+    if (f.ok)
+      est.points.push_back(r.unfolded ? f.estimate.t : nearerOfPair(f).t);
+    else
+      miss.points.push_back(f.truth.t);
   }
-  // The center spot in the robot frame over time (the reference paper's Fig. 4).
-  {
-    PlotSeries tx{"true x", {}, plot_colors::kBlue, Style::kLine, 2};
-    PlotSeries ty{"true y", {}, plot_colors::kOrange, Style::kLine, 2};
-    PlotSeries ex{"estimated x", {}, plot_colors::kPurple, Style::kDots, 2};
-    PlotSeries ey{"estimated y", {}, plot_colors::kRed, Style::kDots, 2};
-    for (const FrameRecord& f : r.records) {
-      tx.points.emplace_back(f.frame, f.true_center_m.x());
-      ty.points.emplace_back(f.frame, f.true_center_m.y());
-      if (!f.ok) continue;
-      ex.points.emplace_back(f.frame, f.estimated_center_m.x());
-      ey.points.emplace_back(f.frame, f.estimated_center_m.y());
-    }
-    Plot p(name + ": the center spot seen from the robot", "frame", "robot frame (m)");
-    p.add(tx).add(ty).add(ex).add(ey);
-    writePlot((dir / "center.png").string(), p);
+  const double hx = field.length_m / 2 + field.border_m, hy = field.width_m / 2 + field.border_m;
+  Plot p(name + ": paths on the field", "x (m)", "y (m)");
+  // Two metres of headroom above the field keep the legend off its lines.
+  p.xRange(-hx, hx).yRange(-hy, hy + 2.0).equalAspect().backdrop(fieldPainter(field));
+  p.add(truth).add(est).add(miss);
+  writePlot((dir / "paths.png").string(), p, 1100, 760);
+}
+
+// The center spot in the robot frame over time (the reference paper's Fig. 4).
+void writeCenterPlot(const EvalResult& r, const fs::path& dir) {
+  const std::string name = r.scene_name;
+  PlotSeries tx{"true x", {}, plot_colors::kBlue, Style::kLine, 2};
+  PlotSeries ty{"true y", {}, plot_colors::kOrange, Style::kLine, 2};
+  PlotSeries ex{"estimated x", {}, plot_colors::kPurple, Style::kDots, 2};
+  PlotSeries ey{"estimated y", {}, plot_colors::kRed, Style::kDots, 2};
+  for (const FrameRecord& f : r.records) {
+    tx.points.emplace_back(f.frame, f.true_center_m.x());
+    ty.points.emplace_back(f.frame, f.true_center_m.y());
+    if (!f.ok) continue;
+    ex.points.emplace_back(f.frame, f.estimated_center_m.x());
+    ey.points.emplace_back(f.frame, f.estimated_center_m.y());
   }
-  // Errors against frame: position above, heading below; off-scale values at the top.
-  {
-    const double pos_top = std::max(
-        0.1, std::min(1.0, r.summary.position_m.count ? 1.5 * r.summary.position_m.p95 : 1.0));
-    const double head_top = std::max(
-        1.0, std::min(20.0, r.summary.heading_deg.count ? 1.5 * r.summary.heading_deg.p95 : 20.0));
-    const std::string kind = r.unfolded ? "unfolded" : "folded";
-    PlotSeries pos{kind + " position error", {}, plot_colors::kBlue, Style::kDots, 2};
-    PlotSeries head{kind + " heading error", {}, plot_colors::kOrange, Style::kDots, 2};
-    PlotSeries miss_p{"no pose", {}, plot_colors::kRed, Style::kDots, 3};
-    PlotSeries miss_h = miss_p;
-    for (const FrameRecord& f : r.records) {
-      if (f.ok) {
-        const PoseErrors& e = countedErrors(f, r.unfolded);
-        pos.points.emplace_back(f.frame, std::min(pos_top, e.position_m));
-        head.points.emplace_back(f.frame, std::min(head_top, e.heading_deg));
-      } else {
-        miss_p.points.emplace_back(f.frame, pos_top);
-        miss_h.points.emplace_back(f.frame, head_top);
-      }
+  Plot p(name + ": the center spot seen from the robot", "frame", "robot frame (m)");
+  p.add(tx).add(ty).add(ex).add(ey);
+  writePlot((dir / "center.png").string(), p);
+}
+
+// Errors against frame: position above, heading below; off-scale values at the top.
+void writeErrorsPlot(const EvalResult& r, const fs::path& dir) {
+  const std::string name = r.scene_name;
+  const double pos_top = std::max(
+      0.1, std::min(1.0, r.summary.position_m.count ? 1.5 * r.summary.position_m.p95 : 1.0));
+  const double head_top = std::max(
+      1.0, std::min(20.0, r.summary.heading_deg.count ? 1.5 * r.summary.heading_deg.p95 : 20.0));
+  const std::string kind = r.unfolded ? "unfolded" : "folded";
+  PlotSeries pos{kind + " position error", {}, plot_colors::kBlue, Style::kDots, 2};
+  PlotSeries head{kind + " heading error", {}, plot_colors::kOrange, Style::kDots, 2};
+  PlotSeries miss_p{"no pose", {}, plot_colors::kRed, Style::kDots, 3};
+  PlotSeries miss_h = miss_p;
+  for (const FrameRecord& f : r.records) {
+    if (f.ok) {
+      const PoseErrors& e = countedErrors(f, r.unfolded);
+      pos.points.emplace_back(f.frame, std::min(pos_top, e.position_m));
+      head.points.emplace_back(f.frame, std::min(head_top, e.heading_deg));
+    } else {
+      miss_p.points.emplace_back(f.frame, pos_top);
+      miss_h.points.emplace_back(f.frame, head_top);
     }
-    Plot a(name + ": position error per frame (clipped at " + fmt::format("{:.{}f}", pos_top, 2) +
-               " m)",
-           "frame", "m");
-    a.add(pos).add(miss_p).yRange(0, pos_top * 1.05);
-    Plot b(name + ": heading error per frame (clipped at " + fmt::format("{:.{}f}", head_top, 1) +
-               " deg)",
-           "frame", "deg");
-    b.add(head).add(miss_h).yRange(0, head_top * 1.05);
-    writeStackedPlots((dir / "errors.png").string(), {a, b});
   }
-  // Against the circle's visibility: errors above, success rate per bin below.
-  {
-    const double pos_top = 0.5;
-    PlotSeries pos{
-        std::string(r.unfolded ? "unfolded" : "folded") + " position error (clipped at 0.5 m)",
-        {},
-        plot_colors::kBlue,
-        Style::kDots,
-        2};
-    PlotSeries miss{"no pose", {}, plot_colors::kRed, Style::kDots, 3};
-    for (const FrameRecord& f : r.records) {
-      if (f.ok)
-        pos.points.emplace_back(100 * f.circle_visible,
-                                std::min(pos_top, countedErrors(f, r.unfolded).position_m));
-      else
-        miss.points.emplace_back(100 * f.circle_visible, pos_top);
-    }
-    Plot a(name + ": position error against center-circle visibility", "circle visible (%)", "m");
-    a.add(pos).add(miss).xRange(-2, 102).yRange(0, pos_top * 1.05);
-    PlotSeries rate{"success rate per visibility bin", {}, plot_colors::kGreen, Style::kLine, 2};
-    PlotSeries dots{"", {}, plot_colors::kGreen, Style::kDots, 4};
-    for (const VisibilityBin& bin : r.by_visibility) {
-      if (bin.summary.frames == 0) continue;
-      const Eigen::Vector2d p(50 * (bin.min + bin.max), 100 * bin.summary.success_rate);
-      rate.points.push_back(p);
-      dots.points.push_back(p);
-    }
-    Plot b(name + ": success rate against center-circle visibility", "circle visible (%)",
-           "success (%)");
-    b.add(rate).add(dots).xRange(-2, 102).yRange(0, 105).legendBottom();
-    b.horizontalLine(50, "50 %", plot_colors::kGrey);
-    writeStackedPlots((dir / "visibility.png").string(), {a, b});
+  Plot a(
+      name + ": position error per frame (clipped at " + fmt::format("{:.{}f}", pos_top, 2) + " m)",
+      "frame", "m");
+  a.add(pos).add(miss_p).yRange(0, pos_top * 1.05);
+  Plot b(name + ": heading error per frame (clipped at " + fmt::format("{:.{}f}", head_top, 1) +
+             " deg)",
+         "frame", "deg");
+  b.add(head).add(miss_h).yRange(0, head_top * 1.05);
+  writeStackedPlots((dir / "errors.png").string(), {a, b});
+}
+
+// Against the circle's visibility: errors above, success rate per bin below.
+void writeVisibilityPlot(const EvalResult& r, const fs::path& dir) {
+  const std::string name = r.scene_name;
+  const double pos_top = 0.5;
+  PlotSeries pos{
+      std::string(r.unfolded ? "unfolded" : "folded") + " position error (clipped at 0.5 m)",
+      {},
+      plot_colors::kBlue,
+      Style::kDots,
+      2};
+  PlotSeries miss{"no pose", {}, plot_colors::kRed, Style::kDots, 3};
+  for (const FrameRecord& f : r.records) {
+    if (f.ok)
+      pos.points.emplace_back(100 * f.circle_visible,
+                              std::min(pos_top, countedErrors(f, r.unfolded).position_m));
+    else
+      miss.points.emplace_back(100 * f.circle_visible, pos_top);
   }
+  Plot a(name + ": position error against center-circle visibility", "circle visible (%)", "m");
+  a.add(pos).add(miss).xRange(-2, 102).yRange(0, pos_top * 1.05);
+  PlotSeries rate{"success rate per visibility bin", {}, plot_colors::kGreen, Style::kLine, 2};
+  PlotSeries dots{"", {}, plot_colors::kGreen, Style::kDots, 4};
+  for (const VisibilityBin& bin : r.by_visibility) {
+    if (bin.summary.frames == 0) continue;
+    const Eigen::Vector2d p(50 * (bin.min + bin.max), 100 * bin.summary.success_rate);
+    rate.points.push_back(p);
+    dots.points.push_back(p);
+  }
+  Plot b(name + ": success rate against center-circle visibility", "circle visible (%)",
+         "success (%)");
+  b.add(rate).add(dots).xRange(-2, 102).yRange(0, 105).legendBottom();
+  b.horizontalLine(50, "50 %", plot_colors::kGrey);
+  writeStackedPlots((dir / "visibility.png").string(), {a, b});
+}
+
+void writePlots(const EvalResult& r, const FieldSpec& field, const fs::path& dir) {
+  writePathsPlot(r, field, dir);
+  writeCenterPlot(r, dir);
+  writeErrorsPlot(r, dir);
+  writeVisibilityPlot(r, dir);
 }
 
 std::string summaryRows(const ScoreSummary& s, const std::string& what) {

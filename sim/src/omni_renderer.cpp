@@ -15,12 +15,14 @@
 
 #include "floor_tables.hpp"
 #include "gl.hpp"
+#include "ground_truth.hpp"
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/field/field_model.hpp"
 #include "omnipitch/mirror/omni_camera.hpp"
 #include "omnipitch/sim/gl_context.hpp"
 #include "omnipitch/sim/mesh.hpp"
 #include "sample_tables.hpp"
+#include "scene_objects.hpp"
 #include "sensor.hpp"
 #include "shaders.hpp"
 
@@ -43,13 +45,6 @@ const std::array<std::pair<glm::vec3, glm::vec3>, 6> kFaces = {{
     {{0, 0, 1}, {0, -1, 0}},
     {{0, 0, -1}, {0, -1, 0}},
 }};
-
-Eigen::Matrix4d liftPose(const Pose2& p) {
-  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-  m.topLeftCorner<2, 2>() = p.rotation();
-  m.block<2, 1>(0, 3) = p.t;
-  return m;
-}
 
 Eigen::Matrix4d fromGlm(const glm::mat4& g) {
   Eigen::Matrix4f f;
@@ -130,7 +125,7 @@ struct OmniRenderer::Impl {
     buildCube();
     buildWarp();
     bakeBody();
-    gain = sensorGain();
+    gain = sensorGain(scene.sensor, camera);
     gl::check("renderer setup");
   }
 
@@ -152,79 +147,21 @@ struct OmniRenderer::Impl {
     item.count = static_cast<GLsizei>(mesh.vertices.size());
   }
 
-  void add(const Mesh& mesh, std::uint16_t id, const Eigen::Matrix4d& field_from_model,
-           bool moves_with_camera = false) {
-    DrawItem item;
-    upload(mesh, item);
-    item.id = id;
-    item.field_from_model = field_from_model;
-    item.moves_with_camera = moves_with_camera;
-    items.push_back(std::move(item));
-  }
-
   void buildGeometry() {
-    const FieldSpec& f = scene.field;
     for (const LineElement& e : field.elements()) {
       if (e.kind == LineKind::kCenterCircle) {
         circle_id =
             static_cast<std::uint16_t>(surface_id::kFirstLine + (&e - field.elements().data()));
       }
     }
-    add(loadGltfMesh(scene.body_asset), surface_id::kOwnBody, Eigen::Matrix4d::Identity(), true);
-    for (std::size_t i = 0; i < scene.robots.size(); ++i) {
-      add(loadGltfMesh(scene.robots[i].asset_path),
-          static_cast<std::uint16_t>(surface_id::kFirstRobot + i),
-          liftPose(scene.robots[i].field_from_asset));
-      for (const Pose2& p : scene.robots[i].poses_per_frame)
-        items.back().per_frame.push_back(liftPose(p));
-    }
-    if (!scene.goal_asset.empty()) {
-      const Mesh goal = loadGltfMesh(scene.goal_asset);
-      for (const double side : {1.0, -1.0}) {
-        // The asset's mouth faces +x from its origin on the goal line; the far goal is turned.
-        add(goal, surface_id::kGoal,
-            liftPose(Pose2(side * f.length_m / 2, 0.0, side > 0 ? M_PI : 0.0)));
-      }
-    }
-    if (scene.ball_m) {
-      Mesh ball;
-      const double r = scene.ball_radius_m;
-      appendSphere(ball, r, {0.95, 0.75, 0.10});
-      Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-      m.block<3, 1>(0, 3) = Eigen::Vector3d(scene.ball_m->x(), scene.ball_m->y(), r);
-      add(ball, surface_id::kBall, m);
-    }
-    for (std::size_t i = 0; i < scene.clutter.size(); ++i) {
-      const ClutterBox& c = scene.clutter[i];
-      Mesh box;
-      appendBox(box, {-c.size_m.x() / 2, -c.size_m.y() / 2, 0},
-                {c.size_m.x() / 2, c.size_m.y() / 2, c.size_m.z()}, c.color);
-      add(box, static_cast<std::uint16_t>(surface_id::kFirstClutter + i),
-          liftPose(Pose2(c.center_m.x(), c.center_m.y(), c.yaw_rad)));
-    }
-  }
-
-  static void appendSphere(Mesh& mesh, double r, const Eigen::Vector3d& color) {
-    constexpr int kRings = 12, kSegments = 24;
-    const auto at = [&](int ring, int seg) {
-      const double th = M_PI * ring / kRings, ph = 2 * M_PI * seg / kSegments;
-      return Eigen::Vector3d(r * std::sin(th) * std::cos(ph), r * std::sin(th) * std::sin(ph),
-                             r * std::cos(th));
-    };
-    for (int i = 0; i < kRings; ++i) {
-      for (int j = 0; j < kSegments; ++j) {
-        const Eigen::Vector3d a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1),
-                              d = at(i, j + 1);
-        for (const auto& tri :
-             {std::array<Eigen::Vector3d, 3>{a, b, c}, std::array<Eigen::Vector3d, 3>{a, c, d}}) {
-          for (const Eigen::Vector3d& p : tri) {
-            const Eigen::Vector3f n = p.normalized().cast<float>();
-            mesh.vertices.push_back({{float(p.x()), float(p.y()), float(p.z())},
-                                     {n.x(), n.y(), n.z()},
-                                     {float(color.x()), float(color.y()), float(color.z())}});
-          }
-        }
-      }
+    for (SceneObject& o : sceneObjects(scene)) {
+      DrawItem item;
+      upload(o.mesh, item);
+      item.id = o.id;
+      item.field_from_model = o.field_from_model;
+      item.moves_with_camera = o.moves_with_camera;
+      item.per_frame = std::move(o.per_frame);
+      items.push_back(std::move(item));
     }
   }
 
@@ -550,18 +487,6 @@ struct OmniRenderer::Impl {
     gl::check("read-back");
   }
 
-  bool sampleBlockHas(int u, int v, std::uint16_t id) const {
-    const int sw = width * ss;
-    for (int j = v * ss; j < (v + 1) * ss; ++j) {
-      for (int i = u * ss; i < (u + 1) * ss; ++i) {
-        if (id_readback[static_cast<std::size_t>(j) * sw + i] == id) return true;
-      }
-    }
-    return false;
-  }
-
-  // The mirror's struts over the read-back samples: their color, and no surface behind
-  // them (they hide lines from the line mask and the circle's visibility).
   void drawStruts() {
     const MirrorStruts& st = scene.struts;
     if (st.azimuths_rad.empty()) return;
@@ -592,37 +517,14 @@ struct OmniRenderer::Impl {
     RenderedFrame out;
     out.field_from_robot = field_from_robot;
 
-    // Line mask: a pixel shows a line when any of its samples does (rows in parallel).
-    const auto first = surface_id::kFirstLine;
-    const auto last = static_cast<std::uint16_t>(surface_id::kFirstLine + field.elements().size());
-    out.line_mask = cv::Mat::zeros(height, width, CV_8U);
-    cv::parallel_for_(cv::Range(0, height), [&](const cv::Range& rows) {
-      for (int j = rows.start * ss; j < rows.end * ss; ++j) {
-        const std::uint16_t* row = &id_readback[static_cast<std::size_t>(j) * sw];
-        std::uint8_t* mask = out.line_mask.ptr<std::uint8_t>(j / ss);
-        for (int i = 0; i < sw; ++i) {
-          if (row[i] >= first && row[i] < last) mask[i / ss] = 255;
-        }
-      }
-    });
-
-    // Circle visibility: points along the circle's centerline whose pixel shows it.
-    constexpr int kCirclePoints = 720;
-    const Pose2 robot_from_field = field_from_robot.inverse();
-    int seen = 0;
-    for (int k = 0; k < kCirclePoints; ++k) {
-      const double phi = 2 * M_PI * (k + 0.5) / kCirclePoints;
-      const Eigen::Vector2d p =
-          scene.field.center_circle_radius_m * Eigen::Vector2d(std::cos(phi), std::sin(phi));
-      const std::optional<Eigen::Vector2d> px = camera.floorToPixel(robot_from_field * p);
-      if (!px) continue;
-      const int u = static_cast<int>(std::lround(px->x())),
-                v = static_cast<int>(std::lround(px->y()));
-      if (u < 0 || v < 0 || u >= width || v >= height) continue;
-      if (sampleBlockHas(u, v, circle_id)) ++seen;
-    }
-    out.circle_visible = static_cast<double>(seen) / kCirclePoints;
-    if (keep_sample_ids) out.sample_ids = cv::Mat(sh, sw, CV_16U, id_readback.data()).clone();
+    // Ground truth from the samples' surface ids: the line mask, the circle's visibility.
+    const cv::Mat ids(sh, sw, CV_16U, id_readback.data());
+    out.line_mask =
+        lineMask(ids, ss, surface_id::kFirstLine,
+                 static_cast<std::uint16_t>(surface_id::kFirstLine + field.elements().size()));
+    out.circle_visible = circleVisibility(ids, ss, camera, field_from_robot,
+                                          scene.field.center_circle_radius_m, circle_id);
+    if (keep_sample_ids) out.sample_ids = ids.clone();
 
     // Color: average the samples (in 8 bits, exact to rounding), then the sensor.
     // The work images are members: reusing them saves the page faults of fresh buffers
@@ -639,20 +541,6 @@ struct OmniRenderer::Impl {
 
   // Exposure times vignetting, per pixel: brightness falls with the squared radius
   // towards the mirror rim.
-  cv::Mat sensorGain() const {
-    const SensorEffects& s = scene.sensor;
-    const double rim = camera.rimRadiusPx();
-    cv::Mat gain(height, width, CV_32FC3);
-    for (int v = 0; v < height; ++v) {
-      cv::Vec3f* row = gain.ptr<cv::Vec3f>(v);
-      for (int u = 0; u < width; ++u) {
-        const double r2 = (Eigen::Vector2d(u, v) - camera.center()).squaredNorm() / (rim * rim);
-        const auto g = static_cast<float>(s.exposure * (1.0 - s.vignetting * std::min(1.0, r2)));
-        row[u] = cv::Vec3f(g, g, g);
-      }
-    }
-    return gain;
-  }
 };
 
 OmniRenderer::OmniRenderer(const Scene& scene, std::optional<GlBackend> gl)

@@ -105,4 +105,20 @@ void applySensor(const cv::Mat& bgr8, const SensorStage& sensor, std::uint64_t k
   });
 }
 
+cv::Mat sensorGain(const SensorEffects& sensor, const OmniCamera& camera) {
+  const int width = camera.spec().width, height = camera.spec().height;
+  const double rim = camera.rimRadiusPx();
+  cv::Mat gain(height, width, CV_32FC3);
+  for (int v = 0; v < height; ++v) {
+    cv::Vec3f* row = gain.ptr<cv::Vec3f>(v);
+    for (int u = 0; u < width; ++u) {
+      const double r2 = (Eigen::Vector2d(u, v) - camera.center()).squaredNorm() / (rim * rim);
+      const auto g =
+          static_cast<float>(sensor.exposure * (1.0 - sensor.vignetting * std::min(1.0, r2)));
+      row[u] = cv::Vec3f(g, g, g);
+    }
+  }
+  return gain;
+}
+
 }  // namespace omnipitch

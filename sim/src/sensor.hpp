@@ -15,6 +15,9 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "omnipitch/mirror/omni_camera.hpp"
+#include "omnipitch/sim/scene.hpp"
+
 namespace omnipitch {
 
 /// Adds N(0, sigma^2) to the `count` floats at `values`, drawn from `key`: they get values
@@ -22,6 +25,10 @@ namespace omnipitch {
 /// pieces, get the same bytes as all at once.
 void addGaussianNoise(float* values, std::size_t first, std::size_t count, double sigma,
                       std::uint64_t key);
+
+/// The sensor's gain over a frame of `camera`: exposure x (1 - vignetting x min(1, r^2)),
+/// r the distance from the image of the mirror axis over the rim's radius; CV_32FC3.
+cv::Mat sensorGain(const SensorEffects& sensor, const OmniCamera& camera);
 
 struct SensorStage {
   cv::Mat gain;              // CV_32FC3, the image's size: exposure times vignetting

@@ -1,0 +1,29 @@
+#pragma once
+// Private to the renderer: a frame's ground truth from what its samples show (each
+// sample's surface id, after occlusion), on the CPU, so that the tests check it without
+// a GL context.
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+
+#include "omnipitch/field/pose2.hpp"
+#include "omnipitch/mirror/omni_camera.hpp"
+
+namespace omnipitch {
+
+/// The line mask of a frame of `sample_ids` (CV_16U, `ss` x `ss` samples a pixel): 255
+/// where any of a pixel's samples shows a field line (an id in [first_line, end_line)).
+cv::Mat lineMask(const cv::Mat& sample_ids, int ss, std::uint16_t first_line,
+                 std::uint16_t end_line);
+
+/// Points along the center circle's centerline that visibility is counted at.
+constexpr int kCircleVisibilityPoints = 720;
+
+/// The share of kCircleVisibilityPoints points along the centerline of the center circle
+/// (radius `radius_m` about the center spot) whose pixel, seen by `camera` from
+/// `field_from_robot`, has a sample showing the circle (`circle_id`).
+double circleVisibility(const cv::Mat& sample_ids, int ss, const OmniCamera& camera,
+                        const Pose2& field_from_robot, double radius_m, std::uint16_t circle_id);
+
+}  // namespace omnipitch
