@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <variant>
@@ -69,6 +70,113 @@ std::vector<double> ticks(double lo, double hi, double step) {
   return out;
 }
 
+// The data ranges: given, or from the finite points (padded); with `equal_aspect`,
+// whichever range is short widened so that a metre has one length on both axes.
+std::array<double, 4> plotRanges(const std::vector<PlotSeries>& series,
+                                 const std::optional<std::pair<double, double>>& x_range,
+                                 const std::optional<std::pair<double, double>>& y_range,
+                                 bool equal_aspect, const cv::Rect& area) {
+  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+  for (const PlotSeries& s : series) {
+    for (const Eigen::Vector2d& p : s.points) {
+      if (std::isfinite(p.x())) x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x());
+      if (std::isfinite(p.y())) y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
+    }
+  }
+  if (!std::isfinite(x0)) x0 = 0, x1 = 1;
+  if (!std::isfinite(y0)) y0 = 0, y1 = 1;
+  std::tie(x0, x1) = x_range ? *x_range : padded(x0, x1);
+  std::tie(y0, y1) = y_range ? *y_range : padded(y0, y1);
+  if (equal_aspect) {
+    // Widen whichever range is short so that a metre has one length on both axes.
+    const double sx = area.width / (x1 - x0), sy = area.height / (y1 - y0);
+    if (sx > sy) {
+      const double extra = area.width / sy - (x1 - x0);
+      x0 -= extra / 2, x1 += extra / 2;
+    } else {
+      const double extra = area.height / sx - (y1 - y0);
+      y0 -= extra / 2, y1 += extra / 2;
+    }
+  }
+  return {x0, x1, y0, y1};
+}
+
+// The series into `img`, clipped to the plot area; an infinite x spans [x0, x1].
+void drawSeries(cv::Mat& img, const cv::Rect& area, const std::vector<PlotSeries>& series,
+                const Plot::ToPixel& to, double x0, double x1) {
+  cv::Mat plot_area = img.clone();
+  for (const PlotSeries& s : series) {
+    if (s.style == PlotSeries::Style::kDots) {
+      for (const Eigen::Vector2d& p : s.points) {
+        if (p.allFinite())
+          cv::circle(plot_area, to(p), s.thickness, s.color, cv::FILLED, cv::LINE_AA);
+      }
+      continue;
+    }
+    std::optional<cv::Point> last;
+    for (Eigen::Vector2d p : s.points) {
+      if (std::isinf(p.x())) p.x() = p.x() < 0 ? x0 : x1;
+      if (!p.allFinite()) {
+        last.reset();
+        continue;
+      }
+      const cv::Point q = to(p);
+      if (last) cv::line(plot_area, *last, q, s.color, s.thickness, cv::LINE_AA);
+      last = q;
+    }
+  }
+  plot_area(area).copyTo(img(area));
+  cv::rectangle(img, area, kInk, 1);
+}
+
+// The legend: a box in whichever corner of the plot area covers the fewest data points
+// (the lower right with `legend_bottom`), entries right-aligned in it.
+void drawLegend(cv::Mat& img, const cv::Rect& area, const std::vector<PlotSeries>& series,
+                const Plot::ToPixel& to, bool legend_bottom) {
+  int entries = 0, widest = 0, line_h = 0;
+  for (const PlotSeries& s : series) {
+    if (s.label.empty()) continue;
+    int base = 0;
+    const cv::Size size = cv::getTextSize(s.label, kFont, 0.45, 1, &base);
+    widest = std::max(widest, size.width);
+    line_h = std::max(line_h, size.height + 10);
+    ++entries;
+  }
+  const int box_w = widest + 50, box_h = entries * line_h + 6;
+  const cv::Rect corners[4] = {
+      {area.x + area.width - box_w - 6, area.y + 6, box_w, box_h},
+      {area.x + 6, area.y + 6, box_w, box_h},
+      {area.x + area.width - box_w - 6, area.y + area.height - box_h - 6, box_w, box_h},
+      {area.x + 6, area.y + area.height - box_h - 6, box_w, box_h}};
+  int best = legend_bottom ? 2 : 0, fewest = std::numeric_limits<int>::max();
+  for (int c = 0; c < 4 && !legend_bottom; ++c) {
+    int covered = 0;
+    for (const PlotSeries& s : series) {
+      for (const Eigen::Vector2d& p : s.points)
+        covered += p.allFinite() && corners[c].contains(to(p));
+    }
+    if (covered < fewest) fewest = covered, best = c;
+  }
+  const cv::Rect box = corners[best];
+  if (entries > 0) cv::rectangle(img, box, kPaper, cv::FILLED);
+  int row = box.y + 4;
+  for (const PlotSeries& s : series) {
+    if (s.label.empty()) continue;
+    int base = 0;
+    const cv::Size size = cv::getTextSize(s.label, kFont, 0.45, 1, &base);
+    const int x = box.x + box.width - size.width - 38;
+    if (s.style == PlotSeries::Style::kDots) {
+      cv::circle(img, {x + 12, row + size.height / 2 + 1}, std::max(3, s.thickness), s.color,
+                 cv::FILLED, cv::LINE_AA);
+    } else {
+      cv::line(img, {x, row + size.height / 2 + 1}, {x + 24, row + size.height / 2 + 1}, s.color,
+               std::max(2, s.thickness), cv::LINE_AA);
+    }
+    text(img, s.label, {x + 32, row}, 0.45, kInk, -1, 1);
+    row += line_h;
+  }
+}
+
 }  // namespace
 
 Plot::Plot(std::string title, std::string x_label, std::string y_label)
@@ -112,29 +220,8 @@ cv::Mat Plot::render(int width, int height) const {
   const int left = 80, right = 20, top = 44, bottom = 60;
   cv::Rect area(left, top, width - left - right, height - top - bottom);
 
-  // Data ranges: given, or from the finite points.
-  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
-  for (const PlotSeries& s : series_) {
-    for (const Eigen::Vector2d& p : s.points) {
-      if (std::isfinite(p.x())) x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x());
-      if (std::isfinite(p.y())) y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
-    }
-  }
-  if (!std::isfinite(x0)) x0 = 0, x1 = 1;
-  if (!std::isfinite(y0)) y0 = 0, y1 = 1;
-  std::tie(x0, x1) = x_range_ ? *x_range_ : padded(x0, x1);
-  std::tie(y0, y1) = y_range_ ? *y_range_ : padded(y0, y1);
-  if (equal_aspect_) {
-    // Widen whichever range is short so that a metre has one length on both axes.
-    const double sx = area.width / (x1 - x0), sy = area.height / (y1 - y0);
-    if (sx > sy) {
-      const double extra = area.width / sy - (x1 - x0);
-      x0 -= extra / 2, x1 += extra / 2;
-    } else {
-      const double extra = area.height / sx - (y1 - y0);
-      y0 -= extra / 2, y1 += extra / 2;
-    }
-  }
+  const std::array<double, 4> range = plotRanges(series_, x_range_, y_range_, equal_aspect_, area);
+  const double x0 = range[0], x1 = range[1], y0 = range[2], y1 = range[3];
   const ToPixel to = [&](const Eigen::Vector2d& p) {
     return cv::Point(static_cast<int>(std::lround(area.x + (p.x() - x0) / (x1 - x0) * area.width)),
                      static_cast<int>(std::lround(area.y + area.height -
@@ -159,31 +246,7 @@ cv::Mat Plot::render(int width, int height) const {
     inner(area).copyTo(img(area));
   }
 
-  // Series, clipped to the plot area.
-  cv::Mat plot_area = img.clone();
-  for (const PlotSeries& s : series_) {
-    if (s.style == PlotSeries::Style::kDots) {
-      for (const Eigen::Vector2d& p : s.points) {
-        if (p.allFinite())
-          cv::circle(plot_area, to(p), s.thickness, s.color, cv::FILLED, cv::LINE_AA);
-      }
-      continue;
-    }
-    std::optional<cv::Point> last;
-    for (Eigen::Vector2d p : s.points) {
-      if (std::isinf(p.x())) p.x() = p.x() < 0 ? x0 : x1;
-      if (!p.allFinite()) {
-        last.reset();
-        continue;
-      }
-      const cv::Point q = to(p);
-      if (last) cv::line(plot_area, *last, q, s.color, s.thickness, cv::LINE_AA);
-      last = q;
-    }
-  }
-  plot_area(area).copyTo(img(area));
-  cv::rectangle(img, area, kInk, 1);
-
+  drawSeries(img, area, series_, to, x0, x1);
   // Labels, title and legend.
   text(img, title_, {width / 2, 12}, 0.6, kInk, 0, 1);
   text(img, x_label_, {area.x + area.width / 2, height - 26}, 0.5, kInk, 0, 1);
@@ -197,50 +260,50 @@ cv::Mat Plot::render(int width, int height) const {
     if (label.rows <= height - y && label.cols <= left)
       label.copyTo(img(cv::Rect(8, y, label.cols, label.rows)));
   }
-  // The legend: a box in whichever corner of the plot area covers the fewest data
-  // points (the lower right when asked for the bottom), entries right-aligned in it.
-  int entries = 0, widest = 0, line_h = 0;
-  for (const PlotSeries& s : series_) {
-    if (s.label.empty()) continue;
-    int base = 0;
-    const cv::Size size = cv::getTextSize(s.label, kFont, 0.45, 1, &base);
-    widest = std::max(widest, size.width);
-    line_h = std::max(line_h, size.height + 10);
-    ++entries;
-  }
-  const int box_w = widest + 50, box_h = entries * line_h + 6;
-  const cv::Rect corners[4] = {
-      {area.x + area.width - box_w - 6, area.y + 6, box_w, box_h},
-      {area.x + 6, area.y + 6, box_w, box_h},
-      {area.x + area.width - box_w - 6, area.y + area.height - box_h - 6, box_w, box_h},
-      {area.x + 6, area.y + area.height - box_h - 6, box_w, box_h}};
-  int best = legend_bottom_ ? 2 : 0, fewest = std::numeric_limits<int>::max();
-  for (int c = 0; c < 4 && !legend_bottom_; ++c) {
-    int covered = 0;
-    for (const PlotSeries& s : series_) {
-      for (const Eigen::Vector2d& p : s.points)
-        covered += p.allFinite() && corners[c].contains(to(p));
+  drawLegend(img, area, series_, to, legend_bottom_);
+  return img;
+}
+
+cv::Mat HeatMap::render() const {
+  const int nx = static_cast<int>(column_labels.size());
+  const int ny = static_cast<int>(row_labels.size());
+  if (nx < 1 || ny < 1 || cells.size() != static_cast<std::size_t>(nx) * ny)
+    throw InternalError("heat map '" + title + "': " + std::to_string(cells.size()) +
+                        " cells for " + std::to_string(ny) + " x " + std::to_string(nx));
+  const int cw = std::max(60, 720 / nx), ch = std::max(40, 360 / ny);
+  const int left = 120, top = 50, bottom = 60;
+  cv::Mat img(top + ny * ch + bottom, left + nx * cw + 20, CV_8UC3, kPaper);
+  cv::putText(img, title, {10, 28}, kFont, 0.6, kInk, 1, cv::LINE_AA);
+  for (int row = 0; row < ny; ++row) {
+    for (int col = 0; col < nx; ++col) {
+      const std::optional<double>& cell = cells[static_cast<std::size_t>(row) * nx + col];
+      if (!cell) continue;
+      const double v = *cell;
+      cv::Scalar color(220, 220, 220);
+      if (std::isfinite(v)) {
+        // Equal ends: all dark.
+        const double span = bright - dark;
+        const double t = std::abs(span) > 1e-12 ? std::clamp((v - dark) / span, 0.0, 1.0) : 0.0;
+        cv::Mat c(1, 1, CV_8U, cv::Scalar(static_cast<int>(255 * t)));
+        cv::applyColorMap(c, c, cv::COLORMAP_VIRIDIS);
+        const cv::Vec3b b = c.at<cv::Vec3b>(0, 0);
+        color = cv::Scalar(b[0], b[1], b[2]);
+      }
+      const cv::Rect r(left + col * cw, top + row * ch, cw - 2, ch - 2);
+      cv::rectangle(img, r, color, cv::FILLED);
+      cv::putText(img, std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : "-",
+                  {r.x + 6, r.y + ch / 2 + 5}, kFont, 0.45, {255, 255, 255}, 1, cv::LINE_AA);
     }
-    if (covered < fewest) fewest = covered, best = c;
   }
-  const cv::Rect box = corners[best];
-  if (entries > 0) cv::rectangle(img, box, kPaper, cv::FILLED);
-  int row = box.y + 4;
-  for (const PlotSeries& s : series_) {
-    if (s.label.empty()) continue;
-    int base = 0;
-    const cv::Size size = cv::getTextSize(s.label, kFont, 0.45, 1, &base);
-    const int x = box.x + box.width - size.width - 38;
-    if (s.style == PlotSeries::Style::kDots) {
-      cv::circle(img, {x + 12, row + size.height / 2 + 1}, std::max(3, s.thickness), s.color,
-                 cv::FILLED, cv::LINE_AA);
-    } else {
-      cv::line(img, {x, row + size.height / 2 + 1}, {x + 24, row + size.height / 2 + 1}, s.color,
-               std::max(2, s.thickness), cv::LINE_AA);
-    }
-    text(img, s.label, {x + 32, row}, 0.45, kInk, -1, 1);
-    row += line_h;
+  for (int col = 0; col < nx; ++col) {
+    cv::putText(img, column_labels[static_cast<std::size_t>(col)],
+                {left + col * cw + 4, top + ny * ch + 20}, kFont, 0.42, kInk, 1, cv::LINE_AA);
   }
+  for (int row = 0; row < ny; ++row) {
+    cv::putText(img, row_labels[static_cast<std::size_t>(row)], {10, top + row * ch + ch / 2 + 5},
+                kFont, 0.42, kInk, 1, cv::LINE_AA);
+  }
+  cv::putText(img, caption, {10, top + ny * ch + 48}, kFont, 0.45, kInk, 1, cv::LINE_AA);
   return img;
 }
 

@@ -171,58 +171,45 @@ void lineChart(const nlohmann::json& definition, const std::vector<SweepPointRes
 void heatMaps(const nlohmann::json& definition, const std::vector<SweepPointResult>& points,
               const std::string& path) {
   const std::vector<std::string> names = paramNames(definition);
-  const int nx = definition["params"][1]["steps"].get<int>();
-  const int ny = definition["params"][0]["steps"].get<int>();
-  const int cw = std::max(60, 720 / nx), ch = std::max(40, 360 / ny);
-  const int left = 120, top = 50, bottom = 60;
+  std::vector<std::string> rows, columns;
+  for (const double v : SweepParam{names[0], definition["params"][0]["from"].get<double>(),
+                                   definition["params"][0]["to"].get<double>(),
+                                   definition["params"][0]["steps"].get<int>()}
+                            .values())
+    rows.push_back(number(v));
+  for (const double v : SweepParam{names[1], definition["params"][1]["from"].get<double>(),
+                                   definition["params"][1]["to"].get<double>(),
+                                   definition["params"][1]["steps"].get<int>()}
+                            .values())
+    columns.push_back(number(v));
+  // A point that failed is left blank; one without a figure is grey.
   const auto map = [&](const std::string& title,
-                       const std::function<double(const SweepPointResult&)>& get, double lo,
-                       double hi, const std::string& unit, int decimals) {
-    cv::Mat img(top + ny * ch + bottom, left + nx * cw + 20, CV_8UC3, cv::Scalar(255, 255, 255));
-    cv::putText(img, title, {10, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {40, 40, 40}, 1, cv::LINE_AA);
-    for (const SweepPointResult& p : points) {
-      const int row = p.index / nx, col = p.index % nx;
-      const double v = get(p);
-      cv::Scalar color(220, 220, 220);
-      if (std::isfinite(v)) {
-        // lo is the colour map's dark end, hi its bright end; either may be the larger (the
-        // success map runs from 100 down to 0). Equal ends: all dark.
-        const double span = hi - lo;
-        const double t = std::abs(span) > 1e-12 ? std::clamp((v - lo) / span, 0.0, 1.0) : 0.0;
-        cv::Mat c(1, 1, CV_8U, cv::Scalar(static_cast<int>(255 * t)));
-        cv::applyColorMap(c, c, cv::COLORMAP_VIRIDIS);
-        const cv::Vec3b b = c.at<cv::Vec3b>(0, 0);
-        color = cv::Scalar(b[0], b[1], b[2]);
-      }
-      const cv::Rect r(left + col * cw, top + row * ch, cw - 2, ch - 2);
-      cv::rectangle(img, r, color, cv::FILLED);
-      cv::putText(img, std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : "-",
-                  {r.x + 6, r.y + ch / 2 + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1,
-                  cv::LINE_AA);
-      if (row == ny - 1)
-        cv::putText(img, number(p.values.at(1)), {r.x + 4, top + ny * ch + 20},
-                    cv::FONT_HERSHEY_SIMPLEX, 0.42, {40, 40, 40}, 1, cv::LINE_AA);
-      if (col == 0)
-        cv::putText(img, number(p.values.at(0)), {10, r.y + ch / 2 + 5}, cv::FONT_HERSHEY_SIMPLEX,
-                    0.42, {40, 40, 40}, 1, cv::LINE_AA);
-    }
-    cv::putText(img, names[1] + " (columns), " + names[0] + " (rows); " + unit,
-                {10, top + ny * ch + 48}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {40, 40, 40}, 1,
-                cv::LINE_AA);
-    return img;
+                       const std::function<double(const SweepPointResult&)>& get, double dark,
+                       double bright, const std::string& unit) {
+    HeatMap m{title,
+              names[1] + " (columns), " + names[0] + " (rows); " + unit,
+              rows,
+              columns,
+              std::vector<std::optional<double>>(rows.size() * columns.size()),
+              dark,
+              bright,
+              1};
+    for (const SweepPointResult& p : points) m.cells.at(static_cast<std::size_t>(p.index)) = get(p);
+    return m.render();
   };
   double worst = 0.0;
   for (const SweepPointResult& p : points) {
     if (std::isfinite(p.position_median_m)) worst = std::max(worst, 100 * p.position_median_m);
   }
-  cv::Mat a = map(
-      "success rate (%)", [](const SweepPointResult& p) { return 100 * p.success_rate; }, 100, 0,
-      "%", 1);
-  cv::Mat b = map(
-      "median position error (cm)",
-      [](const SweepPointResult& p) { return 100 * p.position_median_m; }, 0, worst, "cm", 1);
   cv::Mat both;
-  cv::vconcat(a, b, both);
+  cv::vconcat(
+      map(
+          "success rate (%)", [](const SweepPointResult& p) { return 100 * p.success_rate; }, 100,
+          0, "%"),
+      map(
+          "median position error (cm)",
+          [](const SweepPointResult& p) { return 100 * p.position_median_m; }, 0, worst, "cm"),
+      both);
   writePng(path, both);
 }
 

@@ -53,6 +53,22 @@ class Plot {
   Painter backdrop_;
 };
 
+/// A grid of values as coloured cells (a sweep over two parameters): each cell coloured on
+/// the viridis map from `dark` (its dark end) to `bright` (its bright end; either may be
+/// the larger: a success rate runs from 100 down to 0) and labelled with its value; a
+/// cell without a value (NaN) grey with "-"; a cell not given (nullopt) left blank.
+struct HeatMap {
+  std::string title;
+  std::string caption;  // under the grid: what the rows and columns are, the unit
+  std::vector<std::string> row_labels, column_labels;
+  std::vector<std::optional<double>> cells;  // row-major, rows x columns
+  double dark = 0, bright = 1;
+  int decimals = 1;
+
+  /// Cells of max(60, 720 / columns) x max(40, 360 / rows) pixels.
+  cv::Mat render() const;
+};
+
 /// The field's lines (segments, arcs in 64 chords, marks as dots) drawn through `to`.
 void drawFieldLines(cv::Mat& img, const FieldModel& field, const Plot::ToPixel& to,
                     const cv::Scalar& color);
