@@ -7,15 +7,14 @@
 namespace omnipitch {
 
 RefineObserver localizingObserver(std::function<cv::Mat(std::size_t)> frame, const FieldSpec& field,
-                                  LocalizerSetup setup,
-                                  std::function<void(std::size_t, const Localization&)> heard) {
+                                  LocalizerSetup setup, LocalizationHeard heard) {
   // The observer is copied by std::function: the localizer of the last calibration is
   // shared state, made once per calibration rather than once per frame.
   struct State {
     std::function<cv::Mat(std::size_t)> frame;
     FieldSpec field;
     LocalizerSetup setup;
-    std::function<void(std::size_t, const Localization&)> heard;
+    LocalizationHeard heard;
     std::optional<RadialCalibration> calibration;
     std::optional<Localizer> localizer;
   };
@@ -28,9 +27,11 @@ RefineObserver localizingObserver(std::function<cv::Mat(std::size_t)> frame, con
       state->calibration = c;
     }
     const Localization r = state->localizer->localize(image);
-    if (state->heard) state->heard(i, r);
-    if (r.hypotheses.empty()) return std::nullopt;
-    return RefineFrame{"", keptEdgePixels(r), r.estimate.field_from_robot};
+    std::optional<RefineFrame> observed;
+    if (!r.hypotheses.empty())
+      observed = RefineFrame{"", keptEdgePixels(r), r.estimate.field_from_robot};
+    if (state->heard) state->heard(i, r, observed);
+    return observed;
   };
 }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <sstream>
 
@@ -141,17 +142,18 @@ int runRefine(const RefineCliOptions& o, const CliIo& io) {
   source.read(o.frames.front());  // the frames' size, checked against the mirror's
   std::size_t calls = 0;
   // Every round localizes each frame at the calibration so far.
-  const auto heard = [&](std::size_t i, const Localization& r) {
+  const auto heard = [&](std::size_t i, const Localization& r,
+                         const std::optional<RefineFrame>& frame) {
     const std::string& path = o.frames[i];
     const int round = static_cast<int>(calls++ / o.frames.size()) + 1;
-    if (r.hypotheses.empty()) {
+    if (!frame) {
       io.err << fmt::format("round {}: {}: no pose ({}); left out\n", round, path,
                             poseFailureText(r.estimate.failure));
       return;
     }
     io.err << fmt::format(
         "round {}: {}: pose {}, {} edge pixels, confidence {:.2f}{}\n", round, path,
-        poseText(r.estimate.field_from_robot), keptEdgePixels(r).size(), r.estimate.confidence,
+        poseText(frame->start), frame->pixels.size(), r.estimate.confidence,
         r.estimate.ok ? ""
                       : std::string(" (refused: ") + poseFailureText(r.estimate.failure) + ")");
   };

@@ -1,7 +1,7 @@
 #include "omnipitch/harness/sweep.hpp"
 
 #include <fmt/format.h>
-#include <opencv2/imgproc.hpp>
+#include <opencv2/core.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -171,17 +171,17 @@ void lineChart(const nlohmann::json& definition, const std::vector<SweepPointRes
 void heatMaps(const nlohmann::json& definition, const std::vector<SweepPointResult>& points,
               const std::string& path) {
   const std::vector<std::string> names = paramNames(definition);
-  std::vector<std::string> rows, columns;
-  for (const double v : SweepParam{names[0], definition["params"][0]["from"].get<double>(),
-                                   definition["params"][0]["to"].get<double>(),
-                                   definition["params"][0]["steps"].get<int>()}
-                            .values())
-    rows.push_back(number(v));
-  for (const double v : SweepParam{names[1], definition["params"][1]["from"].get<double>(),
-                                   definition["params"][1]["to"].get<double>(),
-                                   definition["params"][1]["steps"].get<int>()}
-                            .values())
-    columns.push_back(number(v));
+  // Parameter k's values as sweep.json records its grid.
+  const auto labels = [&](int k) {
+    const nlohmann::json& p = definition["params"][k];
+    std::vector<std::string> out;
+    for (const double v : SweepParam{names[static_cast<std::size_t>(k)], p["from"].get<double>(),
+                                     p["to"].get<double>(), p["steps"].get<int>()}
+                              .values())
+      out.push_back(number(v));
+    return out;
+  };
+  const std::vector<std::string> rows = labels(0), columns = labels(1);
   // A point that failed is left blank; one without a figure is grey.
   const auto map = [&](const std::string& title,
                        const std::function<double(const SweepPointResult&)>& get, double dark,

@@ -103,7 +103,8 @@ TEST_CASE("the localizer finds the pose behind frames drawn through its calibrat
   CHECK(split.estimate.field_from_robot.theta == r.estimate.field_from_robot.theta);
 }
 
-TEST_CASE("a frame with no lines has no pose and says why, and a frame of another size is refused") {
+TEST_CASE(
+    "a frame with no lines has no pose and says why, and a frame of another size is refused") {
   const Localizer localizer =
       makeLocalizer(drawnBench().calibration, drawnBench().field, drawnBench().setup());
   const cv::Mat carpet(drawnBench().size, CV_8UC3, cv::Scalar(40, 120, 50));
