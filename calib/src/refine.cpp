@@ -1,5 +1,7 @@
 #include "omnipitch/calib/refine.hpp"
 
+#include <ceres/ceres.h>
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -10,6 +12,7 @@
 
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/statistics.hpp"
+#include "omnipitch/common/units.hpp"
 #include "omnipitch/mirror/radial_model.hpp"
 #include "refine_problem.hpp"
 
@@ -51,6 +54,7 @@ constexpr int kMinPixelsPerFrame = 20;
 using refine_detail::Observation;
 using refine_detail::Problem;
 using refine_detail::State;
+using refine_detail::TruncatedCauchy;
 
 // Residual figures of `observations` (valid ones only).
 RefineResiduals summarize(const std::vector<Observation>& observations, double gate) {
@@ -75,9 +79,16 @@ RefineResiduals summarize(const std::vector<Observation>& observations, double g
 std::vector<std::vector<Observation>> observeAll(const Problem& problem, const State& s) {
   std::vector<std::vector<Observation>> out(problem.frames());
   for (std::size_t f = 0; f < problem.frames(); ++f) {
-    for (const Eigen::Vector2d& p : problem.pixels(f)) out[f].push_back(problem.observe(s, f, p));
+    const refine_detail::Unknowns x = refine_detail::Unknowns::of(s, f);
+    for (const Eigen::Vector2d& p : problem.pixels(f)) out[f].push_back(problem.observe(x, p));
   }
   return out;
+}
+
+std::vector<Observation> flatten(const std::vector<std::vector<Observation>>& frames) {
+  std::vector<Observation> all;
+  for (const auto& frame : frames) all.insert(all.end(), frame.begin(), frame.end());
+  return all;
 }
 
 // One round: the frames' pixels fitted from `start` and their poses.
@@ -111,6 +122,58 @@ RadialCalibration calibrationOf(const State& s, const RadialCalibration& start, 
   return c;
 }
 
+// Stops a gate's solve once a step moves no pixel more than tolerance_px and no pose more
+// than kPoseToleranceM and kTurnToleranceRad (Ceres' own tolerances are relative to the
+// cost and the parameters, not physical); keeps the last step's size for the report.
+class StepWatch final : public ceres::IterationCallback {
+ public:
+  static constexpr double kPoseToleranceM = 1e-4;
+  static constexpr double kTurnToleranceRad = 1e-5;
+
+  StepWatch(const Problem& problem, const State& state, double tolerance_px)
+      : problem_(problem), state_(state), last_(state), tolerance_px_(tolerance_px) {}
+
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+    if (it.iteration == 0 || !it.step_is_successful) return ceres::SOLVER_CONTINUE;
+    last_step_px_ = problem_.calibrationMovePx(last_, state_);
+    const auto [move_m, turn_rad] = Problem::poseMove(last_, state_);
+    last_ = state_;
+    const bool still =
+        last_step_px_ < tolerance_px_ && move_m < kPoseToleranceM && turn_rad < kTurnToleranceRad;
+    return still ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+  }
+  double lastStepPx() const { return last_step_px_; }
+
+ private:
+  const Problem& problem_;
+  const State& state_;  // the blocks Ceres updates every iteration
+  State last_;
+  double tolerance_px_;
+  double last_step_px_ = 0;
+};
+
+ceres::Solver::Options solverOptions(int max_steps) {
+  ceres::Solver::Options o;
+  o.minimizer_type = ceres::TRUST_REGION;
+  o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  // Tens of unknowns, thousands of residuals: the normal equations are small and dense.
+  o.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  o.max_num_iterations = max_steps;
+  // Each evaluation picks every pixel's nearest line again, so the loss is only piecewise
+  // smooth and a step that crosses a switch may raise it a little before the next lowers
+  // it: on the lab's frames (both calibrations) non-monotonic steps took 30 % fewer steps
+  // than monotonic ones, left 2 gates of 16 unconverged instead of 5, and ended lower.
+  o.use_nonmonotonic_steps = true;
+  // StepWatch decides in pixels and metres; these only stop a solve that cannot move.
+  o.function_tolerance = 1e-12;
+  o.gradient_tolerance = 1e-12;
+  o.parameter_tolerance = 1e-12;
+  o.update_state_every_iteration = true;  // StepWatch reads the blocks
+  o.num_threads = 1;  // several threads sum the cost in a varying order: not the same bytes
+  o.logging_type = ceres::SILENT;
+  return o;
+}
+
 Round fitRound(const RadialCalibration& start, double spread_px, const NearestLineGrid& field,
                const std::vector<std::size_t>& indices, const std::vector<RefineFrame>& frames,
                const RefineOptions& options) {
@@ -118,62 +181,38 @@ Round fitRound(const RadialCalibration& start, double spread_px, const NearestLi
   std::vector<Pose2> poses;
   for (const RefineFrame& f : frames) poses.push_back(f.start);
   State s = State::at(start, spread_px, poses);
-  Round round{indices, {}, s.poses, s, start, observeAll(problem, s), {}, {}};
+  Round round{indices, {}, poses, s, start, observeAll(problem, s), {}, {}};
   for (const RefineFrame& f : frames) round.names.push_back(f.name);
 
-  Eigen::MatrixXd h, a;
-  Eigen::VectorXd g;
   for (std::size_t k = 0; k < options.gates_px.size(); ++k) {
     const double gate = options.gates_px[k];
     const bool edges = static_cast<int>(k) >= options.centerline_gates;
+    const TruncatedCauchy loss(options.loss_scale_px, gate);
+    ceres::Problem::Options po;
+    po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem cp(po);
+    problem.addGate(&s, &loss, edges, &cp);
+    StepWatch watch(problem, s, options.tolerance_px);
+    ceres::Solver::Options so = solverOptions(options.max_steps);
+    so.callbacks.push_back(&watch);
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &cp, &summary);
+
     RefineResult::Gate report;
     report.gate_px = gate;
     report.edges = edges;
-    double mu = 1e-4;
-    double current = problem.cost(s, gate, edges);
-    for (int step = 0; step < options.max_steps; ++step) {
-      problem.linearize(s, gate, edges, &h, &g);
-      const double floor_damping = 1e-9 * std::max(h.diagonal().maxCoeff(), 1.0);
-      bool accepted = false;
-      Eigen::VectorXd delta;
-      for (int attempt = 0; attempt < 10 && !accepted; ++attempt) {
-        a = h;
-        a.diagonal() += mu * h.diagonal() + Eigen::VectorXd::Constant(h.rows(), floor_damping);
-        delta = a.ldlt().solve(-g);
-        if (!delta.allFinite()) {
-          mu *= 4;
-          continue;
-        }
-        const State next = problem.apply(s, delta);
-        const double c = problem.cost(next, gate, edges);
-        if (c < current) {
-          s = next;
-          current = c;
-          mu = std::max(mu / 3, 1e-12);
-          accepted = true;
-        } else {
-          mu *= 4;
-        }
-      }
-      report.steps = step + 1;
-      if (!accepted) {  // no step lowers the loss: at its minimum to the damping's resolution
-        report.converged = true;
-        report.last_step_px = 0;
-        break;
-      }
-      report.last_step_px = problem.calibrationMovePx(delta);
-      const auto [move_m, turn_rad] = problem.poseMove(delta);
-      if (report.last_step_px < options.tolerance_px && move_m < 1e-4 && turn_rad < 1e-5) {
-        report.converged = true;
-        break;
-      }
-    }
-    report.cost = current;
+    report.steps = static_cast<int>(summary.iterations.size()) - 1;  // the first is the start
+    report.converged = summary.termination_type == ceres::USER_SUCCESS ||
+                       summary.termination_type == ceres::CONVERGENCE;
+    report.last_step_px = watch.lastStepPx();
+    report.cost = summary.final_cost;
     round.gates.push_back(report);
+    if (k + 1 == options.gates_px.size()) {
+      round.after = observeAll(problem, s);
+    }
   }
   round.state = s;
   round.calibration = calibrationOf(s, start, problem.heightM());
-  round.after = observeAll(problem, s);
   return round;
 }
 
@@ -240,9 +279,8 @@ RefineResult refineCalibration(const RadialCalibration& start, const NearestLine
   result.converged = last.gates.back().converged;
 
   const double last_gate = options.gates_px.back();
-  std::vector<Observation> all_before, all_after;
-  for (const auto& frame : first.before)
-    all_before.insert(all_before.end(), frame.begin(), frame.end());
+  const std::vector<Observation> all_before = flatten(first.before);
+  std::vector<Observation> all_after;
   for (std::size_t k = 0; k < last.frames.size(); ++k) {
     // The frame as it started: in the first round, or the first round that had it.
     const Round* from = nullptr;
@@ -255,7 +293,7 @@ RefineResult refineCalibration(const RadialCalibration& start, const NearestLine
         break;
       }
     }
-    result.frames.push_back({last.names[k], from->start_poses[at], last.state.poses[k],
+    result.frames.push_back({last.names[k], from->start_poses[at], last.state.pose(k),
                              summarize(from->before[at], last_gate),
                              summarize(last.after[k], last_gate)});
     all_after.insert(all_after.end(), last.after[k].begin(), last.after[k].end());
@@ -276,6 +314,63 @@ RefineResult refineCalibration(const RadialCalibration& start, const NearestLine
     if (band.before.points > 0 || band.after.points > 0) result.by_distance.push_back(band);
   }
   return result;
+}
+
+namespace {
+
+nlohmann::json poseJson(const Pose2& p) {
+  return {{"x_m", p.x()}, {"y_m", p.y()}, {"theta_deg", p.theta * kDegPerRad}};
+}
+
+nlohmann::json residualsJson(const RefineResiduals& r) {
+  return {{"points", r.points},
+          {"median_m", r.median_m},
+          {"p90_m", r.p90_m},
+          {"median_px", r.median_px},
+          {"within_gate", r.within_gate}};
+}
+
+}  // namespace
+
+nlohmann::json toJson(const RefineResult& r) {
+  nlohmann::json gates = nlohmann::json::array(), frames = nlohmann::json::array(),
+                 bands = nlohmann::json::array();
+  for (const RefineResult::Gate& g : r.gates) {
+    gates.push_back({{"round", g.round},
+                     {"gate_px", g.gate_px},
+                     {"edges", g.edges},
+                     {"steps", g.steps},
+                     {"converged", g.converged},
+                     {"last_step_px", g.last_step_px},
+                     {"cost", g.cost}});
+  }
+  for (const RefinedFrame& f : r.frames) {
+    frames.push_back({{"frame", f.name},
+                      {"start", poseJson(f.start)},
+                      {"refined", poseJson(f.refined)},
+                      {"before", residualsJson(f.before)},
+                      {"after", residualsJson(f.after)}});
+  }
+  for (const RefineDistanceBand& b : r.by_distance) {
+    bands.push_back({{"from_m", b.from_m},
+                     {"to_m", std::isfinite(b.to_m) ? nlohmann::json(b.to_m) : nlohmann::json()},
+                     {"before", residualsJson(b.before)},
+                     {"after", residualsJson(b.after)}});
+  }
+  const std::optional<ViewTilt>& tilt = r.calibration.tilt();
+  return {{"center_px", {r.calibration.center().x(), r.calibration.center().y()}},
+          {"center_shift_px", {r.center_shift_px.x(), r.center_shift_px.y()}},
+          {"tilt_deg",
+           tilt ? nlohmann::json{tilt->about_x_rad * kDegPerRad, tilt->about_y_rad * kDegPerRad}
+                : nlohmann::json()},
+          {"converged", r.converged},
+          {"edge_spread_px", r.edge_spread_px},
+          {"left_out", r.left_out},
+          {"gates", gates},
+          {"before", residualsJson(r.before)},
+          {"after", residualsJson(r.after)},
+          {"frames", frames},
+          {"by_distance", bands}};
 }
 
 RefineResult refineCalibration(const RadialCalibration& start, const NearestLineGrid& field,

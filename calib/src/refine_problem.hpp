@@ -1,13 +1,24 @@
 #pragma once
-// Private to calib refine (refine.cpp): the refit's state and its residual model, the
-// residuals of every edge pixel with their Jacobians (Problem), apart from the rounds
-// that solve it and the report. The model is refine.hpp's.
+// Private to calib refine (refine.cpp): the refit's unknowns as Ceres' parameter blocks
+// (State), an edge pixel's residual with its Jacobian (Problem::observe, EdgeResidual), the
+// prior that holds D(rho) where no line is seen (PriorResidual), the truncated Cauchy loss,
+// and one gate's problem put together for Ceres (Problem::addGate). The model is
+// refine.hpp's; the rounds and the report are refine.cpp's.
+//
+// The Jacobians are written out rather than left to automatic differentiation: a pixel's
+// residual goes through the field's nearest-line query, which is not code a Jet can run
+// through, and everything after it is the tilt map and the polynomial, whose derivatives
+// radial_model.hpp already has and tests/mirror/ checks against finite differences;
+// tests/calib/refine_test.cpp checks this file's against Ceres' own numeric ones.
+
+#include <ceres/ceres.h>
 
 #include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 #include <utility>
 #include <variant>
@@ -24,35 +35,52 @@ struct Radial {
   double value = 0, slope = 0;
 };
 
-Radial radialAt(const Eigen::VectorXd& c, double scale, double rho) {
+template <typename Coefficients>
+Radial radialAt(const Coefficients& c, double scale, double rho) {
   const RadialValue<double> r = radialPolynomial(c, rho / scale);
   return {r.value, r.slope / scale};
 }
 
+// The refit's unknowns, each member one of Ceres' parameter blocks: its doubles are
+// contiguous and stay where they are while a solve points at them.
 struct State {
   double spread_px = 1.0;  // s of the edge model, pixels (refine.hpp)
   Eigen::Vector2d center;
   Eigen::VectorXd coeffs;
-  Eigen::Vector2d tilt{0, 0};  // about x, about y (radians)
-  std::vector<Pose2> poses;
+  Eigen::Vector2d tilt{0, 0};          // about x, about y (radians)
+  std::vector<Eigen::Vector3d> poses;  // per frame: x, y (metres), theta (radians)
 
-  static State at(const RadialCalibration& c, double spread_px, std::vector<Pose2> poses) {
-    const Eigen::Vector2d tilt = c.tilt()
-                                     ? Eigen::Vector2d(c.tilt()->about_x_rad, c.tilt()->about_y_rad)
-                                     : Eigen::Vector2d::Zero();
-    return {spread_px, c.center(),
-            Eigen::Map<const Eigen::VectorXd>(c.coefficients().data(),
-                                              static_cast<Eigen::Index>(c.coefficients().size())),
-            tilt, std::move(poses)};
+  Pose2 pose(std::size_t f) const { return {poses[f].x(), poses[f].y(), poses[f].z()}; }
+
+  static State at(const RadialCalibration& c, double spread_px, const std::vector<Pose2>& poses) {
+    State s;
+    s.spread_px = spread_px;
+    s.center = c.center();
+    s.coeffs = Eigen::Map<const Eigen::VectorXd>(
+        c.coefficients().data(), static_cast<Eigen::Index>(c.coefficients().size()));
+    if (c.tilt()) s.tilt = {c.tilt()->about_x_rad, c.tilt()->about_y_rad};
+    for (const Pose2& p : poses) s.poses.emplace_back(p.x(), p.y(), p.theta);
+    return s;
   }
 };
 
-// The view tilt's map at the untilted floor point v (mirror/radial_model.hpp).
-TiltMap tiltMap(const Eigen::Vector2d& v, double height_m, const Eigen::Vector2d& angles) {
-  return omnipitch::tiltMap(v, height_m, angles.x(), angles.y());
-}
+// What one pixel's residual reads: a view into a State, or into the blocks Ceres hands
+// a cost function.
+struct Unknowns {
+  double spread_px;
+  Eigen::Map<const Eigen::Vector2d> center;
+  Eigen::Map<const Eigen::VectorXd> coeffs;
+  Eigen::Map<const Eigen::Vector2d> tilt;
+  Pose2 pose;
 
-// One edge pixel at a state: its residual and what its Jacobian row needs.
+  static Unknowns of(const State& s, std::size_t f) {
+    return {s.spread_px, Eigen::Map<const Eigen::Vector2d>(s.center.data()),
+            Eigen::Map<const Eigen::VectorXd>(s.coeffs.data(), s.coeffs.size()),
+            Eigen::Map<const Eigen::Vector2d>(s.tilt.data()), s.pose(f)};
+  }
+};
+
+// One edge pixel at a state: its residual and what its Jacobian needs.
 struct Observation {
   bool valid = false;
   double residual_px = 0;         // (d - e) / sigma
@@ -70,10 +98,28 @@ struct Observation {
   double half_px = 0;            // half the line's width, pixels
 };
 
-double truncatedCauchy(double r, double gate, double scale) {
-  const double t = std::min(std::abs(r), gate) / scale;
-  return 0.5 * scale * scale * std::log1p(t * t);
-}
+// The Cauchy loss b log(1 + s / b), b = scale^2, of the squared residual s, flat beyond
+// the gate: what lies further than the gate (a robot's edge, the carpet's border) adds a
+// constant and does not pull. Ceres' cost is half of it.
+class TruncatedCauchy final : public ceres::LossFunction {
+ public:
+  TruncatedCauchy(double scale_px, double gate_px)
+      : b_(scale_px * scale_px), g2_(gate_px * gate_px) {}
+  void Evaluate(double s, double rho[3]) const override {
+    if (s >= g2_) {
+      rho[0] = b_ * std::log1p(g2_ / b_);
+      rho[1] = rho[2] = 0.0;
+      return;
+    }
+    const double inv = 1.0 / (1.0 + s / b_);
+    rho[0] = b_ * std::log1p(s / b_);
+    rho[1] = inv;
+    rho[2] = -inv * inv / b_;
+  }
+
+ private:
+  double b_, g2_;
+};
 
 class Problem {
  public:
@@ -96,48 +142,38 @@ class Problem {
       for (std::size_t i = 0; i < all.size(); i += std::max<std::size_t>(every, 1))
         pixels_[f].push_back(all[i]);
     }
-    spread_offset_ = 0;
-    center_offset_ = 1;
-    coeff_offset_ = center_offset_ + (o.fit_center ? 2 : 0);
-    const int coeffs = static_cast<int>(start.coefficients().size());
-    tilt_offset_ = coeff_offset_ + (o.fit_radial ? coeffs : 0);
-    pose_offset_ = tilt_offset_ + (o.fit_tilt ? 2 : 0);
     height_m_ = start.tilt() ? start.tilt()->viewpoint_height_m
                 : o.fit_tilt ? o.viewpoint_height_m
                              : 0.0;
     if (start.tilt()) start_tilt_ = {start.tilt()->about_x_rad, start.tilt()->about_y_rad};
-    params_ = pose_offset_ + 3 * static_cast<int>(frames.size());
-    start_coeffs_ = Eigen::Map<const Eigen::VectorXd>(start.coefficients().data(), coeffs);
-    const Eigen::VectorXd& c0 = start_coeffs_;
+    start_coeffs_ = Eigen::Map<const Eigen::VectorXd>(
+        start.coefficients().data(), static_cast<Eigen::Index>(start.coefficients().size()));
     for (double rho = start.minRadiusPx(); rho <= start.maxRadiusPx(); rho += o.prior_step_px) {
-      const Radial r = radialAt(c0, scale_, rho);
+      const Radial r = radialAt(start_coeffs_, scale_, rho);
       prior_.push_back({rho, r.value, std::max(r.slope, 1e-6)});
     }
   }
 
-  int params() const { return params_; }
   double heightM() const { return height_m_; }
   std::size_t frames() const { return pixels_.size(); }
   const std::vector<Eigen::Vector2d>& pixels(std::size_t f) const { return pixels_[f]; }
 
   // `edges` false: the residual is the distance to the centerline (e = 0), see fitRound.
-  Observation observe(const State& s, std::size_t f, const Eigen::Vector2d& p,
-                      bool edges = true) const {
+  Observation observe(const Unknowns& x, const Eigen::Vector2d& p, bool edges = true) const {
     Observation ob;
-    const Eigen::Vector2d offset = p - s.center;
+    const Eigen::Vector2d offset = p - x.center;
     const double rho = offset.norm();
     if (rho < start_.minRadiusPx() || rho > start_.maxRadiusPx() || rho < 1e-9) return ob;
-    const Radial rad = radialAt(s.coeffs, scale_, rho);
+    const Radial rad = radialAt(x.coeffs, scale_, rho);
     if (!(rad.value > 0)) return ob;
     ob.u = offset / rho;
     ob.x = rho / scale_;
-    const TiltMap tilted = tiltMap(rad.value * ob.u, height_m_, s.tilt);
+    const TiltMap tilted = tiltMap(rad.value * ob.u, height_m_, x.tilt.x(), x.tilt.y());
     if (!tilted.ok) return ob;
     ob.q_robot = tilted.q;
     ob.dq_dv = tilted.dq_dv;
     ob.dq_dangles = tilted.dq_dangles;
-    const Pose2& pose = s.poses[f];
-    const Eigen::Vector2d q = pose * ob.q_robot;
+    const Eigen::Vector2d q = x.pose * ob.q_robot;
     if (!field_.covers(q)) return ob;
     const Eigen::Vector2d nearest = field_.nearestCenterlinePoint(q);
     for (const Eigen::Vector2d& m : marks_) {
@@ -146,7 +182,7 @@ class Problem {
     const double d = (q - nearest).norm();
     if (d < 1e-9) return ob;
     ob.n_field = (q - nearest) / d;
-    ob.n_robot = pose.rotation().transpose() * ob.n_field;
+    ob.n_robot = x.pose.rotation().transpose() * ob.n_field;
     const Eigen::Matrix2d uu = ob.u * ob.u.transpose();
     ob.floor_per_px =
         ob.dq_dv * (rad.slope * uu + (rad.value / rho) * (Eigen::Matrix2d::Identity() - uu));
@@ -154,7 +190,7 @@ class Problem {
     // moved with the fit would let it shrink residuals by stretching D(rho) where the floor
     // is coarse.
     const Radial ref = radialAt(start_coeffs_, scale_, rho);
-    const TiltMap ref_tilt = tiltMap(ref.value * ob.u, height_m_, start_tilt_);
+    const TiltMap ref_tilt = tiltMap(ref.value * ob.u, height_m_, start_tilt_.x(), start_tilt_.y());
     if (!ref_tilt.ok) return ob;
     const Eigen::Matrix2d ref_per_px =
         ref_tilt.dq_dv * (ref.slope * uu + (ref.value / rho) * (Eigen::Matrix2d::Identity() - uu));
@@ -162,7 +198,7 @@ class Problem {
     if (!(ob.sigma > 0)) return ob;
     // The paint edge's offset from the centerline where Canny sees both edges.
     ob.half_px = half_width_m_ / ob.sigma;
-    const double e_px = std::hypot(ob.half_px, s.spread_px);
+    const double e_px = std::hypot(ob.half_px, x.spread_px);
     const double e = edges ? e_px * ob.sigma : 0.0;
     ob.residual_px = (d - e) / ob.sigma;
     ob.abs_m = std::abs(d - e);
@@ -171,155 +207,149 @@ class Problem {
     return ob;
   }
 
-  double cost(const State& s, double gate, bool edges) const {
-    double total = 0;
+  // One gate's problem on `s`'s blocks: a residual per edge pixel under `loss` (not
+  // owned), the prior on D(rho), and the unknowns the options do not fit held constant.
+  // The nearest line is picked again at every evaluation.
+  void addGate(State* s, const ceres::LossFunction* loss, bool edges, ceres::Problem* cp) const {
+    const int n = static_cast<int>(s->coeffs.size());
     for (std::size_t f = 0; f < pixels_.size(); ++f) {
       for (const Eigen::Vector2d& p : pixels_[f]) {
-        const Observation ob = observe(s, f, p, edges);
-        if (ob.valid) total += truncatedCauchy(ob.residual_px, gate, o_.loss_scale_px);
+        cp->AddResidualBlock(
+            new EdgeResidual(*this, p, n, edges), const_cast<ceres::LossFunction*>(loss),
+            &s->spread_px, s->center.data(), s->coeffs.data(), s->tilt.data(), s->poses[f].data());
       }
     }
-    for (const PriorPoint& q : prior_) {
-      const double r = priorResidual(s, q), b = growthResidual(s, q);
-      total += 0.5 * (r * r + b * b);
-    }
-    return total;
+    for (const PriorPoint& q : prior_)
+      cp->AddResidualBlock(new PriorResidual(*this, q, n), nullptr, s->coeffs.data());
+    if (!edges) cp->SetParameterBlockConstant(&s->spread_px);
+    if (!o_.fit_center) cp->SetParameterBlockConstant(s->center.data());
+    if (!o_.fit_radial) cp->SetParameterBlockConstant(s->coeffs.data());
+    if (!o_.fit_tilt) cp->SetParameterBlockConstant(s->tilt.data());
   }
 
-  // The Gauss-Newton system of the robust loss (iteratively reweighted) at `s`.
-  void linearize(const State& s, double gate, bool edges, Eigen::MatrixXd* h,
-                 Eigen::VectorXd* g) const {
-    h->setZero(params_, params_);
-    g->setZero(params_);
-    std::vector<std::pair<int, double>> row;
-    for (std::size_t f = 0; f < pixels_.size(); ++f) {
-      const Pose2& pose = s.poses[f];
-      const Eigen::Matrix2d rot = pose.rotation();
-      Eigen::Matrix2d rot_dtheta;
-      rot_dtheta << -rot(1, 0), -rot(0, 0), rot(0, 0), -rot(1, 0);
-      for (const Eigen::Vector2d& p : pixels_[f]) {
-        const Observation ob = observe(s, f, p, edges);
-        if (!ob.valid || std::abs(ob.residual_px) >= gate) continue;
-        const double t = ob.residual_px / o_.loss_scale_px;
-        const double w = 1.0 / (1.0 + t * t);
-        row.clear();
-        if (edges)
-          row.emplace_back(spread_offset_, -s.spread_px / std::hypot(ob.half_px, s.spread_px));
-        if (o_.fit_center) {
-          // d q / d c = -R floor_per_px, so d r / d c = -(floor_per_px^T n_robot) / sigma.
-          const Eigen::Vector2d dc = -(ob.floor_per_px.transpose() * ob.n_robot) / ob.sigma;
-          row.emplace_back(center_offset_, dc.x());
-          row.emplace_back(center_offset_ + 1, dc.y());
-        }
-        if (o_.fit_radial) {
-          const double along = ob.n_robot.dot(ob.dq_dv * ob.u) / ob.sigma;
-          double power = 1.0;
-          for (Eigen::Index k = 0; k < s.coeffs.size(); ++k) {
-            row.emplace_back(coeff_offset_ + static_cast<int>(k), along * power);
-            power *= ob.x;
-          }
-        }
-        if (o_.fit_tilt) {
-          const Eigen::Vector2d dt = ob.dq_dangles.transpose() * ob.n_robot / ob.sigma;
-          row.emplace_back(tilt_offset_, dt.x());
-          row.emplace_back(tilt_offset_ + 1, dt.y());
-        }
-        const int pf = pose_offset_ + 3 * static_cast<int>(f);
-        row.emplace_back(pf, ob.n_field.x() / ob.sigma);
-        row.emplace_back(pf + 1, ob.n_field.y() / ob.sigma);
-        row.emplace_back(pf + 2, ob.n_field.dot(rot_dtheta * ob.q_robot) / ob.sigma);
-        accumulate(row, w, ob.residual_px, h, g);
-      }
-    }
-    if (o_.fit_radial) {
-      for (const PriorPoint& q : prior_) {
-        row.clear();
-        double power = 1.0;
-        const double x = q.rho / scale_;
-        for (Eigen::Index k = 0; k < s.coeffs.size(); ++k) {
-          row.emplace_back(coeff_offset_ + static_cast<int>(k), power / q.slope);
-          power *= x;
-        }
-        accumulate(row, 1.0, priorResidual(s, q), h, g);
-        const double b = growthResidual(s, q);
-        if (b <= 0) continue;
-        row.clear();
-        power = 1.0;  // x^(k-1)
-        for (Eigen::Index k = 1; k < s.coeffs.size(); ++k) {
-          row.emplace_back(coeff_offset_ + static_cast<int>(k),
-                           -kGrowthWeight * static_cast<double>(k) * power / (scale_ * q.slope));
-          power *= x;
-        }
-        accumulate(row, 1.0, b, h, g);
-      }
-    }
-  }
-
-  State apply(const State& s, const Eigen::VectorXd& delta) const {
-    State out = s;
-    out.spread_px += delta[spread_offset_];
-    if (o_.fit_center) out.center += delta.segment<2>(center_offset_);
-    if (o_.fit_radial) out.coeffs += delta.segment(coeff_offset_, s.coeffs.size());
-    if (o_.fit_tilt) out.tilt += delta.segment<2>(tilt_offset_);
-    for (std::size_t f = 0; f < out.poses.size(); ++f) {
-      const int pf = pose_offset_ + 3 * static_cast<int>(f);
-      out.poses[f].t += delta.segment<2>(pf);
-      out.poses[f].theta += delta[pf + 2];
-    }
-    return out;
-  }
-
-  // How far a step moves the calibration, in pixels: the center, and D(rho) at the prior's
-  // radii over the start's slope there.
-  double calibrationMovePx(const Eigen::VectorXd& delta) const {
-    double move = o_.fit_center ? delta.segment<2>(center_offset_).norm() : 0.0;
-    if (o_.fit_radial) {
-      const Eigen::VectorXd dc = delta.segment(coeff_offset_, tilt_offset_ - coeff_offset_);
-      for (const PriorPoint& q : prior_)
-        move = std::max(move, std::abs(radialAt(dc, scale_, q.rho).value) / q.slope);
-    }
+  // How far the calibration moved from `a` to `b`, in pixels: the center, and D(rho) at
+  // the prior's radii over the start's slope there.
+  double calibrationMovePx(const State& a, const State& b) const {
+    double move = (b.center - a.center).norm();
+    const Eigen::VectorXd dc = b.coeffs - a.coeffs;
+    for (const PriorPoint& q : prior_)
+      move = std::max(move, std::abs(radialAt(dc, scale_, q.rho).value) / q.slope);
     return move;
   }
 
-  // The largest pose change of a step: translation (metres) and rotation (radians, the
-  // tilt's angles too).
-  std::pair<double, double> poseMove(const Eigen::VectorXd& delta) const {
-    double t = 0, r = o_.fit_tilt ? delta.segment<2>(tilt_offset_).cwiseAbs().maxCoeff() : 0.0;
-    for (std::size_t f = 0; f < pixels_.size(); ++f) {
-      const int pf = pose_offset_ + 3 * static_cast<int>(f);
-      t = std::max(t, delta.segment<2>(pf).norm());
-      r = std::max(r, std::abs(delta[pf + 2]));
+  // The largest pose change from `a` to `b`: translation (metres) and rotation (radians,
+  // the tilt's angles too).
+  static std::pair<double, double> poseMove(const State& a, const State& b) {
+    double t = 0, r = (b.tilt - a.tilt).cwiseAbs().maxCoeff();
+    for (std::size_t f = 0; f < a.poses.size(); ++f) {
+      const Eigen::Vector3d d = b.poses[f] - a.poses[f];
+      t = std::max(t, d.head<2>().norm());
+      r = std::max(r, std::abs(d.z()));
     }
     return {t, r};
   }
 
- private:
   struct PriorPoint {
     double rho, value, slope;  // the start's D and dD/drho at rho
   };
 
-  double priorResidual(const State& s, const PriorPoint& q) const {
-    return (radialAt(s.coeffs, scale_, q.rho).value - q.value) / q.slope;
-  }
-
-  // A barrier that keeps D growing: where its slope falls under half the start's, a
-  // residual of kGrowthWeight per start's slope lost (0 elsewhere). Without it, the lab
-  // frames' refit from the carpet calibration moved 10 px stopped growing right at its
-  // smallest radius and could not be used.
-  static constexpr double kGrowthWeight = 100.0;
-  double growthResidual(const State& s, const PriorPoint& q) const {
-    const double slope = radialAt(s.coeffs, scale_, q.rho).slope;
-    return std::max(0.0, kGrowthWeight * (0.5 - slope / q.slope));
-  }
-
-  static void accumulate(const std::vector<std::pair<int, double>>& row, double w, double r,
-                         Eigen::MatrixXd* h, Eigen::VectorXd* g) {
-    for (const auto& [i, ji] : row) {
-      (*g)[i] += w * ji * r;
-      for (const auto& [j, jj] : row) (*h)(i, j) += w * ji * jj;
+  // An edge pixel's residual. Blocks: the spread (1), the center (2), the coefficients
+  // (n), the tilt (2) and the frame's pose (3). A pixel the state maps off the field or
+  // out of the calibration's radii has none (0, no slope).
+  class EdgeResidual final : public ceres::CostFunction {
+   public:
+    EdgeResidual(const Problem& problem, const Eigen::Vector2d& pixel, int coeffs, bool edges)
+        : problem_(problem), pixel_(pixel), edges_(edges) {
+      set_num_residuals(1);
+      *mutable_parameter_block_sizes() = {1, 2, coeffs, 2, 3};
     }
-  }
 
+    bool Evaluate(double const* const* p, double* residual, double** jacobians) const override {
+      const int n = parameter_block_sizes()[2];
+      const Unknowns x{p[0][0], Eigen::Map<const Eigen::Vector2d>(p[1]),
+                       Eigen::Map<const Eigen::VectorXd>(p[2], n),
+                       Eigen::Map<const Eigen::Vector2d>(p[3]), Pose2(p[4][0], p[4][1], p[4][2])};
+      const Observation ob = problem_.observe(x, pixel_, edges_);
+      residual[0] = ob.valid ? ob.residual_px : 0.0;
+      if (jacobians == nullptr) return true;
+      for (int b = 0; b < 5; ++b) {
+        if (jacobians[b]) std::fill_n(jacobians[b], parameter_block_sizes()[b], 0.0);
+      }
+      if (!ob.valid) return true;
+      if (jacobians[0] && edges_)
+        jacobians[0][0] = -x.spread_px / std::hypot(ob.half_px, x.spread_px);
+      if (jacobians[1]) {
+        // d q / d c = -R floor_per_px, so d r / d c = -(floor_per_px^T n_robot) / sigma.
+        const Eigen::Vector2d dc = -(ob.floor_per_px.transpose() * ob.n_robot) / ob.sigma;
+        jacobians[1][0] = dc.x();
+        jacobians[1][1] = dc.y();
+      }
+      if (jacobians[2]) {
+        const double along = ob.n_robot.dot(ob.dq_dv * ob.u) / ob.sigma;
+        double power = 1.0;
+        for (int k = 0; k < n; ++k, power *= ob.x) jacobians[2][k] = along * power;
+      }
+      if (jacobians[3]) {
+        const Eigen::Vector2d dt = ob.dq_dangles.transpose() * ob.n_robot / ob.sigma;
+        jacobians[3][0] = dt.x();
+        jacobians[3][1] = dt.y();
+      }
+      if (jacobians[4]) {
+        const Eigen::Matrix2d rot = x.pose.rotation();
+        Eigen::Matrix2d rot_dtheta;
+        rot_dtheta << -rot(1, 0), -rot(0, 0), rot(0, 0), -rot(1, 0);
+        jacobians[4][0] = ob.n_field.x() / ob.sigma;
+        jacobians[4][1] = ob.n_field.y() / ob.sigma;
+        jacobians[4][2] = ob.n_field.dot(rot_dtheta * ob.q_robot) / ob.sigma;
+      }
+      return true;
+    }
+
+   private:
+    const Problem& problem_;
+    Eigen::Vector2d pixel_;
+    bool edges_;
+  };
+
+  // The prior at one radius: D there held to the start's (one pixel's worth of evidence),
+  // and a barrier that keeps D growing: where its slope falls under half the start's, a
+  // residual of kGrowthWeight per start's slope lost (0 elsewhere). Without the barrier,
+  // the lab frames' refit from the carpet calibration moved 10 px stopped growing right at
+  // its smallest radius and could not be used.
+  class PriorResidual final : public ceres::CostFunction {
+   public:
+    static constexpr double kGrowthWeight = 100.0;
+
+    PriorResidual(const Problem& problem, const PriorPoint& q, int coeffs)
+        : scale_(problem.scale_), q_(q) {
+      set_num_residuals(2);
+      *mutable_parameter_block_sizes() = {coeffs};
+    }
+
+    bool Evaluate(double const* const* p, double* residuals, double** jacobians) const override {
+      const int n = parameter_block_sizes()[0];
+      const Radial r = radialAt(Eigen::Map<const Eigen::VectorXd>(p[0], n), scale_, q_.rho);
+      residuals[0] = (r.value - q_.value) / q_.slope;
+      residuals[1] = std::max(0.0, kGrowthWeight * (0.5 - r.slope / q_.slope));
+      if (jacobians == nullptr || jacobians[0] == nullptr) return true;
+      Eigen::Map<Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::RowMajor>> j(jacobians[0], 2, n);
+      j.setZero();
+      const double x = q_.rho / scale_;
+      double power = 1.0, below = 0.0;  // x^k, x^(k-1)
+      for (int k = 0; k < n; ++k, below = power, power *= x) {
+        j(0, k) = power / q_.slope;
+        // d slope / d c_k = k x^(k-1) / scale
+        if (residuals[1] > 0) j(1, k) = -kGrowthWeight * k * below / (scale_ * q_.slope);
+      }
+      return true;
+    }
+
+   private:
+    double scale_;
+    PriorPoint q_;
+  };
+
+ private:
   const RadialCalibration& start_;
   const NearestLineGrid& field_;
   RefineOptions o_;
@@ -331,8 +361,6 @@ class Problem {
   std::vector<PriorPoint> prior_;
   double height_m_ = 0;  // the tilt's viewpoint height; 0: no tilt
   Eigen::Vector2d start_tilt_{0, 0};
-  int tilt_offset_ = 0;
-  int spread_offset_ = 0, center_offset_ = 0, coeff_offset_ = 0, pose_offset_ = 0, params_ = 0;
 };
 
 }  // namespace omnipitch::refine_detail

@@ -51,18 +51,6 @@ void parseFitList(const std::string& text, RefineOptions* options) {
     throw InputError("'" + text + "': expected center, radial or tilt, comma-separated");
 }
 
-nlohmann::json poseJson(const Pose2& p) {
-  return {{"x_m", p.x()}, {"y_m", p.y()}, {"theta_deg", p.theta * kDegPerRad}};
-}
-
-nlohmann::json residualsJson(const RefineResiduals& r) {
-  return {{"points", r.points},
-          {"median_m", r.median_m},
-          {"p90_m", r.p90_m},
-          {"median_px", r.median_px},
-          {"within_gate", r.within_gate}};
-}
-
 std::string residualsText(const RefineResiduals& r) {
   return fmt::format("median {:5.1f} cm, p90 {:5.1f} cm, {:5.1f} % within the gate",
                      100 * r.median_m, 100 * r.p90_m, 100 * r.within_gate);
@@ -72,54 +60,22 @@ std::string poseText(const Pose2& p) {
   return fmt::format("({:+.3f}, {:+.3f}) m, {:+.2f} deg", p.x(), p.y(), p.theta * kDegPerRad);
 }
 
+// The report: what was asked (the CLI's inputs), what the fit found (RefineResult's JSON)
+// and the two calibrations' floor distances radius by radius.
 nlohmann::json reportJson(const RefineCliOptions& o, const RefineResult& r,
                           const CalibrationComparison& cmp) {
-  nlohmann::json gates = nlohmann::json::array(), frames = nlohmann::json::array(),
-                 bands = nlohmann::json::array(), distances = nlohmann::json::array();
-  for (const RefineResult::Gate& g : r.gates) {
-    gates.push_back({{"round", g.round},
-                     {"gate_px", g.gate_px},
-                     {"edges", g.edges},
-                     {"steps", g.steps},
-                     {"converged", g.converged},
-                     {"last_step_px", g.last_step_px},
-                     {"cost", g.cost}});
-  }
-  for (const RefinedFrame& f : r.frames) {
-    frames.push_back({{"frame", f.name},
-                      {"start", poseJson(f.start)},
-                      {"refined", poseJson(f.refined)},
-                      {"before", residualsJson(f.before)},
-                      {"after", residualsJson(f.after)}});
-  }
-  for (const RefineDistanceBand& b : r.by_distance) {
-    bands.push_back({{"from_m", b.from_m},
-                     {"to_m", std::isfinite(b.to_m) ? nlohmann::json(b.to_m) : nlohmann::json()},
-                     {"before", residualsJson(b.before)},
-                     {"after", residualsJson(b.after)}});
-  }
+  nlohmann::json distances = nlohmann::json::array();
   for (const CalibrationComparison::Row& row : cmp.rows)
     distances.push_back(
         {{"radius_px", row.radius_px}, {"start_m", row.a_m}, {"refined_m", row.b_m}});
-  return {{"start", o.source.calib_path.empty() ? o.source.mirror_path : o.source.calib_path},
-          {"field", o.source.field_path},
-          {"out", o.out},
-          {"fit", o.fit},
-          {"center_px", {r.calibration.center().x(), r.calibration.center().y()}},
-          {"center_shift_px", {r.center_shift_px.x(), r.center_shift_px.y()}},
-          {"tilt_deg", r.calibration.tilt()
-                           ? nlohmann::json{r.calibration.tilt()->about_x_rad * kDegPerRad,
-                                            r.calibration.tilt()->about_y_rad * kDegPerRad}
-                           : nlohmann::json()},
-          {"converged", r.converged},
-          {"edge_spread_px", r.edge_spread_px},
-          {"left_out", r.left_out},
-          {"gates", gates},
-          {"before", residualsJson(r.before)},
-          {"after", residualsJson(r.after)},
-          {"frames", frames},
-          {"by_distance", bands},
-          {"distances", distances}};
+  nlohmann::json report = {
+      {"start", o.source.calib_path.empty() ? o.source.mirror_path : o.source.calib_path},
+      {"field", o.source.field_path},
+      {"out", o.out},
+      {"fit", o.fit}};
+  report.update(toJson(r));
+  report["distances"] = distances;
+  return report;
 }
 
 int runRefine(const RefineCliOptions& o, const CliIo& io) {

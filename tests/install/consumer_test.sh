@@ -32,7 +32,8 @@ fi
 # What the consumer itself links (its NEEDED entries), and everything loaded with it:
 # Debian's OpenCV brings libGLX and libGLdispatch (its OpenGL interop), never OSMesa.
 echo "consumer links: $(readelf -d "$consumer/consumer" | sed -n 's/.*NEEDED.*\[\(.*\)\]/\1/p' | tr '\n' ' ')"
-if readelf -d "$consumer/consumer" | grep NEEDED | grep -qiE 'osmesa|libGL'; then
+# Case-sensitive: Ceres' libglog is no libGL.
+if readelf -d "$consumer/consumer" | grep NEEDED | grep -qE '\[lib(OSMesa|GL|EGL|OpenGL)'; then
   echo "FAIL: it links OSMesa or GL"; exit 1
 fi
 if ldd "$consumer/consumer" | grep -qi osmesa; then echo "FAIL: OSMesa is loaded with it"; exit 1; fi

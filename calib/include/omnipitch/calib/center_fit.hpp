@@ -7,9 +7,11 @@
 //
 //   r_i = D(|p_i - center|) - d_i,
 //
-// minimized by Gauss-Newton, each residual weighted by Tukey's biweight (4.685 robust
-// sigmas, sigma = 1.4826 * median |r|, at least 1 mm) so that stray samples (a misread
-// ring, a table's odd pixel) do not pull the center. Where a mirror's axis misses the
+// minimized under Tukey's biweight loss (4.685 robust sigmas, sigma = 1.4826 * median |r|,
+// at least 1 mm) so that stray samples (a misread ring, a table's odd pixel) do not pull
+// the center: in rounds, each of which takes the loss's scale from the residuals so far and
+// solves at it (Ceres Solver), until a round
+// moves the center by under 1e-4 px. Where a mirror's axis misses the
 // image's nominal center (a tilted mirror, an offset camera, a principal point off the
 // sensor's middle) its floor rings are concentric about this center, not that one.
 
@@ -35,11 +37,10 @@ std::vector<RadialSample> radialSamples(const std::vector<PixelSample>& samples,
 /// How the center fit ended.
 struct CenterFit {
   CalibrationFit fit;              // fitRadialCalibration at the fitted center, over `kept`
-  int iterations = 0;              // Gauss-Newton steps taken
-  bool converged = false;          // the last step moved the center by under 1e-4 px
-  double last_step_px = 0;         // how far the last step moved it (Gauss-Newton converges
-                                   // linearly here: a step of s leaves about 4 s to go)
-  std::size_t dropped = 0;         // samples the last weights gave 0 (beyond 4.685 sigmas)
+  int iterations = 0;              // rounds (a scale, then a solve at it) taken
+  bool converged = false;          // the last round moved the center by under 1e-4 px
+  double last_step_px = 0;         // how far the last round moved it
+  std::size_t dropped = 0;         // samples beyond 4.685 sigmas at the end (weight 0)
   Eigen::Vector2d shift_px{0, 0};  // fitted center minus the guess
 };
 

@@ -22,9 +22,9 @@
 // too (about 1.1 px on rendered frames). Taking e = h, or 0 for thin far lines, biased
 // D(rho) 3-6 cm long at 5-6 m.
 //
-// The fit minimizes a truncated Cauchy loss of these residuals by Levenberg-Marquardt,
-// each pixel's nearest line picked again at every step, under gates that narrow from
-// coarse to fine: a starting calibration 15 px off puts the lines 10 px and more from
+// The fit minimizes a truncated Cauchy loss of these residuals by Levenberg-Marquardt
+// (Ceres Solver), each pixel's nearest line picked again at every step, under gates that
+// narrow from coarse to fine: a starting calibration 15 px off puts the lines 10 px and more from
 // their edges, and what is left outside the last gate (the edges of robots, people, goals,
 // the carpet's border) does not pull. The coarse gates fit the edges to the centerlines
 // (e = 0): with the edge model, a pose one line width off along both axes is a minimum
@@ -33,7 +33,7 @@
 // which a frame's hundreds of line pixels there outweigh), and a barrier keeps it growing.
 //
 // A 1-degree mirror tilt bends the floor's image out of every radial profile (24 cm off
-// at 1-2 m, 1.45 m at 4-6 m, about the best center); with the tilt fitted too, 3.2 cm on
+// at 1-2 m, 1.45 m at 4-6 m, about the best center); with the tilt fitted too, 3.4 cm on
 // rendered frames out to 6 m (the tilt model's own best on the exact floor points: 2.2 cm).
 //
 // Starting poses come from the localizer at the starting calibration, and with a
@@ -41,6 +41,7 @@
 // every frame observed (localized) at the calibration so far, then fitted again from it.
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include <functional>
 #include <optional>
@@ -110,7 +111,7 @@ struct RefineResult {
   double edge_spread_px = 0;          // s, fitted
   std::vector<RefineDistanceBand> by_distance;  // bands with points on either side
   Eigen::Vector2d center_shift_px{0, 0};        // refined minus start
-  RefineResiduals before, after;                // all frames together
+  RefineResiduals before, after;  // all frames together
   struct Gate {
     int round = 1;
     double gate_px = 0;
@@ -123,6 +124,10 @@ struct RefineResult {
   std::vector<Gate> gates;
   bool converged = false;  // at the last gate of the last round
 };
+
+/// The result as JSON (the report of `calib refine`): center and its shift, tilt, convergence, each gate, the residuals before and after, by frame and
+/// by distance band. Poses in metres and degrees.
+nlohmann::json toJson(const RefineResult& result);
 
 /// Observes frame `index` at `calibration`: its edge pixels and a pose there; none when
 /// the frame gives no pose at it.
