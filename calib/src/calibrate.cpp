@@ -42,67 +42,95 @@ void CalibrationFitOptions::check() const {
   if (robust_passes < 0) fail("calibration fit: robust_passes must be >= 0");
 }
 
-CalibrationReport fitCalibration(const CalibrationFitOptions& o) {
-  o.check();
-  Eigen::Vector2d center = o.center_px;
+namespace {
+
+// What a source gives: radial samples about the center (fitted if asked) and the center
+// fit's figures.
+struct SourceSamples {
   std::vector<RadialSample> samples;
-  int robust_passes = o.robust_passes;
+  Eigen::Vector2d center;
+  std::vector<RadialSample> rings;  // a carpet's, in order
+  int robust_passes = 0;
   int center_iterations = 0;
-  double last_step = 0.0;
+  double last_step_px = 0.0;
   bool converged = true;
-  std::vector<RadialSample> rings;
+
+  void take(const CenterFit& c) {
+    center_iterations = c.iterations;
+    last_step_px = c.last_step_px;
+    converged = c.converged;
+  }
+};
+
+SourceSamples samplesFrom(const CalibrationFitOptions& o) {
+  SourceSamples out;
+  out.center = o.center_px;
+  out.robust_passes = o.robust_passes;
   if (o.source == CalibrationSource::kCarpet) {
     const cv::Mat grey = cv::imread(o.path, cv::IMREAD_GRAYSCALE);
     if (grey.empty()) throw InputError(o.path + ": cannot read the image");
     // The carpet image is a crop around the mirror center unless its origin is given.
     const Eigen::Vector2d origin = o.origin_px.value_or(
-        Eigen::Vector2d(center - Eigen::Vector2d(grey.cols / 2, grey.rows / 2)));
-    Eigen::Vector2d in_carpet = center - origin;
+        Eigen::Vector2d(o.center_px - Eigen::Vector2d(grey.cols / 2, grey.rows / 2)));
+    Eigen::Vector2d in_carpet = o.center_px - origin;
     // The rings are traced along rays from the center, so a moved center is traced again.
     for (int pass = 0; o.fit_center && pass < 3; ++pass) {
       const CenterFit c = fitRadialCalibrationAndCenter(
           ringPointsFromCarpet(grey, in_carpet, o.rings_m, o.path), o.degree, in_carpet);
       in_carpet = c.fit.calibration.center();
-      center_iterations = c.iterations;
-      last_step = c.last_step_px;
-      converged = c.converged;
+      out.take(c);
     }
-    center = in_carpet + origin;
-    samples = ringsFromCarpet(grey, in_carpet, o.rings_m, o.path);
-    rings.assign(samples.begin() + 1, samples.end());  // the first is the center's anchor
-    robust_passes = 0;                                 // a handful of exact samples: none to spare
+    out.center = in_carpet + origin;
+    out.samples = ringsFromCarpet(grey, in_carpet, o.rings_m, o.path);
+    out.rings.assign(out.samples.begin() + 1, out.samples.end());  // the first: the anchor
+    out.robust_passes = 0;  // a handful of exact samples: none to spare
   } else if (o.source == CalibrationSource::kSamples) {
     for (const RadialSample& s : readRadialSamplesCsv(o.path)) {
-      if (s.distance_m <= o.max_distance_m) samples.push_back(s);
+      if (s.distance_m <= o.max_distance_m) out.samples.push_back(s);
     }
   } else {
     const std::vector<PixelSample> pixels =
-        readDistanceTablePixels(o.path, o.origin_px, center, o.table_unit_m, o.max_distance_m);
+        readDistanceTablePixels(o.path, o.origin_px, o.center_px, o.table_unit_m, o.max_distance_m);
     if (o.fit_center) {
-      const CenterFit c = fitRadialCalibrationAndCenter(pixels, o.degree, center);
-      center = c.fit.calibration.center();
-      center_iterations = c.iterations;
-      last_step = c.last_step_px;
-      converged = c.converged;
+      const CenterFit c = fitRadialCalibrationAndCenter(pixels, o.degree, o.center_px);
+      out.center = c.fit.calibration.center();
+      out.take(c);
     }
-    samples = radialSamples(pixels, center);
+    out.samples = radialSamples(pixels, out.center);
   }
-  const std::size_t read = samples.size();
-  // Fit, drop the samples more than 3 robust sigmas (and 5 cm) off, fit again.
-  CalibrationFit fit = fitRadialCalibration(samples, o.degree, center);
-  for (int pass = 0; pass < robust_passes; ++pass) {
+  return out;
+}
+
+// Fit, drop the samples more than 3 robust sigmas (and 5 cm) off, fit again, `passes`
+// times at most; `samples` keeps those of the last fit.
+CalibrationFit robustFit(std::vector<RadialSample>* samples, int degree,
+                         const Eigen::Vector2d& center, int passes) {
+  CalibrationFit fit = fitRadialCalibration(*samples, degree, center);
+  for (int pass = 0; pass < passes; ++pass) {
     std::vector<double> abs_res;
     for (const double r : fit.residual_m) abs_res.push_back(std::abs(r));
     std::nth_element(abs_res.begin(), abs_res.begin() + abs_res.size() / 2, abs_res.end());
     const double limit = std::max(0.05, 3.0 * 1.4826 * abs_res[abs_res.size() / 2]);
     std::vector<RadialSample> kept;
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-      if (std::abs(fit.residual_m[i]) <= limit) kept.push_back(samples[i]);
+    for (std::size_t i = 0; i < samples->size(); ++i) {
+      if (std::abs(fit.residual_m[i]) <= limit) kept.push_back((*samples)[i]);
     }
-    if (kept.size() == samples.size()) break;
-    samples = std::move(kept);
-    fit = fitRadialCalibration(samples, o.degree, center);
+    if (kept.size() == samples->size()) break;
+    *samples = std::move(kept);
+    fit = fitRadialCalibration(*samples, degree, center);
   }
+  return fit;
+}
+
+}  // namespace
+
+CalibrationReport fitCalibration(const CalibrationFitOptions& o) {
+  o.check();
+  SourceSamples source = samplesFrom(o);
+  std::vector<RadialSample>& samples = source.samples;
+  const Eigen::Vector2d center = source.center;
+  const std::size_t read = samples.size();
+  CalibrationFit fit = robustFit(&samples, o.degree, center, source.robust_passes);
   // The calibration holds from the innermost measured radius out. Inside a carpet's first
   // ring nothing was measured (the center sample only anchors the polynomial): it is held
   // a quarter of the ring spacing inside the first ring (a 1 m center circle seen from
@@ -134,10 +162,18 @@ CalibrationReport fitCalibration(const CalibrationFitOptions& o) {
     if (const std::optional<double> r = fit.maxAbsResidual(from, to))
       bands.push_back({from, to, *r});
   }
-  return CalibrationReport{std::move(fit),   o.center_px,  center,
-                           o.fit_center,     converged,    center_iterations,
-                           last_step,        read,         read - samples.size(),
-                           std::move(rings), truncated_at, reach,
+  return CalibrationReport{std::move(fit),
+                           o.center_px,
+                           center,
+                           o.fit_center,
+                           source.converged,
+                           source.center_iterations,
+                           source.last_step_px,
+                           read,
+                           read - samples.size(),
+                           std::move(source.rings),
+                           truncated_at,
+                           reach,
                            std::move(bands)};
 }
 

@@ -87,7 +87,7 @@ OcamModel readOcamModel(const std::string& path) {
 std::vector<RadialSample> ocamRadialSamples(const OcamModel& model, double height_m,
                                             double max_distance_m) {
   if (!(height_m > 0)) throw InputError("viewpoint height must be > 0");
-  const Eigen::Vector2d center(model.yc, model.xc);
+  const Eigen::Vector2d center = model.centerPx();
   const double max_r = std::min(
       {center.x(), center.y(), model.width - 1 - center.x(), model.height - 1 - center.y()});
   std::vector<RadialSample> out;
@@ -102,6 +102,12 @@ std::vector<RadialSample> ocamRadialSamples(const OcamModel& model, double heigh
     }
   }
   return out;
+}
+
+CalibrationFit ocamCalibration(const OcamModel& model, double height_m, int degree,
+                               double max_distance_m) {
+  return fitRadialCalibration(ocamRadialSamples(model, height_m, max_distance_m), degree,
+                              model.centerPx());
 }
 
 }  // namespace omnipitch

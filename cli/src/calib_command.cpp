@@ -150,9 +150,8 @@ struct OcamOptions {
 
 int runImportOcam(const OcamOptions& o, const CliIo& io) {
   const OcamModel model = readOcamModel(o.file);
-  const std::vector<RadialSample> samples = ocamRadialSamples(model, o.height_m, o.max_distance_m);
-  const Eigen::Vector2d center(model.yc, model.xc);
-  const CalibrationFit fit = fitRadialCalibration(samples, o.degree, center);
+  const CalibrationFit fit = ocamCalibration(model, o.height_m, o.degree, o.max_distance_m);
+  const Eigen::Vector2d center = model.centerPx();
   fit.calibration.save(o.out);
   io.out << fmt::format(
       "wrote {}: center ({:.2f}, {:.2f}) px, {}x{}, degree {}, radius 0 .. {:.1f} px ({:.2f} m); "

@@ -78,6 +78,53 @@ nlohmann::json reportJson(const RefineCliOptions& o, const RefineResult& r,
   return report;
 }
 
+// What the fit did and found: each gate, the center, the residuals before and after (all,
+// by distance band, per frame) and the floor distance radius by radius.
+void printRefineResult(const RefineResult& r, const RadialCalibration& start,
+                       const CalibrationComparison& cmp, std::ostream& out) {
+  for (const RefineResult::Gate& g : r.gates) {
+    out << fmt::format(
+        "round {} gate {:4.1f} px: {:2d} steps, {}, last step {:.4f} px, loss {:.1f}\n", g.round,
+        g.gate_px, g.steps, g.converged ? "converged" : "NOT converged", g.last_step_px, g.cost);
+  }
+  out << fmt::format(
+      "center {:.2f}, {:.2f} px: moved ({:+.2f}, {:+.2f}) px; Canny's edge spread {:.2f} px\n",
+      r.calibration.center().x(), r.calibration.center().y(), r.center_shift_px.x(),
+      r.center_shift_px.y(), r.edge_spread_px);
+  if (r.calibration.maxRadiusPx() < start.maxRadiusPx()) {
+    out << fmt::format(
+        "held to {:.1f} px (the start's reach: {:.1f} px), where the refined floor "
+        "distance stops growing\n",
+        r.calibration.maxRadiusPx(), start.maxRadiusPx());
+  }
+  if (const std::optional<ViewTilt>& t = r.calibration.tilt()) {
+    out << fmt::format("view tilt {:+.3f} deg about x, {:+.3f} deg about y (viewpoint {:.3f} m)\n",
+                       t->about_x_rad * kDegPerRad, t->about_y_rad * kDegPerRad,
+                       t->viewpoint_height_m);
+  }
+  for (const std::string& name : r.left_out) out << name << ": left out (no pose)\n";
+  out << "line edge pixels off the field's lines, before -> after:\n";
+  out << "  all frames  " << residualsText(r.before) << "\n           -> " << residualsText(r.after)
+      << "\n";
+  for (const RefineDistanceBand& b : r.by_distance) {
+    out << fmt::format("  {:4.1f} .. {:>4} m  {}\n", b.from_m,
+                       std::isfinite(b.to_m) ? fmt::format("{:.0f}", b.to_m) : std::string("  "),
+                       residualsText(b.before))
+        << "           -> " << residualsText(b.after)
+        << fmt::format(" ({} points)\n", b.after.points);
+  }
+  out << "per frame (pose start -> refined):\n";
+  for (const RefinedFrame& f : r.frames) {
+    out << fmt::format("  {}: {} -> {}\n    {}\n -> {}\n", f.name, poseText(f.start),
+                       poseText(f.refined), residualsText(f.before), residualsText(f.after));
+  }
+  out << "floor distance by radius, start -> refined (m):\n";
+  for (const CalibrationComparison::Row& row : cmp.rows) {
+    out << fmt::format("  {:6.1f} px: {:6.3f} -> {:6.3f} ({:+.1f} cm)\n", row.radius_px, row.a_m,
+                       row.b_m, 100 * (row.b_m - row.a_m));
+  }
+}
+
 int runRefine(const RefineCliOptions& o, const CliIo& io) {
   RefineOptions options;
   parseFitList(o.fit, &options);
@@ -122,47 +169,7 @@ int runRefine(const RefineCliOptions& o, const CliIo& io) {
   r.calibration.save(o.out);
   writeFileAtomically(report_path, reportJson(o, r, cmp).dump(2) + "\n");
 
-  for (const RefineResult::Gate& g : r.gates) {
-    io.out << fmt::format(
-        "round {} gate {:4.1f} px: {:2d} steps, {}, last step {:.4f} px, loss {:.1f}\n", g.round,
-        g.gate_px, g.steps, g.converged ? "converged" : "NOT converged", g.last_step_px, g.cost);
-  }
-  io.out << fmt::format(
-      "center {:.2f}, {:.2f} px: moved ({:+.2f}, {:+.2f}) px; Canny's edge spread {:.2f} px\n",
-      r.calibration.center().x(), r.calibration.center().y(), r.center_shift_px.x(),
-      r.center_shift_px.y(), r.edge_spread_px);
-  if (r.calibration.maxRadiusPx() < start.maxRadiusPx()) {
-    io.out << fmt::format(
-        "held to {:.1f} px (the start's reach: {:.1f} px), where the refined floor "
-        "distance stops growing\n",
-        r.calibration.maxRadiusPx(), start.maxRadiusPx());
-  }
-  if (const std::optional<ViewTilt>& t = r.calibration.tilt()) {
-    io.out << fmt::format(
-        "view tilt {:+.3f} deg about x, {:+.3f} deg about y (viewpoint {:.3f} m)\n",
-        t->about_x_rad * kDegPerRad, t->about_y_rad * kDegPerRad, t->viewpoint_height_m);
-  }
-  for (const std::string& name : r.left_out) io.out << name << ": left out (no pose)\n";
-  io.out << "line edge pixels off the field's lines, before -> after:\n";
-  io.out << "  all frames  " << residualsText(r.before) << "\n           -> "
-         << residualsText(r.after) << "\n";
-  for (const RefineDistanceBand& b : r.by_distance) {
-    io.out << fmt::format("  {:4.1f} .. {:>4} m  {}\n", b.from_m,
-                          std::isfinite(b.to_m) ? fmt::format("{:.0f}", b.to_m) : std::string("  "),
-                          residualsText(b.before))
-           << "           -> " << residualsText(b.after)
-           << fmt::format(" ({} points)\n", b.after.points);
-  }
-  io.out << "per frame (pose start -> refined):\n";
-  for (const RefinedFrame& f : r.frames) {
-    io.out << fmt::format("  {}: {} -> {}\n    {}\n -> {}\n", f.name, poseText(f.start),
-                          poseText(f.refined), residualsText(f.before), residualsText(f.after));
-  }
-  io.out << "floor distance by radius, start -> refined (m):\n";
-  for (const CalibrationComparison::Row& row : cmp.rows) {
-    io.out << fmt::format("  {:6.1f} px: {:6.3f} -> {:6.3f} ({:+.1f} cm)\n", row.radius_px, row.a_m,
-                          row.b_m, 100 * (row.b_m - row.a_m));
-  }
+  printRefineResult(r, start, cmp, io.out);
   io.out << "wrote " << o.out << " and " << report_path << "\n";
   return kExitOk;
 }

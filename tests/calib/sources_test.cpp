@@ -46,8 +46,10 @@ TEST_CASE("an OCamCalib file in the toolbox's format gives the floor distances o
   CHECK(m.xc == 240.0);
   CHECK(m.width == 640);
   constexpr double kHeight = 0.7;
-  const std::vector<RadialSample> samples = ocamRadialSamples(m, kHeight, 8.0);
-  const CalibrationFit fit = fitRadialCalibration(samples, 8, {320.0, 240.0});
+  const CalibrationFit fit = ocamCalibration(m, kHeight, 8, 8.0);
+  // The toolbox's center is (row, column); the calibration's is the pixel (u, v).
+  CHECK(fit.calibration.center().x() == 320.0);
+  CHECK(fit.calibration.center().y() == 240.0);
   // z(rho) = -150 + 0.002 rho^2: a floor point at D = h rho / (150 - 0.002 rho^2).
   for (double r = 10; r <= fit.calibration.maxRadiusPx(); r += 10) {
     const double expected = kHeight * r / (150.0 - 0.002 * r * r);

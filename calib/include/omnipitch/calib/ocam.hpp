@@ -21,6 +21,8 @@ struct OcamModel {
 
   /// The ray through image pixel (u = column, v = row), in the toolbox's sensor frame.
   Eigen::Vector3d ray(const Eigen::Vector2d& pixel) const;
+  /// The center as an image pixel (u = column, v = row); the toolbox writes it (row, column).
+  Eigen::Vector2d centerPx() const { return {yc, xc}; }
 };
 
 /// Reads calib_results.txt; throws SpecError naming the file and what is missing.
@@ -32,5 +34,11 @@ OcamModel readOcamModel(const std::string& path);
 /// above the floor, out to `max_distance_m`.
 std::vector<RadialSample> ocamRadialSamples(const OcamModel& model, double height_m,
                                             double max_distance_m);
+
+/// The radial calibration of `model` about its center: the polynomial of `degree` fitted
+/// to ocamRadialSamples. Throws InputError as those two do.
+CalibrationFit ocamCalibration(const OcamModel& model, double height_m,
+                               int degree = kDefaultCalibrationDegree,
+                               double max_distance_m = kDefaultCalibrationDistanceM);
 
 }  // namespace omnipitch
