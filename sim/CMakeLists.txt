@@ -1,6 +1,7 @@
 omnipitch_library(sim INSTALL
   SOURCES src/gl.cpp src/gl_context.cpp src/mesh.cpp src/scene.cpp src/omni_renderer.cpp src/sensor.cpp
           src/sample_tables.cpp src/floor_tables.cpp src/scene_objects.cpp
+          src/cube_pass.cpp src/warp_pass.cpp
           src/ground_truth.cpp
           src/stress_scene.cpp src/motion_sensors.cpp
   PUBLIC_DEPS omnipitch::field omnipitch::mirror opencv_core

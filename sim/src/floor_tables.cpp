@@ -81,8 +81,10 @@ FieldLineTable::FieldLineTable(const FieldModel& field) {
           {Eigen::Vector3f(float(d.center.x()), float(d.center.y()), float(d.radius_m)), id});
     }
   }
-  if (segments.size() + arcs.size() + disks.size() > 64)
-    throw InputError("field has more than 64 line elements");
+  if (segments.size() + arcs.size() + disks.size() >
+      static_cast<std::size_t>(shaders::kMaxElements))
+    throw InputError("field has more than " + std::to_string(shaders::kMaxElements) +
+                     " line elements");
 }
 
 // The candidate grid of the warp shader (see shaders.hpp): for every cell, the elements

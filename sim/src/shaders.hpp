@@ -7,14 +7,19 @@
 // they paste into the sources' string literals.
 #define OMNIPITCH_SHADER_TEXT(x) OMNIPITCH_SHADER_TEXT_(x)
 #define OMNIPITCH_SHADER_TEXT_(x) #x
+// Depth slices per clear of the cube's depth (CubePass): the faces' depth is cleared once
+// every 8 frames; fewer slices clear more often, more leave each slice fewer of a float's
+// bits for its exact depths (below).
 #define OMNIPITCH_DEPTH_SLICES 8
+// The warp's disk as a polygon of this many triangles (kWarpDiskVertex): at 96 the polygon
+// overshoots the disk by 1 - cos(pi / 96), 0.05 % of its radius.
 #define OMNIPITCH_DISK_SEGMENTS 96
 
 namespace omnipitch::shaders {
 
 // Robots, goals, ball, clutter and the camera robot's body into one cube face: color and
 // surface id, and as depth the distance from the viewpoint along the face's axis, in this
-// frame's slice of the depth range (see OmniRenderer::Impl::drawCube):
+// frame's slice of the depth range (see CubePass::draw):
 // u_depth_base + x / kDepthSlices, x that distance over the far plane, rounded to 2^-20
 // (0.4 mm). Every such sum is exact in a float, so the distance read back is the same
 // in every slice.
@@ -154,10 +159,13 @@ void main() {
 // sample's footprint. Objects come from the cubemap and win where they are nearer than
 // the floor along the ray.
 // Element counts the warp shader's uniform arrays hold; the renderer checks the field
-// against them.
+// against them (FieldLineTable). Every field in scenes/ has 17 segments, 5 or 7 arcs (a lab
+// field's penalty arcs) and 3 disks: room for fields with more markings, and all of them
+// together within the 64 bits a candidate-grid cell holds (kMaxElements, LineGrid).
 inline constexpr int kMaxSegments = 48;
 inline constexpr int kMaxArcs = 16;
 inline constexpr int kMaxDisks = 8;
+inline constexpr int kMaxElements = 64;  // two 32-bit words a cell
 
 inline std::string warpFragment() {
   return "#version 450 core\n" DEPTH_TO_DISTANCE R"(

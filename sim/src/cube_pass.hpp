@@ -1,0 +1,70 @@
+#pragma once
+// The renderer's cube pass: the scene's objects (scene_objects.hpp) drawn into a cube map
+// at the viewpoint, as color, surface id and depth, only inside the rectangle of each face
+// that the warp samples (SampleTables::faces). The warp reads the three at each sample's
+// ray; docs/renderer.md says how the passes fit together.
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "gl.hpp"
+#include "omnipitch/field/pose2.hpp"
+#include "omnipitch/sim/scene.hpp"
+#include "sample_tables.hpp"
+
+namespace omnipitch {
+
+// The cube's projection planes, metres: the near one inside the camera robot's body
+// (nothing nearer is seen), the far one past any hall a scene draws.
+inline constexpr float kCubeNearM = 0.02f;
+inline constexpr float kCubeFarM = 400.0f;
+
+class CubePass {
+ public:
+  /// Needs a current GL context; uploads the scene's meshes.
+  CubePass(const Scene& scene, int face_px, const std::array<FaceUse, 6>& faces);
+
+  /// Draws the objects at the pose: those that move with the camera robot when
+  /// `camera_body` (the warp's bake of the body), the others otherwise.
+  void draw(const Pose2& field_from_robot, int frame_index, bool camera_body = false);
+
+  /// The slice of the depth range the last draw wrote (shaders.hpp, kDepthSlices).
+  float depthBase() const { return depth_base_; }
+  GLuint color() const { return color_.get(); }
+  GLuint ids() const { return ids_.get(); }
+  GLuint depth() const { return depth_.get(); }
+
+ private:
+  struct DrawItem {
+    gl::VertexArray vao;
+    gl::Buffer vbo;
+    GLsizei count = 0;
+    std::uint16_t id = 0;
+    bool moves_with_camera = false;  // the camera robot's body: model frame = robot frame
+    Eigen::Matrix4d field_from_model = Eigen::Matrix4d::Identity();
+    std::vector<Eigen::Matrix4d> per_frame;  // a moving object: field_from_model per frame
+  };
+
+  void setLight(const Pose2& field_from_robot) const;
+
+  Lighting lighting_;
+  double viewpoint_height_m_;
+  int face_px_;
+  std::array<FaceUse, 6> faces_;
+  gl::Program program_;
+  std::vector<DrawItem> items_;
+  gl::Texture color_, ids_, depth_;
+  gl::Framebuffer fbo_;
+  // The cube's depth is cleared once every kDepthSlices frames: frame k after a clear
+  // draws its depth into slice [1 - (k + 1) / n, 1 - k / n) of the depth range, nearer
+  // than every earlier frame's, so those neither hide this frame's objects nor count as
+  // objects (DEPTH_TO_DISTANCE). A full clear writes every texel of five 1920 px faces,
+  // about 8 ms a frame on llvmpipe.
+  int depth_slot_ = 0;
+  float depth_base_ = 0.0f;
+};
+
+}  // namespace omnipitch
