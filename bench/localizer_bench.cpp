@@ -23,7 +23,49 @@
 #include "omnipitch/sim/omni_renderer.hpp"
 
 namespace {
+
 double median(std::vector<double> v) { return omnipitch::medianOrZero(std::move(v)); }
+
+// Each stage's time, frame by frame (ms).
+struct StageMs {
+  std::vector<double> canny, chains, segments, rectify, hough, principal, circle, pose, lines, fit,
+      after;
+
+  void add(const omnipitch::Localization& r) {
+    canny.push_back(r.ms.canny);
+    chains.push_back(r.ms.chains);
+    segments.push_back(r.ms.segments);
+    rectify.push_back(r.ms.rectify);
+    hough.push_back(r.ms.hough);
+    principal.push_back(r.ms.principal);
+    circle.push_back(r.ms.circle);
+    pose.push_back(r.ms.pose);
+    lines.push_back(r.ms.lines);
+    fit.push_back(r.ms.fit);
+    after.push_back(r.ms.afterCanny());
+  }
+};
+
+// The edges' precision and recall against the line mask inside the search annulus (see
+// the header), frame by frame.
+struct EdgeQuality {
+  std::vector<double> precision, recall;
+
+  void add(const cv::Mat& line_mask, const cv::Mat& search, const cv::Mat& edges) {
+    const cv::Mat near_kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5});
+    cv::Mat lines = line_mask & search, near_lines, boundary, near_edges;
+    cv::dilate(lines, near_lines, near_kernel);
+    cv::Mat eroded;
+    cv::erode(lines, eroded, cv::Mat());
+    boundary = lines & ~eroded;
+    cv::dilate(edges, near_edges, near_kernel);
+    const int n_edges = cv::countNonZero(edges), n_boundary = cv::countNonZero(boundary);
+    if (n_edges > 0) precision.push_back(double(cv::countNonZero(edges & near_lines)) / n_edges);
+    if (n_boundary > 0)
+      recall.push_back(double(cv::countNonZero(boundary & near_edges)) / n_boundary);
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -48,10 +90,10 @@ int main(int argc, char** argv) {
     const Localizer paper = sceneLocalizer(scene, calib, paper_options);
     std::vector<double> paper_after;
     int paper_ok = 0;
-    std::vector<double> canny_ref, canny, chains, segments, rectify, hough, principal, circle, pose,
-        lines, fit, after, precision, recall;
+    std::vector<double> canny_ref;
+    StageMs t;
+    EdgeQuality quality;
     int ok = 0;
-    const cv::Mat near_kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5});
     for (int i = 0; i < frames; ++i) {
       const std::size_t k =
           static_cast<std::size_t>(i) * scene.trajectory.size() / static_cast<std::size_t>(frames);
@@ -66,33 +108,12 @@ int main(int argc, char** argv) {
 
       const Localization r = localizer.localize(f.image);
       ok += r.estimate.ok ? 1 : 0;
-      canny.push_back(r.ms.canny);
-      chains.push_back(r.ms.chains);
-      segments.push_back(r.ms.segments);
-      rectify.push_back(r.ms.rectify);
-      hough.push_back(r.ms.hough);
-      principal.push_back(r.ms.principal);
-      circle.push_back(r.ms.circle);
-      pose.push_back(r.ms.pose);
-      lines.push_back(r.ms.lines);
-      fit.push_back(r.ms.fit);
-      after.push_back(r.ms.afterCanny());
+      t.add(r);
       const Localization p = paper.localize(f.image);
       paper_after.push_back(p.ms.afterCanny());
       paper_ok += p.estimate.ok ? 1 : 0;
 
-      // Edge quality against the line mask, inside the search annulus.
-      cv::Mat lines = f.line_mask & mask, near_lines, boundary, near_edges;
-      cv::dilate(lines, near_lines, near_kernel);
-      cv::Mat eroded;
-      cv::erode(lines, eroded, cv::Mat());
-      boundary = lines & ~eroded;
-      cv::dilate(r.edges.edges, near_edges, near_kernel);
-      const int n_edges = cv::countNonZero(r.edges.edges), n_boundary = cv::countNonZero(boundary);
-      if (n_edges > 0)
-        precision.push_back(double(cv::countNonZero(r.edges.edges & near_lines)) / n_edges);
-      if (n_boundary > 0)
-        recall.push_back(double(cv::countNonZero(boundary & near_edges)) / n_boundary);
+      quality.add(f.line_mask, mask, r.edges.edges);
     }
     std::printf("scene %s, %d frames of %d x %d, one thread\n", path.c_str(), frames,
                 scene.mirror.width, scene.mirror.height);
@@ -101,18 +122,19 @@ int main(int argc, char** argv) {
         "%.2f, "
         "segments %.2f, rectify %.2f, hough %.2f, principal %.2f, circle %.2f, pose %.2f, line "
         "hypotheses %.2f, model fit %.2f\n",
-        median(canny_ref), median(canny), median(chains), median(segments), median(rectify),
-        median(hough), median(principal), median(circle), median(pose), median(lines), median(fit));
+        median(canny_ref), median(t.canny), median(t.chains), median(t.segments), median(t.rectify),
+        median(t.hough), median(t.principal), median(t.circle), median(t.pose), median(t.lines),
+        median(t.fit));
     std::printf(
         "localizer after Canny: %.2f ms = %.2f x the cv::Canny time (target <= 0.25); poses found "
         "%d/%d\n",
-        median(after), median(after) / median(canny_ref), ok, frames);
+        median(t.after), median(t.after) / median(canny_ref), ok, frames);
     std::printf(
         "the paper's pipeline alone (no line hypotheses, no model fit) after Canny: %.2f ms = "
         "%.2f x the cv::Canny time; poses found %d/%d\n",
         median(paper_after), median(paper_after) / median(canny_ref), paper_ok, frames);
     std::printf("edges vs line mask (2 px): precision %.1f %%, recall %.1f %%\n",
-                100 * median(precision), 100 * median(recall));
+                100 * median(quality.precision), 100 * median(quality.recall));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "localizer_bench: %s\n", e.what());
     return 1;

@@ -205,41 +205,10 @@ std::string summaryRows(const ScoreSummary& s, const std::string& what) {
   return m.str();
 }
 
-}  // namespace
-
-void writeEvalReport(const EvalResult& r, const FieldSpec& field, const std::string& dir_name) {
-  const fs::path dir(dir_name);
-  OutputFolder folder(dir_name);
-  writeFileAtomically((dir / "frames.csv").string(), framesCsv(r));
-  writePlots(r, field, dir);
-  if (r.track) writeTrackPlot(r, dir);
-
+// After the summary: the right half over time and the kidnaps (track mode), the right
+// half's share (unfolded), or the absolute errors (folded).
+std::string halvesMarkdown(const EvalResult& r) {
   std::ostringstream m;
-  if (r.mode == "score") {
-    m << "# Scores of `" << r.scene_path << "`\n\n"
-      << r.summary.frames
-      << " frames of the truth, each scored with the pose the file gives for it";
-  } else {
-    m << "# Evaluation of `" << r.scene_path << "`\n\n"
-      << r.summary.frames << " frames, seed " << r.seed << ", rendered with OpenGL " << r.gl
-      << ", Canny on " << r.canny_device;
-  }
-  m << ". A frame is a success when the localizer gives a pose within "
-    << fmt::format("{:.{}f}", r.right.position_m, 2) << " m and "
-    << fmt::format("{:.{}f}", r.right.heading_deg, 1)
-    << "° of the truth; a frame without a pose is a failure. "
-    << (r.track      ? "Track mode: the frames in order through the tracker, with the scene's "
-                       "odometry and heading sensor where it has them; errors are unfolded (the "
-                       "pose itself: on the wrong half it is metres off)"
-        : r.unfolded ? "Errors are unfolded (the pose itself: on the wrong half it is metres off)"
-                     : "Errors are folded over the field's center symmetry (of the pose and its "
-                       "twin, the one nearer the true heading)")
-    << ", given as median / 95th percentile / max over the frames with a pose.\n\n"
-    << "| frames | count | with a pose | success | position error (cm) | heading error (°) |\n"
-    << "|---|---|---|---|---|---|\n"
-    << summaryRows(r.summary, "all")
-    << summaryRows(r.visible,
-                   "circle ≥ " + fmt::format("{:.{}f}", 100 * kVisibleCircle, 0) + " % visible");
   if (r.track) {
     const TrackSummary& t = r.track_summary;
     m << "\n## Over time\n\n"
@@ -267,6 +236,38 @@ void writeEvalReport(const EvalResult& r, const FieldSpec& field, const std::str
       << stat(r.summary.absolute_position_m, 100, 1) << " cm, heading "
       << stat(r.summary.absolute_heading_deg, 1, 2) << "°.\n\n";
   }
+  return m.str();
+}
+
+// report.md: what was run, the summary, the halves, by visibility, the time, the plots.
+std::string reportMarkdown(const EvalResult& r) {
+  std::ostringstream m;
+  if (r.mode == "score") {
+    m << "# Scores of `" << r.scene_path << "`\n\n"
+      << r.summary.frames
+      << " frames of the truth, each scored with the pose the file gives for it";
+  } else {
+    m << "# Evaluation of `" << r.scene_path << "`\n\n"
+      << r.summary.frames << " frames, seed " << r.seed << ", rendered with OpenGL " << r.gl
+      << ", Canny on " << r.canny_device;
+  }
+  m << ". A frame is a success when the localizer gives a pose within "
+    << fmt::format("{:.{}f}", r.right.position_m, 2) << " m and "
+    << fmt::format("{:.{}f}", r.right.heading_deg, 1)
+    << "° of the truth; a frame without a pose is a failure. "
+    << (r.track      ? "Track mode: the frames in order through the tracker, with the scene's "
+                       "odometry and heading sensor where it has them; errors are unfolded (the "
+                       "pose itself: on the wrong half it is metres off)"
+        : r.unfolded ? "Errors are unfolded (the pose itself: on the wrong half it is metres off)"
+                     : "Errors are folded over the field's center symmetry (of the pose and its "
+                       "twin, the one nearer the true heading)")
+    << ", given as median / 95th percentile / max over the frames with a pose.\n\n"
+    << "| frames | count | with a pose | success | position error (cm) | heading error (°) |\n"
+    << "|---|---|---|---|---|---|\n"
+    << summaryRows(r.summary, "all")
+    << summaryRows(r.visible,
+                   "circle ≥ " + fmt::format("{:.{}f}", 100 * kVisibleCircle, 0) + " % visible");
+  m << halvesMarkdown(r);
   m << "## By center-circle visibility\n\n"
     << "| visible | frames | with a pose | success | position error (cm) | heading error (°) |\n"
     << "|---|---|---|---|---|---|\n";
@@ -286,7 +287,18 @@ void writeEvalReport(const EvalResult& r, const FieldSpec& field, const std::str
   m << (r.mode == "score" ? "\n" : "") << "## Plots\n\n"
     << "![paths](paths.png)\n\n![center](center.png)\n\n![errors](errors.png)\n\n"
     << "![visibility](visibility.png)\n";
-  writeFileAtomically((dir / "report.md").string(), m.str());
+  return m.str();
+}
+
+}  // namespace
+
+void writeEvalReport(const EvalResult& r, const FieldSpec& field, const std::string& dir_name) {
+  const fs::path dir(dir_name);
+  OutputFolder folder(dir_name);
+  writeFileAtomically((dir / "frames.csv").string(), framesCsv(r));
+  writePlots(r, field, dir);
+  if (r.track) writeTrackPlot(r, dir);
+  writeFileAtomically((dir / "report.md").string(), reportMarkdown(r));
   // Last: summary.json is the contract other tools read, so a folder that has it is whole.
   writeFileAtomically((dir / "summary.json").string(), summaryJson(r).dump(2) + "\n");
   folder.keep();

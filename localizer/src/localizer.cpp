@@ -168,15 +168,10 @@ void Localizer::solve(Localization* observation) const {
   if (!r.estimate.ok && r.hough.kept.size() < 4) r.estimate.failure = PoseFailure::kTooFewSegments;
 }
 
-void Localizer::chooseByModelFit(Localization* r) const {
-  PoseEstimate& best = r->estimate;
-  if (!r->principal.ok) {
-    best.failure = PoseFailure::kNoPrincipalAngle;
-    return;
-  }
-  // Each circle hypothesis with either principal orientation as the field's y axis: the
-  // model tells them apart (the field is longer than wide), so the center line (stage 7)
-  // need not be found, which a far circle's few coarse segments rarely allow.
+std::vector<Pose2> Localizer::poseHypotheses(Localization* r, std::size_t* from_circle) const {
+  // The model tells the two orientations apart (the field is longer than wide), so the
+  // center line (stage 7) need not be found, which a far circle's few coarse segments
+  // rarely allow.
   std::vector<Pose2> poses;
   timed(&r->ms.pose, [&] {
     for (const CircleCluster& c : r->circle.clusters) {
@@ -185,13 +180,16 @@ void Localizer::chooseByModelFit(Localization* r) const {
     }
     return 0;
   });
-  const std::size_t from_circle = poses.size();
+  *from_circle = poses.size();
   const std::vector<Pose2> from_lines = timed(&r->ms.lines, [&] {
     return lineHypotheses(r->hough.kept, r->principal, model_, options_.lines);
   });
   poses.insert(poses.end(), from_lines.begin(), from_lines.end());
+  return poses;
+}
 
-  const auto t0 = Clock::now();
+std::size_t Localizer::fitBest(Localization* r, const std::vector<Pose2>& poses,
+                               std::size_t from_circle) const {
   // Score them all on a coarse sampling, refine the best few on the fine one.
   const std::vector<Eigen::Vector2d> coarse_points =
       samplePoints(r->hough.kept, options_.fit.coarse_sample_step_m);
@@ -222,6 +220,18 @@ void Localizer::chooseByModelFit(Localization* r) const {
       r->fit = fitFieldModel(samplePoints(r->hough.kept, options_.fit.sample_step_m), grid_,
                              r->fit.field_from_robot, options_.fit);
   }
+  return refined;
+}
+
+void Localizer::chooseByModelFit(Localization* r) const {
+  if (!r->principal.ok) {
+    r->estimate.failure = PoseFailure::kNoPrincipalAngle;
+    return;
+  }
+  std::size_t from_circle = 0;
+  const std::vector<Pose2> poses = poseHypotheses(r, &from_circle);
+  const auto t0 = Clock::now();
+  const std::size_t refined = fitBest(r, poses, from_circle);
   if (refined > 0) {
     const double floor_grey = medianFloorGrey(r->frame, detector_.mask());
     r->support = lineSupport(
@@ -232,9 +242,14 @@ void Localizer::chooseByModelFit(Localization* r) const {
   }
   r->ms.fit = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   if (refined == 0) {
-    best.failure = PoseFailure::kNoHypothesis;
+    r->estimate.failure = PoseFailure::kNoHypothesis;
     return;
   }
+  judgeFit(r);
+}
+
+void Localizer::judgeFit(Localization* r) const {
+  PoseEstimate& best = r->estimate;
   // The points on the field decide first; lines on the run-off around it then count
   // against a pose that the field alone would take.
   const double on_field_inliers = r->fit.on_field_inlier_fraction * r->fit.on_field;

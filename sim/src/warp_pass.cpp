@@ -84,11 +84,8 @@ WarpPass::WarpPass(const Scene& scene, const FieldModel& field, const SampleTabl
 // What does not change between frames: the inputs' units, the field's lines, the
 // candidate grid, the carpet texture and the colors.
 void WarpPass::setStaticUniforms(const Scene& scene, const FieldModel& field) {
-  const GLuint prog = warp_program_.get();
-  glUseProgram(prog);
-  const auto loc = [&](const std::string& name) {
-    return glGetUniformLocation(prog, name.c_str());
-  };
+  glUseProgram(warp_program_.get());
+  const auto loc = [this](const std::string& name) { return uniform(name); };
   const auto vec3 = [&](const char* name, const Eigen::Vector3d& v) {
     glUniform3f(loc(name), float(v.x()), float(v.y()), float(v.z()));
   };
@@ -125,7 +122,31 @@ void WarpPass::setStaticUniforms(const Scene& scene, const FieldModel& field) {
     glUniform1ui(loc("u_disk_ids" + at), e.id);
   }
 
-  // The candidate grid (LineGrid), looked up texel by texel.
+  uploadGrid(scene, field);
+  glUniform1i(loc("u_num_segments"), static_cast<GLint>(lines.segments.size()));
+  glUniform1i(loc("u_num_arcs"), static_cast<GLint>(lines.arcs.size()));
+  glUniform1i(loc("u_num_disks"), static_cast<GLint>(lines.disks.size()));
+  vec3("u_carpet_color", scene.colors.carpet);
+  vec3("u_hall_color", {0.35, 0.35, 0.33});
+  vec3("u_line_color", scene.colors.lines);
+  vec3("u_outside_color", scene.colors.outside_mirror);
+  vec3("u_sky_color", scene.colors.sky);
+
+  uploadCarpet(scene);
+  glUniform1i(loc("u_carpet_texture"), kCarpetUnit);
+  glUniform1ui(loc("u_carpet_id"), surface_id::kCarpet);
+  loc_field_t_ = loc("u_field_t");
+  loc_field_r_ = loc("u_field_r");
+  loc_depth_base_ = loc("u_depth_base");
+}
+
+GLint WarpPass::uniform(const std::string& name) const {
+  return glGetUniformLocation(warp_program_.get(), name.c_str());
+}
+
+// The candidate grid (LineGrid), looked up texel by texel.
+void WarpPass::uploadGrid(const Scene& scene, const FieldModel& field) {
+  const auto loc = [this](const std::string& name) { return uniform(name); };
   const LineGrid cells(field, scene.field);
   grid_ = gl::makeTexture();
   glBindTexture(GL_TEXTURE_2D, grid_.get());
@@ -137,17 +158,11 @@ void WarpPass::setStaticUniforms(const Scene& scene, const FieldModel& field) {
   glUniform2f(loc("u_grid_origin"), float(cells.origin_m.x()), float(cells.origin_m.y()));
   glUniform1f(loc("u_grid_cell"), float(LineGrid::kCellM));
   glUniform1f(loc("u_grid_margin"), float(LineGrid::kMarginM));
+}
 
-  glUniform1i(loc("u_num_segments"), static_cast<GLint>(lines.segments.size()));
-  glUniform1i(loc("u_num_arcs"), static_cast<GLint>(lines.arcs.size()));
-  glUniform1i(loc("u_num_disks"), static_cast<GLint>(lines.disks.size()));
-  vec3("u_carpet_color", scene.colors.carpet);
-  vec3("u_hall_color", {0.35, 0.35, 0.33});
-  vec3("u_line_color", scene.colors.lines);
-  vec3("u_outside_color", scene.colors.outside_mirror);
-  vec3("u_sky_color", scene.colors.sky);
-
-  // The floor's look (CarpetTexture), sampled bilinearly.
+// The floor's look (CarpetTexture), sampled bilinearly.
+void WarpPass::uploadCarpet(const Scene& scene) {
+  const auto loc = [this](const std::string& name) { return uniform(name); };
   const CarpetTexture carpet(scene);
   glUniform3f(loc("u_carpet_offset"), carpet.offset[0], carpet.offset[1], carpet.offset[2]);
   glUniform3f(loc("u_carpet_scale"), carpet.scale[0], carpet.scale[1], carpet.scale[2]);
@@ -160,11 +175,6 @@ void WarpPass::setStaticUniforms(const Scene& scene, const FieldModel& field) {
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  glUniform1i(loc("u_carpet_texture"), kCarpetUnit);
-  glUniform1ui(loc("u_carpet_id"), surface_id::kCarpet);
-  loc_field_t_ = loc("u_field_t");
-  loc_field_r_ = loc("u_field_r");
-  loc_depth_base_ = loc("u_depth_base");
 }
 
 void WarpPass::bindInputs(const CubePass& cube) const {

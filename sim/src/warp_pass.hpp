@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "cube_pass.hpp"
@@ -42,6 +43,9 @@ class WarpPass {
 
  private:
   void setStaticUniforms(const Scene& scene, const FieldModel& field);
+  void uploadGrid(const Scene& scene, const FieldModel& field);
+  void uploadCarpet(const Scene& scene);
+  GLint uniform(const std::string& name) const;  // the warp program's
   void bindInputs(const CubePass& cube) const;
 
   int sw_, sh_;

@@ -146,6 +146,15 @@ class Localizer {
  private:
   // Every hypothesis scored and the best refined by the model fit.
   void chooseByModelFit(Localization* r) const;
+  // The pose hypotheses: each circle's with either principal orientation as the field's
+  // y axis (the first `*from_circle`), then the lines' (lineHypotheses).
+  std::vector<Pose2> poseHypotheses(Localization* r, std::size_t* from_circle) const;
+  // Scores `poses` coarsely into r->hypotheses and refines the best few into r->fit;
+  // how many were refined (0: none to refine).
+  std::size_t fitBest(Localization* r, const std::vector<Pose2>& poses,
+                      std::size_t from_circle) const;
+  // The fitted pose taken or refused by the evidence checks, into r->estimate.
+  void judgeFit(Localization* r) const;
   // Whether the camera sees the floor at a robot-frame point clearly: searched (not
   // masked) and, in `frame`, not hidden by a dark object (an MSL robot is black): at
   // least kOccluderGreyShare of `floor_grey`, the searched floor's median grey.
