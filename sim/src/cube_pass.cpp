@@ -33,15 +33,6 @@ Eigen::Matrix4d fromGlm(const glm::mat4& g) {
   return f.cast<double>();
 }
 
-gl::Texture cubeTexture(int face_px, GLenum format) {
-  gl::Texture tex = gl::makeTexture();
-  glBindTexture(GL_TEXTURE_CUBE_MAP, tex.get());
-  glTexStorage2D(GL_TEXTURE_CUBE_MAP, 1, format, face_px, face_px);
-  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  return tex;
-}
-
 }  // namespace
 
 CubePass::CubePass(const Scene& scene, int face_px, const std::array<FaceUse, 6>& faces)
@@ -77,9 +68,12 @@ CubePass::CubePass(const Scene& scene, int face_px, const std::array<FaceUse, 6>
   // look-up at an edge would blend in the texels beside it, which hold no object of this
   // frame (the color is not cleared) but an earlier frame's or nothing, so a frame's
   // bytes would depend on the frames rendered before it, and edges would get a dark rim.
-  color_ = cubeTexture(face_px_, GL_RGBA8);
-  ids_ = cubeTexture(face_px_, GL_R16UI);
-  depth_ = cubeTexture(face_px_, GL_DEPTH_COMPONENT32F);
+  const auto face = [&](GLenum format) {
+    return gl::makeTextureStorage(GL_TEXTURE_CUBE_MAP, format, face_px_, face_px_, GL_NEAREST);
+  };
+  color_ = face(GL_RGBA8);
+  ids_ = face(GL_R16UI);
+  depth_ = face(GL_DEPTH_COMPONENT32F);
   fbo_ = gl::makeFramebuffer();
   gl::check("cube targets");
 }

@@ -103,4 +103,13 @@ Buffer makeBuffer() { return generate<Buffer>(current().glGenBuffers); }
 Framebuffer makeFramebuffer() { return generate<Framebuffer>(current().glGenFramebuffers); }
 VertexArray makeVertexArray() { return generate<VertexArray>(current().glGenVertexArrays); }
 
+Texture makeTextureStorage(GLenum target, GLenum format, int w, int h, GLint filter) {
+  Texture tex = makeTexture();
+  glBindTexture(target, tex.get());
+  glTexStorage2D(target, 1, format, w, h);
+  glTexParameteri(target, GL_TEXTURE_MIN_FILTER, filter);
+  glTexParameteri(target, GL_TEXTURE_MAG_FILTER, filter);
+  return tex;
+}
+
 }  // namespace omnipitch::gl

@@ -158,5 +158,8 @@ Texture makeTexture();
 Buffer makeBuffer();
 Framebuffer makeFramebuffer();
 VertexArray makeVertexArray();
+/// A bound texture of `target` (GL_TEXTURE_2D; GL_TEXTURE_CUBE_MAP, `w` x `h` a face)
+/// holding one level of `format`, read at `filter` (minifying and magnifying).
+Texture makeTextureStorage(GLenum target, GLenum format, int w, int h, GLint filter);
 
 }  // namespace omnipitch::gl

@@ -13,21 +13,8 @@ namespace omnipitch {
 namespace {
 
 gl::Texture floatTexture(int w, int h, const std::vector<float>& rgba) {
-  gl::Texture tex = gl::makeTexture();
-  glBindTexture(GL_TEXTURE_2D, tex.get());
-  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, w, h);
+  gl::Texture tex = gl::makeTextureStorage(GL_TEXTURE_2D, GL_RGBA32F, w, h, GL_NEAREST);
   glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, GL_FLOAT, rgba.data());
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  return tex;
-}
-
-gl::Texture sampleTexture(int w, int h, GLenum format) {
-  gl::Texture tex = gl::makeTexture();
-  glBindTexture(GL_TEXTURE_2D, tex.get());
-  glTexStorage2D(GL_TEXTURE_2D, 1, format, w, h);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   return tex;
 }
 
@@ -148,13 +135,9 @@ GLint WarpPass::uniform(const std::string& name) const {
 void WarpPass::uploadGrid(const Scene& scene, const FieldModel& field) {
   const auto loc = [this](const std::string& name) { return uniform(name); };
   const LineGrid cells(field, scene.field);
-  grid_ = gl::makeTexture();
-  glBindTexture(GL_TEXTURE_2D, grid_.get());
-  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RG32UI, cells.nx, cells.ny);
+  grid_ = gl::makeTextureStorage(GL_TEXTURE_2D, GL_RG32UI, cells.nx, cells.ny, GL_NEAREST);
   glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, cells.nx, cells.ny, GL_RG_INTEGER, GL_UNSIGNED_INT,
                   cells.bits.data());
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   glUniform2f(loc("u_grid_origin"), float(cells.origin_m.x()), float(cells.origin_m.y()));
   glUniform1f(loc("u_grid_cell"), float(LineGrid::kCellM));
   glUniform1f(loc("u_grid_margin"), float(LineGrid::kMarginM));
@@ -166,13 +149,9 @@ void WarpPass::uploadCarpet(const Scene& scene) {
   const CarpetTexture carpet(scene);
   glUniform3f(loc("u_carpet_offset"), carpet.offset[0], carpet.offset[1], carpet.offset[2]);
   glUniform3f(loc("u_carpet_scale"), carpet.scale[0], carpet.scale[1], carpet.scale[2]);
-  carpet_ = gl::makeTexture();
-  glBindTexture(GL_TEXTURE_2D, carpet_.get());
-  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA8, carpet.nx, carpet.ny);
+  carpet_ = gl::makeTextureStorage(GL_TEXTURE_2D, GL_RGBA8, carpet.nx, carpet.ny, GL_LINEAR);
   glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, carpet.nx, carpet.ny, GL_RGBA, GL_UNSIGNED_BYTE,
                   carpet.texels.data());
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
 }
@@ -191,7 +170,7 @@ void WarpPass::bindInputs(const CubePass& cube) const {
 }
 
 void WarpPass::bakeBody(CubePass& cube) {
-  body_ = sampleTexture(sw_, sh_, GL_RGBA32UI);
+  body_ = gl::makeTextureStorage(GL_TEXTURE_2D, GL_RGBA32UI, sw_, sh_, GL_NEAREST);
   cube.draw(Pose2(), 0, /*camera_body=*/true);
   gl::Framebuffer fbo = gl::makeFramebuffer();
   glBindFramebuffer(GL_FRAMEBUFFER, fbo.get());

@@ -83,7 +83,8 @@ TEST_CASE("every documented Throws: the kind it names and a message that names t
        {"empty.csv"}},
       {"JsonObjectReader::finish",
        [&] {
-         JsonObjectReader r(nlohmann::json{{"lenght_m", 1.0}}, "spec.json");
+         const nlohmann::json spec = {{"lenght_m", 1.0}};  // the reader keeps a reference
+         JsonObjectReader r(spec, "spec.json");
          r.finish();
        },
        input,
