@@ -14,9 +14,11 @@
 
 #include "commands.hpp"
 #include "omnipitch/calib/calibrate.hpp"
+#include "omnipitch/calib/mirror_image.hpp"
 #include "omnipitch/calib/ocam.hpp"
 #include "omnipitch/cli/cli.hpp"
 #include "omnipitch/common/error.hpp"
+#include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/harness/plot.hpp"
 #include "omnipitch/localizer/search_mask.hpp"
@@ -170,14 +172,20 @@ struct MaskOptions {
   bool no_static_edges = false;
 };
 
-int runMask(const MaskOptions& o, const CliIo& io) {
+// The frames as BGR images of one size; throws InputError naming the one that is not.
+std::vector<cv::Mat> readFrames(const std::vector<std::string>& paths) {
   std::vector<cv::Mat> frames;
-  for (const std::string& f : o.frames) {
+  for (const std::string& f : paths) {
     frames.push_back(cv::imread(f, cv::IMREAD_COLOR));
     if (frames.back().empty()) throw InputError(f + ": cannot read the image");
     if (frames.back().size() != frames.front().size())
-      throw InputError(f + ": its size differs from " + o.frames.front() + "'s");
+      throw InputError(f + ": its size differs from " + paths.front() + "'s");
   }
+  return frames;
+}
+
+int runMask(const MaskOptions& o, const CliIo& io) {
+  const std::vector<cv::Mat> frames = readFrames(o.frames);
   const StaticMask m = staticMask(frames, parsePixel(o.center, "--center"), o.radius_px,
                                   o.dark_below, o.grow_px, !o.no_static_edges);
   writePng(o.out, m.mask);
@@ -189,6 +197,31 @@ int runMask(const MaskOptions& o, const CliIo& io) {
     io.out << "no edge rule ("
            << (o.no_static_edges ? "--no-static-edges" : "it needs 3 frames or more") << ")";
   io.out << ", then what lies beyond the radius, grown by " << o.grow_px << " px\n";
+  return kExitOk;
+}
+
+struct RimOptions {
+  std::vector<std::string> frames;
+  std::string json;
+};
+
+int runRim(const RimOptions& o, const CliIo& io) {
+  const MirrorImage m = findMirrorImage(readFrames(o.frames));
+  io.out << fmt::format(
+      "mirror image: center ({:.2f}, {:.2f}) px, rim radius {:.2f} px; {} of {} rays on the rim "
+      "(rms {:.2f} px); live above a grey range of {:.0f}\n",
+      m.center_px.x(), m.center_px.y(), m.rim_radius_px, m.rays_on_rim, m.rays, m.rms_px,
+      m.live_threshold);
+  if (!o.json.empty()) {
+    const nlohmann::json j = {{"center_px", {m.center_px.x(), m.center_px.y()}},
+                              {"rim_radius_px", m.rim_radius_px},
+                              {"rays", m.rays},
+                              {"rays_on_rim", m.rays_on_rim},
+                              {"rms_px", m.rms_px},
+                              {"frames", o.frames}};
+    writeFileAtomically(o.json, j.dump(2) + "\n");
+    io.out << "wrote " << o.json << "\n";
+  }
   return kExitOk;
 }
 
@@ -290,6 +323,20 @@ void addMaskCommand(CLI::App* calib, const CliIo& io, CliAction& action) {
   cmd->callback([&action, &io, o] { action = [&io, o] { return runMask(*o, io); }; });
 }
 
+// rim
+void addRimCommand(CLI::App* calib, const CliIo& io, CliAction& action) {
+  auto o = std::make_shared<RimOptions>();
+  CLI::App* cmd = calib->add_subcommand(
+      "rim",
+      "Find the mirror's image in frames of a moving robot, with no calibration: the circle "
+      "inside which the frames differ (calib/mirror_image.hpp); its center and radius are "
+      "what --center and --radius of `calib fit` and `calib mask` ask for");
+  cmd->add_option("FRAME", o->frames, "recorded frames (PNG or JPEG) at different poses, 2 or more")
+      ->required();
+  cmd->add_option("--json", o->json, "also write the result to this JSON file");
+  cmd->callback([&action, &io, o] { action = [&io, o] { return runRim(*o, io); }; });
+}
+
 }  // namespace
 
 void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
@@ -299,6 +346,7 @@ void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
   addCompareCommand(calib, io, action);
   addImportOcamCommand(calib, io, action);
   addMaskCommand(calib, io, action);
+  addRimCommand(calib, io, action);
   addCalibRefineCommand(calib, io, action);
 }
 

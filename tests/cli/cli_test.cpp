@@ -12,6 +12,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "omnipitch/calib/mirror_image.hpp"
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
@@ -606,6 +607,33 @@ TEST_CASE("a calibration carries its search mask: localize looks only through it
       run({"localize", "--calib", plain, "--mask", small, "--field", field, frame});
   CHECK(wrong.code == kExitFailure);
   CHECK_THAT(wrong.err, Contains("small.png") && Contains("640x480"));
+}
+
+TEST_CASE("calib rim prints and writes the library's mirror image, and refuses one frame") {
+  const std::string real = test::sourcePath("data/real/cnc-lab-2015/");
+  const auto dir = test::scratchDir("cli_calib_rim");
+  const std::string json = (dir / "rim.json").string();
+  std::vector<std::string> frames;
+  for (int i = 1; i <= 4; ++i)
+    frames.push_back(real + "log-image-000" + std::to_string(i) + ".png");
+  std::vector<std::string> args = {"calib", "rim"};
+  args.insert(args.end(), frames.begin(), frames.end());
+  args.insert(args.end(), {"--json", json});
+  const Result r = run(args);
+  REQUIRE(r.code == kExitOk);
+  std::vector<cv::Mat> images;
+  for (const std::string& f : frames) images.push_back(cv::imread(f, cv::IMREAD_COLOR));
+  const MirrorImage m = findMirrorImage(images);
+  std::ostringstream expected;
+  expected << std::fixed << std::setprecision(2) << "center (" << m.center_px.x() << ", "
+           << m.center_px.y() << ") px, rim radius " << m.rim_radius_px << " px";
+  CHECK_THAT(r.out, Contains(expected.str()));
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(json));
+  CHECK(j.at("center_px").at(0).get<double>() == Approx(m.center_px.x()));
+  CHECK(j.at("rim_radius_px").get<double>() == Approx(m.rim_radius_px));
+  const Result one = run({"calib", "rim", frames.front()});
+  CHECK(one.code == kExitFailure);
+  CHECK_THAT(one.err, Contains("two frames"));
 }
 
 TEST_CASE("calib fit and compare write and print what the library computed") {
