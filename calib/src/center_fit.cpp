@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "omnipitch/common/error.hpp"
+#include "solver_options.hpp"
 #include "omnipitch/common/statistics.hpp"
 #include "omnipitch/mirror/radial_model.hpp"
 
@@ -110,12 +111,8 @@ CenterFit fitRadialCalibrationAndCenter(const std::vector<PixelSample>& samples,
                                coeffs.data());
     }
     const Eigen::Vector2d before = center;
-    ceres::Solver::Options options;
-    options.linear_solver_type = ceres::DENSE_QR;
-    options.num_threads = 1;  // the same bytes every run
-    options.logging_type = ceres::SILENT;
     ceres::Solver::Summary summary;
-    ceres::Solve(options, &problem, &summary);
+    ceres::Solve(denseSolverOptions(), &problem, &summary);
     if ((center - center_guess_px).norm() > max_shift_px) {
       std::ostringstream msg;
       msg << "calibration center: the fit moved it more than " << max_shift_px

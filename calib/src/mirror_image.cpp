@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "omnipitch/common/error.hpp"
+#include "solver_options.hpp"
 
 namespace omnipitch {
 namespace {
@@ -121,12 +122,8 @@ void fitCircleOnce(const std::vector<Eigen::Vector2d>& points, double loss_px,
         new ceres::AutoDiffCostFunction<CircleResidual, 1, 2, 1>(new CircleResidual{p}),
         new ceres::CauchyLoss(loss_px), center->data(), radius);
   }
-  ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
-  options.num_threads = 1;  // the same bytes every run
-  options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
+  ceres::Solve(denseSolverOptions(), &problem, &summary);
 }
 
 // The rim's circle. A ray's rim point is never beyond the rim, but short of it where the

@@ -15,6 +15,7 @@
 #include "omnipitch/common/units.hpp"
 #include "omnipitch/mirror/radial_model.hpp"
 #include "refine_problem.hpp"
+#include "solver_options.hpp"
 
 namespace omnipitch {
 
@@ -153,7 +154,7 @@ class StepWatch final : public ceres::IterationCallback {
 };
 
 ceres::Solver::Options solverOptions(int max_steps) {
-  ceres::Solver::Options o;
+  ceres::Solver::Options o = denseSolverOptions();
   o.minimizer_type = ceres::TRUST_REGION;
   o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   // Tens of unknowns, thousands of residuals: the normal equations are small and dense.
@@ -169,8 +170,6 @@ ceres::Solver::Options solverOptions(int max_steps) {
   o.gradient_tolerance = 1e-12;
   o.parameter_tolerance = 1e-12;
   o.update_state_every_iteration = true;  // StepWatch reads the blocks
-  o.num_threads = 1;  // several threads sum the cost in a varying order: not the same bytes
-  o.logging_type = ceres::SILENT;
   return o;
 }
 
