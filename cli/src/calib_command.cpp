@@ -20,7 +20,7 @@
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
-#include "omnipitch/harness/plot.hpp"
+#include "omnipitch/report/plot.hpp"
 #include "omnipitch/localizer/search_mask.hpp"
 
 namespace omnipitch {

@@ -11,7 +11,7 @@
 #include "omnipitch/cli/cli.hpp"
 #include "omnipitch/common/units.hpp"
 #include "omnipitch/harness/localize_debug.hpp"
-#include "omnipitch/harness/table.hpp"
+#include "omnipitch/report/table.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 
 namespace omnipitch {

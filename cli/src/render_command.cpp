@@ -13,7 +13,7 @@
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/units.hpp"
-#include "omnipitch/harness/plot.hpp"
+#include "omnipitch/report/plot.hpp"
 #include "omnipitch/harness/pose_csv.hpp"
 #include "omnipitch/harness/track_csv.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"

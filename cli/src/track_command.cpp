@@ -11,7 +11,7 @@
 #include "omnipitch/cli/cli.hpp"
 #include "omnipitch/common/units.hpp"
 #include "omnipitch/harness/pose_csv.hpp"
-#include "omnipitch/harness/table.hpp"
+#include "omnipitch/report/table.hpp"
 #include "omnipitch/harness/track_csv.hpp"
 #include "omnipitch/tracker/tracker.hpp"
 

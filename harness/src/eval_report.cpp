@@ -13,7 +13,7 @@
 
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/field/field_model.hpp"
-#include "omnipitch/harness/plot.hpp"
+#include "omnipitch/report/plot.hpp"
 
 namespace omnipitch {
 namespace {

@@ -17,7 +17,7 @@
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/statistics.hpp"
 #include "omnipitch/common/units.hpp"
-#include "omnipitch/harness/table.hpp"
+#include "omnipitch/report/table.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/localizer/localizer_setup.hpp"
 #include "omnipitch/mirror/radial_calibration.hpp"

@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "omnipitch/field/field_polylines.hpp"
-#include "omnipitch/harness/plot.hpp"
+#include "omnipitch/report/plot.hpp"
 
 namespace omnipitch {
 namespace {

@@ -11,8 +11,8 @@
 #include <sstream>
 
 #include "omnipitch/common/file_io.hpp"
-#include "omnipitch/harness/plot.hpp"
-#include "omnipitch/harness/table.hpp"
+#include "omnipitch/report/plot.hpp"
+#include "omnipitch/report/table.hpp"
 #include "sweep_detail.hpp"
 
 // What a sweep folder shows a person: sweep.csv, sweep.md and sweep.png, and the folder

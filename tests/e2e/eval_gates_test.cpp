@@ -7,7 +7,7 @@
 
 #include "accuracy_gates.hpp"
 #include "omnipitch/harness/evaluation.hpp"
-#include "omnipitch/harness/plot.hpp"
+#include "omnipitch/report/plot.hpp"
 #include "omnipitch/localizer/search_mask.hpp"
 #include "omnipitch/mirror/omni_camera.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"

@@ -16,7 +16,7 @@
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/common/version.hpp"
-#include "omnipitch/harness/plot.hpp"
+#include "omnipitch/report/plot.hpp"
 #include "sweep_compare.hpp"
 #include "test_paths.hpp"
 

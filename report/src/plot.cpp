@@ -1,4 +1,4 @@
-#include "omnipitch/harness/plot.hpp"
+#include "omnipitch/report/plot.hpp"
 
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>

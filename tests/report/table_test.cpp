@@ -1,4 +1,4 @@
-#include "omnipitch/harness/table.hpp"
+#include "omnipitch/report/table.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -1,0 +1,1 @@
+omnipitch_test(report SOURCES table_test.cpp DEPS omnipitch::report)
