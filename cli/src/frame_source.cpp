@@ -1,10 +1,12 @@
 #include "frame_source.hpp"
 
+#include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
 
 #include <utility>
 
 #include "commands.hpp"
+#include "omnipitch/calib/center_check.hpp"
 #include "omnipitch/common/error.hpp"
 
 namespace omnipitch {
@@ -81,6 +83,18 @@ LocalizerSetup FrameSource::localizerSetup() const {
 std::unique_ptr<Localizer> FrameSource::makeLocalizer() const {
   return std::make_unique<Localizer>(
       omnipitch::makeLocalizer(*calibration_, field_, localizerSetup()));
+}
+
+void warnIfCalibrationOff(const FrameSource& source, const std::vector<RefineFrame>& frames,
+                          std::ostream& err) {
+  const std::optional<CenterCheck> check =
+      checkCenter(source.calibration(), NearestLineGrid(source.fieldModel()), frames);
+  if (!check || !check->off) return;
+  err << fmt::format(
+      "warning: the line edges of {} frames do not fit the calibration: its center alone "
+      "would move ({:+.1f}, {:+.1f}) px ({:.0f} px or more is off); run `omnipitch calib "
+      "refine` on these frames\n",
+      check->frames, check->offset_px.x(), check->offset_px.y(), kCenterWarnPx);
 }
 
 }  // namespace omnipitch

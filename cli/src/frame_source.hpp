@@ -7,8 +7,11 @@
 
 #include <memory>
 #include <optional>
+#include <ostream>
 #include <string>
+#include <vector>
 
+#include "omnipitch/calib/refine.hpp"
 #include "omnipitch/field/field_model.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/localizer/localizer_setup.hpp"
@@ -23,6 +26,13 @@ struct FrameSourceOptions {
 /// --mirror | --calib (exactly one), --field, --canny, --canny-thresholds, --mask,
 /// --body-radius.
 void addFrameSourceOptions(CLI::App* cmd, FrameSourceOptions& o);
+
+class FrameSource;
+
+/// Warns on `err` when the line edges of `frames` (checkCenter's) say the source's
+/// calibration is off; nothing with fewer than kCenterCheckFrames or when it fits.
+void warnIfCalibrationOff(const FrameSource& source, const std::vector<RefineFrame>& frames,
+                          std::ostream& err);
 
 class FrameSource {
  public:

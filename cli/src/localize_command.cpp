@@ -8,11 +8,12 @@
 
 #include "commands.hpp"
 #include "frame_source.hpp"
+#include "omnipitch/calib/center_check.hpp"
 #include "omnipitch/cli/cli.hpp"
 #include "omnipitch/common/units.hpp"
 #include "omnipitch/harness/localize_debug.hpp"
-#include "omnipitch/report/table.hpp"
 #include "omnipitch/localizer/localizer.hpp"
+#include "omnipitch/report/table.hpp"
 
 namespace omnipitch {
 namespace {
@@ -88,9 +89,11 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
   const Table<LocalizeRow> table = localizeTable();
   const TableFormat format = o.format == "csv" ? TableFormat::kCsv : TableFormat::kJsonLines;
   io.out << table.header(format);
+  std::vector<RefineFrame> check_frames;  // for the calibration's check at the end
   for (const std::string& path : o.images) {
     const cv::Mat frame = source.read(path);
     Localization r = source.localizer().localize(frame);
+    if (std::optional<RefineFrame> f = centerCheckFrame(r)) check_frames.push_back(std::move(*f));
     if (!o.debug_dir.empty()) {
       writeLocalizationDebug(o.debug_dir, std::filesystem::path(path).stem().string(), frame, r,
                              source.calibration(), source.fieldModel());
@@ -98,6 +101,7 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
     const LocalizeRow row{path, std::move(r)};
     io.out << table.line(row, format);
   }
+  warnIfCalibrationOff(source, check_frames, io.err);
   return kExitOk;
 }
 

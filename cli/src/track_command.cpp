@@ -11,8 +11,8 @@
 #include "omnipitch/cli/cli.hpp"
 #include "omnipitch/common/units.hpp"
 #include "omnipitch/harness/pose_csv.hpp"
-#include "omnipitch/report/table.hpp"
 #include "omnipitch/harness/track_csv.hpp"
+#include "omnipitch/report/table.hpp"
 #include "omnipitch/tracker/tracker.hpp"
 
 namespace omnipitch {
@@ -76,6 +76,7 @@ int runTrack(const TrackOptions& o, const CliIo& io) {
   const Table<TrackRow> table = trackTable();
   const TableFormat format = o.format == "csv" ? TableFormat::kCsv : TableFormat::kJsonLines;
   io.out << table.header(format);
+  std::vector<RefineFrame> check_frames;  // for the calibration's check at the end
   for (std::size_t i = 0; i < o.images.size(); ++i) {
     const cv::Mat frame = source.read(o.images[i]);
     if (!tracker) {
@@ -90,8 +91,12 @@ int runTrack(const TrackOptions& o, const CliIo& io) {
     }
     const TrackRow row{o.images[i],
                        tracker->track(frame, i > 0 ? odometry[i] : std::nullopt, heading[i])};
+    // The lines that corrected the pose, at it: what the calibration's check fits.
+    if (row.r.corrected)
+      check_frames.push_back({"", keptEdgePixels(row.r.observation), row.r.field_from_robot});
     io.out << table.line(row, format);
   }
+  warnIfCalibrationOff(source, check_frames, io.err);
   return kExitOk;
 }
 

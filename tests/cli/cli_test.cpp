@@ -310,6 +310,47 @@ TEST_CASE("localize finds a rendered frame's pose (or its twin) and reports ever
   CHECK_THAT(quoted.out, Contains("\n\"" + odd.string() + "\",1,"));
 }
 
+TEST_CASE("localize and track warn when ten frames' line edges say the calibration is off") {
+  const auto dir = test::scratchDir("cli_localize_center");
+  REQUIRE(run({"render", test::sourcePath("scenes/standard.json"), "--out", dir.string(),
+               "--frames", "12"})
+              .code == kExitOk);
+  std::vector<std::string> frames;
+  for (int i = 0; i < 12; ++i) {
+    std::ostringstream name;
+    name << "frame_" << std::setw(6) << std::setfill('0') << i << ".png";
+    frames.push_back((dir / name.str()).string());
+  }
+  // The mirror's own calibration, and the same with its center 5 px to the right.
+  const RadialCalibration right = calibrateCamera(OmniCamera(loadMirrorSpec(kMirror))).calibration;
+  const std::string moved = (dir / "moved.json").string();
+  RadialCalibration(right.center() + Eigen::Vector2d(5, 0), right.maxRadiusPx(),
+                    right.coefficients())
+      .save(moved);
+  const auto localize = [&](const std::vector<std::string>& camera) {
+    std::vector<std::string> args = {"localize", "--field",
+                                     test::sourcePath("scenes/fields/msl2023.json")};
+    args.insert(args.end(), camera.begin(), camera.end());
+    args.insert(args.end(), frames.begin(), frames.end());
+    return run(args);
+  };
+  const Result fits = localize({"--mirror", kMirror});
+  REQUIRE(fits.code == kExitOk);
+  CHECK_THAT(fits.err, !Contains("warning"));
+  const Result off = localize({"--calib", moved});
+  REQUIRE(off.code == kExitOk);
+  // The edges move the center back: -5 px along u.
+  CHECK_THAT(off.err, Contains("do not fit the calibration") && Contains("(-5.0, ") &&
+                          Contains("calib refine"));
+  // track checks the lines that corrected its poses, at them.
+  std::vector<std::string> track = {"track", "--calib", moved, "--field",
+                                    test::sourcePath("scenes/fields/msl2023.json")};
+  track.insert(track.end(), frames.begin(), frames.end());
+  const Result tracked = run(track);
+  REQUIRE(tracked.code == kExitOk);
+  CHECK_THAT(tracked.err, Contains("do not fit the calibration") && Contains("(-5.0, "));
+}
+
 TEST_CASE("localize --debug-dir draws the field model at the pose over the frame's lines") {
   const auto dir = test::scratchDir("cli_localize_debug");
   REQUIRE(run({"render", test::sourcePath("scenes/standard.json"), "--out", dir.string(), "--pose",

@@ -1,0 +1,32 @@
+#include "omnipitch/calib/center_check.hpp"
+
+#include <algorithm>
+
+namespace omnipitch {
+
+std::optional<RefineFrame> centerCheckFrame(const Localization& localization) {
+  // A refused pose counts: a center that is off is what makes the localizer refuse.
+  if (localization.hypotheses.empty()) return std::nullopt;
+  return RefineFrame{"", keptEdgePixels(localization), localization.estimate.field_from_robot};
+}
+
+std::optional<CenterCheck> checkCenter(const RadialCalibration& calibration,
+                                       const NearestLineGrid& field,
+                                       const std::vector<RefineFrame>& frames) {
+  if (frames.size() < kCenterCheckFrames) return std::nullopt;
+  std::vector<RefineFrame> fitted;
+  for (std::size_t k = 0; k < std::min(frames.size(), kCenterCheckMaxFrames); ++k)
+    fitted.push_back(frames[k * frames.size() / std::min(frames.size(), kCenterCheckMaxFrames)]);
+  RefineOptions options;
+  options.fit_center = true;
+  options.fit_radial = false;
+  options.fit_tilt = false;
+  const RefineResult r = refineCalibration(calibration, field, fitted, options);
+  CenterCheck check;
+  check.offset_px = r.center_shift_px;
+  check.frames = r.frames.size();
+  check.off = check.offset_px.norm() >= kCenterWarnPx;
+  return check;
+}
+
+}  // namespace omnipitch
