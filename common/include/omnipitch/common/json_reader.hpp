@@ -47,6 +47,8 @@ class JsonObjectReader {
   /// `source` names the file (or other origin) in messages; `path` is the object's dotted
   /// path inside it ("" for the root).
   JsonObjectReader(const nlohmann::json& object, std::string source, std::string path = "");
+  /// The reader keeps a reference to `object`: a temporary would dangle.
+  JsonObjectReader(nlohmann::json&& object, std::string source, std::string path = "") = delete;
 
   bool has(const std::string& key) const;
 
