@@ -22,8 +22,8 @@ namespace {
 constexpr int kRunPx = 8;
 constexpr int kRunLive = 6;
 constexpr double kOnRimScales = 3.0;  // a rim point within this many loss scales counts
-constexpr double kBorderPx = 2.0;
-constexpr int kEnvelopeRounds = 10;  // a rim point this near the frame's border is the border
+constexpr double kBorderPx = 2.0;     // a rim point this near the frame's border is the border
+constexpr int kEnvelopeRounds = 10;   // refits that drop the points inside the circle, at most
 
 // The frames' temporal grey range, median-filtered, thresholded: 255 where live.
 cv::Mat liveMask(const std::vector<cv::Mat>& frames, double* threshold) {

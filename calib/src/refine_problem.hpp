@@ -9,7 +9,9 @@
 // residual goes through the field's nearest-line query, which is not code a Jet can run
 // through, and everything after it is the tilt map and the polynomial, whose derivatives
 // radial_model.hpp already has and tests/mirror/ checks against finite differences;
-// tests/calib/refine_test.cpp checks this file's against Ceres' own numeric ones.
+// tests/calib/refine_jacobian_test.cpp checks this file's against Ceres' numeric ones. They
+// hold the residual's pixel scale sigma constant, a Gauss-Newton weight: exact on straight
+// lines but for the center's and the heading's columns (9.5 % off at worst), see there.
 
 #include <ceres/ceres.h>
 
