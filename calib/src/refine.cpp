@@ -224,6 +224,52 @@ std::size_t mappedPixels(const RadialCalibration& c, const NearestLineGrid& fiel
       std::count_if(obs.begin(), obs.end(), [](const Observation& ob) { return ob.valid; }));
 }
 
+// One round's frames, observed at `current`: those with a pose and 20 pixels or more on
+// the field at it (their indices in `names`), and the names of the others.
+struct Observed {
+  std::vector<std::size_t> indices;
+  std::vector<RefineFrame> frames;
+  std::vector<std::string> left_out;
+};
+
+Observed observeFrames(const std::vector<std::string>& names, const RefineObserver& observe,
+                       const RadialCalibration& current, const NearestLineGrid& field,
+                       const RefineOptions& options) {
+  Observed out;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    std::optional<RefineFrame> f = observe(i, current);
+    // Too few pixels on the field at its pose: no frame to fit.
+    if (!f || mappedPixels(current, field, *f, options) < kMinPixelsPerFrame) {
+      out.left_out.push_back(names[i]);
+      continue;
+    }
+    f->name = names[i];
+    out.indices.push_back(i);
+    out.frames.push_back(std::move(*f));
+  }
+  return out;
+}
+
+// The residuals before and after by floor distance, the bands with points on either side.
+std::vector<RefineDistanceBand> distanceBands(const std::vector<Observation>& before,
+                                              const std::vector<Observation>& after, double gate) {
+  const double edges[] = {0, 1, 2, 3, 4, 5, 6, 8, 10, 14, std::numeric_limits<double>::infinity()};
+  std::vector<RefineDistanceBand> bands;
+  for (std::size_t b = 0; b + 1 < std::size(edges); ++b) {
+    const auto in_band = [&](const std::vector<Observation>& all) {
+      std::vector<Observation> out;
+      for (const Observation& ob : all) {
+        if (ob.valid && ob.distance_m >= edges[b] && ob.distance_m < edges[b + 1])
+          out.push_back(ob);
+      }
+      return summarize(out, gate);
+    };
+    RefineDistanceBand band{edges[b], edges[b + 1], in_band(before), in_band(after)};
+    if (band.before.points > 0 || band.after.points > 0) bands.push_back(band);
+  }
+  return bands;
+}
+
 }  // namespace
 
 RefineResult refineCalibration(const RadialCalibration& start, const NearestLineGrid& field,
@@ -241,25 +287,13 @@ RefineResult refineCalibration(const RadialCalibration& start, const NearestLine
   double spread_px = 1.0;
   std::vector<std::string> left_out;
   for (int r = 0; r < options.rounds; ++r) {
-    std::vector<std::size_t> indices;
-    std::vector<RefineFrame> frames;
-    left_out.clear();
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      std::optional<RefineFrame> f = observe(i, current);
-      // Too few pixels on the field at its pose: no frame to fit.
-      if (!f || mappedPixels(current, field, *f, options) < kMinPixelsPerFrame) {
-        left_out.push_back(names[i]);
-        continue;
-      }
-      f->name = names[i];
-      indices.push_back(i);
-      frames.push_back(std::move(*f));
-    }
-    if (frames.empty()) {
+    Observed seen = observeFrames(names, observe, current, field, options);
+    if (seen.frames.empty()) {
       throw InputError("refine: no frame gives a pose at the " +
                        std::string(r == 0 ? "starting" : "refined") + " calibration");
     }
-    rounds.push_back(fitRound(current, spread_px, field, indices, frames, options));
+    left_out = std::move(seen.left_out);
+    rounds.push_back(fitRound(current, spread_px, field, seen.indices, seen.frames, options));
     current = rounds.back().calibration;
     spread_px = rounds.back().state.spread_px;
   }
@@ -299,19 +333,7 @@ RefineResult refineCalibration(const RadialCalibration& start, const NearestLine
   }
   result.before = summarize(all_before, last_gate);
   result.after = summarize(all_after, last_gate);
-  const double edges[] = {0, 1, 2, 3, 4, 5, 6, 8, 10, 14, std::numeric_limits<double>::infinity()};
-  for (std::size_t b = 0; b + 1 < std::size(edges); ++b) {
-    const auto in_band = [&](const std::vector<Observation>& all) {
-      std::vector<Observation> out;
-      for (const Observation& ob : all) {
-        if (ob.valid && ob.distance_m >= edges[b] && ob.distance_m < edges[b + 1])
-          out.push_back(ob);
-      }
-      return summarize(out, last_gate);
-    };
-    RefineDistanceBand band{edges[b], edges[b + 1], in_band(all_before), in_band(all_after)};
-    if (band.before.points > 0 || band.after.points > 0) result.by_distance.push_back(band);
-  }
+  result.by_distance = distanceBands(all_before, all_after, last_gate);
   return result;
 }
 

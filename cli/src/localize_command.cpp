@@ -70,6 +70,17 @@ Table<LocalizeRow> localizeTable() {
       {"near_lines",
        [](const R& row) { return row.r.estimate.ok ? Cell::whole(row.r.near_lines) : Cell(); }},
       {"reason", [](const R& row) { return Cell::text(poseFailureText(row.r.estimate.failure)); }},
+      // The lines the model lacks at the fitted pose, refused or not: how many points, how
+      // far beyond the outer lines and beyond which (a field spec too small, or an edge).
+      {"lines_beyond",
+       [](const R& row) {
+         return row.r.hypotheses.empty() ? Cell() : Cell::whole(row.r.beyond.points);
+       }},
+      {"beyond_m",
+       [](const R& row) {
+         return row.r.beyond.points > 0 ? Cell(row.r.beyond.median_outside_m, 3) : Cell();
+       }},
+      {"beyond_side", [](const R& row) { return Cell::text(row.r.beyond.side); }},
       {"canny_device", [](const R& row) { return Cell::text(row.r.device); }},
       {"canny_ms", ms(&StageTimes::canny)},
       {"chains_ms", ms(&StageTimes::chains)},

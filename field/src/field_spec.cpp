@@ -26,6 +26,70 @@ void requireBelow(const char* field, double value, const char* limit_name, doubl
   }
 }
 
+// The penalty arc: part of its circle inside the area, part outside (the arc), short of
+// the center circle.
+void checkPenaltyArc(const FieldSpec& f) {
+  const PenaltyArcSpec& a = *f.penalty_arc;
+  requirePositive("penalty_arc.radius_m", a.radius_m);
+  requirePositive("penalty_arc.center_from_goal_line_m", a.center_from_goal_line_m);
+  // Part of the circle inside the area, part outside: the arc is the part outside.
+  requireBelow("penalty_arc.center_from_goal_line_m - penalty_arc.radius_m",
+               a.center_from_goal_line_m - a.radius_m, "penalty_area.depth_m",
+               f.penalty_area.depth_m);
+  requireBelow("penalty_area.depth_m", f.penalty_area.depth_m,
+               "penalty_arc.center_from_goal_line_m + penalty_arc.radius_m",
+               a.center_from_goal_line_m + a.radius_m);
+  requireBelow("penalty_arc.center_from_goal_line_m + penalty_arc.radius_m",
+               a.center_from_goal_line_m + a.radius_m, "length_m / 2 - center_circle_radius_m",
+               f.length_m / 2 - f.center_circle_radius_m);
+  requireBelow("penalty_arc.radius_m", a.radius_m, "width_m / 2", f.width_m / 2);
+}
+
+// The run-off's edges: beyond the paint, on the run-off.
+void checkRunOffEdges(const FieldSpec& f) {
+  if (f.run_off_edges_m.size() > 4) {
+    throw InputError("field 'run_off_edges_m' holds " + std::to_string(f.run_off_edges_m.size()) +
+                     " edges: at most 4");
+  }
+  for (std::size_t i = 0; i < f.run_off_edges_m.size(); ++i) {
+    const double d = f.run_off_edges_m[i];
+    if (!(d > f.line_width_m / 2) || !(d <= f.border_m)) {
+      throw InputError(
+          "field 'run_off_edges_m[" + std::to_string(i) + "]' = " + std::to_string(d) +
+          ": expected beyond the line's paint (> " + std::to_string(f.line_width_m / 2) +
+          " m) and on the run-off (<= border_m = " + std::to_string(f.border_m) + " m)");
+    }
+  }
+}
+
+// The f.markings: finite, on the carpet, no shorter than a line is wide.
+void checkMarkings(const FieldSpec& f) {
+  if (f.markings.size() > static_cast<std::size_t>(kMaxMarkings)) {
+    throw InputError("field 'markings' holds " + std::to_string(f.markings.size()) +
+                     " lines, at most " + std::to_string(kMaxMarkings) +
+                     " expected (the renderer draws 48 straight lines)");
+  }
+  for (std::size_t i = 0; i < f.markings.size(); ++i) {
+    const MarkingSpec& m = f.markings[i];
+    const std::string at = "markings[" + std::to_string(i) + "]";
+    for (const double v : {m.from_x_m, m.from_y_m, m.to_x_m, m.to_y_m}) {
+      if (!std::isfinite(v)) throw InputError("field '" + at + "': a coordinate is not finite");
+    }
+    const double hx = f.length_m / 2 + f.border_m, hy = f.width_m / 2 + f.border_m;
+    for (const auto& [x, y] : {std::pair{m.from_x_m, m.from_y_m}, std::pair{m.to_x_m, m.to_y_m}}) {
+      if (std::abs(x) > hx || std::abs(y) > hy) {
+        std::ostringstream s;
+        s << "field '" << at << "': (" << x << ", " << y << ") lies off the carpet (|x| <= " << hx
+          << ", |y| <= " << hy << " m)";
+        throw InputError(s.str());
+      }
+    }
+    if (std::hypot(m.to_x_m - m.from_x_m, m.to_y_m - m.from_y_m) < f.line_width_m) {
+      throw InputError("field '" + at + "': shorter than the line width");
+    }
+  }
+}
+
 }  // namespace
 
 void FieldSpec::check() const {
@@ -61,46 +125,9 @@ void FieldSpec::check() const {
   requireBelow("goal.width_m", goal.width_m, "width_m", width_m);
   requireBelow("corner_arc_radius_m", corner_arc_radius_m, "width_m / 2 - penalty_area.width_m / 2",
                width_m / 2 - penalty_area.width_m / 2);
-  if (penalty_arc) {
-    const PenaltyArcSpec& a = *penalty_arc;
-    requirePositive("penalty_arc.radius_m", a.radius_m);
-    requirePositive("penalty_arc.center_from_goal_line_m", a.center_from_goal_line_m);
-    // Part of the circle inside the area, part outside: the arc is the part outside.
-    requireBelow("penalty_arc.center_from_goal_line_m - penalty_arc.radius_m",
-                 a.center_from_goal_line_m - a.radius_m, "penalty_area.depth_m",
-                 penalty_area.depth_m);
-    requireBelow("penalty_area.depth_m", penalty_area.depth_m,
-                 "penalty_arc.center_from_goal_line_m + penalty_arc.radius_m",
-                 a.center_from_goal_line_m + a.radius_m);
-    requireBelow("penalty_arc.center_from_goal_line_m + penalty_arc.radius_m",
-                 a.center_from_goal_line_m + a.radius_m, "length_m / 2 - center_circle_radius_m",
-                 length_m / 2 - center_circle_radius_m);
-    requireBelow("penalty_arc.radius_m", a.radius_m, "width_m / 2", width_m / 2);
-  }
-  if (markings.size() > static_cast<std::size_t>(kMaxMarkings)) {
-    throw InputError("field 'markings' holds " + std::to_string(markings.size()) +
-                     " lines, at most " + std::to_string(kMaxMarkings) +
-                     " expected (the renderer draws 48 straight lines)");
-  }
-  for (std::size_t i = 0; i < markings.size(); ++i) {
-    const MarkingSpec& m = markings[i];
-    const std::string at = "markings[" + std::to_string(i) + "]";
-    for (const double v : {m.from_x_m, m.from_y_m, m.to_x_m, m.to_y_m}) {
-      if (!std::isfinite(v)) throw InputError("field '" + at + "': a coordinate is not finite");
-    }
-    const double hx = length_m / 2 + border_m, hy = width_m / 2 + border_m;
-    for (const auto& [x, y] : {std::pair{m.from_x_m, m.from_y_m}, std::pair{m.to_x_m, m.to_y_m}}) {
-      if (std::abs(x) > hx || std::abs(y) > hy) {
-        std::ostringstream s;
-        s << "field '" << at << "': (" << x << ", " << y << ") lies off the carpet (|x| <= " << hx
-          << ", |y| <= " << hy << " m)";
-        throw InputError(s.str());
-      }
-    }
-    if (std::hypot(m.to_x_m - m.from_x_m, m.to_y_m - m.from_y_m) < line_width_m) {
-      throw InputError("field '" + at + "': shorter than the line width");
-    }
-  }
+  if (penalty_arc) checkPenaltyArc(*this);
+  checkRunOffEdges(*this);
+  checkMarkings(*this);
 }
 
 FieldSpec fieldSpecFromJson(const nlohmann::json& json, const std::string& source) {
@@ -137,6 +164,7 @@ FieldSpec fieldSpecFromJson(const nlohmann::json& json, const std::string& sourc
     s.penalty_arc = PenaltyArcSpec{a.number("radius_m"), a.number("center_from_goal_line_m")};
     a.finish();
   }
+  if (r.has("run_off_edges_m")) s.run_off_edges_m = r.numbers("run_off_edges_m");
   if (r.has("markings")) {
     const nlohmann::json& list = r.raw("markings");
     if (!list.is_array())
@@ -183,6 +211,7 @@ nlohmann::json toJson(const FieldSpec& s) {
     j["penalty_arc"] = {{"radius_m", s.penalty_arc->radius_m},
                         {"center_from_goal_line_m", s.penalty_arc->center_from_goal_line_m}};
   }
+  if (!s.run_off_edges_m.empty()) j["run_off_edges_m"] = s.run_off_edges_m;
   if (!s.markings.empty()) {
     nlohmann::json list = nlohmann::json::array();
     for (const MarkingSpec& m : s.markings)

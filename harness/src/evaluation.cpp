@@ -77,7 +77,7 @@ void localizeInto(const Localizer& localizer, const cv::Mat& image, FrameRecord*
   r->failure = l.estimate.failure;
   r->confidence = l.estimate.confidence;
   r->fit_inlier_fraction = l.fit.on_field_inlier_fraction;
-  r->lines_beyond = l.lines_beyond;
+  r->lines_beyond = l.beyond.points;
   r->line_support = l.support.share;
   r->near_lines = l.near_lines;
   if (r->ok) {

@@ -193,55 +193,63 @@ nlohmann::json sweepJson(const SweepDefinition& sweep, int shard, int shards) {
             {"gl", gl ? nlohmann::json(glBackendName(*gl)) : nlohmann::json(nullptr)}}}};
 }
 
-SweepMergeSummary mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir,
-                              bool allow_partial) {
-  if (dirs.empty()) throw InputError("sweep-merge: no shard folders given");
-  std::vector<ShardFolder> shards;
-  nlohmann::json definition;  // the first folder's, less its shard
+namespace {
+
+// The shard folders read, checked to be of one sweep, their points by index.
+struct Shards {
+  std::vector<ShardFolder> folders;                               // points moved out
+  nlohmann::json definition;                                      // the first's, less its shard
   std::map<int, std::pair<SweepPointResult, std::string>> found;  // index: the point, its folder
-  std::set<int> shard_counts;
+  std::set<int> counts;                                           // the shards' counts
+};
+
+Shards readShards(const std::vector<std::string>& dirs) {
+  Shards s;
   for (const std::string& d : dirs) {
     ShardFolder f = readShardFolder(d);
     nlohmann::json def = f.definition;
     def.erase("shard");
-    if (definition.is_null()) {
-      definition = def;
-    } else if (const auto diff = firstDifference(definition, def)) {
+    if (s.definition.is_null()) {
+      s.definition = def;
+    } else if (const auto diff = firstDifference(s.definition, def)) {
       throw SpecError(
           fmt::format("{}/sweep.json is not the sweep of {}/sweep.json: '{}' is {} "
                       "there, {} here",
                       d, dirs.front(), diff->key, diff->a, diff->b));
     }
-    shard_counts.insert(f.definition["shard"]["count"].get<int>());
+    s.counts.insert(f.definition["shard"]["count"].get<int>());
     for (SweepPointResult& p : f.points) {
-      if (found.count(p.index) > 0)
+      if (s.found.count(p.index) > 0)
         throw SpecError(fmt::format("{}/points.json: point {} is also in {}", d, p.index,
-                                    found[p.index].second));
-      found.emplace(p.index, std::make_pair(std::move(p), d));
+                                    s.found[p.index].second));
+      s.found.emplace(p.index, std::make_pair(std::move(p), d));
     }
     f.points.clear();
-    shards.push_back(std::move(f));
+    s.folders.push_back(std::move(f));
   }
-  const int expected = definition["points"].get<int>();
+  return s;
+}
+
+// What keeps the shards from being the whole sweep: failed points (the first three), and
+// the points no folder holds, by the shard that should have run them.
+std::vector<std::string> mergeProblems(const Shards& s, SweepMergeSummary* summary) {
   std::vector<std::string> problems;
-  SweepMergeSummary summary;
-  summary.points = expected;
-  for (const auto& [index, entry] : found) {
+  for (const auto& [index, entry] : s.found) {
     if (entry.first.error.empty()) continue;
-    ++summary.failed;
-    if (summary.failed <= 3)
+    ++summary->failed;
+    if (summary->failed <= 3)
       problems.push_back(
           fmt::format("point {} failed in {} ({})", index, entry.second, entry.first.error));
   }
-  if (summary.failed > 3) problems.push_back(fmt::format("{} more failed", summary.failed - 3));
+  if (summary->failed > 3) problems.push_back(fmt::format("{} more failed", summary->failed - 3));
   // The points no folder holds: not run yet by a shard given, or of a shard not given.
   std::map<std::string, std::vector<int>> not_run;  // folder: its shard's missing points
   std::vector<int> nowhere;
-  for (int i = 0; i < expected; ++i) {
-    if (found.count(i) > 0) continue;
-    ++summary.missing;
+  for (int i = 0; i < summary->points; ++i) {
+    if (s.found.count(i) > 0) continue;
+    ++summary->missing;
     const ShardFolder* owner = nullptr;
-    for (const ShardFolder& f : shards) {
+    for (const ShardFolder& f : s.folders) {
       if (i % f.definition["shard"]["count"].get<int>() ==
           f.definition["shard"]["index"].get<int>())
         owner = &f;
@@ -259,27 +267,39 @@ SweepMergeSummary mergeSweeps(const std::vector<std::string>& dirs, const std::s
   if (!nowhere.empty()) {
     std::string which = (nowhere.size() == 1 ? "point " : "points ") + indexList(nowhere) +
                         " in none of the folders";
-    if (shard_counts.size() == 1) {
+    if (s.counts.size() == 1) {
       std::set<int> absent;
-      for (const int i : nowhere) absent.insert(i % *shard_counts.begin());
+      for (const int i : nowhere) absent.insert(i % *s.counts.begin());
       std::vector<int> list(absent.begin(), absent.end());
       which += fmt::format(" (no folder of shard{} {} of {} given)", list.size() == 1 ? "" : "s",
-                           indexList(list), *shard_counts.begin());
+                           indexList(list), *s.counts.begin());
     }
     problems.push_back(which);
   }
+  return problems;
+}
+
+}  // namespace
+
+SweepMergeSummary mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir,
+                              bool allow_partial) {
+  if (dirs.empty()) throw InputError("sweep-merge: no shard folders given");
+  Shards shards = readShards(dirs);
+  SweepMergeSummary summary;
+  summary.points = shards.definition["points"].get<int>();
+  const std::vector<std::string> problems = mergeProblems(shards, &summary);
   if (!problems.empty() && !allow_partial) {
     std::string text;
     for (const std::string& p : problems) text += (text.empty() ? "" : "; ") + p;
     throw SpecError(
         fmt::format("sweep-merge: {} of {} points are missing or failed: {}; "
                     "--allow-partial merges the points there are",
-                    summary.failed + summary.missing, expected, text));
+                    summary.failed + summary.missing, summary.points, text));
   }
   std::vector<SweepPointResult> points;
-  for (auto& [index, entry] : found) points.push_back(std::move(entry.first));
-  definition["shard"] = {{"index", 0}, {"count", 1}};
-  writeSweep(definition, std::move(points), out_dir);
+  for (auto& [index, entry] : shards.found) points.push_back(std::move(entry.first));
+  shards.definition["shard"] = {{"index", 0}, {"count", 1}};
+  writeSweep(shards.definition, std::move(points), out_dir);
   return summary;
 }
 

@@ -238,7 +238,7 @@ void Localizer::chooseByModelFit(Localization* r) const {
         model_points_, r->hough.kept, r->fit.field_from_robot,
         [&](const Eigen::Vector2d& p) { return inClearView(r->frame, floor_grey, p); },
         options_.hough.min_line_distance_m, options_.fit);
-    r->lines_beyond = linesBeyondField(r->hough.kept, grid_, r->fit.field_from_robot, options_.fit);
+    r->beyond = linesBeyondField(r->hough.kept, grid_, r->fit.field_from_robot, options_.fit);
   }
   r->ms.fit = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   if (refined == 0) {
@@ -254,7 +254,7 @@ void Localizer::judgeFit(Localization* r) const {
   // against a pose that the field alone would take.
   const double on_field_inliers = r->fit.on_field_inlier_fraction * r->fit.on_field;
   const double confidence =
-      r->fit.on_field > 0 ? on_field_inliers / (r->fit.on_field + r->lines_beyond) : 0.0;
+      r->fit.on_field > 0 ? on_field_inliers / (r->fit.on_field + r->beyond.points) : 0.0;
   const bool field_fits = r->fit.on_field >= options_.min_points_on_field &&
                           r->fit.on_field_inlier_fraction >= options_.min_inlier_fraction;
   const bool nothing_beyond = confidence >= options_.min_inlier_fraction;

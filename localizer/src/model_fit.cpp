@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <sstream>
@@ -110,13 +111,17 @@ void ModelFitOptions::check() const {
   if (!s.str().empty()) throw InputError("model fit option " + s.str());
 }
 
-int linesBeyondField(const std::vector<HoughSegment>& kept, const NearestLineGrid& model,
-                     const Pose2& field_from_robot, const ModelFitOptions& o, double max_turn_deg) {
+LinesBeyond linesBeyondField(const std::vector<HoughSegment>& kept, const NearestLineGrid& model,
+                             const Pose2& field_from_robot, const ModelFitOptions& o,
+                             double max_turn_deg) {
   const FieldSpec& f = model.model().spec();
-  const double hx = f.length_m / 2 + kOnFieldMarginM, hy = f.width_m / 2 + kOnFieldMarginM;
-  const double bx = f.length_m / 2 + f.border_m, by = f.width_m / 2 + f.border_m;
+  const double lx = f.length_m / 2, ly = f.width_m / 2;
+  const double hx = lx + kOnFieldMarginM, hy = ly + kOnFieldMarginM;
+  const double bx = lx + f.border_m, by = ly + f.border_m;
   const PointMap to_field(field_from_robot);
-  int count = 0;
+  LinesBeyond out;
+  std::vector<double> outside;
+  std::array<int, 4> by_side{};  // +x, -x, +y, -y
   for (const HoughSegment& s : kept) {
     const Eigen::Vector2d a = to_field(s.floor.a_m), b = to_field(s.floor.b_m);
     const double angle = std::atan2(b.y() - a.y(), b.x() - a.x());
@@ -128,10 +133,25 @@ int linesBeyondField(const std::vector<HoughSegment>& kept, const NearestLineGri
       const bool on_field = std::abs(q.x()) <= hx && std::abs(q.y()) <= hy;
       const bool on_border = std::abs(q.x()) <= bx && std::abs(q.y()) <= by;
       if (on_field || !on_border) continue;
-      count += model.distanceToNearestLine(q) > o.inlier_base_m + o.inlier_per_m * p.norm();
+      const double tolerance = o.inlier_base_m + o.inlier_per_m * p.norm();
+      if (model.distanceToNearestLine(q) <= tolerance) continue;
+      const double beyond_x = std::abs(q.x()) - lx, beyond_y = std::abs(q.y()) - ly;
+      // On a declared edge of the run-off (the carpet's, tape): expected there.
+      const double out = std::max(beyond_x, beyond_y);
+      if (std::any_of(f.run_off_edges_m.begin(), f.run_off_edges_m.end(),
+                      [&](double edge) { return std::abs(out - edge) <= tolerance; }))
+        continue;
+      outside.push_back(out);
+      ++by_side[beyond_x >= beyond_y ? (q.x() > 0 ? 0 : 1) : (q.y() > 0 ? 2 : 3)];
     }
   }
-  return count;
+  out.points = static_cast<int>(outside.size());
+  if (out.points == 0) return out;
+  out.median_outside_m = medianOrZero(outside);
+  static const char* const kSides[4] = {"+x goal line", "-x goal line", "+y touch line",
+                                        "-y touch line"};
+  out.side = kSides[std::max_element(by_side.begin(), by_side.end()) - by_side.begin()];
+  return out;
 }
 
 int admitNearLines(HoughSegments* hough, const NearestLineGrid& model,

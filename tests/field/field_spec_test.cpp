@@ -103,6 +103,18 @@ TEST_CASE("penalty arcs and markings: read, checked by name and written back") {
     REQUIRE_THROWS_WITH(fieldSpecFromJson(j, "f.json"),
                         Contains("markings[0]") && Contains("off the carpet"));
   }
+  SECTION("run-off edges: read and written back, refused on the paint or off the run-off") {
+    j["run_off_edges_m"] = {0.1, 0.35};
+    const auto edges = fieldSpecFromJson(j, "f.json");
+    CHECK(edges.run_off_edges_m == std::vector<double>{0.1, 0.35});
+    CHECK(omnipitch::toJson(edges) == j);
+    j["run_off_edges_m"] = {0.01};  // within the line's paint
+    REQUIRE_THROWS_WITH(fieldSpecFromJson(j, "f.json"),
+                        Contains("f.json") && Contains("run_off_edges_m[0]"));
+    j["run_off_edges_m"] = {0.2, 9.0};  // beyond border_m
+    REQUIRE_THROWS_WITH(fieldSpecFromJson(j, "f.json"),
+                        Contains("run_off_edges_m[1]") && Contains("border_m"));
+  }
   SECTION("a marking that is no pair of points") {
     j["markings"][0]["from"] = {1.0};
     REQUIRE_THROWS_WITH(fieldSpecFromJson(j, "f.json"),

@@ -164,11 +164,24 @@ TEST_CASE(
     return houghParameters({mid - half, mid + half, 0});
   };
   // 1 m along y on the run-off, 0.8 m behind the goal line: four sample points.
-  CHECK(linesBeyondField({along(11.8, 0)}, grid, pose, o) == 4);
-  CHECK(linesBeyondField({along(11.8, 30)}, grid, pose, o) == 0);  // across the axes: clutter
-  CHECK(linesBeyondField({along(13.0, 0)}, grid, pose, o) == 0);   // beyond the border
-  CHECK(linesBeyondField({along(11.0, 0)}, grid, pose, o) == 0);   // on the goal line
-  CHECK(linesBeyondField({along(9.0, 0)}, grid, pose, o) == 0);    // on the field
+  const LinesBeyond beyond = linesBeyondField({along(11.8, 0)}, grid, pose, o);
+  CHECK(beyond.points == 4);
+  // Where: 0.8 m beyond the +x goal line (x = 11), every point.
+  CHECK(beyond.median_outside_m == Approx(0.8).margin(1e-9));
+  CHECK(beyond.side == "+x goal line");
+  CHECK(linesBeyondField({along(-11.8, 0)}, grid, pose, o).side == "-x goal line");
+  CHECK(linesBeyondField({along(11.8, 30)}, grid, pose, o).points == 0);      // across the axes
+  CHECK(linesBeyondField({along(13.0, 0)}, grid, pose, o).points == 0);       // beyond the border
+  CHECK(linesBeyondField({along(11.0, 0)}, grid, pose, o).points == 0);       // on the goal line
+  const LinesBeyond none = linesBeyondField({along(9.0, 0)}, grid, pose, o);  // on the field
+  CHECK(none.points == 0);
+  CHECK(none.side.empty());
+  // A lab that declares the carpet's edge 0.8 m out expects that line, not one 0.4 m further.
+  FieldSpec lab = mslField().spec();
+  lab.run_off_edges_m = {0.8};
+  const NearestLineGrid lab_grid{FieldModel(lab)};
+  CHECK(linesBeyondField({along(11.8, 0)}, lab_grid, pose, o).points == 0);
+  CHECK(linesBeyondField({along(12.2, 0)}, lab_grid, pose, o).points == 4);
 }
 
 TEST_CASE("lines near the robot are admitted when they lie on a line at the pose, streaks not") {

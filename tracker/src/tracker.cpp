@@ -190,102 +190,109 @@ TrackResult Tracker::result(TrackStatus status) const {
   return out;
 }
 
+bool Tracker::goodFit(const ModelFit& f) const {
+  return f.on_field >= localizer_.options().min_points_on_field &&
+         f.on_field_inlier_fraction >= options_.min_inlier_fraction;
+}
+
+void Tracker::follow(Localization* observation, const std::optional<Pose2>& odometry, Step* step) {
+  const LocalizerOptions& lo = localizer_.options();
+  predict(odometry);
+  // Lines through or near the robot that lie on a line at the prediction count too; a
+  // copy, so that the localizer below starts from what the noise filter kept.
+  HoughSegments seen = observation->hough;
+  if (lo.model_fit && lo.near_lines) admitNearLines(&seen, localizer_.grid(), pose_, lo.fit);
+  const std::vector<Eigen::Vector2d> points = samplePoints(seen.kept, lo.fit.sample_step_m);
+  const ModelFit at_prediction = fitFieldModel(points, localizer_.grid(), pose_, lo.fit);
+  const Eigen::Matrix3d r_prediction = measurementCovariance(at_prediction);
+  if (goodFit(at_prediction) && withinGate(at_prediction.field_from_robot, r_prediction)) {
+    correct(at_prediction.field_from_robot, r_prediction);
+    step->fit = at_prediction;
+    step->corrected = true;
+  } else if (goodFit(at_prediction)) {
+    cov_ *= options_.rejected_fit_inflation;
+  }
+  // While the localizer has seen the robot elsewhere, it looks again every frame.
+  if (!step->corrected || frames_elsewhere_ > 0) lookAgain(observation, at_prediction, step);
+  if (!step->corrected) {
+    ++frames_uncorrected_;
+    if (frames_uncorrected_ >= options_.lost_frames) step->status = TrackStatus::kLost;
+  }
+}
+
+void Tracker::lookAgain(Localization* observation, const ModelFit& at_prediction, Step* step) {
+  const auto s0 = Clock::now();
+  localizer_.solve(observation);
+  step->solve_ms = msSince(s0);
+  step->solved = true;
+  const PoseEstimate& e = observation->estimate;
+  // Of the localizer's pair, the pose nearer the prediction.
+  const Pose2 candidate =
+      !e.ok || (e.field_from_robot.t - pose_.t).norm() <= (e.twin.t - pose_.t).norm()
+          ? e.field_from_robot
+          : e.twin;
+  const bool better = !step->corrected || observation->fit.on_field_inlier_fraction >
+                                              at_prediction.on_field_inlier_fraction;
+  // The twin's position information is the pose's (both axes flip).
+  const Eigen::Matrix3d r_candidate = measurementCovariance(observation->fit);
+  if (e.ok && !step->corrected && withinGate(candidate, r_candidate)) {
+    correct(candidate, r_candidate);
+    step->fit = observation->fit;
+    step->corrected = true;
+    frames_elsewhere_ = 0;
+  } else if (e.ok && better && (candidate.t - pose_.t).norm() > options_.kidnap_distance_m) {
+    ++frames_elsewhere_;
+  } else {
+    frames_elsewhere_ = 0;
+  }
+  const bool kidnapped = frames_elsewhere_ >= options_.kidnap_frames;
+  const bool lost = !step->corrected && frames_uncorrected_ + 1 >= options_.lost_frames;
+  if (e.ok && (kidnapped || lost)) {
+    // Seen elsewhere `kidnap_frames` times running: carried, its half unknown again.
+    // Lost: only blind for a while; the odometry kept the half, so the belief stays.
+    restart(candidate, kidnapped ? 0.0 : log_odds_);
+    step->fit = observation->fit;
+    step->status = TrackStatus::kRelocalized;
+    step->corrected = true;
+  }
+}
+
+void Tracker::start(Localization* observation, Step* step) {
+  const auto s0 = Clock::now();
+  localizer_.solve(observation);
+  step->solve_ms = msSince(s0);
+  step->solved = true;
+  const PoseEstimate& e = observation->estimate;
+  if (!e.ok) {
+    step->status = TrackStatus::kInitializing;
+    return;
+  }
+  if (start_half_ == StartHalf::kOwn) {
+    restart(e.field_from_robot.x() <= 0 ? e.field_from_robot : e.twin, options_.max_log_odds);
+  } else {
+    restart(e.field_from_robot, 0.0);
+  }
+  step->fit = observation->fit;
+  step->corrected = true;
+}
+
 TrackResult Tracker::track(const cv::Mat& frame, const std::optional<Pose2>& odometry,
                            const std::optional<HeadingReading>& heading) {
   if (heading && !(heading->sigma_rad > 0 && std::isfinite(heading->theta_rad)))
     throw InputError("heading reading: expected a finite heading and sigma > 0");
   Localization observation = localizer_.observe(frame);
   const auto t0 = Clock::now();
-  const LocalizerOptions& lo = localizer_.options();
-  const auto good = [&](const ModelFit& f) {
-    return f.on_field >= lo.min_points_on_field &&
-           f.on_field_inlier_fraction >= options_.min_inlier_fraction;
-  };
-  TrackStatus status = TrackStatus::kTracking;
-  bool corrected = false, solved = false;
-  ModelFit fit;
-  double solve_ms = 0.0;
-  if (started_) {
-    predict(odometry);
-    // Lines through or near the robot that lie on a line at the prediction count too; a
-    // copy, so that the localizer below starts from what the noise filter kept.
-    HoughSegments seen = observation.hough;
-    if (lo.model_fit && lo.near_lines) admitNearLines(&seen, localizer_.grid(), pose_, lo.fit);
-    const std::vector<Eigen::Vector2d> points = samplePoints(seen.kept, lo.fit.sample_step_m);
-    const ModelFit at_prediction = fitFieldModel(points, localizer_.grid(), pose_, lo.fit);
-    const Eigen::Matrix3d r_prediction = measurementCovariance(at_prediction);
-    if (good(at_prediction) && withinGate(at_prediction.field_from_robot, r_prediction)) {
-      correct(at_prediction.field_from_robot, r_prediction);
-      fit = at_prediction;
-      corrected = true;
-    } else if (good(at_prediction)) {
-      cov_ *= options_.rejected_fit_inflation;
-    }
-    // While the localizer has seen the robot elsewhere, it looks again every frame.
-    if (!corrected || frames_elsewhere_ > 0) {
-      const auto s0 = Clock::now();
-      localizer_.solve(&observation);
-      solve_ms = msSince(s0);
-      solved = true;
-      const PoseEstimate& e = observation.estimate;
-      // Of the localizer's pair, the pose nearer the prediction.
-      const Pose2 candidate =
-          !e.ok || (e.field_from_robot.t - pose_.t).norm() <= (e.twin.t - pose_.t).norm()
-              ? e.field_from_robot
-              : e.twin;
-      const bool better = !corrected || observation.fit.on_field_inlier_fraction >
-                                            at_prediction.on_field_inlier_fraction;
-      // The twin's position information is the pose's (both axes flip).
-      const Eigen::Matrix3d r_candidate = measurementCovariance(observation.fit);
-      if (e.ok && !corrected && withinGate(candidate, r_candidate)) {
-        correct(candidate, r_candidate);
-        fit = observation.fit;
-        corrected = true;
-        frames_elsewhere_ = 0;
-      } else if (e.ok && better && (candidate.t - pose_.t).norm() > options_.kidnap_distance_m) {
-        ++frames_elsewhere_;
-      } else {
-        frames_elsewhere_ = 0;
-      }
-      const bool kidnapped = frames_elsewhere_ >= options_.kidnap_frames;
-      const bool lost = !corrected && frames_uncorrected_ + 1 >= options_.lost_frames;
-      if (e.ok && (kidnapped || lost)) {
-        // Seen elsewhere `kidnap_frames` times running: carried, its half unknown again.
-        // Lost: only blind for a while; the odometry kept the half, so the belief stays.
-        restart(candidate, kidnapped ? 0.0 : log_odds_);
-        fit = observation.fit;
-        status = TrackStatus::kRelocalized;
-        corrected = true;
-      }
-    }
-    if (!corrected) {
-      ++frames_uncorrected_;
-      if (frames_uncorrected_ >= options_.lost_frames) status = TrackStatus::kLost;
-    }
-  } else {
-    const auto s0 = Clock::now();
-    localizer_.solve(&observation);
-    solve_ms = msSince(s0);
-    solved = true;
-    const PoseEstimate& e = observation.estimate;
-    if (e.ok) {
-      if (start_half_ == StartHalf::kOwn) {
-        restart(e.field_from_robot.x() <= 0 ? e.field_from_robot : e.twin, options_.max_log_odds);
-      } else {
-        restart(e.field_from_robot, 0.0);
-      }
-      fit = observation.fit;
-      corrected = true;
-    } else {
-      status = TrackStatus::kInitializing;
-    }
-  }
+  Step step;
+  if (started_)
+    follow(&observation, odometry, &step);
+  else
+    start(&observation, &step);
   if (heading && started_) weighHalf(*heading);
-  TrackResult out = result(status);
-  out.corrected = corrected;
-  out.solved = solved;
-  out.fit = fit;
-  out.track_ms = msSince(t0) - solve_ms;
+  TrackResult out = result(step.status);
+  out.corrected = step.corrected;
+  out.solved = step.solved;
+  out.fit = step.fit;
+  out.track_ms = msSince(t0) - step.solve_ms;
   out.observation = std::move(observation);
   return out;
 }

@@ -72,6 +72,10 @@ struct FieldSpec {
   double border_m = 1.5;  // run-off floor outside the lines (carpet beyond the touch lines)
   std::optional<PenaltyArcSpec> penalty_arc;
   std::vector<MarkingSpec> markings;
+  // Straight edges a lab has on its run-off, all around the field: each this far beyond
+  // the outer lines' centerlines, metres (the carpet's edge, tape). No paint to fit, but
+  // the localizer expects their edges there instead of counting them against a pose.
+  std::vector<double> run_off_edges_m;
 
   /// Throws InputError naming the first field that is out of range.
   void check() const;

@@ -93,10 +93,10 @@ struct Localization {
   PrincipalAngles principal;
   CenterCircle circle;
   std::vector<PoseHypothesis> hypotheses;  // with the model fit: all tried, best first
-  ModelFit fit;          // of the chosen pose (empty without the model fit or without a pose)
-  LineSupport support;   // of the chosen pose: the model's lines in clear view, seen or not
-  int lines_beyond = 0;  // of the chosen pose: linesBeyondField()
-  int near_lines = 0;    // segments near the robot admitted at the chosen pose
+  ModelFit fit;         // of the chosen pose (empty without the model fit or without a pose)
+  LineSupport support;  // of the chosen pose: the model's lines in clear view, seen or not
+  LinesBeyond beyond;   // of the chosen pose: linesBeyondField()
+  int near_lines = 0;   // segments near the robot admitted at the chosen pose
   StageTimes ms;
 };
 

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "omnipitch/field/nearest_line_grid.hpp"
@@ -72,10 +73,20 @@ struct ModelFit {
 /// along one of the field's axes within `max_turn_deg`, and not near a line. A field spec
 /// too small for the field puts the real field's lines there, and so does a calibration
 /// that maps the outer lines too far; clutter on the run-off (a goal, a table, a person)
-/// seldom runs along the axes.
-int linesBeyondField(const std::vector<HoughSegment>& kept, const NearestLineGrid& model,
-                     const Pose2& field_from_robot, const ModelFitOptions& options,
-                     double max_turn_deg = 5.0);
+/// seldom runs along the axes. Points on an edge the field spec declares on its run-off
+/// (run_off_edges_m: a carpet's edge, tape) are expected there and do not count. Besides
+/// how many, where: how far beyond the field's outer
+/// lines they lie and beyond which line most of them are, so that a refusal can tell a
+/// field spec that is too small (the real lines metres out) from a carpet's edge or tape
+/// a hand's width beyond the line.
+struct LinesBeyond {
+  int points = 0;
+  double median_outside_m = 0;  // max(|x| - length / 2, |y| - width / 2), median over them
+  std::string side;  // "+x goal line", "-x goal line", "+y touch line", "-y touch line"; ""
+};
+LinesBeyond linesBeyondField(const std::vector<HoughSegment>& kept, const NearestLineGrid& model,
+                             const Pose2& field_from_robot, const ModelFitOptions& options,
+                             double max_turn_deg = 5.0);
 
 /// Lines near the robot: segments the noise filter dropped as passing within
 /// min_line_distance_m of the robot (HoughRejection::kThroughRobot, the radial streaks of

@@ -130,6 +130,22 @@ class Tracker {
                     const std::optional<HeadingReading>& heading = std::nullopt);
 
  private:
+  // What a frame did to the track, for its TrackResult.
+  struct Step {
+    TrackStatus status = TrackStatus::kTracking;
+    bool corrected = false, solved = false;
+    ModelFit fit;
+    double solve_ms = 0.0;  // the localizer's remaining stages, not the tracker's own time
+  };
+  // A track running: predicted, corrected by the lines at the prediction, else (and while
+  // the robot was seen elsewhere) by the localizer's pose; lost or kidnapped.
+  void follow(Localization* observation, const std::optional<Pose2>& odometry, Step* step);
+  // The localizer's remaining stages on `observation`, its pose as a correction, a kidnap
+  // counted, a restart.
+  void lookAgain(Localization* observation, const ModelFit& at_prediction, Step* step);
+  // No track yet: the localizer's pose starts one, on the start half.
+  void start(Localization* observation, Step* step);
+  bool goodFit(const ModelFit& fit) const;
   void predict(const std::optional<Pose2>& odometry);
   // The covariance of a fit's pose as a measurement (see fit_sigma_m).
   Eigen::Matrix3d measurementCovariance(const ModelFit& fit) const;
