@@ -183,7 +183,8 @@ uniform samplerCube u_color;
 uniform usamplerCube u_ids;
 uniform vec2 u_field_t;      // field_from_robot
 uniform vec2 u_field_r;      // (cos theta, sin theta)
-uniform vec2 u_carpet_half;  // half extent of the carpet (field plus border)
+uniform vec2 u_carpet_half;  // half extent of the carpet texture (field plus border)
+uniform vec2 u_carpet_end;   // where the carpet ends: the border, or the innermost run-off edge
 uniform float u_half_width;  // half the line width
 uniform int u_num_segments;
 uniform vec4 u_segments[MAX_SEGMENTS];  // a.xy, b.xy
@@ -312,7 +313,7 @@ void main() {
       if (c > covered) { covered = c; line_id = id; }
     }
   }
-  bool on_carpet = abs(p.x) <= u_carpet_half.x && abs(p.y) <= u_carpet_half.y;
+  bool on_carpet = abs(p.x) <= u_carpet_end.x && abs(p.y) <= u_carpet_end.y;
   vec3 floor_look = on_carpet ? u_carpet_offset + u_carpet_scale *
                                   texture(u_carpet_texture, 0.5 + 0.5 * p / u_carpet_half).rgb
                               : vec3(1.0);

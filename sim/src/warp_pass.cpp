@@ -1,5 +1,6 @@
 #include "warp_pass.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -86,6 +87,13 @@ void WarpPass::setStaticUniforms(const Scene& scene, const FieldModel& field) {
   const FieldSpec& f = scene.field;
   glUniform2f(loc("u_carpet_half"), float(f.length_m / 2 + f.border_m),
               float(f.width_m / 2 + f.border_m));
+  // A lab's carpet may end before the border, at a declared run-off edge: the hall's floor
+  // beyond it.
+  const double carpet_m = f.run_off_edges_m.empty() ? f.border_m
+                                                    : *std::min_element(f.run_off_edges_m.begin(),
+                                                                        f.run_off_edges_m.end());
+  glUniform2f(loc("u_carpet_end"), float(f.length_m / 2 + carpet_m),
+              float(f.width_m / 2 + carpet_m));
   glUniform1f(loc("u_half_width"), float(f.line_width_m / 2));
 
   const FieldLineTable lines(field);
