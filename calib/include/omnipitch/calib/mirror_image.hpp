@@ -2,8 +2,9 @@
 // The mirror's image found in recorded frames alone, with no calibration: the circle
 // inside which the image changes from frame to frame (the mirror shows the field around a
 // robot that moves), outside which it does not (the mirror's holder, the dark surround).
-// Its center is where the mirror's axis meets the image, the radial calibration's center
-// to start from; its radius the rim, the search's outer bound.
+// Its center is where a radial calibration's center starts (the mirror's axis, which lies
+// beside it where the mirror sits off the optical axis: 2.3 px on the lab's frames); its
+// radius is the rim, the search's outer bound.
 //
 //   live(p)  = range over the frames of the grey value at p (max - min), median-filtered
 //              over 5 x 5 pixels, above Otsu's threshold of the ranges under Otsu's
@@ -12,7 +13,10 @@
 //              kRunPx samples in a row are mostly live (the mirror's content begins)
 //   circle   = argmin over (c, R) of sum rho(|rim_i - c| - R), rho a Cauchy loss of scale
 //              loss_px (Ceres), so that rays along a strut or past a static object at the
-//              rim do not pull it; the rays are cast again from the fitted center.
+//              rim do not pull it; the points more than 3 scales inside it dropped (a
+//              ray's rim point is never beyond the rim, but short of it where a wall
+//              looks alike from every pose) and the circle fitted again; the rays are
+//              cast again from the fitted center.
 //
 // The body and struts in the middle of the image are static too, but a ray scanned inward
 // meets the mirror's moving content before them.
