@@ -14,9 +14,9 @@ std::optional<CenterCheck> checkCenter(const RadialCalibration& calibration,
                                        const NearestLineGrid& field,
                                        const std::vector<RefineFrame>& frames) {
   if (frames.size() < kCenterCheckFrames) return std::nullopt;
+  const std::size_t n = std::min(frames.size(), kCenterCheckMaxFrames);  // evenly spread
   std::vector<RefineFrame> fitted;
-  for (std::size_t k = 0; k < std::min(frames.size(), kCenterCheckMaxFrames); ++k)
-    fitted.push_back(frames[k * frames.size() / std::min(frames.size(), kCenterCheckMaxFrames)]);
+  for (std::size_t k = 0; k < n; ++k) fitted.push_back(frames[k * frames.size() / n]);
   RefineOptions options;
   options.fit_center = true;
   options.fit_radial = false;

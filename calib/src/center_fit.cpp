@@ -9,9 +9,9 @@
 #include <sstream>
 
 #include "omnipitch/common/error.hpp"
-#include "solver_options.hpp"
 #include "omnipitch/common/statistics.hpp"
 #include "omnipitch/mirror/radial_model.hpp"
+#include "solver_options.hpp"
 
 namespace omnipitch {
 namespace {

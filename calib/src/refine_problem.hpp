@@ -19,9 +19,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <memory>
-#include <string>
 #include <utility>
 #include <variant>
 #include <vector>

@@ -20,8 +20,8 @@
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
-#include "omnipitch/report/plot.hpp"
 #include "omnipitch/localizer/search_mask.hpp"
+#include "omnipitch/report/plot.hpp"
 
 namespace omnipitch {
 namespace {

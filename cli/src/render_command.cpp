@@ -13,9 +13,9 @@
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/units.hpp"
-#include "omnipitch/report/plot.hpp"
 #include "omnipitch/harness/pose_csv.hpp"
 #include "omnipitch/harness/track_csv.hpp"
+#include "omnipitch/report/plot.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
 
 namespace omnipitch {

@@ -17,10 +17,10 @@
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/statistics.hpp"
 #include "omnipitch/common/units.hpp"
-#include "omnipitch/report/table.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/localizer/localizer_setup.hpp"
 #include "omnipitch/mirror/radial_calibration.hpp"
+#include "omnipitch/report/table.hpp"
 #include "omnipitch/sim/motion_sensors.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
 

@@ -7,9 +7,9 @@
 
 #include "accuracy_gates.hpp"
 #include "omnipitch/harness/evaluation.hpp"
-#include "omnipitch/report/plot.hpp"
 #include "omnipitch/localizer/search_mask.hpp"
 #include "omnipitch/mirror/omni_camera.hpp"
+#include "omnipitch/report/plot.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
 #include "test_paths.hpp"
 

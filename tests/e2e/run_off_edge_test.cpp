@@ -21,7 +21,8 @@ using namespace omnipitch;
 
 TEST_CASE("a carpet edge 0.3 m beyond the lines: declared, its points no longer count") {
   Scene scene = loadScene(test::sourcePath("scenes/lab6x4.json"));
-  scene.field.run_off_edges_m = {0.3};
+  constexpr double kEdgeM = 0.3;
+  scene.field.run_off_edges_m = {kEdgeM};
   OmniRenderer renderer(scene);
   const RadialCalibration calibration = sceneCalibration(scene);
   Scene undeclared = scene;
@@ -47,10 +48,10 @@ TEST_CASE("a carpet edge 0.3 m beyond the lines: declared, its points no longer 
     }
   }
   std::printf(
-      "carpet edge 0.3 m out, %zu frames: undeclared %d accepted, %d refused for lines beyond, "
+      "carpet edge %.2f m out, %zu frames: undeclared %d accepted, %d refused for lines beyond, "
       "%d points beyond; declared %d, %d, %d\n",
-      kFrames, without.accepted, without.beyond_refusals, without.beyond_points, with.accepted,
-      with.beyond_refusals, with.beyond_points);
+      kEdgeM, kFrames, without.accepted, without.beyond_refusals, without.beyond_points,
+      with.accepted, with.beyond_refusals, with.beyond_points);
   CHECK(with.beyond_points < without.beyond_points);
   CHECK(with.beyond_refusals <= without.beyond_refusals);
   CHECK(with.accepted >= without.accepted);

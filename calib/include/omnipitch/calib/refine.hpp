@@ -111,7 +111,7 @@ struct RefineResult {
   double edge_spread_px = 0;          // s, fitted
   std::vector<RefineDistanceBand> by_distance;  // bands with points on either side
   Eigen::Vector2d center_shift_px{0, 0};        // refined minus start
-  RefineResiduals before, after;  // all frames together
+  RefineResiduals before, after;                // all frames together
   struct Gate {
     int round = 1;
     double gate_px = 0;
@@ -125,8 +125,9 @@ struct RefineResult {
   bool converged = false;  // at the last gate of the last round
 };
 
-/// The result as JSON (the report of `calib refine`): center and its shift, tilt, convergence, each gate, the residuals before and after, by frame and
-/// by distance band. Poses in metres and degrees.
+/// The result as JSON (the report of `calib refine`): center and its shift, tilt, convergence, each
+/// gate, the residuals before and after, by frame and by distance band. Poses in metres and
+/// degrees.
 nlohmann::json toJson(const RefineResult& result);
 
 /// Observes frame `index` at `calibration`: its edge pixels and a pose there; none when
