@@ -18,6 +18,7 @@
 #include <functional>
 #include <vector>
 
+#include "calibration_truth.hpp"
 #include "omnipitch/calib/localizing_observer.hpp"
 #include "omnipitch/calib/refine.hpp"
 #include "omnipitch/localizer/localizer.hpp"
@@ -26,33 +27,8 @@
 
 using namespace omnipitch;
 
-namespace {
-
-// The largest floor-distance error of `calibration` against `camera` over the floor it
-// was refined on: every 0.25 m from `from_m` out to `to_m`, on 16 azimuths.
-double floorErrorM(const OmniCamera& camera, const RadialCalibration& calibration, double from_m,
-                   double to_m) {
-  double worst = 0;
-  for (double d = from_m; d <= to_m + 1e-9; d += 0.25) {
-    for (int k = 0; k < 16; ++k) {
-      const double a = 2 * M_PI * k / 16;
-      const Eigen::Vector2d floor(d * std::cos(a), d * std::sin(a));
-      const std::optional<Eigen::Vector2d> pixel = camera.project({floor.x(), floor.y(), 0.0});
-      REQUIRE(pixel);
-      const std::optional<Eigen::Vector2d> seen = calibration.pixelToFloor(*pixel);
-      REQUIRE(seen);
-      worst = std::max(worst, (*seen - floor).norm());
-    }
-  }
-  return worst;
-}
-
-// Position error of a pose, the field's center twin folded in.
-double foldedErrorM(const Pose2& estimate, const Pose2& truth) {
-  return std::min((estimate.t - truth.t).norm(), (estimate.centerTwin().t - truth.t).norm());
-}
-
-}  // namespace
+using test::floorErrorM;
+using test::foldedErrorM;
 
 TEST_CASE(
     "calib refine: a calibration 15 px off, 5 cm low or 1 degree off is refitted on the field's "

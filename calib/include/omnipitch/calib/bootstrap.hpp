@@ -1,0 +1,102 @@
+#pragma once
+// A calibration from field frames alone (`omnipitch calib bootstrap`): frames taken on a
+// known field at several poses, no calibration, no mirror spec, as a team with a new robot
+// has them.
+//
+//   1. The mirror's image: its center and rim from the frames (mirror_image.hpp).
+//   2. The radial law's shape: for each law of radial_law.hpp over a grid of its horizon
+//      and shape, how well every frame's straight image segments (the localizer's), mapped
+//      to the floor, line up with two perpendicular directions (the field's axes): at the
+//      right law a line's segments agree to a degree, a wrong one bends every line. The
+//      scale A turns no segment, so it is held at 1 m. (Straightness alone, the edge
+//      chains' pieces' distance from a line, did not tell the laws apart: on rendered
+//      frames a 60-pixel piece of a line bends less under a wrong law than the chain's
+//      own pixel steps, 0.42 px RMS at the right law and the wrong ones alike.)
+//   3. The scale: the best shapes, each at scales A on a geometric grid, each frame
+//      localized on the field at the law's polynomial (radial_law.hpp's toCalibration);
+//      the score is the sum over frames of the chosen pose's share of inliers (the model
+//      fit's confidence), which only the right size of field gives.
+//   4. The joint fit: calib refine (refine.hpp) from the best law, with every frame's pose
+//      unknown, in rounds.
+//   5. Degeneracy: frames at one pose, or too few with a pose, do not fix a center apart
+//      from the poses; the result says so (BootstrapResult::refusal), and
+//      `calib bootstrap` then writes nothing.
+
+#include <opencv2/core.hpp>
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "omnipitch/calib/mirror_image.hpp"
+#include "omnipitch/calib/radial_law.hpp"
+#include "omnipitch/calib/refine.hpp"
+#include "omnipitch/field/field_spec.hpp"
+#include "omnipitch/localizer/localizer.hpp"
+
+namespace omnipitch {
+
+struct BootstrapOptions {
+  std::vector<RadialLawFamily> families = allRadialLawFamilies();
+  int horizon_steps = 12;  // the horizon from min_horizon to max_horizon x the rim
+  double min_horizon = 0.9, max_horizon = 4.0;
+  int shape_steps = 10;      // each family's shape over its range
+  int scale_candidates = 3;  // the best aligned shapes tried at every scale
+  int scale_steps = 28;      // A from min_scale_m to max_scale_m
+  double min_scale_m = 0.15, max_scale_m = 3.0;
+  double inner_share = 0.25;      // the search annulus starts at this share of the rim
+  std::size_t min_frames = 3;     // frames with a pose needed, at distinct poses
+  double distinct_pose_m = 0.3;   // two poses this near and
+  double distinct_pose_deg = 10;  // this alike are one pose
+  LocalizerOptions localizer;
+  RefineOptions refine;
+  MirrorImageOptions mirror;
+
+  /// Throws InputError naming the option and the value.
+  void check() const;
+};
+
+/// A law tried: its alignment (step 2) and, if tried at scale, its field score (step 3).
+struct LawCandidate {
+  RadialLaw law;
+  double alignment = 0;    // the frames' mean share of segment length along their axes
+  double field_score = 0;  // sum of the frames' confidences
+  int posed = 0;           // frames given a pose the localizer accepts
+};
+
+struct BootstrapFrame {
+  std::string name;
+  bool posed = false;   // an accepted pose at the bootstrapped calibration
+  std::string refused;  // why not ("" when posed)
+  Pose2 pose;
+  double confidence = 0;
+};
+
+struct BootstrapResult {
+  MirrorImage mirror;
+  std::vector<LawCandidate> shapes;  // every shape tried, best aligned first
+  std::vector<LawCandidate> scaled;  // every (shape, scale) tried, best first
+  LawCandidate chosen;
+  std::optional<RefineResult> refined;  // none when refused before the fit
+  std::vector<BootstrapFrame> frames;   // at the refined calibration
+  std::string refusal;                  // "" when the calibration may be written; else why not
+};
+
+/// How many distinct poses `poses` hold: two within `apart_m` and `apart_deg` of each
+/// other are one (greedily, each joining the first kept one near it).
+std::size_t countDistinctPoses(const std::vector<Pose2>& poses, double apart_m, double apart_deg);
+
+/// Hears the steps' progress ("shape 3 of 4 laws", ...).
+using BootstrapProgress = std::function<void(const std::string&)>;
+
+/// Bootstraps a calibration from `frames` (8-bit, one size, grey or BGR; `names` one per
+/// frame) on `field`. Throws InputError for bad options, fewer than min_frames frames, names
+/// and frames of different counts, and frames findMirrorImage refuses; a set that does
+/// not fix the calibration is not thrown but said in `refusal`.
+BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
+                                     const std::vector<std::string>& names, const FieldSpec& field,
+                                     const BootstrapOptions& options = {},
+                                     const BootstrapProgress& progress = {});
+
+}  // namespace omnipitch

@@ -1,0 +1,308 @@
+#include "omnipitch/calib/bootstrap.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+
+#include "omnipitch/calib/localizing_observer.hpp"
+#include "omnipitch/common/error.hpp"
+#include "omnipitch/common/units.hpp"
+#include "omnipitch/field/nearest_line_grid.hpp"
+
+namespace omnipitch {
+
+void BootstrapOptions::check() const {
+  const auto need = [](bool ok, const std::string& what) {
+    if (!ok) throw InputError("bootstrap option " + what);
+  };
+  need(!families.empty(), "families: expected at least one radial law");
+  need(horizon_steps >= 2 && horizon_steps <= 100,
+       fmt::format("horizon_steps {}: expected 2 .. 100", horizon_steps));
+  need(min_horizon > 0.5 && max_horizon > min_horizon && max_horizon <= 20,
+       fmt::format("horizon {} .. {}: expected 0.5 < min < max <= 20 rims", min_horizon,
+                   max_horizon));
+  need(shape_steps >= 2 && shape_steps <= 100,
+       fmt::format("shape_steps {}: expected 2 .. 100", shape_steps));
+  need(scale_candidates >= 1 && scale_candidates <= 50,
+       fmt::format("scale_candidates {}: expected 1 .. 50", scale_candidates));
+  need(scale_steps >= 2 && scale_steps <= 200,
+       fmt::format("scale_steps {}: expected 2 .. 200", scale_steps));
+  need(min_scale_m > 0 && max_scale_m > min_scale_m && max_scale_m <= 20,
+       fmt::format("scale {} .. {} m: expected 0 < min < max <= 20", min_scale_m, max_scale_m));
+  need(inner_share >= 0 && inner_share < 0.9,
+       fmt::format("inner_share {}: expected 0 .. 0.9", inner_share));
+  need(min_frames >= 2, fmt::format("min_frames {}: expected 2 or more", min_frames));
+  need(distinct_pose_m >= 0 && distinct_pose_deg >= 0, "distinct_pose: expected >= 0");
+  localizer.check();
+  refine.check();
+  mirror.check();
+}
+
+namespace {
+
+struct FrameEdges {
+  cv::Mat frame;
+  EdgeImage edges;
+  EdgeChains chains;
+  LineSegments segments;
+};
+
+// Step 2's score of `law` (its scale A bends nothing): how well the frames' straight image
+// segments (the localizer's, Ramer-Douglas-Peucker pieces of the edge chains), mapped to
+// the floor, line up with two perpendicular directions, frame by frame (the field's axes
+// in the robot frame). Each segment weighs its length in pixels, which no law changes;
+// its floor direction, modulo 90 degrees, votes into bins of kBinDeg, and the frame's
+// share is the weight within +-kWindowDeg of the best direction over all the weight (a
+// segment the law cannot map counts against it). At the right law the lines' segments
+// agree to a degree; a wrong one bends every line, each segment of it turned another way.
+constexpr double kBinDeg = 0.25;
+constexpr int kWindowBins = 4;  // +-1 degree
+
+double alignment(const RadialLaw& law, const std::vector<FrameEdges>& frames,
+                 const Eigen::Vector2d& center) {
+  constexpr int kBins = static_cast<int>(90 / kBinDeg);
+  std::vector<double> bins(kBins);
+  double sum = 0;
+  for (const FrameEdges& f : frames) {
+    std::fill(bins.begin(), bins.end(), 0.0);
+    double total = 0;
+    const auto floorAt = [&](const Eigen::Vector2d& pixel) -> std::optional<Eigen::Vector2d> {
+      const Eigen::Vector2d p = pixel - center;
+      const double rho = p.norm();
+      const std::optional<double> d = law.distance(rho);
+      if (!d || !(rho > 0)) return std::nullopt;
+      return Eigen::Vector2d(*d / rho * p);
+    };
+    for (const ImageSegment& s : f.segments.segments) {
+      const double weight = (s.b_px - s.a_px).norm();
+      total += weight;
+      const std::optional<Eigen::Vector2d> a = floorAt(s.a_px), b = floorAt(s.b_px);
+      if (!a || !b) continue;
+      const Eigen::Vector2d v = *b - *a;
+      double deg = std::atan2(v.y(), v.x()) * 180 / M_PI;
+      deg = std::fmod(std::fmod(deg, 90.0) + 90.0, 90.0);
+      bins[static_cast<std::size_t>(std::min(kBins - 1, static_cast<int>(deg / kBinDeg)))] +=
+          weight;
+    }
+    if (!(total > 0)) continue;
+    double best = 0;
+    for (int i = 0; i < kBins; ++i) {
+      double window = 0;
+      for (int k = -kWindowBins; k <= kWindowBins; ++k)
+        window += bins[static_cast<std::size_t>((i + k + kBins) % kBins)];
+      best = std::max(best, window);
+    }
+    sum += best / total;
+  }
+  return frames.empty() ? 0 : sum / static_cast<double>(frames.size());
+}
+
+double geometric(double lo, double hi, int i, int steps) {
+  return lo * std::pow(hi / lo, static_cast<double>(i) / (steps - 1));
+}
+
+// Every shape of `family` on the grid, with A = 1 m, its horizon at k rims.
+std::vector<RadialLaw> shapeGrid(RadialLawFamily family, double rim_px, const BootstrapOptions& o) {
+  std::vector<RadialLaw> laws;
+  const auto add = [&](double shape, double scale_px) {
+    RadialLaw law;
+    law.family = family;
+    law.shape = shape;
+    law.scale_px = scale_px;
+    laws.push_back(law);
+  };
+  for (int i = 0; i < o.horizon_steps; ++i) {
+    const double horizon = rim_px * geometric(o.min_horizon, o.max_horizon, i, o.horizon_steps);
+    switch (family) {
+      case RadialLawFamily::kHyperbolic:  // xi 0.1 .. 0.95
+        for (int j = 0; j < o.shape_steps; ++j) {
+          const double xi = 0.1 + 0.85 * j / (o.shape_steps - 1);
+          add(xi, xi * horizon);
+        }
+        break;
+      case RadialLawFamily::kEquiangular:  // gain 0.5 .. 10
+        for (int j = 0; j < o.shape_steps; ++j) {
+          const double gain = geometric(0.5, 10, j, o.shape_steps);
+          add(gain, horizon / std::tan(M_PI / (2 * (1 + gain))));
+        }
+        break;
+      case RadialLawFamily::kTangent:
+        add(0, horizon / (M_PI / 2));
+        break;
+      case RadialLawFamily::kCubic:  // no horizon: one row of shapes, x = rho / rim
+        if (i == 0)
+          for (int j = 0; j < o.shape_steps; ++j)
+            add(geometric(0.05, 20, j, o.shape_steps), rim_px);
+        break;
+    }
+  }
+  return laws;
+}
+
+// Step 3's score of a calibration: every frame localized at it.
+LawCandidate fieldScore(const LawCandidate& shape, const CalibrationFit& fit,
+                        const std::vector<FrameEdges>& frames, const FieldSpec& field,
+                        const cv::Mat& mask, const LocalizerOptions& options) {
+  LawCandidate c = shape;
+  const Rectifier rectifier = Rectifier::fromCalibration(fit.calibration);
+  const Localizer localizer(rectifier, field, mask, options);
+  for (const FrameEdges& f : frames) {
+    Localization r;
+    r.frame = f.frame;
+    r.edges = f.edges;
+    r.chains = f.chains;
+    r.segments = f.segments;
+    r.rectified = rectifySegments(r.segments, rectifier);
+    r.hough = filterSegments(r.rectified, options.hough);
+    localizer.solve(&r);
+    if (r.hypotheses.empty()) continue;
+    c.field_score += r.fit.inlier_fraction;
+    if (r.estimate.ok) ++c.posed;
+  }
+  return c;
+}
+
+}  // namespace
+
+std::size_t countDistinctPoses(const std::vector<Pose2>& poses, double apart_m, double apart_deg) {
+  std::vector<Pose2> distinct;  // greedy: each pose joins the first one near it
+  for (const Pose2& q : poses) {
+    const bool seen = std::any_of(distinct.begin(), distinct.end(), [&](const Pose2& p) {
+      const double turn = std::abs(std::remainder(p.theta - q.theta, 2 * M_PI));
+      return (p.t - q.t).norm() < apart_m && turn * kDegPerRad < apart_deg;
+    });
+    if (!seen) distinct.push_back(q);
+  }
+  return distinct.size();
+}
+
+BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
+                                     const std::vector<std::string>& names, const FieldSpec& field,
+                                     const BootstrapOptions& options,
+                                     const BootstrapProgress& progress) {
+  options.check();
+  if (frames.size() != names.size())
+    throw InputError(fmt::format("bootstrap: {} frames and {} names", frames.size(), names.size()));
+  if (frames.size() < options.min_frames)
+    throw InputError(fmt::format(
+        "bootstrap: {} frame(s); the mirror's center and every frame's pose need {} frames or "
+        "more, taken at distinct poses",
+        frames.size(), options.min_frames));
+  const auto say = [&](const std::string& text) {
+    if (progress) progress(text);
+  };
+  BootstrapResult result;
+  result.mirror = findMirrorImage(frames, options.mirror);
+  const Eigen::Vector2d center = result.mirror.center_px;
+  const double rim = result.mirror.rim_radius_px;
+  say(fmt::format("mirror image: center ({:.1f}, {:.1f}) px, rim {:.1f} px", center.x(), center.y(),
+                  rim));
+
+  // Step 1's edges: calibration-free, once per frame.
+  const cv::Mat mask =
+      annulusMask(frames.front().size(), center, options.inner_share * rim, rim - 3);
+  const EdgeDetector detector(options.localizer.canny, mask);
+  std::vector<FrameEdges> edges;
+  for (const cv::Mat& frame : frames) {
+    FrameEdges f;
+    f.frame = frame;
+    f.edges = detector.detect(frame);
+    f.chains = parseEdgeChains(f.edges.edges, options.localizer.chains);
+    f.segments = segmentChains(f.chains, options.localizer.segments);
+    edges.push_back(std::move(f));
+  }
+
+  // Step 2: the shapes by how their segments align.
+  for (const RadialLawFamily family : options.families) {
+    for (const RadialLaw& law : shapeGrid(family, rim, options))
+      result.shapes.push_back({law, alignment(law, edges, center), 0, 0});
+    say(fmt::format("{} law: shapes scored", radialLawFamilyName(family)));
+  }
+  std::stable_sort(
+      result.shapes.begin(), result.shapes.end(),
+      [](const LawCandidate& a, const LawCandidate& b) { return a.alignment > b.alignment; });
+
+  // Step 3: the best shapes at every scale, on the field.
+  const std::size_t tried =
+      std::min(result.shapes.size(), static_cast<std::size_t>(options.scale_candidates));
+  for (std::size_t k = 0; k < tried; ++k) {
+    for (int i = 0; i < options.scale_steps; ++i) {
+      LawCandidate c = result.shapes[k];
+      c.law.scale_m = geometric(options.min_scale_m, options.max_scale_m, i, options.scale_steps);
+      try {
+        const CalibrationFit fit = c.law.toCalibration(center, rim - 3);
+        result.scaled.push_back(fieldScore(c, fit, edges, field, mask, options.localizer));
+      } catch (const InputError&) {
+        continue;  // a law that does not grow out to the rim is no candidate
+      }
+    }
+    say(fmt::format("shape {} of {} ({}): tried at {} scales", k + 1, tried,
+                    result.shapes[k].law.describe(), options.scale_steps));
+  }
+  std::stable_sort(
+      result.scaled.begin(), result.scaled.end(),
+      [](const LawCandidate& a, const LawCandidate& b) { return a.field_score > b.field_score; });
+  if (result.scaled.empty() || result.scaled.front().field_score <= 0) {
+    result.refusal = "no radial law tried gives any frame a pose on the field";
+    return result;
+  }
+  result.chosen = result.scaled.front();
+  say("chosen: " + result.chosen.law.describe());
+
+  // Step 4: the joint fit.
+  // Held to the search annulus: inside it the body hides the floor, and no edge there
+  // holds the polynomial.
+  RadialCalibration start = result.chosen.law.toCalibration(center, rim - 3).calibration;
+  start.setMinRadiusPx(options.inner_share * rim);
+  LocalizerSetup setup;
+  setup.image_size = frames.front().size();
+  setup.rim_px = rim;
+  // The robot's body: inside the search annulus of the steps before, as far as the start
+  // maps it.
+  setup.body_radius_m = start.distance(options.inner_share * rim).value_or(0.0);
+  setup.options = options.localizer;
+  const FieldModel model(field);
+  const NearestLineGrid grid(model);
+  const RefineObserver observe = localizingObserver(
+      [&](std::size_t i) { return frames[i]; }, field, setup,
+      [&](std::size_t i, const Localization& r, const std::optional<RefineFrame>&) {
+        say(fmt::format(
+            "refine: {}: {}", names[i],
+            r.estimate.ok ? fmt::format("pose, confidence {:.2f}", r.estimate.confidence)
+                          : std::string("no pose (") + poseFailureText(r.estimate.failure) + ")"));
+      });
+  result.refined = refineCalibration(start, grid, names, observe, options.refine);
+
+  // The frames at the result.
+  const Localizer localizer = makeLocalizer(result.refined->calibration, field, setup);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const Localization r = localizer.localize(frames[i]);
+    BootstrapFrame f;
+    f.name = names[i];
+    f.posed = r.estimate.ok;
+    if (!f.posed) f.refused = poseFailureText(r.estimate.failure);
+    f.pose = r.estimate.field_from_robot;
+    f.confidence = r.estimate.confidence;
+    result.frames.push_back(f);
+  }
+
+  // Step 5: what the frames do not fix.
+  std::vector<Pose2> posed;
+  for (const BootstrapFrame& f : result.frames)
+    if (f.posed) posed.push_back(f.pose);
+  const std::size_t distinct =
+      countDistinctPoses(posed, options.distinct_pose_m, options.distinct_pose_deg);
+  if (distinct < options.min_frames) {
+    result.refusal = fmt::format(
+        "the center: {} frame(s) posed at {} distinct pose(s); at least {} distinct poses "
+        "(more than {:.2f} m or {:.0f} deg apart) fix the mirror's center apart from the poses",
+        posed.size(), distinct, options.min_frames, options.distinct_pose_m,
+        options.distinct_pose_deg);
+  }
+  return result;
+}
+
+}  // namespace omnipitch
