@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Eigenvalues>
+#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -34,6 +35,7 @@ void BootstrapOptions::check() const {
        fmt::format("scale {} .. {} m: expected 0 < min < max <= 20", min_scale_m, max_scale_m));
   need(inner_share >= 0 && inner_share < 0.9,
        fmt::format("inner_share {}: expected 0 .. 0.9", inner_share));
+  need(degree >= 2 && degree <= 12, fmt::format("degree {}: expected 2 .. 12", degree));
   need(min_frames >= 2, fmt::format("min_frames {}: expected 2 or more", min_frames));
   need(distinct_pose_m >= 0 && distinct_pose_deg >= 0, "distinct_pose: expected >= 0");
   localizer.check();
@@ -202,8 +204,15 @@ BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
                   rim));
 
   // Step 1's edges: calibration-free, once per frame.
-  const cv::Mat mask =
-      annulusMask(frames.front().size(), center, options.inner_share * rim, rim - 3);
+  cv::Mat mask = annulusMask(frames.front().size(), center, options.inner_share * rim, rim - 3);
+  if (!options.mask_path.empty()) {
+    const cv::Mat own = cv::imread(options.mask_path, cv::IMREAD_GRAYSCALE);
+    if (own.empty()) throw InputError(options.mask_path + ": cannot read the mask");
+    if (own.size() != mask.size())
+      throw InputError(fmt::format("{}: the mask is {} x {} px, the frames {} x {}",
+                                   options.mask_path, own.cols, own.rows, mask.cols, mask.rows));
+    mask &= own;
+  }
   const EdgeDetector detector(options.localizer.canny, mask);
   std::vector<FrameEdges> edges;
   for (const cv::Mat& frame : frames) {
@@ -233,7 +242,7 @@ BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
       LawCandidate c = result.shapes[k];
       c.law.scale_m = geometric(options.min_scale_m, options.max_scale_m, i, options.scale_steps);
       try {
-        const CalibrationFit fit = c.law.toCalibration(center, rim - 3);
+        const CalibrationFit fit = c.law.toCalibration(center, rim - 3, options.degree);
         result.scaled.push_back(fieldScore(c, fit, edges, field, mask, options.localizer));
       } catch (const InputError&) {
         continue;  // a law that does not grow out to the rim is no candidate
@@ -255,14 +264,15 @@ BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
   // Step 4: the joint fit.
   // Held to the search annulus: inside it the body hides the floor, and no edge there
   // holds the polynomial.
-  RadialCalibration start = result.chosen.law.toCalibration(center, rim - 3).calibration;
+  RadialCalibration start =
+      result.chosen.law.toCalibration(center, rim - 3, options.degree).calibration;
   start.setMinRadiusPx(options.inner_share * rim);
+  start.setMaskPath(options.mask_path);
   LocalizerSetup setup;
   setup.image_size = frames.front().size();
   setup.rim_px = rim;
-  // The robot's body: inside the search annulus of the steps before, as far as the start
-  // maps it.
-  setup.body_radius_m = start.distance(options.inner_share * rim).value_or(0.0);
+  // The robot's body: inside the calibration's smallest radius, where the search begins.
+  setup.body_radius_m = 0.0;
   setup.options = options.localizer;
   const FieldModel model(field);
   const NearestLineGrid grid(model);
@@ -274,6 +284,7 @@ BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
             r.estimate.ok ? fmt::format("pose, confidence {:.2f}", r.estimate.confidence)
                           : std::string("no pose (") + poseFailureText(r.estimate.failure) + ")"));
       });
+  result.start = start;
   result.refined = refineCalibration(start, grid, names, observe, options.refine);
 
   // The frames at the result.

@@ -93,7 +93,7 @@ std::string RadialLaw::describe() const {
 }
 
 CalibrationFit RadialLaw::toCalibration(const Eigen::Vector2d& center_px, double reach_px,
-                                        double max_distance_m) const {
+                                        int degree, double max_distance_m) const {
   // The reach: where the law passes max_distance_m, found by bisection (it grows).
   double lo = 0, hi = std::min(reach_px, horizonPx());
   const auto within = [&](double rho) {
@@ -121,7 +121,7 @@ CalibrationFit RadialLaw::toCalibration(const Eigen::Vector2d& center_px, double
   if (!(hi > 10))
     throw InputError(describe() +
                      fmt::format(": reaches {:.1f} m within {:.1f} px", max_distance_m, hi));
-  return fitRadialCalibration(samples, kDefaultCalibrationDegree, center_px);
+  return fitRadialCalibration(samples, degree, center_px);
 }
 
 }  // namespace omnipitch

@@ -24,6 +24,18 @@
 #include "omnipitch/report/plot.hpp"
 
 namespace omnipitch {
+
+std::vector<cv::Mat> readFrames(const std::vector<std::string>& paths) {
+  std::vector<cv::Mat> frames;
+  for (const std::string& f : paths) {
+    frames.push_back(cv::imread(f, cv::IMREAD_COLOR));
+    if (frames.back().empty()) throw InputError(f + ": cannot read the image");
+    if (frames.back().size() != frames.front().size())
+      throw InputError(f + ": its size differs from " + paths.front() + "'s");
+  }
+  return frames;
+}
+
 namespace {
 
 Eigen::Vector2d parsePixel(const std::string& text, const std::string& what) {
@@ -171,18 +183,6 @@ struct MaskOptions {
   int dark_below = 50, grow_px = 3;
   bool no_static_edges = false;
 };
-
-// The frames as BGR images of one size; throws InputError naming the one that is not.
-std::vector<cv::Mat> readFrames(const std::vector<std::string>& paths) {
-  std::vector<cv::Mat> frames;
-  for (const std::string& f : paths) {
-    frames.push_back(cv::imread(f, cv::IMREAD_COLOR));
-    if (frames.back().empty()) throw InputError(f + ": cannot read the image");
-    if (frames.back().size() != frames.front().size())
-      throw InputError(f + ": its size differs from " + paths.front() + "'s");
-  }
-  return frames;
-}
 
 int runMask(const MaskOptions& o, const CliIo& io) {
   const std::vector<cv::Mat> frames = readFrames(o.frames);
@@ -348,6 +348,7 @@ void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action) {
   addMaskCommand(calib, io, action);
   addRimCommand(calib, io, action);
   addCalibRefineCommand(calib, io, action);
+  addCalibBootstrapCommand(calib, io, action);
 }
 
 }  // namespace omnipitch

@@ -8,6 +8,9 @@
 #include <iosfwd>
 #include <optional>
 #include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
 
 #include "omnipitch/harness/evaluation.hpp"
 #include "omnipitch/localizer/edge_detector.hpp"
@@ -24,6 +27,10 @@ struct CliIo {
 /// A subcommand's work, chosen while parsing and run after it; returns the exit code.
 /// Throwing std::exception is a failure (exit 1) whose message is printed.
 using CliAction = std::function<int()>;
+
+/// The frames at `paths` as BGR images of one size; throws InputError naming the one that
+/// cannot be read or has another size.
+std::vector<cv::Mat> readFrames(const std::vector<std::string>& paths);
 
 /// `--canny-thresholds`: "LOW,HIGH" (grey levels) or "auto" (from each frame's median
 /// gradient) into `canny`; "" leaves it as it is. Throws InputError.
@@ -68,5 +75,6 @@ void addSweepCommands(CLI::App& app, const CliIo& io, CliAction& action);
 void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action);
 /// `calib refine`, under `calib` (refine_command.cpp).
 void addCalibRefineCommand(CLI::App* calib, const CliIo& io, CliAction& action);
+void addCalibBootstrapCommand(CLI::App* calib, const CliIo& io, CliAction& action);
 
 }  // namespace omnipitch

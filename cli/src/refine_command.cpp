@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "frame_source.hpp"
+#include "omnipitch/calib/bootstrap.hpp"
 #include "omnipitch/calib/calibrate.hpp"
 #include "omnipitch/calib/localizing_observer.hpp"
 #include "omnipitch/calib/refine.hpp"
@@ -20,6 +21,7 @@
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/units.hpp"
+#include "omnipitch/field/field_spec.hpp"
 
 namespace omnipitch {
 namespace {
@@ -174,7 +176,144 @@ int runRefine(const RefineCliOptions& o, const CliIo& io) {
   return kExitOk;
 }
 
+struct BootstrapCliOptions {
+  std::vector<std::string> frames;
+  std::string field, out, report, mask, laws, canny_thresholds;
+  int degree = kDefaultCalibrationDegree;
+};
+
+// "hyperbolic,tangent" into the families; throws InputError for anything else.
+std::vector<RadialLawFamily> parseLawList(const std::string& text) {
+  std::vector<RadialLawFamily> families;
+  std::istringstream s(text);
+  std::string item;
+  while (std::getline(s, item, ',')) families.push_back(parseRadialLawFamily(item));
+  if (families.empty()) throw InputError("'" + text + "': expected radial laws, comma-separated");
+  return families;
+}
+
+nlohmann::json candidateJson(const LawCandidate& c) {
+  return {{"law", radialLawFamilyName(c.law.family)},
+          {"shape", c.law.shape},
+          {"scale_px", c.law.scale_px},
+          {"scale_m", c.law.scale_m},
+          {"alignment", c.alignment},
+          {"field_score", c.field_score},
+          {"posed", c.posed}};
+}
+
+// The report of `calib bootstrap`: the mirror's image, the laws tried (the best few of
+// each step), the one chosen, the joint fit (RefineResult's JSON) and every frame's pose.
+nlohmann::json bootstrapJson(const BootstrapCliOptions& o, const BootstrapResult& r) {
+  nlohmann::json shapes = nlohmann::json::array(), scaled = nlohmann::json::array(),
+                 frames = nlohmann::json::array();
+  for (std::size_t k = 0; k < r.shapes.size() && k < 10; ++k)
+    shapes.push_back(candidateJson(r.shapes[k]));
+  for (std::size_t k = 0; k < r.scaled.size() && k < 10; ++k)
+    scaled.push_back(candidateJson(r.scaled[k]));
+  for (const BootstrapFrame& f : r.frames) {
+    frames.push_back({{"frame", f.name},
+                      {"posed", f.posed},
+                      {"refused", f.refused},
+                      {"x_m", f.pose.x()},
+                      {"y_m", f.pose.y()},
+                      {"theta_deg", f.pose.theta * kDegPerRad},
+                      {"confidence", f.confidence}});
+  }
+  nlohmann::json report = {{"field", o.field},
+                           {"out", o.out},
+                           {"mirror_image",
+                            {{"center_px", {r.mirror.center_px.x(), r.mirror.center_px.y()}},
+                             {"rim_radius_px", r.mirror.rim_radius_px}}},
+                           {"chosen", candidateJson(r.chosen)},
+                           {"shapes", shapes},
+                           {"scaled", scaled},
+                           {"frames", frames},
+                           {"refusal", r.refusal}};
+  if (r.refined) report["refine"] = toJson(*r.refined);
+  return report;
+}
+
+int runBootstrap(const BootstrapCliOptions& o, const CliIo& io) {
+  BootstrapOptions options;
+  if (!o.laws.empty()) options.families = parseLawList(o.laws);
+  options.mask_path = o.mask;
+  options.degree = o.degree;
+  parseCannyThresholds(o.canny_thresholds, options.localizer.canny);
+  const std::string report_path =
+      !o.report.empty()
+          ? o.report
+          : (std::filesystem::path(o.out).replace_extension("").string() + ".report.json");
+  for (const std::string& path : {o.out, report_path}) {
+    const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+    if (!folder.empty() && !std::filesystem::is_directory(folder))
+      throw InputError(path + ": folder " + folder.string() + " does not exist");
+  }
+  if (std::filesystem::absolute(o.out) == std::filesystem::absolute(report_path))
+    throw InputError(o.out + ": --out and --report name the same file");
+  const FieldSpec field = loadFieldSpec(o.field);
+  const BootstrapResult r =
+      bootstrapCalibration(readFrames(o.frames), o.frames, field, options,
+                           [&](const std::string& s) { io.err << s << "\n"; });
+
+  io.out << fmt::format("mirror image: center ({:.2f}, {:.2f}) px, rim {:.1f} px\n",
+                        r.mirror.center_px.x(), r.mirror.center_px.y(), r.mirror.rim_radius_px);
+  io.out << "radial laws by how the frames' segments align with two axes (best 5):\n";
+  for (std::size_t k = 0; k < r.shapes.size() && k < 5; ++k)
+    io.out << fmt::format("  {:.3f}  {}\n", r.shapes[k].alignment, r.shapes[k].law.describe());
+  io.out << "at scale, by the frames' confidence on the field (best 5):\n";
+  for (std::size_t k = 0; k < r.scaled.size() && k < 5; ++k)
+    io.out << fmt::format("  {:6.2f} ({} of {} frames posed)  {}\n", r.scaled[k].field_score,
+                          r.scaled[k].posed, o.frames.size(), r.scaled[k].law.describe());
+  if (r.refined) {
+    printRefineResult(*r.refined, *r.start,
+                      compareCalibrations(*r.start, r.refined->calibration, 10.0), io.out);
+  }
+  io.out << "frames at the bootstrapped calibration:\n";
+  for (const BootstrapFrame& f : r.frames) {
+    io.out << "  " << f.name << ": "
+           << (f.posed ? poseText(f.pose) + fmt::format(", confidence {:.2f}", f.confidence)
+                       : "refused (" + f.refused + ")")
+           << "\n";
+  }
+  if (!r.refusal.empty()) {
+    io.err << "calib bootstrap: nothing written: " << r.refusal << "\n";
+    return kExitFailure;
+  }
+  r.refined->calibration.save(o.out);
+  writeFileAtomically(report_path, bootstrapJson(o, r).dump(2) + "\n");
+  io.out << "wrote " << o.out << " and " << report_path << "\n";
+  return kExitOk;
+}
+
 }  // namespace
+
+void addCalibBootstrapCommand(CLI::App* calib, const CliIo& io, CliAction& action) {
+  auto o = std::make_shared<BootstrapCliOptions>();
+  CLI::App* cmd = calib->add_subcommand(
+      "bootstrap",
+      "A calibration from frames taken on a known field at several poses alone (no "
+      "calibration, no mirror spec): the mirror's image, a radial law, then calib refine's "
+      "joint fit (calib/bootstrap.hpp)");
+  cmd->add_option("FRAME", o->frames, "frames taken on the field at distinct poses, 3 or more")
+      ->required();
+  cmd->add_option("--field", o->field, "field spec JSON (the field the frames show)")->required();
+  cmd->add_option("--out", o->out, "calibration file to write")->required();
+  cmd->add_option("--report", o->report,
+                  "report JSON to write (default: beside --out, OUT.report.json)");
+  cmd->add_option("--mask", o->mask,
+                  "mask PNG, 0 at the static pixels to ignore (the body, struts; `calib mask`)");
+  cmd->add_option("--laws", o->laws,
+                  "radial laws to try, comma-separated: hyperbolic, equiangular, tangent, cubic "
+                  "(default: all)")
+      ->check(checkedBy([](const std::string& v) { parseLawList(v); }, "LIST"));
+  cmd->add_option("--degree", o->degree,
+                  "the polynomial's degree (fewer frames may fix fewer coefficients: the lab's "
+                  "four frames fit best at 6)")
+      ->check(CLI::Range(2, 12));
+  addCannyThresholdsOption(cmd, o->canny_thresholds);
+  cmd->callback([&action, &io, o] { action = [&io, o] { return runBootstrap(*o, io); }; });
+}
 
 void addCalibRefineCommand(CLI::App* calib, const CliIo& io, CliAction& action) {
   auto o = std::make_shared<RefineCliOptions>();

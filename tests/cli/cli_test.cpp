@@ -17,6 +17,8 @@
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/common/version.hpp"
+#include "omnipitch/field/field_spec.hpp"
+#include "omnipitch/localizer/localizer_setup.hpp"
 #include "omnipitch/mirror/omni_camera.hpp"
 #include "omnipitch/mirror/radial_calibration.hpp"
 #include "omnipitch/sim/scene.hpp"
@@ -675,6 +677,62 @@ TEST_CASE("calib rim prints and writes the library's mirror image, and refuses o
   const Result one = run({"calib", "rim", frames.front()});
   CHECK(one.code == kExitFailure);
   CHECK_THAT(one.err, Contains("two frames"));
+}
+
+TEST_CASE(
+    "calib bootstrap calibrates the lab's frames without their calibration, and refuses too few") {
+  // The lab's four frames (three near the center circle, one 2 m off it), their mask, the
+  // field: no calibration. Against the carpet's calibration, which was fitted to the
+  // rings of a carpet laid around the robot. Measured: centers 1.3 px apart, floor
+  // distances within 4.8 cm out to 3 m (the carpet's and the team's table differ by up to
+  // 3.9 cm there), poses within 3.4-6.0 cm of the carpet's. The issue's goal, 3 cm and
+  // 5 cm, is not met yet; these bounds keep what holds.
+  const std::string real = test::sourcePath("data/real/cnc-lab-2015/");
+  const std::string ours = test::sourcePath("scenes/real/cnc-lab-2015/");
+  const auto dir = test::scratchDir("cli_calib_bootstrap");
+  const std::string out = (dir / "boot.json").string();
+  std::vector<std::string> frames;
+  for (int i = 1; i <= 4; ++i)
+    frames.push_back(real + "log-image-000" + std::to_string(i) + ".png");
+  std::vector<std::string> args = {"calib", "bootstrap"};
+  args.insert(args.end(), frames.begin(), frames.end());
+  args.insert(args.end(), {"--field", ours + "field.json", "--mask", ours + "mask.png", "--degree",
+                           "6", "--out", out});
+  const Result r = run(args);
+  INFO(r.out << r.err);
+  REQUIRE(r.code == kExitOk);
+  CHECK_THAT(r.out, Contains("wrote " + out));
+  const RadialCalibration boot = RadialCalibration::load(out);
+  const RadialCalibration carpet = RadialCalibration::load(ours + "calib-carpet.json");
+  CHECK((boot.center() - carpet.center()).norm() < 3.0);
+  for (const double d : {1.0, 1.5, 2.0, 2.5, 3.0}) {
+    const double rho = *carpet.radiusAt(d);
+    INFO(d << " m");
+    CHECK(std::abs(*boot.distance(rho) - d) < 0.06);
+  }
+  const nlohmann::json report = nlohmann::json::parse(std::ifstream(dir / "boot.report.json"));
+  CHECK(report.at("refusal").get<std::string>().empty());
+  const FieldSpec field = loadFieldSpec(ours + "field.json");
+  LocalizerSetup setup;
+  setup.image_size = {640, 480};
+  const Localizer reference = makeLocalizer(carpet, field, setup);
+  for (const nlohmann::json& f : report.at("frames")) {
+    const std::string name = f.at("frame").get<std::string>();
+    INFO(name);
+    REQUIRE(f.at("posed").get<bool>());
+    const Localization l = reference.localize(cv::imread(name, cv::IMREAD_COLOR));
+    REQUIRE(l.estimate.ok);
+    const Pose2 p(f.at("x_m").get<double>(), f.at("y_m").get<double>(), 0.0);
+    const Pose2& q = l.estimate.field_from_robot;
+    CHECK(std::min((p.t - q.t).norm(), (p.t + q.t).norm()) < 0.07);  // the center twin: -t
+  }
+
+  const std::string two = (dir / "two.json").string();
+  const Result few = run(
+      {"calib", "bootstrap", frames[0], frames[1], "--field", ours + "field.json", "--out", two});
+  CHECK(few.code == kExitFailure);
+  CHECK_THAT(few.err, Contains("3 frames or more"));
+  CHECK_FALSE(std::filesystem::exists(two));
 }
 
 TEST_CASE("calib fit and compare write and print what the library computed") {

@@ -59,10 +59,7 @@ TEST_CASE("calib bootstrap: a calibration from rendered field frames alone, thro
     const RadialCalibration& c = r.refined->calibration;
     const double center_px = (c.center() - camera.center()).norm();
     const double floor_m = test::floorErrorM(camera, c, 1.0, 5.0);
-    const double start_m = test::floorErrorM(
-        camera,
-        r.chosen.law.toCalibration(r.mirror.center_px, r.mirror.rim_radius_px - 3).calibration, 1.0,
-        5.0);
+    const double start_m = test::floorErrorM(camera, *r.start, 1.0, 5.0);
     int right = 0;
     for (std::size_t i = 0; i < truths.size(); ++i) {
       const BootstrapFrame& f = r.frames[i];

@@ -45,7 +45,11 @@ struct BootstrapOptions {
   int scale_candidates = 3;  // the best aligned shapes tried at every scale
   int scale_steps = 28;      // A from min_scale_m to max_scale_m
   double min_scale_m = 0.15, max_scale_m = 3.0;
-  double inner_share = 0.25;      // the search annulus starts at this share of the rim
+  double inner_share = 0.25;  // the search annulus starts at this share of the rim
+  int degree = 8;             // of the calibration's polynomial
+  // A mask PNG of the frames' size (0 at the static pixels to ignore: the body, the struts;
+  // `calib mask` makes one); "": none. The calibration written carries it.
+  std::string mask_path;
   std::size_t min_frames = 3;     // frames with a pose needed, at distinct poses
   double distinct_pose_m = 0.3;   // two poses this near and
   double distinct_pose_deg = 10;  // this alike are one pose
@@ -78,9 +82,10 @@ struct BootstrapResult {
   std::vector<LawCandidate> shapes;  // every shape tried, best aligned first
   std::vector<LawCandidate> scaled;  // every (shape, scale) tried, best first
   LawCandidate chosen;
-  std::optional<RefineResult> refined;  // none when refused before the fit
-  std::vector<BootstrapFrame> frames;   // at the refined calibration
-  std::string refusal;                  // "" when the calibration may be written; else why not
+  std::optional<RadialCalibration> start;  // the chosen law's polynomial, the fit's start
+  std::optional<RefineResult> refined;     // none when refused before the fit
+  std::vector<BootstrapFrame> frames;      // at the refined calibration
+  std::string refusal;                     // "" when the calibration may be written; else why not
 };
 
 /// How many distinct poses `poses` hold: two within `apart_m` and `apart_deg` of each

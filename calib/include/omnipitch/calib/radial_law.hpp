@@ -53,10 +53,11 @@ struct RadialLaw {
   /// "hyperbolic s 0.400, B 412.3 px, A 0.750 m".
   std::string describe() const;
 
-  /// The law as the radial polynomial every localizer reads: degree kDefaultCalibrationDegree
-  /// fitted on 400 radii from 0 out to `reach_px` or where the law reaches `max_distance_m`,
-  /// whichever is nearer. Throws InputError when the law does not grow over it.
+  /// The law as the radial polynomial every localizer reads: of `degree`, fitted on 400
+  /// radii from 0 out to `reach_px` or where the law reaches `max_distance_m`, whichever is
+  /// nearer. Throws InputError when the law does not grow over it.
   CalibrationFit toCalibration(const Eigen::Vector2d& center_px, double reach_px,
+                               int degree = kDefaultCalibrationDegree,
                                double max_distance_m = kDefaultCalibrationDistanceM) const;
 };
 
