@@ -41,8 +41,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Ceres 2.1 REQUIRED)  # calib's nonlinear fits
-find_package(fmt 9 REQUIRED)  # text of calib's reports, the renderer, the harness and the CLI
 if(OMNIPITCH_BUILD_SIM)
+  find_package(fmt 9 REQUIRED)  # text output of the renderer, the harness and the CLI
   find_package(glm REQUIRED)
   find_package(TinyGLTF REQUIRED)
   # OSMesa and EGL are opened at run time (sim/src/gl_context.cpp); the build needs only

@@ -7,4 +7,4 @@ omnipitch_library(calib INSTALL
           src/refine.cpp src/localizing_observer.cpp src/mirror_image.cpp
           src/center_check.cpp src/radial_law.cpp src/bootstrap.cpp
   PUBLIC_DEPS omnipitch::localizer omnipitch::mirror omnipitch::field opencv_core
-  PRIVATE_DEPS fmt::fmt opencv_imgproc opencv_imgcodecs Ceres::ceres)
+  PRIVATE_DEPS opencv_imgproc opencv_imgcodecs Ceres::ceres)

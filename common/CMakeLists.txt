@@ -1,5 +1,6 @@
 omnipitch_library(common INSTALL
-  SOURCES src/csv.cpp src/error.cpp src/json_reader.cpp src/file_io.cpp src/statistics.cpp src/version.cpp
+  SOURCES src/csv.cpp src/error.cpp src/json_reader.cpp src/file_io.cpp src/statistics.cpp src/text.cpp
+          src/version.cpp
   PUBLIC_DEPS nlohmann_json::nlohmann_json)
 
 # The version text, checked against git at every build (cmake/WriteVersion.cmake).

@@ -1,7 +1,5 @@
 #include "omnipitch/calib/bootstrap.hpp"
 
-#include <fmt/format.h>
-
 #include <Eigen/Eigenvalues>
 #include <opencv2/imgcodecs.hpp>
 
@@ -10,6 +8,7 @@
 
 #include "omnipitch/calib/localizing_observer.hpp"
 #include "omnipitch/common/error.hpp"
+#include "omnipitch/common/text.hpp"
 #include "omnipitch/common/units.hpp"
 #include "omnipitch/field/nearest_line_grid.hpp"
 
@@ -21,22 +20,21 @@ void BootstrapOptions::check() const {
   };
   need(!families.empty(), "families: expected at least one radial law");
   need(horizon_steps >= 2 && horizon_steps <= 100,
-       fmt::format("horizon_steps {}: expected 2 .. 100", horizon_steps));
+       printed("horizon_steps %d: expected 2 .. 100", horizon_steps));
   need(min_horizon > 0.5 && max_horizon > min_horizon && max_horizon <= 20,
-       fmt::format("horizon {} .. {}: expected 0.5 < min < max <= 20 rims", min_horizon,
-                   max_horizon));
+       printed("horizon %g .. %g: expected 0.5 < min < max <= 20 rims", min_horizon, max_horizon));
   need(shape_steps >= 2 && shape_steps <= 100,
-       fmt::format("shape_steps {}: expected 2 .. 100", shape_steps));
+       printed("shape_steps %d: expected 2 .. 100", shape_steps));
   need(scale_candidates >= 1 && scale_candidates <= 50,
-       fmt::format("scale_candidates {}: expected 1 .. 50", scale_candidates));
+       printed("scale_candidates %d: expected 1 .. 50", scale_candidates));
   need(scale_steps >= 2 && scale_steps <= 200,
-       fmt::format("scale_steps {}: expected 2 .. 200", scale_steps));
+       printed("scale_steps %d: expected 2 .. 200", scale_steps));
   need(min_scale_m > 0 && max_scale_m > min_scale_m && max_scale_m <= 20,
-       fmt::format("scale {} .. {} m: expected 0 < min < max <= 20", min_scale_m, max_scale_m));
+       printed("scale %g .. %g m: expected 0 < min < max <= 20", min_scale_m, max_scale_m));
   need(inner_share >= 0 && inner_share < 0.9,
-       fmt::format("inner_share {}: expected 0 .. 0.9", inner_share));
-  need(degree >= 2 && degree <= 12, fmt::format("degree {}: expected 2 .. 12", degree));
-  need(min_frames >= 2, fmt::format("min_frames {}: expected 2 or more", min_frames));
+       printed("inner_share %g: expected 0 .. 0.9", inner_share));
+  need(degree >= 2 && degree <= 12, printed("degree %d: expected 2 .. 12", degree));
+  need(min_frames >= 2, printed("min_frames %zu: expected 2 or more", min_frames));
   need(distinct_pose_m >= 0 && distinct_pose_deg >= 0, "distinct_pose: expected >= 0");
   localizer.check();
   refine.check();
@@ -187,10 +185,10 @@ BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
                                      const BootstrapProgress& progress) {
   options.check();
   if (frames.size() != names.size())
-    throw InputError(fmt::format("bootstrap: {} frames and {} names", frames.size(), names.size()));
+    throw InputError(printed("bootstrap: %zu frames and %zu names", frames.size(), names.size()));
   if (frames.size() < options.min_frames)
-    throw InputError(fmt::format(
-        "bootstrap: {} frame(s); the mirror's center and every frame's pose need {} frames or "
+    throw InputError(printed(
+        "bootstrap: %zu frame(s); the mirror's center and every frame's pose need %zu frames or "
         "more, taken at distinct poses",
         frames.size(), options.min_frames));
   const auto say = [&](const std::string& text) {
@@ -200,8 +198,7 @@ BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
   result.mirror = findMirrorImage(frames, options.mirror);
   const Eigen::Vector2d center = result.mirror.center_px;
   const double rim = result.mirror.rim_radius_px;
-  say(fmt::format("mirror image: center ({:.1f}, {:.1f}) px, rim {:.1f} px", center.x(), center.y(),
-                  rim));
+  say(printed("mirror image: center (%.1f, %.1f) px, rim %.1f px", center.x(), center.y(), rim));
 
   // Step 1's edges: calibration-free, once per frame.
   cv::Mat mask = annulusMask(frames.front().size(), center, options.inner_share * rim, rim - 3);
@@ -209,8 +206,9 @@ BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
     const cv::Mat own = cv::imread(options.mask_path, cv::IMREAD_GRAYSCALE);
     if (own.empty()) throw InputError(options.mask_path + ": cannot read the mask");
     if (own.size() != mask.size())
-      throw InputError(fmt::format("{}: the mask is {} x {} px, the frames {} x {}",
-                                   options.mask_path, own.cols, own.rows, mask.cols, mask.rows));
+      throw InputError(printed("%s: the mask is %d x %d px, the frames %d x %d",
+                               options.mask_path.c_str(), own.cols, own.rows, mask.cols,
+                               mask.rows));
     mask &= own;
   }
   const EdgeDetector detector(options.localizer.canny, mask);
@@ -228,7 +226,7 @@ BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
   for (const RadialLawFamily family : options.families) {
     for (const RadialLaw& law : shapeGrid(family, rim, options))
       result.shapes.push_back({law, alignment(law, edges, center), 0, 0});
-    say(fmt::format("{} law: shapes scored", radialLawFamilyName(family)));
+    say(printed("%s law: shapes scored", radialLawFamilyName(family)));
   }
   std::stable_sort(
       result.shapes.begin(), result.shapes.end(),
@@ -248,8 +246,8 @@ BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
         continue;  // a law that does not grow out to the rim is no candidate
       }
     }
-    say(fmt::format("shape {} of {} ({}): tried at {} scales", k + 1, tried,
-                    result.shapes[k].law.describe(), options.scale_steps));
+    say(printed("shape %zu of %zu (%s): tried at %d scales", k + 1, tried,
+                result.shapes[k].law.describe().c_str(), options.scale_steps));
   }
   std::stable_sort(
       result.scaled.begin(), result.scaled.end(),
@@ -279,10 +277,10 @@ BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
   const RefineObserver observe = localizingObserver(
       [&](std::size_t i) { return frames[i]; }, field, setup,
       [&](std::size_t i, const Localization& r, const std::optional<RefineFrame>&) {
-        say(fmt::format(
-            "refine: {}: {}", names[i],
-            r.estimate.ok ? fmt::format("pose, confidence {:.2f}", r.estimate.confidence)
-                          : std::string("no pose (") + poseFailureText(r.estimate.failure) + ")"));
+        const std::string seen =
+            r.estimate.ok ? printed("pose, confidence %.2f", r.estimate.confidence)
+                          : std::string("no pose (") + poseFailureText(r.estimate.failure) + ")";
+        say("refine: " + names[i] + ": " + seen);
       });
   result.start = start;
   result.refined = refineCalibration(start, grid, names, observe, options.refine);
@@ -307,9 +305,9 @@ BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
   const std::size_t distinct =
       countDistinctPoses(posed, options.distinct_pose_m, options.distinct_pose_deg);
   if (distinct < options.min_frames) {
-    result.refusal = fmt::format(
-        "the center: {} frame(s) posed at {} distinct pose(s); at least {} distinct poses "
-        "(more than {:.2f} m or {:.0f} deg apart) fix the mirror's center apart from the poses",
+    result.refusal = printed(
+        "the center: %zu frame(s) posed at %zu distinct pose(s); at least %zu distinct poses "
+        "(more than %.2f m or %.0f deg apart) fix the mirror's center apart from the poses",
         posed.size(), distinct, options.min_frames, options.distinct_pose_m,
         options.distinct_pose_deg);
   }

@@ -1,11 +1,10 @@
 #include "omnipitch/calib/radial_law.hpp"
 
-#include <fmt/format.h>
-
 #include <cmath>
 #include <limits>
 
 #include "omnipitch/common/error.hpp"
+#include "omnipitch/common/text.hpp"
 
 namespace omnipitch {
 namespace {
@@ -87,9 +86,9 @@ double RadialLaw::horizonPx() const {
 
 std::string RadialLaw::describe() const {
   const std::string s =
-      family == RadialLawFamily::kTangent ? std::string() : fmt::format(" s {:.3f},", shape);
-  return fmt::format("{}{} B {:.1f} px, A {:.3f} m", radialLawFamilyName(family), s, scale_px,
-                     scale_m);
+      family == RadialLawFamily::kTangent ? std::string() : printed(" s %.3f,", shape);
+  return printed("%s%s B %.1f px, A %.3f m", radialLawFamilyName(family), s.c_str(), scale_px,
+                 scale_m);
 }
 
 CalibrationFit RadialLaw::toCalibration(const Eigen::Vector2d& center_px, double reach_px,
@@ -114,13 +113,12 @@ CalibrationFit RadialLaw::toCalibration(const Eigen::Vector2d& center_px, double
     const double rho = hi * i / kRadii;
     const std::optional<double> d = distance(rho);
     if (!d || !(*d > last))
-      throw InputError(describe() + ": does not grow out to " + fmt::format("{:.1f}", rho) + " px");
+      throw InputError(describe() + ": does not grow out to " + printed("%.1f", rho) + " px");
     samples.push_back({rho, *d});
     last = *d;
   }
   if (!(hi > 10))
-    throw InputError(describe() +
-                     fmt::format(": reaches {:.1f} m within {:.1f} px", max_distance_m, hi));
+    throw InputError(describe() + printed(": reaches %.1f m within %.1f px", max_distance_m, hi));
   return fitRadialCalibration(samples, degree, center_px);
 }
 
