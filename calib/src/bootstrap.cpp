@@ -34,8 +34,6 @@ void BootstrapOptions::check() const {
   need(inner_share >= 0 && inner_share < 0.9,
        printed("inner_share %g: expected 0 .. 0.9", inner_share));
   need(degree >= 2 && degree <= 12, printed("degree %d: expected 2 .. 12", degree));
-  need(min_frames >= 2, printed("min_frames %zu: expected 2 or more", min_frames));
-  need(distinct_pose_m >= 0 && distinct_pose_deg >= 0, "distinct_pose: expected >= 0");
   localizer.check();
   refine.check();
   mirror.check();
@@ -167,18 +165,6 @@ LawCandidate fieldScore(const LawCandidate& shape, const CalibrationFit& fit,
 
 }  // namespace
 
-std::size_t countDistinctPoses(const std::vector<Pose2>& poses, double apart_m, double apart_deg) {
-  std::vector<Pose2> distinct;  // greedy: each pose joins the first one near it
-  for (const Pose2& q : poses) {
-    const bool seen = std::any_of(distinct.begin(), distinct.end(), [&](const Pose2& p) {
-      const double turn = std::abs(std::remainder(p.theta - q.theta, 2 * M_PI));
-      return (p.t - q.t).norm() < apart_m && turn * kDegPerRad < apart_deg;
-    });
-    if (!seen) distinct.push_back(q);
-  }
-  return distinct.size();
-}
-
 BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
                                      const std::vector<std::string>& names, const FieldSpec& field,
                                      const BootstrapOptions& options,
@@ -186,11 +172,11 @@ BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
   options.check();
   if (frames.size() != names.size())
     throw InputError(printed("bootstrap: %zu frames and %zu names", frames.size(), names.size()));
-  if (frames.size() < options.min_frames)
+  if (frames.size() < kMinDistinctPoses)
     throw InputError(printed(
         "bootstrap: %zu frame(s); the mirror's center and every frame's pose need %zu frames or "
         "more, taken at distinct poses",
-        frames.size(), options.min_frames));
+        frames.size(), kMinDistinctPoses));
   const auto say = [&](const std::string& text) {
     if (progress) progress(text);
   };
@@ -302,14 +288,18 @@ BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
   std::vector<Pose2> posed;
   for (const BootstrapFrame& f : result.frames)
     if (f.posed) posed.push_back(f.pose);
+  const std::vector<int> groups = poseGroups(posed);
   const std::size_t distinct =
-      countDistinctPoses(posed, options.distinct_pose_m, options.distinct_pose_deg);
-  if (distinct < options.min_frames) {
+      groups.empty()
+          ? 0
+          : static_cast<std::size_t>(*std::max_element(groups.begin(), groups.end()) + 1);
+  if (!result.refined->degenerate.empty()) {
+    result.refusal = result.refined->degenerate;
+  } else if (distinct < kMinDistinctPoses) {
     result.refusal = printed(
-        "the center: %zu frame(s) posed at %zu distinct pose(s); at least %zu distinct poses "
-        "(more than %.2f m or %.0f deg apart) fix the mirror's center apart from the poses",
-        posed.size(), distinct, options.min_frames, options.distinct_pose_m,
-        options.distinct_pose_deg);
+        "the center: %zu frame(s) posed at %zu distinct pose(s) at the result; %zu or more "
+        "distinct poses (%.2f m or %.0f deg apart) fix the mirror's center apart from the poses",
+        posed.size(), distinct, kMinDistinctPoses, kDistinctPoseM, kDistinctPoseDeg);
   }
   return result;
 }

@@ -12,6 +12,7 @@
 
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/statistics.hpp"
+#include "omnipitch/common/text.hpp"
 #include "omnipitch/common/units.hpp"
 #include "omnipitch/mirror/radial_model.hpp"
 #include "refine_problem.hpp"
@@ -270,7 +271,95 @@ std::vector<RefineDistanceBand> distanceBands(const std::vector<Observation>& be
   return bands;
 }
 
+// The refits without each distinct pose's frames: the last gate alone, from the result
+// and its poses.
+RefineUncertainty jackknife(const RefineResult& result, const NearestLineGrid& field,
+                            std::vector<RefineFrame> frames, const std::vector<int>& groups,
+                            const RefineOptions& options) {
+  RefineOptions once = options;
+  once.gates_px = {options.gates_px.back()};
+  once.centerline_gates = 0;
+  once.jackknife = false;
+  for (std::size_t k = 0; k < frames.size(); ++k) frames[k].start = result.frames[k].refined;
+  const RadialCalibration& c = result.calibration;
+  RefineUncertainty u;
+  std::vector<double> radii;
+  for (const double d : {1.0, 2.0, 3.0, 4.0, 5.0, 6.0}) {
+    if (const std::optional<double> rho = c.radiusAt(d)) {
+      radii.push_back(*rho);
+      u.distances.push_back({d, 0.0});
+    }
+  }
+  u.poses = static_cast<std::size_t>(*std::max_element(groups.begin(), groups.end()) + 1);
+  std::vector<Eigen::Vector2d> centers;
+  std::vector<std::vector<double>> distances(radii.size());
+  for (int g = 0; g < static_cast<int>(u.poses); ++g) {
+    std::vector<RefineFrame> kept;
+    for (std::size_t k = 0; k < frames.size(); ++k)
+      if (groups[k] != g) kept.push_back(frames[k]);
+    const RefineResult r = refineCalibration(c, field, kept, once);
+    centers.push_back(r.calibration.center());
+    for (std::size_t i = 0; i < radii.size(); ++i)
+      distances[i].push_back(r.calibration.distance(radii[i]).value_or(NAN));
+  }
+  const double n = static_cast<double>(u.poses);
+  const auto sd = [n](const std::vector<double>& x) {
+    double mean = 0, squares = 0;
+    for (const double v : x) mean += v / n;
+    for (const double v : x) squares += (v - mean) * (v - mean);
+    return std::sqrt((n - 1) / n * squares);
+  };
+  std::vector<double> xs, ys;
+  for (const Eigen::Vector2d& c2 : centers) {
+    xs.push_back(c2.x());
+    ys.push_back(c2.y());
+  }
+  u.center_sd_px = {sd(xs), sd(ys)};
+  for (std::size_t i = 0; i < radii.size(); ++i) u.distances[i].sd_m = sd(distances[i]);
+  return u;
+}
+
+// The result's distinct poses, its verdict and, if asked, its jackknife.
+void judgeDegeneracy(const NearestLineGrid& field, const std::vector<RefineFrame>& frames,
+                     const RefineOptions& options, RefineResult* result) {
+  std::vector<Pose2> poses;
+  for (const RefinedFrame& f : result->frames) poses.push_back(f.refined);
+  const std::vector<int> groups = poseGroups(poses);
+  result->distinct_poses =
+      groups.empty()
+          ? 0
+          : static_cast<std::size_t>(*std::max_element(groups.begin(), groups.end()) + 1);
+  if ((options.fit_center || options.fit_radial) && result->distinct_poses < kMinDistinctPoses) {
+    result->degenerate = printed(
+        "the center and the radial law: %zu frame(s) at %zu distinct pose(s) (%.2f m or %.0f "
+        "deg apart); a center shift and a pose shift look alike from one pose, and %zu or more "
+        "poses fix them apart",
+        poses.size(), result->distinct_poses, kDistinctPoseM, kDistinctPoseDeg, kMinDistinctPoses);
+    return;
+  }
+  if (options.jackknife) result->uncertainty = jackknife(*result, field, frames, groups, options);
+}
+
 }  // namespace
+
+std::vector<int> poseGroups(const std::vector<Pose2>& poses, double apart_m, double apart_deg) {
+  std::vector<int> groups;
+  std::vector<Pose2> firsts;
+  for (const Pose2& q : poses) {
+    int group = -1;
+    for (std::size_t g = 0; g < firsts.size() && group < 0; ++g) {
+      const double turn = std::abs(std::remainder(firsts[g].theta - q.theta, 2 * M_PI));
+      if ((firsts[g].t - q.t).norm() < apart_m && turn * kDegPerRad < apart_deg)
+        group = static_cast<int>(g);
+    }
+    if (group < 0) {
+      group = static_cast<int>(firsts.size());
+      firsts.push_back(q);
+    }
+    groups.push_back(group);
+  }
+  return groups;
+}
 
 RefineResult refineCalibration(const RadialCalibration& start, const NearestLineGrid& field,
                                const std::vector<std::string>& names, const RefineObserver& observe,
@@ -286,6 +375,7 @@ RefineResult refineCalibration(const RadialCalibration& start, const NearestLine
   RadialCalibration current = start;
   double spread_px = 1.0;
   std::vector<std::string> left_out;
+  std::vector<RefineFrame> last_frames;
   for (int r = 0; r < options.rounds; ++r) {
     Observed seen = observeFrames(names, observe, current, field, options);
     if (seen.frames.empty()) {
@@ -294,6 +384,7 @@ RefineResult refineCalibration(const RadialCalibration& start, const NearestLine
     }
     left_out = std::move(seen.left_out);
     rounds.push_back(fitRound(current, spread_px, field, seen.indices, seen.frames, options));
+    last_frames = std::move(seen.frames);
     current = rounds.back().calibration;
     spread_px = rounds.back().state.spread_px;
   }
@@ -334,6 +425,7 @@ RefineResult refineCalibration(const RadialCalibration& start, const NearestLine
   result.before = summarize(all_before, last_gate);
   result.after = summarize(all_after, last_gate);
   result.by_distance = distanceBands(all_before, all_after, last_gate);
+  judgeDegeneracy(field, last_frames, options, &result);
   return result;
 }
 
@@ -379,6 +471,16 @@ nlohmann::json toJson(const RefineResult& r) {
                      {"after", residualsJson(b.after)}});
   }
   const std::optional<ViewTilt>& tilt = r.calibration.tilt();
+  nlohmann::json uncertainty;  // null without the jackknife
+  if (r.uncertainty) {
+    nlohmann::json distances = nlohmann::json::array();
+    for (const RefineUncertainty::Distance& d : r.uncertainty->distances)
+      distances.push_back({{"distance_m", d.distance_m}, {"sd_m", d.sd_m}});
+    uncertainty = {
+        {"poses", r.uncertainty->poses},
+        {"center_sd_px", {r.uncertainty->center_sd_px.x(), r.uncertainty->center_sd_px.y()}},
+        {"distances", distances}};
+  }
   return {{"center_px", {r.calibration.center().x(), r.calibration.center().y()}},
           {"center_shift_px", {r.center_shift_px.x(), r.center_shift_px.y()}},
           {"tilt_deg",
@@ -391,7 +493,10 @@ nlohmann::json toJson(const RefineResult& r) {
           {"before", residualsJson(r.before)},
           {"after", residualsJson(r.after)},
           {"frames", frames},
-          {"by_distance", bands}};
+          {"by_distance", bands},
+          {"distinct_poses", r.distinct_poses},
+          {"degenerate", r.degenerate},
+          {"uncertainty", uncertainty}};
 }
 
 RefineResult refineCalibration(const RadialCalibration& start, const NearestLineGrid& field,

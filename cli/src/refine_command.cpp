@@ -120,6 +120,16 @@ void printRefineResult(const RefineResult& r, const RadialCalibration& start,
     out << fmt::format("  {}: {} -> {}\n    {}\n -> {}\n", f.name, poseText(f.start),
                        poseText(f.refined), residualsText(f.before), residualsText(f.after));
   }
+  out << fmt::format("{} frame(s) at {} distinct pose(s)\n", r.frames.size(), r.distinct_poses);
+  if (const std::optional<RefineUncertainty>& u = r.uncertainty) {
+    out << fmt::format(
+        "how far it may be off (the refits without each pose, {} of them): center sd ({:.2f}, "
+        "{:.2f}) px\n",
+        u->poses, u->center_sd_px.x(), u->center_sd_px.y());
+    for (const RefineUncertainty::Distance& d : u->distances)
+      out << fmt::format("  floor distance at {:.0f} m: sd {:.1f} cm\n", d.distance_m,
+                         100 * d.sd_m);
+  }
   out << "floor distance by radius, start -> refined (m):\n";
   for (const CalibrationComparison::Row& row : cmp.rows) {
     out << fmt::format("  {:6.1f} px: {:6.3f} -> {:6.3f} ({:+.1f} cm)\n", row.radius_px, row.a_m,
@@ -131,6 +141,7 @@ int runRefine(const RefineCliOptions& o, const CliIo& io) {
   RefineOptions options;
   parseFitList(o.fit, &options);
   options.viewpoint_height_m = o.height_m;
+  options.jackknife = true;
   const std::string report_path =
       !o.report.empty()
           ? o.report
@@ -168,10 +179,13 @@ int runRefine(const RefineCliOptions& o, const CliIo& io) {
   const NearestLineGrid grid(source.fieldModel());
   const RefineResult r = refineCalibration(start, grid, o.frames, observe, options);
   const CalibrationComparison cmp = compareCalibrations(start, r.calibration, 10.0);
+  printRefineResult(r, start, cmp, io.out);
+  if (!r.degenerate.empty()) {
+    io.err << "calib refine: nothing written: " << r.degenerate << "\n";
+    return kExitFailure;
+  }
   r.calibration.save(o.out);
   writeFileAtomically(report_path, reportJson(o, r, cmp).dump(2) + "\n");
-
-  printRefineResult(r, start, cmp, io.out);
   io.out << "wrote " << o.out << " and " << report_path << "\n";
   return kExitOk;
 }
@@ -239,6 +253,7 @@ int runBootstrap(const BootstrapCliOptions& o, const CliIo& io) {
   if (!o.laws.empty()) options.families = parseLawList(o.laws);
   options.mask_path = o.mask;
   options.degree = o.degree;
+  options.refine.jackknife = true;
   parseCannyThresholds(o.canny_thresholds, options.localizer.canny);
   const std::string report_path =
       !o.report.empty()

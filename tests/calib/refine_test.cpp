@@ -114,3 +114,61 @@ TEST_CASE("refine: bad options and frames off the field are refused by name") {
   const RefineFrame nowhere{"lost", {c.center()}, Pose2(50, 50, 0)};
   CHECK_THROWS_WITH(refineCalibration(c, grid, {nowhere}), Catch::Contains("no frame"));
 }
+
+TEST_CASE("refine: poses group by distance and heading, the field's symmetry apart") {
+  const std::vector<Pose2> poses = {{0.0, 0.0, 0.0}, {0.2, 0.1, 0.1},   {0.0, 0.0, 0.5},
+                                    {1.0, 0.0, 0.0}, {0.1, -0.1, -0.1}, {0.0, 0.0, 2 * M_PI}};
+  // 0.22 m and 5.7 deg from the first: one; 29 deg: another; 1 m: another; a full turn: one.
+  CHECK(poseGroups(poses) == std::vector<int>{0, 0, 1, 2, 0, 0});
+  CHECK(poseGroups({}).empty());
+}
+
+TEST_CASE("refine: frames at one pose are degenerate; at several, the jackknife says how far off") {
+  const FieldModel field(loadFieldSpec(test::sourcePath("scenes/fields/msl2023.json")));
+  const NearestLineGrid grid(field);
+  const OmniCamera camera(loadMirrorSpec(test::sourcePath("scenes/mirrors/default.json")));
+  const RadialCalibration truth = calibrateCamera(camera).calibration;
+  const RadialCalibration start(truth.center() + Eigen::Vector2d(4, -3), truth.maxRadiusPx(),
+                                truth.coefficients());
+  std::mt19937 rng(3);
+  const auto framesAt = [&](const std::vector<Pose2>& poses) {
+    std::vector<RefineFrame> frames;
+    for (std::size_t i = 0; i < poses.size(); ++i)
+      frames.push_back(
+          {"frame " + std::to_string(i), edgePixels(field, truth, poses[i], 0.3, rng), poses[i]});
+    return frames;
+  };
+  RefineOptions options;
+  options.jackknife = true;
+  SECTION("one pose") {
+    const RefineResult r = refineCalibration(
+        start, grid, framesAt({{-1.0, 2.5, 1.4}, {-1.05, 2.5, 1.42}, {-1.0, 2.45, 1.4}}), options);
+    CHECK(r.distinct_poses == 1);
+    CHECK_THAT(r.degenerate, Catch::Contains("1 distinct pose"));
+    CHECK_FALSE(r.uncertainty);
+  }
+  SECTION("five poses") {
+    const RefineResult r = refineCalibration(start, grid,
+                                             framesAt({{-6.0, -3.0, 0.3},
+                                                       {-1.0, 2.5, 1.4},
+                                                       {2.0, -1.0, -2.0},
+                                                       {7.0, 4.0, 2.6},
+                                                       {4.0, -5.0, -0.7}}),
+                                             options);
+    CHECK(r.distinct_poses == 5);
+    CHECK(r.degenerate.empty());
+    REQUIRE(r.uncertainty);
+    CHECK(r.uncertainty->poses == 5);
+    // The true error lies within a few of the jackknife's standard deviations, and both are
+    // small: 0.3 px of pixel noise on thousands of edge pixels.
+    const Eigen::Vector2d off = r.calibration.center() - truth.center();
+    const Eigen::Vector2d sd = r.uncertainty->center_sd_px;
+    INFO("center off " << off.transpose() << " px, sd " << sd.transpose() << " px");
+    CHECK(sd.x() < 0.3);
+    CHECK(sd.y() < 0.3);
+    CHECK(std::abs(off.x()) < 4 * sd.x() + 0.05);
+    CHECK(std::abs(off.y()) < 4 * sd.y() + 0.05);
+    REQUIRE(r.uncertainty->distances.size() == 6);
+    for (const RefineUncertainty::Distance& d : r.uncertainty->distances) CHECK(d.sd_m < 0.01);
+  }
+}

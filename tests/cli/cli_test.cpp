@@ -712,6 +712,7 @@ TEST_CASE(
   }
   const nlohmann::json report = nlohmann::json::parse(std::ifstream(dir / "boot.report.json"));
   CHECK(report.at("refusal").get<std::string>().empty());
+  CHECK_THAT(r.out, Contains("center sd"));
   const FieldSpec field = loadFieldSpec(ours + "field.json");
   LocalizerSetup setup;
   setup.image_size = {640, 480};
@@ -818,5 +819,14 @@ TEST_CASE("calib refine: the lab's frames bring a calibration 10 px off back to 
                            ours + "field.json", "--calib", start, "--out", never, "--fit", "tilt"});
   CHECK(tilt.code == kExitFailure);
   CHECK_THAT(tilt.err, Contains("height"));
+  CHECK_FALSE(std::filesystem::exists(never));
+  // The four frames stand at four distinct poses and say how far the result may be off;
+  // one frame fixes no center apart from its pose: nothing written.
+  CHECK_THAT(r.out, Contains("4 distinct pose(s)") && Contains("center sd"));
+  CHECK(report["uncertainty"]["poses"].get<int>() == 4);
+  const Result one = run({"calib", "refine", real + "log-image-0001.png", "--field",
+                          ours + "field.json", "--calib", start, "--out", never});
+  CHECK(one.code == kExitFailure);
+  CHECK_THAT(one.err, Contains("1 distinct pose") && Contains("nothing written"));
   CHECK_FALSE(std::filesystem::exists(never));
 }

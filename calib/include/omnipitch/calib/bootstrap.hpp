@@ -18,9 +18,11 @@
 //      fit's confidence), which only the right size of field gives.
 //   4. The joint fit: calib refine (refine.hpp) from the best law, with every frame's pose
 //      unknown, in rounds.
-//   5. Degeneracy: frames at one pose, or too few with a pose, do not fix a center apart
-//      from the poses; the result says so (BootstrapResult::refusal), and
-//      `calib bootstrap` then writes nothing.
+//   5. Degeneracy: frames at fewer than kMinDistinctPoses distinct poses (refine.hpp), in
+//      the fit or accepted at its result, do not fix a center apart from the poses; the
+//      result says so (BootstrapResult::refusal), and `calib bootstrap` then writes
+//      nothing. With options.refine.jackknife, the refit without each pose says how far
+//      the center and the floor distances may be off.
 
 #include <opencv2/core.hpp>
 
@@ -50,9 +52,6 @@ struct BootstrapOptions {
   // A mask PNG of the frames' size (0 at the static pixels to ignore: the body, the struts;
   // `calib mask` makes one); "": none. The calibration written carries it.
   std::string mask_path;
-  std::size_t min_frames = 3;     // frames with a pose needed, at distinct poses
-  double distinct_pose_m = 0.3;   // two poses this near and
-  double distinct_pose_deg = 10;  // this alike are one pose
   LocalizerOptions localizer;
   RefineOptions refine;
   MirrorImageOptions mirror;
@@ -88,15 +87,11 @@ struct BootstrapResult {
   std::string refusal;                     // "" when the calibration may be written; else why not
 };
 
-/// How many distinct poses `poses` hold: two within `apart_m` and `apart_deg` of each
-/// other are one (greedily, each joining the first kept one near it).
-std::size_t countDistinctPoses(const std::vector<Pose2>& poses, double apart_m, double apart_deg);
-
 /// Hears the steps' progress ("shape 3 of 4 laws", ...).
 using BootstrapProgress = std::function<void(const std::string&)>;
 
 /// Bootstraps a calibration from `frames` (8-bit, one size, grey or BGR; `names` one per
-/// frame) on `field`. Throws InputError for bad options, fewer than min_frames frames, names
+/// frame) on `field`. Throws InputError for bad options, fewer than kMinDistinctPoses frames, names
 /// and frames of different counts, and frames findMirrorImage refuses; a set that does
 /// not fix the calibration is not thrown but said in `refusal`.
 BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,

@@ -76,6 +76,9 @@ struct RefineOptions {
   double prior_step_px = 4.0;
   int max_pixels_per_frame = 4000;  // more are thinned evenly (every k-th)
   int rounds = 2;                   // observe at the calibration so far, fit; again
+  // Leave each distinct pose's frames out in turn and refit the last gate without them:
+  // how far the center and the floor distances move (RefineResult::uncertainty).
+  bool jackknife = false;
 
   /// Throws InputError naming the option and the value.
   void check() const;
@@ -102,6 +105,33 @@ struct RefineDistanceBand {
   RefineResiduals before, after;
 };
 
+/// Two poses this near (metres) and this alike (degrees) are one: frames taken there do not
+/// fix a center apart from the pose. Fewer than kMinDistinctPoses distinct poses are
+/// degenerate (RefineResult::degenerate).
+inline constexpr double kDistinctPoseM = 0.3;
+inline constexpr double kDistinctPoseDeg = 10.0;
+inline constexpr std::size_t kMinDistinctPoses = 3;
+
+/// Each pose's group: poses within `apart_m` and `apart_deg` of a group's first pose join
+/// it (greedily, in order); labels 0, 1, ... in order of their first pose.
+std::vector<int> poseGroups(const std::vector<Pose2>& poses, double apart_m = kDistinctPoseM,
+                            double apart_deg = kDistinctPoseDeg);
+
+/// How far the fit's result may be off, by the leave-one-pose-out jackknife: the spread of
+/// the refits without each distinct pose's frames, sqrt((n - 1) / n sum (x_i - mean)^2).
+/// Unlike the normal matrix's covariance, which takes every edge pixel for an independent
+/// measurement (0.03 px for the center on four frames, 0.04 px on one), it sees how much
+/// one pose's view of the field pulls the result.
+struct RefineUncertainty {
+  std::size_t poses = 0;               // distinct poses left out in turn
+  Eigen::Vector2d center_sd_px{0, 0};  // x, y
+  struct Distance {
+    double distance_m = 0;  // at the result's radius for it
+    double sd_m = 0;        // of the refits' floor distance there
+  };
+  std::vector<Distance> distances;  // at 1, 2, 3, 4, 5, 6 m where the result reaches
+};
+
 struct RefineResult {
   explicit RefineResult(RadialCalibration fitted) : calibration(std::move(fitted)) {}
 
@@ -122,7 +152,12 @@ struct RefineResult {
     double cost = 0;  // the loss after the gate's last step
   };
   std::vector<Gate> gates;
-  bool converged = false;  // at the last gate of the last round
+  bool converged = false;          // at the last gate of the last round
+  std::size_t distinct_poses = 0;  // among the frames of the last round (poseGroups)
+  // Why the result is not to be written ("": it may be): fitting the center or the radial
+  // law on fewer than kMinDistinctPoses distinct poses.
+  std::string degenerate;
+  std::optional<RefineUncertainty> uncertainty;  // with options.jackknife and enough poses
 };
 
 /// The result as JSON (the report of `calib refine`): center and its shift, tilt, convergence, each
