@@ -337,7 +337,13 @@ void judgeDegeneracy(const NearestLineGrid& field, const std::vector<RefineFrame
         poses.size(), result->distinct_poses, kDistinctPoseM, kDistinctPoseDeg, kMinDistinctPoses);
     return;
   }
-  if (options.jackknife) result->uncertainty = jackknife(*result, field, frames, groups, options);
+  if (!options.jackknife) return;
+  result->uncertainty = jackknife(*result, field, frames, groups, options);
+  // The calibration carries it: the localizer's checks expect what it cannot promise.
+  std::vector<FloorSd> floor_sd;
+  for (const RefineUncertainty::Distance& d : result->uncertainty->distances)
+    floor_sd.push_back({d.distance_m, d.sd_m});
+  result->calibration.setFloorSd(std::move(floor_sd));
 }
 
 }  // namespace

@@ -323,8 +323,8 @@ void addCalibBootstrapCommand(CLI::App* calib, const CliIo& io, CliAction& actio
                   "(default: all)")
       ->check(checkedBy([](const std::string& v) { parseLawList(v); }, "LIST"));
   cmd->add_option("--degree", o->degree,
-                  "the polynomial's degree (fewer frames may fix fewer coefficients: the lab's "
-                  "four frames fit best at 6)")
+                  "the polynomial's degree (default 8; few frames may hold fewer "
+                  "coefficients)")
       ->check(CLI::Range(2, 12));
   addCannyThresholdsOption(cmd, o->canny_thresholds);
   cmd->callback([&action, &io, o] { action = [&io, o] { return runBootstrap(*o, io); }; });

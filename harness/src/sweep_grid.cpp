@@ -66,6 +66,7 @@ const std::map<std::string, LocalizerKnob>& localizerKnobs() {
       {"circle.min_votes", knob(&L::circle, &CenterCircleOptions::min_votes)},
       {"fit.inlier_base_m", knob(&L::fit, &ModelFitOptions::inlier_base_m)},
       {"fit.inlier_per_m", knob(&L::fit, &ModelFitOptions::inlier_per_m)},
+      {"fit.calibration_sd_factor", knob(&L::fit, &ModelFitOptions::calibration_sd_factor)},
       {"fit.iterations", knob(&L::fit, &ModelFitOptions::iterations)},
       {"min_inlier_fraction", knob(&L::min_inlier_fraction)},
       {"min_line_support", knob(&L::min_line_support)},

@@ -35,7 +35,7 @@ std::vector<double> squaredTolerances(const std::vector<Eigen::Vector2d>& points
   std::vector<double> tol2;
   tol2.reserve(points.size());
   for (const Eigen::Vector2d& p : points) {
-    const double tol = o.inlier_base_m + o.inlier_per_m * p.norm();
+    const double tol = o.inlierToleranceM(p.norm());
     tol2.push_back(tol * tol);
   }
   return tol2;
@@ -94,6 +94,8 @@ void ModelFitOptions::check() const {
     s << "'inlier_base_m' = " << inlier_base_m << ": expected > 0";
   else if (!(inlier_per_m >= 0))
     s << "'inlier_per_m' = " << inlier_per_m << ": expected >= 0";
+  else if (!(calibration_sd_factor >= 0 && calibration_sd_factor <= 10))
+    s << "'calibration_sd_factor' = " << calibration_sd_factor << ": expected 0 .. 10";
   else if (!(coarse_sample_step_m > 0))
     s << "'coarse_sample_step_m' = " << coarse_sample_step_m << ": expected > 0";
   else if (refined_hypotheses < 1)
@@ -133,7 +135,7 @@ LinesBeyond linesBeyondField(const std::vector<HoughSegment>& kept, const Neares
       const bool on_field = std::abs(q.x()) <= hx && std::abs(q.y()) <= hy;
       const bool on_border = std::abs(q.x()) <= bx && std::abs(q.y()) <= by;
       if (on_field || !on_border) continue;
-      const double tolerance = o.inlier_base_m + o.inlier_per_m * p.norm();
+      const double tolerance = o.inlierToleranceM(p.norm());
       if (model.distanceToNearestLine(q) <= tolerance) continue;
       const double beyond_x = std::abs(q.x()) - lx, beyond_y = std::abs(q.y()) - ly;
       // On a declared edge of the run-off (the carpet's, tape): expected there.
@@ -161,8 +163,7 @@ int admitNearLines(HoughSegments* hough, const NearestLineGrid& model,
   const auto on_a_line = [&](const HoughSegment& s) {
     const auto near = [&](const Eigen::Vector2d& p) {
       const Eigen::Vector2d q = to_field(p);
-      return model.covers(q) &&
-             model.distanceToNearestLine(q) <= o.inlier_base_m + o.inlier_per_m * p.norm();
+      return model.covers(q) && model.distanceToNearestLine(q) <= o.inlierToleranceM(p.norm());
     };
     if (!near(s.floor.a_m) || !near(s.floor.b_m)) return false;
     for (const Eigen::Vector2d& p : samplePoints({s}, o.sample_step_m))
@@ -233,7 +234,7 @@ LineSupport lineSupport(const std::vector<ModelLinePoint>& model_points,
     const Eigen::Vector2d u(std::cos(direction), std::sin(direction));
     if (std::abs(u.x() * p.y() - u.y() * p.x()) < min_line_distance_m || !in_view(p)) continue;
     ++s.in_view;
-    const double tol = o.inlier_base_m + o.inlier_per_m * range;
+    const double tol = o.inlierToleranceM(range);
     for (std::size_t k = 0; k < kept.size(); ++k) {
       const HoughSegment& h = kept[k];
       if (std::abs(u.dot(kept_directions[k])) >= min_cos &&
@@ -317,7 +318,7 @@ ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const Nearest
     const Eigen::Vector2d q = to_field(p);
     if (std::abs(q.x()) > hx || std::abs(q.y()) > hy) continue;
     d.push_back(best_d2[i] != kOffGrid ? std::sqrt(best_d2[i]) : model.distanceToNearestLine(q));
-    on_field_inliers += d.back() <= options.inlier_base_m + options.inlier_per_m * p.norm();
+    on_field_inliers += d.back() <= options.inlierToleranceM(p.norm());
   }
   fit.on_field = static_cast<int>(d.size());
   fit.on_field_inlier_fraction =

@@ -92,6 +92,7 @@ RadialCalibration RadialCalibration::truncated(double max_radius_px) const {
   out.min_radius_px_ = min_radius_px_;
   out.mask_path_ = mask_path_;
   out.tilt_ = tilt_;
+  out.floor_sd_ = floor_sd_;
   return out;
 }
 
@@ -152,6 +153,32 @@ std::optional<double> RadialCalibration::radiusAt(double distance_m) const {
   return rho;
 }
 
+void RadialCalibration::setFloorSd(std::vector<FloorSd> floor_sd) {
+  for (std::size_t i = 0; i < floor_sd.size(); ++i) {
+    const FloorSd& f = floor_sd[i];
+    if (!(std::isfinite(f.distance_m) && f.distance_m > 0) ||
+        (i > 0 && !(f.distance_m > floor_sd[i - 1].distance_m)))
+      throw InputError("floor sd: distance " + std::to_string(f.distance_m) +
+                       " m: expected positive, finite and ascending");
+    if (!(f.sd_m >= 0 && f.sd_m <= 10))
+      throw InputError("floor sd: " + std::to_string(f.sd_m) + " m at " +
+                       std::to_string(f.distance_m) + " m: expected 0 .. 10 m");
+  }
+  floor_sd_ = std::move(floor_sd);
+}
+
+double floorSdAt(const std::vector<FloorSd>& floor_sd, double distance_m) {
+  if (floor_sd.empty()) return 0.0;
+  if (distance_m <= floor_sd.front().distance_m) return floor_sd.front().sd_m;
+  for (std::size_t i = 1; i < floor_sd.size(); ++i) {
+    const FloorSd &a = floor_sd[i - 1], &b = floor_sd[i];
+    if (distance_m <= b.distance_m)
+      return a.sd_m +
+             (b.sd_m - a.sd_m) * (distance_m - a.distance_m) / (b.distance_m - a.distance_m);
+  }
+  return floor_sd.back().sd_m;
+}
+
 nlohmann::json RadialCalibration::toJson(const std::string& json_folder) const {
   nlohmann::json j = {{"type", "radial_polynomial"},
                       {"center_px", {center_px_.x(), center_px_.y()}},
@@ -163,6 +190,14 @@ nlohmann::json RadialCalibration::toJson(const std::string& json_folder) const {
     j["tilt"] = {{"viewpoint_height_m", tilt_->viewpoint_height_m},
                  {"about_x_deg", tilt_->about_x_rad * kDegPerRad},
                  {"about_y_deg", tilt_->about_y_rad * kDegPerRad}};
+  }
+  if (!floor_sd_.empty()) {
+    std::vector<double> distances, sds;
+    for (const FloorSd& f : floor_sd_) {
+      distances.push_back(f.distance_m);
+      sds.push_back(f.sd_m);
+    }
+    j["floor_sd"] = {{"distances_m", distances}, {"sd_m", sds}};
   }
   if (!mask_path_.empty()) {
     namespace fs = std::filesystem;
@@ -204,6 +239,15 @@ RadialCalibration RadialCalibration::fromJson(const nlohmann::json& json,
                     t.number("about_y_deg") * kRadPerDeg};
     t.finish();
   }
+  std::vector<FloorSd> floor_sd;
+  if (r.has("floor_sd")) {
+    JsonObjectReader f = r.object("floor_sd");
+    const std::vector<double> distances = f.numbers("distances_m"), sds = f.numbers("sd_m");
+    if (distances.size() != sds.size())
+      f.fail("sd_m", "expected one per distance (" + std::to_string(distances.size()) + ")");
+    for (std::size_t i = 0; i < distances.size(); ++i) floor_sd.push_back({distances[i], sds[i]});
+    f.finish();
+  }
   r.finish();
   RadialCalibration calibration = [&] {
     try {
@@ -217,6 +261,11 @@ RadialCalibration RadialCalibration::fromJson(const nlohmann::json& json,
     calibration.setTilt(tilt);
   } catch (const InputError& e) {
     r.fail("tilt", e.what());
+  }
+  try {
+    calibration.setFloorSd(std::move(floor_sd));
+  } catch (const InputError& e) {
+    r.fail("floor_sd", e.what());
   }
   if (!mask.empty()) {
     const std::filesystem::path folder = std::filesystem::path(source).parent_path();
@@ -346,7 +395,7 @@ bool operator==(const RadialCalibration& a, const RadialCalibration& b) {
   return a.center_px_ == b.center_px_ && a.max_radius_px_ == b.max_radius_px_ &&
          a.min_radius_px_ == b.min_radius_px_ && a.coefficients_ == b.coefficients_ &&
          a.tilt_.has_value() == b.tilt_.has_value() && tilt(a) == tilt(b) &&
-         a.mask_path_ == b.mask_path_;
+         a.mask_path_ == b.mask_path_ && a.floor_sd_ == b.floor_sd_;
 }
 
 }  // namespace omnipitch

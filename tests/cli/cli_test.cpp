@@ -683,10 +683,10 @@ TEST_CASE(
     "calib bootstrap calibrates the lab's frames without their calibration, and refuses too few") {
   // The lab's four frames (three near the center circle, one 2 m off it), their mask, the
   // field: no calibration. Against the carpet's calibration, which was fitted to the
-  // rings of a carpet laid around the robot. Measured: centers 1.3 px apart, floor
-  // distances within 4.8 cm out to 3 m (the carpet's and the team's table differ by up to
-  // 3.9 cm there), poses within 3.4-6.0 cm of the carpet's. The goal, 3 cm and
-  // 5 cm, is not met yet; these bounds keep what holds.
+  // rings of a carpet laid around the robot. Measured: centers 1.3 px apart, the four
+  // poses within 1.8-4.7 cm of the carpet's (the goal: 5 cm), floor distances
+  // within 5.3 cm at 2.1 m and 5.6 cm at 3.3 m of the carpet's (the goal: 3 cm, not met;
+  // the carpet's and the team's table differ by up to 3.9 cm there).
   const std::string real = test::sourcePath("data/real/cnc-lab-2015/");
   const std::string ours = test::sourcePath("scenes/real/cnc-lab-2015/");
   const auto dir = test::scratchDir("cli_calib_bootstrap");
@@ -696,12 +696,12 @@ TEST_CASE(
     frames.push_back(real + "log-image-000" + std::to_string(i) + ".png");
   std::vector<std::string> args = {"calib", "bootstrap"};
   args.insert(args.end(), frames.begin(), frames.end());
-  args.insert(args.end(), {"--field", ours + "field.json", "--mask", ours + "mask.png", "--degree",
-                           "6", "--out", out});
+  args.insert(args.end(),
+              {"--field", ours + "field.json", "--mask", ours + "mask.png", "--out", out});
   const Result r = run(args);
   INFO(r.out << r.err);
   REQUIRE(r.code == kExitOk);
-  CHECK_THAT(r.out, Contains("wrote " + out));
+  CHECK_THAT(r.out, Contains("wrote " + out) && Contains("center sd"));
   const RadialCalibration boot = RadialCalibration::load(out);
   const RadialCalibration carpet = RadialCalibration::load(ours + "calib-carpet.json");
   CHECK((boot.center() - carpet.center()).norm() < 3.0);
@@ -712,7 +712,6 @@ TEST_CASE(
   }
   const nlohmann::json report = nlohmann::json::parse(std::ifstream(dir / "boot.report.json"));
   CHECK(report.at("refusal").get<std::string>().empty());
-  CHECK_THAT(r.out, Contains("center sd"));
   const FieldSpec field = loadFieldSpec(ours + "field.json");
   LocalizerSetup setup;
   setup.image_size = {640, 480};
@@ -725,7 +724,31 @@ TEST_CASE(
     REQUIRE(l.estimate.ok);
     const Pose2 p(f.at("x_m").get<double>(), f.at("y_m").get<double>(), 0.0);
     const Pose2& q = l.estimate.field_from_robot;
-    CHECK(std::min((p.t - q.t).norm(), (p.t + q.t).norm()) < 0.07);  // the center twin: -t
+    CHECK(std::min((p.t - q.t).norm(), (p.t + q.t).norm()) < 0.05);  // the center twin: -t
+  }
+
+  // The calibration carries how well it is known by distance (the refits without each
+  // pose), and the localizer's checks expect that much: without it, the frame 2 m off the
+  // center is refused (poor model fit); with it, a wrong field is still refused on every
+  // frame, at a third of its size to 1.4 times it.
+  REQUIRE(boot.floorSd().size() >= 4);
+  RadialCalibration exact = boot;
+  exact.setFloorSd({});
+  const cv::Mat far = cv::imread(frames[0], cv::IMREAD_COLOR);
+  CHECK(makeLocalizer(boot, field, setup).localize(far).estimate.ok);
+  CHECK_FALSE(makeLocalizer(exact, field, setup).localize(far).estimate.ok);
+  for (const double k : {0.35, 0.5, 0.7, 1.4}) {
+    FieldSpec wrong = field;
+    for (double* m : {&wrong.length_m, &wrong.width_m, &wrong.center_circle_radius_m,
+                      &wrong.corner_arc_radius_m, &wrong.penalty_mark_distance_m,
+                      &wrong.penalty_area.width_m, &wrong.penalty_area.depth_m,
+                      &wrong.goal_area.width_m, &wrong.goal_area.depth_m, &wrong.goal.width_m})
+      *m *= k;
+    const Localizer wrong_field = makeLocalizer(boot, wrong, setup);
+    for (const std::string& f : frames) {
+      INFO(k << " x the field: " << f);
+      CHECK_FALSE(wrong_field.localize(cv::imread(f, cv::IMREAD_COLOR)).estimate.ok);
+    }
   }
 
   const std::string two = (dir / "two.json").string();

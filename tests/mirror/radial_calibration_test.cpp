@@ -251,3 +251,28 @@ TEST_CASE("radiusAt finds the radius that a plain bisection finds, to 1e-9 px") 
     CHECK(std::abs(*rho - 0.5 * (lo + hi)) < 1e-9);
   }
 }
+
+TEST_CASE("a calibration's floor sd: interpolated between its distances, kept by the file") {
+  RadialCalibration c({320, 240}, 200, {0.0, 2.0, 1.0});
+  CHECK(c.floorSd().empty());
+  CHECK(floorSdAt(c.floorSd(), 3.0) == 0.0);  // not said: taken as exact
+  c.setFloorSd({{1.0, 0.01}, {3.0, 0.03}, {5.0, 0.07}});
+  CHECK(floorSdAt(c.floorSd(), 0.5) == Approx(0.01));  // the nearest one's beyond them
+  CHECK(floorSdAt(c.floorSd(), 2.0) == Approx(0.02));
+  CHECK(floorSdAt(c.floorSd(), 4.5) == Approx(0.06));
+  CHECK(floorSdAt(c.floorSd(), 9.0) == Approx(0.07));
+  const auto dir = test::scratchDir("calib_floor_sd");
+  c.save((dir / "c.json").string());
+  CHECK(RadialCalibration::load((dir / "c.json").string()) == c);
+  CHECK(c.truncated(150).floorSd() == c.floorSd());
+
+  CHECK_THROWS_AS(c.setFloorSd({{2.0, 0.01}, {1.0, 0.01}}), InputError);  // not ascending
+  CHECK_THROWS_AS(c.setFloorSd({{1.0, -0.01}}), InputError);
+  nlohmann::json j = c.toJson();
+  j["floor_sd"]["sd_m"] = {0.01, 0.02};
+  CHECK_THROWS_WITH(RadialCalibration::fromJson(j, "c.json"),
+                    Contains("c.json") && Contains("floor_sd") && Contains("one per distance"));
+  j["floor_sd"]["sd_m"] = {0.01, 0.02, 1e9};
+  CHECK_THROWS_WITH(RadialCalibration::fromJson(j, "c.json"),
+                    Contains("c.json") && Contains("floor_sd") && Contains("0 .. 10 m"));
+}

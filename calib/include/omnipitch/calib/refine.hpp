@@ -157,7 +157,9 @@ struct RefineResult {
   // Why the result is not to be written ("": it may be): fitting the center or the radial
   // law on fewer than kMinDistinctPoses distinct poses.
   std::string degenerate;
-  std::optional<RefineUncertainty> uncertainty;  // with options.jackknife and enough poses
+  // With options.jackknife and enough poses; the calibration then carries its distances'
+  // sd (RadialCalibration::floorSd).
+  std::optional<RefineUncertainty> uncertainty;
 };
 
 /// The result as JSON (the report of `calib refine`): center and its shift, tilt, convergence, each

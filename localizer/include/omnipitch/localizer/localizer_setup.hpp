@@ -26,7 +26,8 @@ struct LocalizerSetup {
 };
 
 /// The localizer for frames of `setup.image_size` through `calibration` on `field`, its
-/// search mask calibrationSearchMask's. Throws InputError for a mask that cannot be read
+/// search mask calibrationSearchMask's, its inlier tolerance grown by the calibration's
+/// floor sd (ModelFitOptions::calibration_sd). Throws InputError for a mask that cannot be read
 /// or has another size, and for options out of range.
 Localizer makeLocalizer(const RadialCalibration& calibration, const FieldSpec& field,
                         const LocalizerSetup& setup);

@@ -20,6 +20,7 @@
 #include "omnipitch/field/nearest_line_grid.hpp"
 #include "omnipitch/field/pose2.hpp"
 #include "omnipitch/localizer/hough_filter.hpp"
+#include "omnipitch/mirror/radial_calibration.hpp"
 
 namespace omnipitch {
 
@@ -31,8 +32,14 @@ struct ModelFitOptions {
   double runner_up_share = 0.8;       // those with at least this share of the best's score
   double inlier_base_m = 0.10;        // a point is an inlier within base + per_m * its range of
   double inlier_per_m = 0.02;         // a line (the floor's resolution coarsens with range)
-  int iterations = 6;                 // Gauss-Newton steps; each re-picks inliers and lines
-  bool refine = true;                 // false: score only, the pose stays as given
+  // How well the calibration is known by distance (RadialCalibration::floorSd, which
+  // makeLocalizer copies here): a point's tolerance grows by calibration_sd_factor times
+  // the sd at its range, so that the evidence checks, which all count points within it,
+  // expect what the calibration cannot promise. Empty: the calibration taken as exact.
+  std::vector<FloorSd> calibration_sd;
+  double calibration_sd_factor = 2.0;
+  int iterations = 6;  // Gauss-Newton steps; each re-picks inliers and lines
+  bool refine = true;  // false: score only, the pose stays as given
   // The lines of the model that the camera sees clearly at the pose must show in the
   // frame: their centerlines sampled this finely, out to this range, where a kept
   // segment within the inlier tolerance and of the line's direction supports a point.
@@ -41,6 +48,11 @@ struct ModelFitOptions {
   double support_angle_deg = 20.0;
 
   void check() const;
+  /// A point's inlier tolerance at `range_m` from the robot, metres.
+  double inlierToleranceM(double range_m) const {
+    return inlier_base_m + inlier_per_m * range_m +
+           calibration_sd_factor * floorSdAt(calibration_sd, range_m);
+  }
 };
 
 constexpr double kOnFieldMarginM = 0.25;

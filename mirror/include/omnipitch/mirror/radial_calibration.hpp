@@ -43,6 +43,21 @@ struct ViewTilt {
   double about_y_rad = 0;
 };
 
+/// How well a calibration is known at a floor distance: the standard deviation of the
+/// distance it gives there (`calib refine` and `calib bootstrap`: the refits without each
+/// pose; `calib fit`: its samples' residuals), metres.
+struct FloorSd {
+  double distance_m = 0;
+  double sd_m = 0;
+  friend bool operator==(const FloorSd& a, const FloorSd& b) {
+    return a.distance_m == b.distance_m && a.sd_m == b.sd_m;
+  }
+};
+
+/// The sd at `distance_m`: linearly between the listed distances, the nearest one's beyond
+/// them; 0 when none is said.
+double floorSdAt(const std::vector<FloorSd>& floor_sd, double distance_m);
+
 /// The largest radius a calibration may hold for: the diagonal of a kMaxImageSidePx square.
 constexpr double kMaxCalibrationRadiusPx = 23170.0;
 
@@ -91,6 +106,12 @@ class RadialCalibration {
   /// beyond the fitted range.
   std::optional<Eigen::Vector2d> floorToPixel(const Eigen::Vector2d& p_on_floor) const;
 
+  /// How well it is known by distance (ascending distances); empty: not said, taken as
+  /// exact. Throws InputError unless the distances are positive, finite and ascending
+  /// and every sd finite in [0, 10] m.
+  const std::vector<FloorSd>& floorSd() const { return floor_sd_; }
+  void setFloorSd(std::vector<FloorSd> floor_sd);
+
   /// The image mask that goes with this calibration (a PNG, 0 at the static pixels to
   /// ignore: the robot's body, the mirror's struts); empty if none. A path as usable from
   /// the working directory; in the file, the "mask" key holds it relative to the
@@ -108,7 +129,7 @@ class RadialCalibration {
   static RadialCalibration load(const std::string& path);
 
   /// The same calibration: every parameter equal (center, reach, smallest radius,
-  /// coefficients, tilt, mask).
+  /// coefficients, tilt, mask, floor sd).
   friend bool operator==(const RadialCalibration& a, const RadialCalibration& b);
 
  private:
@@ -118,6 +139,7 @@ class RadialCalibration {
   std::vector<double> coefficients_;
   std::string mask_path_;
   std::optional<ViewTilt> tilt_;
+  std::vector<FloorSd> floor_sd_;
 };
 
 struct CalibrationFit {
