@@ -3,7 +3,7 @@ omnipitch_library(sim INSTALL
           src/sample_tables.cpp src/floor_tables.cpp src/scene_objects.cpp
           src/cube_pass.cpp src/warp_pass.cpp
           src/ground_truth.cpp
-          src/stress_scene.cpp src/motion_sensors.cpp
+          src/stress_scene.cpp src/lab_scene.cpp src/motion_sensors.cpp
   PUBLIC_DEPS omnipitch::field omnipitch::mirror opencv_core
   PRIVATE_DEPS fmt::fmt ${CMAKE_DL_LIBS} glm::glm TinyGLTF::TinyGLTF opencv_imgproc)
 # On its own: its Impl holds types of its anonymous namespace, which g++ refuses

@@ -13,6 +13,7 @@
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/harness/eval_report.hpp"
 #include "omnipitch/harness/score_estimates.hpp"
+#include "omnipitch/sim/lab_scene.hpp"
 #include "omnipitch/sim/scene.hpp"
 #include "omnipitch/sim/stress_scene.hpp"
 
@@ -96,6 +97,31 @@ int runStressScene(StressCliOptions o, const CliIo& io) {
   loadScene(o.out);  // what was written loads
   io.out << "wrote " << o.out << ": " << o.scene.frames << " frames, " << o.scene.robots
          << " robots (" << o.mode << ")\n";
+  return kExitOk;
+}
+
+struct LabCliOptions {
+  LabSceneOptions scene;
+  std::string out;
+  std::int64_t seed = 1;
+};
+
+// The scene and, beside it, its field spec (OUT without .json, then .field.json).
+int runLabScene(LabCliOptions o, const CliIo& io) {
+  o.scene.seed = static_cast<std::uint64_t>(o.seed);
+  const std::filesystem::path out = std::filesystem::absolute(o.out);
+  const std::string field_name = out.stem().string() + ".field.json";
+  const std::filesystem::path field_path = out.parent_path() / field_name;
+  if (field_path == out) throw InputError(o.out + ": a scene may not be named *.field.json");
+  const LabScene lab = makeLabScene(o.scene, out.parent_path().string(), field_name);
+  writeFileAtomically(field_path.string(), lab.field.dump(2) + "\n");
+  writeFileAtomically(o.out, sceneText(lab.scene));
+  const Scene scene = loadScene(o.out);  // what was written loads
+  io.out << fmt::format(
+      "wrote {} and {}: {} frames on a {:g} x {:g} m field, the carpet ending {:.2f} m beyond "
+      "the lines, {} boxes of room, people and tape\n",
+      o.out, field_path.string(), o.scene.frames, scene.field.length_m, scene.field.width_m,
+      scene.field.run_off_edges_m.front(), scene.clutter.size());
   return kExitOk;
 }
 
@@ -190,12 +216,31 @@ void addStressSceneCommand(CLI::App& app, const CliIo& io, CliAction& action) {
   cmd->callback([&action, &io, o] { action = [&io, o] { return runStressScene(*o, io); }; });
 }
 
+// lab-scene
+void addLabSceneCommand(CLI::App& app, const CliIo& io, CliAction& action) {
+  auto o = std::make_shared<LabCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "lab-scene",
+      "Write a rendered lab drawn from a seed (sim/lab_scene.hpp): a 6 x 4 or 8 x 6 m field "
+      "whose carpet ends near the lines, walls, furniture, tape, people on the field, a "
+      "cross of struts, over-exposure and a colour cast; independent frames");
+  cmd->add_option("--base", o->scene.base_scene, "scene whose mirror and assets are kept")
+      ->required();
+  cmd->add_option("--out", o->out,
+                  "scene file to write; its field spec is written beside it as NAME.field.json")
+      ->required();
+  cmd->add_option("--frames", o->scene.frames, "frames, 1 .. 100000")->check(CLI::Range(1, 100000));
+  cmd->add_option("--seed", o->seed, "random seed")->check(CLI::NonNegativeNumber);
+  cmd->callback([&action, &io, o] { action = [&io, o] { return runLabScene(*o, io); }; });
+}
+
 }  // namespace
 
 void addEvalCommands(CLI::App& app, const CliIo& io, CliAction& action) {
   addEvalCommand(app, io, action);
   addScoreCommand(app, io, action);
   addStressSceneCommand(app, io, action);
+  addLabSceneCommand(app, io, action);
 }
 
 }  // namespace omnipitch

@@ -10,21 +10,18 @@
 #include "omnipitch/common/random.hpp"
 #include "omnipitch/common/units.hpp"
 #include "omnipitch/sim/scene.hpp"
+#include "scene_writing.hpp"
 
 namespace omnipitch {
 namespace {
 
 namespace fs = std::filesystem;
+using scene_writing::poseJson;
+using scene_writing::relativeTo;
 
 constexpr double kRobotClearance = 0.6;   // robots 52 cm wide stand at least this far apart
 constexpr double kCameraClearance = 0.9;  // and this far from the camera robot
 constexpr double kFps = 30.0;
-
-nlohmann::json poseJson(const Pose2& p) {
-  // Millimetres and hundredths of a degree: short files, exact enough.
-  const auto round = [](double v, double unit) { return std::round(v / unit) * unit; };
-  return {round(p.x(), 1e-3), round(p.y(), 1e-3), round(wrapAngle(p.theta) * kDegPerRad, 1e-2)};
-}
 
 std::string poseLines(const nlohmann::json& poses, const std::string& indent) {
   std::string out = "[";
@@ -34,10 +31,6 @@ std::string poseLines(const nlohmann::json& poses, const std::string& indent) {
                        poses[i][2].get<double>());
   }
   return out + "\n" + indent + "]";
-}
-
-std::string relativeTo(const std::string& path, const std::string& out_dir) {
-  return fs::relative(fs::absolute(path), fs::absolute(out_dir)).generic_string();
 }
 
 }  // namespace

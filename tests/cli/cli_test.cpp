@@ -578,6 +578,40 @@ TEST_CASE("eval refuses a bad scene before it runs any") {
             .code == kExitUsage);
 }
 
+TEST_CASE("lab-scene writes a loadable lab and its field, the same bytes for the same seed") {
+  const std::filesystem::path dir = test::scratchDir("lab_scene");
+  const std::string base = test::sourcePath("scenes/lab6x4.json");
+  const auto text = [](const std::filesystem::path& p) {
+    std::ifstream f(p);
+    return std::string((std::istreambuf_iterator<char>(f)), {});
+  };
+  for (const char* sub : {"one", "two"}) {
+    std::filesystem::create_directories(dir / sub);
+    const Result r = run({"lab-scene", "--base", base, "--out", (dir / sub / "a.json").string(),
+                          "--frames", "30", "--seed", "4"});
+    INFO(r.err);
+    REQUIRE(r.code == kExitOk);
+    CHECK_THAT(r.out, Contains("a.field.json"));
+  }
+  CHECK(text(dir / "one/a.json") == text(dir / "two/a.json"));
+  CHECK(text(dir / "one/a.field.json") == text(dir / "two/a.field.json"));
+  const Scene s = loadScene((dir / "one/a.json").string());
+  CHECK(s.trajectory.size() == 30);
+  // A lab: a small field whose carpet ends within half a metre of its lines, a cross of struts.
+  CHECK(s.field.length_m <= 8.0);
+  REQUIRE(s.field.run_off_edges_m.size() == 1);
+  CHECK(s.field.run_off_edges_m[0] >= 0.1);
+  CHECK(s.field.run_off_edges_m[0] <= 0.5);
+  CHECK(s.struts.azimuths_rad.size() == 4);
+  for (const Pose2& p : s.trajectory) CHECK(withinSurroundings(s.field, p.t));
+  const Result other =
+      run({"lab-scene", "--base", base, "--out", (dir / "c.json").string(), "--seed", "5"});
+  REQUIRE(other.code == kExitOk);
+  CHECK(text(dir / "c.field.json") != text(dir / "one/a.field.json"));
+  CHECK(run({"lab-scene", "--base", base, "--out", (dir / "d.json").string(), "--frames", "0"})
+            .code == kExitUsage);
+}
+
 TEST_CASE("stress-scene writes a loadable scene, the same bytes for the same seed") {
   const std::filesystem::path dir = test::scratchDir("stress");
   const std::string base = test::sourcePath("scenes/standard.json");
