@@ -2,7 +2,18 @@
 
 #include <algorithm>
 
+#include "omnipitch/common/text.hpp"
+
 namespace omnipitch {
+
+std::string centerCheckWarning(const CenterCheck& check) {
+  if (!check.off) return "";
+  return printed(
+      "warning: the line edges of %zu frames do not fit the calibration: its center alone "
+      "would move (%+.1f, %+.1f) px (%.0f px or more is off); run `omnipitch calib refine` on "
+      "these frames\n",
+      check.frames, check.offset_px.x(), check.offset_px.y(), kCenterWarnPx);
+}
 
 std::optional<RefineFrame> centerCheckFrame(const Localization& localization) {
   // A refused pose counts: a center that is off is what makes the localizer refuse.

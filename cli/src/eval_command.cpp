@@ -36,6 +36,7 @@ int runEval(const EvalCliOptions& o, const CliIo& io) {
   if (!o.field.empty()) eo.assumed_field = loadFieldSpec(o.field);
   eo.threads = o.threads;
   eo.track = o.track;
+  eo.check_center = !o.track;  // the calibration against the frames' line edges
   eo.start_half = o.start_half == "any" ? StartHalf::kAny : StartHalf::kOwn;
   // Every scene is checked before the first is run: a typo in the last does not cost
   // the minutes of the others.
@@ -64,6 +65,8 @@ int runEval(const EvalCliOptions& o, const CliIo& io) {
              << std::flush;
     };
     results.push_back(evaluateScene(scenes[i], eo));
+    if (const std::optional<CenterCheck>& check = results.back().center_check)
+      io.err << centerCheckWarning(*check);
     const std::string dir =
         o.scenes.size() == 1 ? o.out_dir : (std::filesystem::path(o.out_dir) / stems[i]).string();
     writeEvalReport(results.back(), scenes[i].field, dir);

@@ -89,12 +89,7 @@ void warnIfCalibrationOff(const FrameSource& source, const std::vector<RefineFra
                           std::ostream& err) {
   const std::optional<CenterCheck> check =
       checkCenter(source.calibration(), NearestLineGrid(source.fieldModel()), frames);
-  if (!check || !check->off) return;
-  err << fmt::format(
-      "warning: the line edges of {} frames do not fit the calibration: its center alone "
-      "would move ({:+.1f}, {:+.1f}) px ({:.0f} px or more is off); run `omnipitch calib "
-      "refine` on these frames\n",
-      check->frames, check->offset_px.x(), check->offset_px.y(), kCenterWarnPx);
+  if (check) err << centerCheckWarning(*check);
 }
 
 }  // namespace omnipitch

@@ -53,6 +53,25 @@ void parseFitList(const std::string& text, RefineOptions* options) {
     throw InputError("'" + text + "': expected center, radial or tilt, comma-separated");
 }
 
+// The report's path (`report`, or beside `out` as OUT.report.json), checked with `out`
+// before any work: both files or neither, as far as can be known before the fit (their
+// folders are there), and not one file twice.
+std::string reportPath(const std::string& out, const std::string& report) {
+  const std::string path =
+      !report.empty()
+          ? report
+          : (std::filesystem::path(out).replace_extension("").string() + ".report.json");
+  for (const std::string& p : {out, path}) {
+    const std::filesystem::path folder = std::filesystem::path(p).parent_path();
+    if (!folder.empty() && !std::filesystem::is_directory(folder))
+      throw InputError(p + ": folder " + folder.string() + " does not exist");
+  }
+  if (std::filesystem::absolute(out).lexically_normal() ==
+      std::filesystem::absolute(path).lexically_normal())
+    throw InputError(out + ": --out and --report name the same file");
+  return path;
+}
+
 std::string residualsText(const RefineResiduals& r) {
   return fmt::format("median {:5.1f} cm, p90 {:5.1f} cm, {:5.1f} % within the gate",
                      100 * r.median_m, 100 * r.p90_m, 100 * r.within_gate);
@@ -142,16 +161,7 @@ int runRefine(const RefineCliOptions& o, const CliIo& io) {
   parseFitList(o.fit, &options);
   options.viewpoint_height_m = o.height_m;
   options.jackknife = true;
-  const std::string report_path =
-      !o.report.empty()
-          ? o.report
-          : (std::filesystem::path(o.out).replace_extension("").string() + ".report.json");
-  // Both files or neither, as far as can be known before the fit: their folders must be there.
-  for (const std::string& path : {o.out, report_path}) {
-    const std::filesystem::path folder = std::filesystem::path(path).parent_path();
-    if (!folder.empty() && !std::filesystem::is_directory(folder))
-      throw InputError(path + ": folder " + folder.string() + " does not exist");
-  }
+  const std::string report_path = reportPath(o.out, o.report);
 
   FrameSource source(o.source);
   const RadialCalibration start = source.calibration();
@@ -255,17 +265,7 @@ int runBootstrap(const BootstrapCliOptions& o, const CliIo& io) {
   options.degree = o.degree;
   options.refine.jackknife = true;
   parseCannyThresholds(o.canny_thresholds, options.localizer.canny);
-  const std::string report_path =
-      !o.report.empty()
-          ? o.report
-          : (std::filesystem::path(o.out).replace_extension("").string() + ".report.json");
-  for (const std::string& path : {o.out, report_path}) {
-    const std::filesystem::path folder = std::filesystem::path(path).parent_path();
-    if (!folder.empty() && !std::filesystem::is_directory(folder))
-      throw InputError(path + ": folder " + folder.string() + " does not exist");
-  }
-  if (std::filesystem::absolute(o.out) == std::filesystem::absolute(report_path))
-    throw InputError(o.out + ": --out and --report name the same file");
+  const std::string report_path = reportPath(o.out, o.report);
   const FieldSpec field = loadFieldSpec(o.field);
   const BootstrapResult r =
       bootstrapCalibration(readFrames(o.frames), o.frames, field, options,

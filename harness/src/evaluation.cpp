@@ -67,9 +67,11 @@ class FrameQueue {
   std::condition_variable not_empty_, not_full_;
 };
 
+// `kept`, if given: the frame's line edges and pose as the center check fits them.
 void localizeInto(const Localizer& localizer, const cv::Mat& image, FrameRecord* r,
-                  std::string* device) {
+                  std::string* device, std::optional<RefineFrame>* kept = nullptr) {
   const Localization l = localizer.localize(image);
+  if (kept != nullptr) *kept = centerCheckFrame(l);
   *device = l.device;
   r->canny_ms = l.ms.canny;
   r->localize_ms = l.ms.afterCanny();
@@ -385,9 +387,14 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
           : std::vector<double>{};
   std::optional<Tracker> tracker;
   if (options.track) tracker.emplace(localizer, TrackerOptions{}, options.start_half);
+  // The center check's frames: about twice as many as it fits, evenly spread.
+  const bool check = options.check_center && !options.track;
+  const std::size_t stride = std::max<std::size_t>(1, n / (2 * kCenterCheckMaxFrames));
+  std::vector<std::optional<RefineFrame>> kept(check ? n : 0);
   const auto process = [&](std::size_t k, const cv::Mat& image) {
     if (!tracker) {
-      localizeInto(localizer, image, &result.records[k], &devices[k]);
+      localizeInto(localizer, image, &result.records[k], &devices[k],
+                   check && k % stride == 0 ? &kept[k] : nullptr);
       return;
     }
     std::optional<Pose2> odometry;
@@ -405,6 +412,12 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
                                         : options.threads,
                    renderFrame, process, report);
   if (!devices.empty()) result.canny_device = devices.front();
+  if (check) {
+    std::vector<RefineFrame> frames;
+    for (std::optional<RefineFrame>& f : kept)
+      if (f) frames.push_back(std::move(*f));
+    result.center_check = checkCenter(calibration, localizer.grid(), frames);
+  }
 
   result.track = options.track;
   result.unfolded = options.track;
@@ -461,6 +474,12 @@ nlohmann::json summaryJson(const EvalResult& r) {
       {"circle_visible", summaryBody(r.visible)},
       {"timing_ms", {{"render", r.render_ms}, {"canny", r.canny_ms}, {"localize", r.localize_ms}}},
       {"calibration_max_error_m", r.calib_max_error_m},
+      {"center_check", r.center_check ? nlohmann::json{{"frames", r.center_check->frames},
+                                                       {"offset_px",
+                                                        {r.center_check->offset_px.x(),
+                                                         r.center_check->offset_px.y()}},
+                                                       {"off", r.center_check->off}}
+                                      : nlohmann::json()},
       {"wall_s", r.wall_s}};
   j["circle_visible"]["min_visibility"] = kVisibleCircle;
   if (r.unfolded) j["right_half_share"] = r.right_half_share;

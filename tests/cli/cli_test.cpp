@@ -877,6 +877,12 @@ TEST_CASE("calib refine: the lab's frames bring a calibration 10 px off back to 
   CHECK(tilt.code == kExitFailure);
   CHECK_THAT(tilt.err, Contains("height"));
   CHECK_FALSE(std::filesystem::exists(never));
+  const Result twice =
+      run({"calib", "refine", real + "log-image-0001.png", "--field", ours + "field.json",
+           "--calib", start, "--out", never, "--report", never});
+  CHECK(twice.code == kExitFailure);
+  CHECK_THAT(twice.err, Contains("the same file"));
+  CHECK_FALSE(std::filesystem::exists(never));
   // The four frames stand at four distinct poses and say how far the result may be off;
   // one frame fixes no center apart from its pose: nothing written.
   CHECK_THAT(r.out, Contains("4 distinct pose(s)") && Contains("center sd"));

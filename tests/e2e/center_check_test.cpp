@@ -61,3 +61,31 @@ TEST_CASE("the center check: 5 px off is told and measured, a wrong height is to
     CHECK(check->off == c.off);
   }
 }
+
+TEST_CASE("eval checks the calibration against the frames' line edges") {
+  // The scene's own calibration with its center 8 px off in u: eval's center check finds
+  // the 8 px; the calibration as it is passes.
+  const Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
+  const RadialCalibration fitted = sceneCalibration(scene);
+  RadialCalibration off(fitted.center() + Eigen::Vector2d(8, 0), fitted.maxRadiusPx(),
+                        fitted.coefficients());
+  const auto dir = test::scratchDir("eval_center_check");
+  off.save((dir / "off.json").string());
+  EvalOptions options;
+  options.frames = 24;
+  options.check_center = true;
+  const EvalResult right = evaluateScene(scene, options);
+  options.calib_path = (dir / "off.json").string();
+  const EvalResult wrong = evaluateScene(scene, options);
+  REQUIRE(right.center_check);
+  REQUIRE(wrong.center_check);
+  CHECK_FALSE(right.center_check->off);
+  CHECK(right.center_check->offset_px.norm() < 0.5);
+  CHECK(wrong.center_check->off);
+  CHECK(std::abs(wrong.center_check->offset_px.x() + 8) < 0.5);
+  CHECK(std::abs(wrong.center_check->offset_px.y()) < 0.5);
+  CHECK_THAT(centerCheckWarning(*wrong.center_check), Catch::Contains("calib refine"));
+  CHECK(centerCheckWarning(*right.center_check).empty());
+  options.check_center = false;
+  CHECK_FALSE(evaluateScene(scene, options).center_check);
+}

@@ -13,6 +13,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "omnipitch/calib/refine.hpp"
@@ -36,6 +37,10 @@ struct CenterCheck {
   std::size_t frames = 0;           // frames fitted
   bool off = false;                 // |offset| >= kCenterWarnPx
 };
+
+/// The warning `localize`, `track` and `eval` print for a check that is off ("" when it
+/// is not): how far the center alone would move, and to run `calib refine`.
+std::string centerCheckWarning(const CenterCheck& check);
 
 /// The frame's edge pixels and pose as the check fits them (as calib refine's observer
 /// does: a refused pose too, a center that is off is what makes the localizer refuse);

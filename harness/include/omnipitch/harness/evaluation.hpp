@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "omnipitch/calib/center_check.hpp"
 #include "omnipitch/field/pose2.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/mirror/mirror_spec.hpp"
@@ -48,6 +49,10 @@ struct EvalOptions {
   std::optional<FieldSpec> assumed_field;        // the field the localizer is given; the scene's
                                                  // when none (a wrong one: misfit studies)
   int calib_degree = kDefaultCalibrationDegree;  // the fitted calibration's degree
+  // Frames mode: check the calibration against the frames' line edges (checkCenter of
+  // calib/center_check.hpp, on up to kCenterCheckMaxFrames of them evenly spread):
+  // EvalResult::center_check. `eval` does; a sweep's points do not.
+  bool check_center = false;
   double calib_max_distance_m = kDefaultCalibrationDistanceM;  // and the floor distance it covers
   int threads = 1;  // localizer threads beside the renderer; 0: all on one thread
   // Track mode: the first `frames` consecutive frames (0: all) in order through the tracker,
@@ -141,6 +146,8 @@ struct EvalResult {
   // The calibration against the scene's true mirror: the largest floor distance error
   // over the pixels that see the floor up to the calibration's reach.
   double calib_max_error_m = 0;
+  // With EvalOptions::check_center and 10 frames or more with a pose hypothesis.
+  std::optional<CenterCheck> center_check;
 };
 
 /// The visibility above which the paper's method is expected to work (the end-to-end
