@@ -319,6 +319,23 @@ RefineUncertainty jackknife(const RefineResult& result, const NearestLineGrid& f
   return u;
 }
 
+// What the edge pixels within the last gate (`after`) fix: how many lie 2 m or more from
+// the robot, and the share whose line runs along the field's less seen axis.
+void countEvidence(const std::vector<Observation>& after, double gate, RefineResult* result) {
+  std::size_t along_x = 0, along_y = 0, far = 0;
+  for (const Observation& ob : after) {
+    if (!ob.valid || std::abs(ob.residual_px) > gate) continue;
+    far += ob.distance_m >= kFarM;
+    // The normal of a line along x points along y, and the other way; an arc's counts
+    // for the axis it is nearer.
+    (std::abs(ob.n_field.y()) >= std::abs(ob.n_field.x()) ? along_x : along_y) += 1;
+  }
+  result->far_pixels = far;
+  const std::size_t all = along_x + along_y;
+  result->minor_direction_share =
+      all == 0 ? 0.0 : static_cast<double>(std::min(along_x, along_y)) / static_cast<double>(all);
+}
+
 // The result's distinct poses, its verdict and, if asked, its jackknife.
 void judgeDegeneracy(const NearestLineGrid& field, const std::vector<RefineFrame>& frames,
                      const RefineOptions& options, RefineResult* result) {
@@ -335,6 +352,21 @@ void judgeDegeneracy(const NearestLineGrid& field, const std::vector<RefineFrame
         "deg apart); a center shift and a pose shift look alike from one pose, and %zu or more "
         "poses fix them apart",
         poses.size(), result->distinct_poses, kDistinctPoseM, kDistinctPoseDeg, kMinDistinctPoses);
+    return;
+  }
+  if ((options.fit_center || options.fit_radial) &&
+      result->minor_direction_share < kMinMinorDirectionShare) {
+    result->degenerate = printed(
+        "the center: %.1f %% of the line edges run along the field's other axis (%.0f %% or "
+        "more fix it): lines of one direction leave the center and the poses free along them",
+        100 * result->minor_direction_share, 100 * kMinMinorDirectionShare);
+    return;
+  }
+  if (options.fit_radial && result->far_pixels < kMinFarPixels) {
+    result->degenerate = printed(
+        "the radial law beyond %.0f m: %zu line edge pixels there (%zu or more fix it); "
+        "the polynomial there is the start's",
+        kFarM, result->far_pixels, kMinFarPixels);
     return;
   }
   if (!options.jackknife) return;
@@ -431,6 +463,7 @@ RefineResult refineCalibration(const RadialCalibration& start, const NearestLine
   result.before = summarize(all_before, last_gate);
   result.after = summarize(all_after, last_gate);
   result.by_distance = distanceBands(all_before, all_after, last_gate);
+  countEvidence(all_after, last_gate, &result);
   judgeDegeneracy(field, last_frames, options, &result);
   return result;
 }
@@ -501,6 +534,8 @@ nlohmann::json toJson(const RefineResult& r) {
           {"frames", frames},
           {"by_distance", bands},
           {"distinct_poses", r.distinct_poses},
+          {"far_pixels", r.far_pixels},
+          {"minor_direction_share", r.minor_direction_share},
           {"degenerate", r.degenerate},
           {"uncertainty", uncertainty}};
 }

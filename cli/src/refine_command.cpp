@@ -139,7 +139,10 @@ void printRefineResult(const RefineResult& r, const RadialCalibration& start,
     out << fmt::format("  {}: {} -> {}\n    {}\n -> {}\n", f.name, poseText(f.start),
                        poseText(f.refined), residualsText(f.before), residualsText(f.after));
   }
-  out << fmt::format("{} frame(s) at {} distinct pose(s)\n", r.frames.size(), r.distinct_poses);
+  out << fmt::format(
+      "{} frame(s) at {} distinct pose(s); of the line edge pixels within the last gate, {} "
+      "lie {:.0f} m or more out and {:.1f} % along the field's less seen axis\n",
+      r.frames.size(), r.distinct_poses, r.far_pixels, kFarM, 100 * r.minor_direction_share);
   if (const std::optional<RefineUncertainty>& u = r.uncertainty) {
     out << fmt::format(
         "how far it may be off (the refits without each pose, {} of them): center sd ({:.2f}, "

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <functional>
 #include <random>
 #include <stdexcept>
 
@@ -20,8 +21,11 @@ namespace {
 
 // Both paint edges of every line within 0.8-6 m of the robot, seen from `pose` through
 // `truth`, with Gaussian pixel noise.
-std::vector<Eigen::Vector2d> edgePixels(const FieldModel& field, const RadialCalibration& truth,
-                                        const Pose2& pose, double noise_px, std::mt19937& rng) {
+// `keep(along, range)`, if given, picks the pieces of line (their direction, field frame)
+// and the ranges drawn.
+std::vector<Eigen::Vector2d> edgePixels(
+    const FieldModel& field, const RadialCalibration& truth, const Pose2& pose, double noise_px,
+    std::mt19937& rng, const std::function<bool(const Eigen::Vector2d&, double)>& keep = {}) {
   std::normal_distribution<double> noise(0.0, noise_px);
   std::vector<Eigen::Vector2d> pixels;
   const double half = field.lineWidth() / 2;
@@ -32,6 +36,7 @@ std::vector<Eigen::Vector2d> edgePixels(const FieldModel& field, const RadialCal
       for (const double side : {-half, half}) {
         const Eigen::Vector2d robot = pose.inverse() * (line[i] + side * normal);
         if (robot.norm() < 0.8 || robot.norm() > 6.0) continue;
+        if (keep && !keep(along, robot.norm())) continue;
         const std::optional<Eigen::Vector2d> p = truth.floorToPixel(robot);
         if (p) pixels.push_back(*p + Eigen::Vector2d(noise(rng), noise(rng)));
       }
@@ -147,6 +152,44 @@ TEST_CASE("refine: frames at one pose are degenerate; at several, the jackknife 
     CHECK_THAT(r.degenerate, Catch::Contains("1 distinct pose"));
     CHECK_FALSE(r.uncertainty);
   }
+  SECTION("lines of one direction") {
+    // Only the lines along the field's x axis are seen (the touch lines, the goal areas'
+    // and penalty areas' sides): the center along them is free.
+    std::vector<RefineFrame> frames;
+    for (const Pose2& p : {Pose2(-6.0, -3.0, 0.3), Pose2(-1.0, 2.5, 1.4), Pose2(2.0, -1.0, -2.0),
+                           Pose2(7.0, 4.0, 2.6)}) {
+      frames.push_back({"frame",
+                        edgePixels(field, truth, p, 0.3, rng,
+                                   [](const Eigen::Vector2d& along, double) {
+                                     return std::abs(along.x()) > 0.999;
+                                   }),
+                        p});
+    }
+    const RefineResult r = refineCalibration(start, grid, frames, options);
+    INFO(r.degenerate);
+    CHECK(r.minor_direction_share < kMinMinorDirectionShare);
+    CHECK_THAT(r.degenerate, Catch::Contains("one direction"));
+  }
+  SECTION("nothing seen beyond 2 m") {
+    // Poses near corners, the penalty areas and the center line, lines 0.5-1.5 m away.
+    std::vector<RefineFrame> frames;
+    for (const Pose2& p : {Pose2(-10.0, -6.0, 0.3), Pose2(-9.5, 2.5, 1.4), Pose2(0.5, 6.0, -2.0),
+                           Pose2(10.0, 5.5, 2.6), Pose2(9.5, -2.5, -0.7)}) {
+      frames.push_back(
+          {"frame",
+           edgePixels(field, truth, p, 0.3, rng,
+                      [](const Eigen::Vector2d&, double range) { return range < 1.9; }),
+           p});
+    }
+    const RefineResult r = refineCalibration(start, grid, frames, options);
+    INFO(r.degenerate);
+    CHECK(r.far_pixels < kMinFarPixels);
+    CHECK_THAT(r.degenerate, Catch::Contains("beyond 2 m"));
+    // The center alone needs no far pixels.
+    RefineOptions center_only = options;
+    center_only.fit_radial = false;
+    CHECK(refineCalibration(start, grid, frames, center_only).degenerate.empty());
+  }
   SECTION("five poses") {
     const RefineResult r = refineCalibration(start, grid,
                                              framesAt({{-6.0, -3.0, 0.3},
@@ -157,6 +200,8 @@ TEST_CASE("refine: frames at one pose are degenerate; at several, the jackknife 
                                              options);
     CHECK(r.distinct_poses == 5);
     CHECK(r.degenerate.empty());
+    CHECK(r.far_pixels >= kMinFarPixels);
+    CHECK(r.minor_direction_share > 0.2);
     REQUIRE(r.uncertainty);
     CHECK(r.uncertainty->poses == 5);
     // The true error lies within a few of the jackknife's standard deviations, and both are

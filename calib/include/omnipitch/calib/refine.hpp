@@ -111,6 +111,14 @@ struct RefineDistanceBand {
 inline constexpr double kDistinctPoseM = 0.3;
 inline constexpr double kDistinctPoseDeg = 10.0;
 inline constexpr std::size_t kMinDistinctPoses = 3;
+/// Of the line edge pixels within the last gate, fewer than this share along the field's
+/// less seen axis is degenerate: lines of one direction (a robot along a touch line, the
+/// circle out of view) leave the center free along them.
+inline constexpr double kMinMinorDirectionShare = 0.05;
+/// With the radial law fitted, fewer than kMinFarPixels of them kFarM or more from the
+/// robot is degenerate: the polynomial there would be the start's, not the frames'.
+inline constexpr double kFarM = 2.0;
+inline constexpr std::size_t kMinFarPixels = 200;
 
 /// Each pose's group: poses within `apart_m` and `apart_deg` of a group's first pose join
 /// it (greedily, in order); labels 0, 1, ... in order of their first pose.
@@ -152,10 +160,14 @@ struct RefineResult {
     double cost = 0;  // the loss after the gate's last step
   };
   std::vector<Gate> gates;
-  bool converged = false;          // at the last gate of the last round
-  std::size_t distinct_poses = 0;  // among the frames of the last round (poseGroups)
+  bool converged = false;            // at the last gate of the last round
+  std::size_t distinct_poses = 0;    // among the frames of the last round (poseGroups)
+  std::size_t far_pixels = 0;        // line edge pixels within the last gate, kFarM or more out
+  double minor_direction_share = 0;  // of them, the share along the less seen field axis
   // Why the result is not to be written ("": it may be): fitting the center or the radial
-  // law on fewer than kMinDistinctPoses distinct poses.
+  // law on fewer than kMinDistinctPoses distinct poses, or on lines of one direction
+  // (kMinMinorDirectionShare); fitting the radial law on too few pixels far out
+  // (kMinFarPixels).
   std::string degenerate;
   // With options.jackknife and enough poses; the calibration then carries its distances'
   // sd (RadialCalibration::floorSd).
