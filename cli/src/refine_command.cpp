@@ -22,6 +22,8 @@
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/units.hpp"
 #include "omnipitch/field/field_spec.hpp"
+#include "omnipitch/harness/localize_debug.hpp"
+#include "omnipitch/localizer/localizer_setup.hpp"
 
 namespace omnipitch {
 namespace {
@@ -205,7 +207,7 @@ int runRefine(const RefineCliOptions& o, const CliIo& io) {
 
 struct BootstrapCliOptions {
   std::vector<std::string> frames;
-  std::string field, out, report, mask, laws, canny_thresholds;
+  std::string field, out, report, mask, laws, canny_thresholds, overlays;
   int degree = kDefaultCalibrationDegree;
 };
 
@@ -270,9 +272,9 @@ int runBootstrap(const BootstrapCliOptions& o, const CliIo& io) {
   parseCannyThresholds(o.canny_thresholds, options.localizer.canny);
   const std::string report_path = reportPath(o.out, o.report);
   const FieldSpec field = loadFieldSpec(o.field);
-  const BootstrapResult r =
-      bootstrapCalibration(readFrames(o.frames), o.frames, field, options,
-                           [&](const std::string& s) { io.err << s << "\n"; });
+  const std::vector<cv::Mat> frames = readFrames(o.frames);
+  const BootstrapResult r = bootstrapCalibration(
+      frames, o.frames, field, options, [&](const std::string& s) { io.err << s << "\n"; });
 
   io.out << fmt::format("mirror image: center ({:.2f}, {:.2f}) px, rim {:.1f} px\n",
                         r.mirror.center_px.x(), r.mirror.center_px.y(), r.mirror.rim_radius_px);
@@ -293,6 +295,22 @@ int runBootstrap(const BootstrapCliOptions& o, const CliIo& io) {
            << (f.posed ? poseText(f.pose) + fmt::format(", confidence {:.2f}", f.confidence)
                        : "refused (" + f.refused + ")")
            << "\n";
+  }
+  if (!o.overlays.empty() && r.refined) {
+    // Each frame as `localize --debug-dir` draws it, at the bootstrapped calibration.
+    LocalizerSetup setup;
+    setup.image_size = frames.front().size();
+    setup.rim_px = r.mirror.rim_radius_px;
+    setup.body_radius_m = 0.0;  // the calibration's smallest radius holds the body
+    setup.options = options.localizer;
+    const Localizer localizer = makeLocalizer(r.refined->calibration, field, setup);
+    const FieldModel model(field);
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      writeLocalizationDebug(o.overlays, std::filesystem::path(o.frames[i]).stem().string(),
+                             frames[i], localizer.localize(frames[i]), r.refined->calibration,
+                             model);
+    }
+    io.out << "overlays of every frame in " << o.overlays << "\n";
   }
   if (!r.refusal.empty()) {
     io.err << "calib bootstrap: nothing written: " << r.refusal << "\n";
@@ -329,6 +347,10 @@ void addCalibBootstrapCommand(CLI::App* calib, const CliIo& io, CliAction& actio
                   "the polynomial's degree (default 8; few frames may hold fewer "
                   "coefficients)")
       ->check(CLI::Range(2, 12));
+  cmd->add_option("--overlays", o->overlays,
+                  "folder for each frame's pictures at the result, as `localize --debug-dir` "
+                  "draws them (the field model through the calibration over the segments, "
+                  "and a top view)");
   addCannyThresholdsOption(cmd, o->canny_thresholds);
   cmd->callback([&action, &io, o] { action = [&io, o] { return runBootstrap(*o, io); }; });
 }

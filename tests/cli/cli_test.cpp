@@ -730,12 +730,20 @@ TEST_CASE(
     frames.push_back(real + "log-image-000" + std::to_string(i) + ".png");
   std::vector<std::string> args = {"calib", "bootstrap"};
   args.insert(args.end(), frames.begin(), frames.end());
-  args.insert(args.end(),
-              {"--field", ours + "field.json", "--mask", ours + "mask.png", "--out", out});
+  args.insert(args.end(), {"--field", ours + "field.json", "--mask", ours + "mask.png", "--out",
+                           out, "--overlays", (dir / "overlays").string()});
   const Result r = run(args);
   INFO(r.out << r.err);
   REQUIRE(r.code == kExitOk);
   CHECK_THAT(r.out, Contains("wrote " + out) && Contains("center sd"));
+  for (int i = 1; i <= 4; ++i) {
+    for (const char* kind : {"_omni.png", "_top.png"}) {
+      const std::filesystem::path picture =
+          dir / "overlays" / ("log-image-000" + std::to_string(i) + kind);
+      INFO(picture);
+      CHECK(!cv::imread(picture.string()).empty());
+    }
+  }
   const RadialCalibration boot = RadialCalibration::load(out);
   const RadialCalibration carpet = RadialCalibration::load(ours + "calib-carpet.json");
   CHECK((boot.center() - carpet.center()).norm() < 3.0);
