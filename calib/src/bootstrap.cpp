@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "omnipitch/calib/localizing_observer.hpp"
 #include "omnipitch/common/error.hpp"
@@ -53,8 +54,8 @@ struct FrameEdges {
 // the floor, line up with two perpendicular directions, frame by frame (the field's axes
 // in the robot frame). Each segment weighs its length in pixels, which no law changes;
 // its floor direction, modulo 90 degrees, votes into bins of kBinDeg, and the frame's
-// share is the weight within +-kWindowDeg of the best direction over all the weight (a
-// segment the law cannot map counts against it). At the right law the lines' segments
+// share is the weight within kWindowBins bins (+-1 degree) of the best direction over all the
+// weight (a segment the law cannot map counts against it). At the right law the lines' segments
 // agree to a degree; a wrong one bends every line, each segment of it turned another way.
 constexpr double kBinDeg = 0.25;
 constexpr int kWindowBins = 4;  // +-1 degree
@@ -163,6 +164,112 @@ LawCandidate fieldScore(const LawCandidate& shape, const CalibrationFit& fit,
   return c;
 }
 
+// The search annulus from the body out to the rim, and-ed with the mask file if given.
+cv::Mat bootstrapMask(cv::Size size, const MirrorImage& mirror, const BootstrapOptions& options) {
+  const double rim = mirror.rim_radius_px;
+  cv::Mat mask = annulusMask(size, mirror.center_px, options.inner_share * rim, rim - 3);
+  if (options.mask_path.empty()) return mask;
+  const cv::Mat own = cv::imread(options.mask_path, cv::IMREAD_GRAYSCALE);
+  if (own.empty()) throw InputError(options.mask_path + ": cannot read the mask");
+  if (own.size() != mask.size())
+    throw InputError(printed("%s: the mask is %d x %d px, the frames %d x %d",
+                             options.mask_path.c_str(), own.cols, own.rows, mask.cols, mask.rows));
+  return mask & own;
+}
+
+// Step 1's edges, chains and segments: calibration-free, once per frame.
+std::vector<FrameEdges> frameEdges(const std::vector<cv::Mat>& frames, const cv::Mat& mask,
+                                   const LocalizerOptions& options) {
+  const EdgeDetector detector(options.canny, mask);
+  std::vector<FrameEdges> edges;
+  for (const cv::Mat& frame : frames) {
+    FrameEdges f;
+    f.frame = frame;
+    f.edges = detector.detect(frame);
+    f.chains = parseEdgeChains(f.edges.edges, options.chains);
+    f.segments = segmentChains(f.chains, options.segments);
+    edges.push_back(std::move(f));
+  }
+  return edges;
+}
+
+// Step 2: every shape of every family, best aligned first.
+std::vector<LawCandidate> rankShapes(const std::vector<FrameEdges>& edges,
+                                     const MirrorImage& mirror, const BootstrapOptions& options,
+                                     const std::function<void(const std::string&)>& say) {
+  std::vector<LawCandidate> shapes;
+  for (const RadialLawFamily family : options.families) {
+    for (const RadialLaw& law : shapeGrid(family, mirror.rim_radius_px, options))
+      shapes.push_back({law, alignment(law, edges, mirror.center_px), 0, 0});
+    say(printed("%s law: shapes scored", radialLawFamilyName(family)));
+  }
+  std::stable_sort(shapes.begin(), shapes.end(), [](const LawCandidate& a, const LawCandidate& b) {
+    return a.alignment > b.alignment;
+  });
+  return shapes;
+}
+
+// Step 3: the best shapes at every scale, on the field, best first.
+std::vector<LawCandidate> rankScales(const std::vector<LawCandidate>& shapes,
+                                     const std::vector<FrameEdges>& edges,
+                                     const MirrorImage& mirror, const FieldSpec& field,
+                                     const cv::Mat& mask, const BootstrapOptions& options,
+                                     const std::function<void(const std::string&)>& say) {
+  std::vector<LawCandidate> scaled;
+  const std::size_t tried =
+      std::min(shapes.size(), static_cast<std::size_t>(options.scale_candidates));
+  for (std::size_t k = 0; k < tried; ++k) {
+    for (int i = 0; i < options.scale_steps; ++i) {
+      LawCandidate c = shapes[k];
+      c.law.scale_m = geometric(options.min_scale_m, options.max_scale_m, i, options.scale_steps);
+      try {
+        const CalibrationFit fit =
+            c.law.toCalibration(mirror.center_px, mirror.rim_radius_px - 3, options.degree);
+        scaled.push_back(fieldScore(c, fit, edges, field, mask, options.localizer));
+      } catch (const InputError&) {
+        continue;  // a law that does not grow out to the rim is no candidate
+      }
+    }
+    say(printed("shape %zu of %zu (%s): tried at %d scales", k + 1, tried,
+                shapes[k].law.describe().c_str(), options.scale_steps));
+  }
+  std::stable_sort(scaled.begin(), scaled.end(), [](const LawCandidate& a, const LawCandidate& b) {
+    return a.field_score > b.field_score;
+  });
+  return scaled;
+}
+
+// Every frame localized at `localizer`.
+std::vector<BootstrapFrame> framesAt(const Localizer& localizer, const std::vector<cv::Mat>& frames,
+                                     const std::vector<std::string>& names) {
+  std::vector<BootstrapFrame> out;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const Localization r = localizer.localize(frames[i]);
+    BootstrapFrame f;
+    f.name = names[i];
+    f.posed = r.estimate.ok;
+    if (!f.posed) f.refused = poseFailureText(r.estimate.failure);
+    f.pose = r.estimate.field_from_robot;
+    f.confidence = r.estimate.confidence;
+    out.push_back(f);
+  }
+  return out;
+}
+
+// Step 5: why the result may not be written ("": it may), the joint fit's verdict first.
+std::string refusalOf(const RefineResult& refined, const std::vector<BootstrapFrame>& frames) {
+  if (!refined.degenerate.empty()) return refined.degenerate;
+  std::vector<Pose2> posed;
+  for (const BootstrapFrame& f : frames)
+    if (f.posed) posed.push_back(f.pose);
+  const std::size_t distinct = distinctPoses(posed);
+  if (distinct >= kMinDistinctPoses) return "";
+  return printed(
+      "the center: %zu frame(s) posed at %zu distinct pose(s) at the result; %zu or more "
+      "distinct poses (%.2f m or %.0f deg apart) fix the mirror's center apart from the poses",
+      posed.size(), distinct, kMinDistinctPoses, kDistinctPoseM, kDistinctPoseDeg);
+}
+
 }  // namespace
 
 BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
@@ -177,7 +284,7 @@ BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
         "bootstrap: %zu frame(s); the mirror's center and every frame's pose need %zu frames or "
         "more, taken at distinct poses",
         frames.size(), kMinDistinctPoses));
-  const auto say = [&](const std::string& text) {
+  const std::function<void(const std::string&)> say = [&](const std::string& text) {
     if (progress) progress(text);
   };
   BootstrapResult result;
@@ -186,58 +293,10 @@ BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
   const double rim = result.mirror.rim_radius_px;
   say(printed("mirror image: center (%.1f, %.1f) px, rim %.1f px", center.x(), center.y(), rim));
 
-  // Step 1's edges: calibration-free, once per frame.
-  cv::Mat mask = annulusMask(frames.front().size(), center, options.inner_share * rim, rim - 3);
-  if (!options.mask_path.empty()) {
-    const cv::Mat own = cv::imread(options.mask_path, cv::IMREAD_GRAYSCALE);
-    if (own.empty()) throw InputError(options.mask_path + ": cannot read the mask");
-    if (own.size() != mask.size())
-      throw InputError(printed("%s: the mask is %d x %d px, the frames %d x %d",
-                               options.mask_path.c_str(), own.cols, own.rows, mask.cols,
-                               mask.rows));
-    mask &= own;
-  }
-  const EdgeDetector detector(options.localizer.canny, mask);
-  std::vector<FrameEdges> edges;
-  for (const cv::Mat& frame : frames) {
-    FrameEdges f;
-    f.frame = frame;
-    f.edges = detector.detect(frame);
-    f.chains = parseEdgeChains(f.edges.edges, options.localizer.chains);
-    f.segments = segmentChains(f.chains, options.localizer.segments);
-    edges.push_back(std::move(f));
-  }
-
-  // Step 2: the shapes by how their segments align.
-  for (const RadialLawFamily family : options.families) {
-    for (const RadialLaw& law : shapeGrid(family, rim, options))
-      result.shapes.push_back({law, alignment(law, edges, center), 0, 0});
-    say(printed("%s law: shapes scored", radialLawFamilyName(family)));
-  }
-  std::stable_sort(
-      result.shapes.begin(), result.shapes.end(),
-      [](const LawCandidate& a, const LawCandidate& b) { return a.alignment > b.alignment; });
-
-  // Step 3: the best shapes at every scale, on the field.
-  const std::size_t tried =
-      std::min(result.shapes.size(), static_cast<std::size_t>(options.scale_candidates));
-  for (std::size_t k = 0; k < tried; ++k) {
-    for (int i = 0; i < options.scale_steps; ++i) {
-      LawCandidate c = result.shapes[k];
-      c.law.scale_m = geometric(options.min_scale_m, options.max_scale_m, i, options.scale_steps);
-      try {
-        const CalibrationFit fit = c.law.toCalibration(center, rim - 3, options.degree);
-        result.scaled.push_back(fieldScore(c, fit, edges, field, mask, options.localizer));
-      } catch (const InputError&) {
-        continue;  // a law that does not grow out to the rim is no candidate
-      }
-    }
-    say(printed("shape %zu of %zu (%s): tried at %d scales", k + 1, tried,
-                result.shapes[k].law.describe().c_str(), options.scale_steps));
-  }
-  std::stable_sort(
-      result.scaled.begin(), result.scaled.end(),
-      [](const LawCandidate& a, const LawCandidate& b) { return a.field_score > b.field_score; });
+  const cv::Mat mask = bootstrapMask(frames.front().size(), result.mirror, options);
+  const std::vector<FrameEdges> edges = frameEdges(frames, mask, options.localizer);
+  result.shapes = rankShapes(edges, result.mirror, options, say);
+  result.scaled = rankScales(result.shapes, edges, result.mirror, field, mask, options, say);
   if (result.scaled.empty() || result.scaled.front().field_score <= 0) {
     result.refusal = "no radial law tried gives any frame a pose on the field";
     return result;
@@ -245,9 +304,8 @@ BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
   result.chosen = result.scaled.front();
   say("chosen: " + result.chosen.law.describe());
 
-  // Step 4: the joint fit.
-  // Held to the search annulus: inside it the body hides the floor, and no edge there
-  // holds the polynomial.
+  // Step 4: the joint fit, held to the search annulus: inside it the body hides the floor,
+  // and no edge there holds the polynomial.
   RadialCalibration start =
       result.chosen.law.toCalibration(center, rim - 3, options.degree).calibration;
   start.setMinRadiusPx(options.inner_share * rim);
@@ -255,11 +313,8 @@ BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
   LocalizerSetup setup;
   setup.image_size = frames.front().size();
   setup.rim_px = rim;
-  // The robot's body: inside the calibration's smallest radius, where the search begins.
-  setup.body_radius_m = 0.0;
+  setup.body_radius_m = 0.0;  // the body lies inside the calibration's smallest radius
   setup.options = options.localizer;
-  const FieldModel model(field);
-  const NearestLineGrid grid(model);
   const RefineObserver observe = localizingObserver(
       [&](std::size_t i) { return frames[i]; }, field, setup,
       [&](std::size_t i, const Localization& r, const std::optional<RefineFrame>&) {
@@ -269,38 +324,10 @@ BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
         say("refine: " + names[i] + ": " + seen);
       });
   result.start = start;
-  result.refined = refineCalibration(start, grid, names, observe, options.refine);
-
-  // The frames at the result.
-  const Localizer localizer = makeLocalizer(result.refined->calibration, field, setup);
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    const Localization r = localizer.localize(frames[i]);
-    BootstrapFrame f;
-    f.name = names[i];
-    f.posed = r.estimate.ok;
-    if (!f.posed) f.refused = poseFailureText(r.estimate.failure);
-    f.pose = r.estimate.field_from_robot;
-    f.confidence = r.estimate.confidence;
-    result.frames.push_back(f);
-  }
-
-  // Step 5: what the frames do not fix.
-  std::vector<Pose2> posed;
-  for (const BootstrapFrame& f : result.frames)
-    if (f.posed) posed.push_back(f.pose);
-  const std::vector<int> groups = poseGroups(posed);
-  const std::size_t distinct =
-      groups.empty()
-          ? 0
-          : static_cast<std::size_t>(*std::max_element(groups.begin(), groups.end()) + 1);
-  if (!result.refined->degenerate.empty()) {
-    result.refusal = result.refined->degenerate;
-  } else if (distinct < kMinDistinctPoses) {
-    result.refusal = printed(
-        "the center: %zu frame(s) posed at %zu distinct pose(s) at the result; %zu or more "
-        "distinct poses (%.2f m or %.0f deg apart) fix the mirror's center apart from the poses",
-        posed.size(), distinct, kMinDistinctPoses, kDistinctPoseM, kDistinctPoseDeg);
-  }
+  const FieldModel model(field);  // the grid refers to it
+  result.refined = refineCalibration(start, NearestLineGrid(model), names, observe, options.refine);
+  result.frames = framesAt(makeLocalizer(result.refined->calibration, field, setup), frames, names);
+  result.refusal = refusalOf(*result.refined, result.frames);
   return result;
 }
 

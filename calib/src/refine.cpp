@@ -342,10 +342,7 @@ void judgeDegeneracy(const NearestLineGrid& field, const std::vector<RefineFrame
   std::vector<Pose2> poses;
   for (const RefinedFrame& f : result->frames) poses.push_back(f.refined);
   const std::vector<int> groups = poseGroups(poses);
-  result->distinct_poses =
-      groups.empty()
-          ? 0
-          : static_cast<std::size_t>(*std::max_element(groups.begin(), groups.end()) + 1);
+  result->distinct_poses = distinctPoses(poses);
   if ((options.fit_center || options.fit_radial) && result->distinct_poses < kMinDistinctPoses) {
     result->degenerate = printed(
         "the center and the radial law: %zu frame(s) at %zu distinct pose(s) (%.2f m or %.0f "
@@ -397,6 +394,13 @@ std::vector<int> poseGroups(const std::vector<Pose2>& poses, double apart_m, dou
     groups.push_back(group);
   }
   return groups;
+}
+
+std::size_t distinctPoses(const std::vector<Pose2>& poses) {
+  const std::vector<int> groups = poseGroups(poses);
+  return groups.empty()
+             ? 0
+             : static_cast<std::size_t>(*std::max_element(groups.begin(), groups.end()) + 1);
 }
 
 RefineResult refineCalibration(const RadialCalibration& start, const NearestLineGrid& field,

@@ -124,6 +124,8 @@ inline constexpr std::size_t kMinFarPixels = 200;
 /// it (greedily, in order); labels 0, 1, ... in order of their first pose.
 std::vector<int> poseGroups(const std::vector<Pose2>& poses, double apart_m = kDistinctPoseM,
                             double apart_deg = kDistinctPoseDeg);
+/// How many groups poseGroups makes of `poses`.
+std::size_t distinctPoses(const std::vector<Pose2>& poses);
 
 /// How far the fit's result may be off, by the leave-one-pose-out jackknife: the spread of
 /// the refits without each distinct pose's frames, sqrt((n - 1) / n sum (x_i - mean)^2).
