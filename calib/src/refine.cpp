@@ -302,8 +302,14 @@ RefineUncertainty jackknife(const RefineResult& result, const NearestLineGrid& f
     for (std::size_t i = 0; i < radii.size(); ++i)
       distances[i].push_back(r.calibration.distance(radii[i]).value_or(NAN));
   }
-  const double n = static_cast<double>(u.poses);
-  const auto sd = [n](const std::vector<double>& x) {
+  // Over the refits that hold the value (a refit held to a shorter reach has no floor
+  // distance beyond it); NaN with fewer than two.
+  const auto sd = [](const std::vector<double>& all) {
+    std::vector<double> x;
+    for (const double v : all)
+      if (std::isfinite(v)) x.push_back(v);
+    const double n = static_cast<double>(x.size());
+    if (x.size() < 2) return std::numeric_limits<double>::quiet_NaN();
     double mean = 0, squares = 0;
     for (const double v : x) mean += v / n;
     for (const double v : x) squares += (v - mean) * (v - mean);
@@ -315,7 +321,12 @@ RefineUncertainty jackknife(const RefineResult& result, const NearestLineGrid& f
     ys.push_back(c2.y());
   }
   u.center_sd_px = {sd(xs), sd(ys)};
-  for (std::size_t i = 0; i < radii.size(); ++i) u.distances[i].sd_m = sd(distances[i]);
+  std::vector<RefineUncertainty::Distance> held;
+  for (std::size_t i = 0; i < radii.size(); ++i) {
+    const double s = sd(distances[i]);
+    if (std::isfinite(s)) held.push_back({u.distances[i].distance_m, s});
+  }
+  u.distances = std::move(held);
   return u;
 }
 

@@ -139,7 +139,7 @@ struct RefineUncertainty {
     double distance_m = 0;  // at the result's radius for it
     double sd_m = 0;        // of the refits' floor distance there
   };
-  std::vector<Distance> distances;  // at 1, 2, 3, 4, 5, 6 m where the result reaches
+  std::vector<Distance> distances;  // at 1, 2, 3, 4, 5, 6 m where the result and two refits reach
 };
 
 struct RefineResult {
