@@ -23,33 +23,29 @@ constexpr double kWallM = 0.2;             // a wall's thickness
 
 // The two lab fields: 6 x 4 m (scenes/fields/lab6x4.json's markings) and 8 x 6 m.
 FieldSpec labField(bool small) {
+  struct Sizes {
+    const char* name;
+    double length, width, line, circle, penalty_w, penalty_d, goal_area_w, goal_area_d, corner,
+        penalty_mark, goal_w;
+  };
+  static constexpr Sizes kSmall{
+      "6 x 4 m lab field (generated)", 6.0, 4.0, 0.08, 0.6, 2.4, 0.8, 1.4, 0.3, 0.25, 1.2, 2.4};
+  static constexpr Sizes kLarge{
+      "8 x 6 m lab field (generated)", 8.0, 6.0, 0.1, 1.0, 3.0, 1.0, 1.8, 0.4, 0.35, 1.6, 2.0};
+  const Sizes& z = small ? kSmall : kLarge;
   FieldSpec f;
+  f.name = z.name;
+  f.length_m = z.length;
+  f.width_m = z.width;
+  f.line_width_m = z.line;
+  f.center_circle_radius_m = z.circle;
+  f.penalty_area = {z.penalty_w, z.penalty_d};
+  f.goal_area = {z.goal_area_w, z.goal_area_d};
+  f.corner_arc_radius_m = z.corner;
+  f.penalty_mark_distance_m = z.penalty_mark;
+  f.mark_diameter_m = 0.1;
+  f.goal.width_m = z.goal_w;
   f.border_m = 1.0;
-  if (small) {
-    f.name = "6 x 4 m lab field (generated)";
-    f.length_m = 6.0;
-    f.width_m = 4.0;
-    f.line_width_m = 0.08;
-    f.center_circle_radius_m = 0.6;
-    f.penalty_area = {2.4, 0.8};
-    f.goal_area = {1.4, 0.3};
-    f.corner_arc_radius_m = 0.25;
-    f.penalty_mark_distance_m = 1.2;
-    f.mark_diameter_m = 0.1;
-    f.goal.width_m = 2.4;
-  } else {
-    f.name = "8 x 6 m lab field (generated)";
-    f.length_m = 8.0;
-    f.width_m = 6.0;
-    f.line_width_m = 0.1;
-    f.center_circle_radius_m = 1.0;
-    f.penalty_area = {3.0, 1.0};
-    f.goal_area = {1.8, 0.4};
-    f.corner_arc_radius_m = 0.35;
-    f.penalty_mark_distance_m = 1.6;
-    f.mark_diameter_m = 0.1;
-    f.goal.width_m = 2.0;
-  }
   return f;
 }
 
