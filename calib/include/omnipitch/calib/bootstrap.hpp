@@ -18,11 +18,12 @@
 //      fit's confidence), which only the right size of field gives.
 //   4. The joint fit: calib refine (refine.hpp) from the best law, with every frame's pose
 //      unknown, in rounds.
-//   5. Degeneracy: frames at fewer than kMinDistinctPoses distinct poses (refine.hpp), in
-//      the fit or accepted at its result, do not fix a center apart from the poses; the
-//      result says so (BootstrapResult::refusal), and `calib bootstrap` then writes
-//      nothing. With options.refine.jackknife, the refit without each pose says how far
-//      the center and the floor distances may be off.
+//   5. Degeneracy: what the joint fit calls degenerate (RefineResult::degenerate: too few
+//      distinct poses, lines of one direction, too few edges far out), or frames accepted
+//      at the result at fewer than kMinDistinctPoses distinct poses, is said in
+//      BootstrapResult::refusal, and `calib bootstrap` then writes nothing. With
+//      options.refine.jackknife, the refit without each pose says how far the center and
+//      the floor distances may be off.
 
 #include <opencv2/core.hpp>
 
