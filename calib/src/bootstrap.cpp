@@ -1,7 +1,6 @@
 #include "omnipitch/calib/bootstrap.hpp"
 
 #include <Eigen/Eigenvalues>
-#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +11,7 @@
 #include "omnipitch/common/text.hpp"
 #include "omnipitch/common/units.hpp"
 #include "omnipitch/field/nearest_line_grid.hpp"
+#include "omnipitch/localizer/search_mask.hpp"
 
 namespace omnipitch {
 
@@ -42,10 +42,9 @@ void BootstrapOptions::check() const {
 
 namespace {
 
+// A frame and its line segments (Canny, chains, segments: no calibration needed).
 struct FrameEdges {
   cv::Mat frame;
-  EdgeImage edges;
-  EdgeChains chains;
   LineSegments segments;
 };
 
@@ -149,10 +148,8 @@ LawCandidate fieldScore(const LawCandidate& shape, const CalibrationFit& fit,
   const Rectifier rectifier = Rectifier::fromCalibration(fit.calibration);
   const Localizer localizer(rectifier, field, mask, options);
   for (const FrameEdges& f : frames) {
-    Localization r;
+    Localization r;  // what solve() reads: the frame, its segments and their Hough filter
     r.frame = f.frame;
-    r.edges = f.edges;
-    r.chains = f.chains;
     r.segments = f.segments;
     r.rectified = rectifySegments(r.segments, rectifier);
     r.hough = filterSegments(r.rectified, options.hough);
@@ -169,12 +166,7 @@ cv::Mat bootstrapMask(cv::Size size, const MirrorImage& mirror, const BootstrapO
   const double rim = mirror.rim_radius_px;
   cv::Mat mask = annulusMask(size, mirror.center_px, options.inner_share * rim, rim - 3);
   if (options.mask_path.empty()) return mask;
-  const cv::Mat own = cv::imread(options.mask_path, cv::IMREAD_GRAYSCALE);
-  if (own.empty()) throw InputError(options.mask_path + ": cannot read the mask");
-  if (own.size() != mask.size())
-    throw InputError(printed("%s: the mask is %d x %d px, the frames %d x %d",
-                             options.mask_path.c_str(), own.cols, own.rows, mask.cols, mask.rows));
-  return mask & own;
+  return mask & readMaskPng(options.mask_path, size);
 }
 
 // Step 1's edges, chains and segments: calibration-free, once per frame.
@@ -183,12 +175,9 @@ std::vector<FrameEdges> frameEdges(const std::vector<cv::Mat>& frames, const cv:
   const EdgeDetector detector(options.canny, mask);
   std::vector<FrameEdges> edges;
   for (const cv::Mat& frame : frames) {
-    FrameEdges f;
-    f.frame = frame;
-    f.edges = detector.detect(frame);
-    f.chains = parseEdgeChains(f.edges.edges, options.chains);
-    f.segments = segmentChains(f.chains, options.segments);
-    edges.push_back(std::move(f));
+    const EdgeImage e = detector.detect(frame);
+    edges.push_back(
+        {frame, segmentChains(parseEdgeChains(e.edges, options.chains), options.segments)});
   }
   return edges;
 }
@@ -310,7 +299,7 @@ BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
       result.chosen.law.toCalibration(center, rim - 3, options.degree).calibration;
   start.setMinRadiusPx(options.inner_share * rim);
   start.setMaskPath(options.mask_path);
-  LocalizerSetup setup;
+  LocalizerSetup& setup = result.setup;
   setup.image_size = frames.front().size();
   setup.rim_px = rim;
   setup.body_radius_m = 0.0;  // the body lies inside the calibration's smallest radius

@@ -23,7 +23,6 @@
 #include "omnipitch/common/units.hpp"
 #include "omnipitch/field/field_spec.hpp"
 #include "omnipitch/harness/localize_debug.hpp"
-#include "omnipitch/localizer/localizer_setup.hpp"
 
 namespace omnipitch {
 namespace {
@@ -297,13 +296,8 @@ int runBootstrap(const BootstrapCliOptions& o, const CliIo& io) {
            << "\n";
   }
   if (!o.overlays.empty() && r.refined) {
-    // Each frame as `localize --debug-dir` draws it, at the bootstrapped calibration.
-    LocalizerSetup setup;
-    setup.image_size = frames.front().size();
-    setup.rim_px = r.mirror.rim_radius_px;
-    setup.body_radius_m = 0.0;  // the calibration's smallest radius holds the body
-    setup.options = options.localizer;
-    const Localizer localizer = makeLocalizer(r.refined->calibration, field, setup);
+    // Each frame as `localize --debug-dir` draws it, localized as the bootstrap did.
+    const Localizer localizer = makeLocalizer(r.refined->calibration, field, r.setup);
     const FieldModel model(field);
     for (std::size_t i = 0; i < frames.size(); ++i) {
       writeLocalizationDebug(o.overlays, std::filesystem::path(o.frames[i]).stem().string(),

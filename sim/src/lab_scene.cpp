@@ -56,17 +56,16 @@ struct Box {
   Eigen::Vector3d color;
 };
 
-nlohmann::json boxJson(const Box& b, const Eigen::Vector3d& cast) {
-  const Eigen::Vector3d c = b.color.cwiseProduct(cast).cwiseMin(1.0).cwiseMax(0.0);
-  return {{"center_m", {b.center.x(), b.center.y()}},
-          {"size_m", {b.size.x(), b.size.y(), b.size.z()}},
-          {"yaw_deg", b.yaw_deg},
-          {"color", {c.x(), c.y(), c.z()}}};
-}
-
 nlohmann::json colorJson(const Eigen::Vector3d& c, const Eigen::Vector3d& cast) {
   const Eigen::Vector3d v = c.cwiseProduct(cast).cwiseMin(1.0).cwiseMax(0.0);
   return {v.x(), v.y(), v.z()};
+}
+
+nlohmann::json boxJson(const Box& b, const Eigen::Vector3d& cast) {
+  return {{"center_m", {b.center.x(), b.center.y()}},
+          {"size_m", {b.size.x(), b.size.y(), b.size.z()}},
+          {"yaw_deg", b.yaw_deg},
+          {"color", colorJson(b.color, cast)}};
 }
 
 // The room around a field of half-sizes (hx, hy) whose carpet ends `edge` beyond the

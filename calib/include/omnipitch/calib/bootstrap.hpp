@@ -37,6 +37,7 @@
 #include "omnipitch/calib/refine.hpp"
 #include "omnipitch/field/field_spec.hpp"
 #include "omnipitch/localizer/localizer.hpp"
+#include "omnipitch/localizer/localizer_setup.hpp"
 
 namespace omnipitch {
 
@@ -85,7 +86,9 @@ struct BootstrapResult {
   std::optional<RadialCalibration> start;  // the chosen law's polynomial, the fit's start
   std::optional<RefineResult> refined;     // none when refused before the fit
   std::vector<BootstrapFrame> frames;      // at the refined calibration
-  std::string refusal;                     // "" when the calibration may be written; else why not
+  // How the fit and `frames` localized: makeLocalizer(calibration, field, setup).
+  LocalizerSetup setup;
+  std::string refusal;  // "" when the calibration may be written; else why not
 };
 
 /// Hears the steps' progress ("shape 3 of 4 laws", ...).

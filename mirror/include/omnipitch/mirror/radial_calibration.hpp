@@ -44,8 +44,8 @@ struct ViewTilt {
 };
 
 /// How well a calibration is known at a floor distance: the standard deviation of the
-/// distance it gives there (`calib refine` and `calib bootstrap`: the refits without each
-/// pose; `calib fit`: its samples' residuals), metres.
+/// distance it gives there (`calib refine` and `calib bootstrap` write it: the refits
+/// without each pose), metres.
 struct FloorSd {
   double distance_m = 0;
   double sd_m = 0;
