@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <ostream>
@@ -12,6 +13,8 @@
 #include "omnipitch/cli/cli.hpp"
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/file_io.hpp"
+#include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/mirror/mirror_spec.hpp"
 #include "omnipitch/common/units.hpp"
 #include "omnipitch/harness/pose_csv.hpp"
 #include "omnipitch/harness/track_csv.hpp"
@@ -22,10 +25,49 @@ namespace omnipitch {
 namespace {
 
 struct RenderOptions {
-  std::string scene_path, out_dir, poses_csv, gl;
+  std::string scene_path, out_dir, poses_csv, gl, camera_path, calib_path, size;
   std::vector<std::string> poses;
   int frames = 0;
+  double height_m = 0, rim_px = 0;
 };
+
+// --camera, or --calib with --height (and --size): the camera the scene is rendered through.
+void replaceCamera(const RenderOptions& o, Scene* scene) {
+  const std::string absolute = [](const std::string& p) {
+    return std::filesystem::absolute(p).lexically_normal().string();
+  }(o.camera_path.empty() ? o.calib_path : o.camera_path);
+  if (!o.camera_path.empty()) {
+    scene->camera = SceneCameraSpec{readJsonFile(absolute), absolute};
+    auto& json = scene->camera->json;
+    if (json.is_object() && json.contains("calibration") && json["calibration"].is_string()) {
+      json["calibration"] = (std::filesystem::path(absolute).parent_path() /
+                             json["calibration"].get<std::string>()).lexically_normal().string();
+    }
+  } else {
+    if (!(o.height_m > 0)) throw InputError("--calib needs --height: the viewpoint's height above the floor, metres");
+    const std::shared_ptr<const CameraModel> before = sceneCamera(*scene);
+    int width = before->width(), rows = before->height();
+    if (!o.size.empty()) {
+      const std::size_t x = o.size.find('x');
+      const std::optional<double> w = x == std::string::npos ? std::nullopt : parseNumber(o.size.substr(0, x));
+      const std::optional<double> h = x == std::string::npos ? std::nullopt : parseNumber(o.size.substr(x + 1));
+      if (!w || !h || *w != std::floor(*w) || *h != std::floor(*h) || *w < 1 || *h < 1 ||
+          *w > kMaxImageSidePx || *h > kMaxImageSidePx)
+        throw InputError("--size " + o.size + ": expected WIDTHxHEIGHT in pixels, e.g. 640x480");
+      width = static_cast<int>(*w);
+      rows = static_cast<int>(*h);
+    }
+    scene->camera = SceneCameraSpec{{{"kind", "calibration"},
+                                     {"calibration", absolute},
+                                     {"viewpoint_height_m", o.height_m},
+                                     {"width", width},
+                                     {"height", rows},
+                                     {"rim_radius_px", o.rim_px}},
+                                    "--calib " + o.calib_path};
+  }
+  scene->mirror_path.clear();
+  sceneCamera(*scene);  // checked before anything is written
+}
 
 std::string numbered(const std::string& stem, int i) {
   return fmt::format("{}_{:06}.png", stem, i);
@@ -33,6 +75,7 @@ std::string numbered(const std::string& stem, int i) {
 
 int runRender(const RenderOptions& o, const CliIo& io) {
   Scene scene = loadScene(o.scene_path);
+  if (!o.camera_path.empty() || !o.calib_path.empty()) replaceCamera(o, &scene);
   std::vector<Pose2> poses = scene.trajectory;
   if (!o.poses.empty() || !o.poses_csv.empty()) {
     poses.clear();
@@ -120,6 +163,21 @@ void addRenderCommand(CLI::App& app, const CliIo& io, CliAction& action) {
                   "render this pose instead of the trajectory: X,Y,THETA_DEG (repeatable)");
   cmd->add_option("--poses", o->poses_csv,
                   "render the poses of a CSV with header x_m,y_m,theta_deg");
+  CLI::Option* camera = cmd->add_option(
+      "--camera", o->camera_path,
+      "render through this camera instead of the scene's (scenes/cameras/: a mirror profile, "
+      "a calibration, a hyperbolic spec)");
+  CLI::Option* calib = cmd->add_option(
+      "--calib", o->calib_path,
+      "render through this radial calibration (what localize --calib reads), seen from --height");
+  cmd->add_option("--height", o->height_m, "with --calib: the viewpoint's height above the floor, metres")
+      ->check(finiteIn(0.01, 100));
+  cmd->add_option("--size", o->size, "with --calib: the image, WIDTHxHEIGHT (default: the scene's)");
+  cmd->add_option("--rim", o->rim_px,
+                  "with --calib: the mirror's image radius, pixels (what vignetting is relative "
+                  "to; default: the calibration's reach)")
+      ->check(finiteIn(0, 1e5));
+  camera->excludes(calib);
   cmd->callback([&action, &io, o] { action = [&io, o] { return runRender(*o, io); }; });
 }
 

@@ -19,6 +19,8 @@
 #include "omnipitch/common/units.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/localizer/localizer_setup.hpp"
+#include "omnipitch/mirror/calibration_camera.hpp"
+#include "omnipitch/mirror/omni_camera.hpp"
 #include "omnipitch/mirror/radial_calibration.hpp"
 #include "omnipitch/report/table.hpp"
 #include "omnipitch/sim/motion_sensors.hpp"
@@ -326,16 +328,26 @@ EvalResult evaluateScene(const std::string& scene_path, const EvalOptions& optio
 
 RadialCalibration sceneCalibration(const Scene& scene, const EvalOptions& options) {
   if (!options.calib_path.empty()) return RadialCalibration::load(options.calib_path);
-  return calibrateCamera(OmniCamera(options.assumed_mirror.value_or(scene.mirror)),
-                         options.calib_degree, options.calib_max_distance_m)
+  if (!scene.camera || options.assumed_mirror) {
+    return calibrateCamera(OmniCamera(options.assumed_mirror.value_or(scene.mirror)),
+                           options.calib_degree, options.calib_max_distance_m)
+        .calibration;
+  }
+  // A calibration camera is its own calibration; any other camera gets the paper's
+  // polynomial fitted as far as it sees the floor all around (less 2 %, off the rim).
+  const std::shared_ptr<const CameraModel> camera = sceneCamera(scene);
+  if (const auto* c = dynamic_cast<const CalibrationCamera*>(camera.get())) return c->calibration();
+  return calibrateCamera(*camera, options.calib_degree,
+                         std::min(options.calib_max_distance_m, 0.98 * camera->floorRangeM()))
       .calibration;
 }
 
 Localizer sceneLocalizer(const Scene& scene, const RadialCalibration& calibration,
                          const EvalOptions& options) {
   LocalizerSetup setup;
-  setup.image_size = {scene.mirror.width, scene.mirror.height};
-  setup.rim_px = OmniCamera(scene.mirror).rimRadiusPx();
+  const std::shared_ptr<const CameraModel> camera = sceneCamera(scene);
+  setup.image_size = {camera->width(), camera->height()};
+  setup.rim_px = camera->rimRadiusPx();
   setup.mask_path = options.mask_path;
   setup.options = options.localizer;
   return makeLocalizer(calibration, options.assumed_field.value_or(scene.field), setup);
@@ -346,7 +358,7 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
   const auto start = Clock::now();
   Scene scene = scene_in;
   if (options.seed) scene.seed = *options.seed;
-  const OmniCamera camera(scene.mirror);
+  const std::shared_ptr<const CameraModel> camera = sceneCamera(scene);
   const RadialCalibration calibration = sceneCalibration(scene, options);
   const Localizer localizer = sceneLocalizer(scene, calibration, options);
 
@@ -357,7 +369,7 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
   result.opencl_device =
       options.localizer.canny.backend == CannyBackend::kOpenCl ? openClDeviceName() : "";
   result.calib_max_error_m =
-      calibrationFloorErrorM(camera, calibration, options.calib_max_distance_m);
+      calibrationFloorErrorM(*camera, calibration, options.calib_max_distance_m);
   result.seed = scene.seed;
   result.right = options.right;
 

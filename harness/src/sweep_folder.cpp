@@ -153,9 +153,13 @@ nlohmann::json sweepJson(const SweepDefinition& sweep, int shard, int shards) {
   nlohmann::json files = nlohmann::json::object();
   for (const std::string& path :
        {sweep.scene_path, scene.field_path, scene.mirror_path, scene.body_asset, scene.goal_asset,
+        scene.camera && scene.camera->json.contains("calibration")
+            ? scene.camera->json["calibration"].get<std::string>()
+            : std::string(),
         sweep.eval.mask_path, sweep.eval.calib_path})
     recordFile(files, path);
   for (const PlacedAsset& robot : scene.robots) recordFile(files, robot.asset_path);
+  if (scene.camera && fs::is_regular_file(scene.camera->source)) recordFile(files, scene.camera->source);
 
   const LocalizerOptions& l = sweep.eval.localizer;
   nlohmann::json localizer = {

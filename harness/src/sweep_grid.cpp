@@ -205,8 +205,9 @@ SweepStudy readSweepStudy(const std::string& path) {
 
 std::vector<std::string> sweepPaths() {
   std::vector<std::string> paths = {
-      "mirror.KEY",  "assumed.mirror.KEY", "assumed.field.KEY",    "assumed.field.scale",
-      "image.width", "calib.degree",       "calib.max_distance_m", "scene.A.B"};
+      "mirror.KEY",  "assumed.mirror.KEY", "camera.KEY",           "assumed.field.KEY",
+      "assumed.field.scale", "image.width", "calib.degree",       "calib.max_distance_m",
+      "scene.A.B"};
   for (const auto& [name, knob] : localizerKnobs()) paths.push_back("localizer." + name);
   return paths;
 }
@@ -240,6 +241,8 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
   const Scene base = sceneFromJson(scene_json, sweep.scene_path);
   // Every key of the mirror spec, the optional ones (mounting) with their defaults.
   nlohmann::json world = toJson(base.mirror), assumed = world;
+  // A camera other than the hyperbolic spec is swept by its own keys (camera.KEY).
+  nlohmann::json camera = base.camera ? base.camera->json : nlohmann::json();
   nlohmann::json assumed_field = toJson(base.field);
   bool field_assumed = false;
   EvalOptions eval = sweep.eval;
@@ -248,7 +251,16 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
     const std::string& path = sweep.params[i].path;
     const double v = point.values[i];
     const std::string what = "--param " + path;
-    if (startsWith(path, "mirror.")) {
+    const bool mirror_path = startsWith(path, "mirror.") || startsWith(path, "assumed.mirror.") ||
+                             path == "image.width";
+    if (mirror_path && base.camera) {
+      throw InputError(what + ": the scene's camera is not a hyperbolic mirror spec (" +
+                       base.camera->source + "); sweep its keys as camera.KEY");
+    }
+    if (startsWith(path, "camera.")) {
+      if (!base.camera) throw InputError(what + ": the scene has no 'camera' (its mirror: mirror.KEY)");
+      setNumeric(camera, path.substr(7), v, what);
+    } else if (startsWith(path, "mirror.")) {
       setNumeric(world, path.substr(7), v, what);
       setNumeric(assumed, path.substr(7), v, what);
     } else if (startsWith(path, "assumed.mirror.")) {
@@ -284,10 +296,16 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
   }
   const std::string label = " at point " + std::to_string(point.index);
   PointSetup setup{sceneFromJson(scene_json, sweep.scene_path), eval,
-                   mirrorSpecFromJson(assumed, base.mirror_path + " (assumed" + label + ")"),
-                   scene_json.dump() + "\n" + world.dump()};
-  setup.scene.mirror = mirrorSpecFromJson(world, base.mirror_path + " (swept" + label + ")");
-  setup.eval.assumed_mirror = setup.assumed;
+                   base.camera ? base.mirror
+                               : mirrorSpecFromJson(assumed, base.mirror_path + " (assumed" + label + ")"),
+                   scene_json.dump() + "\n" + (base.camera ? camera : world).dump()};
+  if (base.camera) {
+    setup.scene.camera->json = camera;
+    setup.scene.camera->source += " (swept" + label + ")";
+  } else {
+    setup.scene.mirror = mirrorSpecFromJson(world, base.mirror_path + " (swept" + label + ")");
+    setup.eval.assumed_mirror = setup.assumed;
+  }
   if (field_assumed) {
     setup.eval.assumed_field =
         fieldSpecFromJson(assumed_field, base.field_path + " (assumed" + label + ")");
@@ -295,7 +313,9 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
   // A mirror that sees the floor all around only to a shorter distance than the
   // calibration's reach is calibrated as far as it sees (less 2 %, off the rim).
   setup.eval.calib_max_distance_m =
-      std::min(setup.eval.calib_max_distance_m, 0.98 * OmniCamera(setup.assumed).floorRangeM());
+      std::min(setup.eval.calib_max_distance_m,
+               0.98 * (base.camera ? sceneCamera(setup.scene)->floorRangeM()
+                                   : OmniCamera(setup.assumed).floorRangeM()));
   // The options the localizer checks, checked now rather than mid-sweep.
   setup.eval.localizer.check();
   return setup;

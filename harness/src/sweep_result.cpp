@@ -50,11 +50,12 @@ SweepPointResult pointResult(const SweepPoint& point, const PointSetup& setup,
   p.localize_ms = r.localize_ms;
   p.summary = summaryJson(r);
 
-  const OmniCamera camera(setup.scene.mirror);
-  p.xi = camera.xi();
-  p.horizon_radius_px = camera.horizonRadiusPx();
+  const std::shared_ptr<const CameraModel> camera = sceneCamera(setup.scene);
+  const auto* omni = dynamic_cast<const OmniCamera*>(camera.get());
+  p.xi = omni ? omni->xi() : SweepPointResult::kNone;
+  p.horizon_radius_px = omni ? omni->horizonRadiusPx() : SweepPointResult::kNone;
   const auto radial = [&](double distance_m) {
-    const std::optional<GroundResolution> g = camera.groundResolution(distance_m);
+    const std::optional<GroundResolution> g = camera->groundResolution(distance_m);
     return g ? g->radial_cm_per_px : SweepPointResult::kNone;
   };
   p.radial_cm_per_px_at_2m = radial(2.0);
@@ -63,8 +64,10 @@ SweepPointResult pointResult(const SweepPoint& point, const PointSetup& setup,
   MirrorInfoOptions mi;
   mi.calib_degree = setup.eval.calib_degree;
   mi.calib_max_distance_m = setup.eval.calib_max_distance_m;
-  p.resolution = mirrorInfo(camera, mi);
-  p.resolution.erase("calibration");
+  if (omni) {
+    p.resolution = mirrorInfo(*omni, mi);
+    p.resolution.erase("calibration");
+  }
   return p;
 }
 

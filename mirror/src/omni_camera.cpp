@@ -70,11 +70,6 @@ OmniCamera::OmniCamera(const MirrorSpec& spec) : spec_(spec) {
       Eigen::Vector3d(0.0, 0.0, spec_.viewpoint_height_m - 2.0 * c_) + m.camera_offset_m;
 }
 
-bool OmniCamera::inImage(const Eigen::Vector2d& pixel) const {
-  return pixel.x() >= -0.5 && pixel.x() <= spec_.width - 0.5 && pixel.y() >= -0.5 &&
-         pixel.y() <= spec_.height - 0.5;
-}
-
 std::optional<Eigen::Vector2d> OmniCamera::projectIdeal(const Eigen::Vector3d& p_in_robot) const {
   const Eigen::Vector3d v = p_in_robot - viewpoint();
   const double n = v.norm();
@@ -208,56 +203,8 @@ std::optional<Ray> OmniCamera::backProject(const Eigen::Vector2d& pixel) const {
   return Ray{viewpoint(), *s};
 }
 
-std::optional<Eigen::Vector2d> OmniCamera::pixelToFloor(const Eigen::Vector2d& pixel) const {
-  const std::optional<Ray> ray = backProject(pixel);
-  if (!ray || !(ray->direction.z() < 0.0)) return std::nullopt;
-  const double t = -ray->origin.z() / ray->direction.z();
-  return (ray->origin + t * ray->direction).head<2>();
-}
-
 std::optional<Eigen::Vector2d> OmniCamera::floorToPixel(const Eigen::Vector2d& p_on_floor) const {
   return project(Eigen::Vector3d(p_on_floor.x(), p_on_floor.y(), 0.0));
-}
-
-std::optional<GroundResolution> OmniCamera::groundResolution(double distance_m) const {
-  constexpr int kAzimuths = 36;
-  const double step = std::max(1e-4, 1e-4 * distance_m);  // metres, central differences
-  double radial = 0.0;
-  double tangential = 0.0;
-  for (int k = 0; k < kAzimuths; ++k) {
-    const double phi = 2.0 * M_PI * k / kAzimuths;
-    const Eigen::Vector2d e_r(std::cos(phi), std::sin(phi));
-    const Eigen::Vector2d e_t(-e_r.y(), e_r.x());
-    const Eigen::Vector2d p = distance_m * e_r;
-    const auto rp = floorToPixel(p + step * e_r), rm = floorToPixel(p - step * e_r);
-    const auto tp = floorToPixel(p + step * e_t), tm = floorToPixel(p - step * e_t);
-    if (!rp || !rm || !tp || !tm) return std::nullopt;
-    // Metres per pixel along each direction, then centimetres.
-    radial += 100.0 * 2.0 * step / (*rp - *rm).norm();
-    tangential += 100.0 * 2.0 * step / (*tp - *tm).norm();
-  }
-  return GroundResolution{radial / kAzimuths, tangential / kAzimuths};
-}
-
-double OmniCamera::floorRangeM() const {
-  constexpr int kAzimuths = 72;
-  // Beyond this the search treats the floor as seen to the horizon.
-  constexpr double kFarM = 1e4;
-  double range = kFarM;
-  for (int k = 0; k < kAzimuths; ++k) {
-    const double phi = 2.0 * M_PI * k / kAzimuths;
-    const Eigen::Vector2d dir(std::cos(phi), std::sin(phi));
-    // Bisection on the floor distance: seen at lo, not seen at hi.
-    double lo = 0.0;
-    double hi = kFarM;
-    if (floorToPixel(hi * dir)) continue;
-    for (int it = 0; it < 100 && hi - lo > 1e-6 * hi; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (floorToPixel(mid * dir) ? lo : hi) = mid;
-    }
-    range = std::min(range, lo);
-  }
-  return range >= kFarM ? std::numeric_limits<double>::infinity() : range;
 }
 
 }  // namespace omnipitch

@@ -13,7 +13,7 @@
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/common/units.hpp"
-#include "omnipitch/mirror/omni_camera.hpp"
+#include "omnipitch/mirror/camera_model.hpp"
 #include "omnipitch/mirror/radial_model.hpp"
 
 namespace omnipitch {
@@ -332,7 +332,7 @@ CalibrationFit fitRadialCalibration(const std::vector<RadialSample>& samples, in
       std::sqrt(residual.squaredNorm() / n), residual.cwiseAbs().maxCoeff()};
 }
 
-std::vector<RadialSample> sampleRadialProfile(const OmniCamera& camera, double max_distance_m,
+std::vector<RadialSample> sampleRadialProfile(const CameraModel& camera, double max_distance_m,
                                               int radii, int azimuths) {
   if (radii < 2 || azimuths < 1) throw InputError("sampleRadialProfile: radii >= 2, azimuths >= 1");
   if (!(max_distance_m > 0.0) || !(max_distance_m <= camera.floorRangeM())) {
@@ -362,16 +362,16 @@ std::vector<RadialSample> sampleRadialProfile(const OmniCamera& camera, double m
   return samples;
 }
 
-CalibrationFit calibrateCamera(const OmniCamera& camera, int degree, double max_distance_m) {
+CalibrationFit calibrateCamera(const CameraModel& camera, int degree, double max_distance_m) {
   if (!(max_distance_m > 0 && max_distance_m <= kMaxCalibrationDistanceM))
     throw InputError("calibration distance " + std::to_string(max_distance_m) +
                      " m: expected (0, 100]");
-  const int azimuths = camera.spec().mounting.isIdeal() ? 1 : 16;
+  const int azimuths = camera.isRadial() ? 1 : 16;
   return fitRadialCalibration(sampleRadialProfile(camera, max_distance_m, 400, azimuths), degree,
                               camera.center());
 }
 
-double calibrationFloorErrorM(const OmniCamera& camera, const RadialCalibration& calibration,
+double calibrationFloorErrorM(const CameraModel& camera, const RadialCalibration& calibration,
                               double max_distance_m) {
   double worst = 0.0;
   for (double d = 0.5; d <= max_distance_m + 1e-9; d += 0.25) {

@@ -35,9 +35,10 @@ Eigen::Matrix4d fromGlm(const glm::mat4& g) {
 
 }  // namespace
 
-CubePass::CubePass(const Scene& scene, int face_px, const std::array<FaceUse, 6>& faces)
+CubePass::CubePass(const Scene& scene, double viewpoint_height_m, int face_px,
+                   const std::array<FaceUse, 6>& faces)
     : lighting_(scene.lighting),
-      viewpoint_height_m_(scene.mirror.viewpoint_height_m),
+      viewpoint_height_m_(viewpoint_height_m),
       face_px_(face_px),
       faces_(faces),
       program_(gl::buildProgram("objects", shaders::kObjectVertex, shaders::kObjectFragment)) {

@@ -25,7 +25,9 @@ inline constexpr float kCubeFarM = 400.0f;
 class CubePass {
  public:
   /// Needs a current GL context; uploads the scene's meshes.
-  CubePass(const Scene& scene, int face_px, const std::array<FaceUse, 6>& faces);
+  /// The cube is drawn around (0, 0, viewpoint_height_m) in the robot frame.
+  CubePass(const Scene& scene, double viewpoint_height_m, int face_px,
+           const std::array<FaceUse, 6>& faces);
 
   /// Draws the objects at the pose: those that move with the camera robot when
   /// `camera_body` (the warp's bake of the body), the others otherwise.

@@ -24,7 +24,7 @@ cv::Mat lineMask(const cv::Mat& sample_ids, int ss, std::uint16_t first_line,
   return mask;
 }
 
-double circleVisibility(const cv::Mat& sample_ids, int ss, const OmniCamera& camera,
+double circleVisibility(const cv::Mat& sample_ids, int ss, const CameraModel& camera,
                         const Pose2& field_from_robot, double radius_m, std::uint16_t circle_id) {
   const int width = sample_ids.cols / ss, height = sample_ids.rows / ss;
   const auto blockHas = [&](int u, int v) {

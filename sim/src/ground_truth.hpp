@@ -8,7 +8,7 @@
 #include <cstdint>
 
 #include "omnipitch/field/pose2.hpp"
-#include "omnipitch/mirror/omni_camera.hpp"
+#include "omnipitch/mirror/camera_model.hpp"
 
 namespace omnipitch {
 
@@ -23,7 +23,7 @@ constexpr int kCircleVisibilityPoints = 720;
 /// The share of kCircleVisibilityPoints points along the centerline of the center circle
 /// (radius `radius_m` about the center spot) whose pixel, seen by `camera` from
 /// `field_from_robot`, has a sample showing the circle (`circle_id`).
-double circleVisibility(const cv::Mat& sample_ids, int ss, const OmniCamera& camera,
+double circleVisibility(const cv::Mat& sample_ids, int ss, const CameraModel& camera,
                         const Pose2& field_from_robot, double radius_m, std::uint16_t circle_id);
 
 }  // namespace omnipitch

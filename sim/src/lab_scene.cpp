@@ -209,7 +209,6 @@ LabScene makeLabScene(const LabSceneOptions& options, const std::string& out_dir
   Scene defaults;
   lab.scene = {
       {"field", field_file},
-      {"mirror", relativeTo(base.mirror_path, out_dir)},
       {"seed", options.seed},
       {"camera_robot", {{"body_asset", relativeTo(base.body_asset, out_dir)}, {"poses", poses}}},
       {"robots", robots},
@@ -230,6 +229,7 @@ LabScene makeLabScene(const LabSceneOptions& options, const std::string& out_dir
        {{"exposure", uniformIn(rng, 1.0, 1.4)},
         {"blur_sigma_px", uniformIn(rng, 0.5, 1.0)},
         {"noise_sigma", uniformIn(rng, 2.0, 4.0)}}}};
+  scene_writing::writeCamera(base, out_dir, &lab.scene);
   if (!base.goal_asset.empty()) lab.scene["goal_asset"] = relativeTo(base.goal_asset, out_dir);
   return lab;
 }

@@ -34,11 +34,30 @@ double msSince(Clock::time_point t0) {
 
 }  // namespace
 
-int cubeFaceSizeFor(double xi, double gamma_px) {
+int cubeFaceSizeFor(const CameraModel& camera) {
   // Faces in steps of 64 texels (llvmpipe's tiles), at most 2048: the default mirror needs
   // 1920, and a face of 2048 is 16 MiB of color, id and depth each.
   constexpr double kStepPx = 64.0, kMaxPx = 2048.0;
-  const double n = std::ceil(2.0 * gamma_px / (xi * xi));
+  double n = 0.0;
+  if (const auto* omni = dynamic_cast<const OmniCamera*>(&camera)) {
+    n = std::ceil(2.0 * omni->gammaPx() / (omni->xi() * omni->xi()));
+  } else {
+    double finest = M_PI;
+    const Eigen::Vector2d c = camera.center();
+    for (double rho = 1.0; rho + 1.0 <= camera.rimRadiusPx(); rho += 1.0) {
+      const std::optional<Ray> here = camera.backProject(c + Eigen::Vector2d(rho, 0.0));
+      const std::optional<Ray> out = camera.backProject(c + Eigen::Vector2d(rho + 1.0, 0.0));
+      const std::optional<Ray> across = camera.backProject(c + Eigen::Vector2d(rho, 1.0));
+      if (!here) continue;
+      for (const std::optional<Ray>& next : {out, across}) {
+        if (next) {
+          const double cosine = std::clamp(here->direction.dot(next->direction), -1.0, 1.0);
+          finest = std::min(finest, std::max(1e-6, std::acos(cosine)));
+        }
+      }
+    }
+    n = std::ceil(2.0 / finest);
+  }
   return static_cast<int>(std::min(kMaxPx, kStepPx * std::ceil(n / kStepPx)));
 }
 
@@ -46,7 +65,8 @@ int cubeFaceSizeFor(double xi, double gamma_px) {
 struct OmniRenderer::Impl {
   GlContext context;  // first: current while the passes are made and destroyed
   Scene scene;
-  OmniCamera camera;
+  std::shared_ptr<const CameraModel> camera_model;
+  const CameraModel& camera;
   FieldModel field;
   int width, height, ss, face_px;
   std::uint16_t circle_id = 0;
@@ -59,13 +79,13 @@ struct OmniRenderer::Impl {
   Impl(const Scene& s, std::optional<GlBackend> gl)
       : context(gl),
         scene(s),
-        camera(s.mirror),
+        camera_model(sceneCamera(s)),
+        camera(*camera_model),
         field(s.field),
-        width(s.mirror.width),
-        height(s.mirror.height),
+        width(camera.width()),
+        height(camera.height()),
         ss(s.supersample),
-        face_px(s.cube_face_px > 0 ? s.cube_face_px
-                                   : cubeFaceSizeFor(camera.xi(), camera.gammaPx())) {
+        face_px(s.cube_face_px > 0 ? s.cube_face_px : cubeFaceSizeFor(camera)) {
     for (const LineElement& e : field.elements()) {
       if (e.kind == LineKind::kCenterCircle) {
         circle_id =
@@ -73,8 +93,8 @@ struct OmniRenderer::Impl {
       }
     }
     const SampleTables tables(camera, ss, face_px);
-    cube.emplace(scene, face_px, tables.faces());
-    warp.emplace(scene, field, tables, ss);
+    cube.emplace(scene, camera.viewpoint().z(), face_px, tables.faces());
+    warp.emplace(scene, field, tables);
     warp->bakeBody(*cube);
     gain = sensorGain(scene.sensor, camera);
     gl::check("renderer setup");

@@ -49,9 +49,9 @@ int cubeFace(const Eigen::Vector3f& d, float* s, float* t) {
   return 2 * axis + (negative ? 1 : 0);
 }
 
-SampleTables::SampleTables(const OmniCamera& camera, int supersample, int face_px)
-    : width_(camera.spec().width * supersample),
-      height_(camera.spec().height * supersample),
+SampleTables::SampleTables(const CameraModel& camera, int supersample, int face_px)
+    : width_(camera.width() * supersample),
+      height_(camera.height() * supersample),
       rays_(static_cast<std::size_t>(width_) * height_ * 4, 0.0f),
       floor_(static_cast<std::size_t>(width_) * height_ * 4, 0.0f) {
   const int sw = width_, sh = height_, ss = supersample;

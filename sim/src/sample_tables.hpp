@@ -4,7 +4,8 @@
 //
 // The image is sampled `ss` x `ss` times a pixel. For every sample (rows in OpenCV order,
 // the sample's center at ((i + 0.5) / ss - 0.5, (j + 0.5) / ss - 0.5) in pixels) the
-// camera model's exact ray (OmniCamera::backProject; mounting errors included) gives
+// camera model's exact ray (CameraModel::backProject: mounting errors, mirrors that are
+// not central, calibrations) gives
 //   - the ray table: its direction in the robot frame (w = 1 where the mirror is seen),
 //   - the floor table: where the ray meets the floor (x, y in the robot frame), its
 //     distance from the viewpoint, and its footprint: the largest step to a neighbouring
@@ -17,7 +18,7 @@
 #include <array>
 #include <vector>
 
-#include "omnipitch/mirror/omni_camera.hpp"
+#include "omnipitch/mirror/camera_model.hpp"
 
 namespace omnipitch {
 
@@ -37,7 +38,7 @@ class SampleTables {
   static constexpr int kMarginTexels = 4;
 
   /// `supersample` samples a pixel along each axis; faces of `face_px` texels.
-  SampleTables(const OmniCamera& camera, int supersample, int face_px);
+  SampleTables(const CameraModel& camera, int supersample, int face_px);
 
   int width() const { return width_; }    // samples
   int height() const { return height_; }  // samples

@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/mirror/camera_spec.hpp"
+#include "omnipitch/mirror/omni_camera.hpp"
 #include "omnipitch/sim/mesh.hpp"
 
 namespace omnipitch {
@@ -341,7 +343,39 @@ void readAppearance(JsonObjectReader& r, Scene* s) {
   }
 }
 
+// The camera: `mirror` (a hyperbolic mirror spec file) or `camera` (a camera file or
+// object, camera_spec.hpp), not both.
+void readCamera(JsonObjectReader& r, const fs::path& base, Scene* s) {
+  if (r.has("mirror") == r.has("camera"))
+    r.fail("camera", "expected exactly one of 'mirror' (a hyperbolic mirror spec) and 'camera'");
+  if (r.has("mirror")) {
+    s->mirror_path = resolve(base, r.string("mirror"));
+    s->mirror = loadMirrorSpec(s->mirror_path);
+    return;
+  }
+  const nlohmann::json& given = r.raw("camera");
+  SceneCameraSpec c;
+  fs::path folder = base;
+  if (given.is_string()) {
+    c.source = resolve(base, given.get<std::string>());
+    c.json = readJsonFile(c.source);
+    folder = fs::path(c.source).parent_path();
+  } else {
+    c.source = r.where("camera");
+    c.json = given;
+  }
+  if (c.json.is_object() && c.json.contains("calibration") && c.json["calibration"].is_string())
+    c.json["calibration"] = resolve(folder, c.json["calibration"].get<std::string>());
+  s->camera = c;
+  sceneCamera(*s);  // checks it now, with the file and field named
+}
+
 }  // namespace
+
+std::shared_ptr<const CameraModel> sceneCamera(const Scene& scene) {
+  if (!scene.camera) return std::make_shared<OmniCamera>(scene.mirror);
+  return cameraFromJson(scene.camera->json, scene.camera->source, ".");
+}
 
 Scene loadScene(const std::string& path) { return sceneFromJson(readJsonFile(path), path); }
 
@@ -351,9 +385,8 @@ Scene sceneFromJson(const nlohmann::json& json, const std::string& path) {
   Scene s;
   s.source = path;
   s.field_path = resolve(base, r.string("field"));
-  s.mirror_path = resolve(base, r.string("mirror"));
   s.field = loadFieldSpec(s.field_path);
-  s.mirror = loadMirrorSpec(s.mirror_path);
+  readCamera(r, base, &s);
   const int seed = r.integer("seed", 1);
   if (seed < 0) r.fail("seed", "expected an integer >= 0");
   s.seed = static_cast<std::uint64_t>(seed);

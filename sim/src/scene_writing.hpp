@@ -9,6 +9,7 @@
 
 #include "omnipitch/common/units.hpp"
 #include "omnipitch/field/pose2.hpp"
+#include "omnipitch/sim/scene.hpp"
 
 namespace omnipitch::scene_writing {
 
@@ -23,6 +24,21 @@ inline nlohmann::json poseJson(const Pose2& p) {
 inline std::string relativeTo(const std::string& path, const std::string& out_dir) {
   namespace fs = std::filesystem;
   return fs::relative(fs::absolute(path), fs::absolute(out_dir)).generic_string();
+}
+
+/// The base scene's camera in a scene written to `out_dir`: its `mirror` file, or its
+/// `camera` object whole, the calibration file it names relative to `out_dir`.
+inline void writeCamera(const Scene& base, const std::string& out_dir, nlohmann::json* out) {
+  out->erase("mirror");
+  out->erase("camera");
+  if (!base.camera) {
+    (*out)["mirror"] = relativeTo(base.mirror_path, out_dir);
+    return;
+  }
+  nlohmann::json camera = base.camera->json;
+  if (camera.contains("calibration"))
+    camera["calibration"] = relativeTo(camera["calibration"].get<std::string>(), out_dir);
+  (*out)["camera"] = camera;
 }
 
 }  // namespace omnipitch::scene_writing

@@ -105,8 +105,8 @@ void applySensor(const cv::Mat& bgr8, const SensorStage& sensor, std::uint64_t k
   });
 }
 
-cv::Mat sensorGain(const SensorEffects& sensor, const OmniCamera& camera) {
-  const int width = camera.spec().width, height = camera.spec().height;
+cv::Mat sensorGain(const SensorEffects& sensor, const CameraModel& camera) {
+  const int width = camera.width(), height = camera.height();
   const double rim = camera.rimRadiusPx();
   cv::Mat gain(height, width, CV_32FC3);
   for (int v = 0; v < height; ++v) {

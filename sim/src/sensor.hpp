@@ -15,7 +15,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "omnipitch/mirror/omni_camera.hpp"
+#include "omnipitch/mirror/camera_model.hpp"
 #include "omnipitch/sim/scene.hpp"
 
 namespace omnipitch {
@@ -28,7 +28,7 @@ void addGaussianNoise(float* values, std::size_t first, std::size_t count, doubl
 
 /// The sensor's gain over a frame of `camera`: exposure x (1 - vignetting x min(1, r^2)),
 /// r the distance from the image of the mirror axis over the rim's radius; CV_32FC3.
-cv::Mat sensorGain(const SensorEffects& sensor, const OmniCamera& camera);
+cv::Mat sensorGain(const SensorEffects& sensor, const CameraModel& camera);
 
 struct SensorStage {
   cv::Mat gain;              // CV_32FC3, the image's size: exposure times vignetting

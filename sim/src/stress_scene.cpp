@@ -168,7 +168,7 @@ nlohmann::json makeStressScene(const StressSceneOptions& options, const std::str
   nlohmann::json out = raw;
   out.erase("robots");
   out["field"] = relativeTo(base.field_path, out_dir);
-  out["mirror"] = relativeTo(base.mirror_path, out_dir);
+  scene_writing::writeCamera(base, out_dir, &out);
   if (!base.goal_asset.empty()) out["goal_asset"] = relativeTo(base.goal_asset, out_dir);
   out["seed"] = options.seed;
 

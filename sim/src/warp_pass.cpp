@@ -33,9 +33,9 @@ enum Unit : GLint {
 
 }  // namespace
 
-WarpPass::WarpPass(const Scene& scene, const FieldModel& field, const SampleTables& tables, int ss)
-    : sw_(scene.mirror.width * ss),
-      sh_(scene.mirror.height * ss),
+WarpPass::WarpPass(const Scene& scene, const FieldModel& field, const SampleTables& tables)
+    : sw_(tables.width()),
+      sh_(tables.height()),
       warp_program_(gl::buildProgram("warp", shaders::kWarpDiskVertex, shaders::warpFragment())),
       bake_program_(gl::buildProgram("bake", shaders::kWarpVertex, shaders::kBakeFragment)) {
   rays_ = floatTexture(sw_, sh_, tables.rays());

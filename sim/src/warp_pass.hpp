@@ -25,8 +25,8 @@ namespace omnipitch {
 class WarpPass {
  public:
   /// Needs a current GL context; uploads the tables, the field's lines, the candidate
-  /// grid and the carpet texture (floor_tables.hpp). `ss` samples per pixel and axis.
-  WarpPass(const Scene& scene, const FieldModel& field, const SampleTables& tables, int ss);
+  /// grid and the carpet texture (floor_tables.hpp).
+  WarpPass(const Scene& scene, const FieldModel& field, const SampleTables& tables);
 
   /// Draws the camera robot's body alone into `cube` (it does not move in the robot
   /// frame, so any pose will do) and keeps what each sample sees of it.

@@ -1,6 +1,6 @@
 omnipitch_test(sim SOURCES scene_test.cpp renderer_test.cpp gl_backend_test.cpp
                motion_sensors_test.cpp sensor_test.cpp sample_tables_test.cpp
-               floor_tables_test.cpp ground_truth_test.cpp
+               floor_tables_test.cpp ground_truth_test.cpp camera_render_test.cpp
                DEPS omnipitch::sim opencv_imgcodecs opencv_imgproc)
 # sensor_test.cpp and sample_tables_test.cpp check the renderer's private sensor stage and
 # CPU tables (sim/src/sensor.hpp, sample_tables.hpp).

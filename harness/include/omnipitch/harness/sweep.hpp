@@ -8,6 +8,9 @@
 // two differ. Paths:
 //   mirror.KEY            a numeric key of the mirror spec (world and assumed)
 //   assumed.mirror.KEY    the mirror the calibration is fitted to only
+//   camera.KEY            a numeric key of the scene's `camera` (a mirror profile's or a
+//                         calibration camera's: camera.profile.gain, camera.focal_px), for
+//                         world and model alike; mirror.* and image.* need the `mirror` key
 //   assumed.field.KEY     a numeric key of the field spec the localizer is given (the
 //                         renderer keeps the scene's field)
 //   assumed.field.scale   that field spec's markings this many times their size (a field

@@ -37,23 +37,12 @@
 
 #include <optional>
 
+#include "omnipitch/mirror/camera_model.hpp"
 #include "omnipitch/mirror/mirror_spec.hpp"
 
 namespace omnipitch {
 
-/// A half-line in the robot frame; `direction` has unit length.
-struct Ray {
-  Eigen::Vector3d origin;
-  Eigen::Vector3d direction;
-};
-
-/// Ground resolution around the robot at one floor distance, centimetres per pixel.
-struct GroundResolution {
-  double radial_cm_per_px;
-  double tangential_cm_per_px;
-};
-
-class OmniCamera {
+class OmniCamera : public CameraModel {
  public:
   /// Validates the spec (InputError naming the field).
   explicit OmniCamera(const MirrorSpec& spec);
@@ -64,11 +53,13 @@ class OmniCamera {
   /// Image radius of the horizon, gamma / xi (ideal mounting).
   double horizonRadiusPx() const { return gamma_px_ / xi_; }
   /// Image radius of the mirror's rim (ideal mounting); nothing beyond it is the mirror.
-  double rimRadiusPx() const { return rim_radius_px_; }
-  Eigen::Vector2d center() const { return {spec_.cx, spec_.cy}; }
-  Eigen::Vector3d viewpoint() const { return {0.0, 0.0, spec_.viewpoint_height_m}; }
-  /// Whether the pixel lies on the image, [-0.5, width - 0.5] x [-0.5, height - 0.5].
-  bool inImage(const Eigen::Vector2d& pixel) const;
+  double rimRadiusPx() const override { return rim_radius_px_; }
+  std::string kind() const override { return "hyperbolic"; }
+  int width() const override { return spec_.width; }
+  int height() const override { return spec_.height; }
+  Eigen::Vector2d center() const override { return {spec_.cx, spec_.cy}; }
+  Eigen::Vector3d viewpoint() const override { return {0.0, 0.0, spec_.viewpoint_height_m}; }
+  bool isRadial() const override { return spec_.mounting.isIdeal(); }
 
   // Closed form of the ideal mounting; these ignore spec().mounting.
   /// Pixel of a point in the robot frame; none if it is not seen via the mirror or falls
@@ -90,18 +81,8 @@ class OmniCamera {
   // The model in force: closed form for an ideal mounting, exact reflection otherwise.
   std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& p_in_robot) const;
   /// For the ideal mounting the ray starts at the viewpoint.
-  std::optional<Ray> backProject(const Eigen::Vector2d& pixel) const;
-  /// Floor point (robot frame, metres) seen at a pixel; none above the horizon.
-  std::optional<Eigen::Vector2d> pixelToFloor(const Eigen::Vector2d& pixel) const;
-  std::optional<Eigen::Vector2d> floorToPixel(const Eigen::Vector2d& p_on_floor) const;
-
-  /// Radial and tangential ground resolution at a floor distance, the mean over 36
-  /// azimuths; none where the floor at that distance is not seen all around.
-  std::optional<GroundResolution> groundResolution(double distance_m) const;
-  /// The floor distance (metres) out to which the floor is seen in every direction: the
-  /// mirror rim, the image border or the horizon, whichever cuts first. Infinity when the
-  /// floor is seen to the horizon all around.
-  double floorRangeM() const;
+  std::optional<Ray> backProject(const Eigen::Vector2d& pixel) const override;
+  std::optional<Eigen::Vector2d> floorToPixel(const Eigen::Vector2d& p_on_floor) const override;
 
  private:
   /// Trace without the image and rim limits; none when the ray misses the upper sheet.

@@ -29,7 +29,7 @@
 
 namespace omnipitch {
 
-class OmniCamera;
+class CameraModel;
 
 struct RadialSample {
   double radius_px;   // distance from the calibration center, pixels
@@ -163,7 +163,7 @@ CalibrationFit fitRadialCalibration(const std::vector<RadialSample>& samples, in
 /// `max_distance_m` away, on `azimuths` directions each, floor distances from the
 /// camera model in force (exact reflection for non-ideal mountings). Throws
 /// InputError if the floor at `max_distance_m` is not seen in every direction.
-std::vector<RadialSample> sampleRadialProfile(const OmniCamera& camera, double max_distance_m,
+std::vector<RadialSample> sampleRadialProfile(const CameraModel& camera, double max_distance_m,
                                               int radii, int azimuths);
 
 /// A calibration against the camera it stands for: the largest floor distance between a
@@ -171,7 +171,7 @@ std::vector<RadialSample> sampleRadialProfile(const OmniCamera& camera, double m
 /// 0.25 m from 0.5 m out to `max_distance_m` on 8 azimuths, those the camera sees and the
 /// calibration holds for; 0 when there are none. The one calibration-error metric of
 /// reports and sweeps.
-double calibrationFloorErrorM(const OmniCamera& camera, const RadialCalibration& calibration,
+double calibrationFloorErrorM(const CameraModel& camera, const RadialCalibration& calibration,
                               double max_distance_m);
 
 /// The farthest floor distance a calibration is fitted to (a field's far corner from its
@@ -187,7 +187,7 @@ constexpr double kDefaultCalibrationDistanceM = 10.0;
 /// The calibration the localizer uses by default for a camera: degree `degree`, fitted
 /// on sampleRadialProfile(camera, max_distance_m, 400, azimuths). Throws
 /// InputError unless 0 < max_distance_m <= kMaxCalibrationDistanceM.
-CalibrationFit calibrateCamera(const OmniCamera& camera, int degree = kDefaultCalibrationDegree,
+CalibrationFit calibrateCamera(const CameraModel& camera, int degree = kDefaultCalibrationDegree,
                                double max_distance_m = kDefaultCalibrationDistanceM);
 
 }  // namespace omnipitch

@@ -2,8 +2,9 @@
 // Renders a scene as the omnidirectional camera sees it, with exact ground truth.
 //
 // Per output sample (`supersample`^2 per pixel) the mirror model gives, once, the ray
-// and, where the ray goes down, its exact floor point in the robot frame (closed form or
-// exact reflection on the hyperboloid: `OmniCamera::backProject`).
+// and, where the ray goes down, its exact floor point in the robot frame
+// (`CameraModel::backProject`: the hyperbolic mirror in closed form or by exact
+// reflection, any mirror of revolution by exact reflection, or a team's calibration).
 // 1. Objects (robots, goals, ball, clutter) are drawn into a cubemap at the mirror's
 //    viewpoint: color, surface id, depth. Only the cube faces and face areas the rays use
 //    are drawn. The camera robot's own body does not move in the robot frame: it is drawn
@@ -19,7 +20,8 @@
 //    cell. Otherwise the sample shows the object (or the own body).
 //    With a non-ideal mounting the floor is still exact; objects are sampled from the
 //    viewpoint's cubemap, a parallax of at most the rays' distance from the viewpoint
-//    (sub-millimetre for the mountings a what-if study sweeps). Only a polygon around the
+//    (sub-millimetre for the mountings a what-if study sweeps; for a mirror that is not
+//    central, CameraModel::viewpointSpreadM() says it). Only a polygon around the
 //    mirror's disk is shaded; the samples outside it keep the color they were cleared to.
 // 3. Samples are averaged into pixels; the line mask marks a pixel when any of its
 //    samples shows a line.
@@ -91,8 +93,10 @@ class OmniRenderer {
 };
 
 /// Cube face size that keeps the mirror's rim from being undersampled: a face texel must
-/// not span more than one output pixel radially at the rim, N >= 2 gamma / xi^2, rounded
+/// not span more than one output pixel. For the hyperbolic mirror, radially at the rim,
+/// N >= 2 gamma / xi^2; for any other camera, N >= 2 / (the smallest angle between the
+/// rays of neighbouring pixels along the image's +u axis, radially or across). Rounded
 /// up to a multiple of 64 and capped at 2048. (Only objects are drawn into the cube.)
-int cubeFaceSizeFor(double xi, double gamma_px);
+int cubeFaceSizeFor(const CameraModel& camera);
 
 }  // namespace omnipitch

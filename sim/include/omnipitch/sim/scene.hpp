@@ -7,12 +7,14 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "omnipitch/field/field_spec.hpp"
 #include "omnipitch/field/pose2.hpp"
+#include "omnipitch/mirror/camera_model.hpp"
 #include "omnipitch/mirror/mirror_spec.hpp"
 #include "omnipitch/sim/motion_sensors.hpp"
 
@@ -79,12 +81,22 @@ struct SensorEffects {
   double noise_sigma = 2.0;    // Gaussian noise, 8-bit levels (0: none)
 };
 
+/// A camera other than a hyperbolic mirror spec: the scene's `camera` key
+/// (omnipitch/mirror/camera_spec.hpp, scenes/cameras/README.md).
+struct SceneCameraSpec {
+  nlohmann::json json;  // the camera object, its calibration path absolute
+  std::string source;   // the file it came from, for messages
+};
+
 struct Scene {
   std::string source;  // the scene file, for messages
   std::string field_path;
-  std::string mirror_path;
+  std::string mirror_path;  // empty when `camera` is set
   FieldSpec field;
+  // The camera: the hyperbolic mirror spec (the `mirror` key), or, when `camera` is set,
+  // that camera (and `mirror` unused). sceneCamera() gives the model of either.
   MirrorSpec mirror;
+  std::optional<SceneCameraSpec> camera;
   std::vector<Pose2> trajectory;  // field_from_robot of the camera robot, one per frame
                                   // (the kidnaps applied)
   double fps = 30.0;              // frames per second along it
@@ -107,6 +119,9 @@ struct Scene {
   int cube_face_px = 0;  // 0: chosen from the mirror
   std::uint64_t seed = 1;
 };
+
+/// The scene's camera model (built anew: the spec may have been edited, as sweeps do).
+std::shared_ptr<const CameraModel> sceneCamera(const Scene& scene);
 
 /// Loads and checks a scene; throws SpecError naming the file and the field.
 Scene loadScene(const std::string& path);
