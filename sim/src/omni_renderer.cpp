@@ -32,6 +32,24 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
+// A camera whose viewpoint sits inside its own robot's body (a calibration's height below
+// the mast that holds the mirror) would see nothing but the body's inside: refused.
+void checkViewpointAboveBody(const Scene& scene, const CameraModel& camera) {
+  constexpr double kAxisM = 0.1;  // the part of the body that can hold the viewpoint
+  const Eigen::Vector3d v = camera.viewpoint();
+  double top = -1e9;
+  for (const Vertex& p : loadGltfMesh(scene.body_asset).vertices) {
+    if (std::hypot(p.position[0] - v.x(), p.position[1] - v.y()) <= kAxisM)
+      top = std::max(top, static_cast<double>(p.position[2]));
+  }
+  if (top >= v.z()) {
+    throw InputError(scene.source + ": the camera robot's body (" + scene.body_asset +
+                     ") reaches " + std::to_string(top) + " m near its axis, above the camera's "
+                     "viewpoint at " + std::to_string(v.z()) +
+                     " m: the camera would see its inside. Raise the viewpoint or use a lower body");
+  }
+}
+
 }  // namespace
 
 int cubeFaceSizeFor(const CameraModel& camera) {
@@ -92,6 +110,7 @@ struct OmniRenderer::Impl {
             static_cast<std::uint16_t>(surface_id::kFirstLine + (&e - field.elements().data()));
       }
     }
+    checkViewpointAboveBody(scene, camera);
     const SampleTables tables(camera, ss, face_px);
     cube.emplace(scene, camera.viewpoint().z(), face_px, tables.faces());
     warp.emplace(scene, field, tables);

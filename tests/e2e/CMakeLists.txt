@@ -9,6 +9,6 @@ if(NOT OMNIPITCH_SANITIZE)
   omnipitch_test(e2e_tracking PREFIX e2e LABELS long
     SOURCES tracking_gates_test.cpp misfit_gates_test.cpp calib_refine_test.cpp
             mirror_image_render_test.cpp center_check_test.cpp run_off_edge_test.cpp
-            bootstrap_test.cpp rendered_labs_test.cpp
+            bootstrap_test.cpp rendered_labs_test.cpp camera_gates_test.cpp
     DEPS omnipitch::harness omnipitch::calib)
 endif()

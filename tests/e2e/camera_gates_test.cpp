@@ -1,0 +1,57 @@
+// End to end through cameras that are data: the localizer on frames rendered through a
+// real lab's own carpet calibration (data/real/cnc-lab-2015: its 8.9 x 5.6 m field, the
+// floor seen from 0.87 to 4.0 m), at random poses over that field, with that calibration
+// as its own.
+
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "omnipitch/harness/evaluation.hpp"
+#include "omnipitch/localizer/localizer.hpp"
+#include "omnipitch/scoring/scoring.hpp"
+#include "omnipitch/sim/omni_renderer.hpp"
+#include "test_paths.hpp"
+
+using namespace omnipitch;
+
+TEST_CASE("the lab's carpet calibration as a camera: 200 random poses of its field") {
+  const Scene scene = loadScene(test::sourcePath("scenes/real/cnc-lab-2015/rendered_carpet.json"));
+  OmniRenderer renderer(scene);
+  const Localizer localizer = sceneLocalizer(scene, sceneCalibration(scene));
+  std::mt19937 rng(20261223);
+  std::uniform_real_distribution<double> x(-scene.field.length_m / 2, scene.field.length_m / 2),
+      y(-scene.field.width_m / 2, scene.field.width_m / 2), theta(-M_PI, M_PI);
+  const SuccessThresholds right;
+  std::vector<FrameScore> scores;
+  double worst_accepted_m = 0;
+  for (int i = 0; i < 200; ++i) {
+    const Pose2 truth(x(rng), y(rng), theta(rng));
+    const Localization r = localizer.localize(renderer.render(truth, i).image);
+    scores.push_back(scoreFrame(
+        truth, r.estimate.ok ? std::optional<Pose2>(r.estimate.field_from_robot) : std::nullopt));
+    if (scores.back().ok) worst_accepted_m = std::max(worst_accepted_m, scores.back().folded.position_m);
+    if (!isSuccess(scores.back(), right)) {
+      std::printf("  no success at (%.2f, %.2f, %.0f deg): %s (%.2f m off)\n", truth.x(), truth.y(),
+                  truth.theta * 180 / M_PI,
+                  r.estimate.ok ? "wrong pose" : poseFailureText(r.estimate.failure),
+                  scores.back().ok ? scores.back().folded.position_m : 0.0);
+    }
+  }
+  const ScoreSummary s = summarize(scores, right);
+  std::printf("lab carpet camera, %d frames: right %.1f %%, folded position median %.3f m, "
+              "p95 %.3f m, heading p95 %.2f deg, worst accepted %.3f m\n",
+              s.frames, 100 * s.success_rate, s.position_m.median, s.position_m.p95,
+              s.heading_deg.p95, worst_accepted_m);
+  // The accepted poses: within 5 cm at p95, none far off (the project's 0.5 m bar).
+  CHECK(s.position_m.p95 <= 0.05);
+  CHECK(worst_accepted_m <= 0.5);
+  // The share of right poses is 92 % (seed 20261223): the misses are refusals ("poor model
+  // fit", "field lines unseen", "lines beyond the field") within about 1.3 m of a goal
+  // line, where this calibration's 0.87 .. 4.0 m of floor holds few lines; 96.5 % without
+  // the walls and goals. The goal of 98 % is not met; this bar keeps what holds from
+  // getting worse.
+  CHECK(s.success_rate >= 0.90);
+}
