@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "omnipitch/common/error.hpp"
 #include "omnipitch/common/text.hpp"
 
 namespace omnipitch {
@@ -32,7 +33,16 @@ std::optional<CenterCheck> checkCenter(const RadialCalibration& calibration,
   options.fit_center = true;
   options.fit_radial = false;
   options.fit_tilt = false;
-  const RefineResult r = refineCalibration(calibration, field, fitted, options);
+  // The check advises; a calibration the refit cannot start from (one whose distance
+  // falls somewhere, as a polynomial fitted past what it can follow does) gets none, and
+  // the run it was asked for goes on.
+  std::optional<RefineResult> refit;
+  try {
+    refit = refineCalibration(calibration, field, fitted, options);
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+  const RefineResult& r = *refit;
   CenterCheck check;
   check.offset_px = r.center_shift_px;
   check.frames = r.frames.size();

@@ -47,6 +47,7 @@ int runSweepCommand(SweepCliOptions o, const CliIo& io) {
     sweep.scene_path = study.scene_path;
     sweep.params = study.params;
     sweep.frames = study.frames;
+    sweep.cameras = study.cameras;
   } else {
     sweep.scene_path = o.scene;
     for (const std::string& p : o.params) sweep.params.push_back(parseSweepParam(p));

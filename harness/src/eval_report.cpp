@@ -275,6 +275,12 @@ std::string reportMarkdown(const EvalResult& r) {
     m << summaryRows(b.summary, fmt::format("{:.{}f}", 100 * b.min, 0) + " – " +
                                     fmt::format("{:.{}f}", 100 * b.max, 0) + " %");
   }
+  m << "\n## By distance from the center spot\n\n"
+    << "| distance | frames | with a pose | success | position error (cm) | heading error (°) |\n"
+    << "|---|---|---|---|---|---|\n";
+  for (const DistanceBin& b : r.by_distance) {
+    m << summaryRows(b.summary, fmt::format("{:.0f} – {:.0f} m", b.min_m, b.max_m));
+  }
   if (r.mode != "score") {
     m << "\n## Time per frame (medians)\n\n"
       << "render " << fmt::format("{:.{}f}", r.render_ms, 1) << " ms, Canny "

@@ -310,6 +310,16 @@ void summarizeRecords(EvalResult* result) {
            return f.circle_visible >= lo_v && (f.circle_visible < hi_v || last);
          })});
   }
+  r.by_distance.clear();
+  for (std::size_t b = 0; b + 1 < kDistanceEdgesM.size(); ++b) {
+    const double lo = kDistanceEdgesM[b], hi = kDistanceEdgesM[b + 1];
+    const bool last = b + 2 == kDistanceEdgesM.size();
+    r.by_distance.push_back(
+        {lo, hi, summarizeWhere(r.records, r.right, r.unfolded, [&](const FrameRecord& f) {
+           const double d = f.truth.t.norm();
+           return d >= lo && (d < hi || last);
+         })});
+  }
   int right = 0;
   for (const FrameRecord& f : r.records) right += f.ok && !f.score.twin_nearer ? 1 : 0;
   r.right_half_share = r.records.empty() ? 0.0 : static_cast<double>(right) / r.records.size();
@@ -518,6 +528,13 @@ nlohmann::json summaryJson(const EvalResult& r) {
     e["min"] = b.min;
     e["max"] = b.max;
     j["by_visibility"].push_back(e);
+  }
+  j["by_distance"] = nlohmann::json::array();
+  for (const DistanceBin& b : r.by_distance) {
+    nlohmann::json e = summaryBody(b.summary);
+    e["min_m"] = b.min_m;
+    e["max_m"] = b.max_m;
+    j["by_distance"].push_back(e);
   }
   return j;
 }

@@ -36,6 +36,12 @@ void recordFile(nlohmann::json& files, const std::string& path) {
 void checkSweepDefinition(const nlohmann::json& def, const std::string& path) {
   JsonObjectReader r(def, path);
   r.string("scene");
+  if (r.has("cameras")) {
+    const nlohmann::json& cameras = r.raw("cameras");
+    if (!cameras.is_array() || cameras.empty() ||
+        !std::all_of(cameras.begin(), cameras.end(), [](const nlohmann::json& c) { return c.is_string(); }))
+      r.fail("cameras", "expected a list of camera file paths");
+  }
   const nlohmann::json& params = r.raw("params");
   if (!params.is_array() || params.empty() || params.size() > 2)
     r.fail("params", "expected a list of one or two parameters");
@@ -159,6 +165,7 @@ nlohmann::json sweepJson(const SweepDefinition& sweep, int shard, int shards) {
         sweep.eval.mask_path, sweep.eval.calib_path})
     recordFile(files, path);
   for (const PlacedAsset& robot : scene.robots) recordFile(files, robot.asset_path);
+  for (const std::string& camera : sweep.cameras) recordFile(files, camera);
   if (scene.camera && fs::is_regular_file(scene.camera->source)) recordFile(files, scene.camera->source);
 
   const LocalizerOptions& l = sweep.eval.localizer;
@@ -179,7 +186,9 @@ nlohmann::json sweepJson(const SweepDefinition& sweep, int shard, int shards) {
     return path.empty() ? nlohmann::json(nullptr)
                         : nlohmann::json(fs::weakly_canonical(path).string());
   };
-  return {{"scene", fs::weakly_canonical(sweep.scene_path).string()},
+  nlohmann::json cameras = nlohmann::json::array();
+  for (const std::string& c : sweep.cameras) cameras.push_back(fs::weakly_canonical(c).string());
+  nlohmann::json out = {{"scene", fs::weakly_canonical(sweep.scene_path).string()},
           {"params", params},
           {"points", points},
           {"frames", sweep.frames},
@@ -195,6 +204,8 @@ nlohmann::json sweepJson(const SweepDefinition& sweep, int shard, int shards) {
               {"max_distance_m", sweep.eval.calib_max_distance_m}}},
             {"localizer", localizer},
             {"gl", gl ? nlohmann::json(glBackendName(*gl)) : nlohmann::json(nullptr)}}}};
+  if (!sweep.cameras.empty()) out["cameras"] = cameras;
+  return out;
 }
 
 namespace {

@@ -197,6 +197,16 @@ SweepStudy readSweepStudy(const std::string& path) {
       r.fail("params", e.what());
     }
   }
+  if (r.has("cameras")) {
+    const nlohmann::json& cameras = r.raw("cameras");
+    if (!cameras.is_array() || cameras.empty())
+      r.fail("cameras", "expected a list of camera files (scenes/cameras/)");
+    for (const auto& c : cameras) {
+      if (!c.is_string()) r.fail("cameras", "expected camera file paths, relative to the study");
+      study.cameras.push_back(
+          (std::filesystem::path(path).parent_path() / c.get<std::string>()).lexically_normal().string());
+    }
+  }
   study.frames = r.integer("frames", study.frames);
   if (study.frames < 1) r.fail("frames", "expected >= 1");
   r.finish();
@@ -205,7 +215,7 @@ SweepStudy readSweepStudy(const std::string& path) {
 
 std::vector<std::string> sweepPaths() {
   std::vector<std::string> paths = {
-      "mirror.KEY",  "assumed.mirror.KEY", "camera.KEY",           "assumed.field.KEY",
+      "mirror.KEY",  "assumed.mirror.KEY", "camera.KEY", "cameras.index", "assumed.field.KEY",
       "assumed.field.scale", "image.width", "calib.degree",       "calib.max_distance_m",
       "scene.A.B"};
   for (const auto& [name, knob] : localizerKnobs()) paths.push_back("localizer." + name);
@@ -243,6 +253,7 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
   nlohmann::json world = toJson(base.mirror), assumed = world;
   // A camera other than the hyperbolic spec is swept by its own keys (camera.KEY).
   nlohmann::json camera = base.camera ? base.camera->json : nlohmann::json();
+  bool picked_camera = false;
   nlohmann::json assumed_field = toJson(base.field);
   bool field_assumed = false;
   EvalOptions eval = sweep.eval;
@@ -257,7 +268,20 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
       throw InputError(what + ": the scene's camera is not a hyperbolic mirror spec (" +
                        base.camera->source + "); sweep its keys as camera.KEY");
     }
-    if (startsWith(path, "camera.")) {
+    if (path == "cameras.index") {
+      const int n = static_cast<int>(sweep.cameras.size());
+      if (n == 0) throw InputError(what + ": the sweep lists no cameras (a study's \"cameras\")");
+      if (!(v >= 0 && v < n && v == std::floor(v)))
+        throw InputError(what + " = " + number(v) + ": expected a whole index 0 .. " + std::to_string(n - 1));
+      for (const SweepParam& other : sweep.params) {
+        if (other.path != path && (startsWith(other.path, "mirror.") || startsWith(other.path, "assumed.mirror.") ||
+                                   startsWith(other.path, "camera.") || other.path == "image.width"))
+          throw InputError(what + ": cameras.index picks the whole camera; it does not combine with " + other.path);
+      }
+      scene_json.erase("mirror");
+      scene_json["camera"] = std::filesystem::absolute(sweep.cameras[static_cast<std::size_t>(v)]).string();
+      picked_camera = true;
+    } else if (startsWith(path, "camera.")) {
       if (!base.camera) throw InputError(what + ": the scene has no 'camera' (its mirror: mirror.KEY)");
       setNumeric(camera, path.substr(7), v, what);
     } else if (startsWith(path, "mirror.")) {
@@ -296,10 +320,13 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
   }
   const std::string label = " at point " + std::to_string(point.index);
   PointSetup setup{sceneFromJson(scene_json, sweep.scene_path), eval,
-                   base.camera ? base.mirror
+                   base.camera || picked_camera ? base.mirror
                                : mirrorSpecFromJson(assumed, base.mirror_path + " (assumed" + label + ")"),
                    scene_json.dump() + "\n" + (base.camera ? camera : world).dump()};
-  if (base.camera) {
+  if (picked_camera) setup.eval.assumed_mirror.reset();
+  if (picked_camera) {
+    sceneCamera(setup.scene);  // checked before any point runs
+  } else if (base.camera) {
     setup.scene.camera->json = camera;
     setup.scene.camera->source += " (swept" + label + ")";
   } else {
@@ -314,8 +341,8 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
   // calibration's reach is calibrated as far as it sees (less 2 %, off the rim).
   setup.eval.calib_max_distance_m =
       std::min(setup.eval.calib_max_distance_m,
-               0.98 * (base.camera ? sceneCamera(setup.scene)->floorRangeM()
-                                   : OmniCamera(setup.assumed).floorRangeM()));
+               0.98 * (setup.scene.camera ? sceneCamera(setup.scene)->floorRangeM()
+                                          : OmniCamera(setup.assumed).floorRangeM()));
   // The options the localizer checks, checked now rather than mid-sweep.
   setup.eval.localizer.check();
   return setup;

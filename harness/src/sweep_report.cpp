@@ -81,6 +81,24 @@ std::string orDash(double v, int decimals) {
   return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : std::string("–");
 }
 
+// Parameter i's value as tables and legends show it: the number, or for cameras.index the
+// camera file's name.
+std::string valueLabel(const nlohmann::json& definition, std::size_t i, double value) {
+  if (definition["params"][i]["path"] == "cameras.index" && definition.contains("cameras")) {
+    const auto k = static_cast<std::size_t>(std::lround(value));
+    if (k < definition["cameras"].size())
+      return fs::path(definition["cameras"][k].get<std::string>()).stem().string();
+  }
+  return number(value);
+}
+
+std::string pointLabel(const nlohmann::json& definition, const SweepPointResult& p) {
+  std::string label;
+  for (std::size_t i = 0; i < p.values.size(); ++i)
+    label += (i ? ", " : "") + valueLabel(definition, i, p.values[i]);
+  return label;
+}
+
 std::string markdownText(const nlohmann::json& definition,
                          const std::vector<SweepPointResult>& points) {
   std::ostringstream m;
@@ -97,7 +115,7 @@ std::string markdownText(const nlohmann::json& definition,
   m << "\n";
   for (const SweepPointResult& p : points) {
     m << "|";
-    for (const double v : p.values) m << " " << number(v) << " |";
+    for (std::size_t i = 0; i < p.values.size(); ++i) m << " " << valueLabel(definition, i, p.values[i]) << " |";
     m << " " << (std::isfinite(p.success_rate) ? orDash(100 * p.success_rate, 1) + " %" : "–")
       << " | " << (std::isfinite(p.with_pose_rate) ? orDash(100 * p.with_pose_rate, 1) + " %" : "–")
       << " | " << pair(p.position_median_m, p.position_p95_m, 100, 1) << " / "
@@ -109,6 +127,67 @@ std::string markdownText(const nlohmann::json& definition,
   }
   m << "\n![sweep](sweep.png)\n";
   return m.str();
+}
+
+// The points' errors by the robot's distance from the center spot (EvalResult::by_distance).
+bool hasDistanceBins(const std::vector<SweepPointResult>& points) {
+  return !points.empty() && std::all_of(points.begin(), points.end(), [](const SweepPointResult& p) {
+    return p.summary.is_object() && p.summary.contains("by_distance");
+  });
+}
+
+double binFigure(const nlohmann::json& bin, const char* stat) {
+  const nlohmann::json& e = bin["position_error_m"];
+  return e.is_object() ? e[stat].get<double>() : SweepPointResult::kNone;
+}
+
+std::string distanceText(const nlohmann::json& definition,
+                         const std::vector<SweepPointResult>& points) {
+  if (!hasDistanceBins(points)) return "";
+  std::ostringstream m;
+  m << "\n## By the robot's distance from the center spot\n\n"
+       "Position error median / p95 (cm) and success, over the frames in each band.\n\n| point |";
+  const nlohmann::json& bins = points.front().summary["by_distance"];
+  for (const auto& b : bins)
+    m << " " << number(b["min_m"].get<double>()) << " – " << number(b["max_m"].get<double>()) << " m |";
+  m << "\n|---|";
+  for (std::size_t i = 0; i < bins.size(); ++i) m << "---|";
+  m << "\n";
+  for (const SweepPointResult& p : points) {
+    m << "| " << pointLabel(definition, p) << " |";
+    for (const auto& b : p.summary["by_distance"]) {
+      if (b["frames"].get<int>() == 0) {
+        m << " – |";
+        continue;
+      }
+      const nlohmann::json& rate = b["success_rate"];
+      m << " " << pair(binFigure(b, "median"), binFigure(b, "p95"), 100, 1) << ", "
+        << (rate.is_number() ? orDash(100 * rate.get<double>(), 0) + " %" : "–") << " |";
+    }
+    m << "\n";
+  }
+  m << "\n![by distance](by_distance.png)\n";
+  return m.str();
+}
+
+void distancePlot(const nlohmann::json& definition, const std::vector<SweepPointResult>& points,
+                  const std::string& path) {
+  const std::vector<cv::Scalar> colors = {plot_colors::kBlue,  plot_colors::kOrange,
+                                          plot_colors::kGreen, plot_colors::kPurple,
+                                          plot_colors::kGrey};
+  Plot plot("median position error by the robot's distance from the center spot",
+            "distance from the center spot (m, middle of each band)", "cm");
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    PlotSeries s{pointLabel(definition, points[k]), {}, colors[k % colors.size()],
+                 k < colors.size() ? PlotSeries::Style::kLine : PlotSeries::Style::kDots, 2};
+    for (const auto& b : points[k].summary["by_distance"]) {
+      const double v = binFigure(b, "median");
+      if (std::isfinite(v))
+        s.points.emplace_back(0.5 * (b["min_m"].get<double>() + b["max_m"].get<double>()), 100 * v);
+    }
+    plot.add(s);
+  }
+  writeStackedPlots(path, {plot}, 960, 420);
 }
 
 // sweep.md's sections on the points that failed and on those the shard has not run yet.
@@ -229,8 +308,10 @@ void writeSweep(const nlohmann::json& definition, std::vector<SweepPointResult> 
     if (p.error.empty()) ran.push_back(p);
   }
   writeFileAtomically((dir / "sweep.csv").string(), csvTable(definition).csv(ran));
-  writeFileAtomically((dir / "sweep.md").string(),
-                      markdownText(definition, ran) + incompleteText(definition, points));
+  writeFileAtomically((dir / "sweep.md").string(), markdownText(definition, ran) +
+                                                       distanceText(definition, ran) +
+                                                       incompleteText(definition, points));
+  if (hasDistanceBins(ran)) distancePlot(definition, ran, (dir / "by_distance.png").string());
   if (definition["params"].size() == 2) {
     heatMaps(definition, ran, (dir / "sweep.png").string());
   } else {

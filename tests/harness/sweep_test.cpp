@@ -101,6 +101,46 @@ TEST_CASE("an unknown path or an invalid mirror is an error before any point run
                     Contains("inlier_base_m"));
 }
 
+TEST_CASE("cameras.index picks a camera file; camera.KEY sweeps a camera's keys") {
+  SweepDefinition s = sweepOf("cameras.index=0:1:2");
+  CHECK_THROWS_WITH(setupPoint(s, sweepPoints(s)[0]), Contains("lists no cameras"));
+  s.cameras = {test::sourcePath("scenes/cameras/spherical.json"),
+               test::sourcePath("scenes/cameras/conical.json")};
+  const PointSetup a = setupPoint(s, sweepPoints(s)[0]), b = setupPoint(s, sweepPoints(s)[1]);
+  REQUIRE(a.scene.camera);
+  REQUIRE(b.scene.camera);
+  CHECK(a.scene.camera->json["profile"]["shape"] == "spherical");
+  CHECK(b.scene.camera->json["profile"]["shape"] == "conical");
+  CHECK(a.scene_key != b.scene_key);  // different frames: not reused across cameras
+  CHECK_FALSE(a.eval.assumed_mirror);
+  s.params.push_back(parseSweepParam("mirror.focal_px=160:170:2"));
+  CHECK_THROWS_WITH(setupPoint(s, sweepPoints(s)[0]), Contains("does not combine"));
+
+  // A scene whose camera is a profile: its keys, not the mirror's.
+  const auto dir = test::scratchDir("sweep_camera_keys");
+  nlohmann::json scene = readJsonFile(test::sourcePath("scenes/standard.json"));
+  scene.erase("mirror");
+  scene["camera"] = test::sourcePath("scenes/cameras/equiangular.json");
+  // Written elsewhere: its paths made absolute.
+  const auto absolute = [](nlohmann::json& j) {
+    j = test::sourcePath("scenes/" + j.get<std::string>());
+  };
+  absolute(scene["field"]);
+  absolute(scene["goal_asset"]);
+  absolute(scene["camera_robot"]["body_asset"]);
+  for (auto& robot : scene["robots"]) absolute(robot["asset"]);
+  const std::string path = (dir / "scene.json").string();
+  writeFileAtomically(path, scene.dump());
+  SweepDefinition gain = sweepOf("camera.profile.gain=3:4:2");
+  gain.scene_path = path;
+  const PointSetup g = setupPoint(gain, sweepPoints(gain)[1]);
+  CHECK(g.scene.camera->json["profile"]["gain"] == 4.0);
+  SweepDefinition mirror = sweepOf("mirror.focal_px=160:170:2");
+  mirror.scene_path = path;
+  CHECK_THROWS_WITH(setupPoint(mirror, sweepPoints(mirror)[0]),
+                    Contains("not a hyperbolic mirror spec") && Contains("camera.KEY"));
+}
+
 TEST_CASE("image.width scales the whole image with the same optics") {
   const SweepDefinition s = sweepOf("image.width=640:2048:2");
   const PointSetup small = setupPoint(s, sweepPoints(s)[0]);

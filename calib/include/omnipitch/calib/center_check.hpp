@@ -48,8 +48,8 @@ std::string centerCheckWarning(const CenterCheck& check);
 std::optional<RefineFrame> centerCheckFrame(const Localization& localization);
 
 /// The check on `frames` (centerCheckFrame's, or a tracked pose with its frame's kept edge
-/// pixels); none with fewer than kCenterCheckFrames.
-/// Throws InputError as refineCalibration does.
+/// pixels); none with fewer than kCenterCheckFrames, or where refineCalibration refuses the
+/// calibration (the check advises: it does not stop the run it is part of).
 std::optional<CenterCheck> checkCenter(const RadialCalibration& calibration,
                                        const NearestLineGrid& field,
                                        const std::vector<RefineFrame>& frames);

@@ -122,6 +122,12 @@ struct VisibilityBin {
   ScoreSummary summary;
 };
 
+/// Frames whose true pose lies [min_m, max_m) from the center spot (the last bin: on).
+struct DistanceBin {
+  double min_m = 0, max_m = 0;
+  ScoreSummary summary;
+};
+
 struct EvalResult {
   std::string mode = "frames";  // "frames", "track" (eval --track) or "score" (omnipitch score)
   bool unfolded = false;        // errors of the pose itself, not folded over the symmetry
@@ -140,6 +146,7 @@ struct EvalResult {
   ScoreSummary summary;  // folded; in track mode unfolded (success on the absolute errors)
   ScoreSummary visible;  // frames with at least kVisibleCircle of the circle in view
   std::vector<VisibilityBin> by_visibility;
+  std::vector<DistanceBin> by_distance;
   double render_ms = 0, canny_ms = 0, localize_ms = 0;  // medians
   double wall_s = 0;                                    // the whole run
   int frames_rendered = 0;  // 0 when the frames came from EvalOptions::reuse
@@ -155,6 +162,9 @@ struct EvalResult {
 constexpr double kVisibleCircle = 0.7;
 /// Edges of the visibility bins.
 inline const std::vector<double> kVisibilityEdges = {0.0, 0.1, 0.3, 0.5, 0.7, 0.9, 1.0};
+/// Edges of the distance bins (the robot's distance from the center spot, metres): how the
+/// error grows as the center circle and the far lines recede.
+inline const std::vector<double> kDistanceEdgesM = {0.0, 2.0, 4.0, 6.0, 8.0, 12.0};
 
 /// The calibration the harness localizes `scene` with: options.calib_path's, else one
 /// fitted to the mirror the localizer assumes (options.assumed_mirror, else the scene's)
@@ -175,7 +185,7 @@ inline const PoseErrors& countedErrors(const FrameRecord& f, bool unfolded) {
   return unfolded ? f.score.absolute : f.score.folded;
 }
 
-/// Fills summary, visible, by_visibility and right_half_share from the records' scores
+/// Fills summary, visible, by_visibility, by_distance and right_half_share from the records' scores
 /// (folded, or unfolded when `unfolded`).
 void summarizeRecords(EvalResult* result);
 

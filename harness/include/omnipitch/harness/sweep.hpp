@@ -11,6 +11,8 @@
 //   camera.KEY            a numeric key of the scene's `camera` (a mirror profile's or a
 //                         calibration camera's: camera.profile.gain, camera.focal_px), for
 //                         world and model alike; mirror.* and image.* need the `mirror` key
+//   cameras.index         which of the definition's camera files (SweepDefinition::cameras,
+//                         a study's "cameras") the scene is seen through: 0 .. count - 1
 //   assumed.field.KEY     a numeric key of the field spec the localizer is given (the
 //                         renderer keeps the scene's field)
 //   assumed.field.scale   that field spec's markings this many times their size (a field
@@ -52,6 +54,7 @@ std::vector<std::string> sweepPaths();
 struct SweepDefinition {
   std::string scene_path;
   std::vector<SweepParam> params;  // one or two
+  std::vector<std::string> cameras;  // the camera files cameras.index picks from
   int frames = 60;                 // per point, evenly spread over the trajectory
   EvalOptions eval;                // the base for every point
 
@@ -63,6 +66,7 @@ struct SweepDefinition {
 struct SweepStudy {
   std::string scene_path;
   std::vector<SweepParam> params;
+  std::vector<std::string> cameras;  // "cameras", relative to the study file
   int frames = 60;
 };
 /// Throws SpecError naming the file and the field that is wrong.
