@@ -301,25 +301,21 @@ void summarizeRecords(EvalResult* result) {
   r.visible = summarizeWhere(r.records, r.right, r.unfolded, [](const FrameRecord& f) {
     return f.circle_visible >= kVisibleCircle;
   });
-  r.by_visibility.clear();
-  for (std::size_t b = 0; b + 1 < kVisibilityEdges.size(); ++b) {
-    const double lo_v = kVisibilityEdges[b], hi_v = kVisibilityEdges[b + 1];
-    const bool last = b + 2 == kVisibilityEdges.size();
-    r.by_visibility.push_back(
-        {lo_v, hi_v, summarizeWhere(r.records, r.right, r.unfolded, [&](const FrameRecord& f) {
-           return f.circle_visible >= lo_v && (f.circle_visible < hi_v || last);
-         })});
-  }
-  r.by_distance.clear();
-  for (std::size_t b = 0; b + 1 < kDistanceEdgesM.size(); ++b) {
-    const double lo = kDistanceEdgesM[b], hi = kDistanceEdgesM[b + 1];
-    const bool last = b + 2 == kDistanceEdgesM.size();
-    r.by_distance.push_back(
-        {lo, hi, summarizeWhere(r.records, r.right, r.unfolded, [&](const FrameRecord& f) {
-           const double d = f.truth.t.norm();
-           return d >= lo && (d < hi || last);
-         })});
-  }
+  // Bins [edge k, edge k+1) of a frame's value, the last one closed (visibility) or open
+  // (distance) at its top.
+  const auto bins = [&](const std::vector<double>& edges, auto value, auto* out) {
+    out->clear();
+    for (std::size_t b = 0; b + 1 < edges.size(); ++b) {
+      const double lo = edges[b], hi = edges[b + 1];
+      const bool last = b + 2 == edges.size();
+      out->push_back({lo, hi, summarizeWhere(r.records, r.right, r.unfolded, [&](const FrameRecord& f) {
+                        const double v = value(f);
+                        return v >= lo && (v < hi || last);
+                      })});
+    }
+  };
+  bins(kVisibilityEdges, [](const FrameRecord& f) { return f.circle_visible; }, &r.by_visibility);
+  bins(kDistanceEdgesM, [](const FrameRecord& f) { return f.truth.t.norm(); }, &r.by_distance);
   int right = 0;
   for (const FrameRecord& f : r.records) right += f.ok && !f.score.twin_nearer ? 1 : 0;
   r.right_half_share = r.records.empty() ? 0.0 : static_cast<double>(right) / r.records.size();

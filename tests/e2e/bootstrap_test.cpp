@@ -13,6 +13,9 @@
 
 #include "calibration_truth.hpp"
 #include "omnipitch/calib/bootstrap.hpp"
+#include "omnipitch/calib/radial_law.hpp"
+#include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/harness/evaluation.hpp"
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/statistics.hpp"
 #include "omnipitch/localizer/localizer_setup.hpp"
@@ -41,11 +44,11 @@ std::vector<Pose2> randomPoses(const FieldSpec& field, int count, unsigned seed)
 
 }  // namespace
 
-TEST_CASE("calib bootstrap: a calibration from rendered field frames alone, through each mirror") {
-  for (const char* mirror : {"scenes/mirrors/default.json", "scenes/mirrors/narrow_lens.json"}) {
-    Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
-    scene.mirror = loadMirrorSpec(test::sourcePath(mirror));
-    const OmniCamera camera(scene.mirror);
+// Frames through `scene`'s camera, bootstrapped; scored against that camera.
+void bootstrapThrough(const Scene& scene, const std::string& mirror) {
+  {
+    const std::shared_ptr<const CameraModel> camera_model = sceneCamera(scene);
+    const CameraModel& camera = *camera_model;
     OmniRenderer renderer(scene);
     const std::vector<Pose2> truths = randomPoses(scene.field, 12, 7);
     std::vector<cv::Mat> frames;
@@ -70,7 +73,7 @@ TEST_CASE("calib bootstrap: a calibration from rendered field frames alone, thro
     std::printf(
         "bootstrap %s: law %s; center off %.2f px; floor 1-5 m: start %.1f cm, refined %.1f cm; %d "
         "of %zu poses within 5 cm; refusal '%s'\n",
-        mirror, r.chosen.law.describe().c_str(), center_px, 100 * start_m, 100 * floor_m, right,
+        mirror.c_str(), r.chosen.law.describe().c_str(), center_px, 100 * start_m, 100 * floor_m, right,
         truths.size(), r.refusal.c_str());
     // New frames localized through the result and through the camera's own calibration.
     const std::vector<Pose2> others = randomPoses(scene.field, 12, 11);
@@ -78,8 +81,7 @@ TEST_CASE("calib bootstrap: a calibration from rendered field frames alone, thro
     setup.image_size = frames.front().size();
     setup.rim_px = camera.rimRadiusPx();
     const Localizer bootstrapped = makeLocalizer(c, scene.field, setup);
-    const Localizer reference =
-        makeLocalizer(calibrateCamera(camera).calibration, scene.field, setup);
+    const Localizer reference = makeLocalizer(sceneCalibration(scene), scene.field, setup);
     std::vector<double> errors[2];
     for (std::size_t i = 0; i < others.size(); ++i) {
       const cv::Mat image = renderer.render(others[i], static_cast<int>(100 + i)).image;
@@ -99,6 +101,45 @@ TEST_CASE("calib bootstrap: a calibration from rendered field frames alone, thro
     CHECK(center_px <= 1.0);
     CHECK(floor_m <= 0.02);
   }
+}
+
+TEST_CASE("calib bootstrap: a calibration from rendered field frames alone, through each mirror") {
+  for (const char* mirror : {"scenes/mirrors/default.json", "scenes/mirrors/narrow_lens.json"}) {
+    Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
+    scene.mirror = loadMirrorSpec(test::sourcePath(mirror));
+    bootstrapThrough(scene, mirror);
+  }
+}
+
+// Issue 31's goal for mirrors that are not hyperbolic, not met yet, so hidden ([.]: run it
+// by name). Measured: on the equiangular mirror the bootstrap picks a hyperbolic law
+// (s 0.76), the center 7.6 px off, and poses none of the 12 frames; on the tangent-law
+// camera it picks an equiangular law at the edge of its grid (s 10) and refuses ("0
+// frames posed"). The localizer through the camera's own degree-8 fit poses none of the
+// new frames either (the equiangular mirror's polynomial is 32 cm off at 10 m).
+TEST_CASE("calib bootstrap through mirrors that are not hyperbolic", "[.][goal]") {
+  // The equiangular mirror of scenes/cameras/, and a camera of the law d = a tan(b rho) (a
+  // 0.75 m, 1 / b 220 px, as a degree-10 polynomial to 10 m) seen from 0.75 m.
+  Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
+  const std::string equiangular = test::sourcePath("scenes/cameras/equiangular.json");
+  scene.camera = SceneCameraSpec{readJsonFile(equiangular), equiangular};
+  bootstrapThrough(scene, "equiangular");
+
+  RadialLaw tangent;
+  tangent.family = RadialLawFamily::kTangent;
+  tangent.scale_m = 0.75;
+  tangent.scale_px = 220;
+  const CalibrationFit fit = tangent.toCalibration({511.5, 383.5}, 340, 10, 10.0);
+  const auto path = test::scratchDir("bootstrap_tangent") / "tangent.json";
+  fit.calibration.save(path.string());
+  scene.camera = SceneCameraSpec{{{"kind", "calibration"},
+                                  {"calibration", path.string()},
+                                  {"viewpoint_height_m", 0.75},
+                                  {"width", 1024},
+                                  {"height", 768},
+                                  {"rim_radius_px", 364}},
+                                 "tangent"};
+  bootstrapThrough(scene, "tangent");
 }
 
 TEST_CASE("calib bootstrap: frames that do not fix the center are refused") {
