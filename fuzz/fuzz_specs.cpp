@@ -1,5 +1,6 @@
-// The JSON readers of specs and scenes: the first byte picks the reader (field spec,
-// mirror spec, scene, radial calibration), the rest is the file. A scene is read as if it
+// The JSON readers of specs and scenes: the first byte picks the reader (the digits '0' ..
+// '4': field spec, mirror spec, scene, radial calibration, camera file), the rest is the
+// file. A camera is read as if it stood in scenes/cameras/ and traced at a few pixels. A scene is read as if it
 // stood in the project's scenes/ folder, so that its fields, mirrors and assets resolve.
 
 #include <cstddef>
@@ -8,6 +9,7 @@
 #include "fuzz_input.hpp"
 #include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/field/field_spec.hpp"
+#include "omnipitch/mirror/camera_spec.hpp"
 #include "omnipitch/mirror/mirror_spec.hpp"
 #include "omnipitch/mirror/radial_calibration.hpp"
 #include "omnipitch/sim/scene.hpp"
@@ -18,7 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size < 1) return 0;
   const std::string path = fuzz::writeInput(data + 1, size - 1, "spec.json");
   fuzz::expectCleanErrors([&] {
-    switch (data[0] % 4) {
+    switch ((data[0] + 2) % 5) {  // '0' (48) -> 0 .. '4' (52) -> 4
       case 0:
         loadFieldSpec(path);
         break;
@@ -28,8 +30,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       case 2:
         sceneFromJson(readJsonFile(path), OMNIPITCH_SOURCE_DIR "/scenes/fuzzed.json");
         break;
-      default:
+      case 3:
         RadialCalibration::load(path);
+        break;
+      default: {
+        const auto camera = cameraFromJson(readJsonFile(path), path, OMNIPITCH_SOURCE_DIR "/scenes/cameras");
+        for (const double share : {0.0, 0.3, 0.7, 1.0}) {
+          const Eigen::Vector2d px = camera->center() + Eigen::Vector2d(share * camera->rimRadiusPx(), 0.0);
+          camera->backProject(px);
+          camera->floorToPixel({share * 5.0, 1.0});
+        }
+      }
     }
   });
   return 0;

@@ -141,6 +141,7 @@ int runCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   CliAction action;
   addMirrorCommands(app, io, action);
   addRenderCommand(app, io, action);
+  addTwinCommand(app, io, action);
   addLocalizeCommand(app, io, action);
   addTrackCommand(app, io, action);
   addEvalCommands(app, io, action);

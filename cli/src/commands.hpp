@@ -68,6 +68,7 @@ void applyEvalFlags(const EvalFlags& flags, EvalOptions& options);
 
 void addMirrorCommands(CLI::App& app, const CliIo& io, CliAction& action);
 void addRenderCommand(CLI::App& app, const CliIo& io, CliAction& action);
+void addTwinCommand(CLI::App& app, const CliIo& io, CliAction& action);
 void addLocalizeCommand(CLI::App& app, const CliIo& io, CliAction& action);
 void addTrackCommand(CLI::App& app, const CliIo& io, CliAction& action);
 void addEvalCommands(CLI::App& app, const CliIo& io, CliAction& action);

@@ -15,6 +15,7 @@
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/harness/mirror_info.hpp"
+#include "omnipitch/mirror/camera_spec.hpp"
 #include "omnipitch/mirror/omni_camera.hpp"
 #include "omnipitch/mirror/radial_calibration.hpp"
 
@@ -55,6 +56,13 @@ struct FileArg {
   std::string mirror_path;
 };
 
+// A mirror spec (scenes/mirrors/), or a camera file (scenes/cameras/, with its "kind").
+std::unique_ptr<CameraModel> loadAnyCamera(const std::string& path) {
+  const nlohmann::json j = readJsonFile(path);
+  if (j.is_object() && j.contains("kind")) return loadCamera(path);
+  return std::make_unique<OmniCamera>(mirrorSpecFromJson(j, path));
+}
+
 // mirror info
 void addMirrorInfo(CLI::App* mirror, const CliIo& io, CliAction& action) {
   auto opts = std::make_shared<FileArg>();
@@ -63,7 +71,8 @@ void addMirrorInfo(CLI::App* mirror, const CliIo& io, CliAction& action) {
   CLI::App* cmd = mirror->add_subcommand(
       "info",
       "Parameters, unified model, horizon, floor range, ground resolution and calibration fit");
-  cmd->add_option("MIRROR", opts->mirror_path, "mirror spec (JSON, see scenes/mirrors/)")
+  cmd->add_option("MIRROR", opts->mirror_path,
+                  "mirror spec (scenes/mirrors/) or camera file (scenes/cameras/)")
       ->required();
   cmd->add_flag("--json", *json, "print one JSON object instead of text");
   cmd->add_option("--degree", calib->calib_degree, "degree of the radial polynomial fitted")
@@ -75,8 +84,7 @@ void addMirrorInfo(CLI::App* mirror, const CliIo& io, CliAction& action) {
       ->check(positiveUpTo(100));
   cmd->callback([&action, &io, opts, json, calib] {
     action = [&io, opts, json, calib] {
-      const OmniCamera camera(loadMirrorSpec(opts->mirror_path));
-      const nlohmann::json info = mirrorInfo(camera, *calib);
+      const nlohmann::json info = mirrorInfo(*loadAnyCamera(opts->mirror_path), *calib);
       if (*json) {
         io.out << info.dump(2) << "\n";
       } else {
@@ -127,7 +135,9 @@ void addMirrorCalibrate(CLI::App* mirror, const CliIo& io, CliAction& action) {
   auto opts = std::make_shared<Opts>();
   CLI::App* cmd = mirror->add_subcommand(
       "calibrate", "Fit the radial polynomial calibration of a mirror and save it as JSON");
-  cmd->add_option("MIRROR", opts->mirror_path, "mirror spec (JSON)")->required();
+  cmd->add_option("MIRROR", opts->mirror_path,
+                  "mirror spec (scenes/mirrors/) or camera file (scenes/cameras/)")
+      ->required();
   cmd->add_option("--out", opts->out_path, "calibration file to write")->required();
   cmd->add_option("--degree", opts->degree, "polynomial degree")
       ->default_val(kDefaultCalibrationDegree)
@@ -137,8 +147,8 @@ void addMirrorCalibrate(CLI::App* mirror, const CliIo& io, CliAction& action) {
       ->check(positiveUpTo(100));
   cmd->callback([&action, &io, opts] {
     action = [&io, opts] {
-      const OmniCamera camera(loadMirrorSpec(opts->mirror_path));
-      const CalibrationFit fit = calibrateCamera(camera, opts->degree, opts->max_distance_m);
+      const CalibrationFit fit =
+          calibrateCamera(*loadAnyCamera(opts->mirror_path), opts->degree, opts->max_distance_m);
       fit.calibration.save(opts->out_path);
       io.out << fmt::format(
           "wrote {}: degree {}, 0 .. {:.2f} m ({:.1f} px), rms {:.2f} cm, max {:.2f} cm\n",

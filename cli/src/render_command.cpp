@@ -10,14 +10,16 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "frame_source.hpp"
 #include "omnipitch/cli/cli.hpp"
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
-#include "omnipitch/mirror/mirror_spec.hpp"
 #include "omnipitch/common/units.hpp"
 #include "omnipitch/harness/pose_csv.hpp"
 #include "omnipitch/harness/track_csv.hpp"
+#include "omnipitch/harness/twin.hpp"
+#include "omnipitch/mirror/mirror_spec.hpp"
 #include "omnipitch/report/plot.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
 
@@ -37,7 +39,7 @@ void replaceCamera(const RenderOptions& o, Scene* scene) {
     return std::filesystem::absolute(p).lexically_normal().string();
   }(o.camera_path.empty() ? o.calib_path : o.camera_path);
   if (!o.camera_path.empty()) {
-    scene->camera = SceneCameraSpec{readJsonFile(absolute), absolute};
+    scene->camera = SceneCameraSpec{readJsonFile(absolute), absolute, nullptr};
     auto& json = scene->camera->json;
     if (json.is_object() && json.contains("calibration") && json["calibration"].is_string()) {
       json["calibration"] = (std::filesystem::path(absolute).parent_path() /
@@ -63,7 +65,7 @@ void replaceCamera(const RenderOptions& o, Scene* scene) {
                                      {"width", width},
                                      {"height", rows},
                                      {"rim_radius_px", o.rim_px}},
-                                    "--calib " + o.calib_path};
+                                    "--calib " + o.calib_path, nullptr};
   }
   scene->mirror_path.clear();
   sceneCamera(*scene);  // checked before anything is written
@@ -148,6 +150,61 @@ int runRender(const RenderOptions& o, const CliIo& io) {
   return kExitOk;
 }
 
+// `omnipitch twin`: each frame localized, its twin rendered through the frame's calibration
+// at that pose, and the two compared by floor distance.
+struct TwinCommandOptions {
+  FrameSourceOptions source;
+  std::vector<std::string> frames;
+  std::string out_dir;
+  TwinOptions twin;
+};
+
+std::string shareText(int part, int whole) {
+  return whole > 0 ? fmt::format("{:5.1f} %", 100.0 * part / whole) : std::string("      -");
+}
+
+int runTwin(const TwinCommandOptions& o, const CliIo& io) {
+  FrameSource source(o.source);
+  TwinOptions options = o.twin;
+  if (!(options.viewpoint_height_m > 0)) {
+    // Checked before any frame is read: the calibration's own height, or --height.
+    const auto& tilt = source.calibration().tilt();
+    if (!tilt) throw InputError("twin needs --height: the viewpoint's height above the floor, metres (the calibration has no tilt that says it)");
+    options.viewpoint_height_m = tilt->viewpoint_height_m;
+  }
+  OutputFolder folder(o.out_dir, /*lock=*/true);
+  nlohmann::json all = nlohmann::json::array();
+  for (const std::string& path : o.frames) {
+    const cv::Mat frame = source.read(path);
+    const Localization l = source.localizer().localize(frame);
+    const TwinResult t = makeTwin(frame, l, source.localizer().searchMask(), source.calibration(),
+                                  source.field(), options);
+    const std::string stem = std::filesystem::path(path).stem().string();
+    writePng((std::filesystem::path(o.out_dir) / (stem + "_twin.png")).string(), t.side_by_side);
+    nlohmann::json j = toJson(t);
+    j["frame"] = path;
+    all.push_back(j);
+    io.out << fmt::format("{}: pose ({:.3f}, {:.3f}, {:.2f} deg)\n", path, t.pose.x(), t.pose.y(),
+                          t.pose.theta * kDegPerRad)
+           << "  floor band    twin's line edges matched    frame's line edges explained\n";
+    for (const TwinBand* b : [&] {
+           std::vector<const TwinBand*> v;
+           for (const TwinBand& x : t.bands) v.push_back(&x);
+           v.push_back(&t.all);
+           return v;
+         }()) {
+      io.out << fmt::format("  {:>4.0f} - {:<4.0f} m  {} of {:>6}             {} of {:>6}\n",
+                            b->from_m, b->to_m, shareText(b->twin_matched, b->twin_edges),
+                            b->twin_edges, shareText(b->frame_explained, b->frame_edges),
+                            b->frame_edges);
+    }
+  }
+  writeFileAtomically((std::filesystem::path(o.out_dir) / "twin.json").string(), all.dump(2) + "\n");
+  folder.keep();
+  io.out << "wrote " << o.frames.size() << " twin(s) and twin.json to " << o.out_dir << "\n";
+  return kExitOk;
+}
+
 }  // namespace
 
 void addRenderCommand(CLI::App& app, const CliIo& io, CliAction& action) {
@@ -179,6 +236,28 @@ void addRenderCommand(CLI::App& app, const CliIo& io, CliAction& action) {
       ->check(finiteIn(0, 1e5));
   camera->excludes(calib);
   cmd->callback([&action, &io, o] { action = [&io, o] { return runRender(*o, io); }; });
+}
+
+void addTwinCommand(CLI::App& app, const CliIo& io, CliAction& action) {
+  auto o = std::make_shared<TwinCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "twin",
+      "Localize real frames, render each one's twin through its calibration at that pose, and "
+      "compare their line edges by floor distance");
+  cmd->add_option("FRAME", o->frames, "real omni frames (PNG or JPEG)")->required();
+  addFrameSourceOptions(cmd, o->source);
+  cmd->add_option("--height", o->twin.viewpoint_height_m,
+                  "the viewpoint's height above the floor, metres (default: the calibration's "
+                  "tilt height)")
+      ->check(finiteIn(0.01, 100));
+  cmd->add_option("--match-px", o->twin.match_px, "an edge this near is the same edge (default 2)")
+      ->check(finiteIn(0.1, 50));
+  cmd->add_option("--goal-asset", o->twin.goal_asset,
+                  "glTF of a goal, drawn at both goal lines (default: none)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", o->out_dir, "output folder: FRAME_twin.png per frame, twin.json")
+      ->required();
+  cmd->callback([&action, &io, o] { action = [&io, o] { return runTwin(*o, io); }; });
 }
 
 }  // namespace omnipitch

@@ -24,15 +24,50 @@ std::string cell(const nlohmann::json& v, const char* spec) {
   return v.is_number() ? fmt::format(fmt::runtime(spec), v.get<double>()) : std::string("-");
 }
 
+// The hyperbolic mirror's own lines of the report.
+void printHyperbolicHeader(const nlohmann::json& info, std::ostream& out) {
+  const auto num = [&](const char* key, const char* spec) { return cell(info.at(key), spec); };
+  out << "mirror            " << info.at("name").get<std::string>() << "\n"
+      << "hyperboloid       a = " << num("a_m", "{:.6g}") << " m, b = " << num("b_m", "{:.6g}")
+      << " m, rim radius " << num("rim_radius_m", "{:.4g}") << " m\n"
+      << "viewpoint height  " << num("viewpoint_height_m", "{:.4g}") << " m\n"
+      << "camera            f = " << num("focal_px", "{:.6g}") << " px, axis at ("
+      << num("cx", "{:.2f}") << ", " << num("cy", "{:.2f}") << "), image "
+      << info.at("width").get<int>() << " x " << info.at("height").get<int>() << "\n"
+      << "mounting          " << (info.at("ideal_mounting").get<bool>() ? "ideal" : "non-ideal")
+      << " (tilt " << num("tilt_deg", "{:.4g}") << " deg toward "
+      << num("tilt_azimuth_deg", "{:.4g}") << " deg, camera offset ("
+      << num("camera_offset_x_m", "{:.4g}") << ", " << num("camera_offset_y_m", "{:.4g}") << ", "
+      << num("camera_offset_z_m", "{:.4g}") << ") m, principal offset ("
+      << num("principal_offset_u_px", "{:.4g}") << ", " << num("principal_offset_v_px", "{:.4g}")
+      << ") px)\n"
+      << "unified model     xi = " << num("xi", "{:.6f}")
+      << ", gamma = " << num("gamma_px", "{:.4f}") << " px\n"
+      << "horizon radius    " << num("horizon_radius_px", "{:.2f}") << " px (ideal mounting)\n"
+      << "rim radius        " << num("rim_radius_px", "{:.2f}") << " px (ideal mounting)\n"
+      << "floor seen        all around out to " << num("floor_range_m", "{:.2f}") << " m\n\n";
+}
+
 }  // namespace
 
-nlohmann::json mirrorInfo(const OmniCamera& camera, const MirrorInfoOptions& options) {
-  const MirrorSpec& s = camera.spec();
-  nlohmann::json info = toJson(s);
-  info["ideal_mounting"] = s.mounting.isIdeal();
-  info["xi"] = camera.xi();
-  info["gamma_px"] = camera.gammaPx();
-  info["horizon_radius_px"] = camera.horizonRadiusPx();
+nlohmann::json mirrorInfo(const CameraModel& camera, const MirrorInfoOptions& options) {
+  nlohmann::json info;
+  if (const auto* omni = dynamic_cast<const OmniCamera*>(&camera)) {
+    const MirrorSpec& s = omni->spec();
+    info = toJson(s);
+    info["ideal_mounting"] = s.mounting.isIdeal();
+    info["xi"] = omni->xi();
+    info["gamma_px"] = omni->gammaPx();
+    info["horizon_radius_px"] = omni->horizonRadiusPx();
+  } else {
+    info = {{"width", camera.width()},
+            {"height", camera.height()},
+            {"cx", camera.center().x()},
+            {"cy", camera.center().y()},
+            {"viewpoint_height_m", camera.viewpoint().z()},
+            {"viewpoint_spread_m", camera.viewpointSpreadM()}};
+  }
+  info["kind"] = camera.kind();
   info["rim_radius_px"] = camera.rimRadiusPx();
   const double range = camera.floorRangeM();
   info["floor_range_m"] = numberOrNull(range);
@@ -69,25 +104,21 @@ nlohmann::json mirrorInfo(const OmniCamera& camera, const MirrorInfoOptions& opt
 
 void printMirrorInfo(const nlohmann::json& info, std::ostream& out) {
   const auto num = [&](const char* key, const char* spec) { return cell(info.at(key), spec); };
-  out << "mirror            " << info.at("name").get<std::string>() << "\n"
-      << "hyperboloid       a = " << num("a_m", "{:.6g}") << " m, b = " << num("b_m", "{:.6g}")
-      << " m, rim radius " << num("rim_radius_m", "{:.4g}") << " m\n"
-      << "viewpoint height  " << num("viewpoint_height_m", "{:.4g}") << " m\n"
-      << "camera            f = " << num("focal_px", "{:.6g}") << " px, axis at ("
-      << num("cx", "{:.2f}") << ", " << num("cy", "{:.2f}") << "), image "
-      << info.at("width").get<int>() << " x " << info.at("height").get<int>() << "\n"
-      << "mounting          " << (info.at("ideal_mounting").get<bool>() ? "ideal" : "non-ideal")
-      << " (tilt " << num("tilt_deg", "{:.4g}") << " deg toward "
-      << num("tilt_azimuth_deg", "{:.4g}") << " deg, camera offset ("
-      << num("camera_offset_x_m", "{:.4g}") << ", " << num("camera_offset_y_m", "{:.4g}") << ", "
-      << num("camera_offset_z_m", "{:.4g}") << ") m, principal offset ("
-      << num("principal_offset_u_px", "{:.4g}") << ", " << num("principal_offset_v_px", "{:.4g}")
-      << ") px)\n"
-      << "unified model     xi = " << num("xi", "{:.6f}")
-      << ", gamma = " << num("gamma_px", "{:.4f}") << " px\n"
-      << "horizon radius    " << num("horizon_radius_px", "{:.2f}") << " px (ideal mounting)\n"
-      << "rim radius        " << num("rim_radius_px", "{:.2f}") << " px (ideal mounting)\n"
-      << "floor seen        all around out to " << num("floor_range_m", "{:.2f}") << " m\n\n";
+  if (info.at("kind") != "hyperbolic") {
+    out << "camera            " << info.at("kind").get<std::string>() << ", image "
+        << info.at("width").get<int>() << " x " << info.at("height").get<int>() << ", axis at ("
+        << num("cx", "{:.2f}") << ", " << num("cy", "{:.2f}") << ")\n"
+        << "viewpoint         " << num("viewpoint_height_m", "{:.4f}")
+        << " m up (nearest the rays); they pass it within "
+        << cell(1000.0 * info.at("viewpoint_spread_m").get<double>(), "{:.2f}") << " mm\n"
+        << "rim radius        " << num("rim_radius_px", "{:.2f}") << " px\n"
+        << "floor seen        all around out to "
+        << (info.at("floor_range_m").is_null() ? std::string("the horizon")
+                                               : num("floor_range_m", "{:.2f}") + " m")
+        << "\n\n";
+  } else {
+    printHyperbolicHeader(info, out);
+  }
 
   out << "ground resolution (cm per pixel, mean over azimuths)\n"
       << "  distance_m  radial  tangential\n";

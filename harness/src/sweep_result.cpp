@@ -64,10 +64,8 @@ SweepPointResult pointResult(const SweepPoint& point, const PointSetup& setup,
   MirrorInfoOptions mi;
   mi.calib_degree = setup.eval.calib_degree;
   mi.calib_max_distance_m = setup.eval.calib_max_distance_m;
-  if (omni) {
-    p.resolution = mirrorInfo(*omni, mi);
-    p.resolution.erase("calibration");
-  }
+  p.resolution = mirrorInfo(*camera, mi);
+  p.resolution.erase("calibration");
   return p;
 }
 

@@ -14,6 +14,10 @@ constexpr double kRadiusTolerancePx = 1e-10;
 
 }  // namespace
 
+double CameraModel::seenRadiusPx() const {
+  return std::min(rimRadiusPx(), std::hypot(width(), height()));
+}
+
 bool CameraModel::inImage(const Eigen::Vector2d& pixel) const {
   return pixel.x() >= -0.5 && pixel.x() <= width() - 0.5 && pixel.y() >= -0.5 &&
          pixel.y() <= height() - 0.5;
@@ -39,7 +43,7 @@ std::optional<Eigen::Vector2d> CameraModel::floorToPixel(const Eigen::Vector2d& 
     seen_any = true;
     return f->norm();
   };
-  const double reach = rimRadiusPx() + 1.0;
+  const double reach = seenRadiusPx() + 1.0;
   double lo = 0.0, d_lo = distanceAt(0.0);
   for (double rho = kScanStepPx; lo < reach; rho += kScanStepPx) {
     const double hi = std::min(rho, reach);
@@ -109,7 +113,7 @@ double CameraModel::floorRangeM() const {
 double CameraModel::viewpointSpreadM() const {
   const Eigen::Vector3d v = viewpoint();
   double spread = 0.0;
-  for (double rho = 0.0; rho <= rimRadiusPx(); rho += 1.0) {
+  for (double rho = 0.0; rho <= seenRadiusPx(); rho += 1.0) {
     const std::optional<Ray> ray = backProject(center() + Eigen::Vector2d(rho, 0.0));
     if (!ray || !(ray->direction.z() < 0.0)) continue;
     const Eigen::Vector3d w = v - ray->origin;

@@ -328,7 +328,8 @@ ProfileCamera::ProfileCamera(const ProfileCameraSpec& spec)
   // The point on the axis nearest to the rays (least squares, each ray weighted by the
   // pixels of its ring): z = sum A.B / sum A.A, A = e_z - d_z d, B = o - (o.d) d.
   double num = 0.0, den = 0.0;
-  for (double rho = 0.5; rho < rim_radius_px_; rho += 0.5) {
+  const double seen = std::min(rim_radius_px_, std::hypot(spec_.width, spec_.height));
+  for (double rho = 0.5; rho < seen; rho += 0.5) {
     const std::optional<Trace> t = trace(rho);
     if (!t) continue;
     const Eigen::Vector3d o(t->r, 0.0, t->z), d(t->dir_r, 0.0, t->dir_z);

@@ -36,6 +36,7 @@ double msSince(Clock::time_point t0) {
 // the mast that holds the mirror) would see nothing but the body's inside: refused.
 void checkViewpointAboveBody(const Scene& scene, const CameraModel& camera) {
   constexpr double kAxisM = 0.1;  // the part of the body that can hold the viewpoint
+  if (scene.body_asset.empty()) return;
   const Eigen::Vector3d v = camera.viewpoint();
   double top = -1e9;
   for (const Vertex& p : loadGltfMesh(scene.body_asset).vertices) {
@@ -62,7 +63,7 @@ int cubeFaceSizeFor(const CameraModel& camera) {
   } else {
     double finest = M_PI;
     const Eigen::Vector2d c = camera.center();
-    for (double rho = 1.0; rho + 1.0 <= camera.rimRadiusPx(); rho += 1.0) {
+    for (double rho = 1.0; rho + 1.0 <= camera.seenRadiusPx(); rho += 1.0) {
       const std::optional<Ray> here = camera.backProject(c + Eigen::Vector2d(rho, 0.0));
       const std::optional<Ray> out = camera.backProject(c + Eigen::Vector2d(rho + 1.0, 0.0));
       const std::optional<Ray> across = camera.backProject(c + Eigen::Vector2d(rho, 1.0));

@@ -374,6 +374,7 @@ void readCamera(JsonObjectReader& r, const fs::path& base, Scene* s) {
 
 std::shared_ptr<const CameraModel> sceneCamera(const Scene& scene) {
   if (!scene.camera) return std::make_shared<OmniCamera>(scene.mirror);
+  if (scene.camera->model) return scene.camera->model;
   return cameraFromJson(scene.camera->json, scene.camera->source, ".");
 }
 

@@ -41,8 +41,10 @@ std::vector<SceneObject> sceneObjects(const Scene& scene) {
     out.push_back({std::move(mesh), id, field_from_model, false, {}});
     return &out.back();
   };
-  add(loadGltfMesh(scene.body_asset), surface_id::kOwnBody, Eigen::Matrix4d::Identity())
-      ->moves_with_camera = true;
+  if (!scene.body_asset.empty()) {
+    add(loadGltfMesh(scene.body_asset), surface_id::kOwnBody, Eigen::Matrix4d::Identity())
+        ->moves_with_camera = true;
+  }
   for (std::size_t i = 0; i < scene.robots.size(); ++i) {
     SceneObject* robot = add(loadGltfMesh(scene.robots[i].asset_path),
                              static_cast<std::uint16_t>(surface_id::kFirstRobot + i),

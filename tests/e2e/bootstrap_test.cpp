@@ -122,7 +122,7 @@ TEST_CASE("calib bootstrap through mirrors that are not hyperbolic", "[.][goal]"
   // 0.75 m, 1 / b 220 px, as a degree-10 polynomial to 10 m) seen from 0.75 m.
   Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
   const std::string equiangular = test::sourcePath("scenes/cameras/equiangular.json");
-  scene.camera = SceneCameraSpec{readJsonFile(equiangular), equiangular};
+  scene.camera = SceneCameraSpec{readJsonFile(equiangular), equiangular, nullptr};
   bootstrapThrough(scene, "equiangular");
 
   RadialLaw tangent;
@@ -138,7 +138,7 @@ TEST_CASE("calib bootstrap through mirrors that are not hyperbolic", "[.][goal]"
                                   {"width", 1024},
                                   {"height", 768},
                                   {"rim_radius_px", 364}},
-                                 "tangent"};
+                                 "tangent", nullptr};
   bootstrapThrough(scene, "tangent");
 }
 

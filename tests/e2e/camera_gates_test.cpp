@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "omnipitch/harness/evaluation.hpp"
+#include "omnipitch/harness/twin.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 #include "omnipitch/scoring/scoring.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
@@ -54,4 +55,35 @@ TEST_CASE("the lab's carpet calibration as a camera: 200 random poses of its fie
   // the walls and goals. The goal of 98 % is not met; this bar keeps what holds from
   // getting worse.
   CHECK(s.success_rate >= 0.90);
+}
+
+TEST_CASE("the twin of a rendered frame explains its edges; a twin at another pose does not") {
+  // A frame of the lab's field rendered through its carpet calibration is its own twin's
+  // twin: the same camera, field and pose, so the edges agree but for the sensor's noise
+  // and blur. The same frame against a twin 0.3 m off shows what a gap looks like.
+  const Scene scene = loadScene(test::sourcePath("scenes/real/cnc-lab-2015/rendered_carpet.json"));
+  OmniRenderer renderer(scene);
+  const RadialCalibration calibration = sceneCalibration(scene);
+  const Localizer localizer = sceneLocalizer(scene, calibration);
+  const Pose2 truth(0.4, -0.3, 0.5);
+  const cv::Mat frame = renderer.render(truth, 0).image;
+  Localization l = localizer.localize(frame);
+  REQUIRE(l.estimate.ok);
+  TwinOptions options;
+  options.viewpoint_height_m = 0.8;
+  const TwinResult same = makeTwin(frame, l, localizer.searchMask(), calibration, scene.field, options);
+  l.estimate.field_from_robot = Pose2(truth.x() + 0.3, truth.y(), truth.theta);
+  const TwinResult off = makeTwin(frame, l, localizer.searchMask(), calibration, scene.field, options);
+  const auto share = [](int part, int whole) { return whole > 0 ? double(part) / whole : 0.0; };
+  std::printf("twin of a rendered frame: twin's edges matched %.1f %%, frame's explained %.1f %%; "
+              "0.3 m off: %.1f %%, %.1f %%\n",
+              100 * share(same.all.twin_matched, same.all.twin_edges),
+              100 * share(same.all.frame_explained, same.all.frame_edges),
+              100 * share(off.all.twin_matched, off.all.twin_edges),
+              100 * share(off.all.frame_explained, off.all.frame_edges));
+  CHECK(same.all.twin_edges > 1000);
+  CHECK(share(same.all.twin_matched, same.all.twin_edges) >= 0.95);
+  CHECK(share(same.all.frame_explained, same.all.frame_edges) >= 0.95);
+  CHECK(share(off.all.frame_explained, off.all.frame_edges) <= 0.5);
+  CHECK(same.side_by_side.cols == 2 * frame.cols);
 }

@@ -31,7 +31,7 @@ Scene plainScene() {
 }
 
 void useCamera(Scene* s, const nlohmann::json& json, const std::string& source) {
-  s->camera = SceneCameraSpec{json, source};
+  s->camera = SceneCameraSpec{json, source, nullptr};
   s->mirror_path.clear();
 }
 

@@ -8,6 +8,7 @@
 
 #include <iosfwd>
 
+#include "omnipitch/mirror/camera_model.hpp"
 #include "omnipitch/mirror/omni_camera.hpp"
 #include "omnipitch/mirror/radial_calibration.hpp"
 
@@ -19,9 +20,11 @@ struct MirrorInfoOptions {
       kDefaultCalibrationDistanceM;  // the fit covers floor distances 0 .. this, metres
 };
 
-/// The report as JSON; the keys `a_m`, `b_m`, `viewpoint_height_m`, `focal_px`, `cx`,
-/// `cy`, `width`, `height`, `xi`, `gamma_px`, `horizon_radius_px` are a contract.
-nlohmann::json mirrorInfo(const OmniCamera& camera, const MirrorInfoOptions& options);
+/// The report as JSON; for a hyperbolic mirror the keys `a_m`, `b_m`,
+/// `viewpoint_height_m`, `focal_px`, `cx`, `cy`, `width`, `height`, `xi`, `gamma_px`,
+/// `horizon_radius_px` are a contract; for any other camera `kind`, `width`, `height`,
+/// `cx`, `cy`, `viewpoint_height_m` and `viewpoint_spread_m` (camera_model.hpp).
+nlohmann::json mirrorInfo(const CameraModel& camera, const MirrorInfoOptions& options);
 
 /// The same report as aligned text.
 void printMirrorInfo(const nlohmann::json& info, std::ostream& out);

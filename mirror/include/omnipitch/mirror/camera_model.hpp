@@ -56,6 +56,9 @@ class CameraModel {
   /// the floor distance grows with the radius, and the image azimuth is the floor's).
   virtual std::optional<Eigen::Vector2d> floorToPixel(const Eigen::Vector2d& p_on_floor) const;
 
+  /// The rim's radius or the image's diagonal, whichever is smaller: no pixel beyond it
+  /// sees anything (what searches along a radius stop at).
+  double seenRadiusPx() const;
   /// Whether the pixel lies on the image, [-0.5, width - 0.5] x [-0.5, height - 0.5].
   bool inImage(const Eigen::Vector2d& pixel) const;
   /// Floor point (robot frame, metres) seen at a pixel; none above the horizon.

@@ -86,6 +86,9 @@ struct SensorEffects {
 struct SceneCameraSpec {
   nlohmann::json json;  // the camera object, its calibration path absolute
   std::string source;   // the file it came from, for messages
+  // A camera built in code (omnipitch twin's calibration camera): used as it is, `json`
+  // aside.
+  std::shared_ptr<const CameraModel> model;
 };
 
 struct Scene {
@@ -104,7 +107,8 @@ struct Scene {
   std::optional<OdometryModel> odometry;
   std::optional<HeadingSensorModel> heading_sensor;
   std::vector<KidnapEvent> kidnaps;
-  std::string body_asset;  // the camera robot's own body (robot frame)
+  std::string body_asset;  // the camera robot's own body (robot frame); empty: none (a scene
+                           // built in code; scene files name one)
   std::vector<PlacedAsset> robots;
   std::string goal_asset;  // drawn behind both goal lines, empty for none
   std::optional<Eigen::Vector2d> ball_m;
