@@ -182,22 +182,85 @@ OmniRenderer::OmniRenderer(const Scene& scene, std::optional<GlBackend> gl)
     : impl_(std::make_unique<Impl>(scene, gl)) {}
 OmniRenderer::~OmniRenderer() = default;
 
+// The camera robot's poses at the instants a frame's exposure averages, the frame's own
+// last; just it without an exposure or for a pose that is not the scene path's frame.
+static std::vector<Pose2> exposurePoses(const Scene& scene, const CameraModel& camera,
+                                 const Pose2& field_from_robot, int frame_index) {
+  const SensorEffects& s = scene.sensor;
+  const std::vector<Pose2>& path = scene.trajectory;
+  const bool on_path = frame_index >= 0 && frame_index < static_cast<int>(path.size()) &&
+                       path[static_cast<std::size_t>(frame_index)].t == field_from_robot.t &&
+                       path[static_cast<std::size_t>(frame_index)].theta == field_from_robot.theta;
+  if (!(s.exposure_s > 0) || !on_path || path.size() < 2) return {field_from_robot};
+  // The pose `dt` seconds from the frame's instant, along the path between this frame and
+  // the next (or the one before), at the path's frame rate; beyond its ends, extrapolated.
+  const std::size_t i = static_cast<std::size_t>(frame_index);
+  const auto at = [&](double dt) {
+    const double f = dt * scene.fps;
+    const bool forward = (f >= 0 && i + 1 < path.size()) || i == 0;
+    const Pose2& a = path[i];
+    const Pose2& b = forward ? path[i + 1] : path[i - 1];
+    const double w = forward ? f : -f;
+    return Pose2(a.x() + w * (b.x() - a.x()), a.y() + w * (b.y() - a.y()),
+                 a.theta + w * wrapAngle(b.theta - a.theta));
+  };
+  int n = s.exposure_instants;
+  if (n == 0) {
+    // The image motion over the exposure: floor points 0.5 .. 8 m away, 16 azimuths, seen
+    // from the poses at its start and end; one instant per pixel of it.
+    const Pose2 start = at(-s.exposure_s / 2), end = at(s.exposure_s / 2);
+    double smear = 0;
+    for (const double d : {0.5, 1.0, 2.0, 4.0, 8.0}) {
+      for (int k = 0; k < 16; ++k) {
+        const Eigen::Vector2d p = field_from_robot * (d * Eigen::Vector2d(std::cos(k * M_PI / 8), std::sin(k * M_PI / 8)));
+        const auto a = camera.floorToPixel(start.inverse() * p), b = camera.floorToPixel(end.inverse() * p);
+        if (a && b) smear = std::max(smear, (*a - *b).norm());
+      }
+    }
+    n = std::min(kMaxExposureInstants, 1 + static_cast<int>(std::ceil(smear)));
+  }
+  n += n % 2 == 0 ? 1 : 0;  // odd: the middle instant is the frame's own
+  if (n > kMaxExposureInstants) n -= 2;
+  std::vector<Pose2> poses;
+  for (int k = 0; k < n; ++k) {
+    if (k == n / 2) continue;
+    poses.push_back(n == 1 ? field_from_robot : at(s.exposure_s * (static_cast<double>(k) / (n - 1) - 0.5)));
+  }
+  poses.push_back(field_from_robot);  // last: its ids are the truth's
+  return poses;
+}
+
 RenderedFrame OmniRenderer::render(const Pose2& field_from_robot, int frame_index,
                                    bool keep_sample_ids) {
   Impl& r = *impl_;
   r.context.makeCurrent();
+  r.timing = RenderTiming{};
+  const std::vector<Pose2> instants = exposurePoses(r.scene, r.camera, field_from_robot, frame_index);
+  cv::Mat sum;
+  for (const Pose2& pose : instants) {
+    auto t0 = Clock::now();
+    r.cube->draw(pose, frame_index);
+    glFinish();
+    r.timing.cube_ms += msSince(t0);
+    t0 = Clock::now();
+    r.warp->draw(pose, *r.cube);
+    glFinish();
+    r.timing.warp_ms += msSince(t0);
+    t0 = Clock::now();
+    r.warp->readBack();
+    r.timing.readback_ms += msSince(t0);
+    if (instants.size() > 1) {
+      if (sum.empty()) sum = cv::Mat::zeros(r.warp->colorSamples().size(), CV_32FC4);
+      cv::accumulate(r.warp->colorSamples(), sum);
+    }
+  }
+  // The exposure's mean color into the pass's samples (the struts and the sensor follow).
+  if (instants.size() > 1) {
+    cv::Mat color = r.warp->colorSamples();
+    sum.convertTo(color, CV_8UC4, 1.0 / static_cast<double>(instants.size()));
+  }
+  r.timing.instants = static_cast<int>(instants.size());
   auto t0 = Clock::now();
-  r.cube->draw(field_from_robot, frame_index);
-  glFinish();
-  r.timing.cube_ms = msSince(t0);
-  t0 = Clock::now();
-  r.warp->draw(field_from_robot, *r.cube);
-  glFinish();
-  r.timing.warp_ms = msSince(t0);
-  t0 = Clock::now();
-  r.warp->readBack();
-  r.timing.readback_ms = msSince(t0);
-  t0 = Clock::now();
   RenderedFrame frame = r.finish(field_from_robot, frame_index, keep_sample_ids);
   r.timing.post_ms = msSince(t0);
   return frame;

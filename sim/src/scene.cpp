@@ -338,6 +338,11 @@ void readAppearance(JsonObjectReader& r, Scene* s) {
     s->sensor.vignetting = nonNegative(c, "vignetting", s->sensor.vignetting);
     if (s->sensor.vignetting >= 1.0) c.fail("vignetting", "expected a fraction below 1");
     s->sensor.blur_sigma_px = nonNegative(c, "blur_sigma_px", s->sensor.blur_sigma_px);
+    s->sensor.exposure_s = nonNegative(c, "exposure_s", s->sensor.exposure_s);
+    if (s->sensor.exposure_s > 0.1) c.fail("exposure_s", "expected 0 .. 0.1 s");
+    s->sensor.exposure_instants = c.integer("exposure_instants", 0);
+    if (s->sensor.exposure_instants < 0 || s->sensor.exposure_instants > kMaxExposureInstants)
+      c.fail("exposure_instants", "expected 0 (automatic) .. " + std::to_string(kMaxExposureInstants));
     s->sensor.noise_sigma = nonNegative(c, "noise_sigma", s->sensor.noise_sigma);
     c.finish();
   }

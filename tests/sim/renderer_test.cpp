@@ -28,7 +28,7 @@ Scene bareScene() {
   s.clutter.clear();
   s.ball_m.reset();
   s.goal_asset.clear();
-  s.sensor = SensorEffects{1.0, 0.0, 0.0, 0.0};
+  s.sensor = SensorEffects{1.0, 0.0, 0.0, 0.0, 0.0, 0};
   return s;
 }
 
@@ -338,7 +338,7 @@ TEST_CASE(
   // (variance 1/12 each). Pixels near black or white are left out (clipping).
   constexpr double kSigma = 4.0;
   Scene clean_scene = bareScene();
-  clean_scene.sensor = SensorEffects{1.0, 0.2, 0.5, 0.0};
+  clean_scene.sensor = SensorEffects{1.0, 0.2, 0.5, 0.0, 0.0, 0};
   Scene noisy_scene = clean_scene;
   noisy_scene.sensor.noise_sigma = kSigma;
   OmniRenderer clean(clean_scene), noisy(noisy_scene);
@@ -388,4 +388,43 @@ TEST_CASE(
   CHECK(std::abs(right / n / var) < 0.01);
   CHECK(std::abs(channel / (2 * count) / var) < 0.01);
   CHECK(std::abs(frames / n / var) < 0.01);
+}
+
+TEST_CASE("an exposure is the mean of its instants' renderings, its truth the middle one's",
+          "[gl]") {
+  // 10 ms around frame 5 of a path turning 360 deg/s at 30 frames/s: instants 5 ms before
+  // and after, 0.15 of the way to the neighbouring frames' poses.
+  Scene scene = loadScene(test::sourcePath("scenes/tracking/fast_turns.json"));
+  scene.robots.clear();
+  scene.sensor = SensorEffects{1.0, 0.0, 0.0, 0.0, 0.01, 3};
+  const int i = 5;
+  const std::vector<Pose2>& path = scene.trajectory;
+  OmniRenderer blurred(scene);
+  const RenderedFrame b = blurred.render(path[i], i);
+  CHECK(blurred.lastTiming().instants == 3);
+  Scene sharp_scene = scene;
+  sharp_scene.sensor.exposure_s = 0;
+  OmniRenderer sharp(sharp_scene);
+  const auto towards = [](const Pose2& a, const Pose2& c, double w) {
+    return Pose2(a.x() + w * (c.x() - a.x()), a.y() + w * (c.y() - a.y()),
+                 a.theta + w * wrapAngle(c.theta - a.theta));
+  };
+  const RenderedFrame middle = sharp.render(path[i], i);
+  cv::Mat mean = cv::Mat::zeros(middle.image.size(), CV_32FC3);
+  for (const Pose2& p : {towards(path[i], path[i - 1], 0.15), path[i], towards(path[i], path[i + 1], 0.15)})
+    cv::accumulate(sharp.render(p, i).image, mean);
+  mean /= 3.0;
+  cv::Mat got;
+  b.image.convertTo(got, CV_32FC3);
+  // The renderer averages the samples before the sensor rounds them; the test after: a
+  // level apart at most.
+  CHECK(cv::norm(got, mean, cv::NORM_INF) <= 1.0 + 1e-3);
+  CHECK(cv::countNonZero(b.line_mask != middle.line_mask) == 0);
+  CHECK(b.circle_visible == middle.circle_visible);
+  CHECK(cv::norm(b.image, middle.image, cv::NORM_INF) > 20);  // it is blurred
+  // Without an exposure, or at a pose off the path, one instant.
+  sharp.render(path[i], i);
+  CHECK(sharp.lastTiming().instants == 1);
+  blurred.render(Pose2(0, 0, 0), i);
+  CHECK(blurred.lastTiming().instants == 1);
 }

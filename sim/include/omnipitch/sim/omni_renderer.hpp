@@ -64,6 +64,7 @@ struct RenderTiming {
   double warp_ms = 0;
   double readback_ms = 0;
   double post_ms = 0;
+  int instants = 1;  // renderings averaged (SensorEffects::exposure_s)
 };
 
 class OmniRenderer {

@@ -79,6 +79,13 @@ struct SensorEffects {
   double vignetting = 0.2;     // brightness lost at the mirror rim (0: none)
   double blur_sigma_px = 0.5;  // Gaussian blur after the warp (0: none)
   double noise_sigma = 2.0;    // Gaussian noise, 8-bit levels (0: none)
+  // Motion blur: the shutter open this long around each frame's instant, seconds (0: one
+  // instant). The frame is the mean of `exposure_instants` renderings at instants spread
+  // evenly over it (0: as many as keep the image motion between two of them within a
+  // pixel, at most kMaxExposureInstants), the camera robot at each instant's pose along
+  // its trajectory; the truth (pose, line mask, circle) is the middle instant's.
+  double exposure_s = 0.0;
+  int exposure_instants = 0;
 };
 
 /// A camera other than a hyperbolic mirror spec: the scene's `camera` key
@@ -132,6 +139,9 @@ Scene loadScene(const std::string& path);
 /// The same for a scene already read; `path` is where it would be (paths inside are
 /// relative to its folder) and what messages name.
 Scene sceneFromJson(const nlohmann::json& json, const std::string& path);
+
+/// The most renderings a frame's exposure averages.
+constexpr int kMaxExposureInstants = 15;
 
 /// The most frames a scene's path may have: an hour at 100 frames/s (scenes/README.md).
 constexpr int kMaxFrames = 360'000;
