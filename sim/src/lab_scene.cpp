@@ -228,7 +228,10 @@ LabScene makeLabScene(const LabSceneOptions& options, const std::string& out_dir
       {"sensor",
        {{"exposure", uniformIn(rng, 1.0, 1.4)},
         {"blur_sigma_px", uniformIn(rng, 0.5, 1.0)},
-        {"noise_sigma", uniformIn(rng, 2.0, 4.0)}}}};
+        {"noise_sigma", uniformIn(rng, 2.0, 4.0)},
+        {"over_exposure_gain", uniformIn(rng, 1.5, 3.0)},
+        {"over_exposure_from", uniformIn(rng, 0.8, 0.9)},
+        {"focus_blur_rim_px", uniformIn(rng, 0.0, 1.5)}}}};
   scene_writing::writeCamera(base, out_dir, &lab.scene);
   if (!base.goal_asset.empty()) lab.scene["goal_asset"] = relativeTo(base.goal_asset, out_dir);
   return lab;

@@ -92,7 +92,7 @@ struct OmniRenderer::Impl {
   std::optional<CubePass> cube;
   std::optional<WarpPass> warp;
   cv::Mat gain;  // sensorGain(), computed once
-  cv::Mat work_bgr_ss, work_bgr8;
+  cv::Mat work_bgr_ss, work_bgr8, work_focus;
   RenderTiming timing;
 
   Impl(const Scene& s, std::optional<GlBackend> gl)
@@ -171,7 +171,11 @@ struct OmniRenderer::Impl {
     cv::cvtColor(rgba, work_bgr_ss, cv::COLOR_RGBA2BGR);
     if (ss > 1) cv::resize(work_bgr_ss, work_bgr8, cv::Size(width, height), 0, 0, cv::INTER_AREA);
     const SensorEffects& sensor = scene.sensor;
-    applySensor(ss > 1 ? work_bgr8 : work_bgr_ss,
+    if (sensor.focus_blur_rim_px > 0) {
+      applyFocusBlur(ss > 1 ? work_bgr8 : work_bgr_ss, sensor.focus_blur_rim_px, camera.center(),
+                     camera.rimRadiusPx(), &work_focus);
+    }
+    applySensor(sensor.focus_blur_rim_px > 0 ? work_focus : ss > 1 ? work_bgr8 : work_bgr_ss,
                 {gain, sensor.blur_sigma_px, sensor.noise_sigma / 255.0},
                 scene.seed * 1000003ull + static_cast<std::uint64_t>(frame_index), &out.image);
     return out;

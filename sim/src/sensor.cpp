@@ -105,6 +105,34 @@ void applySensor(const cv::Mat& bgr8, const SensorStage& sensor, std::uint64_t k
   });
 }
 
+void applyFocusBlur(const cv::Mat& bgr8, double rim_sigma_px, const Eigen::Vector2d& center,
+                    double rim_px, cv::Mat* out) {
+  if (!(rim_sigma_px > 0)) {
+    bgr8.copyTo(*out);
+    return;
+  }
+  // Blurs at sigma s k / kLevels, k = 0 .. kLevels, blended per pixel by its sigma,
+  // s (r / rim)^2: linear between the two nearest levels.
+  constexpr int kLevels = 4;
+  std::vector<cv::Mat> levels(kLevels + 1);
+  bgr8.convertTo(levels[0], CV_32FC3);
+  for (int k = 1; k <= kLevels; ++k)
+    cv::GaussianBlur(levels[0], levels[static_cast<std::size_t>(k)], cv::Size(), rim_sigma_px * k / kLevels);
+  cv::Mat blended(bgr8.size(), CV_32FC3);
+  for (int v = 0; v < bgr8.rows; ++v) {
+    cv::Vec3f* row = blended.ptr<cv::Vec3f>(v);
+    for (int u = 0; u < bgr8.cols; ++u) {
+      const double r = std::min(1.0, (Eigen::Vector2d(u, v) - center).norm() / rim_px);
+      const double level = kLevels * r * r;
+      const int k = std::min(kLevels - 1, static_cast<int>(level));
+      const auto w = static_cast<float>(level - k);
+      row[u] = (1.0f - w) * levels[static_cast<std::size_t>(k)].at<cv::Vec3f>(v, u) +
+               w * levels[static_cast<std::size_t>(k + 1)].at<cv::Vec3f>(v, u);
+    }
+  }
+  blended.convertTo(*out, CV_8UC3);
+}
+
 cv::Mat sensorGain(const SensorEffects& sensor, const CameraModel& camera) {
   const int width = camera.width(), height = camera.height();
   const double rim = camera.rimRadiusPx();
@@ -113,9 +141,13 @@ cv::Mat sensorGain(const SensorEffects& sensor, const CameraModel& camera) {
     cv::Vec3f* row = gain.ptr<cv::Vec3f>(v);
     for (int u = 0; u < width; ++u) {
       const double r2 = (Eigen::Vector2d(u, v) - camera.center()).squaredNorm() / (rim * rim);
-      const auto g =
-          static_cast<float>(sensor.exposure * (1.0 - sensor.vignetting * std::min(1.0, r2)));
-      row[u] = cv::Vec3f(g, g, g);
+      double g = sensor.exposure * (1.0 - sensor.vignetting * std::min(1.0, r2));
+      // Over-exposure: from 1 at over_exposure_from of the rim up to its gain at the rim.
+      const double from = sensor.over_exposure_from, r = std::min(1.0, std::sqrt(r2));
+      if (r > from) g *= 1.0 + (sensor.over_exposure_gain - 1.0) * (r - from) / (1.0 - from);
+      const Eigen::Vector3d& c = sensor.color_gain;  // r, g, b; the image is BGR
+      row[u] = cv::Vec3f(static_cast<float>(g * c.z()), static_cast<float>(g * c.y()),
+                         static_cast<float>(g * c.x()));
     }
   }
   return gain;

@@ -26,9 +26,15 @@ namespace omnipitch {
 void addGaussianNoise(float* values, std::size_t first, std::size_t count, double sigma,
                       std::uint64_t key);
 
-/// The sensor's gain over a frame of `camera`: exposure x (1 - vignetting x min(1, r^2)),
-/// r the distance from the image of the mirror axis over the rim's radius; CV_32FC3.
+/// The sensor's gain over a frame of `camera`: exposure x (1 - vignetting x min(1, r^2)) x
+/// the over-exposure ramp towards the rim x the colour gain, r the distance from the image
+/// of the mirror axis over the rim's radius; CV_32FC3 (BGR).
 cv::Mat sensorGain(const SensorEffects& sensor, const CameraModel& camera);
+
+/// Focus blur that grows towards the rim: each pixel blurred by a Gaussian of sigma
+/// rim_sigma_px (r / rim_px)^2, r its distance from `center` (blends of five blurs).
+void applyFocusBlur(const cv::Mat& bgr8, double rim_sigma_px, const Eigen::Vector2d& center,
+                    double rim_px, cv::Mat* out);
 
 struct SensorStage {
   cv::Mat gain;              // CV_32FC3, the image's size: exposure times vignetting

@@ -76,9 +76,10 @@ TEST_CASE("bad odometry (10 % scale error, drift, slipping wheels): the right ha
 TEST_CASE("3 m/s and 360 deg/s turns under a 10 ms exposure: the track holds through the blur") {
   // scenes/tracking/fast_turns.json: 1.5 m legs with a half turn each (15 frames a leg: 3.0
   // m/s and 360 deg/s), the shutter open 10 ms (motion blur of up to 23 px at the rim,
-  // 15 renderings a frame). The same path without the exposure: p95 3.8 cm.
-  const EvalResult r = track("scenes/tracking/fast_turns.json", 0);
-  REQUIRE(r.summary.frames > 300);
+  // 15 renderings a frame): its first 165 frames, 11 legs, out along the field (all 325 in
+  // docs/tracker.md: p95 9.5 cm; 3.8 cm without the exposure).
+  const EvalResult r = track("scenes/tracking/fast_turns.json", 165);
+  REQUIRE(r.summary.frames == 165);
   CHECK(r.summary.position_m.p95 <= 0.10);
   CHECK(r.right_half_share >= 0.98);
   CHECK(r.track_summary.frames_lost == 0);

@@ -7,11 +7,13 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
 
 #include "omnipitch/common/error.hpp"
+#include "omnipitch/mirror/profile_camera.hpp"
 #include "sensor.hpp"
 
 using omnipitch::addGaussianNoise;
@@ -80,4 +82,56 @@ TEST_CASE("sensor noise cut into pieces is the noise drawn at once") {
   std::vector<float> other(kN, 0.0f);
   addGaussianNoise(other.data(), 0, kN, 0.01, 43);
   CHECK(other != whole);
+}
+
+TEST_CASE("colour gain, over-exposure at the rim and focus blur towards it") {
+  // A camera of 201 x 201 pixels, its axis at the middle, its rim 100 px out.
+  omnipitch::ProfileCameraSpec spec;
+  spec.profile.shape = "spherical";
+  spec.profile.radius_m = 0.05;
+  spec.rim_radius_m = 0.04;
+  spec.vertex_height_m = 0.75;
+  spec.vertex_distance_m = 0.1;
+  spec.focal_px = 300;  // rim: 300 x 0.04 / 0.12 = 100 px
+  spec.cx = spec.cy = 100;
+  spec.width = spec.height = 201;
+  const omnipitch::ProfileCamera camera(spec);
+  REQUIRE(std::abs(camera.rimRadiusPx() - 100.0) < 1e-6);
+  omnipitch::SensorEffects s;
+  s.vignetting = 0;
+  s.color_gain = {1.2, 1.0, 0.5};  // r, g, b
+  s.over_exposure_gain = 3.0;
+  s.over_exposure_from = 0.8;
+  const cv::Mat gain = omnipitch::sensorGain(s, camera);
+  const cv::Vec3f at_center = gain.at<cv::Vec3f>(100, 100), at_rim = gain.at<cv::Vec3f>(100, 200);
+  const cv::Vec3f at_90 = gain.at<cv::Vec3f>(100, 190);  // 0.9 of the rim: half way up the ramp
+  CHECK(at_center[0] == Approx(0.5));  // BGR
+  CHECK(at_center[1] == Approx(1.0));
+  CHECK(at_center[2] == Approx(1.2));
+  CHECK(at_rim[1] == Approx(3.0));
+  CHECK(at_90[1] == Approx(2.0).epsilon(1e-6));
+  // Mid grey saturates where the gain lifts it past white.
+  SensorStage stage;
+  stage.gain = gain;
+  cv::Mat grey(201, 201, CV_8UC3, cv::Scalar(128, 128, 128)), out;
+  applySensor(grey, stage, 1, &out);
+  CHECK(out.at<cv::Vec3b>(100, 199)[1] == 255);
+  CHECK(out.at<cv::Vec3b>(100, 100)[1] == 128);
+  CHECK(out.at<cv::Vec3b>(100, 100)[0] == 64);
+
+  // Focus blur: a checkerboard keeps its contrast at the axis and loses it near the rim.
+  cv::Mat board(201, 201, CV_8UC3);
+  for (int v = 0; v < 201; ++v)
+    for (int u = 0; u < 201; ++u) board.at<cv::Vec3b>(v, u) = ((u / 2 + v / 2) % 2) ? cv::Vec3b(255, 255, 255) : cv::Vec3b(0, 0, 0);
+  cv::Mat blurred;
+  omnipitch::applyFocusBlur(board, 3.0, camera.center(), camera.rimRadiusPx(), &blurred);
+  const auto contrast = [&](int u0, int v0) {
+    cv::Mat patch = blurred(cv::Rect(u0, v0, 8, 8)), grey8;
+    cv::cvtColor(patch, grey8, cv::COLOR_BGR2GRAY);
+    double lo = 0, hi = 0;
+    cv::minMaxLoc(grey8, &lo, &hi);
+    return hi - lo;
+  };
+  CHECK(contrast(96, 96) >= 250);   // r < 6 px: sigma under 0.011 px
+  CHECK(contrast(180, 96) <= 40);   // r about 0.85: sigma about 2.2 px over 2-px squares
 }

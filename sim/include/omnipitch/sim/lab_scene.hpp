@@ -12,13 +12,14 @@
 //                from each; 0-2 other robots
 //   the camera   a black cross of support rods (four struts 90 degrees apart, turned at
 //                random), over-exposure (gain 1.0-1.4: the lines and the walls saturate),
-//                a colour cast (none, cyan or pink) on everything it sees, uneven light,
-//                worn lines, blur and noise
+//                an over-exposed rim (the gain rising to 1.5-3 from 0.8-0.9 of the rim's
+//                radius out), a colour cast (none, cyan or pink) on everything it sees,
+//                uneven light, worn lines, blur, focus blur towards the rim (sigma 0-1.5
+//                px there) and noise
 //   the frames   independent: the camera robot anywhere on the field, facing anywhere
 //
 // The mirror, the camera robot's body, the robots' and the goals' assets come from a base
-// scene; what is not drawn yet: an over-exposed mirror rim (the renderer's sensor has no
-// radial gain) and people's shapes (boxes stand for them).
+// scene; what is not drawn yet: people's shapes (boxes stand for them).
 
 #include <nlohmann/json.hpp>
 

@@ -86,6 +86,16 @@ struct SensorEffects {
   // its trajectory; the truth (pose, line mask, circle) is the middle instant's.
   double exposure_s = 0.0;
   int exposure_instants = 0;
+  // White balance and colour cast: a gain per channel on the linear image (r, g, b).
+  Eigen::Vector3d color_gain{1.0, 1.0, 1.0};
+  // Over-exposure towards the rim (a mirror's edge reflecting lamps): the gain rises from
+  // 1 at `over_exposure_from` times the rim's radius to `over_exposure_gain` at the rim,
+  // and what it lifts past white saturates. Gain 1: none.
+  double over_exposure_gain = 1.0;
+  double over_exposure_from = 0.85;
+  // Focus blur that grows towards the rim: a Gaussian of this sigma at the rim, growing
+  // with the square of the radius from none at the image of the axis (0: none).
+  double focus_blur_rim_px = 0.0;
 };
 
 /// A camera other than a hyperbolic mirror spec: the scene's `camera` key
