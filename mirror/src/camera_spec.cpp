@@ -17,7 +17,8 @@ std::unique_ptr<CameraModel> build(const nlohmann::json& json, const std::string
                                    const std::string& folder) {
   if (!json.is_object()) throw SpecError(source + ": a camera is a JSON object");
   nlohmann::json rest = json;
-  const std::string kind = json.value("kind", std::string());
+  const nlohmann::json* given = json.contains("kind") ? &json["kind"] : nullptr;
+  const std::string kind = given && given->is_string() ? given->get<std::string>() : std::string();
   rest.erase("kind");
   if (kind == "hyperbolic") return std::make_unique<OmniCamera>(mirrorSpecFromJson(rest, source));
   if (kind == "profile") return std::make_unique<ProfileCamera>(profileCameraSpecFromJson(rest, source));

@@ -323,8 +323,12 @@ ProfileCamera::ProfileCamera(const ProfileCameraSpec& spec)
   } else {
     rim_radius_px_ = spec_.focal_px * rim / (spec_.vertex_distance_m + profile_.height(rim));
   }
-  if (!trace(rim_radius_px_ * (1.0 - 1e-9)))
+  const std::optional<Trace> at_rim = trace(rim_radius_px_ * (1.0 - 1e-9));
+  if (!at_rim)
     throw InputError("field 'profile': the camera's rays do not meet this mirror out to its rim");
+  if (!std::isfinite(rim_radius_px_) || !std::isfinite(at_rim->z) || !std::isfinite(at_rim->dir_z) ||
+      !std::isfinite(profile_.height(spec_.rim_radius_m)))
+    throw InputError("field 'profile': the mirror's surface is not finite out to its rim");
   // The point on the axis nearest to the rays (least squares, each ray weighted by the
   // pixels of its ring): z = sum A.B / sum A.A, A = e_z - d_z d, B = o - (o.d) d.
   double num = 0.0, den = 0.0;
@@ -338,6 +342,8 @@ ProfileCamera::ProfileCamera(const ProfileCameraSpec& spec)
     den += rho * a.dot(a);
   }
   viewpoint_ = {0.0, 0.0, den > 0 ? num / den : spec_.vertex_height_m};
+  if (!std::isfinite(viewpoint_.z()))
+    throw InputError("field 'profile': the mirror's rays have no finite viewpoint");
 }
 
 std::optional<ProfileCamera::Trace> ProfileCamera::trace(double radius_px) const {

@@ -31,7 +31,10 @@ class CubePass {
 
   /// Draws the objects at the pose: those that move with the camera robot when
   /// `camera_body` (the warp's bake of the body), the others otherwise.
-  void draw(const Pose2& field_from_robot, int frame_index, bool camera_body = false);
+  /// `frame_offset`: an instant this many frames from frame_index's (an exposure's): moving
+  /// objects stand where their poses of the neighbouring frames put them, linearly between.
+  void draw(const Pose2& field_from_robot, int frame_index, bool camera_body = false,
+            double frame_offset = 0.0);
 
   /// The slice of the depth range the last draw wrote (shaders.hpp, kDepthSlices).
   float depthBase() const { return depth_base_; }

@@ -186,16 +186,23 @@ OmniRenderer::OmniRenderer(const Scene& scene, std::optional<GlBackend> gl)
     : impl_(std::make_unique<Impl>(scene, gl)) {}
 OmniRenderer::~OmniRenderer() = default;
 
-// The camera robot's poses at the instants a frame's exposure averages, the frame's own
-// last; just it without an exposure or for a pose that is not the scene path's frame.
-static std::vector<Pose2> exposurePoses(const Scene& scene, const CameraModel& camera,
+// An instant of a frame's exposure: the camera robot's pose then, and how many frames from
+// the frame's own instant it lies (what the other robots' poses are interpolated by).
+struct Instant {
+  Pose2 pose;
+  double frame_offset = 0;
+};
+
+// The instants a frame's exposure averages, the frame's own last; just it without an
+// exposure or for a pose that is not the scene path's frame.
+static std::vector<Instant> exposureInstants(const Scene& scene, const CameraModel& camera,
                                  const Pose2& field_from_robot, int frame_index) {
   const SensorEffects& s = scene.sensor;
   const std::vector<Pose2>& path = scene.trajectory;
   const bool on_path = frame_index >= 0 && frame_index < static_cast<int>(path.size()) &&
                        path[static_cast<std::size_t>(frame_index)].t == field_from_robot.t &&
                        path[static_cast<std::size_t>(frame_index)].theta == field_from_robot.theta;
-  if (!(s.exposure_s > 0) || !on_path || path.size() < 2) return {field_from_robot};
+  if (!(s.exposure_s > 0) || !on_path || path.size() < 2) return {{field_from_robot, 0.0}};
   // The pose `dt` seconds from the frame's instant, along the path between this frame and
   // the next (or the one before), at the path's frame rate; beyond its ends, extrapolated.
   const std::size_t i = static_cast<std::size_t>(frame_index);
@@ -225,13 +232,14 @@ static std::vector<Pose2> exposurePoses(const Scene& scene, const CameraModel& c
   }
   n += n % 2 == 0 ? 1 : 0;  // odd: the middle instant is the frame's own
   if (n > kMaxExposureInstants) n -= 2;
-  std::vector<Pose2> poses;
+  std::vector<Instant> instants;
   for (int k = 0; k < n; ++k) {
     if (k == n / 2) continue;
-    poses.push_back(n == 1 ? field_from_robot : at(s.exposure_s * (static_cast<double>(k) / (n - 1) - 0.5)));
+    const double dt = s.exposure_s * (static_cast<double>(k) / (n - 1) - 0.5);
+    instants.push_back({at(dt), dt * scene.fps});
   }
-  poses.push_back(field_from_robot);  // last: its ids are the truth's
-  return poses;
+  instants.push_back({field_from_robot, 0.0});  // last: its ids are the truth's
+  return instants;
 }
 
 RenderedFrame OmniRenderer::render(const Pose2& field_from_robot, int frame_index,
@@ -239,11 +247,12 @@ RenderedFrame OmniRenderer::render(const Pose2& field_from_robot, int frame_inde
   Impl& r = *impl_;
   r.context.makeCurrent();
   r.timing = RenderTiming{};
-  const std::vector<Pose2> instants = exposurePoses(r.scene, r.camera, field_from_robot, frame_index);
+  const std::vector<Instant> instants =
+      exposureInstants(r.scene, r.camera, field_from_robot, frame_index);
   cv::Mat sum;
-  for (const Pose2& pose : instants) {
+  for (const auto& [pose, frame_offset] : instants) {
     auto t0 = Clock::now();
-    r.cube->draw(pose, frame_index);
+    r.cube->draw(pose, frame_index, false, frame_offset);
     glFinish();
     r.timing.cube_ms += msSince(t0);
     t0 = Clock::now();

@@ -428,3 +428,35 @@ TEST_CASE("an exposure is the mean of its instants' renderings, its truth the mi
   blurred.render(Pose2(0, 0, 0), i);
   CHECK(blurred.lastTiming().instants == 1);
 }
+
+TEST_CASE("during an exposure a moving robot stands between its frames' poses", "[gl]") {
+  // The camera robot stands still; a robot crosses 2 m in front of it at 0.3 m a frame.
+  // Three instants over one frame time: the robot half a frame back, at its pose, half a
+  // frame on, each the same as a robot placed there for good.
+  Scene scene = bareScene();
+  scene.trajectory.assign(10, Pose2(0, 0, 0));
+  PlacedAsset robot;
+  robot.asset_path = test::sourcePath("scenes/assets/msl_robot.gltf");
+  for (int k = 0; k < 10; ++k) robot.poses_per_frame.push_back(Pose2(2.0, -1.5 + 0.3 * k, 0.5));
+  robot.field_from_asset = robot.poses_per_frame[0];
+  scene.robots = {robot};
+  scene.sensor.exposure_s = 1.0 / scene.fps;
+  scene.sensor.exposure_instants = 3;
+  const int i = 4;
+  OmniRenderer blurred(scene);
+  const RenderedFrame b = blurred.render(scene.trajectory[i], i);
+  REQUIRE(blurred.lastTiming().instants == 3);
+  cv::Mat mean = cv::Mat::zeros(b.image.size(), CV_32FC3);
+  for (const double y : {-1.5 + 0.3 * (i - 0.5), -1.5 + 0.3 * i, -1.5 + 0.3 * (i + 0.5)}) {
+    Scene still = scene;
+    still.sensor.exposure_s = 0;
+    still.robots[0].poses_per_frame.clear();
+    still.robots[0].field_from_asset = Pose2(2.0, y, 0.5);
+    OmniRenderer r(still);
+    cv::accumulate(r.render(scene.trajectory[i], i).image, mean);
+  }
+  mean /= 3.0;
+  cv::Mat got;
+  b.image.convertTo(got, CV_32FC3);
+  CHECK(cv::norm(got, mean, cv::NORM_INF) <= 1.0 + 1e-3);
+}
