@@ -11,8 +11,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <optional>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -65,7 +65,8 @@ int main(int argc, char** argv) {
         sharp->render(pose, k);
         if (i >= 2) {
           sharp_total.push_back(
-              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s).count());
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s)
+                  .count());
         }
       }
       if (i < 2) continue;

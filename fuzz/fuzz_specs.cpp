@@ -1,7 +1,8 @@
 // The JSON readers of specs and scenes: the first byte picks the reader (the digits '0' ..
 // '4': field spec, mirror spec, scene, radial calibration, camera file), the rest is the
-// file. A camera is read as if it stood in scenes/cameras/ and traced at a few pixels. A scene is read as if it
-// stood in the project's scenes/ folder, so that its fields, mirrors and assets resolve.
+// file. A camera is read as if it stood in scenes/cameras/ and traced at a few pixels. A scene is
+// read as if it stood in the project's scenes/ folder, so that its fields, mirrors and assets
+// resolve.
 
 #include <cstddef>
 #include <cstdint>
@@ -34,9 +35,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         RadialCalibration::load(path);
         break;
       default: {
-        const auto camera = cameraFromJson(readJsonFile(path), path, OMNIPITCH_SOURCE_DIR "/scenes/cameras");
+        const auto camera =
+            cameraFromJson(readJsonFile(path), path, OMNIPITCH_SOURCE_DIR "/scenes/cameras");
         for (const double share : {0.0, 0.3, 0.7, 1.0}) {
-          const Eigen::Vector2d px = camera->center() + Eigen::Vector2d(share * camera->rimRadiusPx(), 0.0);
+          const Eigen::Vector2d px =
+              camera->center() + Eigen::Vector2d(share * camera->rimRadiusPx(), 0.0);
           camera->backProject(px);
           camera->floorToPixel({share * 5.0, 1.0});
         }

@@ -42,17 +42,22 @@ void replaceCamera(const RenderOptions& o, Scene* scene) {
     scene->camera = SceneCameraSpec{readJsonFile(absolute), absolute, nullptr};
     auto& json = scene->camera->json;
     if (json.is_object() && json.contains("calibration") && json["calibration"].is_string()) {
-      json["calibration"] = (std::filesystem::path(absolute).parent_path() /
-                             json["calibration"].get<std::string>()).lexically_normal().string();
+      json["calibration"] =
+          (std::filesystem::path(absolute).parent_path() / json["calibration"].get<std::string>())
+              .lexically_normal()
+              .string();
     }
   } else {
-    if (!(o.height_m > 0)) throw InputError("--calib needs --height: the viewpoint's height above the floor, metres");
+    if (!(o.height_m > 0))
+      throw InputError("--calib needs --height: the viewpoint's height above the floor, metres");
     const std::shared_ptr<const CameraModel> before = sceneCamera(*scene);
     int width = before->width(), rows = before->height();
     if (!o.size.empty()) {
       const std::size_t x = o.size.find('x');
-      const std::optional<double> w = x == std::string::npos ? std::nullopt : parseNumber(o.size.substr(0, x));
-      const std::optional<double> h = x == std::string::npos ? std::nullopt : parseNumber(o.size.substr(x + 1));
+      const std::optional<double> w =
+          x == std::string::npos ? std::nullopt : parseNumber(o.size.substr(0, x));
+      const std::optional<double> h =
+          x == std::string::npos ? std::nullopt : parseNumber(o.size.substr(x + 1));
       if (!w || !h || *w != std::floor(*w) || *h != std::floor(*h) || *w < 1 || *h < 1 ||
           *w > kMaxImageSidePx || *h > kMaxImageSidePx)
         throw InputError("--size " + o.size + ": expected WIDTHxHEIGHT in pixels, e.g. 640x480");
@@ -65,7 +70,8 @@ void replaceCamera(const RenderOptions& o, Scene* scene) {
                                      {"width", width},
                                      {"height", rows},
                                      {"rim_radius_px", o.rim_px}},
-                                    "--calib " + o.calib_path, nullptr};
+                                    "--calib " + o.calib_path,
+                                    nullptr};
   }
   scene->mirror_path.clear();
   sceneCamera(*scene);  // checked before anything is written
@@ -169,7 +175,10 @@ int runTwin(const TwinCommandOptions& o, const CliIo& io) {
   if (!(options.viewpoint_height_m > 0)) {
     // Checked before any frame is read: the calibration's own height, or --height.
     const auto& tilt = source.calibration().tilt();
-    if (!tilt) throw InputError("twin needs --height: the viewpoint's height above the floor, metres (the calibration has no tilt that says it)");
+    if (!tilt)
+      throw InputError(
+          "twin needs --height: the viewpoint's height above the floor, metres (the calibration "
+          "has no tilt that says it)");
     options.viewpoint_height_m = tilt->viewpoint_height_m;
   }
   OutputFolder folder(o.out_dir, /*lock=*/true);
@@ -199,7 +208,8 @@ int runTwin(const TwinCommandOptions& o, const CliIo& io) {
                             b->frame_edges);
     }
   }
-  writeFileAtomically((std::filesystem::path(o.out_dir) / "twin.json").string(), all.dump(2) + "\n");
+  writeFileAtomically((std::filesystem::path(o.out_dir) / "twin.json").string(),
+                      all.dump(2) + "\n");
   folder.keep();
   io.out << "wrote " << o.frames.size() << " twin(s) and twin.json to " << o.out_dir << "\n";
   return kExitOk;
@@ -227,9 +237,11 @@ void addRenderCommand(CLI::App& app, const CliIo& io, CliAction& action) {
   CLI::Option* calib = cmd->add_option(
       "--calib", o->calib_path,
       "render through this radial calibration (what localize --calib reads), seen from --height");
-  cmd->add_option("--height", o->height_m, "with --calib: the viewpoint's height above the floor, metres")
+  cmd->add_option("--height", o->height_m,
+                  "with --calib: the viewpoint's height above the floor, metres")
       ->check(finiteIn(0.01, 100));
-  cmd->add_option("--size", o->size, "with --calib: the image, WIDTHxHEIGHT (default: the scene's)");
+  cmd->add_option("--size", o->size,
+                  "with --calib: the image, WIDTHxHEIGHT (default: the scene's)");
   cmd->add_option("--rim", o->rim_px,
                   "with --calib: the mirror's image radius, pixels (what vignetting is relative "
                   "to; default: the calibration's reach)")

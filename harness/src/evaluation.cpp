@@ -308,14 +308,17 @@ void summarizeRecords(EvalResult* result) {
     for (std::size_t b = 0; b + 1 < edges.size(); ++b) {
       const double lo = edges[b], hi = edges[b + 1];
       const bool last = b + 2 == edges.size();
-      out->push_back({lo, hi, summarizeWhere(r.records, r.right, r.unfolded, [&](const FrameRecord& f) {
-                        const double v = value(f);
-                        return v >= lo && (v < hi || last);
-                      })});
+      out->push_back(
+          {lo, hi, summarizeWhere(r.records, r.right, r.unfolded, [&](const FrameRecord& f) {
+             const double v = value(f);
+             return v >= lo && (v < hi || last);
+           })});
     }
   };
-  bins(kVisibilityEdges, [](const FrameRecord& f) { return f.circle_visible; }, &r.by_visibility);
-  bins(kDistanceEdgesM, [](const FrameRecord& f) { return f.truth.t.norm(); }, &r.by_distance);
+  bins(
+      kVisibilityEdges, [](const FrameRecord& f) { return f.circle_visible; }, &r.by_visibility);
+  bins(
+      kDistanceEdgesM, [](const FrameRecord& f) { return f.truth.t.norm(); }, &r.by_distance);
   int right = 0;
   for (const FrameRecord& f : r.records) right += f.ok && !f.score.twin_nearer ? 1 : 0;
   r.right_half_share = r.records.empty() ? 0.0 : static_cast<double>(right) / r.records.size();

@@ -39,7 +39,8 @@ void checkSweepDefinition(const nlohmann::json& def, const std::string& path) {
   if (r.has("cameras")) {
     const nlohmann::json& cameras = r.raw("cameras");
     if (!cameras.is_array() || cameras.empty() ||
-        !std::all_of(cameras.begin(), cameras.end(), [](const nlohmann::json& c) { return c.is_string(); }))
+        !std::all_of(cameras.begin(), cameras.end(),
+                     [](const nlohmann::json& c) { return c.is_string(); }))
       r.fail("cameras", "expected a list of camera file paths");
   }
   const nlohmann::json& params = r.raw("params");
@@ -166,7 +167,8 @@ nlohmann::json sweepJson(const SweepDefinition& sweep, int shard, int shards) {
     recordFile(files, path);
   for (const PlacedAsset& robot : scene.robots) recordFile(files, robot.asset_path);
   for (const std::string& camera : sweep.cameras) recordFile(files, camera);
-  if (scene.camera && fs::is_regular_file(scene.camera->source)) recordFile(files, scene.camera->source);
+  if (scene.camera && fs::is_regular_file(scene.camera->source))
+    recordFile(files, scene.camera->source);
 
   const LocalizerOptions& l = sweep.eval.localizer;
   nlohmann::json localizer = {
@@ -188,22 +190,23 @@ nlohmann::json sweepJson(const SweepDefinition& sweep, int shard, int shards) {
   };
   nlohmann::json cameras = nlohmann::json::array();
   for (const std::string& c : sweep.cameras) cameras.push_back(fs::weakly_canonical(c).string());
-  nlohmann::json out = {{"scene", fs::weakly_canonical(sweep.scene_path).string()},
-          {"params", params},
-          {"points", points},
-          {"frames", sweep.frames},
-          {"seed", sweep.eval.seed ? nlohmann::json(*sweep.eval.seed) : nlohmann::json(nullptr)},
-          {"shard", {{"index", shard}, {"count", shards}}},
-          {"inputs",
-           {{"version", versionText()},
-            {"files", files},
-            {"mask", pathOrNull(sweep.eval.mask_path)},
-            {"calibration",
-             {{"file", pathOrNull(sweep.eval.calib_path)},
-              {"degree", sweep.eval.calib_degree},
-              {"max_distance_m", sweep.eval.calib_max_distance_m}}},
-            {"localizer", localizer},
-            {"gl", gl ? nlohmann::json(glBackendName(*gl)) : nlohmann::json(nullptr)}}}};
+  nlohmann::json out = {
+      {"scene", fs::weakly_canonical(sweep.scene_path).string()},
+      {"params", params},
+      {"points", points},
+      {"frames", sweep.frames},
+      {"seed", sweep.eval.seed ? nlohmann::json(*sweep.eval.seed) : nlohmann::json(nullptr)},
+      {"shard", {{"index", shard}, {"count", shards}}},
+      {"inputs",
+       {{"version", versionText()},
+        {"files", files},
+        {"mask", pathOrNull(sweep.eval.mask_path)},
+        {"calibration",
+         {{"file", pathOrNull(sweep.eval.calib_path)},
+          {"degree", sweep.eval.calib_degree},
+          {"max_distance_m", sweep.eval.calib_max_distance_m}}},
+        {"localizer", localizer},
+        {"gl", gl ? nlohmann::json(glBackendName(*gl)) : nlohmann::json(nullptr)}}}};
   if (!sweep.cameras.empty()) out["cameras"] = cameras;
   return out;
 }

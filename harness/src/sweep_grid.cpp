@@ -203,8 +203,9 @@ SweepStudy readSweepStudy(const std::string& path) {
       r.fail("cameras", "expected a list of camera files (scenes/cameras/)");
     for (const auto& c : cameras) {
       if (!c.is_string()) r.fail("cameras", "expected camera file paths, relative to the study");
-      study.cameras.push_back(
-          (std::filesystem::path(path).parent_path() / c.get<std::string>()).lexically_normal().string());
+      study.cameras.push_back((std::filesystem::path(path).parent_path() / c.get<std::string>())
+                                  .lexically_normal()
+                                  .string());
     }
   }
   study.frames = r.integer("frames", study.frames);
@@ -214,10 +215,10 @@ SweepStudy readSweepStudy(const std::string& path) {
 }
 
 std::vector<std::string> sweepPaths() {
-  std::vector<std::string> paths = {
-      "mirror.KEY",  "assumed.mirror.KEY", "camera.KEY", "cameras.index", "assumed.field.KEY",
-      "assumed.field.scale", "image.width", "calib.degree",       "calib.max_distance_m",
-      "scene.A.B"};
+  std::vector<std::string> paths = {"mirror.KEY",    "assumed.mirror.KEY", "camera.KEY",
+                                    "cameras.index", "assumed.field.KEY",  "assumed.field.scale",
+                                    "image.width",   "calib.degree",       "calib.max_distance_m",
+                                    "scene.A.B"};
   for (const auto& [name, knob] : localizerKnobs()) paths.push_back("localizer." + name);
   return paths;
 }
@@ -262,8 +263,8 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
     const std::string& path = sweep.params[i].path;
     const double v = point.values[i];
     const std::string what = "--param " + path;
-    const bool mirror_path = startsWith(path, "mirror.") || startsWith(path, "assumed.mirror.") ||
-                             path == "image.width";
+    const bool mirror_path =
+        startsWith(path, "mirror.") || startsWith(path, "assumed.mirror.") || path == "image.width";
     if (mirror_path && base.camera) {
       throw InputError(what + ": the scene's camera is not a hyperbolic mirror spec (" +
                        base.camera->source + "); sweep its keys as camera.KEY");
@@ -272,17 +273,23 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
       const int n = static_cast<int>(sweep.cameras.size());
       if (n == 0) throw InputError(what + ": the sweep lists no cameras (a study's \"cameras\")");
       if (!(v >= 0 && v < n && v == std::floor(v)))
-        throw InputError(what + " = " + number(v) + ": expected a whole index 0 .. " + std::to_string(n - 1));
+        throw InputError(what + " = " + number(v) + ": expected a whole index 0 .. " +
+                         std::to_string(n - 1));
       for (const SweepParam& other : sweep.params) {
-        if (other.path != path && (startsWith(other.path, "mirror.") || startsWith(other.path, "assumed.mirror.") ||
-                                   startsWith(other.path, "camera.") || other.path == "image.width"))
-          throw InputError(what + ": cameras.index picks the whole camera; it does not combine with " + other.path);
+        if (other.path != path &&
+            (startsWith(other.path, "mirror.") || startsWith(other.path, "assumed.mirror.") ||
+             startsWith(other.path, "camera.") || other.path == "image.width"))
+          throw InputError(what +
+                           ": cameras.index picks the whole camera; it does not combine with " +
+                           other.path);
       }
       scene_json.erase("mirror");
-      scene_json["camera"] = std::filesystem::absolute(sweep.cameras[static_cast<std::size_t>(v)]).string();
+      scene_json["camera"] =
+          std::filesystem::absolute(sweep.cameras[static_cast<std::size_t>(v)]).string();
       picked_camera = true;
     } else if (startsWith(path, "camera.")) {
-      if (!base.camera) throw InputError(what + ": the scene has no 'camera' (its mirror: mirror.KEY)");
+      if (!base.camera)
+        throw InputError(what + ": the scene has no 'camera' (its mirror: mirror.KEY)");
       setNumeric(camera, path.substr(7), v, what);
     } else if (startsWith(path, "mirror.")) {
       setNumeric(world, path.substr(7), v, what);
@@ -320,8 +327,9 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
   }
   const std::string label = " at point " + std::to_string(point.index);
   PointSetup setup{sceneFromJson(scene_json, sweep.scene_path), eval,
-                   base.camera || picked_camera ? base.mirror
-                               : mirrorSpecFromJson(assumed, base.mirror_path + " (assumed" + label + ")"),
+                   base.camera || picked_camera
+                       ? base.mirror
+                       : mirrorSpecFromJson(assumed, base.mirror_path + " (assumed" + label + ")"),
                    scene_json.dump() + "\n" + (base.camera ? camera : world).dump()};
   if (picked_camera) setup.eval.assumed_mirror.reset();
   if (picked_camera) {

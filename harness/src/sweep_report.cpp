@@ -115,7 +115,8 @@ std::string markdownText(const nlohmann::json& definition,
   m << "\n";
   for (const SweepPointResult& p : points) {
     m << "|";
-    for (std::size_t i = 0; i < p.values.size(); ++i) m << " " << valueLabel(definition, i, p.values[i]) << " |";
+    for (std::size_t i = 0; i < p.values.size(); ++i)
+      m << " " << valueLabel(definition, i, p.values[i]) << " |";
     m << " " << (std::isfinite(p.success_rate) ? orDash(100 * p.success_rate, 1) + " %" : "–")
       << " | " << (std::isfinite(p.with_pose_rate) ? orDash(100 * p.with_pose_rate, 1) + " %" : "–")
       << " | " << pair(p.position_median_m, p.position_p95_m, 100, 1) << " / "
@@ -131,9 +132,10 @@ std::string markdownText(const nlohmann::json& definition,
 
 // The points' errors by the robot's distance from the center spot (EvalResult::by_distance).
 bool hasDistanceBins(const std::vector<SweepPointResult>& points) {
-  return !points.empty() && std::all_of(points.begin(), points.end(), [](const SweepPointResult& p) {
-    return p.summary.is_object() && p.summary.contains("by_distance");
-  });
+  return !points.empty() &&
+         std::all_of(points.begin(), points.end(), [](const SweepPointResult& p) {
+           return p.summary.is_object() && p.summary.contains("by_distance");
+         });
 }
 
 double binFigure(const nlohmann::json& bin, const char* stat) {
@@ -149,7 +151,8 @@ std::string distanceText(const nlohmann::json& definition,
        "Position error median / p95 (cm) and success, over the frames in each band.\n\n| point |";
   const nlohmann::json& bins = points.front().summary["by_distance"];
   for (const auto& b : bins)
-    m << " " << number(b["min_m"].get<double>()) << " – " << number(b["max_m"].get<double>()) << " m |";
+    m << " " << number(b["min_m"].get<double>()) << " – " << number(b["max_m"].get<double>())
+      << " m |";
   m << "\n|---|";
   for (std::size_t i = 0; i < bins.size(); ++i) m << "---|";
   m << "\n";
@@ -172,14 +175,17 @@ std::string distanceText(const nlohmann::json& definition,
 
 void distancePlot(const nlohmann::json& definition, const std::vector<SweepPointResult>& points,
                   const std::string& path) {
-  const std::vector<cv::Scalar> colors = {plot_colors::kBlue,  plot_colors::kOrange,
+  const std::vector<cv::Scalar> colors = {plot_colors::kBlue, plot_colors::kOrange,
                                           plot_colors::kGreen, plot_colors::kPurple,
                                           plot_colors::kGrey};
   Plot plot("median position error by the robot's distance from the center spot",
             "distance from the center spot (m, middle of each band)", "cm");
   for (std::size_t k = 0; k < points.size(); ++k) {
-    PlotSeries s{pointLabel(definition, points[k]), {}, colors[k % colors.size()],
-                 k < colors.size() ? PlotSeries::Style::kLine : PlotSeries::Style::kDots, 2};
+    PlotSeries s{pointLabel(definition, points[k]),
+                 {},
+                 colors[k % colors.size()],
+                 k < colors.size() ? PlotSeries::Style::kLine : PlotSeries::Style::kDots,
+                 2};
     for (const auto& b : points[k].summary["by_distance"]) {
       const double v = binFigure(b, "median");
       if (std::isfinite(v))

@@ -19,7 +19,8 @@ cv::Mat distanceTo(const cv::Mat& mask) {
 }
 
 // The band of a pixel's floor distance; -1 outside every band or off the calibration.
-int bandOf(const RadialCalibration& c, const std::vector<double>& edges, const Eigen::Vector2d& px) {
+int bandOf(const RadialCalibration& c, const std::vector<double>& edges,
+           const Eigen::Vector2d& px) {
   const std::optional<Eigen::Vector2d> floor = c.pixelToFloor(px);
   if (!floor) return -1;
   const double d = floor->norm();
@@ -58,10 +59,11 @@ TwinResult makeTwin(const cv::Mat& frame, const Localization& localization,
   Scene scene;
   scene.source = "twin";
   scene.field = field;
-  scene.camera = SceneCameraSpec{
-      {}, "the frame's calibration",
-      std::make_shared<CalibrationCamera>(calibration, options.viewpoint_height_m, frame.cols,
-                                          frame.rows)};
+  scene.camera =
+      SceneCameraSpec{{},
+                      "the frame's calibration",
+                      std::make_shared<CalibrationCamera>(calibration, options.viewpoint_height_m,
+                                                          frame.cols, frame.rows)};
   scene.trajectory = {out.pose};
   scene.goal_asset = options.goal_asset;
   scene.sensor.noise_sigma = 0;
@@ -111,7 +113,8 @@ TwinResult makeTwin(const cv::Mat& frame, const Localization& localization,
   left.setTo(cv::Scalar(255, 0, 255), twin_edges);
   for (const Eigen::Vector2d& p : keptEdgePixels(localization)) {
     const cv::Point q(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
-    if (q.x >= 0 && q.y >= 0 && q.x < left.cols && q.y < left.rows) left.at<cv::Vec3b>(q) = {0, 255, 0};
+    if (q.x >= 0 && q.y >= 0 && q.x < left.cols && q.y < left.rows)
+      left.at<cv::Vec3b>(q) = {0, 255, 0};
   }
   cv::hconcat(left, out.twin, out.side_by_side);
   return out;

@@ -16,7 +16,8 @@ CalibrationCamera::CalibrationCamera(RadialCalibration calibration, double viewp
       height_(height),
       rim_radius_px_(rim_radius_px > 0 ? rim_radius_px : calibration_.maxRadiusPx()) {
   if (!(rim_radius_px >= 0) || !std::isfinite(rim_radius_px))
-    throw InputError("rim radius " + std::to_string(rim_radius_px) + " px: expected >= 0 (0: the calibration's reach)");
+    throw InputError("rim radius " + std::to_string(rim_radius_px) +
+                     " px: expected >= 0 (0: the calibration's reach)");
   if (!(viewpoint_height_m > 0.0) || !std::isfinite(viewpoint_height_m))
     throw InputError("viewpoint height " + std::to_string(viewpoint_height_m) +
                      " m: expected a finite number > 0");

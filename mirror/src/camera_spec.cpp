@@ -21,7 +21,8 @@ std::unique_ptr<CameraModel> build(const nlohmann::json& json, const std::string
   const std::string kind = given && given->is_string() ? given->get<std::string>() : std::string();
   rest.erase("kind");
   if (kind == "hyperbolic") return std::make_unique<OmniCamera>(mirrorSpecFromJson(rest, source));
-  if (kind == "profile") return std::make_unique<ProfileCamera>(profileCameraSpecFromJson(rest, source));
+  if (kind == "profile")
+    return std::make_unique<ProfileCamera>(profileCameraSpecFromJson(rest, source));
   if (kind != "calibration") {
     throw SpecError(source + ": field 'kind' = \"" + kind +
                     "\": expected hyperbolic, profile or calibration");
@@ -30,8 +31,8 @@ std::unique_ptr<CameraModel> build(const nlohmann::json& json, const std::string
   const std::string path = (std::filesystem::path(folder) / r.string("calibration")).string();
   RadialCalibration calibration = RadialCalibration::load(path);
   const auto& tilt = calibration.tilt();
-  const double height =
-      tilt ? r.number("viewpoint_height_m", tilt->viewpoint_height_m) : r.number("viewpoint_height_m");
+  const double height = tilt ? r.number("viewpoint_height_m", tilt->viewpoint_height_m)
+                             : r.number("viewpoint_height_m");
   // The image size is the camera's, not the calibration's: said, never guessed.
   const int width = r.integer("width");
   const int rows = r.integer("height");
@@ -54,7 +55,8 @@ std::unique_ptr<CameraModel> cameraFromJson(const nlohmann::json& json, const st
 }
 
 std::unique_ptr<CameraModel> loadCamera(const std::string& path) {
-  return cameraFromJson(readJsonFile(path), path, std::filesystem::path(path).parent_path().string());
+  return cameraFromJson(readJsonFile(path), path,
+                        std::filesystem::path(path).parent_path().string());
 }
 
 }  // namespace omnipitch

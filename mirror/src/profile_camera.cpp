@@ -76,22 +76,27 @@ void ProfileCameraSpec::check() const {
     positiveField("profile.p_m", p.p_m);
   } else if (p.shape == "spherical") {
     positiveField("profile.radius_m", p.radius_m);
-    if (!(p.radius_m > rim_radius_m)) badField("profile.radius_m", p.radius_m, "more than rim_radius_m");
+    if (!(p.radius_m > rim_radius_m))
+      badField("profile.radius_m", p.radius_m, "more than rim_radius_m");
   } else if (p.shape == "conical") {
     if (!(p.half_angle_rad > 0.0 && p.half_angle_rad < M_PI / 2))
       badField("profile.half_angle_deg", p.half_angle_rad * kDegPerRad, "0 < angle < 90");
   } else if (p.shape == "equiangular") {
     if (!(p.gain > 0.0 && p.gain <= 50.0)) badField("profile.gain", p.gain, "0 < gain <= 50");
-    if (orthographic) throw InputError("field 'projection': the equiangular shape is defined about a pinhole (perspective)");
+    if (orthographic)
+      throw InputError(
+          "field 'projection': the equiangular shape is defined about a pinhole (perspective)");
   } else if (p.shape == "constant_resolution") {
     positiveField("profile.metres_per_px", p.metres_per_px);
   } else {
-    if (p.rows.size() < 3) badField("profile.rows", static_cast<double>(p.rows.size()), "at least 3 rows [r, h]");
+    if (p.rows.size() < 3)
+      badField("profile.rows", static_cast<double>(p.rows.size()), "at least 3 rows [r, h]");
     if (!(p.rows[0].x() == 0.0 && p.rows[0].y() == 0.0))
       throw InputError("field 'profile.rows': the first row must be [0, 0] (the vertex)");
     for (std::size_t i = 1; i < p.rows.size(); ++i) {
       if (!(p.rows[i].x() > p.rows[i - 1].x()) || !std::isfinite(p.rows[i].y()))
-        badField("profile.rows[" + std::to_string(i) + "].r", p.rows[i].x(), "ascending radii, finite heights");
+        badField("profile.rows[" + std::to_string(i) + "].r", p.rows[i].x(),
+                 "ascending radii, finite heights");
     }
     if (!(p.rows.back().x() >= rim_radius_m))
       badField("profile.rows", p.rows.back().x(), "rows out to rim_radius_m at least");
@@ -102,7 +107,8 @@ void ProfileCameraSpec::check() const {
     positiveField("focal_px", focal_px);
     positiveField("vertex_distance_m", vertex_distance_m);
     if (!(vertex_distance_m < vertex_height_m))
-      badField("vertex_distance_m", vertex_distance_m, "less than vertex_height_m (the pinhole above the floor)");
+      badField("vertex_distance_m", vertex_distance_m,
+               "less than vertex_height_m (the pinhole above the floor)");
   }
   if (width <= 0 || width > 16384) badField("width", width, "a pixel count 1 .. 16384");
   if (height <= 0 || height > 16384) badField("height", height, "a pixel count 1 .. 16384");
@@ -119,8 +125,10 @@ ProfileCameraSpec profileCameraSpecFromJson(const nlohmann::json& json, const st
     MirrorProfileSpec& m = s.profile;
     m.shape = p.string("shape");
     if (std::find(std::begin(kShapes), std::end(kShapes), m.shape) == std::end(kShapes))
-      p.fail("shape", "expected hyperbolic, parabolic, spherical, conical, equiangular, "
-                      "constant_resolution or table, got \"" + m.shape + "\"");
+      p.fail("shape",
+             "expected hyperbolic, parabolic, spherical, conical, equiangular, "
+             "constant_resolution or table, got \"" +
+                 m.shape + "\"");
     if (m.shape == "hyperbolic") {
       m.a_m = p.number("a_m");
       m.b_m = p.number("b_m");
@@ -157,7 +165,8 @@ ProfileCameraSpec profileCameraSpecFromJson(const nlohmann::json& json, const st
     const MirrorProfileSpec& m = s.profile;
     // A hyperbolic mirror's pinhole belongs at its outer focus unless said otherwise.
     const double focus = m.shape == "hyperbolic" ? m.a_m + std::hypot(m.a_m, m.b_m) : 0.0;
-    s.vertex_distance_m = focus > 0 ? r.number("vertex_distance_m", focus) : r.number("vertex_distance_m");
+    s.vertex_distance_m =
+        focus > 0 ? r.number("vertex_distance_m", focus) : r.number("vertex_distance_m");
     s.focal_px = r.number("focal_px");
   }
   s.cx = r.number("cx");
@@ -282,16 +291,17 @@ double hermite(const std::vector<double>& r, const std::vector<double>& h,
                const std::vector<double>& dh, double x, bool derivative) {
   if (x >= r.back()) return derivative ? dh.back() : h.back() + dh.back() * (x - r.back());
   const std::size_t i =
-      x <= r[0] ? 0 : static_cast<std::size_t>(std::upper_bound(r.begin(), r.end(), x) - r.begin()) - 1;
+      x <= r[0] ? 0
+                : static_cast<std::size_t>(std::upper_bound(r.begin(), r.end(), x) - r.begin()) - 1;
   const double w = r[i + 1] - r[i], t = (x - r[i]) / w;
   const double t2 = t * t, t3 = t2 * t;
   if (derivative) {
-    return ((6 * t2 - 6 * t) * h[i] + (3 * t2 - 4 * t + 1) * w * dh[i] + (-6 * t2 + 6 * t) * h[i + 1] +
-            (3 * t2 - 2 * t) * w * dh[i + 1]) /
+    return ((6 * t2 - 6 * t) * h[i] + (3 * t2 - 4 * t + 1) * w * dh[i] +
+            (-6 * t2 + 6 * t) * h[i + 1] + (3 * t2 - 2 * t) * w * dh[i + 1]) /
            w;
   }
-  return (2 * t3 - 3 * t2 + 1) * h[i] + (t3 - 2 * t2 + t) * w * dh[i] + (-2 * t3 + 3 * t2) * h[i + 1] +
-         (t3 - t2) * w * dh[i + 1];
+  return (2 * t3 - 3 * t2 + 1) * h[i] + (t3 - 2 * t2 + t) * w * dh[i] +
+         (-2 * t3 + 3 * t2) * h[i + 1] + (t3 - t2) * w * dh[i + 1];
 }
 
 }  // namespace
@@ -301,7 +311,8 @@ double MirrorProfile::height(double r) const {
   if (!r_.empty()) return hermite(r_, h_, dh_, r, false);
   if (p.shape == "hyperbolic") return p.a_m * std::sqrt(1.0 + r * r / (p.b_m * p.b_m)) - p.a_m;
   if (p.shape == "parabolic") return r * r / (2.0 * p.p_m);
-  if (p.shape == "spherical") return p.radius_m - std::sqrt(std::max(0.0, p.radius_m * p.radius_m - r * r));
+  if (p.shape == "spherical")
+    return p.radius_m - std::sqrt(std::max(0.0, p.radius_m * p.radius_m - r * r));
   return r / std::tan(p.half_angle_rad);  // conical
 }
 
@@ -311,7 +322,8 @@ double MirrorProfile::slope(double r) const {
   if (p.shape == "hyperbolic")
     return p.a_m * r / (p.b_m * p.b_m * std::sqrt(1.0 + r * r / (p.b_m * p.b_m)));
   if (p.shape == "parabolic") return r / p.p_m;
-  if (p.shape == "spherical") return r / std::sqrt(std::max(1e-300, p.radius_m * p.radius_m - r * r));
+  if (p.shape == "spherical")
+    return r / std::sqrt(std::max(1e-300, p.radius_m * p.radius_m - r * r));
   return 1.0 / std::tan(p.half_angle_rad);  // conical
 }
 
@@ -326,8 +338,8 @@ ProfileCamera::ProfileCamera(const ProfileCameraSpec& spec)
   const std::optional<Trace> at_rim = trace(rim_radius_px_ * (1.0 - 1e-9));
   if (!at_rim)
     throw InputError("field 'profile': the camera's rays do not meet this mirror out to its rim");
-  if (!std::isfinite(rim_radius_px_) || !std::isfinite(at_rim->z) || !std::isfinite(at_rim->dir_z) ||
-      !std::isfinite(profile_.height(spec_.rim_radius_m)))
+  if (!std::isfinite(rim_radius_px_) || !std::isfinite(at_rim->z) ||
+      !std::isfinite(at_rim->dir_z) || !std::isfinite(profile_.height(spec_.rim_radius_m)))
     throw InputError("field 'profile': the mirror's surface is not finite out to its rim");
   // The point on the axis nearest to the rays (least squares, each ray weighted by the
   // pixels of its ring): z = sum A.B / sum A.A, A = e_z - d_z d, B = o - (o.d) d.

@@ -164,9 +164,9 @@ void CubePass::draw(const Pose2& field_from_robot, int frame_index, bool camera_
     const Eigen::Matrix4d clip_from_viewpoint = fromGlm(proj * glm::lookAt(glm::vec3(0), dir, up));
     for (const DrawItem& item : items_) {
       if (item.moves_with_camera != camera_body) continue;
-      const Eigen::Matrix4d placed =
-          item.per_frame.empty() ? item.field_from_model
-                                 : placedAt(item.per_frame, frame_index, frame_offset);
+      const Eigen::Matrix4d placed = item.per_frame.empty()
+                                         ? item.field_from_model
+                                         : placedAt(item.per_frame, frame_index, frame_offset);
       const Eigen::Matrix4d field_from_model =
           item.moves_with_camera ? Eigen::Matrix4d(field_from_robot4 * placed) : placed;
       const Eigen::Matrix4d viewpoint_from_model = viewpoint_from_field * field_from_model;

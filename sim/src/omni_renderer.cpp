@@ -44,10 +44,13 @@ void checkViewpointAboveBody(const Scene& scene, const CameraModel& camera) {
       top = std::max(top, static_cast<double>(p.position[2]));
   }
   if (top >= v.z()) {
-    throw InputError(scene.source + ": the camera robot's body (" + scene.body_asset +
-                     ") reaches " + std::to_string(top) + " m near its axis, above the camera's "
-                     "viewpoint at " + std::to_string(v.z()) +
-                     " m: the camera would see its inside. Raise the viewpoint or use a lower body");
+    throw InputError(
+        scene.source + ": the camera robot's body (" + scene.body_asset + ") reaches " +
+        std::to_string(top) +
+        " m near its axis, above the camera's "
+        "viewpoint at " +
+        std::to_string(v.z()) +
+        " m: the camera would see its inside. Raise the viewpoint or use a lower body");
   }
 }
 
@@ -175,7 +178,9 @@ struct OmniRenderer::Impl {
       applyFocusBlur(ss > 1 ? work_bgr8 : work_bgr_ss, sensor.focus_blur_rim_px, camera.center(),
                      camera.rimRadiusPx(), &work_focus);
     }
-    applySensor(sensor.focus_blur_rim_px > 0 ? work_focus : ss > 1 ? work_bgr8 : work_bgr_ss,
+    applySensor(sensor.focus_blur_rim_px > 0 ? work_focus
+                : ss > 1                     ? work_bgr8
+                                             : work_bgr_ss,
                 {gain, sensor.blur_sigma_px, sensor.noise_sigma / 255.0},
                 scene.seed * 1000003ull + static_cast<std::uint64_t>(frame_index), &out.image);
     return out;
@@ -186,6 +191,8 @@ OmniRenderer::OmniRenderer(const Scene& scene, std::optional<GlBackend> gl)
     : impl_(std::make_unique<Impl>(scene, gl)) {}
 OmniRenderer::~OmniRenderer() = default;
 
+namespace {
+
 // An instant of a frame's exposure: the camera robot's pose then, and how many frames from
 // the frame's own instant it lies (what the other robots' poses are interpolated by).
 struct Instant {
@@ -195,8 +202,8 @@ struct Instant {
 
 // The instants a frame's exposure averages, the frame's own last; just it without an
 // exposure or for a pose that is not the scene path's frame.
-static std::vector<Instant> exposureInstants(const Scene& scene, const CameraModel& camera,
-                                 const Pose2& field_from_robot, int frame_index) {
+std::vector<Instant> exposureInstants(const Scene& scene, const CameraModel& camera,
+                                      const Pose2& field_from_robot, int frame_index) {
   const SensorEffects& s = scene.sensor;
   const std::vector<Pose2>& path = scene.trajectory;
   const bool on_path = frame_index >= 0 && frame_index < static_cast<int>(path.size()) &&
@@ -223,8 +230,10 @@ static std::vector<Instant> exposureInstants(const Scene& scene, const CameraMod
     double smear = 0;
     for (const double d : {0.5, 1.0, 2.0, 4.0, 8.0}) {
       for (int k = 0; k < 16; ++k) {
-        const Eigen::Vector2d p = field_from_robot * (d * Eigen::Vector2d(std::cos(k * M_PI / 8), std::sin(k * M_PI / 8)));
-        const auto a = camera.floorToPixel(start.inverse() * p), b = camera.floorToPixel(end.inverse() * p);
+        const Eigen::Vector2d p = field_from_robot * (d * Eigen::Vector2d(std::cos(k * M_PI / 8),
+                                                                          std::sin(k * M_PI / 8)));
+        const auto a = camera.floorToPixel(start.inverse() * p),
+                   b = camera.floorToPixel(end.inverse() * p);
         if (a && b) smear = std::max(smear, (*a - *b).norm());
       }
     }
@@ -241,6 +250,8 @@ static std::vector<Instant> exposureInstants(const Scene& scene, const CameraMod
   instants.push_back({field_from_robot, 0.0});  // last: its ids are the truth's
   return instants;
 }
+
+}  // namespace
 
 RenderedFrame OmniRenderer::render(const Pose2& field_from_robot, int frame_index,
                                    bool keep_sample_ids) {

@@ -22,15 +22,16 @@ std::string resolve(const fs::path& base_dir, const std::string& p) {
 }
 
 // [r, g, b], each in [0, max] (a colour: 1; a gain per channel: more).
-Eigen::Vector3d color3(JsonObjectReader& r, const std::string& key,
-                       const Eigen::Vector3d& fallback, double max = 1.0) {
+Eigen::Vector3d color3(JsonObjectReader& r, const std::string& key, const Eigen::Vector3d& fallback,
+                       double max = 1.0) {
   if (!r.has(key)) return fallback;
   const std::vector<double> v = r.numbers(key);
   if (v.size() != 3) r.fail(key, "expected [r, g, b]");
   for (double c : v) {
     if (!(c >= 0.0 && c <= max))
       r.fail(key, max == 1.0 ? "color components must be in [0, 1]"
-                             : "each component must be in [0, " + std::to_string(static_cast<int>(max)) + "]");
+                             : "each component must be in [0, " +
+                                   std::to_string(static_cast<int>(max)) + "]");
   }
   return {v[0], v[1], v[2]};
 }
@@ -347,13 +348,15 @@ void readAppearance(JsonObjectReader& r, Scene* s) {
     s->sensor.color_gain = color3(c, "color_gain", s->sensor.color_gain, 4.0);
     s->sensor.over_exposure_gain = positive(c, "over_exposure_gain", s->sensor.over_exposure_gain);
     if (s->sensor.over_exposure_gain > 20) c.fail("over_exposure_gain", "expected 0 .. 20");
-    s->sensor.over_exposure_from = nonNegative(c, "over_exposure_from", s->sensor.over_exposure_from);
+    s->sensor.over_exposure_from =
+        nonNegative(c, "over_exposure_from", s->sensor.over_exposure_from);
     if (!(s->sensor.over_exposure_from < 1.0))
       c.fail("over_exposure_from", "expected a share of the rim's radius below 1");
     s->sensor.focus_blur_rim_px = nonNegative(c, "focus_blur_rim_px", s->sensor.focus_blur_rim_px);
     if (s->sensor.focus_blur_rim_px > 20) c.fail("focus_blur_rim_px", "expected 0 .. 20 px");
     if (s->sensor.exposure_instants < 0 || s->sensor.exposure_instants > kMaxExposureInstants)
-      c.fail("exposure_instants", "expected 0 (automatic) .. " + std::to_string(kMaxExposureInstants));
+      c.fail("exposure_instants",
+             "expected 0 (automatic) .. " + std::to_string(kMaxExposureInstants));
     s->sensor.noise_sigma = nonNegative(c, "noise_sigma", s->sensor.noise_sigma);
     c.finish();
   }

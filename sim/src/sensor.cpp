@@ -117,7 +117,8 @@ void applyFocusBlur(const cv::Mat& bgr8, double rim_sigma_px, const Eigen::Vecto
   std::vector<cv::Mat> levels(kLevels + 1);
   bgr8.convertTo(levels[0], CV_32FC3);
   for (int k = 1; k <= kLevels; ++k)
-    cv::GaussianBlur(levels[0], levels[static_cast<std::size_t>(k)], cv::Size(), rim_sigma_px * k / kLevels);
+    cv::GaussianBlur(levels[0], levels[static_cast<std::size_t>(k)], cv::Size(),
+                     rim_sigma_px * k / kLevels);
   cv::Mat blended(bgr8.size(), CV_32FC3);
   for (int v = 0; v < bgr8.rows; ++v) {
     cv::Vec3f* row = blended.ptr<cv::Vec3f>(v);

@@ -14,10 +14,10 @@
 #include "calibration_truth.hpp"
 #include "omnipitch/calib/bootstrap.hpp"
 #include "omnipitch/calib/radial_law.hpp"
-#include "omnipitch/common/json_reader.hpp"
-#include "omnipitch/harness/evaluation.hpp"
 #include "omnipitch/common/error.hpp"
+#include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/common/statistics.hpp"
+#include "omnipitch/harness/evaluation.hpp"
 #include "omnipitch/localizer/localizer_setup.hpp"
 #include "omnipitch/mirror/omni_camera.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
@@ -73,8 +73,8 @@ void bootstrapThrough(const Scene& scene, const std::string& mirror) {
     std::printf(
         "bootstrap %s: law %s; center off %.2f px; floor 1-5 m: start %.1f cm, refined %.1f cm; %d "
         "of %zu poses within 5 cm; refusal '%s'\n",
-        mirror.c_str(), r.chosen.law.describe().c_str(), center_px, 100 * start_m, 100 * floor_m, right,
-        truths.size(), r.refusal.c_str());
+        mirror.c_str(), r.chosen.law.describe().c_str(), center_px, 100 * start_m, 100 * floor_m,
+        right, truths.size(), r.refusal.c_str());
     // New frames localized through the result and through the camera's own calibration.
     const std::vector<Pose2> others = randomPoses(scene.field, 12, 11);
     LocalizerSetup setup;
@@ -138,7 +138,8 @@ TEST_CASE("calib bootstrap through mirrors that are not hyperbolic", "[.][goal]"
                                   {"width", 1024},
                                   {"height", 768},
                                   {"rim_radius_px", 364}},
-                                 "tangent", nullptr};
+                                 "tangent",
+                                 nullptr};
   bootstrapThrough(scene, "tangent");
 }
 

@@ -33,7 +33,8 @@ TEST_CASE("the lab's carpet calibration as a camera: 200 random poses of its fie
     const Localization r = localizer.localize(renderer.render(truth, i).image);
     scores.push_back(scoreFrame(
         truth, r.estimate.ok ? std::optional<Pose2>(r.estimate.field_from_robot) : std::nullopt));
-    if (scores.back().ok) worst_accepted_m = std::max(worst_accepted_m, scores.back().folded.position_m);
+    if (scores.back().ok)
+      worst_accepted_m = std::max(worst_accepted_m, scores.back().folded.position_m);
     if (!isSuccess(scores.back(), right)) {
       std::printf("  no success at (%.2f, %.2f, %.0f deg): %s (%.2f m off)\n", truth.x(), truth.y(),
                   truth.theta * 180 / M_PI,
@@ -42,10 +43,11 @@ TEST_CASE("the lab's carpet calibration as a camera: 200 random poses of its fie
     }
   }
   const ScoreSummary s = summarize(scores, right);
-  std::printf("lab carpet camera, %d frames: right %.1f %%, folded position median %.3f m, "
-              "p95 %.3f m, heading p95 %.2f deg, worst accepted %.3f m\n",
-              s.frames, 100 * s.success_rate, s.position_m.median, s.position_m.p95,
-              s.heading_deg.p95, worst_accepted_m);
+  std::printf(
+      "lab carpet camera, %d frames: right %.1f %%, folded position median %.3f m, "
+      "p95 %.3f m, heading p95 %.2f deg, worst accepted %.3f m\n",
+      s.frames, 100 * s.success_rate, s.position_m.median, s.position_m.p95, s.heading_deg.p95,
+      worst_accepted_m);
   // The accepted poses: within 5 cm at p95, none far off (the project's 0.5 m bar).
   CHECK(s.position_m.p95 <= 0.05);
   CHECK(worst_accepted_m <= 0.5);
@@ -71,16 +73,19 @@ TEST_CASE("the twin of a rendered frame explains its edges; a twin at another po
   REQUIRE(l.estimate.ok);
   TwinOptions options;
   options.viewpoint_height_m = 0.8;
-  const TwinResult same = makeTwin(frame, l, localizer.searchMask(), calibration, scene.field, options);
+  const TwinResult same =
+      makeTwin(frame, l, localizer.searchMask(), calibration, scene.field, options);
   l.estimate.field_from_robot = Pose2(truth.x() + 0.3, truth.y(), truth.theta);
-  const TwinResult off = makeTwin(frame, l, localizer.searchMask(), calibration, scene.field, options);
+  const TwinResult off =
+      makeTwin(frame, l, localizer.searchMask(), calibration, scene.field, options);
   const auto share = [](int part, int whole) { return whole > 0 ? double(part) / whole : 0.0; };
-  std::printf("twin of a rendered frame: twin's edges matched %.1f %%, frame's explained %.1f %%; "
-              "0.3 m off: %.1f %%, %.1f %%\n",
-              100 * share(same.all.twin_matched, same.all.twin_edges),
-              100 * share(same.all.frame_explained, same.all.frame_edges),
-              100 * share(off.all.twin_matched, off.all.twin_edges),
-              100 * share(off.all.frame_explained, off.all.frame_edges));
+  std::printf(
+      "twin of a rendered frame: twin's edges matched %.1f %%, frame's explained %.1f %%; "
+      "0.3 m off: %.1f %%, %.1f %%\n",
+      100 * share(same.all.twin_matched, same.all.twin_edges),
+      100 * share(same.all.frame_explained, same.all.frame_edges),
+      100 * share(off.all.twin_matched, off.all.twin_edges),
+      100 * share(off.all.frame_explained, off.all.frame_edges));
   CHECK(same.all.twin_edges > 1000);
   CHECK(share(same.all.twin_matched, same.all.twin_edges) >= 0.95);
   CHECK(share(same.all.frame_explained, same.all.frame_edges) >= 0.95);

@@ -263,7 +263,8 @@ TEST_CASE("a calibration camera sees each floor point where the calibration puts
     CHECK((*back - p).norm() < 1e-6);
   }
   // Outside the calibration's radii: nothing.
-  CHECK_FALSE(camera.backProject(camera.center() + Eigen::Vector2d(fit.calibration.maxRadiusPx() + 2, 0)));
+  CHECK_FALSE(
+      camera.backProject(camera.center() + Eigen::Vector2d(fit.calibration.maxRadiusPx() + 2, 0)));
   CHECK_THROWS_WITH(CalibrationCamera(fit.calibration, 0.0, 1024, 768), Catch::Contains("height"));
   CHECK_THROWS_WITH(CalibrationCamera(fit.calibration, 0.75, 100, 100), Catch::Contains("center"));
 }

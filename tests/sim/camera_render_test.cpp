@@ -50,7 +50,8 @@ Agreement agreement(const RenderedFrame& a, const RenderedFrame& b, const Eigen:
   for (int v = 0; v < ga.rows; ++v) {
     for (int u = 0; u < ga.cols; ++u) {
       if ((Eigen::Vector2d(u, v) - center).norm() > radius_px) continue;
-      const bool la = a.line_mask.at<std::uint8_t>(v, u) > 0, lb = b.line_mask.at<std::uint8_t>(v, u) > 0;
+      const bool la = a.line_mask.at<std::uint8_t>(v, u) > 0,
+                 lb = b.line_mask.at<std::uint8_t>(v, u) > 0;
       both += la && lb;
       either += la || lb;
       grey += std::abs(ga.at<std::uint8_t>(v, u) - gb.at<std::uint8_t>(v, u));
@@ -90,8 +91,9 @@ TEST_CASE("every shipped camera's line pixels back-project onto painted lines", 
         if (field.distanceToNearestPaint(pose * *p) <= footprint + 1e-9) ++on_paint;
       }
     }
-    std::printf("%s camera, pose (%.1f, %.1f): %d mask pixels, %.3f%% within a footprint of paint\n",
-                name.c_str(), pose.x(), pose.y(), marked, 100.0 * on_paint / marked);
+    std::printf(
+        "%s camera, pose (%.1f, %.1f): %d mask pixels, %.3f%% within a footprint of paint\n",
+        name.c_str(), pose.x(), pose.y(), marked, 100.0 * on_paint / marked);
     CHECK(marked > 1000);
     CHECK(on_paint == marked);
   }

@@ -411,7 +411,8 @@ TEST_CASE("an exposure is the mean of its instants' renderings, its truth the mi
   };
   const RenderedFrame middle = sharp.render(path[i], i);
   cv::Mat mean = cv::Mat::zeros(middle.image.size(), CV_32FC3);
-  for (const Pose2& p : {towards(path[i], path[i - 1], 0.15), path[i], towards(path[i], path[i + 1], 0.15)})
+  for (const Pose2& p :
+       {towards(path[i], path[i - 1], 0.15), path[i], towards(path[i], path[i + 1], 0.15)})
     cv::accumulate(sharp.render(p, i).image, mean);
   mean /= 3.0;
   cv::Mat got;

@@ -105,7 +105,7 @@ TEST_CASE("colour gain, over-exposure at the rim and focus blur towards it") {
   const cv::Mat gain = omnipitch::sensorGain(s, camera);
   const cv::Vec3f at_center = gain.at<cv::Vec3f>(100, 100), at_rim = gain.at<cv::Vec3f>(100, 200);
   const cv::Vec3f at_90 = gain.at<cv::Vec3f>(100, 190);  // 0.9 of the rim: half way up the ramp
-  CHECK(at_center[0] == Approx(0.5));  // BGR
+  CHECK(at_center[0] == Approx(0.5));                    // BGR
   CHECK(at_center[1] == Approx(1.0));
   CHECK(at_center[2] == Approx(1.2));
   CHECK(at_rim[1] == Approx(3.0));
@@ -122,7 +122,9 @@ TEST_CASE("colour gain, over-exposure at the rim and focus blur towards it") {
   // Focus blur: a checkerboard keeps its contrast at the axis and loses it near the rim.
   cv::Mat board(201, 201, CV_8UC3);
   for (int v = 0; v < 201; ++v)
-    for (int u = 0; u < 201; ++u) board.at<cv::Vec3b>(v, u) = ((u / 2 + v / 2) % 2) ? cv::Vec3b(255, 255, 255) : cv::Vec3b(0, 0, 0);
+    for (int u = 0; u < 201; ++u)
+      board.at<cv::Vec3b>(v, u) =
+          ((u / 2 + v / 2) % 2) ? cv::Vec3b(255, 255, 255) : cv::Vec3b(0, 0, 0);
   cv::Mat blurred;
   omnipitch::applyFocusBlur(board, 3.0, camera.center(), camera.rimRadiusPx(), &blurred);
   const auto contrast = [&](int u0, int v0) {
@@ -132,6 +134,6 @@ TEST_CASE("colour gain, over-exposure at the rim and focus blur towards it") {
     cv::minMaxLoc(grey8, &lo, &hi);
     return hi - lo;
   };
-  CHECK(contrast(96, 96) >= 250);   // r < 6 px: sigma under 0.011 px
-  CHECK(contrast(180, 96) <= 40);   // r about 0.85: sigma about 2.2 px over 2-px squares
+  CHECK(contrast(96, 96) >= 250);  // r < 6 px: sigma under 0.011 px
+  CHECK(contrast(180, 96) <= 40);  // r about 0.85: sigma about 2.2 px over 2-px squares
 }

@@ -53,10 +53,10 @@ std::vector<std::string> sweepPaths();
 
 struct SweepDefinition {
   std::string scene_path;
-  std::vector<SweepParam> params;  // one or two
+  std::vector<SweepParam> params;    // one or two
   std::vector<std::string> cameras;  // the camera files cameras.index picks from
-  int frames = 60;                 // per point, evenly spread over the trajectory
-  EvalOptions eval;                // the base for every point
+  int frames = 60;                   // per point, evenly spread over the trajectory
+  EvalOptions eval;                  // the base for every point
 
   void check() const;
 };

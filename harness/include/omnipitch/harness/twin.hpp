@@ -29,19 +29,19 @@ struct TwinOptions {
 /// One band of floor distance [from_m, to_m) from the robot.
 struct TwinBand {
   double from_m = 0, to_m = 0;
-  int twin_edges = 0;     // pixels on the boundary of the twin's line mask, in the search mask
-  int twin_matched = 0;   // ... with an edge of the frame within match_px
-  int frame_edges = 0;    // the frame's line-like edge pixels (keptEdgePixels)
+  int twin_edges = 0;       // pixels on the boundary of the twin's line mask, in the search mask
+  int twin_matched = 0;     // ... with an edge of the frame within match_px
+  int frame_edges = 0;      // the frame's line-like edge pixels (keptEdgePixels)
   int frame_explained = 0;  // ... within match_px of a twin line edge
 };
 
 struct TwinResult {
-  Pose2 pose;                  // the frame's pose, as localized
-  cv::Mat twin;                // the rendered twin (BGR) and its line mask
+  Pose2 pose;    // the frame's pose, as localized
+  cv::Mat twin;  // the rendered twin (BGR) and its line mask
   cv::Mat twin_line_mask;
-  cv::Mat side_by_side;        // the frame with both edge sets drawn | the twin
+  cv::Mat side_by_side;  // the frame with both edge sets drawn | the twin
   std::vector<TwinBand> bands;
-  TwinBand all;                // every band together
+  TwinBand all;  // every band together
 };
 
 /// `localization`: `frame` through a localizer of `calibration` (it must have a pose);

@@ -19,8 +19,8 @@ class CalibrationCamera : public CameraModel {
   /// 1 .. 16384 each) holds the calibration's center. `rim_radius_px`: where the mirror's
   /// image ends (what the sensor's vignetting is relative to; `calib bootstrap` finds it),
   /// 0: the calibration's reach.
-  CalibrationCamera(RadialCalibration calibration, double viewpoint_height_m, int width,
-                    int height, double rim_radius_px = 0);
+  CalibrationCamera(RadialCalibration calibration, double viewpoint_height_m, int width, int height,
+                    double rim_radius_px = 0);
 
   const RadialCalibration& calibration() const { return calibration_; }
   std::string kind() const override { return "calibration"; }

@@ -39,7 +39,7 @@
 namespace omnipitch {
 
 struct MirrorProfileSpec {
-  std::string shape;  // one of the shapes above
+  std::string shape;                  // one of the shapes above
   double a_m = 0, b_m = 0;            // hyperbolic
   double p_m = 0;                     // parabolic
   double radius_m = 0;                // spherical

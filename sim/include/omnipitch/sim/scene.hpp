@@ -82,9 +82,9 @@ struct SensorEffects {
   // Motion blur: the shutter open this long around each frame's instant, seconds (0: one
   // instant). The frame is the mean of `exposure_instants` renderings at instants spread
   // evenly over it (0: as many as keep the floor's image motion by the camera robot's own
-  // between two of them within a pixel, at most kMaxExposureInstants), the camera robot at each instant's pose along
-  // its trajectory and the moving robots between their poses of the frames around it;
-  // the truth (pose, line mask, circle) is the middle instant's.
+  // between two of them within a pixel, at most kMaxExposureInstants), the camera robot at each
+  // instant's pose along its trajectory and the moving robots between their poses of the frames
+  // around it; the truth (pose, line mask, circle) is the middle instant's.
   double exposure_s = 0.0;
   int exposure_instants = 0;
   // White balance and colour cast: a gain per channel on the linear image (r, g, b).
