@@ -196,16 +196,12 @@ int runTwin(const TwinCommandOptions& o, const CliIo& io) {
     io.out << fmt::format("{}: pose ({:.3f}, {:.3f}, {:.2f} deg)\n", path, t.pose.x(), t.pose.y(),
                           t.pose.theta * kDegPerRad)
            << "  floor band    twin's line edges matched    frame's line edges explained\n";
-    for (const TwinBand* b : [&] {
-           std::vector<const TwinBand*> v;
-           for (const TwinBand& x : t.bands) v.push_back(&x);
-           v.push_back(&t.all);
-           return v;
-         }()) {
+    std::vector<TwinBand> rows = t.bands;
+    rows.push_back(t.all);
+    for (const TwinBand& b : rows) {
       io.out << fmt::format("  {:>4.0f} - {:<4.0f} m  {} of {:>6}             {} of {:>6}\n",
-                            b->from_m, b->to_m, shareText(b->twin_matched, b->twin_edges),
-                            b->twin_edges, shareText(b->frame_explained, b->frame_edges),
-                            b->frame_edges);
+                            b.from_m, b.to_m, shareText(b.twin_matched, b.twin_edges), b.twin_edges,
+                            shareText(b.frame_explained, b.frame_edges), b.frame_edges);
     }
   }
   writeFileAtomically((std::filesystem::path(o.out_dir) / "twin.json").string(),

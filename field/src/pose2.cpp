@@ -32,6 +32,13 @@ Pose2 Pose2::inverse() const {
   return out;
 }
 
+Pose2 interpolate(const Pose2& a, const Pose2& b, double w) {
+  Pose2 p;
+  p.t = a.t + w * (b.t - a.t);
+  p.theta = wrapAngle(a.theta + w * wrapAngle(b.theta - a.theta));
+  return p;
+}
+
 Pose2 Pose2::centerTwin() const { return Pose2(-t.x(), -t.y(), wrapAngle(theta + M_PI)); }
 
 }  // namespace omnipitch

@@ -331,8 +331,8 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
                        ? base.mirror
                        : mirrorSpecFromJson(assumed, base.mirror_path + " (assumed" + label + ")"),
                    scene_json.dump() + "\n" + (base.camera ? camera : world).dump()};
-  if (picked_camera) setup.eval.assumed_mirror.reset();
   if (picked_camera) {
+    setup.eval.assumed_mirror.reset();
     sceneCamera(setup.scene);  // checked before any point runs
   } else if (base.camera) {
     setup.scene.camera->json = camera;

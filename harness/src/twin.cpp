@@ -96,7 +96,8 @@ TwinResult makeTwin(const cv::Mat& frame, const Localization& localization,
       }
     }
   }
-  for (const Eigen::Vector2d& p : keptEdgePixels(localization)) {
+  const std::vector<Eigen::Vector2d> kept = keptEdgePixels(localization);
+  for (const Eigen::Vector2d& p : kept) {
     const int b = bandOf(calibration, edges, p);
     const int u = static_cast<int>(std::lround(p.x())), v = static_cast<int>(std::lround(p.y()));
     if (b < 0 || u < 0 || v < 0 || u >= frame.cols || v >= frame.rows) continue;
@@ -111,7 +112,7 @@ TwinResult makeTwin(const cv::Mat& frame, const Localization& localization,
   // the twin.
   cv::Mat left = frame.clone();
   left.setTo(cv::Scalar(255, 0, 255), twin_edges);
-  for (const Eigen::Vector2d& p : keptEdgePixels(localization)) {
+  for (const Eigen::Vector2d& p : kept) {
     const cv::Point q(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
     if (q.x >= 0 && q.y >= 0 && q.x < left.cols && q.y < left.rows)
       left.at<cv::Vec3b>(q) = {0, 255, 0};

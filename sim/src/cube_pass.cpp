@@ -48,9 +48,7 @@ Eigen::Matrix4d placedAt(const std::vector<Eigen::Matrix4d>& per_frame, int inde
   const auto pose = [](const Eigen::Matrix4d& m) {
     return Pose2(m(0, 3), m(1, 3), std::atan2(m(1, 0), m(0, 0)));
   };
-  const Pose2 pa = pose(a), pb = pose(b);
-  return liftPose(Pose2(pa.x() + w * (pb.x() - pa.x()), pa.y() + w * (pb.y() - pa.y()),
-                        pa.theta + w * wrapAngle(pb.theta - pa.theta)));
+  return liftPose(interpolate(pose(a), pose(b), w));
 }
 
 }  // namespace

@@ -216,11 +216,7 @@ std::vector<Instant> exposureInstants(const Scene& scene, const CameraModel& cam
   const auto at = [&](double dt) {
     const double f = dt * scene.fps;
     const bool forward = (f >= 0 && i + 1 < path.size()) || i == 0;
-    const Pose2& a = path[i];
-    const Pose2& b = forward ? path[i + 1] : path[i - 1];
-    const double w = forward ? f : -f;
-    return Pose2(a.x() + w * (b.x() - a.x()), a.y() + w * (b.y() - a.y()),
-                 a.theta + w * wrapAngle(b.theta - a.theta));
+    return interpolate(path[i], forward ? path[i + 1] : path[i - 1], forward ? f : -f);
   };
   int n = s.exposure_instants;
   if (n == 0) {
@@ -239,8 +235,8 @@ std::vector<Instant> exposureInstants(const Scene& scene, const CameraModel& cam
     }
     n = std::min(kMaxExposureInstants, 1 + static_cast<int>(std::ceil(smear)));
   }
+  static_assert(kMaxExposureInstants % 2 == 1, "an odd count fits under the bound");
   n += n % 2 == 0 ? 1 : 0;  // odd: the middle instant is the frame's own
-  if (n > kMaxExposureInstants) n -= 2;
   std::vector<Instant> instants;
   for (int k = 0; k < n; ++k) {
     if (k == n / 2) continue;

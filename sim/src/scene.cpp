@@ -100,13 +100,8 @@ std::vector<Pose2> trajectoryFromWaypoints(const std::vector<Pose2>& waypoints, 
           "waypoints {} to {} take {:.6g} s at {:.6g} frames/s: more than {} frames in all", i - 1,
           i, seconds, fps, kMaxFrames));
     const int steps = static_cast<int>(steps_needed);
-    for (int k = 1; k <= steps; ++k) {
-      const double u = static_cast<double>(k) / steps;
-      Pose2 p;
-      p.t = a.t + u * (b.t - a.t);
-      p.theta = wrapAngle(a.theta + u * dtheta);
-      out.push_back(p);
-    }
+    for (int k = 1; k <= steps; ++k)
+      out.push_back(interpolate(a, b, static_cast<double>(k) / steps));
   }
   return out;
 }

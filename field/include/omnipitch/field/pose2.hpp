@@ -41,6 +41,10 @@ struct Pose2 {
   Pose2 centerTwin() const;
 };
 
+/// The pose a share `w` of the way from `a` to `b`: the translation linearly, the heading
+/// the shorter way round (wrapped); `w` outside [0, 1] extrapolates.
+Pose2 interpolate(const Pose2& a, const Pose2& b, double w);
+
 /// A pose's map of points with its rotation worked out once: the same points as
 /// Pose2::operator*, for loops over many of them.
 class PointMap {
