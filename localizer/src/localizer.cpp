@@ -25,6 +25,12 @@ auto timed(double* ms, F f) {
   return result;
 }
 
+// A refined fit's score, as InlierCount::net() scores the hypotheses: its inliers less the
+// points it puts on the field far from every line.
+double netScore(const ModelFit& fit) {
+  return fit.inliers - (1.0 - fit.on_field_inlier_fraction) * fit.on_field;
+}
+
 // An MSL robot is black; the carpet and the lines are not.
 constexpr double kOccluderGreyShare = 0.5;
 
@@ -189,7 +195,7 @@ std::vector<Pose2> Localizer::poseHypotheses(Localization* r, std::size_t* from_
 }
 
 std::size_t Localizer::fitBest(Localization* r, const std::vector<Pose2>& poses,
-                               std::size_t from_circle) const {
+                               std::size_t from_circle, double floor_grey) const {
   // Score them all on a coarse sampling, refine the best few on the fine one.
   const std::vector<Eigen::Vector2d> coarse_points =
       samplePoints(r->hough.kept, options_.fit.coarse_sample_step_m);
@@ -202,16 +208,36 @@ std::size_t Localizer::fitBest(Localization* r, const std::vector<Pose2>& poses,
   });
   const std::vector<Eigen::Vector2d> points =
       samplePoints(r->hough.kept, options_.fit.sample_step_m);
-  const std::size_t refined =
-      std::min(r->hypotheses.size(), static_cast<std::size_t>(options_.fit.refined_hypotheses));
-  for (std::size_t k = 0; k < refined; ++k) {
+  const std::size_t most = std::min(
+      r->hypotheses.size(),
+      static_cast<std::size_t>(options_.fit.refined_hypotheses + options_.fit.fallback_hypotheses));
+  std::size_t refined = 0;
+  for (std::size_t k = 0; k < most; ++k) {
     // A runner-up far behind on the coarse score is not worth refining.
     if (k > 0 && r->hypotheses[k].coarse_inliers <
                      options_.fit.runner_up_share * r->hypotheses[0].coarse_inliers)
       break;
-    const ModelFit fit =
-        fitFieldModel(points, grid_, r->hypotheses[k].field_from_robot, options_.fit);
-    if (k > 0 && fit.inliers <= r->fit.inliers) continue;
+    // Past the first few, only while the best so far would be refused (before the lines
+    // near the robot are admitted below).
+    if (k >= static_cast<std::size_t>(options_.fit.refined_hypotheses)) {
+      weighEvidence(r, floor_grey);
+      judgeFit(r);
+      if (r->estimate.ok) break;
+    }
+    const Pose2& start = r->hypotheses[k].field_from_robot;
+    ModelFit fit = fitFieldModel(points, grid_, start, options_.fit);
+    if (!fieldFits(fit) && options_.fit.hypothesis_capture_m > 0) {
+      ModelFit captured =
+          fitFieldModel(points, grid_, start, options_.fit, options_.fit.hypothesis_capture_m);
+      if (netScore(captured) > netScore(fit)) fit = std::move(captured);
+    }
+    ++refined;
+    // Refined, by inliers less the points put on the field's empty floor: near a corner
+    // the right pose leaves much of what is seen (walls, goals) off the field, and a wrong
+    // one that lays those lines over the field's had more inliers (on the lab's carpet
+    // camera, 12 of 200 frames were refused so, the right hypothesis refined third to
+    // ninth, its coarse score a third to nine tenths of the best's).
+    if (k > 0 && netScore(fit) <= netScore(r->fit)) continue;
     r->fit = fit;
   }
   if (refined > 0 && options_.near_lines) {
@@ -231,21 +257,28 @@ void Localizer::chooseByModelFit(Localization* r) const {
   std::size_t from_circle = 0;
   const std::vector<Pose2> poses = poseHypotheses(r, &from_circle);
   const auto t0 = Clock::now();
-  const std::size_t refined = fitBest(r, poses, from_circle);
-  if (refined > 0) {
-    const double floor_grey = medianFloorGrey(r->frame, detector_.mask());
-    r->support = lineSupport(
-        model_points_, r->hough.kept, r->fit.field_from_robot,
-        [&](const Eigen::Vector2d& p) { return inClearView(r->frame, floor_grey, p); },
-        options_.hough.min_line_distance_m, options_.fit);
-    r->beyond = linesBeyondField(r->hough.kept, grid_, r->fit.field_from_robot, options_.fit);
-  }
+  const double floor_grey = poses.empty() ? 0.0 : medianFloorGrey(r->frame, detector_.mask());
+  const std::size_t refined = fitBest(r, poses, from_circle, floor_grey);
+  if (refined > 0) weighEvidence(r, floor_grey);
   r->ms.fit = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   if (refined == 0) {
     r->estimate.failure = PoseFailure::kNoHypothesis;
     return;
   }
   judgeFit(r);
+}
+
+void Localizer::weighEvidence(Localization* r, double floor_grey) const {
+  r->support = lineSupport(
+      model_points_, r->hough.kept, r->fit.field_from_robot,
+      [&](const Eigen::Vector2d& p) { return inClearView(r->frame, floor_grey, p); },
+      options_.hough.min_line_distance_m, options_.fit);
+  r->beyond = linesBeyondField(r->hough.kept, grid_, r->fit.field_from_robot, options_.fit);
+}
+
+bool Localizer::fieldFits(const ModelFit& fit) const {
+  return fit.on_field >= options_.min_points_on_field &&
+         fit.on_field_inlier_fraction >= options_.min_inlier_fraction;
 }
 
 void Localizer::judgeFit(Localization* r) const {
@@ -255,8 +288,7 @@ void Localizer::judgeFit(Localization* r) const {
   const double on_field_inliers = r->fit.on_field_inlier_fraction * r->fit.on_field;
   const double confidence =
       r->fit.on_field > 0 ? on_field_inliers / (r->fit.on_field + r->beyond.points) : 0.0;
-  const bool field_fits = r->fit.on_field >= options_.min_points_on_field &&
-                          r->fit.on_field_inlier_fraction >= options_.min_inlier_fraction;
+  const bool field_fits = fieldFits(r->fit);
   const bool nothing_beyond = confidence >= options_.min_inlier_fraction;
   const bool lines_seen = r->support.share >= options_.min_line_support;
   best.ok = field_fits && nothing_beyond && lines_seen;

@@ -100,8 +100,12 @@ void ModelFitOptions::check() const {
     s << "'coarse_sample_step_m' = " << coarse_sample_step_m << ": expected > 0";
   else if (refined_hypotheses < 1)
     s << "'refined_hypotheses' = " << refined_hypotheses << ": expected >= 1";
+  else if (fallback_hypotheses < 0)
+    s << "'fallback_hypotheses' = " << fallback_hypotheses << ": expected >= 0";
   else if (!(runner_up_share >= 0 && runner_up_share <= 1))
     s << "'runner_up_share' = " << runner_up_share << ": expected [0, 1]";
+  else if (!(hypothesis_capture_m >= 0))
+    s << "'hypothesis_capture_m' = " << hypothesis_capture_m << ": expected >= 0";
   else if (iterations < 0)
     s << "'iterations' = " << iterations << ": expected >= 0";
   else if (!(support_step_m > 0))
@@ -267,28 +271,33 @@ int countInliers(const std::vector<Eigen::Vector2d>& points, const NearestLineGr
       .inliers;
 }
 
-ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const NearestLineGrid& model,
-                       const Pose2& initial, const ModelFitOptions& options) {
-  options.check();
-  Pose2 best = initial;
-  Score best_score;
-  Eigen::Matrix3d best_information = Eigen::Matrix3d::Zero();
+namespace {
+
+// A refinement's outcome: the best pose met and what fitFieldModel reports of it.
+struct Refinement {
+  Pose2 pose;
+  Score score;
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+  std::vector<double> d2;  // each point's squared distance at the pose (evaluate())
+};
+
+// Gauss-Newton from `initial`, each pass on the inliers within `tol2`; the pose kept is
+// the best scored.
+Refinement gaussNewton(const std::vector<Eigen::Vector2d>& points, const std::vector<double>& tol2,
+                       const NearestLineGrid& model, const Pose2& initial, int passes) {
+  Refinement best;
   Pose2 pose = initial;
-  const std::vector<double> tol2 = squaredTolerances(points, options);
-  // The best pose's squared distances, kept for the statistics below (the grid gives the
-  // same distances as distanceToNearestLine, so they need no second query).
-  std::vector<double> best_d2, pass_d2;
-  const int passes = options.refine ? options.iterations + 1 : 1;
+  std::vector<double> pass_d2;
   for (int it = 0; it < passes; ++it) {
     Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
     Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
     const bool last = it + 1 == passes;
     const Score s = evaluate(points, tol2, model, pose, &jtj, &jtr, &pass_d2);
-    if (it == 0 || better(s, best_score)) {
-      best = pose;
-      best_score = s;
-      best_information = jtj;
-      best_d2.swap(pass_d2);
+    if (it == 0 || better(s, best.score)) {
+      best.pose = pose;
+      best.score = s;
+      best.information = jtj;
+      best.d2.swap(pass_d2);
     }
     if (last) break;
     // A lone direction of lines (all parallel) leaves the fit free along them: the
@@ -300,13 +309,38 @@ ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const Nearest
     // Converged: a tenth of a millimetre and a thousandth of a degree; one more pass scores it.
     if (step.head<2>().norm() < 1e-4 && std::abs(step.z()) < 2e-5) it = passes - 2;
   }
+  return best;
+}
+
+}  // namespace
+
+ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const NearestLineGrid& model,
+                       const Pose2& initial, const ModelFitOptions& options, double capture_m) {
+  options.check();
+  const std::vector<double> tol2 = squaredTolerances(points, options);
+  const int passes = options.refine ? options.iterations + 1 : 1;
+  Pose2 start = initial;
+  if (options.refine && capture_m > 0) {
+    // A start as far off as the tolerance has few inliers, and the lines they lie on pull
+    // it nowhere: a refinement at tolerances capture_m wider draws it in first.
+    std::vector<double> wide2(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const double wide = options.inlierToleranceM(points[i].norm()) + capture_m;
+      wide2[i] = wide * wide;
+    }
+    start = gaussNewton(points, wide2, model, initial, passes).pose;
+  }
+  const Refinement r = gaussNewton(points, tol2, model, start, passes);
+  const Pose2& best = r.pose;
+  const std::vector<double>& best_d2 = r.d2;
+  const Score& best_score = r.score;
   ModelFit fit;
   fit.field_from_robot = Pose2(best.x(), best.y(), wrapAngle(best.theta));
   fit.points = static_cast<int>(points.size());
   fit.inliers = best_score.inliers;
   fit.inlier_fraction = points.empty() ? 0.0 : static_cast<double>(fit.inliers) / fit.points;
   fit.inlier_rms_m = fit.inliers > 0 ? std::sqrt(best_score.inlier_ss / fit.inliers) : 0.0;
-  fit.information = best_information;
+  fit.information = r.information;
   const FieldSpec& f = model.model().spec();
   const double hx = f.length_m / 2 + kOnFieldMarginM, hy = f.width_m / 2 + kOnFieldMarginM;
   std::vector<double> d;

@@ -11,6 +11,9 @@ FPS, FRAMES = 30.0, 360
 CAMERA_R, ESCORT_R, AWAY_R = 5.5, 3.3, 7.5
 OMEGA = 2.0 / CAMERA_R  # rad/s along the circle
 OFFSETS_DEG = (-15.0, -7.5, 0.0, 7.5, 15.0)
+# It starts 1.1 m inside its own half (x < 0), as the tracker's own-half start expects: on
+# the center line, where the circle once started, the first pose's x is a coin toss.
+START_RAD = -math.pi / 2 - 0.2
 
 
 def escort_radius(frame):
@@ -32,7 +35,7 @@ def pose(r, a, heading):
 standard = json.load(open("standard_odometry.json"))
 camera, escorts = [], [[] for _ in OFFSETS_DEG]
 for f in range(FRAMES):
-    a = -math.pi / 2 + OMEGA * f / FPS
+    a = START_RAD + OMEGA * f / FPS
     camera.append(pose(CAMERA_R, a, a + math.pi / 2))
     for e, off in zip(escorts, OFFSETS_DEG):
         b = a + math.radians(off)

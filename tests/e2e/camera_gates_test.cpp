@@ -51,12 +51,12 @@ TEST_CASE("the lab's carpet calibration as a camera: 200 random poses of its fie
   // The accepted poses: within 5 cm at p95, none far off (the project's 0.5 m bar).
   CHECK(s.position_m.p95 <= 0.05);
   CHECK(worst_accepted_m <= 0.5);
-  // The share of right poses is 92 % (seed 20261223): the misses are refusals ("poor model
-  // fit", "field lines unseen", "lines beyond the field") within about 1.3 m of a goal
-  // line, where this calibration's 0.87 .. 4.0 m of floor holds few lines; 96.5 % without
-  // the walls and goals. The goal of 98 % is not met; this bar keeps what holds from
-  // getting worse.
-  CHECK(s.success_rate >= 0.90);
+  // Right poses on 98 % (the issue's goal; 199 of 200 with seed 20261223). It was 92 %
+  // while the localizer refined only its two best hypotheses by the coarse score and chose
+  // among them by inliers: near a goal line the right one ranked third to ninth, and a
+  // line hypothesis 0.2 m off did not refine in without the wider first refinement
+  // (ModelFitOptions::hypothesis_capture_m).
+  CHECK(s.success_rate >= 0.98);
 }
 
 TEST_CASE("the twin of a rendered frame explains its edges; a twin at another pose does not") {

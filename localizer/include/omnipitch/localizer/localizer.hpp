@@ -149,12 +149,18 @@ class Localizer {
   // The pose hypotheses: each circle's with either principal orientation as the field's
   // y axis (the first `*from_circle`), then the lines' (lineHypotheses).
   std::vector<Pose2> poseHypotheses(Localization* r, std::size_t* from_circle) const;
-  // Scores `poses` coarsely into r->hypotheses and refines the best few into r->fit;
-  // how many were refined (0: none to refine).
-  std::size_t fitBest(Localization* r, const std::vector<Pose2>& poses,
-                      std::size_t from_circle) const;
+  // Scores `poses` coarsely into r->hypotheses and refines the best few into r->fit, more
+  // while the best would be refused; how many were refined (0: none to refine).
+  // `floor_grey`: medianFloorGrey of the frame, for weighEvidence.
+  std::size_t fitBest(Localization* r, const std::vector<Pose2>& poses, std::size_t from_circle,
+                      double floor_grey) const;
+  // The evidence about r->fit beyond its own points: r->support and r->beyond.
+  void weighEvidence(Localization* r, double floor_grey) const;
   // The fitted pose taken or refused by the evidence checks, into r->estimate.
   void judgeFit(Localization* r) const;
+  // Enough of the fit's points on the field, and enough of those near a line: what
+  // judgeFit asks first ("poor model fit" when not).
+  bool fieldFits(const ModelFit& fit) const;
   // Whether the camera sees the floor at a robot-frame point clearly: searched (not
   // masked) and, in `frame`, not hidden by a dark object (an MSL robot is black): at
   // least kOccluderGreyShare of `floor_grey`, the searched floor's median grey.

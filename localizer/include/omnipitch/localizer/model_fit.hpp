@@ -29,7 +29,9 @@ struct ModelFitOptions {
                                       // a point at the middle of each
   double coarse_sample_step_m = 0.5;  // the localizer scores its hypotheses on these
   int refined_hypotheses = 2;         // and refines this many of the best,
-  double runner_up_share = 0.8;       // those with at least this share of the best's score
+  int fallback_hypotheses = 6;        // and this many more while the best refined fit
+                                      // would be refused,
+  double runner_up_share = 0.3;       // those with at least this share of the best's score
   double inlier_base_m = 0.10;        // a point is an inlier within base + per_m * its range of
   double inlier_per_m = 0.02;         // a line (the floor's resolution coarsens with range)
   // How well the calibration is known by distance (RadialCalibration::floorSd, which
@@ -40,6 +42,13 @@ struct ModelFitOptions {
   double calibration_sd_factor = 2.0;
   int iterations = 6;  // Gauss-Newton steps; each re-picks inliers and lines
   bool refine = true;  // false: score only, the pose stays as given
+  // A hypothesis whose refined fit the localizer would refuse (too few of its points on
+  // the field near a line) is refined again, with fitFieldModel's capture_m this, and the
+  // better fit kept: a start as far off as the line hypotheses' vote cells and strips
+  // leave it (0.2 + 0.25 m) sees too few inliers at the tolerance alone to move. Only
+  // then: on blurred frames (scenes/tracking/fast_turns.json) the wider refinement of
+  // every hypothesis settled 0.6 cm further from the truth at the median.
+  double hypothesis_capture_m = 0.25;
   // The lines of the model that the camera sees clearly at the pose must show in the
   // frame: their centerlines sampled this finely, out to this range, where a kept
   // segment within the inlier tolerance and of the line's direction supports a point.
@@ -150,8 +159,10 @@ std::vector<Eigen::Vector2d> samplePoints(const std::vector<HoughSegment>& kept,
 int countInliers(const std::vector<Eigen::Vector2d>& points, const NearestLineGrid& model,
                  const Pose2& pose, const ModelFitOptions& options);
 
-/// Scores `initial` on `points` (robot frame) and, if asked, refines it.
+/// Scores `initial` on `points` (robot frame) and, if asked, refines it; with `capture_m`
+/// > 0, from where a refinement at tolerances capture_m wider takes `initial`.
 ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const NearestLineGrid& model,
-                       const Pose2& initial, const ModelFitOptions& options);
+                       const Pose2& initial, const ModelFitOptions& options,
+                       double capture_m = 0.0);
 
 }  // namespace omnipitch
