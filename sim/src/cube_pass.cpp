@@ -33,24 +33,6 @@ Eigen::Matrix4d fromGlm(const glm::mat4& g) {
   return f.cast<double>();
 }
 
-// A moving object's placement `offset` frames from frame `index` (its poses repeat with
-// its path): between its poses of the two frames around that instant, the heading by the
-// shorter way round.
-Eigen::Matrix4d placedAt(const std::vector<Eigen::Matrix4d>& per_frame, int index, double offset) {
-  const auto n = static_cast<long>(per_frame.size());
-  const auto at = [&](long k) -> const Eigen::Matrix4d& {
-    return per_frame[static_cast<std::size_t>(((k % n) + n) % n)];
-  };
-  const Eigen::Matrix4d& a = at(index);
-  if (offset == 0.0 || n < 2) return a;
-  const Eigen::Matrix4d& b = at(offset > 0 ? index + 1 : index - 1);
-  const double w = std::min(1.0, std::abs(offset));
-  const auto pose = [](const Eigen::Matrix4d& m) {
-    return Pose2(m(0, 3), m(1, 3), std::atan2(m(1, 0), m(0, 0)));
-  };
-  return liftPose(interpolate(pose(a), pose(b), w));
-}
-
 }  // namespace
 
 CubePass::CubePass(const Scene& scene, double viewpoint_height_m, int face_px,
@@ -162,9 +144,9 @@ void CubePass::draw(const Pose2& field_from_robot, int frame_index, bool camera_
     const Eigen::Matrix4d clip_from_viewpoint = fromGlm(proj * glm::lookAt(glm::vec3(0), dir, up));
     for (const DrawItem& item : items_) {
       if (item.moves_with_camera != camera_body) continue;
-      const Eigen::Matrix4d placed = item.per_frame.empty()
-                                         ? item.field_from_model
-                                         : placedAt(item.per_frame, frame_index, frame_offset);
+      const Eigen::Matrix4d placed =
+          item.per_frame.empty() ? item.field_from_model
+                                 : liftPose(poseAt(item.per_frame, frame_index, frame_offset));
       const Eigen::Matrix4d field_from_model =
           item.moves_with_camera ? Eigen::Matrix4d(field_from_robot4 * placed) : placed;
       const Eigen::Matrix4d viewpoint_from_model = viewpoint_from_field * field_from_model;

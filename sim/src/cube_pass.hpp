@@ -50,7 +50,7 @@ class CubePass {
     std::uint16_t id = 0;
     bool moves_with_camera = false;  // the camera robot's body: model frame = robot frame
     Eigen::Matrix4d field_from_model = Eigen::Matrix4d::Identity();
-    std::vector<Eigen::Matrix4d> per_frame;  // a moving object: field_from_model per frame
+    std::vector<Pose2> per_frame;  // a moving object: where it stands in each frame (poseAt)
   };
 
   void setLight(const Pose2& field_from_robot) const;

@@ -221,7 +221,8 @@ std::vector<Instant> exposureInstants(const Scene& scene, const CameraModel& cam
   int n = s.exposure_instants;
   if (n == 0) {
     // The image motion over the exposure: floor points 0.5 .. 8 m away, 16 azimuths, seen
-    // from the poses at its start and end; one instant per pixel of it.
+    // from the poses at its start and end; one instant per pixel of the most any point
+    // moves, of these and of the moving robots below.
     const Pose2 start = at(-s.exposure_s / 2), end = at(s.exposure_s / 2);
     double smear = 0;
     for (const double d : {0.5, 1.0, 2.0, 4.0, 8.0}) {
@@ -230,6 +231,23 @@ std::vector<Instant> exposureInstants(const Scene& scene, const CameraModel& cam
                                                                           std::sin(k * M_PI / 8)));
         const auto a = camera.floorToPixel(start.inverse() * p),
                    b = camera.floorToPixel(end.inverse() * p);
+        if (a && b) smear = std::max(smear, (*a - *b).norm());
+      }
+    }
+    // And the moving robots': their floor points (the middle and four 0.25 m out, so a
+    // robot that spins counts) from where each stands at the exposure's start, seen from
+    // the camera then, to where it stands at its end, seen from the camera then.
+    const double half = s.exposure_s / 2 * scene.fps;  // frames
+    for (const PlacedAsset& robot : scene.robots) {
+      if (robot.poses_per_frame.size() < 2) continue;
+      const Pose2 from = poseAt(robot.poses_per_frame, frame_index, -half),
+                  to = poseAt(robot.poses_per_frame, frame_index, half);
+      for (int k = 0; k < 5; ++k) {
+        const Eigen::Vector2d local =
+            k == 0 ? Eigen::Vector2d::Zero()
+                   : Eigen::Vector2d(0.25 * std::cos(k * M_PI / 2), 0.25 * std::sin(k * M_PI / 2));
+        const auto a = camera.floorToPixel(start.inverse() * (from * local)),
+                   b = camera.floorToPixel(end.inverse() * (to * local));
         if (a && b) smear = std::max(smear, (*a - *b).norm());
       }
     }

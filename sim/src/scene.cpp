@@ -392,6 +392,16 @@ std::shared_ptr<const CameraModel> sceneCamera(const Scene& scene) {
   return cameraFromJson(scene.camera->json, scene.camera->source, ".");
 }
 
+Pose2 poseAt(const std::vector<Pose2>& per_frame, int index, double offset) {
+  const auto n = static_cast<long>(per_frame.size());
+  const auto at = [&](long k) -> const Pose2& {
+    return per_frame[static_cast<std::size_t>(((k % n) + n) % n)];
+  };
+  const Pose2& a = at(index);
+  if (offset == 0.0 || n < 2) return a;
+  return interpolate(a, at(offset > 0 ? index + 1 : index - 1), std::min(1.0, std::abs(offset)));
+}
+
 Scene loadScene(const std::string& path) { return sceneFromJson(readJsonFile(path), path); }
 
 Scene sceneFromJson(const nlohmann::json& json, const std::string& path) {

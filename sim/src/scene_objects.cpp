@@ -49,7 +49,7 @@ std::vector<SceneObject> sceneObjects(const Scene& scene) {
     SceneObject* robot = add(loadGltfMesh(scene.robots[i].asset_path),
                              static_cast<std::uint16_t>(surface_id::kFirstRobot + i),
                              liftPose(scene.robots[i].field_from_asset));
-    for (const Pose2& p : scene.robots[i].poses_per_frame) robot->per_frame.push_back(liftPose(p));
+    robot->per_frame = scene.robots[i].poses_per_frame;
   }
   if (!scene.goal_asset.empty()) {
     const Mesh goal = loadGltfMesh(scene.goal_asset);

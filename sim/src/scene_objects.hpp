@@ -24,8 +24,8 @@ struct SceneObject {
   Mesh mesh;
   std::uint16_t id = surface_id::kNone;
   Eigen::Matrix4d field_from_model = Eigen::Matrix4d::Identity();
-  bool moves_with_camera = false;          // the camera robot's body: model frame = robot frame
-  std::vector<Eigen::Matrix4d> per_frame;  // a moving object: field_from_model of each frame
+  bool moves_with_camera = false;  // the camera robot's body: model frame = robot frame
+  std::vector<Pose2> per_frame;    // a moving object: where it stands in each frame (poseAt)
 };
 
 /// The scene's objects in drawing order: the camera robot's body first, then the robots,

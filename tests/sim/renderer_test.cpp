@@ -461,3 +461,39 @@ TEST_CASE("during an exposure a moving robot stands between its frames' poses", 
   b.image.convertTo(got, CV_32FC3);
   CHECK(cv::norm(got, mean, cv::NORM_INF) <= 1.0 + 1e-3);
 }
+
+TEST_CASE("the exposure's automatic instants follow the other robots' motion too", "[gl]") {
+  // The camera robot stands still: its own motion asks for one instant. A robot crossing
+  // 2 m in front of it moves in the image; the count is at least one more than the pixels
+  // its middle moves over the exposure (the mirror model's projection of its two ends).
+  Scene scene = bareScene();
+  scene.trajectory.assign(10, Pose2(0, 0, 0));
+  PlacedAsset robot;
+  robot.asset_path = test::sourcePath("scenes/assets/msl_robot.gltf");
+  for (int k = 0; k < 10; ++k) robot.poses_per_frame.push_back(Pose2(2.0, -0.2 + 0.05 * k, 0.5));
+  robot.field_from_asset = robot.poses_per_frame[0];
+  scene.robots = {robot};
+  scene.sensor.exposure_s = 1.0 / scene.fps;
+  scene.sensor.exposure_instants = 0;
+  const int i = 4;
+  const std::shared_ptr<const CameraModel> camera = sceneCamera(scene);
+  const auto a = camera->floorToPixel(Eigen::Vector2d(2.0, -0.2 + 0.05 * (i - 0.5)));
+  const auto b = camera->floorToPixel(Eigen::Vector2d(2.0, -0.2 + 0.05 * (i + 0.5)));
+  REQUIRE(a);
+  REQUIRE(b);
+  const double smear_px = (*a - *b).norm();
+  OmniRenderer moving(scene);
+  moving.render(scene.trajectory[i], i);
+  const int instants = moving.lastTiming().instants;
+  std::printf("a robot moving %.1f px in the exposure: %d instants\n", smear_px, instants);
+  CHECK(smear_px > 2.0);  // it moves, and less than the cap of 15 allows
+  CHECK(smear_px < 12.0);
+  CHECK(instants >= 1 + std::ceil(smear_px));
+  CHECK(instants % 2 == 1);
+  // Standing still, nothing moves: the frame is one instant.
+  Scene still = scene;
+  still.robots[0].poses_per_frame.assign(10, robot.poses_per_frame[i]);
+  OmniRenderer standing(still);
+  standing.render(still.trajectory[i], i);
+  CHECK(standing.lastTiming().instants == 1);
+}

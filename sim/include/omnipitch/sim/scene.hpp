@@ -29,6 +29,11 @@ struct PlacedAsset {
   std::vector<Pose2> poses_per_frame;
 };
 
+/// A moving asset's pose `offset` frames (at most one either way) from frame `index` of
+/// `per_frame`: between its poses of that frame and the next (offset > 0) or the one
+/// before, the heading by the shorter way round; its poses repeat past either end.
+Pose2 poseAt(const std::vector<Pose2>& per_frame, int index, double offset);
+
 /// A box of clutter: a wall, a table, a person-sized block (field frame).
 struct ClutterBox {
   Eigen::Vector2d center_m;
