@@ -430,18 +430,29 @@ TEST_CASE("an exposure is the mean of its instants' renderings, its truth the mi
   CHECK(blurred.lastTiming().instants == 1);
 }
 
-TEST_CASE("during an exposure a moving robot stands between its frames' poses", "[gl]") {
-  // The camera robot stands still; a robot crosses 2 m in front of it at 0.3 m a frame.
-  // Three instants over one frame time: the robot half a frame back, at its pose, half a
-  // frame on, each the same as a robot placed there for good.
+namespace {
+
+// Ten frames of the camera robot standing at the center, a robot crossing 2 m in front of
+// it from y0_m by step_m a frame, the shutter open one frame time.
+Scene crossingRobot(double y0_m, double step_m) {
   Scene scene = bareScene();
   scene.trajectory.assign(10, Pose2(0, 0, 0));
   PlacedAsset robot;
   robot.asset_path = test::sourcePath("scenes/assets/msl_robot.gltf");
-  for (int k = 0; k < 10; ++k) robot.poses_per_frame.push_back(Pose2(2.0, -1.5 + 0.3 * k, 0.5));
+  for (int k = 0; k < 10; ++k) robot.poses_per_frame.push_back(Pose2(2.0, y0_m + step_m * k, 0.5));
   robot.field_from_asset = robot.poses_per_frame[0];
   scene.robots = {robot};
   scene.sensor.exposure_s = 1.0 / scene.fps;
+  return scene;
+}
+
+}  // namespace
+
+TEST_CASE("during an exposure a moving robot stands between its frames' poses", "[gl]") {
+  // The camera robot stands still; a robot crosses 2 m in front of it at 0.3 m a frame.
+  // Three instants over one frame time: the robot half a frame back, at its pose, half a
+  // frame on, each the same as a robot placed there for good.
+  Scene scene = crossingRobot(-1.5, 0.3);
   scene.sensor.exposure_instants = 3;
   const int i = 4;
   OmniRenderer blurred(scene);
@@ -466,14 +477,7 @@ TEST_CASE("the exposure's automatic instants follow the other robots' motion too
   // The camera robot stands still: its own motion asks for one instant. A robot crossing
   // 2 m in front of it moves in the image; the count is at least one more than the pixels
   // its middle moves over the exposure (the mirror model's projection of its two ends).
-  Scene scene = bareScene();
-  scene.trajectory.assign(10, Pose2(0, 0, 0));
-  PlacedAsset robot;
-  robot.asset_path = test::sourcePath("scenes/assets/msl_robot.gltf");
-  for (int k = 0; k < 10; ++k) robot.poses_per_frame.push_back(Pose2(2.0, -0.2 + 0.05 * k, 0.5));
-  robot.field_from_asset = robot.poses_per_frame[0];
-  scene.robots = {robot};
-  scene.sensor.exposure_s = 1.0 / scene.fps;
+  Scene scene = crossingRobot(-0.2, 0.05);
   scene.sensor.exposure_instants = 0;
   const int i = 4;
   const std::shared_ptr<const CameraModel> camera = sceneCamera(scene);
@@ -492,7 +496,7 @@ TEST_CASE("the exposure's automatic instants follow the other robots' motion too
   CHECK(instants % 2 == 1);
   // Standing still, nothing moves: the frame is one instant.
   Scene still = scene;
-  still.robots[0].poses_per_frame.assign(10, robot.poses_per_frame[i]);
+  still.robots[0].poses_per_frame.assign(10, scene.robots[0].poses_per_frame[i]);
   OmniRenderer standing(still);
   standing.render(still.trajectory[i], i);
   CHECK(standing.lastTiming().instants == 1);
