@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cassert>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -393,6 +394,7 @@ std::shared_ptr<const CameraModel> sceneCamera(const Scene& scene) {
 }
 
 Pose2 poseAt(const std::vector<Pose2>& per_frame, int index, double offset) {
+  assert(!per_frame.empty());
   const auto n = static_cast<long>(per_frame.size());
   const auto at = [&](long k) -> const Pose2& {
     return per_frame[static_cast<std::size_t>(((k % n) + n) % n)];

@@ -32,6 +32,7 @@ struct PlacedAsset {
 /// A moving asset's pose `offset` frames (at most one either way) from frame `index` of
 /// `per_frame`: between its poses of that frame and the next (offset > 0) or the one
 /// before, the heading by the shorter way round; its poses repeat past either end.
+/// `per_frame` must not be empty (an asset without poses stands at field_from_asset).
 Pose2 poseAt(const std::vector<Pose2>& per_frame, int index, double offset);
 
 /// A box of clutter: a wall, a table, a person-sized block (field frame).
