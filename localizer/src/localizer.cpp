@@ -25,8 +25,8 @@ auto timed(double* ms, F f) {
   return result;
 }
 
-// A refined fit's score, as InlierCount::net() scores the hypotheses: its inliers less the
-// points it puts on the field far from every line.
+// A refined fit's score: its inliers less the points it puts on the field far from every
+// line (the field's inside is bare floor; off the field stand walls, goals and tables).
 double netScore(const ModelFit& fit) {
   return fit.inliers - (1.0 - fit.on_field_inlier_fraction) * fit.on_field;
 }
@@ -235,7 +235,7 @@ std::size_t Localizer::fitBest(Localization* r, const std::vector<Pose2>& poses,
     // Refined, by inliers less the points put on the field's empty floor: near a corner
     // the right pose leaves much of what is seen (walls, goals) off the field, and a wrong
     // one that lays those lines over the field's had more inliers (on the lab's carpet
-    // camera, 12 of 200 frames were refused so, the right hypothesis refined third to
+    // camera, 12 of 200 frames were refused so, the right hypothesis ranked third to
     // ninth, its coarse score a third to nine tenths of the best's).
     if (k > 0 && netScore(fit) <= netScore(r->fit)) continue;
     r->fit = fit;

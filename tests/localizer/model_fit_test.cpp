@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <variant>
 
@@ -71,6 +72,30 @@ TEST_CASE("the model fit pulls a perturbed pose back onto the field's lines") {
   CHECK((scored.field_from_robot.t - start.t).norm() < 1e-12);
   CHECK(scored.median_distance_m > 0.03);
   CHECK(countInliers(points, grid, truth, o) == fit.points);
+}
+
+TEST_CASE("a start beyond the tolerance is drawn in by the wider first refinement") {
+  // A line hypothesis may start up to 0.45 m off (its vote's 0.2 m cells and 0.25 m
+  // strips); the tolerance at 1-5 m is 0.12-0.20 m, so few points are inliers there to
+  // pull the pose.
+  const FieldModel field = mslField();
+  const NearestLineGrid grid(field);
+  const Pose2 truth(7.5, -3.0, 0.4);  // near a goal line and a penalty area's corner
+  const std::vector<Eigen::Vector2d> points = samplePoints(seenLines(field, truth, 5.0), 0.25);
+  REQUIRE(points.size() > 50);
+  const ModelFitOptions o;
+  const Pose2 start(truth.x() + 0.35, truth.y(), truth.theta + 2.0 * M_PI / 180);
+  const ModelFit plain = fitFieldModel(points, grid, start, o);
+  const ModelFit captured = fitFieldModel(points, grid, start, o, 0.25);
+  const double plain_off = (plain.field_from_robot.t - truth.t).norm();
+  const double captured_off = (captured.field_from_robot.t - truth.t).norm();
+  std::printf(
+      "start 0.35 m off: plain refinement %.3f m off (inliers %.2f), captured %.4f m (%.2f)\n",
+      plain_off, plain.inlier_fraction, captured_off, captured.inlier_fraction);
+  CHECK(plain_off > 0.1);  // the case the capture is for
+  CHECK(captured_off < 0.01);
+  CHECK(std::abs(wrapAngle(captured.field_from_robot.theta - truth.theta)) < 0.2 * M_PI / 180);
+  CHECK(captured.inlier_fraction > 0.95);
 }
 
 TEST_CASE("the model fit keeps its pose among outliers and scores a wrong pose low") {
