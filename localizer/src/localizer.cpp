@@ -212,6 +212,7 @@ std::size_t Localizer::fitBest(Localization* r, const std::vector<Pose2>& poses,
       r->hypotheses.size(),
       static_cast<std::size_t>(options_.fit.refined_hypotheses + options_.fit.fallback_hypotheses));
   std::size_t refined = 0;
+  bool judged = false;  // r->estimate is r->fit's
   for (std::size_t k = 0; k < most; ++k) {
     // A runner-up far behind on the coarse score is not worth refining.
     if (k > 0 && r->hypotheses[k].coarse_inliers <
@@ -220,8 +221,11 @@ std::size_t Localizer::fitBest(Localization* r, const std::vector<Pose2>& poses,
     // Past the first few, only while the best so far would be refused (before the lines
     // near the robot are admitted below).
     if (k >= static_cast<std::size_t>(options_.fit.refined_hypotheses)) {
-      weighEvidence(r, floor_grey);
-      judgeFit(r);
+      if (!judged) {
+        weighEvidence(r, floor_grey);
+        judgeFit(r);
+        judged = true;
+      }
       if (r->estimate.ok) break;
     }
     const Pose2& start = r->hypotheses[k].field_from_robot;
@@ -238,7 +242,8 @@ std::size_t Localizer::fitBest(Localization* r, const std::vector<Pose2>& poses,
     // camera, 12 of 200 frames were refused so, the right hypothesis ranked third to
     // ninth, its coarse score a third to nine tenths of the best's).
     if (k > 0 && netScore(fit) <= netScore(r->fit)) continue;
-    r->fit = fit;
+    r->fit = std::move(fit);
+    judged = false;
   }
   if (refined > 0 && options_.near_lines) {
     r->near_lines = admitNearLines(&r->hough, grid_, r->fit.field_from_robot, options_.fit);

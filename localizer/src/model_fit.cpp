@@ -331,27 +331,24 @@ ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const Nearest
     start = gaussNewton(points, wide2, model, initial, passes).pose;
   }
   const Refinement r = gaussNewton(points, tol2, model, start, passes);
-  const Pose2& best = r.pose;
-  const std::vector<double>& best_d2 = r.d2;
-  const Score& best_score = r.score;
   ModelFit fit;
-  fit.field_from_robot = Pose2(best.x(), best.y(), wrapAngle(best.theta));
+  fit.field_from_robot = Pose2(r.pose.x(), r.pose.y(), wrapAngle(r.pose.theta));
   fit.points = static_cast<int>(points.size());
-  fit.inliers = best_score.inliers;
+  fit.inliers = r.score.inliers;
   fit.inlier_fraction = points.empty() ? 0.0 : static_cast<double>(fit.inliers) / fit.points;
-  fit.inlier_rms_m = fit.inliers > 0 ? std::sqrt(best_score.inlier_ss / fit.inliers) : 0.0;
+  fit.inlier_rms_m = fit.inliers > 0 ? std::sqrt(r.score.inlier_ss / fit.inliers) : 0.0;
   fit.information = r.information;
   const FieldSpec& f = model.model().spec();
   const double hx = f.length_m / 2 + kOnFieldMarginM, hy = f.width_m / 2 + kOnFieldMarginM;
   std::vector<double> d;
   d.reserve(points.size());
   int on_field_inliers = 0;
-  const PointMap to_field(best);
+  const PointMap to_field(r.pose);
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector2d& p = points[i];
     const Eigen::Vector2d q = to_field(p);
     if (std::abs(q.x()) > hx || std::abs(q.y()) > hy) continue;
-    d.push_back(best_d2[i] != kOffGrid ? std::sqrt(best_d2[i]) : model.distanceToNearestLine(q));
+    d.push_back(r.d2[i] != kOffGrid ? std::sqrt(r.d2[i]) : model.distanceToNearestLine(q));
     on_field_inliers += d.back() <= options.inlierToleranceM(p.norm());
   }
   fit.on_field = static_cast<int>(d.size());
