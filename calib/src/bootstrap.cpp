@@ -1,6 +1,7 @@
 #include "omnipitch/calib/bootstrap.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <opencv2/core/optim.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -11,6 +12,7 @@
 #include "omnipitch/common/text.hpp"
 #include "omnipitch/common/units.hpp"
 #include "omnipitch/field/nearest_line_grid.hpp"
+#include "omnipitch/localizer/localizer_setup.hpp"
 #include "omnipitch/localizer/search_mask.hpp"
 
 namespace omnipitch {
@@ -32,6 +34,10 @@ void BootstrapOptions::check() const {
        printed("scale_steps %d: expected 2 .. 200", scale_steps));
   need(min_scale_m > 0 && max_scale_m > min_scale_m && max_scale_m <= 20,
        printed("scale %g .. %g m: expected 0 < min < max <= 20", min_scale_m, max_scale_m));
+  need(polish_candidates >= 1 && polish_candidates <= 10,
+       printed("polish_candidates %d: expected 1 .. 10", polish_candidates));
+  need(polish_evaluations >= 0 && polish_evaluations <= 1000,
+       printed("polish_evaluations %d: expected 0 .. 1000", polish_evaluations));
   need(inner_share >= 0 && inner_share < 0.9,
        printed("inner_share %g: expected 0 .. 0.9", inner_share));
   need(degree >= 2 && degree <= 12, printed("degree %d: expected 2 .. 12", degree));
@@ -146,7 +152,7 @@ LawCandidate fieldScore(const LawCandidate& shape, const CalibrationFit& fit,
                         const cv::Mat& mask, const LocalizerOptions& options) {
   LawCandidate c = shape;
   const Rectifier rectifier = Rectifier::fromCalibration(fit.calibration);
-  const Localizer localizer(rectifier, field, mask, options);
+  const Localizer localizer(rectifier, field, mask, calibratedOptions(fit.calibration, options));
   for (const FrameEdges& f : frames) {
     Localization r;  // what solve() reads: the frame, its segments and their Hough filter
     r.frame = f.frame;
@@ -228,6 +234,84 @@ std::vector<LawCandidate> rankScales(const std::vector<LawCandidate>& shapes,
   return scaled;
 }
 
+// Step 3b: `start`'s law moved continuously by the downhill simplex (cv::DownhillSolver) to
+// the highest field score: the grid of steps 2 and 3 is coarse, and the field score peaks
+// narrowly (on a tangent-law camera, 12 of 12 frames posed at its B and A, none at B 2 %
+// off with any A on a 5 % grid). It moves log B, log A and the shape where the family has
+// them (the tangent law none, the cubic's B only scales its shape); a law out of its
+// family's range, or one that does not grow out to the rim, scores nothing.
+class LawScore : public cv::MinProblemSolver::Function {
+ public:
+  LawScore(const LawCandidate& start, const std::vector<FrameEdges>& edges,
+           const MirrorImage& mirror, const FieldSpec& field, const cv::Mat& mask,
+           const BootstrapOptions& options)
+      : start_(start),
+        edges_(edges),
+        mirror_(mirror),
+        field_(field),
+        mask_(mask),
+        options_(options) {}
+
+  int getDims() const override { return 1 + movesPixelScale() + movesShape(); }
+  double calc(const double* x) const override { return -scoreAt(x).field_score; }
+
+  /// The law at x (getDims() values) with its field score; a score of 0 where it is none.
+  LawCandidate scoreAt(const double* x) const {
+    LawCandidate c = start_;
+    int i = 0;
+    c.law.scale_m = start_.law.scale_m * std::exp(x[i++]);
+    if (movesPixelScale()) c.law.scale_px = start_.law.scale_px * std::exp(x[i++]);
+    if (movesShape()) c.law.shape = start_.law.shape + x[i];
+    c.field_score = 0;
+    c.posed = 0;
+    const bool in_family = c.law.family == RadialLawFamily::kHyperbolic
+                               ? c.law.shape > 0 && c.law.shape < 1
+                               : c.law.shape > 0 || !movesShape();
+    if (!in_family || !(c.law.scale_m > 0) || !(c.law.scale_px > 0)) return c;
+    try {
+      const CalibrationFit fit =
+          c.law.toCalibration(mirror_.center_px, mirror_.rim_radius_px - 3, options_.degree);
+      return fieldScore(c, fit, edges_, field_, mask_, options_.localizer);
+    } catch (const InputError&) {
+      return c;
+    }
+  }
+  /// x's first step of the simplex: 10 % of A, 2 % of B, a tenth of the shape.
+  cv::Mat initialStep() const {
+    cv::Mat step(1, getDims(), CV_64F);
+    int i = 0;
+    step.at<double>(i++) = 0.1;
+    if (movesPixelScale()) step.at<double>(i++) = 0.02;
+    if (movesShape()) step.at<double>(i) = 0.1 * start_.law.shape;
+    return step;
+  }
+
+ private:
+  bool movesPixelScale() const { return start_.law.family != RadialLawFamily::kCubic; }
+  bool movesShape() const { return start_.law.family != RadialLawFamily::kTangent; }
+
+  const LawCandidate& start_;
+  const std::vector<FrameEdges>& edges_;
+  const MirrorImage& mirror_;
+  const FieldSpec& field_;
+  const cv::Mat& mask_;
+  const BootstrapOptions& options_;
+};
+
+LawCandidate polish(const LawCandidate& start, const std::vector<FrameEdges>& edges,
+                    const MirrorImage& mirror, const FieldSpec& field, const cv::Mat& mask,
+                    const BootstrapOptions& options) {
+  const cv::Ptr<LawScore> score = cv::makePtr<LawScore>(start, edges, mirror, field, mask, options);
+  const cv::Ptr<cv::DownhillSolver> solver = cv::DownhillSolver::create(
+      score, score->initialStep(),
+      cv::TermCriteria(cv::TermCriteria::MAX_ITER + cv::TermCriteria::EPS,
+                       options.polish_evaluations, 1e-3));
+  cv::Mat x = cv::Mat::zeros(1, score->getDims(), CV_64F);
+  solver->minimize(x);
+  const LawCandidate polished = score->scoreAt(x.ptr<double>());
+  return polished.field_score > start.field_score ? polished : start;
+}
+
 // Every frame localized at `localizer`.
 std::vector<BootstrapFrame> framesAt(const Localizer& localizer, const std::vector<cv::Mat>& frames,
                                      const std::vector<std::string>& names) {
@@ -290,7 +374,24 @@ BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
     result.refusal = "no radial law tried gives any frame a pose on the field";
     return result;
   }
-  result.chosen = result.scaled.front();
+  // Step 3b: the best distinct shapes' best scales polished, the best of them chosen.
+  for (const LawCandidate& c : result.scaled) {
+    if (result.polished.size() >= static_cast<std::size_t>(options.polish_candidates)) break;
+    if (std::any_of(result.polished.begin(), result.polished.end(), [&](const LawCandidate& p) {
+          return p.start.shape == c.law.shape && p.start.scale_px == c.law.scale_px &&
+                 p.start.family == c.law.family;
+        }))
+      continue;
+    LawCandidate p = polish(c, edges, result.mirror, field, mask, options);
+    p.start = c.law;
+    say(printed("polished: %s (score %.2f, %d posed) -> %s (score %.2f, %d posed)",
+                c.law.describe().c_str(), c.field_score, c.posed, p.law.describe().c_str(),
+                p.field_score, p.posed));
+    result.polished.push_back(p);
+  }
+  result.chosen = *std::max_element(
+      result.polished.begin(), result.polished.end(),
+      [](const LawCandidate& a, const LawCandidate& b) { return a.field_score < b.field_score; });
   say("chosen: " + result.chosen.law.describe());
 
   // Step 4: the joint fit, held to the search annulus: inside it the body hides the floor,

@@ -1,17 +1,29 @@
 #include "omnipitch/localizer/localizer_setup.hpp"
 
+#include <algorithm>
+
 #include "omnipitch/localizer/search_mask.hpp"
 
 namespace omnipitch {
 
+LocalizerOptions calibratedOptions(const RadialCalibration& calibration, LocalizerOptions options) {
+  options.fit.calibration_sd = calibration.floorSd();  // the checks expect what it cannot promise
+  // Nor finer than a pixel: the floor a pixel spans, from the body (none there) to the reach.
+  const double farthest = calibration.distance(calibration.maxRadiusPx()).value_or(0.0);
+  options.fit.floor_per_px_m.clear();
+  for (int k = 0; k * kFloorPerPxStepM <= farthest; ++k) {
+    const std::optional<double> m = calibration.floorPerPixelM(k * kFloorPerPxStepM);
+    options.fit.floor_per_px_m.push_back(std::clamp(m.value_or(0.0), 0.0, 10.0));
+  }
+  return options;
+}
+
 Localizer makeLocalizer(const RadialCalibration& calibration, const FieldSpec& field,
                         const LocalizerSetup& setup) {
-  LocalizerOptions options = setup.options;
-  options.fit.calibration_sd = calibration.floorSd();  // the checks expect what it cannot promise
   return Localizer(Rectifier::fromCalibration(calibration), field,
                    calibrationSearchMask(calibration, setup.image_size, setup.rim_px,
                                          setup.body_radius_m, setup.mask_path),
-                   options);
+                   calibratedOptions(calibration, setup.options));
 }
 
 }  // namespace omnipitch

@@ -86,6 +86,14 @@ Score evaluate(const std::vector<Eigen::Vector2d>& points, const std::vector<dou
 
 }  // namespace
 
+double ModelFitOptions::floorPerPxAt(double range_m) const {
+  if (floor_per_px_m.empty()) return 0.0;
+  const double at = std::max(0.0, range_m) / kFloorPerPxStepM;
+  const std::size_t i = static_cast<std::size_t>(at);
+  if (i + 1 >= floor_per_px_m.size()) return floor_per_px_m.back();
+  return floor_per_px_m[i] + (floor_per_px_m[i + 1] - floor_per_px_m[i]) * (at - i);
+}
+
 void ModelFitOptions::check() const {
   std::ostringstream s;
   if (!(sample_step_m > 0))
@@ -96,6 +104,11 @@ void ModelFitOptions::check() const {
     s << "'inlier_per_m' = " << inlier_per_m << ": expected >= 0";
   else if (!(calibration_sd_factor >= 0 && calibration_sd_factor <= 10))
     s << "'calibration_sd_factor' = " << calibration_sd_factor << ": expected 0 .. 10";
+  else if (!(inlier_px >= 0 && inlier_px <= 20))
+    s << "'inlier_px' = " << inlier_px << ": expected 0 .. 20";
+  else if (std::any_of(floor_per_px_m.begin(), floor_per_px_m.end(),
+                       [](double m) { return !(m >= 0 && m <= 10); }))
+    s << "'floor_per_px_m': expected every entry 0 .. 10 m";
   else if (!(coarse_sample_step_m > 0))
     s << "'coarse_sample_step_m' = " << coarse_sample_step_m << ": expected > 0";
   else if (refined_hypotheses < 1)
@@ -139,7 +152,7 @@ LinesBeyond linesBeyondField(const std::vector<HoughSegment>& kept, const Neares
       const bool on_field = std::abs(q.x()) <= hx && std::abs(q.y()) <= hy;
       const bool on_border = std::abs(q.x()) <= bx && std::abs(q.y()) <= by;
       if (on_field || !on_border) continue;
-      const double tolerance = o.inlierToleranceM(p.norm());
+      const double tolerance = o.evidenceToleranceM(p.norm());
       if (model.distanceToNearestLine(q) <= tolerance) continue;
       const double beyond_x = std::abs(q.x()) - lx, beyond_y = std::abs(q.y()) - ly;
       // On a declared edge of the run-off (the carpet's, tape): expected there.
@@ -238,7 +251,7 @@ LineSupport lineSupport(const std::vector<ModelLinePoint>& model_points,
     const Eigen::Vector2d u(std::cos(direction), std::sin(direction));
     if (std::abs(u.x() * p.y() - u.y() * p.x()) < min_line_distance_m || !in_view(p)) continue;
     ++s.in_view;
-    const double tol = o.inlierToleranceM(range);
+    const double tol = o.evidenceToleranceM(range);
     for (std::size_t k = 0; k < kept.size(); ++k) {
       const HoughSegment& h = kept[k];
       if (std::abs(u.dot(kept_directions[k])) >= min_cos &&
@@ -349,7 +362,7 @@ ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const Nearest
     const Eigen::Vector2d q = to_field(p);
     if (std::abs(q.x()) > hx || std::abs(q.y()) > hy) continue;
     d.push_back(r.d2[i] != kOffGrid ? std::sqrt(r.d2[i]) : model.distanceToNearestLine(q));
-    on_field_inliers += d.back() <= options.inlierToleranceM(p.norm());
+    on_field_inliers += d.back() <= options.evidenceToleranceM(p.norm());
   }
   fit.on_field = static_cast<int>(d.size());
   fit.on_field_inlier_fraction =

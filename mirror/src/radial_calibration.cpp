@@ -153,6 +153,12 @@ std::optional<double> RadialCalibration::radiusAt(double distance_m) const {
   return rho;
 }
 
+std::optional<double> RadialCalibration::floorPerPixelM(double distance_m) const {
+  const std::optional<double> rho = radiusAt(distance_m);
+  if (!rho) return std::nullopt;
+  return radialPolynomial(coefficients_, *rho / max_radius_px_).slope / max_radius_px_;
+}
+
 void RadialCalibration::setFloorSd(std::vector<FloorSd> floor_sd) {
   for (std::size_t i = 0; i < floor_sd.size(); ++i) {
     const FloorSd& f = floor_sd[i];

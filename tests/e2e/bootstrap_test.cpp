@@ -45,7 +45,8 @@ std::vector<Pose2> randomPoses(const FieldSpec& field, int count, unsigned seed)
 }  // namespace
 
 // Frames through `scene`'s camera, bootstrapped; scored against that camera.
-void bootstrapThrough(const Scene& scene, const std::string& mirror) {
+void bootstrapThrough(const Scene& scene, const std::string& mirror,
+                      const BootstrapOptions& options = {}) {
   {
     const std::shared_ptr<const CameraModel> camera_model = sceneCamera(scene);
     const CameraModel& camera = *camera_model;
@@ -57,7 +58,7 @@ void bootstrapThrough(const Scene& scene, const std::string& mirror) {
       frames.push_back(renderer.render(truths[i], static_cast<int>(i)).image);
       names.push_back("frame " + std::to_string(i));
     }
-    const BootstrapResult r = bootstrapCalibration(frames, names, scene.field);
+    const BootstrapResult r = bootstrapCalibration(frames, names, scene.field, options);
     REQUIRE(r.refined);
     const RadialCalibration& c = r.refined->calibration;
     const double center_px = (c.center() - camera.center()).norm();
@@ -111,20 +112,18 @@ TEST_CASE("calib bootstrap: a calibration from rendered field frames alone, thro
   }
 }
 
-// Issue 31's goal for mirrors that are not hyperbolic, not met yet, so hidden ([.]: run it
-// by name). Measured: on the equiangular mirror the bootstrap picks a hyperbolic law
-// (s 0.76), the center 7.6 px off, and poses none of the 12 frames; on the tangent-law
-// camera it picks an equiangular law at the edge of its grid (s 10) and refuses ("0
-// frames posed"). The localizer through the camera's own degree-8 fit poses none of the
-// new frames either (the equiangular mirror's polynomial is 32 cm off at 10 m).
-TEST_CASE("calib bootstrap through mirrors that are not hyperbolic", "[.][goal]") {
-  // The equiangular mirror of scenes/cameras/, and a camera of the law d = a tan(b rho) (a
-  // 0.75 m, 1 / b 220 px, as a degree-10 polynomial to 10 m) seen from 0.75 m.
+// A camera of the law teams fit to their mirrors, d = a tan(b rho) (a 0.75 m, 1 / b 220 px,
+// as a degree-10 polynomial to 10 m), seen from 0.75 m. Its law is not hyperbolic: the
+// grid's nearest law (B 215.9 px) poses 7 of 12 frames at its best scale (A 0.57 m), and
+// the polish (step 3b) takes it to B 220.0 px, A 0.74 m. Bootstrapped at degree 10: a
+// degree-8 polynomial cannot follow tan near its pole (the camera's own law fitted at
+// degree 8 is 9.5 cm off within 5 m; bootstrapped at degree 8, 5.0 cm). Measured at degree
+// 10: the center 0.01 px off, the floor 1.8 cm within 5 m, but new frames 3.22 cm at the
+// median against 2.69 cm through the camera's own calibration, 0.03 cm beyond the goal's
+// 0.5: a goal still, hidden ([.]: run it by name). 4 rounds of the joint fit instead of 2
+// change nothing.
+TEST_CASE("calib bootstrap through a camera of the law d = a tan(b rho)", "[.][goal]") {
   Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
-  const std::string equiangular = test::sourcePath("scenes/cameras/equiangular.json");
-  scene.camera = SceneCameraSpec{readJsonFile(equiangular), equiangular, nullptr};
-  bootstrapThrough(scene, "equiangular");
-
   RadialLaw tangent;
   tangent.family = RadialLawFamily::kTangent;
   tangent.scale_m = 0.75;
@@ -140,7 +139,22 @@ TEST_CASE("calib bootstrap through mirrors that are not hyperbolic", "[.][goal]"
                                   {"rim_radius_px", 364}},
                                  "tangent",
                                  nullptr};
-  bootstrapThrough(scene, "tangent");
+  BootstrapOptions options;
+  options.degree = 10;
+  bootstrapThrough(scene, "tangent", options);
+}
+
+// Issue 31's goal for the equiangular mirror, not met yet, so hidden ([.]: run it by name).
+// Measured: no shape on the grid near the mirror's law (equiangular s 2.40, B 712 px, A
+// 0.78 m fits it within 0.8 cm to 6 m) is among the best aligned (the alignment of every
+// shape lies within 0.125 .. 0.127 on these frames), and the polish climbs from the best
+// scored ones to laws 2.4 times too large (A 1.86 m), which pose 5 of the 12 frames
+// wrongly: the center 3.3 px off, no pose within 5 cm.
+TEST_CASE("calib bootstrap through the equiangular mirror", "[.][goal]") {
+  Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
+  const std::string equiangular = test::sourcePath("scenes/cameras/equiangular.json");
+  scene.camera = SceneCameraSpec{readJsonFile(equiangular), equiangular, nullptr};
+  bootstrapThrough(scene, "equiangular");
 }
 
 TEST_CASE("calib bootstrap: frames that do not fix the center are refused") {

@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "accuracy_gates.hpp"
+#include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/harness/evaluation.hpp"
 #include "omnipitch/localizer/search_mask.hpp"
 #include "omnipitch/mirror/omni_camera.hpp"
@@ -152,4 +153,24 @@ TEST_CASE("a 6 x 4 m lab field with a 0.6 m circle and penalty arcs: the accurac
   const EvalResult r = evaluateScene(test::sourcePath("scenes/lab6x4.json"), o);
   print("lab 6 x 4 m, all frames", r.summary);
   checkGates(r.summary);
+}
+
+// The evidence checks allow for the floor a pixel spans (ModelFitOptions::inlier_px):
+// before, the mirror-shape study's parabolic and equiangular cameras were refused on 40 and
+// 37 % of the standard scene's frames, mostly as "lines beyond the field" (docs/sweeps.md).
+TEST_CASE("cameras that are not hyperbolic: poses on 95 % of the frames, none wrong", "[long]") {
+  for (const char* name : {"parabolic", "equiangular"}) {
+    Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
+    const std::string path = test::sourcePath(std::string("scenes/cameras/") + name + ".json");
+    scene.camera = SceneCameraSpec{readJsonFile(path), path, nullptr};
+    EvalOptions o;
+    o.frames = 60;
+    const EvalResult r = evaluateScene(scene, o);
+    print(name, r.summary);
+    int wrong = 0;
+    for (const FrameRecord& f : r.records)
+      if (f.ok && !isSuccess(f.score, r.right)) ++wrong;
+    CHECK(r.summary.success_rate >= 0.95);
+    CHECK(wrong == 0);
+  }
 }

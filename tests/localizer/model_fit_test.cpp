@@ -98,6 +98,22 @@ TEST_CASE("a start beyond the tolerance is drawn in by the wider first refinemen
   CHECK(captured.inlier_fraction > 0.95);
 }
 
+TEST_CASE("the evidence checks' tolerance is at least inlier_px of the floor a pixel spans") {
+  ModelFitOptions o;
+  CHECK(o.evidenceToleranceM(8.0) == Approx(0.10 + 0.02 * 8));  // no table: the linear law
+  // A far floor coarsening from 1 cm a pixel at the robot to 40 cm at 8 m (an equiangular
+  // mirror's 32.5 cm at 8 m, sweeps.md): the pixels rule beyond where 2 px pass the law.
+  for (int k = 0; k * kFloorPerPxStepM <= 8.0; ++k)
+    o.floor_per_px_m.push_back(0.01 + 0.39 * std::pow(k * kFloorPerPxStepM / 8.0, 2));
+  CHECK(o.floorPerPxAt(8.0) == Approx(0.40));
+  CHECK(o.floorPerPxAt(12.0) == Approx(0.40));  // beyond the table: its last entry
+  CHECK(o.evidenceToleranceM(8.0) == Approx(2 * 0.40));
+  CHECK(o.evidenceToleranceM(2.0) == Approx(0.10 + 0.02 * 2));  // 2 x 3.4 cm: the law's
+  CHECK(o.inlierToleranceM(8.0) == Approx(0.10 + 0.02 * 8));    // the refinement's: the law
+  o.calibration_sd = {{1.0, 0.05}};
+  CHECK(o.evidenceToleranceM(8.0) == Approx(2 * 0.40 + 2 * 0.05));
+}
+
 TEST_CASE("the model fit keeps its pose among outliers and scores a wrong pose low") {
   const FieldModel field = mslField();
   const NearestLineGrid grid(field);

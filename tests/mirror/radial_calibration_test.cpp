@@ -233,6 +233,18 @@ TEST_CASE("radiusAt inverts the radial profile within its range") {
   CHECK_FALSE(calib.radiusAt(*calib.distance(calib.maxRadiusPx()) + 0.1));
 }
 
+TEST_CASE("floorPerPixelM is the floor a pixel spans: D's difference across a pixel") {
+  const RadialCalibration calib = calibrateCamera(OmniCamera(test::defaultMirror())).calibration;
+  for (const double d : {0.7, 2.0, 4.0, 8.0}) {
+    const double rho = *calib.radiusAt(d);
+    const double across = *calib.distance(rho + 0.5) - *calib.distance(rho - 0.5);
+    CHECK(*calib.floorPerPixelM(d) == Approx(across).epsilon(1e-3));
+  }
+  // The mirror-shape study's figures for the hyperbolic mirror: 4.6 cm at 4 m, 13.3 at 8 m.
+  CHECK(*calib.floorPerPixelM(8.0) == Approx(0.133).margin(0.01));
+  CHECK_FALSE(calib.floorPerPixelM(*calib.distance(calib.maxRadiusPx()) + 0.1));
+}
+
 TEST_CASE("radiusAt finds the radius that a plain bisection finds, to 1e-9 px") {
   const RadialCalibration calib = calibrateCamera(OmniCamera(test::defaultMirror())).calibration;
   const double d_min = *calib.distance(calib.minRadiusPx());

@@ -16,6 +16,8 @@
 //      localized on the field at the law's polynomial (radial_law.hpp's toCalibration);
 //      the score is the sum over frames of the chosen pose's share of inliers (the model
 //      fit's confidence), which only the right size of field gives.
+//      3b. The best few moved continuously (the downhill simplex over B, A and the shape)
+//      to the highest score: the grid is coarse and the score peaks narrowly.
 //   4. The joint fit: calib refine (refine.hpp) from the best law, with every frame's pose
 //      unknown, in rounds.
 //   5. Degeneracy: what the joint fit calls degenerate (RefineResult::degenerate: too few
@@ -49,8 +51,10 @@ struct BootstrapOptions {
   int scale_candidates = 3;  // the best aligned shapes tried at every scale
   int scale_steps = 28;      // A from min_scale_m to max_scale_m
   double min_scale_m = 0.15, max_scale_m = 3.0;
-  double inner_share = 0.25;  // the search annulus starts at this share of the rim
-  int degree = 8;             // of the calibration's polynomial
+  int polish_candidates = 3;    // the best scored distinct shapes polished (step 3b)
+  int polish_evaluations = 80;  // field scores each polish may take at most
+  double inner_share = 0.25;    // the search annulus starts at this share of the rim
+  int degree = 8;               // of the calibration's polynomial
   // A mask PNG of the frames' size (0 at the static pixels to ignore: the body, the struts;
   // `calib mask` makes one); "": none. The calibration written carries it.
   std::string mask_path;
@@ -68,6 +72,7 @@ struct LawCandidate {
   double alignment = 0;    // the frames' mean share of segment length along their axes
   double field_score = 0;  // sum of the frames' confidences
   int posed = 0;           // frames given a pose the localizer accepts
+  RadialLaw start;         // a polished law's (step 3b): the grid's law it started from
 };
 
 struct BootstrapFrame {
@@ -80,9 +85,10 @@ struct BootstrapFrame {
 
 struct BootstrapResult {
   MirrorImage mirror;
-  std::vector<LawCandidate> shapes;  // every shape tried, best aligned first
-  std::vector<LawCandidate> scaled;  // every (shape, scale) tried, best first
-  LawCandidate chosen;
+  std::vector<LawCandidate> shapes;        // every shape tried, best aligned first
+  std::vector<LawCandidate> scaled;        // every (shape, scale) tried, best first
+  std::vector<LawCandidate> polished;      // step 3b's, in the order of their starts
+  LawCandidate chosen;                     // the best polished
   std::optional<RadialCalibration> start;  // the chosen law's polynomial, the fit's start
   std::optional<RefineResult> refined;     // none when refused before the fit
   std::vector<BootstrapFrame> frames;      // at the refined calibration

@@ -25,10 +25,13 @@ struct LocalizerSetup {
   LocalizerOptions options;
 };
 
+/// `options` with what they take from `calibration`: its floor sd
+/// (ModelFitOptions::calibration_sd) and the floor a pixel spans (floor_per_px_m).
+LocalizerOptions calibratedOptions(const RadialCalibration& calibration, LocalizerOptions options);
+
 /// The localizer for frames of `setup.image_size` through `calibration` on `field`, its
-/// search mask calibrationSearchMask's, its inlier tolerance grown by the calibration's
-/// floor sd (ModelFitOptions::calibration_sd). Throws InputError for a mask that cannot be read
-/// or has another size, and for options out of range.
+/// search mask calibrationSearchMask's, its options calibratedOptions'. Throws InputError for a
+/// mask that cannot be read or has another size, and for options out of range.
 Localizer makeLocalizer(const RadialCalibration& calibration, const FieldSpec& field,
                         const LocalizerSetup& setup);
 

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <functional>
 #include <string>
 #include <vector>
@@ -40,6 +41,17 @@ struct ModelFitOptions {
   // expect what the calibration cannot promise. Empty: the calibration taken as exact.
   std::vector<FloorSd> calibration_sd;
   double calibration_sd_factor = 2.0;
+  // The floor one pixel spans radially at each range, every kFloorPerPxStepM from 0
+  // (RadialCalibration::floorPerPixelM, which makeLocalizer copies here): the evidence
+  // checks (evidenceToleranceM) count a point as on a line within at least inlier_px of it,
+  // for a line's edge is found to a pixel or so. The linear law holds that on the
+  // hyperbolic mirror (13 cm a pixel at 8 m); the far floor of a parabolic, spherical or
+  // equiangular mirror spans 30-60 cm a pixel there, and every line seen there fell outside
+  // the law. The refinement keeps the law's tolerance: on blurred frames
+  // (scenes/tracking/fast_turns.json) the wider one there doubled the track's median
+  // error. Empty: the linear law alone.
+  std::vector<double> floor_per_px_m;
+  double inlier_px = 2.0;
   int iterations = 6;  // Gauss-Newton steps; each re-picks inliers and lines
   bool refine = true;  // false: score only, the pose stays as given
   // A hypothesis whose refined fit the localizer would refuse (too few of its points on
@@ -62,9 +74,18 @@ struct ModelFitOptions {
     return inlier_base_m + inlier_per_m * range_m +
            calibration_sd_factor * floorSdAt(calibration_sd, range_m);
   }
+  /// The evidence checks' tolerance at `range_m`: inlierToleranceM's, but at least
+  /// inlier_px pixels of the floor there.
+  double evidenceToleranceM(double range_m) const {
+    return std::max(inlier_base_m + inlier_per_m * range_m, inlier_px * floorPerPxAt(range_m)) +
+           calibration_sd_factor * floorSdAt(calibration_sd, range_m);
+  }
+  /// floor_per_px_m at `range_m`, linearly between its entries, the last one's beyond.
+  double floorPerPxAt(double range_m) const;
 };
 
 constexpr double kOnFieldMarginM = 0.25;
+constexpr double kFloorPerPxStepM = 0.25;  // ModelFitOptions::floor_per_px_m's spacing
 
 struct ModelFit {
   Pose2 field_from_robot;        // the refined pose (the input one when !refine)

@@ -95,6 +95,9 @@ class RadialCalibration {
   /// steps kept inside a bisection bracket (D rises over the fitted range for any sane
   /// calibration); none outside [D(min), D(max)].
   std::optional<double> radiusAt(double distance_m) const;
+  /// The floor one pixel spans radially where D reaches `distance_m`: D'(rho), metres per
+  /// pixel; none where radiusAt has none.
+  std::optional<double> floorPerPixelM(double distance_m) const;
   /// Floor point (robot frame, metres) at a pixel; none outside the fitted radii (or, with
   /// a tilt, where the turned ray misses the floor).
   std::optional<Eigen::Vector2d> pixelToFloor(const Eigen::Vector2d& pixel) const;
