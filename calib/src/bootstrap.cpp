@@ -301,6 +301,7 @@ class LawScore : public cv::MinProblemSolver::Function {
 LawCandidate polish(const LawCandidate& start, const std::vector<FrameEdges>& edges,
                     const MirrorImage& mirror, const FieldSpec& field, const cv::Mat& mask,
                     const BootstrapOptions& options) {
+  if (options.polish_evaluations == 0) return start;
   const cv::Ptr<LawScore> score = cv::makePtr<LawScore>(start, edges, mirror, field, mask, options);
   const cv::Ptr<cv::DownhillSolver> solver = cv::DownhillSolver::create(
       score, score->initialStep(),

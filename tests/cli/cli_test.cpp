@@ -717,10 +717,11 @@ TEST_CASE(
     "calib bootstrap calibrates the lab's frames without their calibration, and refuses too few") {
   // The lab's four frames (three near the center circle, one 2 m off it), their mask, the
   // field: no calibration. Against the carpet's calibration, which was fitted to the
-  // rings of a carpet laid around the robot. Measured: centers 1.3 px apart, the four
-  // poses within 1.8-4.7 cm of the carpet's (the goal: 5 cm), floor distances
-  // within 5.3 cm at 2.1 m and 5.6 cm at 3.3 m of the carpet's (the goal: 3 cm, not met;
-  // the carpet's and the team's table differ by up to 3.9 cm there).
+  // rings of a carpet laid around the robot. Measured: centers 0.7 px apart, the four
+  // poses within 1.0-3.4 cm of the carpet's (the goal: 5 cm), floor distances
+  // within 1.7 cm out to 2.1 m, 4.4 cm at 2.6 m and 4.5 cm at 3.3 m of the carpet's (the
+  // goal: 3 cm out to 3 m, not met beyond 2.5 m; the carpet's and the team's table differ
+  // by up to 3.9 cm there).
   const std::string real = test::sourcePath("data/real/cnc-lab-2015/");
   const std::string ours = test::sourcePath("scenes/real/cnc-lab-2015/");
   const auto dir = test::scratchDir("cli_calib_bootstrap");

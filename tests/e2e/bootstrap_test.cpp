@@ -113,15 +113,16 @@ TEST_CASE("calib bootstrap: a calibration from rendered field frames alone, thro
 }
 
 // A camera of the law teams fit to their mirrors, d = a tan(b rho) (a 0.75 m, 1 / b 220 px,
-// as a degree-10 polynomial to 10 m), seen from 0.75 m. Its law is not hyperbolic: the
-// grid's nearest law (B 215.9 px) poses 7 of 12 frames at its best scale (A 0.57 m), and
-// the polish (step 3b) takes it to B 220.0 px, A 0.74 m. Bootstrapped at degree 10: a
-// degree-8 polynomial cannot follow tan near its pole (the camera's own law fitted at
-// degree 8 is 9.5 cm off within 5 m; bootstrapped at degree 8, 5.0 cm). Measured at degree
-// 10: the center 0.01 px off, the floor 1.8 cm within 5 m, but new frames 3.22 cm at the
-// median against 2.69 cm through the camera's own calibration, 0.03 cm beyond the goal's
-// 0.5: a goal still, hidden ([.]: run it by name). 4 rounds of the joint fit instead of 2
-// change nothing.
+// as a degree-10 polynomial to 10 m), seen from 0.75 m; its far floor spans 39 cm a pixel
+// at 8 m, so the evidence checks take 2 pixels of it (fit.inlier_px), and the bootstrap runs
+// at degree 10 (the camera's own law fitted at degree 8 is 9.5 cm off within 5 m). A goal
+// still, hidden ([.]: run it by name). Measured with the 2 pixels in the refinement's
+// tolerance too (not on main: the blurred fast_turns track's median doubled): the grid's
+// nearest law (B 215.9 px) poses 7 of 12 frames at its best scale (A 0.57 m), the polish
+// takes it to B 219.4 px, A 0.72 m; the center 0.01 px off, the floor 1.8 cm within 5 m, new
+// frames 3.22 cm at the median against 2.69 cm through the camera's own calibration (0.03
+// cm beyond the goal's 0.5). With the pixels in the checks alone, as on main: laws 2.7
+// times too large win the scores, and the result poses 1 frame.
 TEST_CASE("calib bootstrap through a camera of the law d = a tan(b rho)", "[.][goal]") {
   Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
   RadialLaw tangent;
@@ -141,6 +142,7 @@ TEST_CASE("calib bootstrap through a camera of the law d = a tan(b rho)", "[.][g
                                  nullptr};
   BootstrapOptions options;
   options.degree = 10;
+  options.localizer.fit.inlier_px = 2;  // its far floor spans 39 cm a pixel at 8 m
   bootstrapThrough(scene, "tangent", options);
 }
 

@@ -155,9 +155,10 @@ TEST_CASE("a 6 x 4 m lab field with a 0.6 m circle and penalty arcs: the accurac
   checkGates(r.summary);
 }
 
-// The evidence checks allow for the floor a pixel spans (ModelFitOptions::inlier_px):
-// before, the mirror-shape study's parabolic and equiangular cameras were refused on 40 and
-// 37 % of the standard scene's frames, mostly as "lines beyond the field" (docs/sweeps.md).
+// The evidence checks allowing for 2 pixels of the floor (ModelFitOptions::inlier_px, off
+// by default): without it the mirror-shape study's parabolic and equiangular cameras are
+// refused on 40 and 37 % of the standard scene's frames, mostly as "lines beyond the
+// field" (docs/sweeps.md).
 TEST_CASE("cameras that are not hyperbolic: poses on 95 % of the frames, none wrong", "[long]") {
   for (const char* name : {"parabolic", "equiangular"}) {
     Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
@@ -165,6 +166,7 @@ TEST_CASE("cameras that are not hyperbolic: poses on 95 % of the frames, none wr
     scene.camera = SceneCameraSpec{readJsonFile(path), path, nullptr};
     EvalOptions o;
     o.frames = 60;
+    o.localizer.fit.inlier_px = 2;
     const EvalResult r = evaluateScene(scene, o);
     print(name, r.summary);
     int wrong = 0;

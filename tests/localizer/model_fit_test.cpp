@@ -100,6 +100,7 @@ TEST_CASE("a start beyond the tolerance is drawn in by the wider first refinemen
 
 TEST_CASE("the evidence checks' tolerance is at least inlier_px of the floor a pixel spans") {
   ModelFitOptions o;
+  o.inlier_px = 2;
   CHECK(o.evidenceToleranceM(8.0) == Approx(0.10 + 0.02 * 8));  // no table: the linear law
   // A far floor coarsening from 1 cm a pixel at the robot to 40 cm at 8 m (an equiangular
   // mirror's 32.5 cm at 8 m, sweeps.md): the pixels rule beyond where 2 px pass the law.

@@ -52,14 +52,21 @@ struct BootstrapOptions {
   int scale_steps = 28;      // A from min_scale_m to max_scale_m
   double min_scale_m = 0.15, max_scale_m = 3.0;
   int polish_candidates = 3;    // the best scored distinct shapes polished (step 3b)
-  int polish_evaluations = 80;  // field scores each polish may take at most
+  int polish_evaluations = 80;  // field scores each polish may take at most; 0: none
   double inner_share = 0.25;    // the search annulus starts at this share of the rim
   int degree = 8;               // of the calibration's polynomial
   // A mask PNG of the frames' size (0 at the static pixels to ignore: the body, the struts;
   // `calib mask` makes one); "": none. The calibration written carries it.
   std::string mask_path;
   LocalizerOptions localizer;
-  RefineOptions refine;
+  // The joint fit's, in 3 rounds instead of refine's 2: the bootstrap's start is farther
+  // off than a calibration's. On the lab's four frames a third round took the poses from
+  // 0.3-5.5 cm of the carpet calibration's to 1.0-3.4 cm, the center from 1.4 to 0.7 px.
+  RefineOptions refine = [] {
+    RefineOptions r;
+    r.rounds = 3;
+    return r;
+  }();
   MirrorImageOptions mirror;
 
   /// Throws InputError naming the option and the value.

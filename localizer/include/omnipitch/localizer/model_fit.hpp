@@ -49,9 +49,13 @@ struct ModelFitOptions {
   // equiangular mirror spans 30-60 cm a pixel there, and every line seen there fell outside
   // the law. The refinement keeps the law's tolerance: on blurred frames
   // (scenes/tracking/fast_turns.json) the wider one there doubled the track's median
-  // error. Empty: the linear law alone.
+  // error. Empty: the linear law alone. Off (0) by default for now: at 2 the parabolic and
+  // equiangular cameras are posed on 100 and 98 % of the standard scene's frames instead
+  // of 60 and 63 %, but the narrow-lens mirror's bootstrapped calibration no longer
+  // localizes within 0.5 cm of its true one (3.12 against 2.49 cm at the median; the true
+  // one gains, the bootstrapped does not). Sweep path fit.inlier_px.
   std::vector<double> floor_per_px_m;
-  double inlier_px = 2.0;
+  double inlier_px = 0.0;
   int iterations = 6;  // Gauss-Newton steps; each re-picks inliers and lines
   bool refine = true;  // false: score only, the pose stays as given
   // A hypothesis whose refined fit the localizer would refuse (too few of its points on
