@@ -195,7 +195,7 @@ std::vector<LawCandidate> rankShapes(const std::vector<FrameEdges>& edges,
   std::vector<LawCandidate> shapes;
   for (const RadialLawFamily family : options.families) {
     for (const RadialLaw& law : shapeGrid(family, mirror.rim_radius_px, options))
-      shapes.push_back({law, alignment(law, edges, mirror.center_px), 0, 0});
+      shapes.push_back({law, alignment(law, edges, mirror.center_px), 0, 0, law});
     say(printed("%s law: shapes scored", radialLawFamilyName(family)));
   }
   std::stable_sort(shapes.begin(), shapes.end(), [](const LawCandidate& a, const LawCandidate& b) {

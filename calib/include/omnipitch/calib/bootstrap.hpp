@@ -44,6 +44,8 @@
 namespace omnipitch {
 
 struct BootstrapOptions {
+  BootstrapOptions() { refine.rounds = 3; }
+
   std::vector<RadialLawFamily> families = allRadialLawFamilies();
   int horizon_steps = 12;  // the horizon from min_horizon to max_horizon x the rim
   double min_horizon = 0.9, max_horizon = 4.0;
@@ -59,14 +61,11 @@ struct BootstrapOptions {
   // `calib mask` makes one); "": none. The calibration written carries it.
   std::string mask_path;
   LocalizerOptions localizer;
-  // The joint fit's, in 3 rounds instead of refine's 2: the bootstrap's start is farther
-  // off than a calibration's. On the lab's four frames a third round took the poses from
-  // 0.3-5.5 cm of the carpet calibration's to 1.0-3.4 cm, the center from 1.4 to 0.7 px.
-  RefineOptions refine = [] {
-    RefineOptions r;
-    r.rounds = 3;
-    return r;
-  }();
+  // The joint fit's, in 3 rounds instead of refine's 2 (set by the constructor): the
+  // bootstrap's start is farther off than a calibration's. On the lab's four frames a third
+  // round took the poses from 0.3-5.5 cm of the carpet calibration's to 1.0-3.4 cm, the
+  // center from 1.4 to 0.7 px.
+  RefineOptions refine;
   MirrorImageOptions mirror;
 
   /// Throws InputError naming the option and the value.
