@@ -167,6 +167,91 @@ LawCandidate fieldScore(const LawCandidate& shape, const CalibrationFit& fit,
   return c;
 }
 
+// A law moved continuously by the downhill simplex (cv::DownhillSolver) to the highest
+// `score`: the grids of steps 2 and 3 are coarse, and both scores peak narrowly. It moves
+// log A (with `move_scale_m`), log B and the shape where the family has them (the tangent
+// law has no shape, and the cubic's B only scales its shape); a law out of its family's
+// range scores nothing.
+class LawClimb : public cv::MinProblemSolver::Function {
+ public:
+  LawClimb(const RadialLaw& start, bool move_scale_m, std::function<double(const RadialLaw&)> score)
+      : start_(start), move_scale_m_(move_scale_m), score_(std::move(score)) {}
+
+  int getDims() const override { return move_scale_m_ + movesPixelScale() + movesShape(); }
+  double calc(const double* x) const override {
+    const std::optional<RadialLaw> law = lawAt(x);
+    return law ? -score_(*law) : 0.0;
+  }
+  /// The law at x (getDims() values); none out of its family's range.
+  std::optional<RadialLaw> lawAt(const double* x) const {
+    RadialLaw law = start_;
+    int i = 0;
+    if (move_scale_m_) law.scale_m = start_.scale_m * std::exp(x[i++]);
+    if (movesPixelScale()) law.scale_px = start_.scale_px * std::exp(x[i++]);
+    if (movesShape()) law.shape = start_.shape + x[i];
+    const bool in_family = law.family == RadialLawFamily::kHyperbolic
+                               ? law.shape > 0 && law.shape < 1
+                               : law.shape > 0 || !movesShape();
+    if (!in_family || !(law.scale_m > 0) || !(law.scale_px > 0)) return std::nullopt;
+    return law;
+  }
+  /// The simplex's first step: 10 % of A, 2 % of B, a tenth of the shape.
+  cv::Mat initialStep() const {
+    cv::Mat step(1, getDims(), CV_64F);
+    int i = 0;
+    if (move_scale_m_) step.at<double>(i++) = 0.1;
+    if (movesPixelScale()) step.at<double>(i++) = 0.02;
+    if (movesShape()) step.at<double>(i) = 0.1 * start_.shape;
+    return step;
+  }
+
+ private:
+  bool movesPixelScale() const { return start_.family != RadialLawFamily::kCubic; }
+  bool movesShape() const { return start_.family != RadialLawFamily::kTangent; }
+
+  RadialLaw start_;
+  bool move_scale_m_;
+  std::function<double(const RadialLaw&)> score_;
+};
+
+// The law where LawClimb from `start` ended, within `evaluations` scores.
+RadialLaw climb(const RadialLaw& start, bool move_scale_m, int evaluations,
+                const std::function<double(const RadialLaw&)>& score) {
+  const cv::Ptr<LawClimb> f = cv::makePtr<LawClimb>(start, move_scale_m, score);
+  if (evaluations == 0 || f->getDims() == 0) return start;
+  const cv::Ptr<cv::DownhillSolver> solver = cv::DownhillSolver::create(
+      f, f->initialStep(),
+      cv::TermCriteria(cv::TermCriteria::MAX_ITER + cv::TermCriteria::EPS, evaluations, 1e-3));
+  cv::Mat x = cv::Mat::zeros(1, f->getDims(), CV_64F);
+  solver->minimize(x);
+  return f->lawAt(x.ptr<double>()).value_or(start);
+}
+
+// Step 3b: `start`'s law (shape and scale) climbed to the frames' best field score (a law
+// that does not grow out to the rim scores nothing). On a tangent-law camera 12 of 12
+// frames posed at its B and A, none with B 2 % off at any A of a 5 % grid.
+LawCandidate polish(const LawCandidate& start, const std::vector<FrameEdges>& edges,
+                    const MirrorImage& mirror, const FieldSpec& field, const cv::Mat& mask,
+                    const BootstrapOptions& options) {
+  const auto scored = [&](const RadialLaw& law) {
+    LawCandidate c = start;
+    c.law = law;
+    c.field_score = 0;
+    c.posed = 0;
+    try {
+      const CalibrationFit fit =
+          law.toCalibration(mirror.center_px, mirror.rim_radius_px - 3, options.degree);
+      return fieldScore(c, fit, edges, field, mask, options.localizer);
+    } catch (const InputError&) {
+      return c;
+    }
+  };
+  const LawCandidate polished =
+      scored(climb(start.law, true, options.polish_evaluations,
+                   [&](const RadialLaw& law) { return scored(law).field_score; }));
+  return polished.field_score > start.field_score ? polished : start;
+}
+
 // The search annulus from the body out to the rim, and-ed with the mask file if given.
 cv::Mat bootstrapMask(cv::Size size, const MirrorImage& mirror, const BootstrapOptions& options) {
   const double rim = mirror.rim_radius_px;
@@ -232,85 +317,6 @@ std::vector<LawCandidate> rankScales(const std::vector<LawCandidate>& shapes,
     return a.field_score > b.field_score;
   });
   return scaled;
-}
-
-// Step 3b: `start`'s law moved continuously by the downhill simplex (cv::DownhillSolver) to
-// the highest field score: the grid of steps 2 and 3 is coarse, and the field score peaks
-// narrowly (on a tangent-law camera, 12 of 12 frames posed at its B and A, none at B 2 %
-// off with any A on a 5 % grid). It moves log B, log A and the shape where the family has
-// them (the tangent law none, the cubic's B only scales its shape); a law out of its
-// family's range, or one that does not grow out to the rim, scores nothing.
-class LawScore : public cv::MinProblemSolver::Function {
- public:
-  LawScore(const LawCandidate& start, const std::vector<FrameEdges>& edges,
-           const MirrorImage& mirror, const FieldSpec& field, const cv::Mat& mask,
-           const BootstrapOptions& options)
-      : start_(start),
-        edges_(edges),
-        mirror_(mirror),
-        field_(field),
-        mask_(mask),
-        options_(options) {}
-
-  int getDims() const override { return 1 + movesPixelScale() + movesShape(); }
-  double calc(const double* x) const override { return -scoreAt(x).field_score; }
-
-  /// The law at x (getDims() values) with its field score; a score of 0 where it is none.
-  LawCandidate scoreAt(const double* x) const {
-    LawCandidate c = start_;
-    int i = 0;
-    c.law.scale_m = start_.law.scale_m * std::exp(x[i++]);
-    if (movesPixelScale()) c.law.scale_px = start_.law.scale_px * std::exp(x[i++]);
-    if (movesShape()) c.law.shape = start_.law.shape + x[i];
-    c.field_score = 0;
-    c.posed = 0;
-    const bool in_family = c.law.family == RadialLawFamily::kHyperbolic
-                               ? c.law.shape > 0 && c.law.shape < 1
-                               : c.law.shape > 0 || !movesShape();
-    if (!in_family || !(c.law.scale_m > 0) || !(c.law.scale_px > 0)) return c;
-    try {
-      const CalibrationFit fit =
-          c.law.toCalibration(mirror_.center_px, mirror_.rim_radius_px - 3, options_.degree);
-      return fieldScore(c, fit, edges_, field_, mask_, options_.localizer);
-    } catch (const InputError&) {
-      return c;
-    }
-  }
-  /// x's first step of the simplex: 10 % of A, 2 % of B, a tenth of the shape.
-  cv::Mat initialStep() const {
-    cv::Mat step(1, getDims(), CV_64F);
-    int i = 0;
-    step.at<double>(i++) = 0.1;
-    if (movesPixelScale()) step.at<double>(i++) = 0.02;
-    if (movesShape()) step.at<double>(i) = 0.1 * start_.law.shape;
-    return step;
-  }
-
- private:
-  bool movesPixelScale() const { return start_.law.family != RadialLawFamily::kCubic; }
-  bool movesShape() const { return start_.law.family != RadialLawFamily::kTangent; }
-
-  const LawCandidate& start_;
-  const std::vector<FrameEdges>& edges_;
-  const MirrorImage& mirror_;
-  const FieldSpec& field_;
-  const cv::Mat& mask_;
-  const BootstrapOptions& options_;
-};
-
-LawCandidate polish(const LawCandidate& start, const std::vector<FrameEdges>& edges,
-                    const MirrorImage& mirror, const FieldSpec& field, const cv::Mat& mask,
-                    const BootstrapOptions& options) {
-  if (options.polish_evaluations == 0) return start;
-  const cv::Ptr<LawScore> score = cv::makePtr<LawScore>(start, edges, mirror, field, mask, options);
-  const cv::Ptr<cv::DownhillSolver> solver = cv::DownhillSolver::create(
-      score, score->initialStep(),
-      cv::TermCriteria(cv::TermCriteria::MAX_ITER + cv::TermCriteria::EPS,
-                       options.polish_evaluations, 1e-3));
-  cv::Mat x = cv::Mat::zeros(1, score->getDims(), CV_64F);
-  solver->minimize(x);
-  const LawCandidate polished = score->scoreAt(x.ptr<double>());
-  return polished.field_score > start.field_score ? polished : start;
 }
 
 // Every frame localized at `localizer`.
