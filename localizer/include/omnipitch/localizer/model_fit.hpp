@@ -52,7 +52,7 @@ struct ModelFitOptions {
   // error. Empty: the linear law alone. Off (0) by default for now: at 2 the parabolic and
   // equiangular cameras are posed on 100 and 98 % of the standard scene's frames instead
   // of 60 and 63 %, but the narrow-lens mirror's bootstrapped calibration no longer
-  // localizes within 0.5 cm of its true one (3.12 against 2.49 cm at the median; the true
+  // localizes within 0.5 cm of its true one (3.21 against 2.49 cm at the median; the true
   // one gains, the bootstrapped does not). Sweep path fit.inlier_px.
   std::vector<double> floor_per_px_m;
   double inlier_px = 0.0;
