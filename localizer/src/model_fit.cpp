@@ -89,8 +89,9 @@ Score evaluate(const std::vector<Eigen::Vector2d>& points, const std::vector<dou
 double ModelFitOptions::floorPerPxAt(double range_m) const {
   if (floor_per_px_m.empty()) return 0.0;
   const double at = std::max(0.0, range_m) / kFloorPerPxStepM;
+  // Compared before the cast: a double beyond size_t's range does not convert.
+  if (!(at < static_cast<double>(floor_per_px_m.size() - 1))) return floor_per_px_m.back();
   const std::size_t i = static_cast<std::size_t>(at);
-  if (i + 1 >= floor_per_px_m.size()) return floor_per_px_m.back();
   return floor_per_px_m[i] + (floor_per_px_m[i + 1] - floor_per_px_m[i]) * (at - i);
 }
 

@@ -108,6 +108,8 @@ TEST_CASE("the evidence checks' tolerance is at least inlier_px of the floor a p
     o.floor_per_px_m.push_back(0.01 + 0.39 * std::pow(k * kFloorPerPxStepM / 8.0, 2));
   CHECK(o.floorPerPxAt(8.0) == Approx(0.40));
   CHECK(o.floorPerPxAt(12.0) == Approx(0.40));  // beyond the table: its last entry
+  CHECK(o.floorPerPxAt(1e300) == Approx(0.40));
+  CHECK(o.floorPerPxAt(-1.0) == Approx(0.01));  // before it: the first
   CHECK(o.evidenceToleranceM(8.0) == Approx(2 * 0.40));
   CHECK(o.evidenceToleranceM(2.0) == Approx(0.10 + 0.02 * 2));  // 2 x 3.4 cm: the law's
   CHECK(o.inlierToleranceM(8.0) == Approx(0.10 + 0.02 * 8));    // the refinement's: the law
