@@ -168,16 +168,15 @@ LawCandidate fieldScore(const LawCandidate& shape, const CalibrationFit& fit,
 }
 
 // A law moved continuously by the downhill simplex (cv::DownhillSolver) to the highest
-// `score`: the grids of steps 2 and 3 are coarse, and both scores peak narrowly. It moves
-// log A (with `move_scale_m`), log B and the shape where the family has them (the tangent
-// law has no shape, and the cubic's B only scales its shape); a law out of its family's
-// range scores nothing.
+// `score`: the grid of steps 2 and 3 is coarse, and the score peaks narrowly. It moves
+// log A, log B and the shape where the family has them (the tangent law has no shape, and
+// the cubic's B only scales its shape); a law out of its family's range scores nothing.
 class LawClimb : public cv::MinProblemSolver::Function {
  public:
-  LawClimb(const RadialLaw& start, bool move_scale_m, std::function<double(const RadialLaw&)> score)
-      : start_(start), move_scale_m_(move_scale_m), score_(std::move(score)) {}
+  LawClimb(const RadialLaw& start, std::function<double(const RadialLaw&)> score)
+      : start_(start), score_(std::move(score)) {}
 
-  int getDims() const override { return move_scale_m_ + movesPixelScale() + movesShape(); }
+  int getDims() const override { return 1 + movesPixelScale() + movesShape(); }
   double calc(const double* x) const override {
     const std::optional<RadialLaw> law = lawAt(x);
     return law ? -score_(*law) : 0.0;
@@ -186,7 +185,7 @@ class LawClimb : public cv::MinProblemSolver::Function {
   std::optional<RadialLaw> lawAt(const double* x) const {
     RadialLaw law = start_;
     int i = 0;
-    if (move_scale_m_) law.scale_m = start_.scale_m * std::exp(x[i++]);
+    law.scale_m = start_.scale_m * std::exp(x[i++]);
     if (movesPixelScale()) law.scale_px = start_.scale_px * std::exp(x[i++]);
     if (movesShape()) law.shape = start_.shape + x[i];
     const bool in_family = law.family == RadialLawFamily::kHyperbolic
@@ -199,7 +198,7 @@ class LawClimb : public cv::MinProblemSolver::Function {
   cv::Mat initialStep() const {
     cv::Mat step(1, getDims(), CV_64F);
     int i = 0;
-    if (move_scale_m_) step.at<double>(i++) = 0.1;
+    step.at<double>(i++) = 0.1;
     if (movesPixelScale()) step.at<double>(i++) = 0.02;
     if (movesShape()) step.at<double>(i) = 0.1 * start_.shape;
     return step;
@@ -210,15 +209,14 @@ class LawClimb : public cv::MinProblemSolver::Function {
   bool movesShape() const { return start_.family != RadialLawFamily::kTangent; }
 
   RadialLaw start_;
-  bool move_scale_m_;
   std::function<double(const RadialLaw&)> score_;
 };
 
 // The law where LawClimb from `start` ended, within `evaluations` scores.
-RadialLaw climb(const RadialLaw& start, bool move_scale_m, int evaluations,
+RadialLaw climb(const RadialLaw& start, int evaluations,
                 const std::function<double(const RadialLaw&)>& score) {
-  const cv::Ptr<LawClimb> f = cv::makePtr<LawClimb>(start, move_scale_m, score);
-  if (evaluations == 0 || f->getDims() == 0) return start;
+  const cv::Ptr<LawClimb> f = cv::makePtr<LawClimb>(start, score);
+  if (evaluations == 0) return start;
   const cv::Ptr<cv::DownhillSolver> solver = cv::DownhillSolver::create(
       f, f->initialStep(),
       cv::TermCriteria(cv::TermCriteria::MAX_ITER + cv::TermCriteria::EPS, evaluations, 1e-3));
@@ -247,7 +245,7 @@ LawCandidate polish(const LawCandidate& start, const std::vector<FrameEdges>& ed
     }
   };
   const LawCandidate polished =
-      scored(climb(start.law, true, options.polish_evaluations,
+      scored(climb(start.law, options.polish_evaluations,
                    [&](const RadialLaw& law) { return scored(law).field_score; }));
   return polished.field_score > start.field_score ? polished : start;
 }
