@@ -8,9 +8,11 @@ namespace omnipitch {
 
 LocalizerOptions calibratedOptions(const RadialCalibration& calibration, LocalizerOptions options) {
   options.fit.calibration_sd = calibration.floorSd();  // the checks expect what it cannot promise
-  // Nor finer than a pixel: the floor a pixel spans, from the body (none there) to the reach.
-  const double farthest = calibration.distance(calibration.maxRadiusPx()).value_or(0.0);
+  // Nor finer than a pixel, where the checks ask for it: the floor a pixel spans, from the
+  // body (none there) to the reach.
   options.fit.floor_per_px_m.clear();
+  if (!(options.fit.inlier_px > 0)) return options;
+  const double farthest = calibration.distance(calibration.maxRadiusPx()).value_or(0.0);
   for (int k = 0; k * kFloorPerPxStepM <= farthest; ++k) {
     const std::optional<double> m = calibration.floorPerPixelM(k * kFloorPerPxStepM);
     options.fit.floor_per_px_m.push_back(std::clamp(m.value_or(0.0), 0.0, 10.0));

@@ -42,17 +42,16 @@ struct ModelFitOptions {
   std::vector<FloorSd> calibration_sd;
   double calibration_sd_factor = 2.0;
   // The floor one pixel spans radially at each range, every kFloorPerPxStepM from 0
-  // (RadialCalibration::floorPerPixelM, which makeLocalizer copies here): the evidence
-  // checks (evidenceToleranceM) count a point as on a line within at least inlier_px of it,
-  // for a line's edge is found to a pixel or so. The linear law holds that on the
-  // hyperbolic mirror (13 cm a pixel at 8 m); the far floor of a parabolic, spherical or
-  // equiangular mirror spans 30-60 cm a pixel there, and every line seen there fell outside
-  // the law. The refinement keeps the law's tolerance: on blurred frames
-  // (scenes/tracking/fast_turns.json) the wider one there doubled the track's median
-  // error. Empty: the linear law alone. Off (0) by default for now: at 2 the parabolic and
-  // equiangular cameras are posed on 100 and 98 % of the standard scene's frames instead
-  // of 60 and 63 %, but the narrow-lens mirror's bootstrapped calibration no longer
-  // localizes within 0.5 cm of its true one (3.21 against 2.49 cm at the median; the true
+  // (RadialCalibration::floorPerPixelM, which makeLocalizer copies here when inlier_px > 0): the
+  // evidence checks (evidenceToleranceM) count a point as on a line within at least inlier_px of
+  // it, for a line's edge is found to a pixel or so. The linear law holds that on the hyperbolic
+  // mirror (13 cm a pixel at 8 m); the far floor of a parabolic, spherical or equiangular mirror
+  // spans 30-60 cm a pixel there, and every line seen there fell outside the law. The refinement
+  // keeps the law's tolerance: on blurred frames (scenes/tracking/fast_turns.json) the wider one
+  // there doubled the track's median error. Empty: the linear law alone. Off (0) by default for
+  // now: at 2 the parabolic and equiangular cameras are posed on 100 and 98 % of the standard
+  // scene's frames instead of 60 and 63 %, but the narrow-lens mirror's bootstrapped calibration no
+  // longer localizes within 0.5 cm of its true one (3.21 against 2.49 cm at the median; the true
   // one gains, the bootstrapped does not). Sweep path fit.inlier_px.
   std::vector<double> floor_per_px_m;
   double inlier_px = 0.0;
@@ -74,14 +73,15 @@ struct ModelFitOptions {
 
   void check() const;
   /// A point's inlier tolerance at `range_m` from the robot, metres.
-  double inlierToleranceM(double range_m) const {
-    return inlier_base_m + inlier_per_m * range_m +
-           calibration_sd_factor * floorSdAt(calibration_sd, range_m);
-  }
+  double inlierToleranceM(double range_m) const { return toleranceM(range_m, 0.0); }
   /// The evidence checks' tolerance at `range_m`: inlierToleranceM's, but at least
   /// inlier_px pixels of the floor there.
   double evidenceToleranceM(double range_m) const {
-    return std::max(inlier_base_m + inlier_per_m * range_m, inlier_px * floorPerPxAt(range_m)) +
+    return toleranceM(range_m, inlier_px * floorPerPxAt(range_m));
+  }
+  /// base + per_m * range, or `at_least_m` if that is more, plus the calibration's sd term.
+  double toleranceM(double range_m, double at_least_m) const {
+    return std::max(inlier_base_m + inlier_per_m * range_m, at_least_m) +
            calibration_sd_factor * floorSdAt(calibration_sd, range_m);
   }
   /// floor_per_px_m at `range_m`, linearly between its entries, the last one's beyond.
