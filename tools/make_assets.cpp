@@ -19,32 +19,6 @@ namespace {
 
 using omnipitch::Mesh;
 
-// A vertical prism with `sides` faces around the z axis, from z0 to z1.
-void appendPrism(Mesh& mesh, int sides, double radius, double z0, double z1,
-                 const Eigen::Vector3d& color) {
-  const auto corner = [&](int k, double z) {
-    const double a = 2 * M_PI * (k + 0.5) / sides;
-    return Eigen::Vector3d(radius * std::cos(a), radius * std::sin(a), z);
-  };
-  const auto tri = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                       const Eigen::Vector3d& c) {
-    const Eigen::Vector3f n = (b - a).cross(c - a).normalized().cast<float>();
-    for (const Eigen::Vector3d* p : {&a, &b, &c}) {
-      mesh.vertices.push_back({{float(p->x()), float(p->y()), float(p->z())},
-                               {n.x(), n.y(), n.z()},
-                               {float(color.x()), float(color.y()), float(color.z())}});
-    }
-  };
-  for (int k = 0; k < sides; ++k) {
-    const Eigen::Vector3d a0 = corner(k, z0), b0 = corner(k + 1, z0), a1 = corner(k, z1),
-                          b1 = corner(k + 1, z1);
-    tri(a0, b0, b1);
-    tri(a0, b1, a1);
-    tri({0, 0, z1}, a1, b1);
-    tri({0, 0, z0}, b0, a0);
-  }
-}
-
 struct Part {
   std::string name;
   Mesh mesh;
@@ -139,8 +113,8 @@ int main(int argc, char** argv) {
     // dark top plate and a camera mast.
     {
       Part body = part("body", black), top = part("top", dark), mast = part("mast", black);
-      appendPrism(body.mesh, 8, 0.25, 0.0, 0.62, body.color);
-      appendPrism(top.mesh, 8, 0.23, 0.62, 0.64, top.color);
+      omnipitch::appendPrism(body.mesh, 8, {0, 0}, 0.25, 0.0, 0.62, body.color);
+      omnipitch::appendPrism(top.mesh, 8, {0, 0}, 0.23, 0.62, 0.64, top.color);
       omnipitch::appendBox(mast.mesh, {-0.04, -0.04, 0.64}, {0.04, 0.04, 0.78}, mast.color);
       write(dir + "/msl_robot.gltf", "msl_robot", {body, top, mast});
     }
@@ -150,10 +124,10 @@ int main(int argc, char** argv) {
     {
       Part body = part("body", black), top = part("top", dark), mast = part("mast", black),
            cam = part("camera", dark);
-      appendPrism(body.mesh, 8, 0.24, 0.0, 0.43, body.color);
-      appendPrism(top.mesh, 8, 0.22, 0.43, 0.45, top.color);
+      omnipitch::appendPrism(body.mesh, 8, {0, 0}, 0.24, 0.0, 0.43, body.color);
+      omnipitch::appendPrism(top.mesh, 8, {0, 0}, 0.22, 0.43, 0.45, top.color);
       omnipitch::appendBox(mast.mesh, {-0.03, -0.03, 0.45}, {0.03, 0.03, 0.70}, mast.color);
-      appendPrism(cam.mesh, 12, 0.022, 0.70, 0.725, cam.color);
+      omnipitch::appendPrism(cam.mesh, 12, {0, 0}, 0.022, 0.70, 0.725, cam.color);
       write(dir + "/camera_robot_body.gltf", "camera_robot_body", {body, top, mast, cam});
     }
     // A goal: origin at the middle of the goal line, mouth towards +x, 2.4 m wide and

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "omnipitch/common/error.hpp"
@@ -18,8 +19,11 @@ namespace {
 using scene_writing::poseJson;
 using scene_writing::relativeTo;
 
-constexpr double kPersonClearanceM = 0.8;  // the camera robot from a person or a robot
-constexpr double kWallM = 0.2;             // a wall's thickness
+// The camera robot's center stays this far beyond the reach of what stands on the field
+// (its body's 0.24 m radius and a hand's width).
+constexpr double kCameraRobotClearanceM = 0.3;
+constexpr double kRobotReachM = 0.25;  // an MSL robot's octagon
+constexpr double kWallM = 0.2;         // a wall's thickness
 
 // The two lab fields: 6 x 4 m (scenes/fields/lab6x4.json's markings) and 8 x 6 m.
 FieldSpec labField(bool small) {
@@ -54,6 +58,7 @@ struct Box {
   Eigen::Vector3d size;  // l, w, h
   double yaw_deg = 0;
   Eigen::Vector3d color;
+  const char* shape = "box";  // the scene's clutter shape
 };
 
 nlohmann::json colorJson(const Eigen::Vector3d& c, const Eigen::Vector3d& cast) {
@@ -62,10 +67,12 @@ nlohmann::json colorJson(const Eigen::Vector3d& c, const Eigen::Vector3d& cast) 
 }
 
 nlohmann::json boxJson(const Box& b, const Eigen::Vector3d& cast) {
-  return {{"center_m", {b.center.x(), b.center.y()}},
-          {"size_m", {b.size.x(), b.size.y(), b.size.z()}},
-          {"yaw_deg", b.yaw_deg},
-          {"color", colorJson(b.color, cast)}};
+  nlohmann::json j = {{"center_m", {b.center.x(), b.center.y()}},
+                      {"size_m", {b.size.x(), b.size.y(), b.size.z()}},
+                      {"yaw_deg", b.yaw_deg},
+                      {"color", colorJson(b.color, cast)}};
+  if (std::string(b.shape) != "box") j["shape"] = b.shape;
+  return j;
 }
 
 // The room around a field of half-sizes (hx, hy) whose carpet ends `edge` beyond the
@@ -166,30 +173,48 @@ LabScene makeLabScene(const LabSceneOptions& options, const std::string& out_dir
 
   nlohmann::json clutter = nlohmann::json::array();
   for (const Box& b : room(hx, hy, edge, rng)) clutter.push_back(boxJson(b, cast));
-  // People on the field: standing (0.45 x 0.3 x 1.75 m) or sitting (0.5 x 0.5 x 1.1 m).
-  std::vector<Eigen::Vector2d> taken;
+  // What stands on the field (people, robots): where, and how far its parts reach.
+  struct Taken {
+    Eigen::Vector2d at;
+    double reach_m;
+  };
+  std::vector<Taken> taken;
+  // A spot within `margin` of the lines, clear of everything placed (up to 100 draws).
+  const auto clearSpot = [&](double reach_m, double margin_m) {
+    Eigen::Vector2d at;
+    for (int draw = 0; draw < 100; ++draw) {
+      at = {uniformIn(rng, -hx + margin_m, hx - margin_m),
+            uniformIn(rng, -hy + margin_m, hy - margin_m)};
+      if (std::all_of(taken.begin(), taken.end(),
+                      [&](const Taken& q) { return (q.at - at).norm() >= q.reach_m + reach_m; }))
+        break;
+    }
+    taken.push_back({at, reach_m});
+    return at;
+  };
+  // People on the field: standing (0.3 x 0.5 x 1.75 m), sitting on a chair (0.6 x 0.5 x
+  // 1.3 m) or kneeling (0.7 x 0.5 x 1.2 m), in dark or bright clothes.
   const int people = 1 + static_cast<int>(uniform01(rng) * 3);
   for (int k = 0; k < people; ++k) {
-    const bool standing = uniform01(rng) < 0.6;
-    const Eigen::Vector2d at(uniformIn(rng, -hx + 0.3, hx - 0.3),
-                             uniformIn(rng, -hy + 0.3, hy - 0.3));
-    const double g = uniformIn(rng, 0.08, 0.35);
-    taken.push_back(at);
-    clutter.push_back(
-        boxJson({at,
-                 standing ? Eigen::Vector3d(0.45, 0.3, 1.75) : Eigen::Vector3d(0.5, 0.5, 1.1),
-                 uniformIn(rng, -180, 180),
-                 {g, g * uniformIn(rng, 0.8, 1.2), g * uniformIn(rng, 0.8, 1.4)}},
-                cast));
+    const double posture = uniform01(rng);
+    Box person;
+    person.size = posture < 0.5   ? Eigen::Vector3d(0.3, 0.5, 1.75)
+                  : posture < 0.8 ? Eigen::Vector3d(0.6, 0.5, 1.3)
+                                  : Eigen::Vector3d(0.7, 0.5, 1.2);
+    person.shape = posture < 0.5 ? "standing" : posture < 0.8 ? "sitting" : "kneeling";
+    person.center = clearSpot(person.size.head<2>().norm() / 2, 0.3);
+    person.yaw_deg = uniformIn(rng, -180, 180);
+    const double g = uniform01(rng) < 0.7 ? uniformIn(rng, 0.08, 0.35) : uniformIn(rng, 0.6, 0.9);
+    person.color = {g, g * uniformIn(rng, 0.8, 1.2), g * uniformIn(rng, 0.8, 1.4)};
+    clutter.push_back(boxJson(person, cast));
   }
   const std::string asset = relativeTo(base.robots.front().asset_path, out_dir);
   nlohmann::json robots = nlohmann::json::array();
   const int others = static_cast<int>(uniform01(rng) * 3);
   for (int k = 0; k < others; ++k) {
-    const Pose2 p(uniformIn(rng, -hx + 0.4, hx - 0.4), uniformIn(rng, -hy + 0.4, hy - 0.4),
-                  uniformIn(rng, -M_PI, M_PI));
-    taken.push_back(p.t);
-    robots.push_back({{"asset", asset}, {"pose", poseJson(p)}});
+    const Eigen::Vector2d at = clearSpot(kRobotReachM, 0.4);
+    robots.push_back(
+        {{"asset", asset}, {"pose", poseJson(Pose2(at.x(), at.y(), uniformIn(rng, -M_PI, M_PI)))}});
   }
 
   // Independent frames anywhere on the field, clear of the people and robots.
@@ -197,8 +222,8 @@ LabScene makeLabScene(const LabSceneOptions& options, const std::string& out_dir
   while (static_cast<int>(poses.size()) < options.frames) {
     const Pose2 p(uniformIn(rng, -hx + 0.2, hx - 0.2), uniformIn(rng, -hy + 0.2, hy - 0.2),
                   uniformIn(rng, -M_PI, M_PI));
-    if (std::all_of(taken.begin(), taken.end(), [&](const Eigen::Vector2d& q) {
-          return (q - p.t).norm() >= kPersonClearanceM;
+    if (std::all_of(taken.begin(), taken.end(), [&](const Taken& q) {
+          return (q.at - p.t).norm() >= q.reach_m + kCameraRobotClearanceM;
         }))
       poses.push_back(poseJson(p));
   }

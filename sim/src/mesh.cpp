@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -45,6 +46,75 @@ void appendBox(Mesh& mesh, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
                            {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   for (const auto& f : faces)
     appendQuad(mesh, corner(f[0]), corner(f[1]), corner(f[2]), corner(f[3]), color);
+}
+
+void appendPrism(Mesh& mesh, int sides, const Eigen::Vector2d& center, double radius, double z0,
+                 double z1, const Eigen::Vector3d& color) {
+  const auto corner = [&](int k, double z) {
+    const double a = 2 * M_PI * (k + 0.5) / sides;
+    return Eigen::Vector3d(center.x() + radius * std::cos(a), center.y() + radius * std::sin(a), z);
+  };
+  const Eigen::Vector3d bottom(center.x(), center.y(), z0), top(center.x(), center.y(), z1);
+  for (int k = 0; k < sides; ++k) {
+    const Eigen::Vector3d a0 = corner(k, z0), b0 = corner(k + 1, z0), a1 = corner(k, z1),
+                          b1 = corner(k + 1, z1);
+    appendQuad(mesh, a0, b0, b1, a1, color);
+    appendTriangle(mesh, top, a1, b1, color);
+    appendTriangle(mesh, bottom, b0, a0, color);
+  }
+}
+
+void appendPerson(Mesh& mesh, Posture posture, const Eigen::Vector3d& size,
+                  const Eigen::Vector3d& clothes) {
+  const double X = size.x(), Y = size.y(), H = size.z();
+  const double R = std::min(Y, 1.5 * X);  // the limbs' and the head's radii scale with it
+  const Eigen::Vector3d legs = 0.45 * clothes, skin(0.62, 0.45, 0.36), chair(0.12, 0.12, 0.13);
+  // A box in fractions of the person's box (x, y in -0.5 .. 0.5, z in 0 .. 1), a limb
+  // (a prism) at such a place with its radius in fractions of R.
+  const auto box = [&](double x0, double x1, double y0, double y1, double z0, double z1,
+                       const Eigen::Vector3d& color) {
+    appendBox(mesh, {x0 * X, y0 * Y, z0 * H}, {x1 * X, y1 * Y, z1 * H}, color);
+  };
+  const auto limb = [&](double x, double y, double radius, double z0, double z1,
+                        const Eigen::Vector3d& color) {
+    appendPrism(mesh, 8, {x * X, y * Y}, radius * R, z0 * H, z1 * H, color);
+  };
+  const auto head = [&](double x, double neck_z, double chin_z) {
+    limb(x, 0, 0.1, neck_z, chin_z, skin);
+    appendPrism(mesh, 12, {x * X, 0}, 0.2 * R, chin_z * H, H, skin);
+  };
+  switch (posture) {
+    case Posture::kStanding:  // 0.3 x 0.5 x 1.75 m, say
+      for (const double side : {-1.0, 1.0}) {
+        limb(0, 0.2 * side, 0.15, 0, 0.5, legs);
+        limb(0, 0.4 * side, 0.09, 0.47, 0.81, clothes);
+      }
+      box(-0.4, 0.4, -0.3, 0.3, 0.5, 0.82, clothes);
+      head(0, 0.82, 0.86);
+      break;
+    case Posture::kSitting:  // on a chair, 0.6 x 0.5 x 1.3 m
+      for (const double side : {-1.0, 1.0}) {
+        for (const double x : {-0.47, 0.2})
+          box(x, x + 0.05, 0.4 * side - 0.03, 0.4 * side + 0.03, 0, 0.33, chair);
+        limb(0.32, 0.18 * side, 0.12, 0, 0.42, legs);
+        box(-0.3, 0.46, 0.18 * side - 0.13, 0.18 * side + 0.13, 0.36, 0.46, legs);
+        limb(-0.1, 0.4 * side, 0.09, 0.5, 0.83, clothes);
+      }
+      box(-0.5, 0.25, -0.45, 0.45, 0.33, 0.36, chair);
+      box(-0.5, -0.44, -0.45, 0.45, 0.36, 0.75, chair);
+      box(-0.38, 0.05, -0.3, 0.3, 0.46, 0.85, clothes);
+      head(-0.15, 0.85, 0.88);
+      break;
+    case Posture::kKneeling:  // 0.7 x 0.5 x 1.2 m, reaching forward
+      for (const double side : {-1.0, 1.0}) {
+        box(-0.5, 0.1, 0.18 * side - 0.13, 0.18 * side + 0.13, 0, 0.1, legs);
+        box(-0.05, 0.2, 0.18 * side - 0.13, 0.18 * side + 0.13, 0.1, 0.45, legs);
+        box(0.1, 0.5, 0.4 * side - 0.08, 0.4 * side + 0.08, 0.5, 0.6, clothes);
+      }
+      box(-0.05, 0.35, -0.3, 0.3, 0.45, 0.8, clothes);
+      head(0.15, 0.8, 0.83);
+      break;
+  }
 }
 
 namespace {

@@ -69,8 +69,12 @@ std::vector<SceneObject> sceneObjects(const Scene& scene) {
   for (std::size_t i = 0; i < scene.clutter.size(); ++i) {
     const ClutterBox& c = scene.clutter[i];
     Mesh box;
-    appendBox(box, {-c.size_m.x() / 2, -c.size_m.y() / 2, 0},
-              {c.size_m.x() / 2, c.size_m.y() / 2, c.size_m.z()}, c.color);
+    if (c.person) {
+      appendPerson(box, *c.person, c.size_m, c.color);
+    } else {
+      appendBox(box, {-c.size_m.x() / 2, -c.size_m.y() / 2, 0},
+                {c.size_m.x() / 2, c.size_m.y() / 2, c.size_m.z()}, c.color);
+    }
     add(std::move(box), static_cast<std::uint16_t>(surface_id::kFirstClutter + i),
         liftPose(Pose2(c.center_m.x(), c.center_m.y(), c.yaw_rad)));
   }

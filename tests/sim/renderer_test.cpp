@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "omnipitch/field/field_model.hpp"
 #include "omnipitch/mirror/omni_camera.hpp"
@@ -170,6 +171,35 @@ TEST_CASE("a robot standing on a line removes its pixels from the mask", "[gl]")
   CHECK(visible_before >= 38);  // of 41 points
   CHECK(visible_after == 0);
   CHECK(cv::countNonZero(b.line_mask) < cv::countNonZero(a.line_mask));
+}
+
+TEST_CASE("a person on a line hides it under the legs only, a box of its size hides all",
+          "[gl]") {
+  // The person stands on the center line, shoulders along it, 1.5 m from the camera: the
+  // line shows between and beside its legs; under a box of the same size it is gone.
+  const Pose2 camera_pose(-1.5, 3.0, 0.0);
+  const auto visibleShare = [&](std::optional<Posture> person) {
+    Scene scene = bareScene();
+    scene.clutter.push_back({{0.0, 3.0}, {0.3, 0.5, 1.75}, 0.0, {0.2, 0.2, 0.3}, person});
+    OmniRenderer renderer(scene);
+    const RenderedFrame f = renderer.render(camera_pose, 0);
+    const OmniCamera cam(scene.mirror);
+    int points = 0, visible = 0;
+    for (double y = 2.76; y <= 3.24; y += 0.01) {
+      const auto px = cam.floorToPixel(camera_pose.inverse() * Eigen::Vector2d(0.0, y));
+      REQUIRE(px);
+      ++points;
+      visible += f.line_mask.at<std::uint8_t>(int(std::lround(px->y())),
+                                              int(std::lround(px->x()))) != 0;
+    }
+    return double(visible) / points;
+  };
+  const double box = visibleShare(std::nullopt), person = visibleShare(Posture::kStanding);
+  std::printf("the center line under a person's box: %.0f %% in view; under the person: %.0f %%\n",
+              100 * box, 100 * person);
+  CHECK(box == 0.0);
+  CHECK(person >= 0.3);
+  CHECK(person <= 0.8);  // its legs hide some
 }
 
 TEST_CASE("robots on the center circle lower its visibility", "[gl]") {

@@ -89,6 +89,52 @@ TEST_CASE("the lab-like scene carries struts, uneven light and worn lines") {
         loadScene(test::sourcePath("scenes/standard.json")).trajectory.size());
 }
 
+TEST_CASE("clutter is a box or a person of the posture its shape names") {
+  const Scene scene = loadScene(variant("people", [](nlohmann::json& j) {
+    j["clutter"] = {{{"center_m", {1.0, 2.0}}, {"size_m", {0.6, 0.5, 1.3}}, {"shape", "sitting"}},
+                    {{"center_m", {3.0, 2.0}}, {"size_m", {1.0, 1.0, 1.0}}}};
+  }));
+  REQUIRE(scene.clutter.size() == 2);
+  REQUIRE(scene.clutter[0].person);
+  CHECK(*scene.clutter[0].person == Posture::kSitting);
+  CHECK_FALSE(scene.clutter[1].person);
+}
+
+TEST_CASE("a person's parts fill its box, stand on the floor, and leave floor between the legs") {
+  for (const auto& [posture, size] :
+       {std::pair{Posture::kStanding, Eigen::Vector3d(0.3, 0.5, 1.75)},
+        std::pair{Posture::kSitting, Eigen::Vector3d(0.6, 0.5, 1.3)},
+        std::pair{Posture::kKneeling, Eigen::Vector3d(0.7, 0.5, 1.2)},
+        std::pair{Posture::kStanding, Eigen::Vector3d(0.1, 0.8, 2.0)}}) {
+    Mesh mesh;
+    appendPerson(mesh, posture, size, {0.2, 0.3, 0.4});
+    REQUIRE(mesh.vertices.size() % 3 == 0);
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
+    for (const Vertex& v : mesh.vertices) {
+      const Eigen::Vector3d p(v.position[0], v.position[1], v.position[2]);
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    INFO("posture " << static_cast<int>(posture) << ", box " << size.transpose());
+    CHECK(lo.x() >= -size.x() / 2 - 1e-6);
+    CHECK(hi.x() <= size.x() / 2 + 1e-6);
+    CHECK(lo.y() >= -size.y() / 2 - 1e-6);
+    CHECK(hi.y() <= size.y() / 2 + 1e-6);
+    CHECK(lo.z() == Approx(0.0).margin(1e-6));
+    CHECK(hi.z() == Approx(size.z()));
+  }
+  // Standing: below the waist only the two legs, apart.
+  Mesh standing;
+  appendPerson(standing, Posture::kStanding, {0.3, 0.5, 1.75}, {0.2, 0.3, 0.4});
+  int below_waist = 0;
+  for (const Vertex& v : standing.vertices) {
+    if (v.position[2] >= 0.8) continue;
+    ++below_waist;
+    CHECK(std::abs(v.position[1]) >= 0.03);
+  }
+  CHECK(below_waist > 0);
+}
+
 TEST_CASE("bad scene files get one error naming the file and the field") {
   SECTION("malformed JSON") {
     const auto dir = test::scratchDir("scene_malformed");
@@ -119,6 +165,12 @@ TEST_CASE("bad scene files get one error naming the file and the field") {
     const std::string path =
         variant("negative", [](nlohmann::json& j) { j["clutter"][0]["size_m"][2] = -1.0; });
     REQUIRE_THROWS_WITH(loadScene(path), Contains("clutter[0].size_m") && Contains("> 0"));
+  }
+  SECTION("a clutter shape that is not one") {
+    const std::string path =
+        variant("shape", [](nlohmann::json& j) { j["clutter"][0]["shape"] = "dancing"; });
+    REQUIRE_THROWS_WITH(loadScene(path), Contains("clutter[0].shape") && Contains("'dancing'") &&
+                                             Contains("box, standing, sitting or kneeling"));
   }
   SECTION("an event off the path, a kidnap that is no pose, odometry that is no model") {
     const std::string off = variant("event_frame", [](nlohmann::json& j) {

@@ -8,8 +8,9 @@
 //   the room     walls 0.2-0.6 m beyond the carpet's edge on every side, 3-5 pieces of
 //                furniture against them (tables, cabinets, chairs), 2-4 tape marks and a
 //                mat on the carpet beyond the lines
-//   people       1-3 standing or sitting on the field, the camera robot at least 0.8 m
-//                from each; 0-2 other robots
+//   people       1-3 on the field, standing, sitting on a chair or kneeling (clutter
+//                shapes, omnipitch/sim/mesh.hpp), in dark or bright clothes; 0-2 other
+//                robots; the camera robot 0.3 m or more from each (beyond its extent)
 //   the camera   a black cross of support rods (four struts 90 degrees apart, turned at
 //                random), over-exposure (gain 1.0-1.4: the lines and the walls saturate),
 //                an over-exposed rim (the gain rising to 1.5-3 from 0.8-0.9 of the rim's
@@ -19,7 +20,7 @@
 //   the frames   independent: the camera robot anywhere on the field, facing anywhere
 //
 // The mirror, the camera robot's body, the robots' and the goals' assets come from a base
-// scene; what is not drawn yet: people's shapes (boxes stand for them).
+// scene.
 
 #include <nlohmann/json.hpp>
 

@@ -39,6 +39,23 @@ constexpr std::uint16_t kFirstClutter = 1000;
 void appendBox(Mesh& mesh, const Eigen::Vector3d& min_corner, const Eigen::Vector3d& max_corner,
                const Eigen::Vector3d& color);
 
+/// Adds a vertical prism with `sides` faces (3 or more) about the vertical through
+/// `center`, its corners `radius` from it, from height z0 to z1, capped at both ends.
+void appendPrism(Mesh& mesh, int sides, const Eigen::Vector2d& center, double radius, double z0,
+                 double z1, const Eigen::Vector3d& color);
+
+/// How a person is drawn: standing, sitting on a chair, or kneeling (facing +x).
+enum class Posture { kStanding, kSitting, kKneeling };
+
+/// Adds a person in `posture` that fills the box [-size.x/2, size.x/2] x [-size.y/2,
+/// size.y/2] x [0, size.z] (depth along x, shoulders along y, height; metres): legs,
+/// torso, arms and head of prisms and boxes (a chair under the sitting one), the clothes
+/// `clothes` above the waist and a darker shade below, the head skin-coloured; the limbs'
+/// and head's radii scale with min(size.y, 1.5 size.x), so the box holds every part. Its
+/// shadow in an omni image is what a box's is not: two legs with floor between them.
+void appendPerson(Mesh& mesh, Posture posture, const Eigen::Vector3d& size,
+                  const Eigen::Vector3d& clothes);
+
 /// The most triangles one glTF file may give (a robot model has thousands; a node used
 /// many times over, or a huge count, would exhaust memory before the renderer ran).
 constexpr std::size_t kMaxTriangles = 2'000'000;

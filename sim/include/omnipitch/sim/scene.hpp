@@ -16,6 +16,7 @@
 #include "omnipitch/field/pose2.hpp"
 #include "omnipitch/mirror/camera_model.hpp"
 #include "omnipitch/mirror/mirror_spec.hpp"
+#include "omnipitch/sim/mesh.hpp"
 #include "omnipitch/sim/motion_sensors.hpp"
 
 namespace omnipitch {
@@ -35,12 +36,14 @@ struct PlacedAsset {
 /// `per_frame` must not be empty (an asset without poses stands at field_from_asset).
 Pose2 poseAt(const std::vector<Pose2>& per_frame, int index, double offset);
 
-/// A box of clutter: a wall, a table, a person-sized block (field frame).
+/// A piece of clutter (field frame): a box (a wall, a table) or a person that fills the
+/// box (appendPerson in omnipitch/sim/mesh.hpp).
 struct ClutterBox {
   Eigen::Vector2d center_m;
   Eigen::Vector3d size_m;  // x, y before the yaw; z is the height above the floor
   double yaw_rad = 0.0;
-  Eigen::Vector3d color;  // linear RGB in [0, 1]
+  Eigen::Vector3d color;          // linear RGB in [0, 1]; a person's clothes
+  std::optional<Posture> person;  // none: a box
 };
 
 struct SceneColors {
