@@ -34,6 +34,8 @@ void BootstrapOptions::check() const {
        printed("scale_steps %d: expected 2 .. 200", scale_steps));
   need(min_scale_m > 0 && max_scale_m > min_scale_m && max_scale_m <= 20,
        printed("scale %g .. %g m: expected 0 < min < max <= 20", min_scale_m, max_scale_m));
+  need(min_height_m > 0 && max_height_m > min_height_m && max_height_m <= 20,
+       printed("height %g .. %g m: expected 0 < min < max <= 20", min_height_m, max_height_m));
   need(polish_candidates >= 1 && polish_candidates <= 10,
        printed("polish_candidates %d: expected 1 .. 10", polish_candidates));
   need(polish_evaluations >= 0 && polish_evaluations <= 1000,
@@ -173,8 +175,12 @@ LawCandidate fieldScore(const LawCandidate& shape, const CalibrationFit& fit,
 // the cubic's B only scales its shape); a law out of its family's range scores nothing.
 class LawClimb : public cv::MinProblemSolver::Function {
  public:
-  LawClimb(const RadialLaw& start, std::function<double(const RadialLaw&)> score)
-      : start_(start), score_(std::move(score)) {}
+  LawClimb(const RadialLaw& start, double min_height_m, double max_height_m,
+           std::function<double(const RadialLaw&)> score)
+      : start_(start),
+        min_height_m_(min_height_m),
+        max_height_m_(max_height_m),
+        score_(std::move(score)) {}
 
   int getDims() const override { return 1 + movesPixelScale() + movesShape(); }
   double calc(const double* x) const override {
@@ -191,7 +197,9 @@ class LawClimb : public cv::MinProblemSolver::Function {
     const bool in_family = law.family == RadialLawFamily::kHyperbolic
                                ? law.shape > 0 && law.shape < 1
                                : law.shape > 0 || !movesShape();
-    if (!in_family || !(law.scale_m > 0) || !(law.scale_px > 0)) return std::nullopt;
+    const bool height_out = scaleIsHeight(law.family) &&
+                            !(law.scale_m >= min_height_m_ && law.scale_m <= max_height_m_);
+    if (!in_family || height_out || !(law.scale_m > 0) || !(law.scale_px > 0)) return std::nullopt;
     return law;
   }
   /// The simplex's first step: 10 % of A, 2 % of B, a tenth of the shape.
@@ -209,13 +217,14 @@ class LawClimb : public cv::MinProblemSolver::Function {
   bool movesShape() const { return start_.family != RadialLawFamily::kTangent; }
 
   RadialLaw start_;
+  double min_height_m_, max_height_m_;
   std::function<double(const RadialLaw&)> score_;
 };
 
 // The law where LawClimb from `start` ended, within `evaluations` scores.
-RadialLaw climb(const RadialLaw& start, int evaluations,
+RadialLaw climb(const RadialLaw& start, int evaluations, double min_height_m, double max_height_m,
                 const std::function<double(const RadialLaw&)>& score) {
-  const cv::Ptr<LawClimb> f = cv::makePtr<LawClimb>(start, score);
+  const cv::Ptr<LawClimb> f = cv::makePtr<LawClimb>(start, min_height_m, max_height_m, score);
   if (evaluations == 0) return start;
   const cv::Ptr<cv::DownhillSolver> solver = cv::DownhillSolver::create(
       f, f->initialStep(),
@@ -244,9 +253,9 @@ LawCandidate polish(const LawCandidate& start, const std::vector<FrameEdges>& ed
       return c;
     }
   };
-  const LawCandidate polished =
-      scored(climb(start.law, options.polish_evaluations,
-                   [&](const RadialLaw& law) { return scored(law).field_score; }));
+  const LawCandidate polished = scored(
+      climb(start.law, options.polish_evaluations, options.min_height_m, options.max_height_m,
+            [&](const RadialLaw& law) { return scored(law).field_score; }));
   return polished.field_score > start.field_score ? polished : start;
 }
 
@@ -297,9 +306,14 @@ std::vector<LawCandidate> rankScales(const std::vector<LawCandidate>& shapes,
   const std::size_t tried =
       std::min(shapes.size(), static_cast<std::size_t>(options.scale_candidates));
   for (std::size_t k = 0; k < tried; ++k) {
+    int scales = 0;
     for (int i = 0; i < options.scale_steps; ++i) {
       LawCandidate c = shapes[k];
       c.law.scale_m = geometric(options.min_scale_m, options.max_scale_m, i, options.scale_steps);
+      if (scaleIsHeight(c.law.family) &&
+          !(c.law.scale_m >= options.min_height_m && c.law.scale_m <= options.max_height_m))
+        continue;
+      ++scales;
       try {
         const CalibrationFit fit =
             c.law.toCalibration(mirror.center_px, mirror.rim_radius_px - 3, options.degree);
@@ -309,7 +323,7 @@ std::vector<LawCandidate> rankScales(const std::vector<LawCandidate>& shapes,
       }
     }
     say(printed("shape %zu of %zu (%s): tried at %d scales", k + 1, tried,
-                shapes[k].law.describe().c_str(), options.scale_steps));
+                shapes[k].law.describe().c_str(), scales));
   }
   std::stable_sort(scaled.begin(), scaled.end(), [](const LawCandidate& a, const LawCandidate& b) {
     return a.field_score > b.field_score;

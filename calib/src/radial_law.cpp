@@ -49,6 +49,8 @@ RadialLawFamily parseRadialLawFamily(const std::string& name) {
                    "': expected a radial law: hyperbolic, equiangular, tangent or cubic");
 }
 
+bool scaleIsHeight(RadialLawFamily family) { return family != RadialLawFamily::kCubic; }
+
 std::vector<RadialLawFamily> allRadialLawFamilies() {
   return {RadialLawFamily::kHyperbolic, RadialLawFamily::kEquiangular, RadialLawFamily::kTangent,
           RadialLawFamily::kCubic};

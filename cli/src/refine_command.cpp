@@ -20,6 +20,7 @@
 #include "omnipitch/cli/cli.hpp"
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/file_io.hpp"
+#include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/common/units.hpp"
 #include "omnipitch/field/field_spec.hpp"
 #include "omnipitch/harness/localize_debug.hpp"
@@ -206,9 +207,21 @@ int runRefine(const RefineCliOptions& o, const CliIo& io) {
 
 struct BootstrapCliOptions {
   std::vector<std::string> frames;
-  std::string field, out, report, mask, laws, canny_thresholds, overlays;
+  std::string field, out, report, mask, laws, canny_thresholds, overlays, heights;
   int degree = kDefaultCalibrationDegree;
 };
+
+// "LO,HI" (metres) into the heights the bootstrap tries; throws InputError for anything else.
+void parseHeights(const std::string& text, BootstrapOptions& options) {
+  const std::size_t comma = text.find(',');
+  const std::optional<double> lo = parseNumber(text.substr(0, comma));
+  const std::optional<double> hi =
+      comma == std::string::npos ? std::nullopt : parseNumber(text.substr(comma + 1));
+  if (!lo || !hi || !(*lo > 0) || !(*hi > *lo) || !(*hi <= 20))
+    throw InputError("'" + text + "': expected LO,HI metres, 0 < LO < HI <= 20");
+  options.min_height_m = *lo;
+  options.max_height_m = *hi;
+}
 
 // "hyperbolic,tangent" into the families; throws InputError for anything else.
 std::vector<RadialLawFamily> parseLawList(const std::string& text) {
@@ -267,6 +280,7 @@ int runBootstrap(const BootstrapCliOptions& o, const CliIo& io) {
   if (!o.laws.empty()) options.families = parseLawList(o.laws);
   options.mask_path = o.mask;
   options.degree = o.degree;
+  if (!o.heights.empty()) parseHeights(o.heights, options);
   options.refine.jackknife = true;
   parseCannyThresholds(o.canny_thresholds, options.localizer.canny);
   const std::string report_path = reportPath(o.out, o.report);
@@ -341,6 +355,16 @@ void addCalibBootstrapCommand(CLI::App* calib, const CliIo& io, CliAction& actio
                   "the polynomial's degree (default 8; few frames may hold fewer "
                   "coefficients)")
       ->check(CLI::Range(2, 12));
+  cmd->add_option("--heights", o->heights,
+                  "the viewpoint's height above the floor, metres: the laws whose scale is that "
+                  "height (all but the cubic) are tried between LO and HI (default 0.35,1.2: an "
+                  "MSL robot is at most 0.8 m tall)")
+      ->check(checkedBy(
+          [](const std::string& v) {
+            BootstrapOptions options;
+            parseHeights(v, options);
+          },
+          "LO,HI"));
   cmd->add_option("--overlays", o->overlays,
                   "folder for each frame's pictures at the result, as `localize --debug-dir` "
                   "draws them (the field model through the calibration over the segments, "

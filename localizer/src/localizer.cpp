@@ -293,14 +293,19 @@ void Localizer::judgeFit(Localization* r) const {
   const double on_field_inliers = r->fit.on_field_inlier_fraction * r->fit.on_field;
   const double confidence =
       r->fit.on_field > 0 ? on_field_inliers / (r->fit.on_field + r->beyond.points) : 0.0;
+  // A robot stands on its field's surroundings: with a calibration center 20 px off, one
+  // frame of standard.json in 1217 fitted the field's lines 3.7 m beyond a goal line and
+  // passed every other check (its confidence 0.91).
+  const bool on_surroundings = withinSurroundings(model_.spec(), r->fit.field_from_robot.t);
   const bool field_fits = fieldFits(r->fit);
   const bool nothing_beyond = confidence >= options_.min_inlier_fraction;
   const bool lines_seen = r->support.share >= options_.min_line_support;
-  best.ok = field_fits && nothing_beyond && lines_seen;
-  best.failure = best.ok           ? PoseFailure::kNone
-                 : !field_fits     ? PoseFailure::kPoorModelFit
-                 : !nothing_beyond ? PoseFailure::kLinesBeyondField
-                                   : PoseFailure::kUnseenLines;
+  best.ok = on_surroundings && field_fits && nothing_beyond && lines_seen;
+  best.failure = best.ok            ? PoseFailure::kNone
+                 : !on_surroundings ? PoseFailure::kOffField
+                 : !field_fits      ? PoseFailure::kPoorModelFit
+                 : !nothing_beyond  ? PoseFailure::kLinesBeyondField
+                                    : PoseFailure::kUnseenLines;
   best.field_from_robot = r->fit.field_from_robot;
   best.twin = best.field_from_robot.centerTwin();
   best.confidence = confidence;

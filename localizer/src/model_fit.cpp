@@ -107,6 +107,8 @@ void ModelFitOptions::check() const {
     s << "'calibration_sd_factor' = " << calibration_sd_factor << ": expected 0 .. 10";
   else if (!(inlier_px >= 0 && inlier_px <= 20))
     s << "'inlier_px' = " << inlier_px << ": expected 0 .. 20";
+  else if (!(refine_inlier_px >= 0 && refine_inlier_px <= 20))
+    s << "'refine_inlier_px' = " << refine_inlier_px << ": expected 0 .. 20";
   else if (std::any_of(floor_per_px_m.begin(), floor_per_px_m.end(),
                        [](double m) { return !(m >= 0 && m <= 10); }))
     s << "'floor_per_px_m': expected every entry 0 .. 10 m";

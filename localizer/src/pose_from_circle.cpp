@@ -39,6 +39,8 @@ const char* poseFailureText(PoseFailure failure) {
       return "lines beyond the field";
     case PoseFailure::kUnseenLines:
       return "field lines unseen";
+    case PoseFailure::kOffField:
+      return "pose off the field";
   }
   return "unknown";
 }

@@ -23,4 +23,9 @@ TEST_CASE("bootstrap options out of range are refused, naming the option") {
   o = BootstrapOptions();
   o.localizer.fit.inlier_px = -2;
   CHECK_THROWS_WITH(o.check(), Contains("inlier_px"));
+  o = BootstrapOptions();
+  CHECK(o.min_height_m == 0.35);  // an MSL robot's mirror: on top of at most 0.8 m
+  CHECK(o.max_height_m == 1.2);
+  o.min_height_m = 1.5;
+  CHECK_THROWS_WITH(o.check(), Contains("height 1.5 .. 1.2 m"));
 }

@@ -800,6 +800,11 @@ TEST_CASE(
   CHECK(few.code == kExitFailure);
   CHECK_THAT(few.err, Contains("3 frames or more"));
   CHECK_FALSE(std::filesystem::exists(two));
+  const Result heights = run({"calib", "bootstrap", frames[0], frames[1], frames[2], "--field",
+                              ours + "field.json", "--out", two, "--heights", "1.2,0.4"});
+  CHECK(heights.code == kExitUsage);
+  CHECK_THAT(heights.err, Contains("--heights") && Contains("0 < LO < HI"));
+  CHECK_FALSE(std::filesystem::exists(two));
 }
 
 TEST_CASE("calib fit and compare write and print what the library computed") {

@@ -115,6 +115,14 @@ TEST_CASE("the evidence checks' tolerance is at least inlier_px of the floor a p
   CHECK(o.inlierToleranceM(8.0) == Approx(0.10 + 0.02 * 8));    // the refinement's: the law
   o.calibration_sd = {{1.0, 0.05}};
   CHECK(o.evidenceToleranceM(8.0) == Approx(2 * 0.40 + 2 * 0.05));
+  // refine_inlier_px does the same for the refinement.
+  o.calibration_sd.clear();
+  o.refine_inlier_px = 3;
+  CHECK(o.inlierToleranceM(8.0) == Approx(3 * 0.40));
+  CHECK(o.inlierToleranceM(1.0) == Approx(0.10 + 0.02 * 1));
+  CHECK(o.evidenceToleranceM(8.0) == Approx(2 * 0.40));
+  o.refine_inlier_px = -1;
+  CHECK_THROWS_WITH(o.check(), Catch::Contains("refine_inlier_px"));
 }
 
 TEST_CASE("the model fit keeps its pose among outliers and scores a wrong pose low") {

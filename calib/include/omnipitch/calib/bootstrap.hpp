@@ -12,7 +12,8 @@
 //      chains' pieces' distance from a line, did not tell the laws apart: on rendered
 //      frames a 60-pixel piece of a line bends less under a wrong law than the chain's
 //      own pixel steps, 0.42 px RMS at the right law and the wrong ones alike.)
-//   3. The scale: the best shapes, each at scales A on a geometric grid, each frame
+//   3. The scale: the best shapes, each at scales A on a geometric grid (A the viewpoint's
+//      height within min_height_m .. max_height_m where the law's A is one), each frame
 //      localized on the field at the law's polynomial (radial_law.hpp's toCalibration);
 //      the score is the sum over frames of the chosen pose's share of inliers (the model
 //      fit's confidence), which only the right size of field gives.
@@ -53,6 +54,13 @@ struct BootstrapOptions {
   int scale_candidates = 3;  // the best aligned shapes tried at every scale
   int scale_steps = 28;      // A from min_scale_m to max_scale_m
   double min_scale_m = 0.15, max_scale_m = 3.0;
+  // A law whose A is the viewpoint's height (scaleIsHeight) is tried and polished only
+  // within these heights: an MSL robot is at most 0.8 m tall, its mirror on top. Without
+  // them, laws 2.4-2.7 times too large won the field score on the equiangular and the
+  // tangent cameras, and with the upper bound alone one 3 times too small (the MSL field's
+  // penalty area is about three times its goal area: a field seen that much smaller or
+  // larger lays one over the other).
+  double min_height_m = 0.35, max_height_m = 1.2;
   int polish_candidates = 3;    // the best scored distinct shapes polished (step 3b)
   int polish_evaluations = 80;  // field scores each polish may take at most; 0: none
   double inner_share = 0.25;    // the search annulus starts at this share of the rim

@@ -37,6 +37,8 @@ enum class RadialLawFamily { kHyperbolic, kEquiangular, kTangent, kCubic };
 const char* radialLawFamilyName(RadialLawFamily family);
 RadialLawFamily parseRadialLawFamily(const std::string& name);
 std::vector<RadialLawFamily> allRadialLawFamilies();
+/// Whether the family's A is the viewpoint's height (every family but the cubic).
+bool scaleIsHeight(RadialLawFamily family);
 
 struct RadialLaw {
   RadialLawFamily family = RadialLawFamily::kHyperbolic;

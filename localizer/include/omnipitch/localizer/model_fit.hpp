@@ -55,6 +55,12 @@ struct ModelFitOptions {
   // one gains, the bootstrapped does not). Sweep path fit.inlier_px.
   std::vector<double> floor_per_px_m;
   double inlier_px = 0.0;
+  // The refinement's tolerance (inlierToleranceM) at least this many pixels of the floor too;
+  // 0, off, by default: on the blurred fast_turns track of the hyperbolic mirror 2 pixels
+  // doubled the median error. A camera whose far floor spans decimetres a pixel needs it: on
+  // one of d = a tan(b rho) (39 cm a pixel at 8 m) the localizer with its own calibration and
+  // inlier_px 2 alone is 11 cm off at the median. Sweep path fit.refine_inlier_px.
+  double refine_inlier_px = 0.0;
   int iterations = 6;  // Gauss-Newton steps; each re-picks inliers and lines
   bool refine = true;  // false: score only, the pose stays as given
   // A hypothesis whose refined fit the localizer would refuse (too few of its points on
@@ -72,8 +78,12 @@ struct ModelFitOptions {
   double support_angle_deg = 20.0;
 
   void check() const;
-  /// A point's inlier tolerance at `range_m` from the robot, metres.
-  double inlierToleranceM(double range_m) const { return toleranceM(range_m, 0.0); }
+  /// A point's inlier tolerance at `range_m` from the robot in the refinement, metres:
+  /// toleranceM's, at least refine_inlier_px pixels of the floor there.
+  double inlierToleranceM(double range_m) const {
+    return toleranceM(range_m,
+                      refine_inlier_px > 0 ? refine_inlier_px * floorPerPxAt(range_m) : 0.0);
+  }
   /// The evidence checks' tolerance at `range_m`: inlierToleranceM's, but at least
   /// inlier_px pixels of the floor there.
   double evidenceToleranceM(double range_m) const {

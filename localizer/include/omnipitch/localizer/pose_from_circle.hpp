@@ -36,6 +36,8 @@ enum class PoseFailure {
                       // field spec too small, a calibration that maps lines too far)
   kUnseenLines,       // "field lines unseen": the segments fit, but too few of the model's
                       // lines in clear view at the pose show in the frame
+  kOffField,          // "pose off the field": the pose lies beyond the field's surroundings
+                      // (its outer lines plus border_m), where no robot stands
 };
 const char* poseFailureText(PoseFailure failure);
 
