@@ -294,8 +294,8 @@ void Localizer::judgeFit(Localization* r) const {
   const double confidence =
       r->fit.on_field > 0 ? on_field_inliers / (r->fit.on_field + r->beyond.points) : 0.0;
   // A robot stands on its field's surroundings: with a calibration center 20 px off, one
-  // frame of standard.json in 1217 fitted the field's lines 3.7 m beyond a goal line and
-  // passed every other check (its confidence 0.91).
+  // frame of standard.json in 1217 fitted the field's lines 1.7 m beyond a goal line (its
+  // run-off 1.5 m) and passed every other check (its confidence 0.91).
   const bool on_surroundings = withinSurroundings(model_.spec(), r->fit.field_from_robot.t);
   const bool field_fits = fieldFits(r->fit);
   const bool nothing_beyond = confidence >= options_.min_inlier_fraction;
