@@ -172,7 +172,8 @@ LawCandidate fieldScore(const LawCandidate& shape, const CalibrationFit& fit,
 // A law moved continuously by the downhill simplex (cv::DownhillSolver) to the highest
 // `score`: the grid of steps 2 and 3 is coarse, and the score peaks narrowly. It moves
 // log A, log B and the shape where the family has them (the tangent law has no shape, and
-// the cubic's B only scales its shape); a law out of its family's range scores nothing.
+// the cubic's B only scales its shape); a law out of its family's range, or at a height
+// out of the options' (scaleIsHeight), scores nothing.
 class LawClimb : public cv::MinProblemSolver::Function {
  public:
   LawClimb(const RadialLaw& start, double min_height_m, double max_height_m,

@@ -72,6 +72,7 @@ const std::map<std::string, LocalizerKnob>& localizerKnobs() {
       {"fit.iterations", knob(&L::fit, &ModelFitOptions::iterations)},
       {"min_inlier_fraction", knob(&L::min_inlier_fraction)},
       {"min_line_support", knob(&L::min_line_support)},
+      {"circle_check_votes", knob(&L::circle_check_votes)},
       {"model_fit", knob(&L::model_fit)},
       {"near_lines", knob(&L::near_lines)},
   };

@@ -133,6 +133,9 @@ void LocalizerOptions::check() const {
   if (!(min_inlier_fraction >= 0 && min_inlier_fraction <= 1))
     throw InputError("localizer option 'min_inlier_fraction' = " +
                      std::to_string(min_inlier_fraction) + ": expected [0, 1]");
+  if (!(circle_check_votes >= 0))
+    throw InputError("localizer option 'circle_check_votes' = " +
+                     std::to_string(circle_check_votes) + ": expected 0 or more");
   if (!(min_line_support >= 0 && min_line_support <= 1))
     throw InputError("localizer option 'min_line_support' = " + std::to_string(min_line_support) +
                      ": expected [0, 1]");
@@ -286,6 +289,20 @@ bool Localizer::fieldFits(const ModelFit& fit) const {
          fit.on_field_inlier_fraction >= options_.min_inlier_fraction;
 }
 
+bool Localizer::circleOnModel(const Localization& r) const {
+  if (options_.circle_check_votes == 0 || !r.circle.ok ||
+      r.circle.votes < options_.circle_check_votes)
+    return true;
+  const Eigen::Vector2d center = r.fit.field_from_robot * r.circle.center_m;
+  return std::any_of(model_.elements().begin(), model_.elements().end(), [&](const LineElement& e) {
+    const Arc* arc = std::get_if<Arc>(&e.shape);
+    return arc &&
+           std::abs(arc->radius_m - options_.circle.radius_m) <=
+               options_.circle.radius_tolerance_m &&
+           (arc->center - center).norm() < kCircleOnArcM;
+  });
+}
+
 void Localizer::judgeFit(Localization* r) const {
   PoseEstimate& best = r->estimate;
   // The points on the field decide first; lines on the run-off around it then count
@@ -300,12 +317,14 @@ void Localizer::judgeFit(Localization* r) const {
   const bool field_fits = fieldFits(r->fit);
   const bool nothing_beyond = confidence >= options_.min_inlier_fraction;
   const bool lines_seen = r->support.share >= options_.min_line_support;
-  best.ok = on_surroundings && field_fits && nothing_beyond && lines_seen;
+  const bool circle_fits = circleOnModel(*r);
+  best.ok = on_surroundings && field_fits && nothing_beyond && lines_seen && circle_fits;
   best.failure = best.ok            ? PoseFailure::kNone
                  : !on_surroundings ? PoseFailure::kOffField
                  : !field_fits      ? PoseFailure::kPoorModelFit
                  : !nothing_beyond  ? PoseFailure::kLinesBeyondField
-                                    : PoseFailure::kUnseenLines;
+                 : !lines_seen      ? PoseFailure::kUnseenLines
+                                    : PoseFailure::kCircleOffField;
   best.field_from_robot = r->fit.field_from_robot;
   best.twin = best.field_from_robot.centerTwin();
   best.confidence = confidence;

@@ -41,6 +41,8 @@ const char* poseFailureText(PoseFailure failure) {
       return "field lines unseen";
     case PoseFailure::kOffField:
       return "pose off the field";
+    case PoseFailure::kCircleOffField:
+      return "circle off the field";
   }
   return "unknown";
 }

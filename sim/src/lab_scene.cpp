@@ -179,7 +179,8 @@ LabScene makeLabScene(const LabSceneOptions& options, const std::string& out_dir
     double reach_m;
   };
   std::vector<Taken> taken;
-  // A spot within `margin` of the lines, clear of everything placed (up to 100 draws).
+  // A spot at least `margin` inside the outer lines, clear of everything placed: the first
+  // of 100 draws that is (the last one if none is, on a field that crowded).
   const auto clearSpot = [&](double reach_m, double margin_m) {
     Eigen::Vector2d at;
     for (int draw = 0; draw < 100; ++draw) {

@@ -10,7 +10,11 @@
 #include <cstdio>
 
 #include "accuracy_gates.hpp"
+#include "omnipitch/harness/evaluation.hpp"
 #include "omnipitch/harness/sweep.hpp"
+#include "omnipitch/localizer/localizer.hpp"
+#include "omnipitch/scoring/scoring.hpp"
+#include "omnipitch/sim/omni_renderer.hpp"
 #include "test_paths.hpp"
 
 using namespace omnipitch;
@@ -40,4 +44,32 @@ TEST_CASE("a wrong field spec, calibration or mirror: no pose far off gets past 
       if (matches) CHECK(p.success_rate >= gates::kMinSuccessRate);
     }
   }
+}
+
+// A calibration center 15 px off in -v: frame 152 of standard.json (the robot at (1.1, -5.0),
+// the center circle in full view) was posed 11 m off, at (12.1, -5.4), its whole center
+// circle laid over the goal and penalty areas, every other check passed by a little. The
+// circle it saw clearly (16 votes) then lies where the field has no arc, and the pose is
+// refused for it; without that check (circle_check_votes 0) it is accepted.
+TEST_CASE("a pose that puts a clearly seen circle where the field has none is refused") {
+  const Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
+  const RadialCalibration right = sceneCalibration(scene);
+  const RadialCalibration off(right.center() + Eigen::Vector2d(0, -15), right.maxRadiusPx(),
+                              right.coefficients());
+  OmniRenderer renderer(scene);
+  const Pose2& truth = scene.trajectory.at(152);
+  const cv::Mat image = renderer.render(truth, 152).image;
+  EvalOptions unchecked;
+  unchecked.localizer.circle_check_votes = 0;
+  const Localization without = sceneLocalizer(scene, off, unchecked).localize(image);
+  REQUIRE(without.estimate.ok);
+  CHECK(scoreFrame(truth, without.estimate.field_from_robot).folded.position_m > 5.0);
+  const Localization with = sceneLocalizer(scene, off).localize(image);
+  CHECK_FALSE(with.estimate.ok);
+  CHECK(with.estimate.failure == PoseFailure::kCircleOffField);
+  // The calibration as it is: the right pose, its circle on the center circle.
+  const Localization as_is = sceneLocalizer(scene, right).localize(image);
+  REQUIRE(as_is.estimate.ok);
+  CHECK(scoreFrame(truth, as_is.estimate.field_from_robot).folded.position_m < 0.05);
+  CHECK(as_is.circle.votes >= LocalizerOptions().circle_check_votes);
 }

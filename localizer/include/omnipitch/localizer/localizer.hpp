@@ -27,6 +27,10 @@
 
 namespace omnipitch {
 
+/// A circle seen lies on an arc of the model when its center is this near the arc's (half
+/// the MSL center circle's radius: room for a calibration that is off).
+constexpr double kCircleOnArcM = 1.0;
+
 struct LocalizerOptions {
   CannyOptions canny;
   EdgeChainOptions chains;
@@ -54,6 +58,13 @@ struct LocalizerOptions {
   // refused ("field lines unseen"). Right poses have 0.77 or more (rendered scenes, the
   // lab's real frames); the wrong poses of a field spec a third of the size 0.28 or less.
   double min_line_support = 0.5;
+  // With the model fit: a circle the circle stage found with this many votes or more is
+  // paint, and a pose that puts it where the field has no arc of its radius (its center 1 m
+  // or more from every arc's, radius_tolerance_m) is refused ("circle off the field"); 0:
+  // no such check. Right poses left circles off the model with at most 8 votes on 1500
+  // frames of five rendered scenes; a calibration center 15 px off posed one frame 11 m
+  // off by laying its whole center circle (16 votes) over the goal area.
+  int circle_check_votes = 12;
   // With the model fit: segments through or near the robot that lie on a line at the
   // chosen pose are admitted (admitNearLines) and the pose refined on them too.
   bool near_lines = true;
@@ -158,6 +169,9 @@ class Localizer {
   void weighEvidence(Localization* r, double floor_grey) const;
   // The fitted pose taken or refused by the evidence checks, into r->estimate.
   void judgeFit(Localization* r) const;
+  // Whether a clearly seen circle (circle_check_votes) lies on an arc of the model at
+  // r.fit's pose (its center within kCircleOnArcM of the arc's); true without one.
+  bool circleOnModel(const Localization& r) const;
   // Enough of the fit's points on the field, and enough of those near a line: what
   // judgeFit asks first ("poor model fit" when not).
   bool fieldFits(const ModelFit& fit) const;

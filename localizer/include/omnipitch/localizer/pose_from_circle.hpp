@@ -38,6 +38,8 @@ enum class PoseFailure {
                       // lines in clear view at the pose show in the frame
   kOffField,          // "pose off the field": the pose lies beyond the field's surroundings
                       // (its outer lines plus border_m), where no robot stands
+  kCircleOffField,    // "circle off the field": a circle seen clearly lies where the field
+                      // has no arc of its radius at the pose
 };
 const char* poseFailureText(PoseFailure failure);
 
