@@ -3,13 +3,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <random>
-#include <string>
 #include <vector>
 
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/random.hpp"
 #include "omnipitch/field/field_spec.hpp"
+#include "omnipitch/sim/mesh.hpp"
 #include "omnipitch/sim/scene.hpp"
 #include "scene_writing.hpp"
 
@@ -58,7 +59,7 @@ struct Box {
   Eigen::Vector3d size;  // l, w, h
   double yaw_deg = 0;
   Eigen::Vector3d color;
-  const char* shape = "box";  // the scene's clutter shape
+  std::optional<Posture> person = std::nullopt;  // none: a box
 };
 
 nlohmann::json colorJson(const Eigen::Vector3d& c, const Eigen::Vector3d& cast) {
@@ -71,7 +72,7 @@ nlohmann::json boxJson(const Box& b, const Eigen::Vector3d& cast) {
                       {"size_m", {b.size.x(), b.size.y(), b.size.z()}},
                       {"yaw_deg", b.yaw_deg},
                       {"color", colorJson(b.color, cast)}};
-  if (std::string(b.shape) != "box") j["shape"] = b.shape;
+  if (b.person) j["shape"] = postureName(*b.person);
   return j;
 }
 
@@ -202,7 +203,9 @@ LabScene makeLabScene(const LabSceneOptions& options, const std::string& out_dir
     person.size = posture < 0.5   ? Eigen::Vector3d(0.3, 0.5, 1.75)
                   : posture < 0.8 ? Eigen::Vector3d(0.6, 0.5, 1.3)
                                   : Eigen::Vector3d(0.7, 0.5, 1.2);
-    person.shape = posture < 0.5 ? "standing" : posture < 0.8 ? "sitting" : "kneeling";
+    person.person = posture < 0.5   ? Posture::kStanding
+                    : posture < 0.8 ? Posture::kSitting
+                                    : Posture::kKneeling;
     person.center = clearSpot(person.size.head<2>().norm() / 2, 0.3);
     person.yaw_deg = uniformIn(rng, -180, 180);
     const double g = uniform01(rng) < 0.7 ? uniformIn(rng, 0.08, 0.35) : uniformIn(rng, 0.6, 0.9);

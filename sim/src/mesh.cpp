@@ -64,6 +64,24 @@ void appendPrism(Mesh& mesh, int sides, const Eigen::Vector2d& center, double ra
   }
 }
 
+const char* postureName(Posture posture) {
+  switch (posture) {
+    case Posture::kStanding:
+      return "standing";
+    case Posture::kSitting:
+      return "sitting";
+    case Posture::kKneeling:
+      return "kneeling";
+  }
+  return "unknown";
+}
+
+std::optional<Posture> parsePosture(const std::string& name) {
+  for (const Posture p : {Posture::kStanding, Posture::kSitting, Posture::kKneeling})
+    if (name == postureName(p)) return p;
+  return std::nullopt;
+}
+
 void appendPerson(Mesh& mesh, Posture posture, const Eigen::Vector3d& size,
                   const Eigen::Vector3d& clothes) {
   const double X = size.x(), Y = size.y(), H = size.z();

@@ -284,15 +284,9 @@ void readObjects(JsonObjectReader& r, const fs::path& base, const std::string& p
       box.yaw_rad = c.number("yaw_deg", 0.0) * kRadPerDeg;
       box.color = color3(c, "color", {0.5, 0.5, 0.5});
       const std::string shape = c.string("shape", "box");
-      if (shape == "standing") {
-        box.person = Posture::kStanding;
-      } else if (shape == "sitting") {
-        box.person = Posture::kSitting;
-      } else if (shape == "kneeling") {
-        box.person = Posture::kKneeling;
-      } else if (shape != "box") {
+      box.person = parsePosture(shape);
+      if (!box.person && shape != "box")
         c.fail("shape", "'" + shape + "'; expected box, standing, sitting or kneeling");
-      }
       c.finish();
       s->clutter.push_back(box);
     }

@@ -173,8 +173,7 @@ TEST_CASE("a robot standing on a line removes its pixels from the mask", "[gl]")
   CHECK(cv::countNonZero(b.line_mask) < cv::countNonZero(a.line_mask));
 }
 
-TEST_CASE("a person on a line hides it under the legs only, a box of its size hides all",
-          "[gl]") {
+TEST_CASE("a person on a line hides it under the legs only, a box of its size hides all", "[gl]") {
   // The person stands on the center line, shoulders along it, 1.5 m from the camera: the
   // line shows between and beside its legs; under a box of the same size it is gone.
   const Pose2 camera_pose(-1.5, 3.0, 0.0);
@@ -189,8 +188,8 @@ TEST_CASE("a person on a line hides it under the legs only, a box of its size hi
       const auto px = cam.floorToPixel(camera_pose.inverse() * Eigen::Vector2d(0.0, y));
       REQUIRE(px);
       ++points;
-      visible += f.line_mask.at<std::uint8_t>(int(std::lround(px->y())),
-                                              int(std::lround(px->x()))) != 0;
+      visible +=
+          f.line_mask.at<std::uint8_t>(int(std::lround(px->y())), int(std::lround(px->x()))) != 0;
     }
     return double(visible) / points;
   };

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,10 @@ void appendPrism(Mesh& mesh, int sides, const Eigen::Vector2d& center, double ra
 
 /// How a person is drawn: standing, sitting on a chair, or kneeling (facing +x).
 enum class Posture { kStanding, kSitting, kKneeling };
+/// "standing", "sitting", "kneeling" (a scene's clutter `shape`); parsePosture gives none
+/// for any other name.
+const char* postureName(Posture posture);
+std::optional<Posture> parsePosture(const std::string& name);
 
 /// Adds a person in `posture` that fills the box [-size.x/2, size.x/2] x [-size.y/2,
 /// size.y/2] x [0, size.z] (depth along x, shoulders along y, height; metres): legs,
