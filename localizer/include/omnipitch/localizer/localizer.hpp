@@ -61,9 +61,12 @@ struct LocalizerOptions {
   // With the model fit: a circle the circle stage found with this many votes or more is
   // paint, and a pose that puts its center kCircleOnArcM or more from the center of every
   // arc of the model whose radius is the circle's (within circle.radius_tolerance_m) is
-  // refused ("circle off the field"); 0: no such check. Right poses left circles off the model with
-  // at most 8 votes on 1500 frames of five rendered scenes; a calibration center 15 px off posed
-  // one frame 11 m off by laying its whole center circle (16 votes) over the goal area.
+  // refused ("circle off the field"); 0: no such check. Right poses left circles off the
+  // model with at most 8 votes on 1500 frames of five rendered MSL-size scenes; a calibration
+  // center 15 px off posed one frame 11 m off by laying its whole center circle (16 votes)
+  // over the goal area. Not scaled to small fields yet: on a generated 6 x 4 m lab (a 0.6 m
+  // circle, found within 0.6 m of its radius) right poses left circles of 19 and 22 votes,
+  // and 2 of its 40 frames are refused.
   int circle_check_votes = 12;
   // With the model fit: segments through or near the robot that lie on a line at the
   // chosen pose are admitted (admitNearLines) and the pose refined on them too.
