@@ -291,7 +291,8 @@ bool Localizer::fieldFits(const ModelFit& fit) const {
 
 bool Localizer::circleOnModel(const Localization& r) const {
   if (options_.circle_check_votes == 0 || !r.circle.ok ||
-      r.circle.votes < options_.circle_check_votes)
+      r.circle.votes < options_.circle_check_votes ||
+      options_.circle.radius_tolerance_m >= kCircleCheckMaxTolerance * options_.circle.radius_m)
     return true;
   const Eigen::Vector2d center = r.fit.field_from_robot * r.circle.center_m;
   return std::any_of(model_.elements().begin(), model_.elements().end(), [&](const LineElement& e) {

@@ -60,6 +60,19 @@ RadialCalibration offBeyond3m(const RadialCalibration& c, double sign) {
   return fitRadialCalibration(samples, c.degree(), c.center()).calibration;
 }
 
+// Room `seed` of 40 frames, written to `dir` and read back as a user's scene.
+Scene room(std::uint64_t seed, const std::filesystem::path& dir) {
+  LabSceneOptions options;
+  options.base_scene = test::sourcePath("scenes/lab6x4.json");
+  options.frames = 40;
+  options.seed = seed;
+  const std::string name = "lab" + std::to_string(seed);
+  const LabScene lab = makeLabScene(options, dir.string(), name + ".field.json");
+  writeFileAtomically((dir / (name + ".field.json")).string(), lab.field.dump(2));
+  writeFileAtomically((dir / (name + ".json")).string(), sceneText(lab.scene));
+  return loadScene((dir / (name + ".json")).string());
+}
+
 std::string refusalsText(const Tally& t) {
   std::string out;
   for (const auto& [why, n] : t.refusals)
@@ -73,15 +86,7 @@ TEST_CASE("rendered labs: right poses in furnished rooms, none far off accepted"
   const auto dir = test::scratchDir("rendered_labs");
   Tally declared, off, undeclared;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    LabSceneOptions options;
-    options.base_scene = test::sourcePath("scenes/lab6x4.json");
-    options.frames = 40;
-    options.seed = seed;
-    const std::string name = "lab" + std::to_string(seed);
-    const LabScene lab = makeLabScene(options, dir.string(), name + ".field.json");
-    writeFileAtomically((dir / (name + ".field.json")).string(), lab.field.dump(2));
-    writeFileAtomically((dir / (name + ".json")).string(), sceneText(lab.scene));
-    const Scene scene = loadScene((dir / (name + ".json")).string());
+    const Scene scene = room(seed, dir);
     REQUIRE(scene.trajectory.size() == 40);
     Scene plain = scene;
     plain.field.run_off_edges_m.clear();
@@ -112,4 +117,24 @@ TEST_CASE("rendered labs: right poses in furnished rooms, none far off accepted"
   CHECK(off.right >= 0.95 * off.frames);
   CHECK(off.far_off == 0);
   CHECK(undeclared.far_off == 0);
+}
+
+// Room 1's field is 6 x 4 m, its circle 0.6 m: the circle stage looks for circles of radius
+// 0-1.2 m there, and on frames 15 and 21 it found curves of 19 and 22 votes 1.4-1.7 m from
+// every arc of the model. The "circle off the field" check refused both right poses; it holds
+// only where the window of radii is narrow (kCircleCheckMaxTolerance), and they are posed.
+TEST_CASE("rendered labs: a small field's circle window is too wide for the circle check") {
+  const Scene scene = room(1, test::scratchDir("rendered_labs_circle"));
+  REQUIRE(scene.field.center_circle_radius_m == Approx(0.6));
+  const Localizer localizer = sceneLocalizer(scene, sceneCalibration(scene));
+  OmniRenderer renderer(scene);
+  for (const int i : {15, 21}) {
+    INFO("frame " << i);
+    const Pose2& truth = scene.trajectory.at(static_cast<std::size_t>(i));
+    const Localization r = localizer.localize(renderer.render(truth, i).image);
+    REQUIRE(r.estimate.ok);
+    CHECK(scoreFrame(truth, r.estimate.field_from_robot).folded.position_m < 0.05);
+    CHECK(r.circle.votes >= localizer.options().circle_check_votes);
+    CHECK((r.estimate.field_from_robot * r.circle.center_m).norm() > kCircleOnArcM);
+  }
 }

@@ -30,6 +30,12 @@ namespace omnipitch {
 /// A circle seen lies on an arc of the model when its center is this near the arc's (half
 /// the MSL center circle's radius: room for a calibration that is off).
 constexpr double kCircleOnArcM = 1.0;
+/// The circle check holds where the circle stage's window of radii (the radius, plus or
+/// minus circle.radius_tolerance_m) is narrow: a tolerance under this share of the radius
+/// (a window under 3:1). Wider, what it finds clearly need not be the field's circle: on a
+/// generated 6 x 4 m lab (a 0.6 m circle, its window 0-1.2 m) right poses left circles of
+/// 19 and 22 votes 1.4-1.7 m from every arc, and 2 of its 40 frames were refused for them.
+constexpr double kCircleCheckMaxTolerance = 0.5;
 
 struct LocalizerOptions {
   CannyOptions canny;
@@ -64,9 +70,8 @@ struct LocalizerOptions {
   // refused ("circle off the field"); 0: no such check. Right poses left circles off the
   // model with at most 8 votes on 1500 frames of five rendered MSL-size scenes; a calibration
   // center 15 px off posed one frame 11 m off by laying its whole center circle (16 votes)
-  // over the goal area. Not scaled to small fields yet: on a generated 6 x 4 m lab (a 0.6 m
-  // circle, found within 0.6 m of its radius) right poses left circles of 19 and 22 votes,
-  // and 2 of its 40 frames are refused.
+  // over the goal area. Only where the circle's window of radii is narrow
+  // (kCircleCheckMaxTolerance): with the default tolerance, on circles of radius over 1.2 m.
   int circle_check_votes = 12;
   // With the model fit: segments through or near the robot that lie on a line at the
   // chosen pose are admitted (admitNearLines) and the pose refined on them too.
@@ -173,7 +178,8 @@ class Localizer {
   // The fitted pose taken or refused by the evidence checks, into r->estimate.
   void judgeFit(Localization* r) const;
   // Whether a clearly seen circle (circle_check_votes) lies on an arc of the model at
-  // r.fit's pose (its center within kCircleOnArcM of the arc's); true without one.
+  // r.fit's pose (its center within kCircleOnArcM of the arc's); true without one, and
+  // where the window of radii is too wide for the check (kCircleCheckMaxTolerance).
   bool circleOnModel(const Localization& r) const;
   // Enough of the fit's points on the field, and enough of those near a line: what
   // judgeFit asks first ("poor model fit" when not).
