@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <tuple>
+#include <utility>
 
 #include "omnipitch/calib/localizing_observer.hpp"
 #include "omnipitch/common/error.hpp"
@@ -42,7 +44,8 @@ void BootstrapOptions::check() const {
        printed("polish_evaluations %d: expected 0 .. 1000", polish_evaluations));
   need(inner_share >= 0 && inner_share < 0.9,
        printed("inner_share %g: expected 0 .. 0.9", inner_share));
-  need(degree >= 2 && degree <= 12, printed("degree %d: expected 2 .. 12", degree));
+  need(degree == kAutoDegree || (degree >= 2 && degree <= 12),
+       printed("degree %d: expected 2 .. 12, or %d (chosen by the frames)", degree, kAutoDegree));
   localizer.check();
   refine.check();
   mirror.check();
@@ -363,13 +366,11 @@ std::string refusalOf(const RefineResult& refined, const std::vector<BootstrapFr
       posed.size(), distinct, kMinDistinctPoses, kDistinctPoseM, kDistinctPoseDeg);
 }
 
-}  // namespace
-
-BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
-                                     const std::vector<std::string>& names, const FieldSpec& field,
-                                     const BootstrapOptions& options,
-                                     const BootstrapProgress& progress) {
-  options.check();
+// Steps 1-5 at options.degree (not kAutoDegree).
+BootstrapResult bootstrapAtDegree(const std::vector<cv::Mat>& frames,
+                                  const std::vector<std::string>& names, const FieldSpec& field,
+                                  const BootstrapOptions& options,
+                                  const BootstrapProgress& progress) {
   if (frames.size() != names.size())
     throw InputError(printed("bootstrap: %zu frames and %zu names", frames.size(), names.size()));
   if (frames.size() < kMinDistinctPoses)
@@ -439,6 +440,75 @@ BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
   result.frames = framesAt(makeLocalizer(result.refined->calibration, field, setup), frames, names);
   result.refusal = refusalOf(*result.refined, result.frames);
   return result;
+}
+
+// Step 6's test of a higher degree: the mean over frames of its confidence minus the lower
+// one's (a refused frame 0), and the standard error of that mean.
+std::pair<double, double> degreeGain(const std::vector<BootstrapFrame>& lower,
+                                     const std::vector<BootstrapFrame>& higher) {
+  std::vector<double> d;
+  for (std::size_t i = 0; i < lower.size() && i < higher.size(); ++i)
+    d.push_back((higher[i].posed ? higher[i].confidence : 0.0) -
+                (lower[i].posed ? lower[i].confidence : 0.0));
+  if (d.size() < 2) return {d.empty() ? 0.0 : d.front(), 0.0};
+  const double n = static_cast<double>(d.size());
+  double mean = 0, squares = 0;
+  for (const double v : d) mean += v / n;
+  for (const double v : d) squares += (v - mean) * (v - mean);
+  return {mean, std::sqrt(squares / (n - 1) / n)};
+}
+
+}  // namespace
+
+double meanConfidence(const std::vector<BootstrapFrame>& frames) {
+  double sum = 0;
+  for (const BootstrapFrame& f : frames) sum += f.posed ? f.confidence : 0.0;
+  return frames.empty() ? 0.0 : sum / static_cast<double>(frames.size());
+}
+
+BootstrapResult bootstrapCalibration(const std::vector<cv::Mat>& frames,
+                                     const std::vector<std::string>& names, const FieldSpec& field,
+                                     const BootstrapOptions& options,
+                                     const BootstrapProgress& progress) {
+  options.check();
+  if (options.degree != kAutoDegree)
+    return bootstrapAtDegree(frames, names, field, options, progress);
+  // Step 6: a whole bootstrap at each degree, from the lowest. A result not refused beats a
+  // refused one; of two not refused, the higher degree is kept only where it gains
+  // significantly (degreeGain).
+  std::optional<BootstrapResult> kept;
+  int kept_degree = 0;
+  std::vector<DegreeTrial> trials;
+  for (const int degree : kAutoDegrees) {
+    BootstrapOptions at = options;
+    at.degree = degree;
+    const std::string prefix = printed("degree %d: ", degree);
+    BootstrapResult r = bootstrapAtDegree(frames, names, field, at, [&](const std::string& s) {
+      if (progress) progress(prefix + s);
+    });
+    DegreeTrial trial{degree, meanConfidence(r.frames), r.refusal};
+    bool take = !kept;
+    if (kept) {
+      trial.against = kept_degree;
+      std::tie(trial.gain, trial.gain_se) = degreeGain(kept->frames, r.frames);
+      const bool was_refused = !kept->refusal.empty(), refused = !r.refusal.empty();
+      take = was_refused != refused ? !refused
+             : refused              ? trial.gain > 0
+                                    : trial.gain > kDegreeGainSe * trial.gain_se;
+    }
+    if (progress)
+      progress(prefix +
+               printed("mean confidence of the frames %.4f%s%s", trial.mean_confidence,
+                       trial.refusal.empty() ? "" : (", refused: " + trial.refusal).c_str(),
+                       take ? ", kept" : ""));
+    if (take) {
+      kept = std::move(r);
+      kept_degree = degree;
+    }
+    trials.push_back(trial);
+  }
+  kept->degrees = trials;
+  return *kept;
 }
 
 }  // namespace omnipitch

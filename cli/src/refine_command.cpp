@@ -208,8 +208,17 @@ int runRefine(const RefineCliOptions& o, const CliIo& io) {
 struct BootstrapCliOptions {
   std::vector<std::string> frames;
   std::string field, out, report, mask, laws, canny_thresholds, overlays, heights;
-  int degree = kDefaultCalibrationDegree;
+  std::string degree = "auto";
 };
+
+// "auto" (kAutoDegree) or a degree 2 .. 12; throws InputError for anything else.
+int parseDegree(const std::string& text) {
+  if (text == "auto") return kAutoDegree;
+  const std::optional<double> d = parseNumber(text);
+  if (!d || *d != std::floor(*d) || *d < 2 || *d > 12)
+    throw InputError("'" + text + "': expected auto or a whole number 2 .. 12");
+  return static_cast<int>(*d);
+}
 
 // "LO,HI" (metres) into the heights the bootstrap tries; throws InputError for anything else.
 void parseHeights(const std::string& text, BootstrapOptions& options) {
@@ -271,6 +280,17 @@ nlohmann::json bootstrapJson(const BootstrapCliOptions& o, const BootstrapResult
                            {"scaled", scaled},
                            {"frames", frames},
                            {"refusal", r.refusal}};
+  if (!r.degrees.empty()) {
+    nlohmann::json degrees = nlohmann::json::array();
+    for (const DegreeTrial& t : r.degrees)
+      degrees.push_back({{"degree", t.degree},
+                         {"mean_confidence", t.mean_confidence},
+                         {"against", t.against},
+                         {"gain", t.gain},
+                         {"gain_se", t.gain_se},
+                         {"refusal", t.refusal}});
+    report["degrees"] = degrees;
+  }
   if (r.refined) report["refine"] = toJson(*r.refined);
   return report;
 }
@@ -279,7 +299,7 @@ int runBootstrap(const BootstrapCliOptions& o, const CliIo& io) {
   BootstrapOptions options;
   if (!o.laws.empty()) options.families = parseLawList(o.laws);
   options.mask_path = o.mask;
-  options.degree = o.degree;
+  options.degree = parseDegree(o.degree);
   if (!o.heights.empty()) parseHeights(o.heights, options);
   options.refine.jackknife = true;
   parseCannyThresholds(o.canny_thresholds, options.localizer.canny);
@@ -298,6 +318,20 @@ int runBootstrap(const BootstrapCliOptions& o, const CliIo& io) {
   for (std::size_t k = 0; k < r.scaled.size() && k < 5; ++k)
     io.out << fmt::format("  {:6.2f} ({} of {} frames posed)  {}\n", r.scaled[k].field_score,
                           r.scaled[k].posed, o.frames.size(), r.scaled[k].law.describe());
+  if (!r.degrees.empty()) {
+    io.out << fmt::format(
+        "the polynomial's degree: a higher one kept where its frames' confidence gains over {} "
+        "standard errors:\n",
+        kDegreeGainSe);
+    for (const DegreeTrial& t : r.degrees) {
+      io.out << fmt::format("  {:2d}: mean confidence {:.4f}", t.degree, t.mean_confidence);
+      if (t.against > 0)
+        io.out << fmt::format(", gain over {} {:+.4f} (standard error {:.4f})", t.against, t.gain,
+                              t.gain_se);
+      if (!t.refusal.empty()) io.out << ", refused: " << t.refusal;
+      io.out << (r.refined && r.refined->calibration.degree() == t.degree ? "  <- kept\n" : "\n");
+    }
+  }
   if (r.refined) {
     printRefineResult(*r.refined, *r.start,
                       compareCalibrations(*r.start, r.refined->calibration, 10.0), io.out);
@@ -352,9 +386,10 @@ void addCalibBootstrapCommand(CLI::App* calib, const CliIo& io, CliAction& actio
                   "(default: all)")
       ->check(checkedBy([](const std::string& v) { parseLawList(v); }, "LIST"));
   cmd->add_option("--degree", o->degree,
-                  "the polynomial's degree (default 8; few frames may hold fewer "
-                  "coefficients)")
-      ->check(CLI::Range(2, 12));
+                  "the polynomial's degree, 2 .. 12, or auto (the default): the bootstrap at 8, "
+                  "10 and 12, a higher degree kept only where the frames' confidence gains "
+                  "significantly (three times the time)")
+      ->check(checkedBy([](const std::string& v) { parseDegree(v); }, "DEGREE"));
   cmd->add_option("--heights", o->heights,
                   "the viewpoint's height above the floor, metres: the laws whose scale is that "
                   "height (all but the cubic) are tried between LO and HI (default 0.35,1.2: an "

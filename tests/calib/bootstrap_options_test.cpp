@@ -28,4 +28,10 @@ TEST_CASE("bootstrap options out of range are refused, naming the option") {
   CHECK(o.max_height_m == 1.2);
   o.min_height_m = 1.5;
   CHECK_THROWS_WITH(o.check(), Contains("height 1.5 .. 1.2 m"));
+  o = BootstrapOptions();
+  CHECK(o.degree == kAutoDegree);  // chosen by the frames
+  o.degree = 13;
+  CHECK_THROWS_WITH(o.check(), Contains("degree 13: expected 2 .. 12, or 0"));
+  o.degree = 12;
+  CHECK_NOTHROW(o.check());
 }

@@ -670,3 +670,31 @@ TEST_CASE("bad input: flags, standard input and outputs") {
       },
       "flags");
 }
+
+// Not bad input, but the same contract: stderr holds the project's words only. Ceres logged
+// every step its linear solver could not take as a glog warning ("W20261224 07:13:35 ...
+// levenberg_marquardt_strategy.cc:115] Linear solver failure ..."): 46 lines on this
+// bootstrap at degree 12 (0 at 8).
+TEST_CASE("calib bootstrap's stderr holds its progress, and no library's log lines") {
+  const fs::path dir = omnipitch::test::scratchDir("bad_input/quiet_bootstrap");
+  std::vector<std::string> args = {"calib", "bootstrap"};
+  for (int i = 1; i <= 4; ++i)
+    args.push_back(sourcePath("data/real/cnc-lab-2015/log-image-000" + std::to_string(i) + ".png"));
+  const std::string ours = sourcePath("scenes/real/cnc-lab-2015/");
+  args.insert(args.end(), {"--field", ours + "field.json", "--mask", ours + "mask.png", "--out",
+                           "c.json", "--degree", "12"});
+  const Outcome o = runBinary(args, dir, "");
+  INFO(o.err);
+  REQUIRE(o.code == 0);
+  CHECK_THAT(o.err, Catch::Contains("refine: "));  // its own progress
+  for (const std::string& line : lines(o.err)) {
+    INFO(line);
+    // glog's prefix: a severity letter, the date (YYYYMMDD, or MMDD in older glogs), a space.
+    const std::size_t space = line.find(' ');
+    const bool glog = (space == 5 || space == 9) &&
+                      std::string("IWEF").find(line[0]) != std::string::npos &&
+                      std::all_of(line.begin() + 1, line.begin() + static_cast<long>(space),
+                                  [](char c) { return c >= '0' && c <= '9'; });
+    CHECK_FALSE(glog);
+  }
+}

@@ -12,6 +12,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "omnipitch/calib/bootstrap.hpp"
 #include "omnipitch/calib/mirror_image.hpp"
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/file_io.hpp"
@@ -736,7 +737,7 @@ TEST_CASE(
   const Result r = run(args);
   INFO(r.out << r.err);
   REQUIRE(r.code == kExitOk);
-  CHECK_THAT(r.out, Contains("wrote " + out) && Contains("center sd"));
+  CHECK_THAT(r.out, Contains("wrote " + out) && Contains("center sd") && Contains("<- kept"));
   for (int i = 1; i <= 4; ++i) {
     for (const char* kind : {"_omni.png", "_top.png"}) {
       const std::filesystem::path picture =
@@ -755,6 +756,19 @@ TEST_CASE(
   }
   const nlohmann::json report = nlohmann::json::parse(std::ifstream(dir / "boot.report.json"));
   CHECK(report.at("refusal").get<std::string>().empty());
+  // --degree auto (the default): the bootstrap at each degree, a higher one kept only where
+  // it gains significantly over the one kept before it; the report says so, degree by degree.
+  const nlohmann::json& degrees = report.at("degrees");
+  REQUIRE(degrees.size() == std::size(kAutoDegrees));
+  int kept = degrees.front().at("degree").get<int>();
+  for (std::size_t k = 1; k < degrees.size(); ++k) {
+    const nlohmann::json& t = degrees[k];
+    CHECK(t.at("against").get<int>() == kept);
+    if (t.at("refusal").get<std::string>().empty() &&
+        t.at("gain").get<double>() > kDegreeGainSe * t.at("gain_se").get<double>())
+      kept = t.at("degree").get<int>();
+  }
+  CHECK(boot.degree() == kept);
   const FieldSpec field = loadFieldSpec(ours + "field.json");
   LocalizerSetup setup;
   setup.image_size = {640, 480};
@@ -804,6 +818,11 @@ TEST_CASE(
                               ours + "field.json", "--out", two, "--heights", "1.2,0.4"});
   CHECK(heights.code == kExitUsage);
   CHECK_THAT(heights.err, Contains("--heights") && Contains("0 < LO < HI"));
+  CHECK_FALSE(std::filesystem::exists(two));
+  const Result degree = run({"calib", "bootstrap", frames[0], frames[1], frames[2], "--field",
+                             ours + "field.json", "--out", two, "--degree", "7.5"});
+  CHECK(degree.code == kExitUsage);
+  CHECK_THAT(degree.err, Contains("--degree") && Contains("auto or a whole number 2 .. 12"));
   CHECK_FALSE(std::filesystem::exists(two));
 }
 

@@ -72,10 +72,11 @@ void bootstrapThrough(const Scene& scene, const std::string& mirror,
       if (f.posed && e < 0.05) ++right;
     }
     std::printf(
-        "bootstrap %s: law %s; center off %.2f px; floor 1-5 m: start %.1f cm, refined %.1f cm; %d "
+        "bootstrap %s: degree %d, law %s; center off %.2f px; floor 1-5 m: start %.1f cm, refined "
+        "%.1f cm; %d "
         "of %zu poses within 5 cm; refusal '%s'\n",
-        mirror.c_str(), r.chosen.law.describe().c_str(), center_px, 100 * start_m, 100 * floor_m,
-        right, truths.size(), r.refusal.c_str());
+        mirror.c_str(), c.degree(), r.chosen.law.describe().c_str(), center_px, 100 * start_m,
+        100 * floor_m, right, truths.size(), r.refusal.c_str());
     // New frames localized through the result and through the camera's own calibration.
     const std::vector<Pose2> others = randomPoses(scene.field, 12, 11);
     LocalizerSetup setup;
@@ -118,13 +119,16 @@ TEST_CASE("calib bootstrap: a calibration from rendered field frames alone, thro
 // refine_inlier_px; the reference calibration is localized so too), and the bootstrap tries
 // the viewpoint's heights 0.35-1.2 m only (BootstrapOptions::min_height_m): without that,
 // laws 2.4-2.7 times too large won the field score on both, and with the upper bound alone
-// one 3 times too small. The polynomial's degree is the one at which the goals were met:
-// measured (center off, floor error within 1-5 m, new frames' median bootstrapped / true):
+// one 3 times too small. The polynomial's degree is chosen by the bootstrap (kAutoDegree:
+// 10 for the equiangular mirror, 12 for the tangent camera, 8 for the two hyperbolic ones).
+// Measured at each degree (center off, floor error within 1-5 m, new frames' median
+// bootstrapped / true):
 //
 //   equiangular  degree 8: 0.06 px, 4.9 cm, 2.90 / 2.86 cm (the floor fails)
 //                degree 10: 0.02 px, 1.4 cm, 2.42 / 2.86 cm
 //                degree 12: 0.04 px, 2.9 cm, 2.96 / 2.86 cm (the floor fails)
-//   tangent      degree 10: 0.01 px, 1.9 cm, 3.21 / 2.69 cm (new frames 0.02 cm over)
+//   tangent      degree 8: 4.4 cm (the floor fails)
+//                degree 10: 0.01 px, 1.9 cm, 3.21 / 2.69 cm (new frames 0.02 cm over)
 //                degree 12: 0.02 px, 1.4 cm, 3.08 / 2.69 cm
 //
 // A camera of the law teams fit to their mirrors, d = a tan(b rho) (a 0.75 m, 1 / b 220 px,
@@ -147,7 +151,6 @@ TEST_CASE("calib bootstrap through a camera of the law d = a tan(b rho)") {
                                  "tangent",
                                  nullptr};
   BootstrapOptions options;
-  options.degree = 12;
   options.localizer.fit.inlier_px = 2;  // its far floor spans 39 cm a pixel at 8 m
   options.localizer.fit.refine_inlier_px = 2;
   bootstrapThrough(scene, "tangent", options);
@@ -161,7 +164,6 @@ TEST_CASE("calib bootstrap through the equiangular mirror") {
   const std::string equiangular = test::sourcePath("scenes/cameras/equiangular.json");
   scene.camera = SceneCameraSpec{readJsonFile(equiangular), equiangular, nullptr};
   BootstrapOptions options;
-  options.degree = 10;
   options.localizer.fit.inlier_px = 2;
   options.localizer.fit.refine_inlier_px = 2;
   bootstrapThrough(scene, "equiangular", options);

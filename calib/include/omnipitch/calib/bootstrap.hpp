@@ -27,6 +27,14 @@
 //      BootstrapResult::refusal, and `calib bootstrap` then writes nothing. With
 //      options.refine.jackknife, the refit without each pose says how far the center and
 //      the floor distances may be off.
+//   6. The polynomial's degree (degree kAutoDegree): steps 2-5 at each of kAutoDegrees, from
+//      the lowest. A higher degree is kept only where its frames' confidence (the pose's
+//      share of inliers, a refused frame 0) rises over the degree kept so far by more than
+//      kDegreeGainSe standard errors of the frames' paired differences: on its own frames a
+//      higher degree scores a little higher by chance, its coefficients closer to their
+//      edges. A result not refused beats a refused one. Each degree's polynomial
+//      approximates the laws a little differently, so the law chosen may differ too: on the
+//      tangent camera degree 10 chose the tangent law and 12 an equiangular one.
 
 #include <opencv2/core.hpp>
 
@@ -43,6 +51,20 @@
 #include "omnipitch/localizer/localizer_setup.hpp"
 
 namespace omnipitch {
+
+/// BootstrapOptions::degree: chosen by the frames among kAutoDegrees (step 6).
+constexpr int kAutoDegree = 0;
+/// The degrees step 6 tries.
+constexpr int kAutoDegrees[] = {8, 10, 12};
+/// Step 6's bar, in standard errors of the mean paired gain (a one-sided test at about 2 %).
+/// Measured on 12 rendered frames each (gain over degree 8, standard errors; the floor error
+/// within 1-5 m at 8 / 10 / 12): the equiangular mirror 10 by 5.2, 12 by 3.3 below 10 (4.9 /
+/// 1.4 / 2.9 cm); the tangent camera 10 by 1.7, 12 by 2.8 (4.4 / 1.9 / 1.4 cm); the default
+/// mirror 10 by 0.3, 12 by 1.7 (0.2 / 0.2 / 0.3 cm); the narrow lens 10 by 1.4, 12 by 1.4
+/// (0.9 / 0.2 / 0.4 cm); the kept degree is each one's whose goals the tests meet (10, 12, 8,
+/// 8). With the highest mean alone, the narrow lens took 12 and its new frames' median came
+/// out 0.9 cm worse than the true calibration's (the goal: 0.5).
+constexpr double kDegreeGainSe = 2.0;
 
 struct BootstrapOptions {
   BootstrapOptions() { refine.rounds = 3; }
@@ -64,7 +86,7 @@ struct BootstrapOptions {
   int polish_candidates = 3;    // the best scored distinct shapes polished (step 3b)
   int polish_evaluations = 80;  // field scores each polish may take at most; 0: none
   double inner_share = 0.25;    // the search annulus starts at this share of the rim
-  int degree = 8;               // of the calibration's polynomial
+  int degree = kAutoDegree;     // of the calibration's polynomial, 2 .. 12, or chosen
   // A mask PNG of the frames' size (0 at the static pixels to ignore: the body, the struts;
   // `calib mask` makes one); "": none. The calibration written carries it.
   std::string mask_path;
@@ -97,6 +119,16 @@ struct BootstrapFrame {
   double confidence = 0;
 };
 
+/// Step 6: a degree tried and how its result did.
+struct DegreeTrial {
+  int degree = 0;
+  double mean_confidence = 0;  // over every frame, a refused one 0
+  std::string refusal;         // its result's ("": it could be written)
+  int against = 0;             // the degree kept before it (0: the first tried)
+  double gain = 0;             // the mean of its frames' confidence minus against's
+  double gain_se = 0;          // that mean's standard error
+};
+
 struct BootstrapResult {
   MirrorImage mirror;
   std::vector<LawCandidate> shapes;        // every shape tried, best aligned first
@@ -108,8 +140,12 @@ struct BootstrapResult {
   std::vector<BootstrapFrame> frames;      // at the refined calibration
   // How the fit and `frames` localized: makeLocalizer(calibration, field, setup).
   LocalizerSetup setup;
-  std::string refusal;  // "" when the calibration may be written; else why not
+  std::string refusal;               // "" when the calibration may be written; else why not
+  std::vector<DegreeTrial> degrees;  // step 6's (degree kAutoDegree), in the order tried
 };
+
+/// The mean confidence of `frames` (step 6's score): a refused frame counts 0.
+double meanConfidence(const std::vector<BootstrapFrame>& frames);
 
 /// Hears the steps' progress ("shape 3 of 4 laws", ...).
 using BootstrapProgress = std::function<void(const std::string&)>;
