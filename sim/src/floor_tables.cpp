@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <utility>
 #include <variant>
@@ -168,6 +169,112 @@ CarpetTexture::CarpetTexture(const Scene& scene) {
   const double light_min = lamps.empty() ? 1.0 : light.min;
   offset = Eigen::Vector3f(float(1.0 - texture), float(light_min), 1.0f);
   scale = Eigen::Vector3f(float(2.0 * texture), float(1.0 - light_min), float(-wear));
+}
+
+}  // namespace omnipitch
+
+namespace omnipitch {
+
+namespace {
+
+// The warp shader's signed paint distances (negative on the paint), in float as there.
+float segmentPaint(const Eigen::Vector2f& p, const Eigen::Vector4f& s, float half_width) {
+  const Eigen::Vector2f a = s.head<2>(), b = s.tail<2>();
+  const float len = (b - a).norm();
+  const Eigen::Vector2f dir = (b - a) / len;
+  const Eigen::Vector2f d = p - 0.5f * (a + b);
+  const Eigen::Vector2f q(std::abs(d.dot(dir)) - 0.5f * len - half_width,
+                          std::abs(d.x() * dir.y() - d.y() * dir.x()) - half_width);
+  return q.cwiseMax(0.0f).norm() + std::min(std::max(q.x(), q.y()), 0.0f);
+}
+
+float arcPaint(const Eigen::Vector2f& p, const Eigen::Vector4f& arc, const Eigen::Vector2f& angles,
+               float half_width) {
+  const Eigen::Vector2f c = arc.head<2>();
+  const Eigen::Vector2f d = p - c;
+  float centerline = std::abs(d.norm() - arc.z());
+  if (angles.y() < 6.2831853f) {
+    constexpr float kTwoPi = 6.283185307179586f;
+    float phi = std::atan2(d.y(), d.x()) - angles.x();
+    phi -= kTwoPi * std::floor(phi / kTwoPi);
+    if (phi > angles.y()) {
+      const Eigen::Vector2f e0 =
+          c + arc.z() * Eigen::Vector2f(std::cos(angles.x()), std::sin(angles.x()));
+      const Eigen::Vector2f e1 = c + arc.z() * Eigen::Vector2f(std::cos(angles.x() + angles.y()),
+                                                               std::sin(angles.x() + angles.y()));
+      centerline = std::min((p - e0).norm(), (p - e1).norm());
+    }
+  }
+  return centerline - half_width;
+}
+
+}  // namespace
+
+float paintCoverage(float signed_distance, float half_width, float cell) {
+  const float c = std::max(signed_distance + half_width, 0.0f);
+  return std::clamp(
+      (std::min(c + 0.5f * cell, half_width) - std::max(c - 0.5f * cell, -half_width)) / cell, 0.0f,
+      1.0f);
+}
+
+PaintDistanceTexture::PaintDistanceTexture(const FieldModel& field, const FieldSpec& spec) {
+  const FieldLineTable lines(field);
+  const LineGrid grid(field, spec);
+  const float t = float(kTexelM);
+  nx = static_cast<int>(std::ceil((spec.length_m + 2 * spec.border_m) / kTexelM)) + 2;
+  ny = static_cast<int>(std::ceil((spec.width_m + 2 * spec.border_m) / kTexelM)) + 2;
+  const float half_width = float(spec.line_width_m / 2);
+  const int num_segments = static_cast<int>(lines.segments.size());
+  const int num_arc_end = num_segments + static_cast<int>(lines.arcs.size());
+  const int num_end = num_arc_end + static_cast<int>(lines.disks.size());
+  distance_half.resize(static_cast<std::size_t>(nx) * ny * 2);
+  ids.resize(static_cast<std::size_t>(nx) * ny);
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const Eigen::Vector2f p((float(i) + 0.5f - 0.5f * float(nx)) * t,
+                              (float(j) + 0.5f - 0.5f * float(ny)) * t);
+      // The cell's candidates hold every element within LineGrid::kMarginM of the texel;
+      // a nearest paint farther than that is looked for among all elements.
+      const int ci =
+          static_cast<int>(std::floor((double(p.x()) - grid.origin_m.x()) / LineGrid::kCellM));
+      const int cj =
+          static_cast<int>(std::floor((double(p.y()) - grid.origin_m.y()) / LineGrid::kCellM));
+      const bool in_grid = ci >= 0 && cj >= 0 && ci < grid.nx && cj < grid.ny;
+      float nearest = std::numeric_limits<float>::infinity(), half = half_width;
+      std::uint32_t id = 0;
+      const auto search = [&](bool candidates_only) {
+        for (int k = 0; k < num_end; ++k) {
+          if (candidates_only && !grid.has(ci, cj, k)) continue;
+          float sd, h = half_width;
+          std::uint32_t element_id;
+          if (k < num_segments) {
+            sd = segmentPaint(p, lines.segments[k].ends, half_width);
+            element_id = lines.segments[k].id;
+          } else if (k < num_arc_end) {
+            const FieldLineTable::Arc& a = lines.arcs[k - num_segments];
+            sd = arcPaint(p, a.circle, a.angles, half_width);
+            element_id = a.id;
+          } else {
+            const FieldLineTable::Disk& d = lines.disks[k - num_arc_end];
+            sd = (p - d.disk.head<2>()).norm() - d.disk.z();
+            h = d.disk.z();
+            element_id = d.id;
+          }
+          if (sd < nearest) {
+            nearest = sd;
+            half = h;
+            id = element_id;
+          }
+        }
+      };
+      if (in_grid) search(true);
+      if (!(nearest <= float(LineGrid::kMarginM))) search(false);
+      const std::size_t at = static_cast<std::size_t>(j) * nx + i;
+      distance_half[2 * at] = nearest;
+      distance_half[2 * at + 1] = half;
+      ids[at] = static_cast<std::uint16_t>(id);
+    }
+  }
 }
 
 }  // namespace omnipitch

@@ -9,6 +9,8 @@
 //                   within the margin of it: the candidates the shader tests a sample
 //                   against, instead of every element
 //   CarpetTexture   the floor's look: carpet brightness, floor light, line wear
+//   PaintDistanceTexture  the paint's signed distance, half-width and id over the floor
+//                   (floor_shading "baked"): one element to evaluate a sample, not a cell's
 
 #include <Eigen/Core>
 
@@ -73,5 +75,30 @@ struct CarpetTexture {
 
   explicit CarpetTexture(const Scene& scene);
 };
+
+/// The paint's signed distance over the floor (floor_shading "baked"), sampled once per
+/// scene at kTexelM a texel: per texel the distance from its center to the nearest paint
+/// (negative on it), that element's half-width (half the line width; a mark's radius) and
+/// its surface id. The warp then evaluates the coverage of one element, read from here,
+/// instead of the candidates of LineGrid's cell. Coverage is monotone in the distance for
+/// one half-width, so the nearest paint is the one that covers a sample most, as the
+/// analytic warp's maximum over its candidates finds. The distance is piecewise linear
+/// across a straight edge, so bilinear filtering reconstructs it exactly there (and within
+/// kTexelM^2 / 8R near an arc of radius R). Centred on the field, reaching a texel beyond
+/// its border; beyond that the shader adds the distance to the texture's edge.
+struct PaintDistanceTexture {
+  static constexpr double kTexelM = 0.01;
+  int nx = 0, ny = 0;
+  std::vector<float> distance_half;  // two floats a texel (RG), row-major from (-x, -y)
+  std::vector<std::uint16_t> ids;    // the nearest element's surface id
+
+  PaintDistanceTexture(const FieldModel& field, const FieldSpec& spec);
+  double widthM() const { return nx * kTexelM; }
+  double heightM() const { return ny * kTexelM; }
+};
+
+/// The share of a cell `cell` wide, centred `signed_distance` from the paint, that a band
+/// of half-width `half_width` covers (the warp shader's coverage(), for the tests).
+float paintCoverage(float signed_distance, float half_width, float cell);
 
 }  // namespace omnipitch

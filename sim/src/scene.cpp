@@ -424,6 +424,10 @@ Scene sceneFromJson(const nlohmann::json& json, const std::string& path) {
   s.supersample = r.integer("supersample", s.supersample);
   if (s.supersample < 1 || s.supersample > 4)
     r.fail("supersample", "expected 1 .. 4 rays per pixel and axis");
+  const std::string shading = r.string("floor_shading", "analytic");
+  if (shading != "analytic" && shading != "baked")
+    r.fail("floor_shading", "expected \"analytic\" or \"baked\"");
+  s.floor_shading = shading == "baked" ? FloorShading::kBaked : FloorShading::kAnalytic;
   s.cube_face_px = r.integer("cube_face_px", 0);
   if (s.cube_face_px != 0 && (s.cube_face_px < 64 || s.cube_face_px > 4096)) {
     r.fail("cube_face_px", "expected 0 (automatic) or 64 .. 4096");

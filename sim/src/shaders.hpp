@@ -167,8 +167,10 @@ inline constexpr int kMaxArcs = 16;
 inline constexpr int kMaxDisks = 8;
 inline constexpr int kMaxElements = 64;  // two 32-bit words a cell
 
-inline std::string warpFragment() {
-  return "#version 450 core\n" DEPTH_TO_DISTANCE R"(
+// `baked`: the floor fetched from FloorTexture's levels instead (floor_shading "baked").
+inline std::string warpFragment(bool baked) {
+  return std::string("#version 450 core\n") + (baked ? "#define BAKED_FLOOR\n" : "") +
+         DEPTH_TO_DISTANCE R"(
 #define MAX_SEGMENTS )" +
          std::to_string(kMaxSegments) + R"(
 #define MAX_ARCS )" +
@@ -214,6 +216,11 @@ uniform usampler2D u_grid;
 uniform vec2 u_grid_origin;
 uniform float u_grid_cell;
 uniform float u_grid_margin;
+// The paint's distance baked (PaintDistanceTexture): r the signed distance to the nearest
+// paint, g its half-width; and its surface id.
+uniform sampler2D u_paint_distance;
+uniform usampler2D u_paint_ids;
+uniform vec2 u_paint_size;  // metres the textures span, centred on the field
 layout(location = 0) out vec4 o_color;
 layout(location = 1) out uint o_id;
 
@@ -279,6 +286,15 @@ void main() {
     return;
   }
   vec2 p = vec2(u_field_r.x * fl.x - u_field_r.y * fl.y, u_field_r.y * fl.x + u_field_r.x * fl.y) + u_field_t;
+#ifdef BAKED_FLOOR
+  // The nearest paint covers the sample most (PaintDistanceTexture); beyond the texture,
+  // its edge's distance plus the way there.
+  vec2 uv = 0.5 + p / u_paint_size;
+  vec2 inside = clamp(p, -0.5 * u_paint_size, 0.5 * u_paint_size);
+  vec2 nearest = textureLod(u_paint_distance, uv, 0.0).rg;
+  float covered = coverage(nearest.r + length(p - inside), nearest.g, fl.w);
+  uint line_id = textureLod(u_paint_ids, uv, 0.0).r;
+#else
   float covered = 0.0;
   uint line_id = 0u;
   uvec2 candidates = uvec2(0xffffffffu);
@@ -313,6 +329,7 @@ void main() {
       if (c > covered) { covered = c; line_id = id; }
     }
   }
+#endif
   bool on_carpet = abs(p.x) <= u_carpet_end.x && abs(p.y) <= u_carpet_end.y;
   vec3 floor_look = on_carpet ? u_carpet_offset + u_carpet_scale *
                                   texture(u_carpet_texture, 0.5 + 0.5 * p / u_carpet_half).rgb

@@ -29,6 +29,8 @@ enum Unit : GLint {
   kGridUnit = 5,
   kBodyUnit = 6,
   kCarpetUnit = 7,
+  kPaintDistanceUnit = 8,
+  kPaintIdsUnit = 9,
 };
 
 }  // namespace
@@ -36,7 +38,9 @@ enum Unit : GLint {
 WarpPass::WarpPass(const Scene& scene, const FieldModel& field, const SampleTables& tables)
     : sw_(tables.width()),
       sh_(tables.height()),
-      warp_program_(gl::buildProgram("warp", shaders::kWarpDiskVertex, shaders::warpFragment())),
+      warp_program_(
+          gl::buildProgram("warp", shaders::kWarpDiskVertex,
+                           shaders::warpFragment(scene.floor_shading == FloorShading::kBaked))),
       bake_program_(gl::buildProgram("bake", shaders::kWarpVertex, shaders::kBakeFragment)) {
   rays_ = floatTexture(sw_, sh_, tables.rays());
   floor_ = floatTexture(sw_, sh_, tables.floor());
@@ -129,6 +133,7 @@ void WarpPass::setStaticUniforms(const Scene& scene, const FieldModel& field) {
 
   uploadCarpet(scene);
   glUniform1i(loc("u_carpet_texture"), kCarpetUnit);
+  if (scene.floor_shading == FloorShading::kBaked) uploadPaintDistance(field, scene.field);
   glUniform1ui(loc("u_carpet_id"), surface_id::kCarpet);
   loc_field_t_ = loc("u_field_t");
   loc_field_r_ = loc("u_field_r");
@@ -164,13 +169,38 @@ void WarpPass::uploadCarpet(const Scene& scene) {
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
 }
 
+// The paint's distance (PaintDistanceTexture), filtered bilinearly, and the nearest
+// element's id, fetched from the nearest texel.
+void WarpPass::uploadPaintDistance(const FieldModel& field, const FieldSpec& spec) {
+  const auto loc = [this](const std::string& name) { return uniform(name); };
+  const PaintDistanceTexture paint(field, spec);
+  paint_distance_ = gl::makeTextureStorage(GL_TEXTURE_2D, GL_RG32F, paint.nx, paint.ny, GL_LINEAR);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, paint.nx, paint.ny, GL_RG, GL_FLOAT,
+                  paint.distance_half.data());
+  paint_ids_ = gl::makeTextureStorage(GL_TEXTURE_2D, GL_R16UI, paint.nx, paint.ny, GL_NEAREST);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 2);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, paint.nx, paint.ny, GL_RED_INTEGER, GL_UNSIGNED_SHORT,
+                  paint.ids.data());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  for (const GLuint tex : {paint_distance_.get(), paint_ids_.get()}) {
+    glBindTexture(GL_TEXTURE_2D, tex);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  }
+  glUniform1i(loc("u_paint_distance"), kPaintDistanceUnit);
+  glUniform1i(loc("u_paint_ids"), kPaintIdsUnit);
+  glUniform2f(loc("u_paint_size"), float(paint.widthM()), float(paint.heightM()));
+  gl::check("paint distance");
+}
+
 void WarpPass::bindInputs(const CubePass& cube) const {
   const std::pair<GLenum, GLuint> inputs[] = {
-      {GL_TEXTURE_2D, rays_.get()},        {GL_TEXTURE_2D, floor_.get()},
-      {GL_TEXTURE_CUBE_MAP, cube.color()}, {GL_TEXTURE_CUBE_MAP, cube.ids()},
-      {GL_TEXTURE_CUBE_MAP, cube.depth()}, {GL_TEXTURE_2D, grid_.get()},
-      {GL_TEXTURE_2D, body_.get()},        {GL_TEXTURE_2D, carpet_.get()}};
-  static_assert(std::size(inputs) == kCarpetUnit + 1, "one input per unit, in unit order");
+      {GL_TEXTURE_2D, rays_.get()},           {GL_TEXTURE_2D, floor_.get()},
+      {GL_TEXTURE_CUBE_MAP, cube.color()},    {GL_TEXTURE_CUBE_MAP, cube.ids()},
+      {GL_TEXTURE_CUBE_MAP, cube.depth()},    {GL_TEXTURE_2D, grid_.get()},
+      {GL_TEXTURE_2D, body_.get()},           {GL_TEXTURE_2D, carpet_.get()},
+      {GL_TEXTURE_2D, paint_distance_.get()}, {GL_TEXTURE_2D, paint_ids_.get()}};
+  static_assert(std::size(inputs) == kPaintIdsUnit + 1, "one input per unit, in unit order");
   for (std::size_t unit = 0; unit < std::size(inputs); ++unit) {
     glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(unit));
     glBindTexture(inputs[unit].first, inputs[unit].second);

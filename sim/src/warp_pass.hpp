@@ -45,12 +45,13 @@ class WarpPass {
   void setStaticUniforms(const Scene& scene, const FieldModel& field);
   void uploadGrid(const Scene& scene, const FieldModel& field);
   void uploadCarpet(const Scene& scene);
-  GLint uniform(const std::string& name) const;  // the warp program's
+  void uploadPaintDistance(const FieldModel& field, const FieldSpec& spec);  // "baked"
+  GLint uniform(const std::string& name) const;                              // the warp program's
   void bindInputs(const CubePass& cube) const;
 
   int sw_, sh_;
   gl::Program warp_program_, bake_program_;
-  gl::Texture rays_, floor_, body_, grid_, carpet_;
+  gl::Texture rays_, floor_, body_, grid_, carpet_, paint_distance_, paint_ids_;
   gl::Texture out_color_, out_ids_;
   gl::Framebuffer fbo_;
   gl::VertexArray empty_vao_;

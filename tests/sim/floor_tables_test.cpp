@@ -133,3 +133,68 @@ TEST_CASE("the carpet's texture is its seed's: the same bytes again, others for 
     if (worn.texels[t] != plain.texels[t]) FAIL("texel " << t / 4 << ": carpet noise moved");
   }
 }
+
+// The paint distance of floor_shading "baked", read as the warp reads it (bilinearly, from
+// the texel centers), against the field model's own distance to the paint at random points
+// within 0.3 m of a line (where a sample's coverage depends on it): exact across straight
+// edges, within a millimetre where the nearest paint changes (a corner, a crossing); and
+// each texel's id is its nearest element's.
+TEST_CASE("the baked paint distance is the field's, and its ids the nearest element's") {
+  const Scene& scene = standardScene();
+  const FieldModel field(scene.field);
+  const PaintDistanceTexture paint(field, scene.field);
+  const double t = PaintDistanceTexture::kTexelM;
+  const auto texel = [&](int i, int j, int channel) {
+    i = std::clamp(i, 0, paint.nx - 1);
+    j = std::clamp(j, 0, paint.ny - 1);
+    return double(paint.distance_half[(static_cast<std::size_t>(j) * paint.nx + i) * 2 + channel]);
+  };
+  const auto bilinear = [&](const Eigen::Vector2d& p) {
+    const double x = (p.x() + paint.widthM() / 2) / t - 0.5,
+                 y = (p.y() + paint.heightM() / 2) / t - 0.5;
+    const int i = static_cast<int>(std::floor(x)), j = static_cast<int>(std::floor(y));
+    const double fx = x - i, fy = y - j;
+    const double a = texel(i, j, 0) + fx * (texel(i + 1, j, 0) - texel(i, j, 0));
+    const double b = texel(i, j + 1, 0) + fx * (texel(i + 1, j + 1, 0) - texel(i, j + 1, 0));
+    return a + fy * (b - a);
+  };
+  std::mt19937 rng(20261224);
+  std::uniform_real_distribution<double> ux(-paint.widthM() / 2, paint.widthM() / 2),
+      uy(-paint.heightM() / 2, paint.heightM() / 2);
+  int near = 0, within_mm = 0;
+  double worst = 0;
+  while (near < 20000) {
+    const Eigen::Vector2d p(ux(rng), uy(rng));
+    const double exact = field.distanceToNearestPaint(p);
+    if (exact <= 2 * t || exact > 0.3) continue;  // off the paint, a texel's reach beyond it
+    ++near;
+    const double e = std::abs(bilinear(p) - exact);
+    worst = std::max(worst, e);
+    within_mm += e <= 0.001;
+  }
+  INFO("worst " << worst << " m");
+  CHECK(within_mm >= 0.99 * near);
+  CHECK(worst <= t / 2);
+  // Ids at texel centers clear of the paint and of a tie between two elements.
+  int checked = 0;
+  for (int j = 0; j < paint.ny; j += 7) {
+    for (int i = 0; i < paint.nx; i += 7) {
+      const Eigen::Vector2d c((i + 0.5) * t - paint.widthM() / 2,
+                              (j + 0.5) * t - paint.heightM() / 2);
+      std::vector<double> d;
+      for (const LineElement& e : field.elements())
+        d.push_back(distanceToPaint(e, c, scene.field.line_width_m));
+      std::vector<double> sorted = d;
+      std::sort(sorted.begin(), sorted.end());
+      if (sorted[0] <= 0.0 || sorted[1] - sorted[0] < 0.001) continue;
+      ++checked;
+      const auto nearest =
+          static_cast<std::size_t>(std::min_element(d.begin(), d.end()) - d.begin());
+      INFO("texel " << i << ", " << j);
+      CHECK(paint.ids[static_cast<std::size_t>(j) * paint.nx + i] ==
+            surface_id::kFirstLine + nearest);
+      CHECK(texel(i, j, 0) == Approx(sorted[0]).margin(1e-5));
+    }
+  }
+  CHECK(checked > 50000);
+}

@@ -530,3 +530,36 @@ TEST_CASE("the exposure's automatic instants follow the other robots' motion too
   standing.render(still.trajectory[i], i);
   CHECK(standing.lastTiming().instants == 1);
 }
+
+// floor_shading "baked" (PaintDistanceTexture): the floor as the analytic warp shades it,
+// judged by the bars for a new floor (the issue "Speed by design"): the line masks agree on
+// 99.5 % of the line pixels or more, the mean grey difference is 1.5 levels or less.
+// Measured on 60 frames each of standard, occlusion/stress_drive, robustness/lab_like and
+// lab6x4: 99.99-100.00 % and 0.000-0.001 levels. Not yet the default: circle_visible
+// differs by up to 0.015-0.032 (the bar: 0.01), where two lines' paint ties at a crossing.
+TEST_CASE("the baked paint distance renders the analytic warp's floor", "[gl]") {
+  for (const char* path : {"scenes/standard.json", "scenes/lab6x4.json"}) {
+    Scene scene = loadScene(test::sourcePath(path));
+    OmniRenderer analytic(scene);
+    scene.floor_shading = FloorShading::kBaked;
+    OmniRenderer baked(scene);
+    long line_pixels = 0, agree = 0;
+    double grey = 0;
+    for (const int i : {0, 150, 300, 450}) {
+      const Pose2& pose =
+          scene.trajectory.at(static_cast<std::size_t>(i) % scene.trajectory.size());
+      const RenderedFrame a = analytic.render(pose, i), b = baked.render(pose, i);
+      line_pixels += cv::countNonZero(a.line_mask);
+      agree += cv::countNonZero(a.line_mask & b.line_mask);
+      cv::Mat ga, gb, d;
+      cv::cvtColor(a.image, ga, cv::COLOR_BGR2GRAY);
+      cv::cvtColor(b.image, gb, cv::COLOR_BGR2GRAY);
+      cv::absdiff(ga, gb, d);
+      grey += cv::mean(d)[0] / 4;
+    }
+    INFO(path << ": " << agree << " of " << line_pixels << " line pixels, grey " << grey);
+    REQUIRE(line_pixels > 10000);
+    CHECK(agree >= 0.995 * line_pixels);
+    CHECK(grey <= 1.5);
+  }
+}

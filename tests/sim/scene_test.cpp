@@ -166,6 +166,12 @@ TEST_CASE("bad scene files get one error naming the file and the field") {
         variant("negative", [](nlohmann::json& j) { j["clutter"][0]["size_m"][2] = -1.0; });
     REQUIRE_THROWS_WITH(loadScene(path), Contains("clutter[0].size_m") && Contains("> 0"));
   }
+  SECTION("a floor shading that is not one") {
+    const std::string path =
+        variant("shading", [](nlohmann::json& j) { j["floor_shading"] = "fast"; });
+    REQUIRE_THROWS_WITH(loadScene(path),
+                        Contains("floor_shading") && Contains("\"analytic\" or \"baked\""));
+  }
   SECTION("a clutter shape that is not one") {
     const std::string path =
         variant("shape", [](nlohmann::json& j) { j["clutter"][0]["shape"] = "dancing"; });

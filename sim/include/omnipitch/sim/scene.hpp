@@ -118,6 +118,11 @@ struct SceneCameraSpec {
   std::shared_ptr<const CameraModel> model;
 };
 
+/// How the warp shades the floor: the lines' coverage evaluated at every sample, or the
+/// floor baked once into a mipmapped texture and fetched (FloorTexture, issue "Speed by
+/// design"; not yet the default: its images are being measured against these).
+enum class FloorShading { kAnalytic, kBaked };
+
 struct Scene {
   std::string source;  // the scene file, for messages
   std::string field_path;
@@ -148,6 +153,7 @@ struct Scene {
   SensorEffects sensor;
   int supersample = 1;   // rays per pixel along each axis (lines are anti-aliased analytically)
   int cube_face_px = 0;  // 0: chosen from the mirror
+  FloorShading floor_shading = FloorShading::kAnalytic;
   std::uint64_t seed = 1;
 };
 
