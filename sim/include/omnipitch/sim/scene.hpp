@@ -118,9 +118,10 @@ struct SceneCameraSpec {
   std::shared_ptr<const CameraModel> model;
 };
 
-/// How the warp shades the floor: the lines' coverage evaluated at every sample, or the
-/// floor baked once into a mipmapped texture and fetched (FloorTexture, issue "Speed by
-/// design"; not yet the default: its images are being measured against these).
+/// How the warp shades the floor's lines: the paint distance of each line element of the
+/// sample's cell, or the nearest paint's distance baked once per scene and read back
+/// (PaintDistanceTexture; not yet the default: `circle_visible` differs where two lines'
+/// paint ties at a crossing, docs/renderer.md).
 enum class FloorShading { kAnalytic, kBaked };
 
 struct Scene {
