@@ -7,6 +7,7 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <ostream>
 #include <stdexcept>
@@ -79,6 +80,18 @@ CLI::Validator finiteNumber(double lo, double hi, bool open_below) {
 
 CLI::Validator finiteIn(double lo, double hi) { return finiteNumber(lo, hi, false); }
 CLI::Validator positiveUpTo(double hi) { return finiteNumber(0, hi, true); }
+
+CLI::Validator wholeNumberFrom(int lo) {
+  const std::string expected =
+      fmt::format("expected a whole number from {} to {}", lo, std::numeric_limits<int>::max());
+  return checkedBy(
+      [=](const std::string& text) {
+        const std::optional<double> v = parseNumber(text);
+        if (!v || *v != std::floor(*v) || *v < lo || *v > double(std::numeric_limits<int>::max()))
+          throw InputError("'" + text + "': " + expected);
+      },
+      fmt::format("INTEGER >= {}", lo));
+}
 
 CLI::Option* addCannyThresholdsOption(CLI::App* cmd, std::string& text) {
   return cmd->add_option("--canny-thresholds", text, kCannyThresholdsHelp)

@@ -45,6 +45,10 @@ CLI::Validator checkedBy(std::function<void(const std::string&)> parse, const st
 CLI::Validator finiteIn(double lo, double hi);
 /// The same within (0, hi].
 CLI::Validator positiveUpTo(double hi);
+/// A count flag's check (--frames): a whole number from `lo` to INT_MAX. (CLI11's
+/// PositiveNumber answered 0 with "Value 0 not in range 0.000000 to" and DBL_MAX's 309
+/// digits.)
+CLI::Validator wholeNumberFrom(int lo);
 
 /// Adds `--canny-thresholds` to `cmd`, into `text`; a value parseCannyThresholds refuses is
 /// a usage error.

@@ -141,7 +141,7 @@ void addEvalCommand(CLI::App& app, const CliIo& io, CliAction& action) {
   cmd->add_option("--frames", o->frames,
                   "this many frames, evenly spread (default: all); with --track the first "
                   "this many, in order")
-      ->check(CLI::PositiveNumber);
+      ->check(wholeNumberFrom(1));
   CLI::Option* track =
       cmd->add_flag("--track", o->track,
                     "track mode: every frame in order at the scene's frame rate through the "

@@ -221,7 +221,7 @@ void addRenderCommand(CLI::App& app, const CliIo& io, CliAction& action) {
   cmd->add_option("--out", o->out_dir, "output folder (created if missing)")->required();
   addGlOption(cmd, o->gl);
   cmd->add_option("--frames", o->frames, "render only the first N poses")
-      ->check(CLI::PositiveNumber);
+      ->check(wholeNumberFrom(1));
   cmd->add_option("--pose", o->poses,
                   "render this pose instead of the trajectory: X,Y,THETA_DEG (repeatable)");
   cmd->add_option("--poses", o->poses_csv,

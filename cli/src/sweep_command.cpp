@@ -100,7 +100,7 @@ void addSweepCommands(CLI::App& app, const CliIo& io, CliAction& action) {
     scene->needs(param);
     cmd->add_option("--out", o->out, "output folder: sweep.csv, sweep.md, sweep.png")->required();
     cmd->add_option("--frames", o->frames, "frames per point, evenly spread (default 60)")
-        ->check(CLI::PositiveNumber);
+        ->check(wholeNumberFrom(1));
     cmd->add_option("--shard", o->shard,
                     "I/N: run every N-th point starting at I (0 <= I < N); merge with sweep-merge")
         ->check(CLI::Validator(

@@ -21,13 +21,46 @@ std::optional<double> parseNumber(const std::string& text) {
   return v;
 }
 
+namespace {
+
+// Where byte `byte` (1-based, as the parser counts) of `text` is, as "line L, column C".
+std::string textPosition(const std::string& text, std::size_t byte) {
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i + 1 < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+}  // namespace
+
 nlohmann::json readJsonFile(const std::string& path) {
   std::ifstream in = openInputFile(path);
+  std::ostringstream read;
+  read << in.rdbuf();
+  const std::string text = read.str();
   try {
-    return nlohmann::json::parse(in);
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // The parser's own words name its grammar's states; these name what a user sees.
+    const std::size_t byte = e.byte;
+    const std::string what = byte > text.size()
+                                 ? "the text ends before the JSON does"
+                                 : "unexpected '" + std::string(1, text[byte - 1]) + "'";
+    throw SpecError(path + ": malformed JSON at " + textPosition(text, byte) + ": " + what);
   } catch (const nlohmann::json::exception& e) {
-    // parse_error, and out_of_range for a number too large for a double (1e999).
-    throw SpecError(path + ": malformed JSON (" + e.what() + ")");
+    // out_of_range: a number too large for a double (1e999), which the parser quotes.
+    const std::string message = e.what();
+    const std::size_t open = message.find('\''), close = message.rfind('\'');
+    const std::string number =
+        open != std::string::npos && close > open ? message.substr(open + 1, close - open - 1) : "";
+    throw SpecError(path + ": malformed JSON: the number " + number +
+                    " lies beyond a double's range (about 1.8e308)");
   }
 }
 
