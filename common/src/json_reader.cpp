@@ -53,8 +53,8 @@ nlohmann::json readJsonFile(const std::string& path) {
                                  ? "the text ends before the JSON does"
                                  : "unexpected '" + std::string(1, text[byte - 1]) + "'";
     throw SpecError(path + ": malformed JSON at " + textPosition(text, byte) + ": " + what);
-  } catch (const nlohmann::json::exception& e) {
-    // out_of_range: a number too large for a double (1e999), which the parser quotes.
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number too large for a double (1e999), which the parser quotes.
     const std::string message = e.what();
     const std::size_t open = message.find('\''), close = message.rfind('\'');
     const std::string number =

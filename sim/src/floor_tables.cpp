@@ -171,10 +171,6 @@ CarpetTexture::CarpetTexture(const Scene& scene) {
   scale = Eigen::Vector3f(float(2.0 * texture), float(1.0 - light_min), float(-wear));
 }
 
-}  // namespace omnipitch
-
-namespace omnipitch {
-
 namespace {
 
 // The warp shader's signed paint distances (negative on the paint), in float as there.
@@ -209,13 +205,6 @@ float arcPaint(const Eigen::Vector2f& p, const Eigen::Vector4f& arc, const Eigen
 }
 
 }  // namespace
-
-float paintCoverage(float signed_distance, float half_width, float cell) {
-  const float c = std::max(signed_distance + half_width, 0.0f);
-  return std::clamp(
-      (std::min(c + 0.5f * cell, half_width) - std::max(c - 0.5f * cell, -half_width)) / cell, 0.0f,
-      1.0f);
-}
 
 PaintDistanceTexture::PaintDistanceTexture(const FieldModel& field, const FieldSpec& spec) {
   const FieldLineTable lines(field);

@@ -97,8 +97,4 @@ struct PaintDistanceTexture {
   double heightM() const { return ny * kTexelM; }
 };
 
-/// The share of a cell `cell` wide, centred `signed_distance` from the paint, that a band
-/// of half-width `half_width` covers (the warp shader's coverage(), for the tests).
-float paintCoverage(float signed_distance, float half_width, float cell);
-
 }  // namespace omnipitch

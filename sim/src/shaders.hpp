@@ -167,7 +167,7 @@ inline constexpr int kMaxArcs = 16;
 inline constexpr int kMaxDisks = 8;
 inline constexpr int kMaxElements = 64;  // two 32-bit words a cell
 
-// `baked`: the floor fetched from FloorTexture's levels instead (floor_shading "baked").
+// `baked`: the lines' coverage from PaintDistanceTexture instead (floor_shading "baked").
 inline std::string warpFragment(bool baked) {
   return std::string("#version 450 core\n") + (baked ? "#define BAKED_FLOOR\n" : "") +
          DEPTH_TO_DISTANCE R"(
