@@ -208,7 +208,6 @@ float arcPaint(const Eigen::Vector2f& p, const Eigen::Vector4f& arc, const Eigen
 
 PaintDistanceTexture::PaintDistanceTexture(const FieldModel& field, const FieldSpec& spec) {
   const FieldLineTable lines(field);
-  const LineGrid grid(field, spec);
   const float t = float(kTexelM);
   nx = static_cast<int>(std::ceil((spec.length_m + 2 * spec.border_m) / kTexelM)) + 2;
   ny = static_cast<int>(std::ceil((spec.width_m + 2 * spec.border_m) / kTexelM)) + 2;
@@ -216,52 +215,59 @@ PaintDistanceTexture::PaintDistanceTexture(const FieldModel& field, const FieldS
   const int num_segments = static_cast<int>(lines.segments.size());
   const int num_arc_end = num_segments + static_cast<int>(lines.arcs.size());
   const int num_end = num_arc_end + static_cast<int>(lines.disks.size());
+  struct Paint {
+    float distance, half;
+    std::uint32_t id;
+  };
+  const auto paintOf = [&](int k, const Eigen::Vector2f& p) -> Paint {
+    if (k < num_segments) {
+      return {segmentPaint(p, lines.segments[k].ends, half_width), half_width,
+              lines.segments[k].id};
+    }
+    if (k < num_arc_end) {
+      const FieldLineTable::Arc& a = lines.arcs[k - num_segments];
+      return {arcPaint(p, a.circle, a.angles, half_width), half_width, a.id};
+    }
+    const FieldLineTable::Disk& d = lines.disks[k - num_arc_end];
+    return {(p - d.disk.head<2>()).norm() - d.disk.z(), d.disk.z(), d.id};
+  };
+  const auto texelAt = [&](int i, int j) {
+    return Eigen::Vector2f((float(i) + 0.5f - 0.5f * float(nx)) * t,
+                           (float(j) + 0.5f - 0.5f * float(ny)) * t);
+  };
   distance_half.resize(static_cast<std::size_t>(nx) * ny * 2);
   ids.resize(static_cast<std::size_t>(nx) * ny);
-  for (int j = 0; j < ny; ++j) {
-    for (int i = 0; i < nx; ++i) {
-      const Eigen::Vector2f p((float(i) + 0.5f - 0.5f * float(nx)) * t,
-                              (float(j) + 0.5f - 0.5f * float(ny)) * t);
-      // The cell's candidates hold every element within LineGrid::kMarginM of the texel;
-      // a nearest paint farther than that is looked for among all elements.
-      const int ci =
-          static_cast<int>(std::floor((double(p.x()) - grid.origin_m.x()) / LineGrid::kCellM));
-      const int cj =
-          static_cast<int>(std::floor((double(p.y()) - grid.origin_m.y()) / LineGrid::kCellM));
-      const bool in_grid = ci >= 0 && cj >= 0 && ci < grid.nx && cj < grid.ny;
-      float nearest = std::numeric_limits<float>::infinity(), half = half_width;
-      std::uint32_t id = 0;
-      const auto search = [&](bool candidates_only) {
-        for (int k = 0; k < num_end; ++k) {
-          if (candidates_only && !grid.has(ci, cj, k)) continue;
-          float sd, h = half_width;
-          std::uint32_t element_id;
-          if (k < num_segments) {
-            sd = segmentPaint(p, lines.segments[k].ends, half_width);
-            element_id = lines.segments[k].id;
-          } else if (k < num_arc_end) {
-            const FieldLineTable::Arc& a = lines.arcs[k - num_segments];
-            sd = arcPaint(p, a.circle, a.angles, half_width);
-            element_id = a.id;
-          } else {
-            const FieldLineTable::Disk& d = lines.disks[k - num_arc_end];
-            sd = (p - d.disk.head<2>()).norm() - d.disk.z();
-            h = d.disk.z();
-            element_id = d.id;
+  // Block by block of kBlock x kBlock texels: every distance is 1-Lipschitz, so an element
+  // whose distance at the block's middle exceeds the least there by more than the block's
+  // diagonal is nearest at none of its texels; the others are evaluated at each.
+  constexpr int kBlock = 16;
+  const float reach = std::sqrt(2.0f) * kBlock * t + 1e-4f;  // the diagonal, and rounding
+  std::vector<int> candidates;
+  for (int bj = 0; bj < ny; bj += kBlock) {
+    for (int bi = 0; bi < nx; bi += kBlock) {
+      const Eigen::Vector2f middle =
+          0.5f * (texelAt(bi, bj) + texelAt(bi + kBlock - 1, bj + kBlock - 1));
+      std::vector<float> at_middle(static_cast<std::size_t>(num_end));
+      for (int k = 0; k < num_end; ++k) at_middle[k] = paintOf(k, middle).distance;
+      const float least = *std::min_element(at_middle.begin(), at_middle.end());
+      candidates.clear();
+      for (int k = 0; k < num_end; ++k) {
+        if (at_middle[k] - least <= reach) candidates.push_back(k);
+      }
+      for (int j = bj; j < std::min(bj + kBlock, ny); ++j) {
+        for (int i = bi; i < std::min(bi + kBlock, nx); ++i) {
+          const Eigen::Vector2f p = texelAt(i, j);
+          Paint nearest{std::numeric_limits<float>::infinity(), half_width, 0};
+          for (const int k : candidates) {
+            const Paint paint = paintOf(k, p);
+            if (paint.distance < nearest.distance) nearest = paint;
           }
-          if (sd < nearest) {
-            nearest = sd;
-            half = h;
-            id = element_id;
-          }
+          const std::size_t at = static_cast<std::size_t>(j) * nx + i;
+          distance_half[2 * at] = nearest.distance;
+          distance_half[2 * at + 1] = nearest.half;
+          ids[at] = static_cast<std::uint16_t>(nearest.id);
         }
-      };
-      if (in_grid) search(true);
-      if (!(nearest <= float(LineGrid::kMarginM))) search(false);
-      const std::size_t at = static_cast<std::size_t>(j) * nx + i;
-      distance_half[2 * at] = nearest;
-      distance_half[2 * at + 1] = half;
-      ids[at] = static_cast<std::uint16_t>(id);
+      }
     }
   }
 }

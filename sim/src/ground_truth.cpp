@@ -24,18 +24,8 @@ cv::Mat lineMask(const cv::Mat& sample_ids, int ss, std::uint16_t first_line,
   return mask;
 }
 
-double circleVisibility(const cv::Mat& sample_ids, int ss, const CameraModel& camera,
-                        const Pose2& field_from_robot, double radius_m, std::uint16_t circle_id) {
-  const int width = sample_ids.cols / ss, height = sample_ids.rows / ss;
-  const auto blockHas = [&](int u, int v) {
-    for (int j = v * ss; j < (v + 1) * ss; ++j) {
-      const std::uint16_t* row = sample_ids.ptr<std::uint16_t>(j);
-      for (int i = u * ss; i < (u + 1) * ss; ++i) {
-        if (row[i] == circle_id) return true;
-      }
-    }
-    return false;
-  };
+double circleVisibility(const cv::Mat& line_mask, const CameraModel& camera,
+                        const Pose2& field_from_robot, double radius_m) {
   const Pose2 robot_from_field = field_from_robot.inverse();
   int seen = 0;
   for (int k = 0; k < kCircleVisibilityPoints; ++k) {
@@ -45,8 +35,8 @@ double circleVisibility(const cv::Mat& sample_ids, int ss, const CameraModel& ca
     if (!px) continue;
     const int u = static_cast<int>(std::lround(px->x())),
               v = static_cast<int>(std::lround(px->y()));
-    if (u < 0 || v < 0 || u >= width || v >= height) continue;
-    if (blockHas(u, v)) ++seen;
+    if (u < 0 || v < 0 || u >= line_mask.cols || v >= line_mask.rows) continue;
+    if (line_mask.at<std::uint8_t>(v, u) != 0) ++seen;
   }
   return static_cast<double>(seen) / kCircleVisibilityPoints;
 }

@@ -22,8 +22,11 @@ constexpr int kCircleVisibilityPoints = 720;
 
 /// The share of kCircleVisibilityPoints points along the centerline of the center circle
 /// (radius `radius_m` about the center spot) whose pixel, seen by `camera` from
-/// `field_from_robot`, has a sample showing the circle (`circle_id`).
-double circleVisibility(const cv::Mat& sample_ids, int ss, const CameraModel& camera,
-                        const Pose2& field_from_robot, double radius_m, std::uint16_t circle_id);
+/// `field_from_robot`, is in `line_mask` (lineMask's). Any line's paint counts, not the
+/// circle's only: a sample shows one element, so where the halfway line crosses the circle
+/// the crossing's samples show one of the two, and the circle is seen there all the same.
+/// Off a crossing the paint in a circle point's pixel is the circle's.
+double circleVisibility(const cv::Mat& line_mask, const CameraModel& camera,
+                        const Pose2& field_from_robot, double radius_m);
 
 }  // namespace omnipitch

@@ -91,7 +91,6 @@ struct OmniRenderer::Impl {
   const CameraModel& camera;
   FieldModel field;
   int width, height, ss, face_px;
-  std::uint16_t circle_id = 0;
   std::optional<CubePass> cube;
   std::optional<WarpPass> warp;
   cv::Mat gain;  // sensorGain(), computed once
@@ -108,12 +107,6 @@ struct OmniRenderer::Impl {
         height(camera.height()),
         ss(s.supersample),
         face_px(s.cube_face_px > 0 ? s.cube_face_px : cubeFaceSizeFor(camera)) {
-    for (const LineElement& e : field.elements()) {
-      if (e.kind == LineKind::kCenterCircle) {
-        circle_id =
-            static_cast<std::uint16_t>(surface_id::kFirstLine + (&e - field.elements().data()));
-      }
-    }
     checkViewpointAboveBody(scene, camera);
     const SampleTables tables(camera, ss, face_px);
     cube.emplace(scene, camera.viewpoint().z(), face_px, tables.faces());
@@ -163,8 +156,8 @@ struct OmniRenderer::Impl {
     out.line_mask =
         lineMask(ids, ss, surface_id::kFirstLine,
                  static_cast<std::uint16_t>(surface_id::kFirstLine + field.elements().size()));
-    out.circle_visible = circleVisibility(ids, ss, camera, field_from_robot,
-                                          scene.field.center_circle_radius_m, circle_id);
+    out.circle_visible = circleVisibility(out.line_mask, camera, field_from_robot,
+                                          scene.field.center_circle_radius_m);
     if (keep_sample_ids) out.sample_ids = ids.clone();
 
     // Color: average the samples (in 8 bits, exact to rounding), then the sensor.

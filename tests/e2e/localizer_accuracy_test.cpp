@@ -81,7 +81,10 @@ TEST_CASE("a robot standing on a line: the line through it is admitted and the p
   const SuccessThresholds right;
   std::vector<FrameScore> with_scores, without_scores;
   int admitting = 0;
-  for (int k = 0; k < 30; ++k) {
+  // 90 frames: the p95 of 30 is their second worst, which the floor's rendering (analytic or
+  // baked) moved by 3 mm without near lines and not at all with them.
+  constexpr int kFrames = 90;
+  for (int k = 0; k < kFrames; ++k) {
     const double beside = 0.2 * unit(rng), along = unit(rng), heading = M_PI * (2 * unit(rng) - 1);
     const Pose2 truth = k % 3 == 0   ? Pose2(beside, -6 + 12 * along, heading)
                         : k % 3 == 1 ? Pose2(-10 + 20 * along, 7.0 - beside, heading)
@@ -96,11 +99,11 @@ TEST_CASE("a robot standing on a line: the line through it is admitted and the p
   }
   const ScoreSummary s = summarize(with_scores, right), s0 = summarize(without_scores, right);
   std::printf(
-      "standing on a line, 30 frames: %d admit a near line; success %.1f %% (without near lines "
+      "standing on a line, %d frames: %d admit a near line; success %.1f %% (without near lines "
       "%.1f %%), position median %.2f cm (%.2f), p95 %.2f cm (%.2f)\n",
-      admitting, 100 * s.success_rate, 100 * s0.success_rate, 100 * s.position_m.median,
+      kFrames, admitting, 100 * s.success_rate, 100 * s0.success_rate, 100 * s.position_m.median,
       100 * s0.position_m.median, 100 * s.position_m.p95, 100 * s0.position_m.p95);
-  CHECK(admitting >= 24);
+  CHECK(admitting >= 0.8 * kFrames);
   CHECK(s.success_rate >= 0.95);
   // Near lines are the finest the camera sees (1 cm per pixel at 1 m): they must not make
   // the pose worse.

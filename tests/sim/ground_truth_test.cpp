@@ -56,20 +56,29 @@ TEST_CASE("a pixel is in the line mask when any of its samples shows a line") {
   CHECK(mask.at<std::uint8_t>(5, 9) == 255);
 }
 
-TEST_CASE("the circle's visibility is the share of its centerline whose pixels show it") {
+TEST_CASE("the circle's visibility is the share of its centerline whose pixels show paint") {
   const OmniCamera camera(truthScene().mirror);
   const Pose2 pose(-1.5, 0.8, 0.3);
-  const std::uint16_t circle = 40;
+  const std::uint16_t circle = surface_id::kFirstLine + 3, halfway = surface_id::kFirstLine + 2;
+  const std::uint16_t end_line = surface_id::kFirstLine + 20;
   const int ss = 2;
+  const double radius = truthScene().field.center_circle_radius_m;
+  const auto visibility = [&](const cv::Mat& ids) {
+    return circleVisibility(lineMask(ids, ss, surface_id::kFirstLine, end_line), camera, pose,
+                            radius);
+  };
   // The points fall on pixels rounded from the same projection: whole, half, none.
-  CHECK(circleVisibility(paintedCircle(camera, pose, ss, 0, 2 * M_PI, circle), ss, camera, pose,
-                         truthScene().field.center_circle_radius_m,
-                         circle) == Approx(1.0).margin(0.01));
-  CHECK(circleVisibility(paintedCircle(camera, pose, ss, 0, M_PI, circle), ss, camera, pose,
-                         truthScene().field.center_circle_radius_m,
-                         circle) == Approx(0.5).margin(0.02));
-  CHECK(circleVisibility(paintedCircle(camera, pose, ss, 0, 2 * M_PI, circle + 1), ss, camera, pose,
-                         truthScene().field.center_circle_radius_m, circle) == 0.0);
+  CHECK(visibility(paintedCircle(camera, pose, ss, 0, 2 * M_PI, circle)) ==
+        Approx(1.0).margin(0.01));
+  CHECK(visibility(paintedCircle(camera, pose, ss, 0, M_PI, circle)) == Approx(0.5).margin(0.02));
+  CHECK(visibility(paintedCircle(camera, pose, ss, 0, 2 * M_PI, surface_id::kFirstRobot)) == 0.0);
+  // Where the halfway line crosses the circle its samples show the line: the circle is seen.
+  cv::Mat crossed = paintedCircle(camera, pose, ss, 0, 2 * M_PI, circle);
+  const cv::Mat line_at_crossings =
+      paintedCircle(camera, pose, ss, 0.45 * M_PI, 0.55 * M_PI, halfway) |
+      paintedCircle(camera, pose, ss, 1.45 * M_PI, 1.55 * M_PI, halfway);
+  line_at_crossings.copyTo(crossed, line_at_crossings != 0);
+  CHECK(visibility(crossed) == Approx(1.0).margin(0.01));
 }
 
 TEST_CASE("a scene's objects: the body first, then robots, goals, ball and clutter as placed") {

@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -531,12 +532,11 @@ TEST_CASE("the exposure's automatic instants follow the other robots' motion too
   CHECK(standing.lastTiming().instants == 1);
 }
 
-// floor_shading "baked" (PaintDistanceTexture): the floor as the analytic warp shades it,
-// judged by the bars for a new floor (the issue "Speed by design"): the line masks agree on
-// 99.5 % of the line pixels or more, the mean grey difference is 1.5 levels or less.
+// floor_shading "baked" (PaintDistanceTexture): the floor as the analytic warp shades it, judged by
+// the bars for a new floor (the issue "Speed by design"): the line masks agree on 99.5 % of the
+// line pixels or more, the mean grey difference is 1.5 levels or less, circle_visible within 0.01.
 // Measured on 60 frames each of standard, occlusion/stress_drive, robustness/lab_like and
-// lab6x4: 99.99-100.00 % and 0.000-0.001 levels. Not yet the default: circle_visible
-// differs by up to 0.015-0.032 (the bar: 0.01), where two lines' paint ties at a crossing.
+// lab6x4: 99.99-100.00 %, 0.000-0.001 levels and 0.000 (docs/renderer.md).
 TEST_CASE("the baked paint distance renders the analytic warp's floor", "[gl]") {
   for (const char* path : {"scenes/standard.json", "scenes/lab6x4.json"}) {
     Scene scene = loadScene(test::sourcePath(path));
@@ -544,7 +544,7 @@ TEST_CASE("the baked paint distance renders the analytic warp's floor", "[gl]") 
     scene.floor_shading = FloorShading::kBaked;
     OmniRenderer baked(scene);
     long line_pixels = 0, agree = 0;
-    double grey = 0;
+    double grey = 0, circle_difference = 0;
     for (const int i : {0, 150, 300, 450}) {
       const Pose2& pose =
           scene.trajectory.at(static_cast<std::size_t>(i) % scene.trajectory.size());
@@ -556,10 +556,14 @@ TEST_CASE("the baked paint distance renders the analytic warp's floor", "[gl]") 
       cv::cvtColor(b.image, gb, cv::COLOR_BGR2GRAY);
       cv::absdiff(ga, gb, d);
       grey += cv::mean(d)[0] / 4;
+      circle_difference =
+          std::max(circle_difference, std::abs(a.circle_visible - b.circle_visible));
     }
-    INFO(path << ": " << agree << " of " << line_pixels << " line pixels, grey " << grey);
+    INFO(path << ": " << agree << " of " << line_pixels << " line pixels, grey " << grey
+              << ", circle_visible " << circle_difference);
     REQUIRE(line_pixels > 10000);
     CHECK(agree >= 0.995 * line_pixels);
     CHECK(grey <= 1.5);
+    CHECK(circle_difference <= 0.01);
   }
 }

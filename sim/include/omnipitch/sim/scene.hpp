@@ -120,8 +120,8 @@ struct SceneCameraSpec {
 
 /// How the warp shades the floor's lines: the paint distance of each line element of the
 /// sample's cell, or the nearest paint's distance baked once per scene and read back
-/// (PaintDistanceTexture; not yet the default: `circle_visible` differs where two lines'
-/// paint ties at a crossing, docs/renderer.md).
+/// (PaintDistanceTexture; the same floor, not yet the default: docs/renderer.md says what
+/// holds it back).
 enum class FloorShading { kAnalytic, kBaked };
 
 struct Scene {
