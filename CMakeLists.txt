@@ -36,11 +36,12 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_UNITY_BUILD ${OMNIPITCH_UNITY})
 
 # What the installable core needs (field, mirror, localizer, calib, scoring): Eigen,
-# nlohmann-json, OpenCV's core modules and Ceres (calib). Everything else only where it is built.
+# nlohmann-json, OpenCV's core modules, zlib (localizer) and Ceres (calib). Everything else only where it is built.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Ceres 2.1 REQUIRED)  # calib's nonlinear fits
+find_package(ZLIB REQUIRED)  # the CRCs of PNG files (readImageFile)
 if(OMNIPITCH_BUILD_SIM)
   find_package(fmt 9 REQUIRED)  # text output of the renderer, the harness and the CLI
   find_package(glm REQUIRED)

@@ -1,7 +1,5 @@
 #include "omnipitch/calib/calibrate.hpp"
 
-#include <opencv2/imgcodecs.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -10,6 +8,7 @@
 #include "omnipitch/calib/center_fit.hpp"
 #include "omnipitch/calib/distance_table.hpp"
 #include "omnipitch/common/error.hpp"
+#include "omnipitch/localizer/image_file.hpp"
 
 namespace omnipitch {
 namespace {
@@ -67,8 +66,7 @@ SourceSamples samplesFrom(const CalibrationFitOptions& o) {
   out.center = o.center_px;
   out.robust_passes = o.robust_passes;
   if (o.source == CalibrationSource::kCarpet) {
-    const cv::Mat grey = cv::imread(o.path, cv::IMREAD_GRAYSCALE);
-    if (grey.empty()) throw InputError(o.path + ": cannot read the image");
+    const cv::Mat grey = readImageFile(o.path, ImageColor::kGrey);
     // The carpet image is a crop around the mirror center unless its origin is given.
     const Eigen::Vector2d origin = o.origin_px.value_or(
         Eigen::Vector2d(o.center_px - Eigen::Vector2d(grey.cols / 2, grey.rows / 2)));
@@ -153,8 +151,7 @@ CalibrationReport fitCalibration(const CalibrationFitOptions& o) {
     truncated_at = fall;
   }
   if (!o.mask_path.empty()) {
-    if (cv::imread(o.mask_path, cv::IMREAD_GRAYSCALE).empty())
-      throw InputError(o.mask_path + ": cannot read the mask (a PNG expected)");
+    readImageFile(o.mask_path, ImageColor::kGrey, "mask");  // throws where it cannot be read
     fit.calibration.setMaskPath(o.mask_path);
   }
   std::vector<DistanceBandResidual> bands;

@@ -2,7 +2,6 @@
 // what teams record (`calib refine`: refine_command.cpp).
 
 #include <fmt/format.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -20,6 +19,7 @@
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
+#include "omnipitch/localizer/image_file.hpp"
 #include "omnipitch/localizer/search_mask.hpp"
 #include "omnipitch/report/plot.hpp"
 
@@ -28,8 +28,7 @@ namespace omnipitch {
 std::vector<cv::Mat> readFrames(const std::vector<std::string>& paths) {
   std::vector<cv::Mat> frames;
   for (const std::string& f : paths) {
-    frames.push_back(cv::imread(f, cv::IMREAD_COLOR));
-    if (frames.back().empty()) throw InputError(f + ": cannot read the image");
+    frames.push_back(readImageFile(f, ImageColor::kBgr));
     if (frames.back().size() != frames.front().size())
       throw InputError(f + ": its size differs from " + paths.front() + "'s");
   }
@@ -305,7 +304,7 @@ void addMaskCommand(CLI::App* calib, const CliIo& io, CliAction& action) {
       "mask",
       "Derive a search mask from frames of a moving robot: pixels dark in all of them, "
       "edges found in all of them (body, struts) and outside the mirror are left out");
-  cmd->add_option("FRAME", o->frames, "recorded frames (PNG or JPEG), a few")->required();
+  cmd->add_option("FRAME", o->frames, "recorded frames (PNG, JPEG or BMP), a few")->required();
   cmd->add_option("--center", o->center, "the mirror center: U,V pixels")
       ->required()
       ->check(kPixelValidator);
@@ -331,7 +330,7 @@ void addRimCommand(CLI::App* calib, const CliIo& io, CliAction& action) {
       "Find the mirror's image in frames of a moving robot, with no calibration: the circle "
       "inside which the frames differ (calib/mirror_image.hpp); its center and radius are "
       "what --center and --radius of `calib fit` and `calib mask` ask for");
-  cmd->add_option("FRAME", o->frames, "recorded frames (PNG or JPEG) at different poses, 2 or more")
+  cmd->add_option("FRAME", o->frames, "recorded frames (PNG, JPEG or BMP) at different poses, 2 or more")
       ->required();
   cmd->add_option("--json", o->json, "also write the result to this JSON file");
   cmd->callback([&action, &io, o] { action = [&io, o] { return runRim(*o, io); }; });

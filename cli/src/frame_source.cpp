@@ -1,13 +1,13 @@
 #include "frame_source.hpp"
 
 #include <fmt/format.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include <utility>
 
 #include "commands.hpp"
 #include "omnipitch/calib/center_check.hpp"
 #include "omnipitch/common/error.hpp"
+#include "omnipitch/localizer/image_file.hpp"
 
 namespace omnipitch {
 
@@ -49,8 +49,7 @@ FrameSource::FrameSource(const FrameSourceOptions& options)
 }
 
 cv::Mat FrameSource::read(const std::string& path) {
-  cv::Mat frame = cv::imread(path, cv::IMREAD_COLOR);
-  if (frame.empty()) throw InputError(path + ": cannot read the image (PNG or JPEG expected)");
+  cv::Mat frame = readImageFile(path, ImageColor::kBgr);
   if (!localizer_) {
     if (!size_.empty() && frame.size() != size_) {
       throw InputError(path + ": image is " + std::to_string(frame.cols) + "x" +

@@ -132,7 +132,7 @@ void addLocalizeCommand(CLI::App& app, const CliIo& io, CliAction& action) {
       "write <image>_omni.png (segments, circle candidates, center and the field model at the "
       "estimated pose over the frame) and "
       "<image>_top.png (the field model and the rectified segments at the estimated pose)");
-  cmd->add_option("IMAGE", o->images, "omni frames (PNG or JPEG)")->required();
+  cmd->add_option("IMAGE", o->images, "omni frames (PNG, JPEG or BMP)")->required();
   cmd->callback([&action, &io, o] { action = [&io, o] { return runLocalize(*o, io); }; });
 }
 

@@ -9,7 +9,6 @@
 #include <memory>
 #include <optional>
 #include <ostream>
-#include <sstream>
 
 #include "commands.hpp"
 #include "frame_source.hpp"
@@ -18,6 +17,7 @@
 #include "omnipitch/calib/localizing_observer.hpp"
 #include "omnipitch/calib/refine.hpp"
 #include "omnipitch/cli/cli.hpp"
+#include "omnipitch/common/csv.hpp"
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
@@ -38,10 +38,11 @@ struct RefineCliOptions {
 // "center,radial,tilt" into the options; throws InputError for anything else.
 void parseFitList(const std::string& text, RefineOptions* options) {
   options->fit_center = options->fit_radial = options->fit_tilt = false;
-  std::istringstream s(text);
-  std::string item;
-  while (std::getline(s, item, ',')) {
-    if (item == "center") {
+  for (const std::string& item : splitList(text)) {
+    if (item.empty()) {
+      throw InputError("'" + text + "': an empty item; expected center, radial or tilt, " +
+                       "comma-separated");
+    } else if (item == "center") {
       options->fit_center = true;
     } else if (item == "radial") {
       options->fit_radial = true;
@@ -235,9 +236,11 @@ void parseHeights(const std::string& text, BootstrapOptions& options) {
 // "hyperbolic,tangent" into the families; throws InputError for anything else.
 std::vector<RadialLawFamily> parseLawList(const std::string& text) {
   std::vector<RadialLawFamily> families;
-  std::istringstream s(text);
-  std::string item;
-  while (std::getline(s, item, ',')) families.push_back(parseRadialLawFamily(item));
+  for (const std::string& item : splitList(text)) {
+    if (item.empty())
+      throw InputError("'" + text + "': an empty item; expected radial laws, comma-separated");
+    families.push_back(parseRadialLawFamily(item));
+  }
   if (families.empty()) throw InputError("'" + text + "': expected radial laws, comma-separated");
   return families;
 }
@@ -414,7 +417,7 @@ void addCalibRefineCommand(CLI::App* calib, const CliIo& io, CliAction& action) 
       "refine",
       "Refit a calibration's mirror center and radial polynomial, with every frame's pose, to "
       "the line edges of frames taken on a known field (no carpet, no table)");
-  cmd->add_option("FRAME", o->frames, "frames taken on the field (PNG or JPEG)")->required();
+  cmd->add_option("FRAME", o->frames, "frames taken on the field (PNG, JPEG or BMP)")->required();
   addFrameSourceOptions(cmd, o->source);
   cmd->add_option("--out", o->out, "refined calibration file to write")->required();
   cmd->add_option("--report", o->report,

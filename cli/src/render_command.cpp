@@ -252,7 +252,7 @@ void addTwinCommand(CLI::App& app, const CliIo& io, CliAction& action) {
       "twin",
       "Localize real frames, render each one's twin through its calibration at that pose, and "
       "compare their line edges by floor distance");
-  cmd->add_option("FRAME", o->frames, "real omni frames (PNG or JPEG)")->required();
+  cmd->add_option("FRAME", o->frames, "real omni frames (PNG, JPEG or BMP)")->required();
   addFrameSourceOptions(cmd, o->source);
   cmd->add_option("--height", o->twin.viewpoint_height_m,
                   "the viewpoint's height above the floor, metres (default: the calibration's "

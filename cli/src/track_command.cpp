@@ -127,7 +127,7 @@ void addTrackCommand(CLI::App& app, const CliIo& io, CliAction& action) {
       ->excludes(initial);
   cmd->add_option("--format", o->format, "output: csv or jsonl")
       ->check(CLI::IsMember({"csv", "jsonl"}));
-  cmd->add_option("FRAME", o->images, "omni frames (PNG or JPEG), in order")->required();
+  cmd->add_option("FRAME", o->images, "omni frames (PNG, JPEG or BMP), in order")->required();
   cmd->callback([&action, &io, o] { action = [&io, o] { return runTrack(*o, io); }; });
 }
 

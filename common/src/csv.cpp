@@ -59,6 +59,7 @@ CsvFile readCsv(const std::string& path) {
   std::string line;
   if (!std::getline(in, line)) throw InputError(path + ": empty file, expected a header");
   if (!line.empty() && line.back() == '\r') line.pop_back();
+  dropByteOrderMark(line);
   f.header = splitCsv(line);
   for (std::size_t i = 0; i < f.header.size(); ++i) f.columns[f.header[i]] = i;
   for (int n = 2; std::getline(in, line); ++n) {
@@ -67,6 +68,22 @@ CsvFile readCsv(const std::string& path) {
     f.rows.push_back({n, splitCsv(line)});
   }
   return f;
+}
+
+void dropByteOrderMark(std::string& first_line) {
+  if (first_line.rfind("\xef\xbb\xbf", 0) == 0) first_line.erase(0, 3);
+}
+
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> items(1);
+  for (const char c : text) {
+    if (c == ',') {
+      items.emplace_back();
+    } else {
+      items.back() += c;
+    }
+  }
+  return items;
 }
 
 std::string csvField(const std::string& text) {

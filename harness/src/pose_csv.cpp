@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "omnipitch/common/csv.hpp"
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/units.hpp"
@@ -29,6 +30,7 @@ std::vector<Pose2> readPoseCsv(const std::string& path) {
   if (!std::getline(in, line))
     throw InputError(path + ": empty file, expected the header x_m,y_m,theta_deg");
   if (!line.empty() && line.back() == '\r') line.pop_back();
+  dropByteOrderMark(line);
   if (line != "x_m,y_m,theta_deg") {
     throw InputError(path + ": line 1: expected the header x_m,y_m,theta_deg, got '" + line + "'");
   }

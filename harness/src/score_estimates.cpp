@@ -30,14 +30,21 @@ void requireFullRows(const CsvFile& f) {
 }
 
 // The frame index at the end of an image file's stem (frame_000123.png: 123).
-int frameOfImage(const CsvFile& f, int line, const std::string& image) {
+// The frame index an image's name ends in (frame_000012.png: 12), if it ends in one.
+std::optional<int> indexInName(const std::string& image) {
   const std::string stem = std::filesystem::path(image).stem().string();
   const std::size_t digits = stem.find_last_not_of("0123456789");
   const std::string tail = digits == std::string::npos ? stem : stem.substr(digits + 1);
-  if (tail.empty() || tail.size() > 9)
+  if (tail.empty() || tail.size() > 9) return std::nullopt;
+  return std::stoi(tail);
+}
+
+int frameOfImage(const CsvFile& f, int line, const std::string& image) {
+  const std::optional<int> index = indexInName(image);
+  if (!index)
     throw InputError(f.path + ": line " + std::to_string(line) + ": image '" + image +
                      "': its name does not end in a frame index");
-  return std::stoi(tail);
+  return *index;
 }
 
 }  // namespace
@@ -82,6 +89,15 @@ EvalResult scoreEstimates(const ScoreOptions& options) {
   for (const auto& [line, cells] : est.rows) {
     const int frame = has_frame ? wholeNumber(est, line, cells[est.column("frame")], "frame")
                                 : frameOfImage(est, line, cells[est.column("image")]);
+    // Both columns: an image whose name holds another index than the frame is a mix-up.
+    if (has_frame && est.columns.count("image") > 0) {
+      const std::string& image = cells[est.column("image")];
+      const std::optional<int> index = indexInName(image);
+      if (index && *index != frame)
+        throw InputError(est.path + ": line " + std::to_string(line) + ": frame " +
+                         std::to_string(frame) + " but image '" + image + "' (frame " +
+                         std::to_string(*index) + "): the columns disagree");
+    }
     const auto it = by_frame.find(frame);
     if (it == by_frame.end())
       throw InputError(est.path + ": line " + std::to_string(line) + ": frame " +

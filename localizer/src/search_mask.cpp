@@ -1,19 +1,18 @@
 #include "omnipitch/localizer/search_mask.hpp"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
 
 #include "omnipitch/common/error.hpp"
+#include "omnipitch/localizer/image_file.hpp"
 #include "omnipitch/localizer/localizer.hpp"
 
 namespace omnipitch {
 
 cv::Mat readMaskPng(const std::string& path, cv::Size size) {
-  const cv::Mat mask = cv::imread(path, cv::IMREAD_GRAYSCALE);
-  if (mask.empty()) throw InputError(path + ": cannot read the mask (a PNG expected)");
+  const cv::Mat mask = readImageFile(path, ImageColor::kGrey, "mask");
   if (mask.size() != size)
     throw InputError(path + ": the mask is " + std::to_string(mask.cols) + "x" +
                      std::to_string(mask.rows) + ", the images " + std::to_string(size.width) +

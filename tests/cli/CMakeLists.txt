@@ -5,7 +5,7 @@ omnipitch_test(cli SOURCES cli_test.cpp DEPS omnipitch::cli opencv_imgcodecs ope
 # under the sanitizers, which see the same code in the renderer's, the CLI's and the
 # sweep's tests).
 omnipitch_test(cli_process PREFIX cli SOURCES bad_input_test.cpp
-               DEPS nlohmann_json::nlohmann_json opencv_imgcodecs)
+               DEPS nlohmann_json::nlohmann_json opencv_imgcodecs ZLIB::ZLIB)
 set(process_tests omnipitch_cli_process_tests)
 if(NOT OMNIPITCH_SANITIZE)
   omnipitch_test(cli_long PREFIX cli LABELS long SOURCES determinism_test.cpp sweep_resume_test.cpp

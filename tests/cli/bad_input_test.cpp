@@ -3,6 +3,7 @@
 // end with its exit code (2: usage, 1: bad data), one line on stderr that names what is
 // wrong (CLI11 adds "Run with --help ..." to a usage error), and nothing left behind.
 
+#include <zlib.h>
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -10,11 +11,13 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <string>
@@ -136,6 +139,23 @@ const std::string kMirror = sourcePath("scenes/mirrors/default.json");
 const std::string kScene = sourcePath("scenes/standard.json");
 const std::string kLabFrame = sourcePath("data/real/cnc-lab-2015/log-image-0001.png");
 const std::string kCarpet = sourcePath("scenes/real/cnc-lab-2015/calib-carpet.json");
+
+// The lab's first frame, its bytes changed by `edit`, as `name`; and the same frame as JPEG.
+Setup labFrame(const std::string& name, std::function<void(std::string&)> edit, bool jpeg = false) {
+  return [=](const fs::path& dir) {
+    std::string bytes;
+    if (jpeg) {
+      std::vector<std::uint8_t> encoded;
+      cv::imencode(".jpg", cv::imread(kLabFrame), encoded);
+      bytes.assign(encoded.begin(), encoded.end());
+    } else {
+      std::ifstream in(kLabFrame, std::ios::binary);
+      bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    edit(bytes);
+    write(dir / name, bytes);
+  };
+}
 
 std::vector<std::string> localize(const std::vector<std::string>& more) {
   std::vector<std::string> a = {"localize", "--mirror", kMirror, "--field", kField};
@@ -381,6 +401,30 @@ TEST_CASE("bad input: images, masks and CSV files") {
           {"frame missing", {}, localize({"x.png"}), kData, "x.png: cannot read the image"},
           {"frame is text", files({{"x.png", "not a picture"}}), localize({"x.png"}), kData,
            "x.png: cannot read the image"},
+          // The decoders' own lines (libpng's "Read Error", "IDAT: CRC error", libjpeg's
+          // "Premature end of JPEG file") and OpenCV's size assertion never show.
+          {"frame empty", files({{"x.png", ""}}), localize({"x.png"}), kData,
+           "x.png: cannot read the image: the file is empty"},
+          {"frame cut short", labFrame("x.png", [](std::string& b) { b.resize(5000); }),
+           localize({"x.png"}), kData, "x.png: cannot read the image (a PNG): truncated"},
+          {"frame with a damaged chunk",
+           labFrame("x.png", [](std::string& b) { b[b.find("IDAT") + 10] ^= 0x5a; }),
+           localize({"x.png"}), kData, "fails its CRC check"},
+          {"frame of 65535 x 65535 px",
+           labFrame("x.png",
+                    [](std::string& b) {
+                      // IHDR's width and height, and its CRC over type and data again.
+                      b.replace(16, 8, std::string("\x00\x00\xff\xff\x00\x00\xff\xff", 8));
+                      const auto crc = static_cast<std::uint32_t>(
+                          crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(&b[12]), 17));
+                      for (int k = 0; k < 4; ++k)
+                        b[29 + k] = static_cast<char>(crc >> (24 - 8 * k));
+                    }),
+           localize({"x.png"}), kData, "its header says 65535x65535 px, expected 1 to 16384"},
+          {"JPEG frame cut short",
+           labFrame(
+               "x.jpg", [](std::string& b) { b.resize(b.size() / 2); }, true),
+           localize({"x.jpg"}), kData, "x.jpg: cannot read the image (a JPEG): truncated"},
           {"frame of another size than the mirror's",
            {},
            localize({kLabFrame}),
@@ -591,6 +635,18 @@ TEST_CASE("bad input: flags, standard input and outputs") {
            {"sweep", kScene, "--param", "mirror.a_m=0.002:0.003:2.5", "--out", "s"},
            kUsage,
            "STEPS must be a whole number"},
+          {"--fit with a trailing comma",
+           {},
+           {"calib", "refine", kLabFrame, "--calib", kCarpet, "--field", kField, "--out", "c.json",
+            "--fit", "center,"},
+           kUsage,
+           "'center,': an empty item"},
+          {"--laws with an empty item",
+           {},
+           {"calib", "bootstrap", kLabFrame, "--field", kField, "--out", "c.json", "--laws",
+            "hyperbolic,,tangent"},
+           kUsage,
+           "an empty item"},
           {"Canny thresholds with a word",
            {},
            localize({"--canny-thresholds", "10,abc", "x.png"}),

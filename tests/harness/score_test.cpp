@@ -76,6 +76,31 @@ TEST_CASE("bad estimates files are one clear error naming the file and the line"
   refused("frame,x_m,y_m,theta_deg\n7,1,2,3\n", "line 2: frame 7 is not in");
   refused("frame,x_m,y_m,theta_deg\n0,1,nan,3\n", "line 2: column y_m");
   refused("frame,x_m,y_m,theta_deg\n0,1,2\n", "line 2: 3 cells");
+  // A frame and an image that name different frames: neither wins.
+  refused("frame,image,x_m,y_m,theta_deg\n0,frame_000001.png,1,2,3\n",
+          "line 2: frame 0 but image 'frame_000001.png' (frame 1): the columns disagree");
+}
+
+// What a spreadsheet's "CSV UTF-8" writes: a byte order mark before the header. Both
+// columns where they agree, and an image name without an index beside a frame.
+TEST_CASE("an estimates file from a spreadsheet scores as the same file without the mark") {
+  const auto dir = test::scratchDir("score_bom");
+  const std::string truth =
+      write(dir, "truth.csv", "frame,x_m,y_m,theta_deg,circle_visible\n0,1,2,3,1\n1,1,2,3,1\n");
+  ScoreOptions o;
+  o.truth_csv = truth;
+  o.estimates_csv =
+      write(dir, "est.csv",
+            "\xef\xbb\xbf"
+            "frame,image,x_m,y_m,theta_deg\n0,frame_000000.png,1.1,2,3\n1,left.png,1,2,3\n");
+  const EvalResult r = scoreEstimates(o);
+  REQUIRE(r.records.size() == 2);
+  CHECK(r.summary.with_pose == 2);
+  CHECK(r.records[0].score.absolute.position_m == Approx(0.1).margin(1e-9));
+  o.truth_csv = write(dir, "truth_bom.csv",
+                      "\xef\xbb\xbf"
+                      "frame,x_m,y_m,theta_deg,circle_visible\n0,1,2,3,1\n1,1,2,3,1\n");
+  CHECK(scoreEstimates(o).summary.with_pose == 2);
 }
 
 }  // namespace omnipitch

@@ -30,8 +30,16 @@ struct CsvFile {
   double number(int line, const std::string& cell, const std::string& column) const;
 };
 
-/// Throws InputError for a file that cannot be read or has no header.
+/// Throws InputError for a file that cannot be read or has no header. A UTF-8 byte order
+/// mark before the header (what a spreadsheet's "CSV UTF-8" writes) is read past.
 CsvFile readCsv(const std::string& path);
+
+/// Removes a UTF-8 byte order mark (EF BB BF) from the start of a file's first line.
+void dropByteOrderMark(std::string& first_line);
+
+/// `text` split at its commas, every item kept: "a,,b" and "a," hold an empty one, which a
+/// flag's list refuses rather than reads past.
+std::vector<std::string> splitList(const std::string& text);
 
 /// `text` as one CSV field: quoted when it holds a comma, a quote or a line break.
 std::string csvField(const std::string& text);

@@ -1,0 +1,26 @@
+#pragma once
+// Frames and masks read from files, checked before a decoder sees them: the decoders
+// (libpng, libjpeg, OpenCV's BMP reader) print their own lines on stderr for a damaged
+// file, and OpenCV answers an oversized header with an assertion that names no file.
+
+#include <opencv2/core.hpp>
+
+#include <string>
+
+#include "omnipitch/mirror/mirror_spec.hpp"  // kMaxImageSidePx
+
+namespace omnipitch {
+
+/// How readImageFile gives the pixels: 8-bit BGR, or 8-bit grey.
+enum class ImageColor { kBgr, kGrey };
+
+/// Reads a PNG, JPEG or BMP image, told apart by its first bytes (not its name). Before
+/// decoding, the file's structure is checked: a PNG's chunks (each whole, its CRC right,
+/// IHDR first, IDAT, IEND last), a JPEG's markers up to its frame header and its end
+/// marker, a BMP's headers and that its pixels are all there; and both sides are between
+/// 1 and kMaxImageSidePx. Throws InputError naming `path` and what is wrong (empty,
+/// truncated, damaged, of another format, too large). `what` names the image in messages
+/// ("image", "mask").
+cv::Mat readImageFile(const std::string& path, ImageColor color, const std::string& what = "image");
+
+}  // namespace omnipitch

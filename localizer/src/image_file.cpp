@@ -1,0 +1,192 @@
+#include "omnipitch/localizer/image_file.hpp"
+
+#include <zlib.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "omnipitch/common/error.hpp"
+#include "omnipitch/common/file_io.hpp"
+
+namespace omnipitch {
+
+namespace {
+
+using Bytes = std::string;
+
+std::uint32_t bigEndian32(const Bytes& b, std::size_t at) {
+  return std::uint32_t(std::uint8_t(b[at])) << 24 | std::uint32_t(std::uint8_t(b[at + 1])) << 16 |
+         std::uint32_t(std::uint8_t(b[at + 2])) << 8 | std::uint32_t(std::uint8_t(b[at + 3]));
+}
+std::uint32_t bigEndian16(const Bytes& b, std::size_t at) {
+  return std::uint32_t(std::uint8_t(b[at])) << 8 | std::uint32_t(std::uint8_t(b[at + 1]));
+}
+std::uint32_t littleEndian32(const Bytes& b, std::size_t at) {
+  return std::uint32_t(std::uint8_t(b[at])) | std::uint32_t(std::uint8_t(b[at + 1])) << 8 |
+         std::uint32_t(std::uint8_t(b[at + 2])) << 16 |
+         std::uint32_t(std::uint8_t(b[at + 3])) << 24;
+}
+std::uint32_t littleEndian16(const Bytes& b, std::size_t at) {
+  return std::uint32_t(std::uint8_t(b[at])) | std::uint32_t(std::uint8_t(b[at + 1])) << 8;
+}
+
+// Bad data, in one message: the file, what it was read as, its format and what is wrong.
+struct Fail {
+  const std::string& path;
+  const std::string& what;
+  const char* format;
+  [[noreturn]] void operator()(const std::string& problem) const {
+    throw InputError(path + ": cannot read the " + what + " (" + format + "): " + problem);
+  }
+};
+
+void checkSides(const Fail& fail, long long width, long long height) {
+  if (width < 1 || height < 1 || width > kMaxImageSidePx || height > kMaxImageSidePx) {
+    fail("its header says " + std::to_string(width) + "x" + std::to_string(height) +
+         " px, expected 1 to " + std::to_string(kMaxImageSidePx) + " px a side");
+  }
+}
+
+std::string chunkName(const Bytes& b, std::size_t at) {
+  std::string name = b.substr(at, 4);
+  for (char& c : name) {
+    if (c < 0x20 || c > 0x7e) c = '?';
+  }
+  return "'" + name + "'";
+}
+
+// PNG (ISO/IEC 15948): the signature, then chunks of length, type, data and a CRC-32 over
+// type and data.
+void checkPng(const Bytes& b, const Fail& fail) {
+  std::size_t at = 8;
+  bool idat = false;
+  for (int index = 0;; ++index) {
+    if (at + 12 > b.size()) {
+      fail(at == b.size()
+               ? "truncated, it ends before its IEND chunk"
+               : "truncated, it ends inside a chunk's header at byte " + std::to_string(at));
+    }
+    const std::uint32_t length = bigEndian32(b, at);
+    const std::string name = chunkName(b, at + 4);
+    if (length > 0x7fffffffu || at + 12 + length > b.size()) {
+      fail("truncated, chunk " + name + " at byte " + std::to_string(at) + " holds " +
+           std::to_string(length) + " bytes, the file ends " + std::to_string(b.size() - at - 8) +
+           " bytes after its header");
+    }
+    const auto* data = reinterpret_cast<const Bytef*>(b.data() + at + 4);
+    const std::uint32_t crc =
+        static_cast<std::uint32_t>(crc32(crc32(0L, Z_NULL, 0), data, length + 4));
+    if (crc != bigEndian32(b, at + 8 + length)) {
+      fail("damaged, chunk " + name + " at byte " + std::to_string(at) + " fails its CRC check");
+    }
+    const std::string type = b.substr(at + 4, 4);
+    if (index == 0) {
+      if (type != "IHDR" || length != 13) fail("damaged, its first chunk is not IHDR");
+      checkSides(fail, bigEndian32(b, at + 8), bigEndian32(b, at + 12));
+    }
+    idat = idat || type == "IDAT";
+    at += 12 + length;
+    if (type == "IEND") break;
+  }
+  if (!idat) fail("damaged, it has no IDAT chunk, no pixels");
+}
+
+// JPEG (ITU T.81): SOI, marker segments up to the frame header (SOFn) that gives the size,
+// and EOI at the end (zero bytes after it are allowed).
+void checkJpeg(const Bytes& b, const Fail& fail) {
+  std::size_t end = b.size();
+  while (end > 2 && b[end - 1] == '\0') --end;
+  if (end < 4 || std::uint8_t(b[end - 2]) != 0xff || std::uint8_t(b[end - 1]) != 0xd9)
+    fail("truncated, it does not end with the end-of-image marker FF D9");
+  std::size_t at = 2;
+  for (;;) {
+    while (at < end && std::uint8_t(b[at]) == 0xff && at + 1 < end &&
+           std::uint8_t(b[at + 1]) == 0xff)
+      ++at;  // fill bytes
+    if (at + 4 > end || std::uint8_t(b[at]) != 0xff)
+      fail("damaged, no frame header (SOF marker) before byte " + std::to_string(at));
+    const std::uint8_t marker = std::uint8_t(b[at + 1]);
+    const std::uint32_t length = bigEndian16(b, at + 2);
+    if (length < 2 || at + 2 + length > end)
+      fail("damaged, the marker segment at byte " + std::to_string(at) + " runs past the end");
+    const bool frame_header =
+        marker >= 0xc0 && marker <= 0xcf && marker != 0xc4 && marker != 0xc8 && marker != 0xcc;
+    if (frame_header) {
+      if (length < 8) fail("damaged, its frame header is too short");
+      checkSides(fail, bigEndian16(b, at + 7), bigEndian16(b, at + 5));
+      return;
+    }
+    if (marker == 0xda) fail("damaged, its scan starts before a frame header");
+    at += 2 + length;
+  }
+}
+
+// BMP: the 14-byte file header ("BM", the pixels' offset) and the info header; an
+// uncompressed one must hold all its rows.
+void checkBmp(const Bytes& b, const Fail& fail) {
+  if (b.size() < 26) fail("truncated, it ends inside its headers");
+  const std::uint32_t offset = littleEndian32(b, 10), info = littleEndian32(b, 14);
+  if (info < 12 || 14 + std::size_t(info) > b.size()) fail("truncated, it ends inside its headers");
+  long long width, height;
+  std::uint32_t bits, compression = 0;
+  if (info == 12) {  // OS/2 BITMAPCOREHEADER
+    width = littleEndian16(b, 18);
+    height = littleEndian16(b, 20);
+    bits = littleEndian16(b, 24);
+  } else {
+    width = static_cast<std::int32_t>(littleEndian32(b, 18));
+    height = static_cast<std::int32_t>(littleEndian32(b, 22));
+    bits = littleEndian16(b, 28);
+    compression = info >= 20 ? littleEndian32(b, 30) : 0;
+  }
+  checkSides(fail, width, height < 0 ? -height : height);
+  if (compression == 0) {  // BI_RGB: rows padded to 4 bytes
+    const long long row = (width * bits + 31) / 32 * 4;
+    const long long needed = offset + row * (height < 0 ? -height : height);
+    if (needed > static_cast<long long>(b.size())) {
+      fail("truncated, its " + std::to_string(width) + "x" +
+           std::to_string(height < 0 ? -height : height) + " pixels need " +
+           std::to_string(needed) + " bytes, the file has " + std::to_string(b.size()));
+    }
+  }
+}
+
+}  // namespace
+
+cv::Mat readImageFile(const std::string& path, ImageColor color, const std::string& what) {
+  const auto fail = [&](const std::string& problem) {
+    throw InputError(path + ": cannot read the " + what + ": " + problem);
+  };
+  const char* expected = " (a PNG, JPEG or BMP file expected)";
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) fail("no such file");
+  if (std::filesystem::is_directory(path, ec)) fail("it is a folder");
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > std::uintmax_t(std::numeric_limits<int>::max()))
+    fail(std::to_string(size) + " bytes, more than any image's 2 GiB");
+  const Bytes bytes = readTextFile(path);
+  const auto starts = [&](const char* magic, std::size_t n) {
+    return bytes.size() >= n && bytes.compare(0, n, magic, n) == 0;
+  };
+  if (bytes.empty()) fail(std::string("the file is empty") + expected);
+  if (starts("\x89PNG\r\n\x1a\n", 8)) {
+    checkPng(bytes, Fail{path, what, "a PNG"});
+  } else if (starts("\xff\xd8\xff", 3)) {
+    checkJpeg(bytes, Fail{path, what, "a JPEG"});
+  } else if (starts("BM", 2)) {
+    checkBmp(bytes, Fail{path, what, "a BMP"});
+  } else {
+    fail(std::string("not an image of a known format") + expected);
+  }
+  const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
+  cv::Mat image =
+      cv::imdecode(raw, color == ImageColor::kGrey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+  if (image.empty()) fail("its pixels do not decode (the file is damaged)");
+  return image;
+}
+
+}  // namespace omnipitch

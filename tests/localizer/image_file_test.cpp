@@ -1,0 +1,133 @@
+// readImageFile against OpenCV's own encoders: what they write reads back pixel for pixel,
+// by content whatever the name; files cut short, damaged or of absurd size are refused
+// with the file, its format and the fault named, before a decoder sees them.
+
+#include "omnipitch/localizer/image_file.hpp"
+
+#include <zlib.h>
+#include <catch2/catch.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "omnipitch/common/error.hpp"
+#include "test_paths.hpp"
+
+using namespace omnipitch;
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string bytesOf(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+fs::path writeBytes(const fs::path& p, const std::string& bytes) {
+  std::ofstream(p, std::ios::binary) << bytes;
+  return p;
+}
+
+// A frame with structure in every channel: a gradient, a circle, text-like bars.
+cv::Mat testFrame() {
+  cv::Mat f(48, 64, CV_8UC3);
+  for (int v = 0; v < f.rows; ++v) {
+    for (int u = 0; u < f.cols; ++u) f.at<cv::Vec3b>(v, u) = cv::Vec3b(u * 4, v * 5, (u + v) * 2);
+  }
+  cv::circle(f, {30, 22}, 12, cv::Scalar(255, 255, 255), 2);
+  return f;
+}
+
+std::string chunk(const std::string& type, const std::string& data) {
+  std::string c;
+  const auto put32 = [&c](std::uint32_t x) {
+    for (int s = 24; s >= 0; s -= 8) c.push_back(static_cast<char>((x >> s) & 0xff));
+  };
+  put32(static_cast<std::uint32_t>(data.size()));
+  c += type + data;
+  const std::string crc_over = type + data;
+  put32(static_cast<std::uint32_t>(crc32(crc32(0L, Z_NULL, 0),
+                                         reinterpret_cast<const Bytef*>(crc_over.data()),
+                                         static_cast<uInt>(crc_over.size()))));
+  return c;
+}
+
+// A PNG whose header claims `width` x `height`, its CRCs right.
+std::string pngHeaderOnly(std::uint32_t width, std::uint32_t height) {
+  std::string ihdr;
+  for (const std::uint32_t x : {width, height}) {
+    for (int s = 24; s >= 0; s -= 8) ihdr.push_back(static_cast<char>((x >> s) & 0xff));
+  }
+  ihdr += std::string("\x08\x02\x00\x00\x00", 5);
+  return std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", ihdr) + chunk("IDAT", "x") +
+         chunk("IEND", "");
+}
+
+}  // namespace
+
+TEST_CASE("an image reads back pixel for pixel, by its content whatever its name") {
+  const fs::path dir = test::scratchDir("image_file/good");
+  const cv::Mat frame = testFrame();
+  cv::imwrite((dir / "f.png").string(), frame);
+  cv::imwrite((dir / "f.bmp").string(), frame);
+  cv::imwrite((dir / "f.jpg").string(), frame);
+  fs::copy_file(dir / "f.bmp", dir / "bmp_named.png", fs::copy_options::overwrite_existing);
+  for (const char* name : {"f.png", "f.bmp", "bmp_named.png"}) {
+    INFO(name);
+    const cv::Mat back = readImageFile((dir / name).string(), ImageColor::kBgr);
+    REQUIRE(back.size() == frame.size());
+    CHECK(cv::norm(back, frame, cv::NORM_INF) == 0);
+  }
+  // JPEG is lossy: within a few levels on average.
+  const cv::Mat jpeg = readImageFile((dir / "f.jpg").string(), ImageColor::kBgr);
+  REQUIRE(jpeg.size() == frame.size());
+  CHECK(cv::norm(jpeg, frame, cv::NORM_L1) / double(frame.total() * 3) < 4.0);
+  cv::Mat grey;
+  cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+  const cv::Mat grey_back = readImageFile((dir / "f.png").string(), ImageColor::kGrey);
+  REQUIRE(grey_back.type() == CV_8UC1);
+  CHECK(cv::norm(grey_back, grey, cv::NORM_INF) <= 1);
+}
+
+TEST_CASE("an image file cut short, damaged or of absurd size is refused, naming what is wrong") {
+  const fs::path dir = test::scratchDir("image_file/bad");
+  const cv::Mat frame = testFrame();
+  cv::imwrite((dir / "f.png").string(), frame);
+  cv::imwrite((dir / "f.jpg").string(), frame);
+  cv::imwrite((dir / "f.bmp").string(), frame);
+  const std::string png = bytesOf(dir / "f.png"), jpg = bytesOf(dir / "f.jpg"),
+                    bmp = bytesOf(dir / "f.bmp");
+  std::string flipped = png;
+  flipped[png.find("IDAT") + 10] ^= 0x5a;
+  const struct {
+    std::string name, bytes, says;
+  } cases[] = {
+      {"empty.png", "", "the file is empty (a PNG, JPEG or BMP file expected)"},
+      {"text.png", "not a picture", "not an image of a known format"},
+      {"cut.png", png.substr(0, png.size() / 2), "(a PNG): truncated, chunk 'IDAT' at byte 33"},
+      {"cut_header.png", png.substr(0, 14), "(a PNG): truncated, it ends inside a chunk's header at byte 8"},
+      {"no_end.png", png.substr(0, png.size() - 12), "(a PNG): truncated, it ends before its IEND"},
+      {"crc.png", flipped, "(a PNG): damaged, chunk 'IDAT' at byte 33 fails its CRC check"},
+      {"huge.png", pngHeaderOnly(65535, 65535),
+       "(a PNG): its header says 65535x65535 px, expected 1 to 16384 px a side"},
+      {"zero.png", pngHeaderOnly(0, 10), "its header says 0x10 px"},
+      {"cut.jpg", jpg.substr(0, jpg.size() / 2), "(a JPEG): truncated, it does not end with"},
+      {"cut.bmp", bmp.substr(0, bmp.size() / 2), "(a BMP): truncated, its 64x48 pixels need"},
+      {"cut_header.bmp", bmp.substr(0, 20), "(a BMP): truncated, it ends inside its headers"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.name);
+    const fs::path p = writeBytes(dir / c.name, c.bytes);
+    CHECK_THROWS_WITH(readImageFile(p.string(), ImageColor::kBgr),
+                      Contains(p.string() + ": cannot read the image") && Contains(c.says));
+  }
+  CHECK_THROWS_WITH(readImageFile((dir / "none.png").string(), ImageColor::kGrey, "mask"),
+                    Contains("none.png: cannot read the mask: no such file"));
+  CHECK_THROWS_AS(readImageFile(dir.string(), ImageColor::kBgr), InputError);
+}
