@@ -436,7 +436,9 @@ BootstrapResult bootstrapAtDegree(const std::vector<cv::Mat>& frames,
       });
   result.start = start;
   const FieldModel model(field);  // the grid refers to it
-  result.refined = refineCalibration(start, NearestLineGrid(model), names, observe, options.refine);
+  RefineOptions refine = options.refine;
+  refine.refused_in_last_round = true;  // the result is judged below (refusalOf)
+  result.refined = refineCalibration(start, NearestLineGrid(model), names, observe, refine);
   result.frames = framesAt(makeLocalizer(result.refined->calibration, field, setup), frames, names);
   result.refusal = refusalOf(*result.refined, result.frames);
   return result;

@@ -19,7 +19,8 @@ std::string centerCheckWarning(const CenterCheck& check) {
 std::optional<RefineFrame> centerCheckFrame(const Localization& localization) {
   // A refused pose counts: a center that is off is what makes the localizer refuse.
   if (localization.hypotheses.empty()) return std::nullopt;
-  return RefineFrame{"", keptEdgePixels(localization), localization.estimate.field_from_robot};
+  return RefineFrame{"", keptEdgePixels(localization), localization.estimate.field_from_robot,
+                     localization.estimate.ok, poseFailureText(localization.estimate.failure)};
 }
 
 std::optional<CenterCheck> checkCenter(const RadialCalibration& calibration,
@@ -33,6 +34,7 @@ std::optional<CenterCheck> checkCenter(const RadialCalibration& calibration,
   options.fit_center = true;
   options.fit_radial = false;
   options.fit_tilt = false;
+  options.refused_in_last_round = true;  // it measures, and writes no calibration
   // The check advises; a calibration the refit cannot start from (one whose distance
   // falls somewhere, as a polynomial fitted past what it can follow does) gets none, and
   // the run it was asked for goes on.

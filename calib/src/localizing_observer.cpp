@@ -4,6 +4,8 @@
 #include <optional>
 #include <utility>
 
+#include "omnipitch/calib/center_check.hpp"
+
 namespace omnipitch {
 
 RefineObserver localizingObserver(std::function<cv::Mat(std::size_t)> frame, const FieldSpec& field,
@@ -27,9 +29,7 @@ RefineObserver localizingObserver(std::function<cv::Mat(std::size_t)> frame, con
       state->calibration = c;
     }
     const Localization r = state->localizer->localize(image);
-    std::optional<RefineFrame> observed;
-    if (!r.hypotheses.empty())
-      observed = RefineFrame{"", keptEdgePixels(r), r.estimate.field_from_robot};
+    const std::optional<RefineFrame> observed = centerCheckFrame(r);
     if (state->heard) state->heard(i, r, observed);
     return observed;
   };

@@ -226,7 +226,8 @@ std::size_t mappedPixels(const RadialCalibration& c, const NearestLineGrid& fiel
 }
 
 // One round's frames, observed at `current`: those with a pose and 20 pixels or more on
-// the field at it (their indices in `names`), and the names of the others.
+// the field at it, accepted by the localizer where `accepted_only` (their indices in
+// `names`), and "name: why" for the others.
 struct Observed {
   std::vector<std::size_t> indices;
   std::vector<RefineFrame> frames;
@@ -235,13 +236,22 @@ struct Observed {
 
 Observed observeFrames(const std::vector<std::string>& names, const RefineObserver& observe,
                        const RadialCalibration& current, const NearestLineGrid& field,
-                       const RefineOptions& options) {
+                       const RefineOptions& options, bool accepted_only) {
   Observed out;
   for (std::size_t i = 0; i < names.size(); ++i) {
     std::optional<RefineFrame> f = observe(i, current);
     // Too few pixels on the field at its pose: no frame to fit.
-    if (!f || mappedPixels(current, field, *f, options) < kMinPixelsPerFrame) {
-      out.left_out.push_back(names[i]);
+    if (!f) {
+      out.left_out.push_back(names[i] + ": no pose");
+      continue;
+    }
+    if (mappedPixels(current, field, *f, options) < kMinPixelsPerFrame) {
+      out.left_out.push_back(names[i] + ": under " + std::to_string(kMinPixelsPerFrame) +
+                             " pixels on the field");
+      continue;
+    }
+    if (accepted_only && !f->accepted) {
+      out.left_out.push_back(names[i] + ": its pose refused (" + f->refusal + ")");
       continue;
     }
     f->name = names[i];
@@ -430,10 +440,16 @@ RefineResult refineCalibration(const RadialCalibration& start, const NearestLine
   std::vector<std::string> left_out;
   std::vector<RefineFrame> last_frames;
   for (int r = 0; r < options.rounds; ++r) {
-    Observed seen = observeFrames(names, observe, current, field, options);
+    const bool last_round = r + 1 == options.rounds;
+    Observed seen = observeFrames(names, observe, current, field, options,
+                                  last_round && !options.refused_in_last_round);
     if (seen.frames.empty()) {
-      throw InputError("refine: no frame gives a pose at the " +
-                       std::string(r == 0 ? "starting" : "refined") + " calibration");
+      std::string why;
+      for (const std::string& w : seen.left_out) why += (why.empty() ? "" : "; ") + w;
+      throw InputError("refine: no frame gives " +
+                       std::string(last_round ? "an accepted pose" : "a pose") + " at the " +
+                       std::string(r == 0 ? "starting" : "refined") +
+                       " calibration, too little evidence to refit it on (" + why + ")");
     }
     left_out = std::move(seen.left_out);
     rounds.push_back(fitRound(current, spread_px, field, seen.indices, seen.frames, options));

@@ -126,7 +126,7 @@ void printRefineResult(const RefineResult& r, const RadialCalibration& start,
                        t->about_x_rad * kDegPerRad, t->about_y_rad * kDegPerRad,
                        t->viewpoint_height_m);
   }
-  for (const std::string& name : r.left_out) out << name << ": left out (no pose)\n";
+  for (const std::string& why : r.left_out) out << "left out: " << why << "\n";
   out << "line edge pixels off the field's lines, before -> after:\n";
   out << "  all frames  " << residualsText(r.before) << "\n           -> " << residualsText(r.after)
       << "\n";

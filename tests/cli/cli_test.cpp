@@ -926,3 +926,34 @@ TEST_CASE("calib refine: the lab's frames bring a calibration 10 px off back to 
   CHECK_THAT(one.err, Contains("1 distinct pose") && Contains("nothing written"));
   CHECK_FALSE(std::filesystem::exists(never));
 }
+
+// Evidence the localizer refuses does not refit a calibration: a frame of noise (its pose
+// refused, poor model fit, at every round) and the lab's frames on another field's spec.
+TEST_CASE("calib refine: frames whose poses are refused leave the calibration as it was") {
+  const std::string real = test::sourcePath("data/real/cnc-lab-2015/");
+  const std::string ours = test::sourcePath("scenes/real/cnc-lab-2015/");
+  const auto dir = test::scratchDir("cli_calib_refine_refused");
+  cv::Mat noise(480, 640, CV_8UC3);
+  cv::theRNG().state = 7;
+  cv::randu(noise, 0, 255);
+  const std::string noise_png = (dir / "noise.png").string();
+  cv::imwrite(noise_png, noise);
+  const std::string never = (dir / "never.json").string();
+  const Result r = run({"calib", "refine", noise_png, "--field", ours + "field.json", "--calib",
+                        ours + "calib-carpet.json", "--out", never});
+  CHECK(r.code == kExitFailure);
+  CHECK_THAT(r.err, Contains("no frame gives an accepted pose") &&
+                        Contains("noise.png: its pose refused (poor model fit)"));
+  CHECK_FALSE(std::filesystem::exists(never));
+  std::vector<std::string> args = {"calib", "refine"};
+  for (const char* f : {"0001", "0002", "0003", "0004"})
+    args.push_back(real + "log-image-" + f + ".png");
+  for (const std::string& a :
+       {std::string("--field"), test::sourcePath("scenes/fields/msl2023.json"),
+        std::string("--calib"), ours + "calib-carpet.json", std::string("--out"), never})
+    args.push_back(a);
+  const Result other = run(args);
+  CHECK(other.code == kExitFailure);
+  CHECK_THAT(other.err, Contains("too little evidence"));
+  CHECK_FALSE(std::filesystem::exists(never));
+}

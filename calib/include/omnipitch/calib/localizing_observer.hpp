@@ -21,7 +21,8 @@ using LocalizationHeard =
 /// The observer refineCalibration calls for frame `i` at calibration `c`: `frame(i)` is
 /// localized by makeLocalizer(c, field, setup), made anew only when `c` differs from the
 /// last one. A frame with no pose hypothesis is left out (nullopt); a refused pose is
-/// still a start, since a calibration that is off is what makes the localizer refuse.
+/// still a start, since a calibration that is off is what makes the localizer refuse
+/// (RefineFrame::accepted false: the last round leaves it out).
 /// `heard(i, localization, frame)`, when set, hears every localization with what the
 /// observer returns for it (progress, logs).
 RefineObserver localizingObserver(std::function<cv::Mat(std::size_t)> frame, const FieldSpec& field,

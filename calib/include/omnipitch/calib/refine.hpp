@@ -58,9 +58,24 @@ namespace omnipitch {
 /// One frame taken on the field: edge pixels of its field lines (outliers allowed) and
 /// a starting pose at the starting calibration (the localizer's).
 struct RefineFrame {
+  RefineFrame() = default;
+  // Three arguments: an accepted pose, as a test or a tracked pose gives it.
+  RefineFrame(std::string name_, std::vector<Eigen::Vector2d> pixels_, Pose2 start_,
+              bool accepted_ = true, std::string refusal_ = "")
+      : name(std::move(name_)),
+        pixels(std::move(pixels_)),
+        start(start_),
+        accepted(accepted_),
+        refusal(std::move(refusal_)) {}
+
   std::string name;
   std::vector<Eigen::Vector2d> pixels;
   Pose2 start;  // field_from_robot
+  // Whether the localizer accepted the pose, and why not (poseFailureText). A refused pose
+  // may start a round (a calibration that is off is what makes the localizer refuse), but
+  // the last round fits only accepted ones.
+  bool accepted = true;
+  std::string refusal;
 };
 
 struct RefineOptions {
@@ -79,6 +94,11 @@ struct RefineOptions {
   // Leave each distinct pose's frames out in turn and refit the last gate without them:
   // how far the center and the floor distances move (RefineResult::uncertainty).
   bool jackknife = false;
+  // Fit refused poses in the last round too: only for a caller that judges the result on
+  // its own (the center check, which writes no calibration and where a center that is off
+  // is what makes the localizer refuse; the bootstrap, which refuses a result whose
+  // frames' poses at it are refused or degenerate).
+  bool refused_in_last_round = false;
 
   /// Throws InputError naming the option and the value.
   void check() const;
@@ -145,10 +165,12 @@ struct RefineUncertainty {
 struct RefineResult {
   explicit RefineResult(RadialCalibration fitted) : calibration(std::move(fitted)) {}
 
-  RadialCalibration calibration;      // the start's radii and mask, the fitted center and D
-  std::vector<RefinedFrame> frames;   // those of the last round
-  std::vector<std::string> left_out;  // no pose, or under 20 pixels on the field, in the last round
-  double edge_spread_px = 0;          // s, fitted
+  RadialCalibration calibration;     // the start's radii and mask, the fitted center and D
+  std::vector<RefinedFrame> frames;  // those of the last round
+  // Frames left out of the last round, each "name: why" (no pose, under 20 pixels on the
+  // field, or a refused pose).
+  std::vector<std::string> left_out;
+  double edge_spread_px = 0;                    // s, fitted
   std::vector<RefineDistanceBand> by_distance;  // bands with points on either side
   Eigen::Vector2d center_shift_px{0, 0};        // refined minus start
   RefineResiduals before, after;                // all frames together
@@ -187,8 +209,9 @@ using RefineObserver =
     std::function<std::optional<RefineFrame>(std::size_t index, const RadialCalibration&)>;
 
 /// The frames `names` (one per index), observed afresh every round. Throws
-/// InputError for bad options, no frames, or a round in which no frame has a
-/// pose with 20 pixels or more on the field.
+/// InputError for bad options, no frames, a round in which no frame has a pose with 20
+/// pixels or more on the field, or a last round in which no such pose is accepted: a
+/// calibration is not refitted on evidence the localizer refuses (noise, another field).
 RefineResult refineCalibration(const RadialCalibration& start, const NearestLineGrid& field,
                                const std::vector<std::string>& names, const RefineObserver& observe,
                                const RefineOptions& options = {});
