@@ -421,6 +421,7 @@ BootstrapResult bootstrapAtDegree(const std::vector<cv::Mat>& frames,
       result.chosen.law.toCalibration(center, rim - 3, options.degree).calibration;
   start.setMinRadiusPx(options.inner_share * rim);
   start.setMaskPath(options.mask_path);
+  start.setImageSize(Eigen::Vector2i(frames.front().cols, frames.front().rows));
   LocalizerSetup& setup = result.setup;
   setup.image_size = frames.front().size();
   setup.rim_px = rim;

@@ -154,6 +154,7 @@ CalibrationReport fitCalibration(const CalibrationFitOptions& o) {
     readImageFile(o.mask_path, ImageColor::kGrey, "mask");  // throws where it cannot be read
     fit.calibration.setMaskPath(o.mask_path);
   }
+  fit.calibration.setImageSize(o.image_size_px);
   std::vector<DistanceBandResidual> bands;
   for (const auto& [from, to] : kResidualBands) {
     if (const std::optional<double> r = fit.maxAbsResidual(from, to))

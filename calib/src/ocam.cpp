@@ -106,8 +106,10 @@ std::vector<RadialSample> ocamRadialSamples(const OcamModel& model, double heigh
 
 CalibrationFit ocamCalibration(const OcamModel& model, double height_m, int degree,
                                double max_distance_m) {
-  return fitRadialCalibration(ocamRadialSamples(model, height_m, max_distance_m), degree,
-                              model.centerPx());
+  CalibrationFit fit = fitRadialCalibration(ocamRadialSamples(model, height_m, max_distance_m),
+                                            degree, model.centerPx());
+  fit.calibration.setImageSize(Eigen::Vector2i(model.width, model.height));
+  return fit;
 }
 
 }  // namespace omnipitch

@@ -111,6 +111,7 @@ RadialCalibration calibrationOf(const State& s, const RadialCalibration& start, 
                       std::vector<double>(s.coeffs.data(), s.coeffs.data() + s.coeffs.size()));
   c.setMinRadiusPx(start.minRadiusPx());
   c.setMaskPath(start.maskPath());
+  c.setImageSize(start.imageSize());
   if (height_m > 0) c.setTilt(ViewTilt{height_m, s.tilt.x(), s.tilt.y()});
   if (const std::optional<double> fall = c.firstFallPx()) {
     if (*fall <= c.minRadiusPx() + 1.0) {

@@ -51,7 +51,7 @@ const CLI::Validator kPixelValidator =
     checkedBy([](const std::string& value) { parsePixel(value, "pixel"); }, "U,V");
 
 struct FitOptions {
-  std::string samples, table, carpet, center, origin, out, mask, unit = "mm";
+  std::string samples, table, carpet, center, origin, out, mask, image_size, unit = "mm";
   std::vector<double> rings_m;
   int degree = kDefaultCalibrationDegree;
   double max_distance_m = kDefaultCalibrationDistanceM;
@@ -76,6 +76,7 @@ int runFit(const FitOptions& o, const CliIo& io) {
   f.degree = o.degree;
   f.max_distance_m = o.max_distance_m;
   f.mask_path = o.mask;
+  if (!o.image_size.empty()) f.image_size_px = parseImageSize("--image-size", o.image_size);
   const CalibrationReport r = fitCalibration(f);
   const RadialCalibration& c = r.fit.calibration;
   if (!r.rings.empty()) {
@@ -265,6 +266,10 @@ void addFitCommand(CLI::App* calib, const CliIo& io, CliAction& action) {
   cmd->add_option("--mask", o->mask,
                   "a search mask PNG (`calib mask`) the calibration carries: localize and eval "
                   "use it with the calibration (kept as a path relative to --out)");
+  cmd->add_option("--image-size", o->image_size,
+                  "WIDTHxHEIGHT: the frames the calibration is for (localize and track then "
+                  "refuse frames of another size)")
+      ->check(checkedBy([](const std::string& v) { parseImageSize("--image-size", v); }, "WxH"));
   cmd->add_option("--out", o->out, "calibration file to write")->required();
   cmd->callback([&action, &io, o] { action = [&io, o] { return runFit(*o, io); }; });
 }
@@ -330,7 +335,8 @@ void addRimCommand(CLI::App* calib, const CliIo& io, CliAction& action) {
       "Find the mirror's image in frames of a moving robot, with no calibration: the circle "
       "inside which the frames differ (calib/mirror_image.hpp); its center and radius are "
       "what --center and --radius of `calib fit` and `calib mask` ask for");
-  cmd->add_option("FRAME", o->frames, "recorded frames (PNG, JPEG or BMP) at different poses, 2 or more")
+  cmd->add_option("FRAME", o->frames,
+                  "recorded frames (PNG, JPEG or BMP) at different poses, 2 or more")
       ->required();
   cmd->add_option("--json", o->json, "also write the result to this JSON file");
   cmd->callback([&action, &io, o] { action = [&io, o] { return runRim(*o, io); }; });

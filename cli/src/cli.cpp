@@ -16,6 +16,7 @@
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/common/version.hpp"
+#include "omnipitch/mirror/mirror_spec.hpp"
 
 namespace omnipitch {
 
@@ -46,6 +47,18 @@ void parseCannyThresholds(const std::string& text, CannyOptions& canny) {
   canny.high_threshold = *high;
   canny.thresholds_from_image = false;
   canny.check();
+}
+
+Eigen::Vector2i parseImageSize(const std::string& flag, const std::string& text) {
+  const std::size_t x = text.find('x');
+  const std::optional<double> w =
+      x == std::string::npos ? std::nullopt : parseNumber(text.substr(0, x));
+  const std::optional<double> h =
+      x == std::string::npos ? std::nullopt : parseNumber(text.substr(x + 1));
+  if (!w || !h || *w != std::floor(*w) || *h != std::floor(*h) || *w < 1 || *h < 1 ||
+      *w > kMaxImageSidePx || *h > kMaxImageSidePx)
+    throw InputError(flag + " " + text + ": expected WIDTHxHEIGHT in pixels, e.g. 640x480");
+  return {static_cast<int>(*w), static_cast<int>(*h)};
 }
 
 CLI::Validator checkedBy(std::function<void(const std::string&)> parse, const std::string& name) {

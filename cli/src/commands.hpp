@@ -2,6 +2,7 @@
 // Private: how the subcommand files plug into the CLI.
 
 #include <CLI/CLI.hpp>
+#include <Eigen/Core>
 
 #include <cstdint>
 #include <functional>
@@ -35,6 +36,10 @@ std::vector<cv::Mat> readFrames(const std::vector<std::string>& paths);
 /// `--canny-thresholds`: "LOW,HIGH" (grey levels) or "auto" (from each frame's median
 /// gradient) into `canny`; "" leaves it as it is. Throws InputError.
 void parseCannyThresholds(const std::string& text, CannyOptions& canny);
+
+/// "WIDTHxHEIGHT" (pixels, 1 .. kMaxImageSidePx each) as (width, height); throws
+/// InputError naming `flag`.
+Eigen::Vector2i parseImageSize(const std::string& flag, const std::string& text);
 
 /// A CLI11 check made of a parser that throws std::exception: a value it refuses is a usage
 /// error with its message.

@@ -50,6 +50,8 @@ FrameSource::FrameSource(const FrameSourceOptions& options)
 
 cv::Mat FrameSource::read(const std::string& path) {
   cv::Mat frame = readImageFile(path, ImageColor::kBgr);
+  if (options_.mirror_path.empty())
+    calibration_->checkFrame(path, frame.cols, frame.rows, options_.calib_path);
   if (!localizer_) {
     if (!size_.empty() && frame.size() != size_) {
       throw InputError(path + ": image is " + std::to_string(frame.cols) + "x" +

@@ -170,8 +170,11 @@ int runRefine(const RefineCliOptions& o, const CliIo& io) {
   const std::string report_path = reportPath(o.out, o.report);
 
   FrameSource source(o.source);
-  const RadialCalibration start = source.calibration();
-  source.read(o.frames.front());  // the frames' size, checked against the mirror's
+  // The frames' size, checked against the mirror's or the calibration's; the result is
+  // for frames of that size.
+  const cv::Mat first = source.read(o.frames.front());
+  RadialCalibration start = source.calibration();
+  start.setImageSize(Eigen::Vector2i(first.cols, first.rows));
   std::size_t calls = 0;
   // Every round localizes each frame at the calibration so far.
   const auto heard = [&](std::size_t i, const Localization& r,

@@ -20,6 +20,7 @@
 #include "omnipitch/harness/track_csv.hpp"
 #include "omnipitch/harness/twin.hpp"
 #include "omnipitch/mirror/mirror_spec.hpp"
+#include "omnipitch/mirror/radial_calibration.hpp"
 #include "omnipitch/report/plot.hpp"
 #include "omnipitch/sim/omni_renderer.hpp"
 
@@ -52,17 +53,15 @@ void replaceCamera(const RenderOptions& o, Scene* scene) {
       throw InputError("--calib needs --height: the viewpoint's height above the floor, metres");
     const std::shared_ptr<const CameraModel> before = sceneCamera(*scene);
     int width = before->width(), rows = before->height();
+    if (const std::optional<Eigen::Vector2i> made_for =
+            RadialCalibration::load(absolute).imageSize()) {
+      width = made_for->x();
+      rows = made_for->y();
+    }
     if (!o.size.empty()) {
-      const std::size_t x = o.size.find('x');
-      const std::optional<double> w =
-          x == std::string::npos ? std::nullopt : parseNumber(o.size.substr(0, x));
-      const std::optional<double> h =
-          x == std::string::npos ? std::nullopt : parseNumber(o.size.substr(x + 1));
-      if (!w || !h || *w != std::floor(*w) || *h != std::floor(*h) || *w < 1 || *h < 1 ||
-          *w > kMaxImageSidePx || *h > kMaxImageSidePx)
-        throw InputError("--size " + o.size + ": expected WIDTHxHEIGHT in pixels, e.g. 640x480");
-      width = static_cast<int>(*w);
-      rows = static_cast<int>(*h);
+      const Eigen::Vector2i size = parseImageSize("--size", o.size);
+      width = size.x();
+      rows = size.y();
     }
     scene->camera = SceneCameraSpec{{{"kind", "calibration"},
                                      {"calibration", absolute},
@@ -237,7 +236,8 @@ void addRenderCommand(CLI::App& app, const CliIo& io, CliAction& action) {
                   "with --calib: the viewpoint's height above the floor, metres")
       ->check(finiteIn(0.01, 100));
   cmd->add_option("--size", o->size,
-                  "with --calib: the image, WIDTHxHEIGHT (default: the scene's)");
+                  "with --calib: the image, WIDTHxHEIGHT (default: the calibration's frames', "
+                  "else the scene's)");
   cmd->add_option("--rim", o->rim_px,
                   "with --calib: the mirror's image radius, pixels (what vignetting is relative "
                   "to; default: the calibration's reach)")

@@ -369,6 +369,10 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
   if (options.seed) scene.seed = *options.seed;
   const std::shared_ptr<const CameraModel> camera = sceneCamera(scene);
   const RadialCalibration calibration = sceneCalibration(scene, options);
+  if (!options.calib_path.empty()) {
+    calibration.checkFrame(scene.source + "'s frames", camera->width(), camera->height(),
+                           options.calib_path);
+  }
   const Localizer localizer = sceneLocalizer(scene, calibration, options);
 
   EvalResult result;

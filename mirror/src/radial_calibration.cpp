@@ -14,6 +14,7 @@
 #include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/common/units.hpp"
 #include "omnipitch/mirror/camera_model.hpp"
+#include "omnipitch/mirror/mirror_spec.hpp"
 #include "omnipitch/mirror/radial_model.hpp"
 
 namespace omnipitch {
@@ -93,6 +94,7 @@ RadialCalibration RadialCalibration::truncated(double max_radius_px) const {
   out.mask_path_ = mask_path_;
   out.tilt_ = tilt_;
   out.floor_sd_ = floor_sd_;
+  out.image_size_px_ = image_size_px_;
   return out;
 }
 
@@ -185,6 +187,45 @@ double floorSdAt(const std::vector<FloorSd>& floor_sd, double distance_m) {
   return floor_sd.back().sd_m;
 }
 
+void RadialCalibration::setImageSize(std::optional<Eigen::Vector2i> size_px) {
+  if (size_px) {
+    const int w = size_px->x(), h = size_px->y();
+    if (w < 1 || h < 1 || w > kMaxImageSidePx || h > kMaxImageSidePx) {
+      throw InputError("image size " + std::to_string(w) + "x" + std::to_string(h) +
+                       ": expected 1 .. " + std::to_string(kMaxImageSidePx) + " px a side");
+    }
+    if (!(center_px_.x() >= 0 && center_px_.y() >= 0 && center_px_.x() <= w - 1 &&
+          center_px_.y() <= h - 1)) {
+      std::ostringstream msg;
+      msg << "image size " << w << "x" << h << ": the center (" << center_px_.x() << ", "
+          << center_px_.y() << ") px lies outside it";
+      throw InputError(msg.str());
+    }
+  }
+  image_size_px_ = size_px;
+}
+
+void RadialCalibration::checkFrame(const std::string& frame, int width, int height,
+                                   const std::string& calibration) const {
+  if (image_size_px_) {
+    if (width != image_size_px_->x() || height != image_size_px_->y()) {
+      throw InputError(frame + ": the frame is " + std::to_string(width) + "x" +
+                       std::to_string(height) + " px, " + calibration + " is for " +
+                       std::to_string(image_size_px_->x()) + "x" +
+                       std::to_string(image_size_px_->y()) + " px frames");
+    }
+    return;
+  }
+  if (!(center_px_.x() >= 0 && center_px_.y() >= 0 && center_px_.x() <= width - 1 &&
+        center_px_.y() <= height - 1)) {
+    std::ostringstream msg;
+    msg << frame << ": the frame is " << width << "x" << height
+        << " px and does not hold the center of " << calibration << " (" << center_px_.x() << ", "
+        << center_px_.y() << ") px";
+    throw InputError(msg.str());
+  }
+}
+
 nlohmann::json RadialCalibration::toJson(const std::string& json_folder) const {
   nlohmann::json j = {{"type", "radial_polynomial"},
                       {"center_px", {center_px_.x(), center_px_.y()}},
@@ -192,6 +233,7 @@ nlohmann::json RadialCalibration::toJson(const std::string& json_folder) const {
                       {"degree", degree()},
                       {"coefficients_m", coefficients_}};
   if (min_radius_px_ > 0.0) j["min_radius_px"] = min_radius_px_;
+  if (image_size_px_) j["image_size_px"] = {image_size_px_->x(), image_size_px_->y()};
   if (tilt_) {
     j["tilt"] = {{"viewpoint_height_m", tilt_->viewpoint_height_m},
                  {"about_x_deg", tilt_->about_x_rad * kDegPerRad},
@@ -235,6 +277,17 @@ RadialCalibration RadialCalibration::fromJson(const nlohmann::json& json,
     r.fail("max_radius_px", msg.str());
   }
   const std::string mask = r.string("mask", "");
+  std::optional<Eigen::Vector2i> image_size;
+  if (r.has("image_size_px")) {
+    const std::vector<double> size = r.numbers("image_size_px");
+    const auto whole = [](double v) {
+      return v >= 1 && v <= kMaxImageSidePx && v == std::floor(v);
+    };
+    if (size.size() != 2 || !whole(size[0]) || !whole(size[1]))
+      r.fail("image_size_px",
+             "expected [width, height], whole pixels 1 .. " + std::to_string(kMaxImageSidePx));
+    image_size = Eigen::Vector2i(static_cast<int>(size[0]), static_cast<int>(size[1]));
+  }
   const double min_radius = r.number("min_radius_px", 0.0);
   if (!(min_radius >= 0.0 && min_radius < max_radius))
     r.fail("min_radius_px", "expected a radius in [0, max_radius_px)");
@@ -272,6 +325,11 @@ RadialCalibration RadialCalibration::fromJson(const nlohmann::json& json,
     calibration.setFloorSd(std::move(floor_sd));
   } catch (const InputError& e) {
     r.fail("floor_sd", e.what());
+  }
+  try {
+    calibration.setImageSize(image_size);
+  } catch (const InputError& e) {
+    r.fail("image_size_px", e.what());
   }
   if (!mask.empty()) {
     const std::filesystem::path folder = std::filesystem::path(source).parent_path();
@@ -401,7 +459,8 @@ bool operator==(const RadialCalibration& a, const RadialCalibration& b) {
   return a.center_px_ == b.center_px_ && a.max_radius_px_ == b.max_radius_px_ &&
          a.min_radius_px_ == b.min_radius_px_ && a.coefficients_ == b.coefficients_ &&
          a.tilt_.has_value() == b.tilt_.has_value() && tilt(a) == tilt(b) &&
-         a.mask_path_ == b.mask_path_ && a.floor_sd_ == b.floor_sd_;
+         a.mask_path_ == b.mask_path_ && a.floor_sd_ == b.floor_sd_ &&
+         a.image_size_px_ == b.image_size_px_;
 }
 
 }  // namespace omnipitch

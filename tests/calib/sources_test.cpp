@@ -50,6 +50,8 @@ TEST_CASE("an OCamCalib file in the toolbox's format gives the floor distances o
   // The toolbox's center is (row, column); the calibration's is the pixel (u, v).
   CHECK(fit.calibration.center().x() == 320.0);
   CHECK(fit.calibration.center().y() == 240.0);
+  REQUIRE(fit.calibration.imageSize());  // the toolbox's image size, as (width, height)
+  CHECK(*fit.calibration.imageSize() == Eigen::Vector2i(640, 480));
   // z(rho) = -150 + 0.002 rho^2: a floor point at D = h rho / (150 - 0.002 rho^2).
   for (double r = 10; r <= fit.calibration.maxRadiusPx(); r += 10) {
     const double expected = kHeight * r / (150.0 - 0.002 * r * r);

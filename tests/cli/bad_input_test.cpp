@@ -140,6 +140,13 @@ const std::string kScene = sourcePath("scenes/standard.json");
 const std::string kLabFrame = sourcePath("data/real/cnc-lab-2015/log-image-0001.png");
 const std::string kCarpet = sourcePath("scenes/real/cnc-lab-2015/calib-carpet.json");
 
+// A grey frame of `width` x `height` pixels as `name` (PNG or JPEG by its extension).
+Setup greyFrame(const std::string& name, int width, int height) {
+  return [=](const fs::path& dir) {
+    cv::imwrite((dir / name).string(), cv::Mat(height, width, CV_8UC3, cv::Scalar(90, 90, 90)));
+  };
+}
+
 // The lab's first frame, its bytes changed by `edit`, as `name`; and the same frame as JPEG.
 Setup labFrame(const std::string& name, std::function<void(std::string&)> edit, bool jpeg = false) {
   return [=](const fs::path& dir) {
@@ -421,6 +428,37 @@ TEST_CASE("bad input: images, masks and CSV files") {
                         b[29 + k] = static_cast<char>(crc >> (24 - 8 * k));
                     }),
            localize({"x.png"}), kData, "its header says 65535x65535 px, expected 1 to 16384"},
+          // Frames that are not the calibration's: the carpet's is for 640x480.
+          {"frame of 512x384 px for a 640x480 calibration",
+           greyFrame("x.png", 512, 384),
+           {"localize", "--calib", kCarpet, "--field", kField, "x.png"},
+           kData,
+           "x.png: the frame is 512x384 px, " + kCarpet + " is for 640x480 px frames"},
+          {"frame of 1x1 px",
+           greyFrame("x.png", 1, 1),
+           {"track", "--calib", kCarpet, "--field", kField, "x.png"},
+           kData,
+           "x.png: the frame is 1x1 px"},
+          {"frame of 2048x1536 px",
+           greyFrame("x.png", 2048, 1536),
+           {"localize", "--calib", kCarpet, "--field", kField, "x.png"},
+           kData,
+           "the frame is 2048x1536 px"},
+          {"frame of 16384x1 px",
+           greyFrame("x.png", 16384, 1),
+           {"localize", "--calib", kCarpet, "--field", kField, "x.png"},
+           kData,
+           "the frame is 16384x1 px"},
+          {"frame of 1024x767 px",
+           greyFrame("x.png", 1024, 767),
+           {"localize", "--calib", kCarpet, "--field", kField, "x.png"},
+           kData,
+           "the frame is 1024x767 px"},
+          {"JPEG frame of 720x477 px",
+           greyFrame("x.jpg", 720, 477),
+           {"calib", "refine", "x.jpg", "--calib", kCarpet, "--field", kField, "--out", "c.json"},
+           kData,
+           "x.jpg: the frame is 720x477 px"},
           {"JPEG frame cut short",
            labFrame(
                "x.jpg", [](std::string& b) { b.resize(b.size() / 2); }, true),
@@ -753,6 +791,9 @@ TEST_CASE("calib bootstrap's stderr holds its progress, and no library's log lin
   INFO(o.err);
   REQUIRE(o.code == 0);
   CHECK_THAT(o.err, Catch::Contains("refine: "));  // its own progress
+  // The calibration is for the frames it came from.
+  const nlohmann::json written = nlohmann::json::parse(std::ifstream(dir / "c.json"));
+  CHECK(written["image_size_px"] == nlohmann::json({640, 480}));
   for (const std::string& line : lines(o.err)) {
     INFO(line);
     // glog's prefix: a severity letter, the date (YYYYMMDD, or MMDD in older glogs), a space.

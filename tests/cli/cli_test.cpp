@@ -841,9 +841,13 @@ TEST_CASE("calib fit and compare write and print what the library computed") {
   const RadialCalibration a = RadialCalibration::load(carpet);
   CHECK(a.degree() == 4);
   CHECK(std::abs(a.center().y() - 233.3) < 0.5);  // fitted: 1.7 px above --center
+  CHECK_FALSE(a.imageSize());  // the carpet image is a crop: the frames' size is not known
   REQUIRE(run({"calib", "fit", "--carpet", real + "CarpetCalibImage-nase.png", "--rings",
-               "1,1.5,2,2.5,3,4", "--center", "322,235", "--degree", "3", "--out", other})
+               "1,1.5,2,2.5,3,4", "--center", "322,235", "--degree", "3", "--image-size", "640x480",
+               "--out", other})
               .code == kExitOk);
+  REQUIRE(RadialCalibration::load(other).imageSize());
+  CHECK(*RadialCalibration::load(other).imageSize() == Eigen::Vector2i(640, 480));
 
   const Result cmp = run({"calib", "compare", carpet, other, "--step", "5"});
   REQUIRE(cmp.code == kExitOk);
@@ -891,6 +895,8 @@ TEST_CASE("calib refine: the lab's frames bring a calibration 10 px off back to 
   CHECK_THAT(r.out, Contains("center") && Contains("per frame") && Contains("wrote"));
   const RadialCalibration refined = RadialCalibration::load(out);
   CHECK((refined.center() - carpet.center()).norm() < 1.5);
+  REQUIRE(refined.imageSize());  // the frames'
+  CHECK(*refined.imageSize() == Eigen::Vector2i(640, 480));
   CHECK(std::filesystem::equivalent(refined.maskPath(), carpet.maskPath()));
   const nlohmann::json report =
       nlohmann::json::parse(std::ifstream((dir / "refined.report.json").string()));

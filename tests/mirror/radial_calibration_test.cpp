@@ -103,6 +103,40 @@ TEST_CASE("calibration save/load round trip") {
   }
 }
 
+// What the calibration was made for: its frames' size, kept in the file; a frame of another
+// size is refused, and without a size a frame must at least hold the center.
+TEST_CASE("a calibration knows the size of its frames and refuses others") {
+  RadialCalibration calib = calibrateCamera(OmniCamera(test::defaultMirror())).calibration;
+  CHECK_FALSE(calib.imageSize());
+  CHECK_NOTHROW(calib.checkFrame("f.png", 1024, 768));
+  CHECK_THROWS_WITH(calib.checkFrame("f.png", 1, 1, "c.json"),
+                    Contains("f.png: the frame is 1x1 px and does not hold the center of c.json"));
+  calib.setImageSize(Eigen::Vector2i(1024, 768));
+  const std::string path = (test::scratchDir("calibration") / "sized.json").string();
+  calib.save(path);
+  const RadialCalibration back = RadialCalibration::load(path);
+  REQUIRE(back.imageSize());
+  CHECK(*back.imageSize() == Eigen::Vector2i(1024, 768));
+  CHECK(back == calib);
+  CHECK_NOTHROW(back.checkFrame("f.png", 1024, 768));
+  for (const auto& [w, h] :
+       std::vector<std::pair<int, int>>{{1024, 767}, {2048, 1536}, {768, 1024}}) {
+    CHECK_THROWS_WITH(back.checkFrame("f.png", w, h, "c.json"),
+                      Contains("f.png: the frame is " + std::to_string(w) + "x" +
+                               std::to_string(h) + " px, c.json is for 1024x768 px frames"));
+  }
+  // A size that cannot hold the center, or none at all.
+  CHECK_THROWS_WITH(calib.setImageSize(Eigen::Vector2i(400, 300)), Contains("lies outside it"));
+  CHECK_THROWS_WITH(calib.setImageSize(Eigen::Vector2i(0, 768)), Contains("1 .. 16384"));
+  nlohmann::json j = back.toJson();
+  for (const nlohmann::json& bad : {nlohmann::json{1024}, nlohmann::json{1024.5, 768},
+                                    nlohmann::json{1024, -1}, nlohmann::json{400, 300}}) {
+    j["image_size_px"] = bad;
+    CHECK_THROWS_WITH(RadialCalibration::fromJson(j, "c.json"),
+                      Contains("c.json") && Contains("image_size_px"));
+  }
+}
+
 TEST_CASE("bad calibration input is an error that says what is wrong") {
   std::vector<RadialSample> few{{0, 0}, {10, 0.1}, {20, 0.2}, {30, 0.35}, {40, 0.5}};
   REQUIRE_THROWS_WITH(fitRadialCalibration(few, 8, {0, 0}),

@@ -41,6 +41,8 @@ struct CalibrationFitOptions {
   // values. Not for a carpet, whose handful of samples has none to spare.
   int robust_passes = 3;
   std::string mask_path;  // a search mask PNG the calibration carries; empty: none
+  // The frames' size (width, height, pixels) the calibration is for; none: not said.
+  std::optional<Eigen::Vector2i> image_size_px;
 
   /// Throws InputError naming the field and the value.
   void check() const;

@@ -122,6 +122,19 @@ class RadialCalibration {
   const std::string& maskPath() const { return mask_path_; }
   void setMaskPath(std::string path) { mask_path_ = std::move(path); }
 
+  /// The size of the frames it was made for (width, height, pixels); none where not said
+  /// (a file written before it was kept, or a calibration fitted without frames:
+  /// `calib fit` from samples or a table without --image-size). The file's key
+  /// "image_size_px". Throws InputError unless both are 1 .. kMaxImageSidePx and the
+  /// center lies inside.
+  const std::optional<Eigen::Vector2i>& imageSize() const { return image_size_px_; }
+  void setImageSize(std::optional<Eigen::Vector2i> size_px);
+  /// Throws InputError naming `frame` and `calibration` (its file, say) unless a frame of
+  /// `width` x `height` pixels fits: the calibration's size where it has one, else a frame
+  /// that holds its center.
+  void checkFrame(const std::string& frame, int width, int height,
+                  const std::string& calibration = "the calibration") const;
+
   /// `json_folder`: the folder relative paths in the JSON are written from (the mask's).
   nlohmann::json toJson(const std::string& json_folder = ".") const;
   /// Throws SpecError naming `source` and the field; relative paths in the JSON are
@@ -132,7 +145,7 @@ class RadialCalibration {
   static RadialCalibration load(const std::string& path);
 
   /// The same calibration: every parameter equal (center, reach, smallest radius,
-  /// coefficients, tilt, mask, floor sd).
+  /// coefficients, tilt, mask, floor sd, image size).
   friend bool operator==(const RadialCalibration& a, const RadialCalibration& b);
 
  private:
@@ -143,6 +156,7 @@ class RadialCalibration {
   std::string mask_path_;
   std::optional<ViewTilt> tilt_;
   std::vector<FloorSd> floor_sd_;
+  std::optional<Eigen::Vector2i> image_size_px_;
 };
 
 struct CalibrationFit {
