@@ -1,6 +1,8 @@
 // `omnipitch track`: localization over time on a sequence of omni frames, with the robot's
 // odometry and heading sensor when it has them.
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -9,6 +11,7 @@
 #include "commands.hpp"
 #include "frame_source.hpp"
 #include "omnipitch/cli/cli.hpp"
+#include "omnipitch/common/error.hpp"
 #include "omnipitch/common/units.hpp"
 #include "omnipitch/harness/pose_csv.hpp"
 #include "omnipitch/harness/track_csv.hpp"
@@ -72,6 +75,19 @@ int runTrack(const TrackOptions& o, const CliIo& io) {
   if (!o.odometry_csv.empty()) odometry = readOdometryCsv(o.odometry_csv, n);
   if (!o.heading_csv.empty()) heading = readHeadingCsv(o.heading_csv, n);
   FrameSource source(o.source);
+  std::optional<Pose2> initial;
+  if (!o.initial.empty()) {
+    initial = parsePoseTriple(o.initial, "--initial");
+    // A start pose lies on the field or its surroundings (the border).
+    const FieldSpec& f = source.field();
+    const double hx = f.length_m / 2 + f.border_m, hy = f.width_m / 2 + f.border_m;
+    if (!(std::abs(initial->t.x()) <= hx && std::abs(initial->t.y()) <= hy)) {
+      throw InputError(fmt::format(
+          "--initial {}: the pose lies off the field and its surroundings (|x| <= {:g} m, "
+          "|y| <= {:g} m for {})",
+          o.initial, hx, hy, o.source.field_path));
+    }
+  }
   std::unique_ptr<Tracker> tracker;
   const Table<TrackRow> table = trackTable();
   const TableFormat format = o.format == "csv" ? TableFormat::kCsv : TableFormat::kJsonLines;
@@ -80,9 +96,8 @@ int runTrack(const TrackOptions& o, const CliIo& io) {
   for (std::size_t i = 0; i < o.images.size(); ++i) {
     const cv::Mat frame = source.read(o.images[i]);
     if (!tracker) {
-      if (!o.initial.empty()) {
-        tracker =
-            std::make_unique<Tracker>(source.localizer(), parsePoseTriple(o.initial, "--initial"));
+      if (initial) {
+        tracker = std::make_unique<Tracker>(source.localizer(), *initial);
       } else {
         tracker =
             std::make_unique<Tracker>(source.localizer(), TrackerOptions{},

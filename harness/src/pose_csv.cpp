@@ -21,6 +21,8 @@ Pose2 parsePoseTriple(const std::string& text, const std::string& what) {
     throw InputError(what + ": expected X,Y,THETA_DEG (metres, metres, degrees), got '" + text +
                      "'");
   }
+  if (!(std::abs(v[2]) <= 360))
+    throw InputError(what + ": '" + text + "': expected a heading of -360 .. 360 degrees");
   return Pose2(v[0], v[1], v[2] * kRadPerDeg);
 }
 

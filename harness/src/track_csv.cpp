@@ -76,6 +76,18 @@ std::vector<std::optional<Pose2>> readOdometryCsv(const std::string& path, int f
   std::vector<std::optional<Pose2>> out;
   for (const FrameRow& row : readFrameRows(path, {"dx_m", "dy_m", "dtheta_deg"}, frames)) {
     const auto& v = row.values;
+    const auto beyond = [&](const char* column, double value, double limit, const char* why) {
+      if (std::abs(value) > limit) {
+        throw InputError(path + ": line " + std::to_string(row.line) + ": column " + column + ": " +
+                         fmt::format("{:g}", value) + ", expected -" + fmt::format("{:g}", limit) +
+                         " .. " + fmt::format("{:g}", limit) + " (" + why + ")");
+      }
+    };
+    if (v) {
+      beyond("dx_m", (*v)[0], kMaxOdometryStepM, "a robot moves at most 10 m between frames");
+      beyond("dy_m", (*v)[1], kMaxOdometryStepM, "a robot moves at most 10 m between frames");
+      beyond("dtheta_deg", (*v)[2], kMaxOdometryTurnDeg, "at most a whole turn between frames");
+    }
     out.push_back(v ? std::optional<Pose2>(Pose2((*v)[0], (*v)[1], (*v)[2] * kRadPerDeg))
                     : std::nullopt);
   }
@@ -86,9 +98,12 @@ std::vector<std::optional<HeadingReading>> readHeadingCsv(const std::string& pat
   std::vector<std::optional<HeadingReading>> out;
   for (const FrameRow& row : readFrameRows(path, {"theta_deg", "sigma_deg"}, frames)) {
     const auto& v = row.values;
-    if (v && !((*v)[1] > 0))
+    if (v && !((*v)[1] > 0 && (*v)[1] <= 180))
       throw InputError(path + ": line " + std::to_string(row.line) +
-                       ": column sigma_deg: expected > 0");
+                       ": column sigma_deg: expected > 0 .. 180 degrees");
+    if (v && !(std::abs((*v)[0]) <= 360))
+      throw InputError(path + ": line " + std::to_string(row.line) +
+                       ": column theta_deg: expected -360 .. 360 degrees");
     out.push_back(v ? std::optional<HeadingReading>(
                           HeadingReading{(*v)[0] * kRadPerDeg, (*v)[1] * kRadPerDeg})
                     : std::nullopt);

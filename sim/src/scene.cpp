@@ -114,10 +114,20 @@ void readMotionSensors(JsonObjectReader& r, const std::string& path, Scene* s) {
   if (r.has("odometry")) {
     JsonObjectReader o = r.object("odometry");
     OdometryModel m;
+    // A noise of a metre per metre travelled, or of a radian per radian turned or per
+    // metre, is no odometry any more.
+    const auto noise = [&o](const char* key, double fallback, const char* unit) {
+      const double v = nonNegative(o, key, fallback);
+      if (v > 1.0)
+        o.fail(key, std::string("expected 0 .. 1 ") + unit +
+                        " (a noise as large as the motion is no odometry)");
+      return v;
+    };
     m.translation_sigma_per_m =
-        nonNegative(o, "translation_sigma_per_m", m.translation_sigma_per_m);
-    m.rotation_sigma_per_rad = nonNegative(o, "rotation_sigma_per_rad", m.rotation_sigma_per_rad);
-    m.rotation_sigma_per_m = nonNegative(o, "rotation_sigma_per_m", m.rotation_sigma_per_m);
+        noise("translation_sigma_per_m", m.translation_sigma_per_m, "m per m");
+    m.rotation_sigma_per_rad =
+        noise("rotation_sigma_per_rad", m.rotation_sigma_per_rad, "rad per rad");
+    m.rotation_sigma_per_m = noise("rotation_sigma_per_m", m.rotation_sigma_per_m, "rad per m");
     m.scale_error = o.number("scale_error", 0.0);
     if (!(m.scale_error > -1 && m.scale_error < 1)) o.fail("scale_error", "expected -1 .. 1");
     m.drift_deg_per_m = o.number("drift_deg_per_m", 0.0);
@@ -126,14 +136,22 @@ void readMotionSensors(JsonObjectReader& r, const std::string& path, Scene* s) {
     if (o.has("slips")) {
       const nlohmann::json& slips = o.raw("slips");
       if (!slips.is_array()) o.fail("slips", "expected a list of {frame, frames, scale}");
+      const int frames = static_cast<int>(s->trajectory.size());
+      // Each slip lies within the path, so there are at most as many as frames.
+      if (slips.size() > static_cast<std::size_t>(frames))
+        o.fail("slips", std::to_string(slips.size()) + " slips, more than the path's " +
+                            std::to_string(frames) + " frames");
       for (std::size_t i = 0; i < slips.size(); ++i) {
         JsonObjectReader l(slips[i], path, "odometry.slips[" + std::to_string(i) + "]");
         OdometryModel::Slip slip;
         slip.frame = l.integer("frame");
         slip.frames = l.integer("frames", 1);
         slip.scale = nonNegative(l, "scale", slip.scale);
-        if (slip.frame < 0 || slip.frames < 1)
-          l.fail("frame", "expected frame >= 0 and frames >= 1");
+        if (slip.frame < 0 || slip.frame >= frames)
+          l.fail("frame", "expected 0 .. " + std::to_string(frames - 1) + " (a frame of the path)");
+        if (slip.frames < 1 || slip.frames > frames - slip.frame)
+          l.fail("frames", "expected 1 .. " + std::to_string(frames - slip.frame) +
+                               " (the slip ends within the path)");
         if (slip.scale > 10) l.fail("scale", "expected 0 .. 10");
         l.finish();
         m.slips.push_back(slip);
@@ -146,6 +164,8 @@ void readMotionSensors(JsonObjectReader& r, const std::string& path, Scene* s) {
     JsonObjectReader h = r.object("heading_sensor");
     HeadingSensorModel m;
     m.sigma_deg = positive(h, "sigma_deg", m.sigma_deg);
+    if (m.sigma_deg > 180)
+      h.fail("sigma_deg", "expected > 0 .. 180 degrees (a heading's whole range)");
     m.bias_deg = h.number("bias_deg", 0.0);
     if (!(std::abs(m.bias_deg) <= 180)) h.fail("bias_deg", "expected -180 .. 180");
     h.finish();

@@ -273,6 +273,44 @@ TEST_CASE("bad input: field, mirror and scene specs") {
            {"render", "s.json", "--out", "o"},
            kData,
            "'colour': unknown key"},
+          // Numbers that parse but are not physical (scenes/README.md lists each bound).
+          {"odometry noise of 1e300 m per m",
+           scene([](auto& j) {
+             j["odometry"] = {{"translation_sigma_per_m", 1e300}};
+           }),
+           {"render", "s.json", "--out", "o", "--frames", "1"},
+           kData,
+           "translation_sigma_per_m': expected 0 .. 1 m per m"},
+          {"odometry rotation noise of 1e300",
+           scene([](auto& j) {
+             j["odometry"] = {{"rotation_sigma_per_rad", 1e300}};
+           }),
+           {"render", "s.json", "--out", "o", "--frames", "1"},
+           kData,
+           "rotation_sigma_per_rad': expected 0 .. 1 rad per rad"},
+          {"heading sensor of 1e300 degrees",
+           scene([](auto& j) {
+             j["heading_sensor"] = {{"sigma_deg", 1e300}};
+           }),
+           {"render", "s.json", "--out", "o", "--frames", "1"},
+           kData,
+           "sigma_deg': expected > 0 .. 180 degrees"},
+          {"odometry slip at frame 1e8",
+           scene([](auto& j) {
+             j["odometry"] = {{"slips", {{{"frame", 100000000}, {"frames", 5}, {"scale", 1.5}}}}};
+           }),
+           {"render", "s.json", "--out", "o", "--frames", "1"},
+           kData,
+           "(a frame of the path)"},
+          {"200 000 odometry slips",
+           scene([](auto& j) {
+             j["odometry"] = {{"slips", nlohmann::json::array()}};
+             for (int k = 0; k < 200000; ++k)
+               j["odometry"]["slips"].push_back({{"frame", 1}, {"frames", 1}, {"scale", 1.5}});
+           }),
+           {"render", "s.json", "--out", "o", "--frames", "1"},
+           kData,
+           "200000 slips, more than the path's"},
           {"scene crawling at 5e-7 m/s",
            scene([](auto& j) { j["camera_robot"]["waypoints"]["speed_m_s"] = 5e-7; }),
            {"render", "s.json", "--out", "o", "--frames", "1"},
@@ -500,6 +538,31 @@ TEST_CASE("bad input: images, masks and CSV files") {
            {"track", "--calib", kCarpet, "--field", kField, "--odometry", "o.csv", kLabFrame},
            kData,
            "o.csv"},
+          {"odometry CSV of a 1e6 m step",
+           files({{"o.csv", "frame,dx_m,dy_m,dtheta_deg\n0,1e6,0,0\n"}}),
+           {"track", "--calib", kCarpet, "--field", kField, "--odometry", "o.csv", kLabFrame},
+           kData,
+           "o.csv: line 2: column dx_m: 1e+06, expected -10 .. 10 (a robot moves at most 10 m"},
+          {"odometry CSV of a 1e300 degree turn",
+           files({{"o.csv", "frame,dx_m,dy_m,dtheta_deg\n0,0,0,1e300\n"}}),
+           {"track", "--calib", kCarpet, "--field", kField, "--odometry", "o.csv", kLabFrame},
+           kData,
+           "column dtheta_deg: 1e+300, expected -360 .. 360"},
+          {"heading CSV of a 1e300 degree sigma",
+           files({{"h.csv", "frame,theta_deg,sigma_deg\n0,10,1e300\n"}}),
+           {"track", "--calib", kCarpet, "--field", kField, "--heading", "h.csv", kLabFrame},
+           kData,
+           "h.csv: line 2: column sigma_deg: expected > 0 .. 180 degrees"},
+          {"track --initial 1e9 m away",
+           {},
+           {"track", "--calib", kCarpet, "--field", kField, "--initial", "1e9,0,0", kLabFrame},
+           kData,
+           "--initial 1e9,0,0: the pose lies off the field and its surroundings"},
+          {"track --initial heading 1e300 degrees",
+           {},
+           {"track", "--calib", kCarpet, "--field", kField, "--initial", "0,0,1e300", kLabFrame},
+           kUsage,
+           "expected a heading of -360 .. 360 degrees"},
           {"odometry CSV of fewer rows than frames",
            files({{"o.csv", "frame,dx_m,dy_m,dtheta_deg\n"}}),
            {"track", "--calib", kCarpet, "--field", kField, "--odometry", "o.csv", kLabFrame},

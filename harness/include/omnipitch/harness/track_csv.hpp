@@ -23,7 +23,14 @@ namespace omnipitch {
 std::string odometryCsv(const std::vector<Pose2>& motions);
 std::string headingCsv(const std::vector<double>& theta_rad, double sigma_rad);
 
-/// Throws InputError.
+/// The most a robot moves between two frames: 10 m (an MSL robot's 5 m/s at 2 frames/s),
+/// and a whole turn.
+constexpr double kMaxOdometryStepM = 10.0;
+constexpr double kMaxOdometryTurnDeg = 360.0;
+
+/// Throws InputError naming the file, the line and the column: a bad number, or a step
+/// beyond kMaxOdometryStepM / kMaxOdometryTurnDeg; a heading beyond +-360 degrees or a
+/// sigma outside (0, 180] degrees.
 std::vector<std::optional<Pose2>> readOdometryCsv(const std::string& path, int frames);
 std::vector<std::optional<HeadingReading>> readHeadingCsv(const std::string& path, int frames);
 
