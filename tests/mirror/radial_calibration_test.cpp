@@ -112,7 +112,7 @@ TEST_CASE("a calibration knows the size of its frames and refuses others") {
   CHECK_THROWS_WITH(calib.checkFrame("f.png", 1, 1, "c.json"),
                     Contains("f.png: the frame is 1x1 px and does not hold the center of c.json"));
   calib.setImageSize(Eigen::Vector2i(1024, 768));
-  const std::string path = (test::scratchDir("calibration") / "sized.json").string();
+  const std::string path = (test::scratchDir("calibration_size") / "sized.json").string();
   calib.save(path);
   const RadialCalibration back = RadialCalibration::load(path);
   REQUIRE(back.imageSize());
