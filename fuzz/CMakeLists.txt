@@ -1,20 +1,23 @@
 # libFuzzer targets (OMNIPITCH_FUZZ, with clang): the readers of every file the program
-# takes, and the localizer on fuzzed frames and calibrations. Each is a ctest test too, a
-# smoke run: every seed of corpus/<target>/ once, then a fixed number of fresh inputs from
-# a fixed seed (scripts/fuzz runs them long). New inputs go to the build tree, never to
+# takes (recorded: odometry, heading, estimates and poses CSVs, image files), and the
+# localizer on fuzzed frames and calibrations. Each is a ctest test too, a smoke run: every
+# seed of corpus/<target>/ once, then a fixed number of fresh inputs from a fixed seed
+# (scripts/fuzz runs them long). New inputs go to the build tree, never to
 # the checked-in corpus.
-set(fuzz_targets specs gltf calib_sources sweep_folder localizer)
+set(fuzz_targets specs gltf calib_sources sweep_folder localizer recorded)
 set(fuzz_deps_specs omnipitch::sim omnipitch::calib)
 set(fuzz_deps_gltf omnipitch::sim)
 set(fuzz_deps_calib_sources omnipitch::calib)
 set(fuzz_deps_sweep_folder omnipitch::harness)
 set(fuzz_deps_localizer omnipitch::localizer)
+set(fuzz_deps_recorded omnipitch::harness)
 # Fresh inputs per smoke run: a few seconds each in the sanitizer build.
 set(fuzz_smoke_runs_specs 20000)
 set(fuzz_smoke_runs_gltf 20000)
 set(fuzz_smoke_runs_calib_sources 20000)
 set(fuzz_smoke_runs_sweep_folder 5000)
 set(fuzz_smoke_runs_localizer 1000)
+set(fuzz_smoke_runs_recorded 20000)
 foreach(name ${fuzz_targets})
   set(target omnipitch_fuzz_${name})
   add_executable(${target} fuzz_${name}.cpp)
