@@ -187,6 +187,13 @@ double floorSdAt(const std::vector<FloorSd>& floor_sd, double distance_m) {
   return floor_sd.back().sd_m;
 }
 
+namespace {
+// Whether `center` (pixels) lies on a pixel of a `width` x `height` image.
+bool centerWithin(const Eigen::Vector2d& center, int width, int height) {
+  return center.x() >= 0 && center.y() >= 0 && center.x() <= width - 1 && center.y() <= height - 1;
+}
+}  // namespace
+
 void RadialCalibration::setImageSize(std::optional<Eigen::Vector2i> size_px) {
   if (size_px) {
     const int w = size_px->x(), h = size_px->y();
@@ -194,8 +201,7 @@ void RadialCalibration::setImageSize(std::optional<Eigen::Vector2i> size_px) {
       throw InputError("image size " + std::to_string(w) + "x" + std::to_string(h) +
                        ": expected 1 .. " + std::to_string(kMaxImageSidePx) + " px a side");
     }
-    if (!(center_px_.x() >= 0 && center_px_.y() >= 0 && center_px_.x() <= w - 1 &&
-          center_px_.y() <= h - 1)) {
+    if (!centerWithin(center_px_, w, h)) {
       std::ostringstream msg;
       msg << "image size " << w << "x" << h << ": the center (" << center_px_.x() << ", "
           << center_px_.y() << ") px lies outside it";
@@ -216,8 +222,7 @@ void RadialCalibration::checkFrame(const std::string& frame, int width, int heig
     }
     return;
   }
-  if (!(center_px_.x() >= 0 && center_px_.y() >= 0 && center_px_.x() <= width - 1 &&
-        center_px_.y() <= height - 1)) {
+  if (!centerWithin(center_px_, width, height)) {
     std::ostringstream msg;
     msg << frame << ": the frame is " << width << "x" << height
         << " px and does not hold the center of " << calibration << " (" << center_px_.x() << ", "

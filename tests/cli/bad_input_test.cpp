@@ -139,6 +139,9 @@ const std::string kMirror = sourcePath("scenes/mirrors/default.json");
 const std::string kScene = sourcePath("scenes/standard.json");
 const std::string kLabFrame = sourcePath("data/real/cnc-lab-2015/log-image-0001.png");
 const std::string kCarpet = sourcePath("scenes/real/cnc-lab-2015/calib-carpet.json");
+// The scene s.json of scene(), its first frame rendered: where a scene's error shows.
+const std::vector<std::string> kRenderOneFrame = {"render", "s.json",   "--out",
+                                                  "o",      "--frames", "1"};
 
 // A grey frame of `width` x `height` pixels as `name` (PNG or JPEG by its extension).
 Setup greyFrame(const std::string& name, int width, int height) {
@@ -274,53 +277,34 @@ TEST_CASE("bad input: field, mirror and scene specs") {
            kData,
            "'colour': unknown key"},
           // Numbers that parse but are not physical (scenes/README.md lists each bound).
-          {"odometry noise of 1e300 m per m",
-           scene([](auto& j) {
+          {"odometry noise of 1e300 m per m", scene([](auto& j) {
              j["odometry"] = {{"translation_sigma_per_m", 1e300}};
            }),
-           {"render", "s.json", "--out", "o", "--frames", "1"},
-           kData,
-           "translation_sigma_per_m': expected 0 .. 1 m per m"},
-          {"odometry rotation noise of 1e300",
-           scene([](auto& j) {
+           kRenderOneFrame, kData, "translation_sigma_per_m': expected 0 .. 1 m per m"},
+          {"odometry rotation noise of 1e300", scene([](auto& j) {
              j["odometry"] = {{"rotation_sigma_per_rad", 1e300}};
            }),
-           {"render", "s.json", "--out", "o", "--frames", "1"},
-           kData,
-           "rotation_sigma_per_rad': expected 0 .. 1 rad per rad"},
-          {"heading sensor of 1e300 degrees",
-           scene([](auto& j) {
+           kRenderOneFrame, kData, "rotation_sigma_per_rad': expected 0 .. 1 rad per rad"},
+          {"heading sensor of 1e300 degrees", scene([](auto& j) {
              j["heading_sensor"] = {{"sigma_deg", 1e300}};
            }),
-           {"render", "s.json", "--out", "o", "--frames", "1"},
-           kData,
-           "sigma_deg': expected > 0 .. 180 degrees"},
-          {"odometry slip at frame 1e8",
-           scene([](auto& j) {
+           kRenderOneFrame, kData, "sigma_deg': expected > 0 .. 180 degrees"},
+          {"odometry slip at frame 1e8", scene([](auto& j) {
              j["odometry"] = {{"slips", {{{"frame", 100000000}, {"frames", 5}, {"scale", 1.5}}}}};
            }),
-           {"render", "s.json", "--out", "o", "--frames", "1"},
-           kData,
-           "(a frame of the path)"},
-          {"200 000 odometry slips",
-           scene([](auto& j) {
+           kRenderOneFrame, kData, "(a frame of the path)"},
+          {"200 000 odometry slips", scene([](auto& j) {
              j["odometry"] = {{"slips", nlohmann::json::array()}};
              for (int k = 0; k < 200000; ++k)
                j["odometry"]["slips"].push_back({{"frame", 1}, {"frames", 1}, {"scale", 1.5}});
            }),
-           {"render", "s.json", "--out", "o", "--frames", "1"},
-           kData,
-           "200000 slips, more than the path's"},
+           kRenderOneFrame, kData, "200000 slips, more than the path's"},
           {"scene crawling at 5e-7 m/s",
            scene([](auto& j) { j["camera_robot"]["waypoints"]["speed_m_s"] = 5e-7; }),
-           {"render", "s.json", "--out", "o", "--frames", "1"},
-           kData,
-           "more than 360000 frames"},
+           kRenderOneFrame, kData, "more than 360000 frames"},
           {"scene at 1e8 frames/s",
-           scene([](auto& j) { j["camera_robot"]["waypoints"]["fps"] = 1e8; }),
-           {"render", "s.json", "--out", "o", "--frames", "1"},
-           kData,
-           "more than 360000 frames"},
+           scene([](auto& j) { j["camera_robot"]["waypoints"]["fps"] = 1e8; }), kRenderOneFrame,
+           kData, "more than 360000 frames"},
           {"scene pose off the field",
            scene([](auto& j) {
              j["camera_robot"].erase("waypoints");

@@ -69,14 +69,18 @@ std::string pngHeaderOnly(std::uint32_t width, std::uint32_t height) {
          chunk("IEND", "");
 }
 
+// testFrame() written by OpenCV as f.png, f.bmp and f.jpg in `dir`.
+void writeEncodings(const fs::path& dir) {
+  for (const char* name : {"f.png", "f.bmp", "f.jpg"})
+    cv::imwrite((dir / name).string(), testFrame());
+}
+
 }  // namespace
 
 TEST_CASE("an image reads back pixel for pixel, by its content whatever its name") {
   const fs::path dir = test::scratchDir("image_file/good");
   const cv::Mat frame = testFrame();
-  cv::imwrite((dir / "f.png").string(), frame);
-  cv::imwrite((dir / "f.bmp").string(), frame);
-  cv::imwrite((dir / "f.jpg").string(), frame);
+  writeEncodings(dir);
   fs::copy_file(dir / "f.bmp", dir / "bmp_named.png", fs::copy_options::overwrite_existing);
   for (const char* name : {"f.png", "f.bmp", "bmp_named.png"}) {
     INFO(name);
@@ -97,10 +101,7 @@ TEST_CASE("an image reads back pixel for pixel, by its content whatever its name
 
 TEST_CASE("an image file cut short, damaged or of absurd size is refused, naming what is wrong") {
   const fs::path dir = test::scratchDir("image_file/bad");
-  const cv::Mat frame = testFrame();
-  cv::imwrite((dir / "f.png").string(), frame);
-  cv::imwrite((dir / "f.jpg").string(), frame);
-  cv::imwrite((dir / "f.bmp").string(), frame);
+  writeEncodings(dir);
   const std::string png = bytesOf(dir / "f.png"), jpg = bytesOf(dir / "f.jpg"),
                     bmp = bytesOf(dir / "f.bmp");
   std::string flipped = png;
@@ -111,7 +112,8 @@ TEST_CASE("an image file cut short, damaged or of absurd size is refused, naming
       {"empty.png", "", "the file is empty (a PNG, JPEG or BMP file expected)"},
       {"text.png", "not a picture", "not an image of a known format"},
       {"cut.png", png.substr(0, png.size() / 2), "(a PNG): truncated, chunk 'IDAT' at byte 33"},
-      {"cut_header.png", png.substr(0, 14), "(a PNG): truncated, it ends inside a chunk's header at byte 8"},
+      {"cut_header.png", png.substr(0, 14),
+       "(a PNG): truncated, it ends inside a chunk's header at byte 8"},
       {"no_end.png", png.substr(0, png.size() - 12), "(a PNG): truncated, it ends before its IEND"},
       {"crc.png", flipped, "(a PNG): damaged, chunk 'IDAT' at byte 33 fails its CRC check"},
       {"huge.png", pngHeaderOnly(65535, 65535),
