@@ -42,6 +42,9 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Ceres 2.1 REQUIRED)  # calib's nonlinear fits
 find_package(ZLIB REQUIRED)  # the CRCs of PNG files (readImageFile)
+# readImageFile decodes PNG and JPEG itself, to keep the decoders' messages its own.
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 if(OMNIPITCH_BUILD_SIM)
   find_package(fmt 9 REQUIRED)  # text output of the renderer, the harness and the CLI
   find_package(glm REQUIRED)

@@ -6,4 +6,4 @@ omnipitch_library(localizer INSTALL
           src/pose_from_circle.cpp src/model_fit.cpp src/line_hypotheses.cpp src/localizer.cpp
           src/search_mask.cpp src/localizer_setup.cpp src/image_file.cpp
   PUBLIC_DEPS omnipitch::field omnipitch::mirror opencv_core
-  PRIVATE_DEPS opencv_imgproc opencv_imgcodecs ZLIB::ZLIB)
+  PRIVATE_DEPS opencv_imgproc opencv_imgcodecs ZLIB::ZLIB PNG::PNG JPEG::JPEG)

@@ -6,7 +6,7 @@ OMNIPITCH_PACKAGES=(
   cmake g++ make ninja-build pkg-config
   libeigen3-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   catch2 libbenchmark-dev
-  libopencv-dev libceres-dev zlib1g-dev
+  libopencv-dev libceres-dev zlib1g-dev libpng-dev libjpeg-dev
   libosmesa6-dev libegl-dev libegl-mesa0 libglm-dev libtinygltf-dev
   pocl-opencl-icd
 )

@@ -63,6 +63,7 @@ std::string pixelText(const Eigen::Vector2d& p) {
 }
 
 int runFit(const FitOptions& o, const CliIo& io) {
+  checkOutputFile(o.out, FileKind::kJson, "--out");
   CalibrationFitOptions f;
   f.source = !o.carpet.empty()  ? CalibrationSource::kCarpet
              : !o.table.empty() ? CalibrationSource::kTable
@@ -163,6 +164,7 @@ struct OcamOptions {
 };
 
 int runImportOcam(const OcamOptions& o, const CliIo& io) {
+  checkOutputFile(o.out, FileKind::kJson, "--out");
   const OcamModel model = readOcamModel(o.file);
   const CalibrationFit fit = ocamCalibration(model, o.height_m, o.degree, o.max_distance_m);
   const Eigen::Vector2d center = model.centerPx();
@@ -185,6 +187,7 @@ struct MaskOptions {
 };
 
 int runMask(const MaskOptions& o, const CliIo& io) {
+  checkOutputFile(o.out, FileKind::kPng, "--out");
   const std::vector<cv::Mat> frames = readFrames(o.frames);
   const StaticMask m = staticMask(frames, parsePixel(o.center, "--center"), o.radius_px,
                                   o.dark_below, o.grow_px, !o.no_static_edges);
@@ -206,6 +209,7 @@ struct RimOptions {
 };
 
 int runRim(const RimOptions& o, const CliIo& io) {
+  if (!o.json.empty()) checkOutputFile(o.json, FileKind::kJson, "--json");
   const MirrorImage m = findMirrorImage(readFrames(o.frames));
   io.out << fmt::format(
       "mirror image: center ({:.2f}, {:.2f}) px, rim radius {:.2f} px; {} of {} rays on the rim "

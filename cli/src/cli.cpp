@@ -126,6 +126,12 @@ CLI::Option* addGlOption(CLI::App* cmd, std::string& text) {
                         "osmesa|egl|auto"));
 }
 
+CLI::Option* addForceFlag(CLI::App* cmd, bool& force) {
+  return cmd->add_flag("--force", force,
+                       "write into the output folder even when it holds another command's "
+                       "results (their files stay beside the new ones)");
+}
+
 std::optional<GlBackend> glBackendOption(const std::string& text) {
   return text.empty() ? std::nullopt : parseGlBackend(text, "--gl");
 }

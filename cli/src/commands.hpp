@@ -61,6 +61,9 @@ CLI::Option* addCannyThresholdsOption(CLI::App* cmd, std::string& text);
 
 /// Adds `--gl osmesa|egl|auto` (the renderer's OpenGL backend) to `cmd`, into `text`.
 CLI::Option* addGlOption(CLI::App* cmd, std::string& text);
+
+/// --force: write into an output folder that holds another command's results (OutputFolder).
+CLI::Option* addForceFlag(CLI::App* cmd, bool& force);
 /// What `--gl` asks for: a backend, or nullopt for the default ("auto" or not given).
 std::optional<GlBackend> glBackendOption(const std::string& text);
 

@@ -24,7 +24,7 @@ struct EvalCliOptions {
   std::vector<std::string> scenes;
   std::string out_dir, calib, field, start_half = "own";
   int frames = 0, threads = 1;
-  bool track = false;
+  bool track = false, force = false;
   EvalFlags flags;
 };
 
@@ -52,7 +52,7 @@ int runEval(const EvalCliOptions& o, const CliIo& io) {
     stems.push_back(stem);
   }
 
-  OutputFolder folder(o.out_dir, /*lock=*/true);
+  OutputFolder folder(o.out_dir, FolderClaim{"eval", o.force});
   std::vector<EvalResult> results;
   for (std::size_t i = 0; i < o.scenes.size(); ++i) {
     double last_report = -10.0;
@@ -92,6 +92,7 @@ struct StressCliOptions {
 };
 
 int runStressScene(StressCliOptions o, const CliIo& io) {
+  checkOutputFile(o.out, FileKind::kJson, "--out");
   o.scene.mode = parseStressMode(o.mode);
   o.scene.seed = static_cast<std::uint64_t>(o.seed);
   const std::string dir = std::filesystem::absolute(o.out).parent_path().string();
@@ -116,6 +117,8 @@ int runLabScene(LabCliOptions o, const CliIo& io) {
   const std::string field_name = out.stem().string() + ".field.json";
   const std::filesystem::path field_path = out.parent_path() / field_name;
   if (field_path == out) throw InputError(o.out + ": a scene may not be named *.field.json");
+  checkOutputFile(o.out, FileKind::kJson, "--out");
+  checkOutputFile(field_path.string(), FileKind::kJson, "--out's field spec");
   const LabScene lab = makeLabScene(o.scene, out.parent_path().string(), field_name);
   writeFileAtomically(field_path.string(), lab.field.dump(2) + "\n");
   writeFileAtomically(o.out, sceneText(lab.scene));
@@ -138,6 +141,7 @@ void addEvalCommand(CLI::App& app, const CliIo& io, CliAction& action) {
                   "report folder: summary.json, frames.csv, report.md and plots (one "
                   "subfolder per scene when there are several)")
       ->required();
+  addForceFlag(cmd, o->force);
   cmd->add_option("--frames", o->frames,
                   "this many frames, evenly spread (default: all); with --track the first "
                   "this many, in order")
@@ -166,6 +170,7 @@ void addEvalCommand(CLI::App& app, const CliIo& io, CliAction& action) {
 void addScoreCommand(CLI::App& app, const CliIo& io, CliAction& action) {
   auto o = std::make_shared<ScoreOptions>();
   auto field = std::make_shared<std::string>(), out = std::make_shared<std::string>();
+  auto force = std::make_shared<bool>(false);
   CLI::App* cmd = app.add_subcommand(
       "score",
       "Score poses another program produced from render's frames against render's truth: "
@@ -178,14 +183,17 @@ void addScoreCommand(CLI::App& app, const CliIo& io, CliAction& action) {
   cmd->add_option("--field", *field, "the field spec the frames were rendered on (the plots)")
       ->required();
   cmd->add_option("--out", *out, "report folder")->required();
+  addForceFlag(cmd, *force);
   cmd->add_flag("--folded", o->folded,
                 "fold the errors over the field's center symmetry, as eval does (default: "
                 "the pose itself, a pose on the wrong half is metres off)");
-  cmd->callback([&action, &io, o, field, out] {
-    action = [&io, o, field, out] {
+  cmd->callback([&action, &io, o, field, out, force] {
+    action = [&io, o, field, out, force] {
+      OutputFolder folder(*out, FolderClaim{"score", *force});
       const FieldSpec spec = loadFieldSpec(*field);
       const EvalResult r = scoreEstimates(*o);
       writeEvalReport(r, spec, *out);
+      folder.keep();
       const ScoreSummary& m = r.summary;
       io.out << fmt::format("scored {} frames ({}): {} with a pose, success {:.1f} %", m.frames,
                             r.unfolded ? "unfolded" : "folded", m.with_pose, 100 * m.success_rate);

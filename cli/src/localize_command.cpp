@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <stdexcept>
 
@@ -10,6 +11,7 @@
 #include "frame_source.hpp"
 #include "omnipitch/calib/center_check.hpp"
 #include "omnipitch/cli/cli.hpp"
+#include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/units.hpp"
 #include "omnipitch/harness/localize_debug.hpp"
 #include "omnipitch/localizer/localizer.hpp"
@@ -22,6 +24,7 @@ struct LocalizeOptions {
   FrameSourceOptions source;
   std::string format = "csv", debug_dir;
   std::vector<std::string> images;
+  bool force = false;
 };
 
 // One image's result: a row of the output.
@@ -96,6 +99,8 @@ Table<LocalizeRow> localizeTable() {
 }
 
 int runLocalize(const LocalizeOptions& o, const CliIo& io) {
+  std::optional<OutputFolder> debug_dir;
+  if (!o.debug_dir.empty()) debug_dir.emplace(o.debug_dir, FolderClaim{"localize", o.force});
   FrameSource source(o.source);
   const Table<LocalizeRow> table = localizeTable();
   const TableFormat format = o.format == "csv" ? TableFormat::kCsv : TableFormat::kJsonLines;
@@ -113,6 +118,7 @@ int runLocalize(const LocalizeOptions& o, const CliIo& io) {
     io.out << table.line(row, format);
   }
   warnIfCalibrationOff(source, check_frames, io.err);
+  if (debug_dir) debug_dir->keep();
   return kExitOk;
 }
 
@@ -132,6 +138,7 @@ void addLocalizeCommand(CLI::App& app, const CliIo& io, CliAction& action) {
       "write <image>_omni.png (segments, circle candidates, center and the field model at the "
       "estimated pose over the frame) and "
       "<image>_top.png (the field model and the rectified segments at the estimated pose)");
+  addForceFlag(cmd, o->force);
   cmd->add_option("IMAGE", o->images, "omni frames (PNG, JPEG or BMP)")->required();
   cmd->callback([&action, &io, o] { action = [&io, o] { return runLocalize(*o, io); }; });
 }

@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "omnipitch/cli/cli.hpp"
 #include "omnipitch/common/error.hpp"
+#include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/harness/mirror_info.hpp"
 #include "omnipitch/mirror/camera_spec.hpp"
@@ -147,6 +148,7 @@ void addMirrorCalibrate(CLI::App* mirror, const CliIo& io, CliAction& action) {
       ->check(positiveUpTo(100));
   cmd->callback([&action, &io, opts] {
     action = [&io, opts] {
+      checkOutputFile(opts->out_path, FileKind::kJson, "--out");
       const CalibrationFit fit =
           calibrateCamera(*loadAnyCamera(opts->mirror_path), opts->degree, opts->max_distance_m);
       fit.calibration.save(opts->out_path);

@@ -56,22 +56,18 @@ void parseFitList(const std::string& text, RefineOptions* options) {
     throw InputError("'" + text + "': expected center, radial or tilt, comma-separated");
 }
 
-// The report's path (`report`, or beside `out` as OUT.report.json), checked with `out`
-// before any work: both files or neither, as far as can be known before the fit (their
-// folders are there), and not one file twice.
-std::string reportPath(const std::string& out, const std::string& report) {
+// The report's path (`report`, or beside `out` as OUT.report.json), checked with `out` and
+// `overlays` before any work: both files or neither, as far as can be known before the fit,
+// and no path given twice.
+std::string reportPath(const std::string& out, const std::string& report,
+                       const std::string& overlays = "") {
   const std::string path =
       !report.empty()
           ? report
           : (std::filesystem::path(out).replace_extension("").string() + ".report.json");
-  for (const std::string& p : {out, path}) {
-    const std::filesystem::path folder = std::filesystem::path(p).parent_path();
-    if (!folder.empty() && !std::filesystem::is_directory(folder))
-      throw InputError(p + ": folder " + folder.string() + " does not exist");
-  }
-  if (std::filesystem::absolute(out).lexically_normal() ==
-      std::filesystem::absolute(path).lexically_normal())
-    throw InputError(out + ": --out and --report name the same file");
+  checkOutputFile(out, FileKind::kJson, "--out");
+  checkOutputFile(path, FileKind::kJson, "--report");
+  checkDistinctOutputs({{"--out", out}, {"--report", path}, {"--overlays", overlays}});
   return path;
 }
 
@@ -213,6 +209,7 @@ struct BootstrapCliOptions {
   std::vector<std::string> frames;
   std::string field, out, report, mask, laws, canny_thresholds, overlays, heights;
   std::string degree = "auto";
+  bool force = false;
 };
 
 // "auto" (kAutoDegree) or a degree 2 .. 12; throws InputError for anything else.
@@ -309,7 +306,9 @@ int runBootstrap(const BootstrapCliOptions& o, const CliIo& io) {
   if (!o.heights.empty()) parseHeights(o.heights, options);
   options.refine.jackknife = true;
   parseCannyThresholds(o.canny_thresholds, options.localizer.canny);
-  const std::string report_path = reportPath(o.out, o.report);
+  const std::string report_path = reportPath(o.out, o.report, o.overlays);
+  std::optional<OutputFolder> overlays;
+  if (!o.overlays.empty()) overlays.emplace(o.overlays, FolderClaim{"calib bootstrap", o.force});
   const FieldSpec field = loadFieldSpec(o.field);
   const std::vector<cv::Mat> frames = readFrames(o.frames);
   const BootstrapResult r = bootstrapCalibration(
@@ -358,6 +357,7 @@ int runBootstrap(const BootstrapCliOptions& o, const CliIo& io) {
                              frames[i], localizer.localize(frames[i]), r.refined->calibration,
                              model);
     }
+    overlays->keep();
     io.out << "overlays of every frame in " << o.overlays << "\n";
   }
   if (!r.refusal.empty()) {
@@ -410,6 +410,7 @@ void addCalibBootstrapCommand(CLI::App* calib, const CliIo& io, CliAction& actio
                   "folder for each frame's pictures at the result, as `localize --debug-dir` "
                   "draws them (the field model through the calibration over the segments, "
                   "and a top view)");
+  addForceFlag(cmd, o->force);
   addCannyThresholdsOption(cmd, o->canny_thresholds);
   cmd->callback([&action, &io, o] { action = [&io, o] { return runBootstrap(*o, io); }; });
 }

@@ -32,6 +32,7 @@ struct RenderOptions {
   std::vector<std::string> poses;
   int frames = 0;
   double height_m = 0, rim_px = 0;
+  bool force = false;
 };
 
 // --camera, or --calib with --height (and --size): the camera the scene is rendered through.
@@ -103,8 +104,8 @@ int runRender(const RenderOptions& o, const CliIo& io) {
                       poses[i].x(), poses[i].y(), scene.field.length_m / 2 + scene.field.border_m,
                       scene.field.width_m / 2 + scene.field.border_m));
   }
+  OutputFolder folder(o.out_dir, FolderClaim{"render", o.force});
   OmniRenderer renderer(scene, glBackendOption(o.gl));
-  OutputFolder folder(o.out_dir, /*lock=*/true);
   std::ostringstream truth;
   truth << "frame,x_m,y_m,theta_deg,circle_visible\n";
   const auto start = std::chrono::steady_clock::now();
@@ -162,6 +163,7 @@ struct TwinCommandOptions {
   std::vector<std::string> frames;
   std::string out_dir;
   TwinOptions twin;
+  bool force = false;
 };
 
 std::string shareText(int part, int whole) {
@@ -180,7 +182,7 @@ int runTwin(const TwinCommandOptions& o, const CliIo& io) {
           "has no tilt that says it)");
     options.viewpoint_height_m = tilt->viewpoint_height_m;
   }
-  OutputFolder folder(o.out_dir, /*lock=*/true);
+  OutputFolder folder(o.out_dir, FolderClaim{"twin", o.force});
   nlohmann::json all = nlohmann::json::array();
   for (const std::string& path : o.frames) {
     const cv::Mat frame = source.read(path);
@@ -218,6 +220,7 @@ void addRenderCommand(CLI::App& app, const CliIo& io, CliAction& action) {
       app.add_subcommand("render", "Render a scene's omni frames with line masks and ground truth");
   cmd->add_option("SCENE", o->scene_path, "scene file (JSON, see scenes/README.md)")->required();
   cmd->add_option("--out", o->out_dir, "output folder (created if missing)")->required();
+  addForceFlag(cmd, o->force);
   addGlOption(cmd, o->gl);
   cmd->add_option("--frames", o->frames, "render only the first N poses")
       ->check(wholeNumberFrom(1));
@@ -265,6 +268,7 @@ void addTwinCommand(CLI::App& app, const CliIo& io, CliAction& action) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", o->out_dir, "output folder: FRAME_twin.png per frame, twin.json")
       ->required();
+  addForceFlag(cmd, o->force);
   cmd->callback([&action, &io, o] { action = [&io, o] { return runTwin(*o, io); }; });
 }
 

@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "omnipitch/cli/cli.hpp"
+#include "omnipitch/common/error.hpp"
 #include "omnipitch/common/file_io.hpp"
 #include "omnipitch/common/json_reader.hpp"
 #include "omnipitch/harness/sweep.hpp"
@@ -21,7 +22,7 @@ struct SweepCliOptions {
   std::string scene, study, out, shard = "0/1";
   std::vector<std::string> params;
   int frames = 0;
-  bool resume = false;
+  bool resume = false, force = false;
   EvalFlags flags;
 };
 
@@ -60,6 +61,7 @@ int runSweepCommand(SweepCliOptions o, const CliIo& io) {
   run.shards = shards;
   run.out_dir = o.out;
   run.resume = o.resume;
+  run.force = o.force;
   run.log = [&](const std::string& line) { io.err << line << "\n" << std::flush; };
   const std::vector<SweepPointResult> points = runSweep(sweep, run);
   std::vector<const SweepPointResult*> failed;
@@ -99,6 +101,7 @@ void addSweepCommands(CLI::App& app, const CliIo& io, CliAction& action) {
         ->excludes(param);
     scene->needs(param);
     cmd->add_option("--out", o->out, "output folder: sweep.csv, sweep.md, sweep.png")->required();
+    addForceFlag(cmd, o->force);
     cmd->add_option("--frames", o->frames, "frames per point, evenly spread (default 60)")
         ->check(wholeNumberFrom(1));
     cmd->add_option("--shard", o->shard,
@@ -122,16 +125,22 @@ void addSweepCommands(CLI::App& app, const CliIo& io, CliAction& action) {
   {
     auto dirs = std::make_shared<std::vector<std::string>>();
     auto out = std::make_shared<std::string>();
-    auto partial = std::make_shared<bool>(false);
+    auto partial = std::make_shared<bool>(false), force = std::make_shared<bool>(false);
     CLI::App* cmd = app.add_subcommand(
         "sweep-merge", "Merge the folders of a sharded sweep into the outputs of a whole run");
     cmd->add_option("DIR", *dirs, "shard output folders")->required();
     cmd->add_option("--out", *out, "merged output folder")->required();
+    addForceFlag(cmd, *force);
     cmd->add_flag("--allow-partial", *partial,
                   "merge even when points failed or are missing (sweep.md lists them)");
-    cmd->callback([&action, &io, dirs, out, partial] {
-      action = [&io, dirs, out, partial] {
-        OutputFolder folder(*out, /*lock=*/true);
+    cmd->callback([&action, &io, dirs, out, partial, force] {
+      action = [&io, dirs, out, partial, force] {
+        for (const std::string& dir : *dirs) {
+          if (pathWithin(*out, dir))
+            throw InputError("--out " + *out + ": is the shard folder " + dir +
+                             " or lies inside it; the merged folder must be another");
+        }
+        OutputFolder folder(*out, FolderClaim{"sweep-merge", *force});
         const SweepMergeSummary s = mergeSweeps(*dirs, *out, *partial);
         folder.keep();
         io.out << "merged " << dirs->size() << (dirs->size() == 1 ? " folder" : " folders")

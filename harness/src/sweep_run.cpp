@@ -91,7 +91,7 @@ std::vector<SweepPointResult> runSweep(const SweepDefinition& sweep, const Sweep
   };
   std::optional<OutputFolder> folder;
   if (!o.out_dir.empty()) {
-    folder.emplace(o.out_dir, /*lock=*/true);
+    folder.emplace(o.out_dir, FolderClaim{"sweep", o.force});
     done = pointsToKeep(o, definition, mine.size(), log);
     writeSweep(definition, doneList(), o.out_dir);
     folder->keep();  // from now on the folder is a valid partial result

@@ -1,9 +1,13 @@
 #include "omnipitch/localizer/image_file.hpp"
 
+#include <png.h>
 #include <zlib.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include <csetjmp>
 #include <cstdint>
+#include <cstdio>  // jpeglib.h needs FILE
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -11,6 +15,8 @@
 
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/file_io.hpp"
+
+#include <jpeglib.h>
 
 namespace omnipitch {
 
@@ -155,6 +161,134 @@ void checkBmp(const Bytes& b, const Fail& fail) {
   }
 }
 
+// The decoders are called directly, not through cv::imdecode, for their messages: libpng
+// and libjpeg print their errors and warnings on stderr unless told otherwise, and libjpeg
+// only warns of corrupt compressed data and goes on with a damaged image. Both are set up
+// as OpenCV's own readers set them up (the same libraries, the same transforms), so the
+// pixels are cv::imdecode's; an EXIF orientation is not applied (a calibrated camera's
+// frames are used as its sensor wrote them). Between each setjmp and its longjmp only C
+// objects live.
+
+struct PngSource {
+  const Bytes* bytes;
+  std::size_t at = 0;
+};
+
+void pngError(png_structp png, png_const_charp) { png_longjmp(png, 1); }
+void pngWarning(png_structp, png_const_charp) {}  // benign (an sRGB profile's name, say)
+void pngRead(png_structp png, png_bytep to, png_size_t n) {
+  auto* source = static_cast<PngSource*>(png_get_io_ptr(png));
+  if (source->at + n > source->bytes->size()) png_error(png, "truncated");
+  std::memcpy(to, source->bytes->data() + source->at, n);
+  source->at += n;
+}
+
+// The header and the transforms to 8-bit BGR or grey (those of OpenCV's PngDecoder).
+bool pngStart(png_structp png, png_infop info, PngSource* source, bool grey) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_set_read_fn(png, source, pngRead);
+  png_read_info(png, info);
+  const int depth = png_get_bit_depth(png, info), type = png_get_color_type(png, info);
+  if (depth == 16) png_set_strip_16(png);
+  png_set_strip_alpha(png);
+  if (type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
+  if ((type & PNG_COLOR_MASK_COLOR) == 0 && depth < 8) png_set_expand_gray_1_2_4_to_8(png);
+  if ((type & PNG_COLOR_MASK_COLOR) != 0 && !grey)
+    png_set_bgr(png);
+  else if (!grey)
+    png_set_gray_to_rgb(png);
+  else
+    png_set_rgb_to_gray(png, 1, 0.299, 0.587);
+  png_set_interlace_handling(png);
+  png_read_update_info(png, info);
+  return true;
+}
+
+bool pngRows(png_structp png, png_infop info, png_bytep* rows) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_read_image(png, rows);
+  png_read_end(png, info);
+  return true;
+}
+
+cv::Mat decodePng(const Bytes& bytes, bool grey, const Fail& fail) {
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, pngError, pngWarning);
+  png_infop info = png != nullptr ? png_create_info_struct(png) : nullptr;
+  struct Release {
+    png_structp* png;
+    png_infop* info;
+    ~Release() { png_destroy_read_struct(png, info, nullptr); }
+  } release{&png, &info};
+  if (info == nullptr) fail("the PNG decoder could not start");
+  PngSource source{&bytes};
+  if (!pngStart(png, info, &source, grey)) fail("damaged, its header does not decode");
+  const int channels = grey ? 1 : 3;
+  cv::Mat image(static_cast<int>(png_get_image_height(png, info)),
+                static_cast<int>(png_get_image_width(png, info)), CV_8UC(channels));
+  if (png_get_rowbytes(png, info) != image.step[0])
+    fail("its pixel format does not convert to 8-bit grey or colour");
+  std::vector<png_bytep> rows(static_cast<std::size_t>(image.rows));
+  for (int y = 0; y < image.rows; ++y) rows[static_cast<std::size_t>(y)] = image.ptr(y);
+  if (!pngRows(png, info, rows.data())) fail("damaged, its compressed pixels do not decode");
+  return image;
+}
+
+struct JpegErrors {
+  jpeg_error_mgr manager;
+  std::jmp_buf jump;
+  int warnings = 0;
+};
+
+void jpegError(j_common_ptr c) { std::longjmp(reinterpret_cast<JpegErrors*>(c->err)->jump, 1); }
+void jpegMessage(j_common_ptr c, int level) {
+  if (level < 0) ++reinterpret_cast<JpegErrors*>(c->err)->warnings;  // corrupt data
+}
+void jpegOutput(j_common_ptr) {}
+
+bool jpegStart(jpeg_decompress_struct* d, JpegErrors* errors, const Bytes& bytes, bool grey) {
+  if (setjmp(errors->jump)) return false;
+  jpeg_create_decompress(d);
+  jpeg_mem_src(d, reinterpret_cast<const unsigned char*>(bytes.data()),
+               static_cast<unsigned long>(bytes.size()));
+  jpeg_read_header(d, TRUE);
+  if (d->num_components == 4) return false;  // CMYK: no camera's
+  d->out_color_space = grey ? JCS_GRAYSCALE : JCS_EXT_BGR;
+  d->out_color_components = grey ? 1 : 3;
+  jpeg_start_decompress(d);
+  return true;
+}
+
+bool jpegRows(jpeg_decompress_struct* d, JpegErrors* errors, cv::Mat* image) {
+  if (setjmp(errors->jump)) return false;
+  while (d->output_scanline < d->output_height) {
+    JSAMPROW row = image->ptr(static_cast<int>(d->output_scanline));
+    jpeg_read_scanlines(d, &row, 1);
+  }
+  jpeg_finish_decompress(d);
+  return true;
+}
+
+cv::Mat decodeJpeg(const Bytes& bytes, bool grey, const Fail& fail) {
+  jpeg_decompress_struct d{};
+  JpegErrors errors{};
+  d.err = jpeg_std_error(&errors.manager);
+  errors.manager.error_exit = jpegError;
+  errors.manager.emit_message = jpegMessage;
+  errors.manager.output_message = jpegOutput;
+  struct Release {
+    jpeg_decompress_struct* d;
+    ~Release() { jpeg_destroy_decompress(d); }
+  } release{&d};
+  if (!jpegStart(&d, &errors, bytes, grey))
+    fail(d.num_components == 4 ? "a CMYK JPEG, expected a grey or colour one"
+                               : "damaged, its header does not decode");
+  cv::Mat image(static_cast<int>(d.output_height), static_cast<int>(d.output_width),
+                CV_8UC(grey ? 1 : 3));
+  if (!jpegRows(&d, &errors, &image) || errors.warnings > 0)
+    fail("damaged, its compressed pixels are corrupt");
+  return image;
+}
+
 }  // namespace
 
 cv::Mat readImageFile(const std::string& path, ImageColor color, const std::string& what) {
@@ -173,18 +307,25 @@ cv::Mat readImageFile(const std::string& path, ImageColor color, const std::stri
     return bytes.size() >= n && bytes.compare(0, n, magic, n) == 0;
   };
   if (bytes.empty()) fail(std::string("the file is empty") + expected);
+  const bool grey = color == ImageColor::kGrey;
   if (starts("\x89PNG\r\n\x1a\n", 8)) {
-    checkPng(bytes, Fail{path, what, "a PNG"});
-  } else if (starts("\xff\xd8\xff", 3)) {
-    checkJpeg(bytes, Fail{path, what, "a JPEG"});
-  } else if (starts("BM", 2)) {
+    const Fail png{path, what, "a PNG"};
+    checkPng(bytes, png);
+    return decodePng(bytes, grey, png);
+  }
+  if (starts("\xff\xd8\xff", 3)) {
+    const Fail jpeg{path, what, "a JPEG"};
+    checkJpeg(bytes, jpeg);
+    return decodeJpeg(bytes, grey, jpeg);
+  }
+  if (starts("BM", 2)) {
     checkBmp(bytes, Fail{path, what, "a BMP"});
   } else {
     fail(std::string("not an image of a known format") + expected);
   }
   const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
-  cv::Mat image =
-      cv::imdecode(raw, color == ImageColor::kGrey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+  // OpenCV's own BMP reader: it prints nothing.
+  cv::Mat image = cv::imdecode(raw, grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
   if (image.empty()) fail("its pixels do not decode (the file is damaged)");
   return image;
 }

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -430,8 +431,9 @@ TEST_CASE("bad input: images, masks and CSV files") {
           {"frame missing", {}, localize({"x.png"}), kData, "x.png: cannot read the image"},
           {"frame is text", files({{"x.png", "not a picture"}}), localize({"x.png"}), kData,
            "x.png: cannot read the image"},
-          // The decoders' own lines (libpng's "Read Error", "IDAT: CRC error", libjpeg's
-          // "Premature end of JPEG file") and OpenCV's size assertion never show.
+          // The decoders' own lines (libpng's "Read Error", "IDAT: CRC error", "IDAT: invalid
+          // distance too far back", libjpeg's "Premature end of JPEG file", "Corrupt JPEG
+          // data") and OpenCV's size assertion never show.
           {"frame empty", files({{"x.png", ""}}), localize({"x.png"}), kData,
            "x.png: cannot read the image: the file is empty"},
           {"frame cut short", labFrame("x.png", [](std::string& b) { b.resize(5000); }),
@@ -439,6 +441,33 @@ TEST_CASE("bad input: images, masks and CSV files") {
           {"frame with a damaged chunk",
            labFrame("x.png", [](std::string& b) { b[b.find("IDAT") + 10] ^= 0x5a; }),
            localize({"x.png"}), kData, "fails its CRC check"},
+          {"frame whose pixels do not inflate, its CRCs right",
+           labFrame("x.png",
+                    [](std::string& b) {
+                      // 300 bytes of the first IDAT's compressed data flipped, its CRC again.
+                      const std::size_t at = b.find("IDAT") - 4;
+                      const std::uint32_t length = (std::uint32_t(std::uint8_t(b[at])) << 24) |
+                                                   (std::uint32_t(std::uint8_t(b[at + 1])) << 16) |
+                                                   (std::uint32_t(std::uint8_t(b[at + 2])) << 8) |
+                                                   std::uint8_t(b[at + 3]);
+                      for (std::size_t k = 100; k < 400; ++k) b[at + 8 + k] ^= 0x5a;
+                      const auto crc = static_cast<std::uint32_t>(
+                          crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(&b[at + 4]),
+                                static_cast<uInt>(length + 4)));
+                      for (int k = 0; k < 4; ++k)
+                        b[at + 8 + length + k] = static_cast<char>(crc >> (24 - 8 * k));
+                    }),
+           localize({"x.png"}), kData,
+           "x.png: cannot read the image (a PNG): damaged, its compressed pixels do not decode"},
+          {"JPEG frame whose compressed pixels are corrupt",
+           labFrame(
+               "x.jpg",
+               [](std::string& b) {
+                 for (std::size_t k = b.size() / 2; k < b.size() / 2 + 300; ++k) b[k] ^= 0x37;
+               },
+               true),
+           localize({"x.jpg"}), kData,
+           "x.jpg: cannot read the image (a JPEG): damaged, its compressed pixels are corrupt"},
           {"frame of 65535 x 65535 px",
            labFrame("x.png",
                     [](std::string& b) {
@@ -820,6 +849,115 @@ TEST_CASE("bad input: flags, standard input and outputs") {
            "no/such/c.json: cannot write"},
       },
       "flags");
+}
+
+// A folder `name` whose lock a run holds (this test process, for the test's length): flocks
+// are per open file, so the binary's own flock on the lock file is refused.
+std::vector<int> held_locks;
+Setup heldFolder(const std::string& name) {
+  return [=](const fs::path& dir) {
+    fs::create_directories(dir / name);
+    const int fd =
+        ::open((dir / name / ".omnipitch-lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    REQUIRE(fd >= 0);
+    REQUIRE(::flock(fd, LOCK_EX | LOCK_NB) == 0);
+    held_locks.push_back(fd);
+  };
+}
+
+TEST_CASE("bad input: output paths") {
+  const std::vector<std::string> refine = {"calib", "refine",  kLabFrame, "--calib",
+                                           kCarpet, "--field", kField};
+  const auto with = [](std::vector<std::string> a, const std::vector<std::string>& more) {
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  };
+  const std::vector<std::string> score = {"score", "--truth", "t.csv", "--estimates",
+                                          "e.csv", "--field", kField};
+  runCases(
+      {
+          {"render into the root",
+           {},
+           {"render", kScene, "--out", "/", "--pose", "0,0,0"},
+           kData,
+           "/: the filesystem's root; not an output folder"},
+          {"eval into the root",
+           {},
+           {"eval", kScene, "--out", "/", "--frames", "1"},
+           kData,
+           "/: the filesystem's root"},
+          {"score into the root",
+           {},
+           with(score, {"--out", "/"}),
+           kData,
+           "/: the filesystem's root"},
+          {"sweep into the root",
+           {},
+           {"sweep", kScene, "--param", "mirror.a_m=0.002:0.003:2", "--out", "/tmp/.."},
+           kData,
+           "/tmp/..: the filesystem's root"},
+          {"eval into a folder under the root",
+           {},
+           {"eval", kScene, "--out", "/tmp", "--frames", "1"},
+           kData,
+           "/tmp: a folder directly under the root"},
+          {"a scene into a system folder",
+           {},
+           {"stress-scene", "--base", kScene, "--out", "/etc/stress.json"},
+           kData,
+           "--out /etc/stress.json: its folder is in the system's folder /etc"},
+          {"render into an eval folder",
+           files({{"o/summary.json", "{}"},
+                  {"o/report.md", "# eval"},
+                  {"o/.omnipitch-owner", "eval\n"}}),
+           {"render", kScene, "--out", "o", "--pose", "0,0,0"},
+           kData,
+           "o: holds the results of `omnipitch eval`; `omnipitch render` would mix"},
+          {"score into a render folder of before owner files",
+           files({{"o/truth.csv", "frame,x_m,y_m,theta_deg,circle_visible\n"}}),
+           with(score, {"--out", "o"}), kData, "o: holds the results of `omnipitch render`"},
+          {"score into a folder a run holds", heldFolder("o"), with(score, {"--out", "o"}), kData,
+           "o: in use by another run"},
+          {"sweep-merge into its shard",
+           sweepFolder([](auto&, auto&) {}),
+           {"sweep-merge", "sw", "--out", "sw/."},
+           kData,
+           "--out sw/.: is the shard folder sw or lies inside it"},
+          {"--report equal to --out",
+           {},
+           with(refine, {"--out", "c.json", "--report", "./c.json"}),
+           kData,
+           "--out c.json and --report ./c.json: the same file"},
+          {"--report the root",
+           {},
+           with(refine, {"--out", "c.json", "--report", "/"}),
+           kData,
+           "--report /: exists and is not a regular file"},
+          {"--report inside --overlays",
+           files({{"ov/notes.txt", "the overlays of last week"}}),
+           {"calib", "bootstrap", kLabFrame, "--field", kField, "--out", "c.json", "--report",
+            "ov/r.json", "--overlays", "ov"},
+           kData,
+           "--report ov/r.json and --overlays ov: one lies inside the other"},
+          {"a calibration over a frame",
+           files({{"c.json", "\x89PNG\r\n\x1a\nxxxx"}}),
+           {"mirror", "calibrate", kMirror, "--out", "c.json"},
+           kData,
+           "--out c.json: exists and holds something other than a JSON file"},
+          {"a mask over a JSON file",
+           files({{"m.png", "{\"center\": 1}"}}),
+           {"calib", "mask", kLabFrame, "--center", "320,240", "--radius", "200", "--out", "m.png"},
+           kData,
+           "--out m.png: exists and holds something other than a PNG image"},
+          {"debug pictures into a file",
+           files({{"d", "x"}}),
+           {"localize", "--calib", kCarpet, "--field", kField, "--debug-dir", "d", kLabFrame},
+           kData,
+           "d: exists and is not a folder"},
+      },
+      "outputs");
+  for (const int fd : held_locks) ::close(fd);
+  held_locks.clear();
 }
 
 // Not bad input, but the same contract: stderr holds the project's words only. Ceres logged

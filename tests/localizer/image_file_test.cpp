@@ -1,6 +1,7 @@
-// readImageFile against OpenCV's own encoders: what they write reads back pixel for pixel,
-// by content whatever the name; files cut short, damaged or of absurd size are refused
-// with the file, its format and the fault named, before a decoder sees them.
+// readImageFile against OpenCV's own encoders and decoders: what they write reads back pixel
+// for pixel, by content whatever the name, and every kind of PNG and JPEG decodes to
+// cv::imread's pixels; files cut short, damaged or of absurd size are refused with the
+// file, its format and the fault named.
 
 #include "omnipitch/localizer/image_file.hpp"
 
@@ -14,6 +15,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <utility>
 
 #include "omnipitch/common/error.hpp"
 #include "test_paths.hpp"
@@ -99,6 +101,75 @@ TEST_CASE("an image reads back pixel for pixel, by its content whatever its name
   CHECK(cv::norm(grey_back, grey, cv::NORM_INF) <= 1);
 }
 
+// A PNG of `type` (PNG_COLOR_TYPE_*: 0 grey, 3 palette) and `depth` bits whose one IDAT
+// chunk holds `idat`, with a palette when `palette` is not empty; its CRCs right.
+std::string pngFile(std::uint32_t width, std::uint32_t height, int depth, int type,
+                    const std::string& idat, const std::string& palette = "") {
+  std::string ihdr;
+  for (const std::uint32_t x : {width, height}) {
+    for (int s = 24; s >= 0; s -= 8) ihdr.push_back(static_cast<char>((x >> s) & 0xff));
+  }
+  ihdr += std::string{static_cast<char>(depth), static_cast<char>(type), 0, 0, 0};
+  return std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", ihdr) +
+         (palette.empty() ? "" : chunk("PLTE", palette)) + chunk("IDAT", idat) + chunk("IEND", "");
+}
+
+// The raw rows (each with its filter byte) deflated, as an IDAT holds them.
+std::string deflated(const std::string& rows) {
+  std::string packed(compressBound(static_cast<uLong>(rows.size())), '\0');
+  uLongf size = static_cast<uLongf>(packed.size());
+  compress(reinterpret_cast<Bytef*>(packed.data()), &size,
+           reinterpret_cast<const Bytef*>(rows.data()), static_cast<uLong>(rows.size()));
+  packed.resize(size);
+  return packed;
+}
+
+// A JPEG whose entropy-coded data (after the start of scan) is flipped over 100 bytes.
+std::string corruptScan(std::string jpeg) {
+  const std::size_t scan = jpeg.find("\xff\xda");
+  for (std::size_t k = scan + 40; k < scan + 140 && k + 2 < jpeg.size(); ++k) jpeg[k] ^= 0x37;
+  return jpeg;
+}
+
+TEST_CASE("PNG and JPEG files decode to OpenCV's own pixels, whatever their kind") {
+  const fs::path dir = test::scratchDir("image_file/kinds");
+  const cv::Mat frame = testFrame();
+  cv::Mat grey, bgra, deep, deep_grey;
+  cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(frame, bgra, cv::COLOR_BGR2BGRA);
+  bgra.col(5).setTo(cv::Scalar(10, 20, 30, 0));  // transparent pixels keep their colour
+  frame.convertTo(deep, CV_16UC3, 257.0, 3.0);
+  grey.convertTo(deep_grey, CV_16UC1, 250.0);
+  for (const auto& [name, image] : {std::pair{"colour.png", frame},
+                                    {"grey.png", grey},
+                                    {"bgra.png", bgra},
+                                    {"deep.png", deep},
+                                    {"deep_grey.png", deep_grey},
+                                    {"colour.jpg", frame},
+                                    {"grey.jpg", grey}})
+    cv::imwrite((dir / name).string(), image);
+  // Kinds OpenCV does not write: a palette of three colours, and one bit a pixel.
+  writeBytes(dir / "palette.png",
+             pngFile(4, 2, 8, 3, deflated(std::string("\0\0\1\2\1\0\2\2\1\0", 10)),
+                     std::string("\xff\0\0\0\xff\0\x20\x40\x80", 9)));
+  writeBytes(dir / "bits.png", pngFile(9, 2, 1, 0, deflated(std::string("\0\xa5\x80\0\x3c\0", 6))));
+  fs::copy_file(test::sourcePath("data/real/cnc-lab-2015/log-image-0001.png"), dir / "lab.png",
+                fs::copy_options::overwrite_existing);
+  for (const char* name : {"colour.png", "grey.png", "bgra.png", "deep.png", "deep_grey.png",
+                           "palette.png", "bits.png", "lab.png", "colour.jpg", "grey.jpg"}) {
+    for (const auto& [color, flag] : {std::pair{ImageColor::kBgr, cv::IMREAD_COLOR},
+                                      {ImageColor::kGrey, cv::IMREAD_GRAYSCALE}}) {
+      INFO(name << (color == ImageColor::kGrey ? " as grey" : " as colour"));
+      const cv::Mat ours = readImageFile((dir / name).string(), color);
+      const cv::Mat opencv = cv::imread((dir / name).string(), flag);
+      REQUIRE(!opencv.empty());
+      REQUIRE(ours.type() == opencv.type());
+      REQUIRE(ours.size() == opencv.size());
+      CHECK(cv::norm(ours, opencv, cv::NORM_INF) == 0);
+    }
+  }
+}
+
 TEST_CASE("an image file cut short, damaged or of absurd size is refused, naming what is wrong") {
   const fs::path dir = test::scratchDir("image_file/bad");
   writeEncodings(dir);
@@ -120,6 +191,9 @@ TEST_CASE("an image file cut short, damaged or of absurd size is refused, naming
        "(a PNG): its header says 65535x65535 px, expected 1 to 16384 px a side"},
       {"zero.png", pngHeaderOnly(0, 10), "its header says 0x10 px"},
       {"cut.jpg", jpg.substr(0, jpg.size() / 2), "(a JPEG): truncated, it does not end with"},
+      {"inflate.png", pngFile(4, 2, 8, 0, std::string("\x78\x9c\xff\xff\xff\xff", 6)),
+       "(a PNG): damaged, its compressed pixels do not decode"},
+      {"scan.jpg", corruptScan(jpg), "(a JPEG): damaged, its compressed pixels are corrupt"},
       {"cut.bmp", bmp.substr(0, bmp.size() / 2), "(a BMP): truncated, its 64x48 pixels need"},
       {"cut_header.bmp", bmp.substr(0, 20), "(a BMP): truncated, it ends inside its headers"},
   };

@@ -146,6 +146,8 @@ struct SweepRunOptions {
   // sweep.json must equal this run's, or it is an error naming the key), and run the rest;
   // points recorded as failed run again.
   bool resume = false;
+  // Write into out_dir even when it holds another command's results (OutputFolder).
+  bool force = false;
   std::function<void(const std::string&)> log;  // a line per point, progress, warnings
 };
 

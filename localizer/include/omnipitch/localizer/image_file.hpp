@@ -1,7 +1,8 @@
 #pragma once
-// Frames and masks read from files, checked before a decoder sees them: the decoders
-// (libpng, libjpeg, OpenCV's BMP reader) print their own lines on stderr for a damaged
-// file, and OpenCV answers an oversized header with an assertion that names no file.
+// Frames and masks read from files, checked before a decoder sees them (OpenCV answers an
+// oversized header with an assertion that names no file), then decoded by libpng and
+// libjpeg with handlers that print nothing (their defaults print their errors and warnings
+// on stderr, and libjpeg only warns of corrupt data) and BMP by OpenCV.
 
 #include <opencv2/core.hpp>
 
@@ -18,9 +19,12 @@ enum class ImageColor { kBgr, kGrey };
 /// decoding, the file's structure is checked: a PNG's chunks (each whole, its CRC right,
 /// IHDR first, IDAT, IEND last), a JPEG's markers up to its frame header and its end
 /// marker, a BMP's headers and that its pixels are all there; and both sides are between
-/// 1 and kMaxImageSidePx. Throws InputError naming `path` and what is wrong (empty,
-/// truncated, damaged, of another format, too large). `what` names the image in messages
-/// ("image", "mask").
+/// 1 and kMaxImageSidePx. The pixels are cv::imread's for every kind of PNG (grey, palette,
+/// colour, alpha, 1 to 16 bits) and JPEG, but an EXIF orientation is not applied: a
+/// calibrated camera's frames are used as its sensor wrote them. Throws InputError naming
+/// `path` and what is wrong (empty, truncated, damaged — compressed data that does not
+/// decode, or that libjpeg finds corrupt — of another format, too large). `what` names the
+/// image in messages ("image", "mask").
 cv::Mat readImageFile(const std::string& path, ImageColor color, const std::string& what = "image");
 
 }  // namespace omnipitch
