@@ -22,7 +22,7 @@ struct SweepCliOptions {
   std::string scene, study, out, shard = "0/1";
   std::vector<std::string> params;
   int frames = 0;
-  bool resume = false, force = false;
+  bool resume = false, force = false, track = false;
   EvalFlags flags;
 };
 
@@ -49,11 +49,13 @@ int runSweepCommand(SweepCliOptions o, const CliIo& io) {
     sweep.params = study.params;
     sweep.frames = study.frames;
     sweep.cameras = study.cameras;
+    sweep.eval.track = study.track;
   } else {
     sweep.scene_path = o.scene;
     for (const std::string& p : o.params) sweep.params.push_back(parseSweepParam(p));
   }
   if (o.frames > 0) sweep.frames = o.frames;
+  if (o.track) sweep.eval.track = true;
   applyEvalFlags(o.flags, sweep.eval);
   const auto [shard, shards] = *parseShard(o.shard);  // checked while parsing
   SweepRunOptions run;
@@ -102,8 +104,14 @@ void addSweepCommands(CLI::App& app, const CliIo& io, CliAction& action) {
     scene->needs(param);
     cmd->add_option("--out", o->out, "output folder: sweep.csv, sweep.md, sweep.png")->required();
     addForceFlag(cmd, o->force);
-    cmd->add_option("--frames", o->frames, "frames per point, evenly spread (default 60)")
+    cmd->add_option("--frames", o->frames,
+                    "frames per point, evenly spread (default 60); with --track the first this "
+                    "many, in order")
         ->check(wholeNumberFrom(1));
+    cmd->add_flag("--track", o->track,
+                  "every point as `eval --track`: its frames in order through the tracker, "
+                  "with the scene's odometry and heading sensor, scored unfolded (the "
+                  "tracker.NAME paths need it)");
     cmd->add_option("--shard", o->shard,
                     "I/N: run every N-th point starting at I (0 <= I < N); merge with sweep-merge")
         ->check(CLI::Validator(

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -25,6 +26,7 @@ struct TrackOptions {
   FrameSourceOptions source;
   std::string odometry_csv, heading_csv, initial, start_half = "own", format = "csv";
   std::vector<std::string> images;
+  TrackerOptions tracker;
 };
 
 struct TrackRow {
@@ -97,10 +99,10 @@ int runTrack(const TrackOptions& o, const CliIo& io) {
     const cv::Mat frame = source.read(o.images[i]);
     if (!tracker) {
       if (initial) {
-        tracker = std::make_unique<Tracker>(source.localizer(), *initial);
+        tracker = std::make_unique<Tracker>(source.localizer(), *initial, o.tracker);
       } else {
         tracker =
-            std::make_unique<Tracker>(source.localizer(), TrackerOptions{},
+            std::make_unique<Tracker>(source.localizer(), o.tracker,
                                       o.start_half == "any" ? StartHalf::kAny : StartHalf::kOwn);
       }
     }
@@ -143,7 +145,30 @@ void addTrackCommand(CLI::App& app, const CliIo& io, CliAction& action) {
   cmd->add_option("--format", o->format, "output: csv or jsonl")
       ->check(CLI::IsMember({"csv", "jsonl"}));
   cmd->add_option("FRAME", o->images, "omni frames (PNG, JPEG or BMP), in order")->required();
-  cmd->callback([&action, &io, o] { action = [&io, o] { return runTrack(*o, io); }; });
+  // The tracker's options, one flag each (the sweep's tracker.NAME paths).
+  for (const TrackerOptionField& field : trackerOptionFields()) {
+    std::string flag = "--" + field.name;
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    cmd->add_option_function<double>(
+           flag,
+           [o, field, flag](const double& v) {
+             try {
+               field.set(o->tracker, v);
+             } catch (const InputError& e) {
+               throw CLI::ValidationError(flag, e.what());
+             }
+           },
+           fmt::format("tracker: {} ({}; default {:g})", field.help, field.unit,
+                       field.get(TrackerOptions{})))
+        ->group("Tracker options")
+        ->type_name(field.whole != nullptr ? "N" : "NUMBER");
+  }
+  cmd->callback([&action, &io, o] {
+    action = [&io, o] {
+      o->tracker.check();  // before any frame is read
+      return runTrack(*o, io);
+    };
+  });
 }
 
 }  // namespace omnipitch

@@ -411,7 +411,7 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
           ? simulateHeading(scene.trajectory, *scene.heading_sensor, scene.seed)
           : std::vector<double>{};
   std::optional<Tracker> tracker;
-  if (options.track) tracker.emplace(localizer, TrackerOptions{}, options.start_half);
+  if (options.track) tracker.emplace(localizer, options.tracker, options.start_half);
   // The center check's frames: about twice as many as it fits, evenly spread.
   const bool check = options.check_center && !options.track;
   const std::size_t stride = std::max<std::size_t>(1, n / (2 * kCenterCheckMaxFrames));

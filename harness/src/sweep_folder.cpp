@@ -208,6 +208,14 @@ nlohmann::json sweepJson(const SweepDefinition& sweep, int shard, int shards) {
         {"localizer", localizer},
         {"gl", gl ? nlohmann::json(glBackendName(*gl)) : nlohmann::json(nullptr)}}}};
   if (!sweep.cameras.empty()) out["cameras"] = cameras;
+  if (sweep.eval.track) {  // the tracker's options, at their base values
+    nlohmann::json tracker;
+    for (const TrackerOptionField& field : trackerOptionFields())
+      tracker[field.name] = field.get(sweep.eval.tracker);
+    out["inputs"]["track"] = {
+        {"start_half", sweep.eval.start_half == StartHalf::kAny ? "any" : "own"},
+        {"tracker", tracker}};
+  }
   return out;
 }
 

@@ -90,6 +90,15 @@ bool startsWith(const std::string& s, const std::string& prefix) {
   return s.compare(0, prefix.size(), prefix) == 0;
 }
 
+// The tracker option a path tracker.NAME names; nullptr for any other path.
+const TrackerOptionField* trackerField(const std::string& path) {
+  if (!startsWith(path, "tracker.")) return nullptr;
+  for (const TrackerOptionField& field : trackerOptionFields()) {
+    if (field.name == path.substr(8)) return &field;
+  }
+  return nullptr;
+}
+
 // Sets the numeric field at dotted `path` (object keys, array indices) of `j`.
 void setNumeric(nlohmann::json& j, const std::string& path, double value, const std::string& what) {
   nlohmann::json* node = &j;
@@ -213,6 +222,11 @@ SweepStudy readSweepStudy(const std::string& path) {
   }
   study.frames = r.integer("frames", study.frames);
   if (study.frames < 1) r.fail("frames", "expected >= 1");
+  if (r.has("track")) {
+    const nlohmann::json& track = r.raw("track");
+    if (!track.is_boolean()) r.fail("track", "expected true or false");
+    study.track = track.get<bool>();
+  }
   r.finish();
   return study;
 }
@@ -223,6 +237,8 @@ std::vector<std::string> sweepPaths() {
                                     "image.width",   "calib.degree",       "calib.max_distance_m",
                                     "scene.A.B"};
   for (const auto& [name, knob] : localizerKnobs()) paths.push_back("localizer." + name);
+  for (const TrackerOptionField& field : trackerOptionFields())
+    paths.push_back("tracker." + field.name);
   return paths;
 }
 
@@ -322,6 +338,13 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
       setNumeric(scene_json, path.substr(6), v, what);
     } else if (startsWith(path, "localizer.") && localizerKnobs().count(path.substr(10)) > 0) {
       localizerKnobs().at(path.substr(10)).set(eval.localizer, v);
+    } else if (const TrackerOptionField* field = trackerField(path)) {
+      if (!eval.track)
+        throw InputError(what +
+                         ": a tracker option; the sweep must track (--track, or "
+                         "\"track\": true in the study)");
+      field->set(eval.tracker, v);
+      eval.tracker.check();
     } else {
       std::string known;
       for (const std::string& p : sweepPaths()) known += (known.empty() ? "" : ", ") + p;

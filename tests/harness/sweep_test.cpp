@@ -279,6 +279,28 @@ TEST_CASE("sweep --study with --frames: the flag overrides the study's frames") 
   CHECK(written["frames"].get<int>() == 1);
 }
 
+TEST_CASE("a tracking sweep sets the tracker's options: a filter that trusts the wheels drifts") {
+  SweepDefinition s;
+  s.scene_path = test::sourcePath("scenes/tracking/bad_odometry.json");
+  // The fit's position sigma as shipped, and 1000 times larger: the lines then barely move
+  // the pose, and the wheels' 10 % scale error and drift carry it away.
+  s.params = {parseSweepParam("tracker.fit_sigma_m=0.03:30:2")};
+  s.frames = 90;
+  CHECK_THROWS_WITH(runSweep(s, 0, 1, {}),
+                    Contains("tracker.fit_sigma_m: a tracker option; the sweep must track"));
+  s.eval.track = true;
+  const std::vector<SweepPointResult> points = runSweep(s, 0, 1, {});
+  REQUIRE(points.size() == 2);
+  const std::vector<double> m = medians(points);
+  CHECK(m[0] < 0.1);
+  CHECK(m[1] > 2 * m[0]);
+  const nlohmann::json definition = sweepJson(s, 0, 1);
+  CHECK(definition["inputs"]["track"]["tracker"]["fit_sigma_m"] == 0.03);
+  CHECK(definition["inputs"]["track"]["start_half"] == "own");
+  s.params = {parseSweepParam("tracker.lost_frames=0:2:3")};
+  CHECK_THROWS_WITH(runSweep(s, 0, 1, {}), Contains("'lost_frames' = 0: expected >= 1"));
+}
+
 TEST_CASE("a shard with no points says so, and a point reports its frames as it goes") {
   SweepDefinition s = sweepOf("calib.degree=3:4:2");
   s.frames = 2;

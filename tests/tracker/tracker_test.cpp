@@ -6,9 +6,14 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <random>
+#include <set>
+#include <string>
 #include <vector>
 
 #include "omnipitch/harness/evaluation.hpp"
@@ -88,7 +93,7 @@ void print(const char* what, const std::vector<Step>& steps) {
 }  // namespace
 
 TEST_CASE("tracker options are checked and statuses have stable names") {
-  TrackerOptions o;
+  omnipitch::TrackerOptions o;
   CHECK_NOTHROW(o.check());
   o.fit_sigma_m = 0;
   CHECK_THROWS_WITH(o.check(), Catch::Contains("fit_sigma_m"));
@@ -184,3 +189,33 @@ TEST_CASE("the mirrored kidnap is seen through the heading sensor alone", "[long
 }
 
 }  // namespace omnipitch
+
+TEST_CASE(
+    "every tracker option is named once, reads back what is set, whole ones refuse fractions") {
+  omnipitch::TrackerOptions o;
+  std::set<std::string> names;
+  for (const omnipitch::TrackerOptionField& f : omnipitch::trackerOptionFields()) {
+    INFO(f.name);
+    CHECK(names.insert(f.name).second);
+    CHECK_FALSE(f.unit.empty());
+    CHECK_FALSE(f.help.empty());
+    CHECK((f.real != nullptr) != (f.whole != nullptr));
+    const double before = f.get(o);
+    f.set(o, before + 2);
+    CHECK(f.get(o) == before + 2);
+    f.set(o, before);
+    CHECK(f.get(o) == before);
+    if (f.whole != nullptr)
+      CHECK_THROWS_WITH(f.set(o, before + 0.5), Catch::Contains("expected a whole number"));
+  }
+  CHECK(names.size() == 19);  // every field of TrackerOptions (tracker.cpp asserts its size)
+  CHECK_NOTHROW(o.check());
+  // The tracker's page lists each as its flag and its sweep path.
+  std::ifstream in(omnipitch::test::sourcePath("docs/tracker.md"));
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (std::string name : names) {
+    CHECK_THAT(doc, Catch::Contains("`tracker." + name + "`"));
+    std::replace(name.begin(), name.end(), '_', '-');
+    CHECK_THAT(doc, Catch::Contains("`--" + name + "`"));
+  }
+}

@@ -82,6 +82,81 @@ void TrackerOptions::check() const {
   if (!s.str().empty()) throw InputError("tracker option " + s.str());
 }
 
+double TrackerOptionField::get(const TrackerOptions& options) const {
+  return real != nullptr ? options.*real : static_cast<double>(options.*whole);
+}
+
+void TrackerOptionField::set(TrackerOptions& options, double value) const {
+  if (real != nullptr) {
+    options.*real = value;
+    return;
+  }
+  if (!(std::isfinite(value) && value == std::floor(value) && std::abs(value) < 1e9)) {
+    std::ostringstream s;
+    s << "tracker option '" << name << "' = " << value << ": expected a whole number";
+    throw InputError(s.str());
+  }
+  options.*whole = static_cast<int>(value);
+}
+
+const std::vector<TrackerOptionField>& trackerOptionFields() {
+  using T = TrackerOptions;
+  // A field added to TrackerOptions is added here too: flags and sweep paths come from this.
+  static_assert(sizeof(T) == 17 * sizeof(double) + 2 * sizeof(int),
+                "TrackerOptions changed: update trackerOptionFields()");
+  const auto real = [](const char* name, const char* unit, const char* help, double T::*field) {
+    return TrackerOptionField{name, unit, help, field, nullptr};
+  };
+  const auto whole = [](const char* name, const char* unit, const char* help, int T::*field) {
+    return TrackerOptionField{name, unit, help, nullptr, field};
+  };
+  static const std::vector<TrackerOptionField> fields = {
+      real("odometry_sigma_m_per_m", "m per m",
+           "odometry's translation noise, a standard deviation per metre travelled",
+           &T::odometry_sigma_m_per_m),
+      real("odometry_sigma_rad_per_rad", "rad per rad",
+           "odometry's rotation noise per radian turned", &T::odometry_sigma_rad_per_rad),
+      real("odometry_sigma_rad_per_m", "rad per m",
+           "odometry's rotation noise per metre travelled (slip)", &T::odometry_sigma_rad_per_m),
+      real("odometry_floor_m", "m", "odometry's translation noise per frame, at least",
+           &T::odometry_floor_m),
+      real("odometry_floor_rad", "rad", "odometry's rotation noise per frame, at least",
+           &T::odometry_floor_rad),
+      real("no_odometry_sigma_m", "m",
+           "without odometry: how far the robot may have moved since the last frame",
+           &T::no_odometry_sigma_m),
+      real("no_odometry_sigma_rad", "rad",
+           "without odometry: how far it may have turned since the last frame",
+           &T::no_odometry_sigma_rad),
+      real("fit_sigma_m", "m",
+           "the model fit's position as a measurement, along the best-pinned direction",
+           &T::fit_sigma_m),
+      real("fit_sigma_rad", "rad", "the model fit's heading as a measurement", &T::fit_sigma_rad),
+      real("min_inlier_fraction", "share 0..1",
+           "a fit is taken when this share of its points on the field lie near a line",
+           &T::min_inlier_fraction),
+      real("gate_mahalanobis", "squared Mahalanobis distance, 3 degrees of freedom",
+           "a fit is taken within this distance of the prediction (16.3: 99.9 %)",
+           &T::gate_mahalanobis),
+      real("gate_floor_m", "m", "or within this distance of the prediction's position",
+           &T::gate_floor_m),
+      real("gate_floor_rad", "rad", "and this of its heading", &T::gate_floor_rad),
+      real("rejected_fit_inflation", "factor 1..100",
+           "a good fit outside the gate grows the covariance by this", &T::rejected_fit_inflation),
+      whole("lost_frames", "frames", "frames without a correction until the status is lost",
+            &T::lost_frames),
+      whole("kidnap_frames", "frames",
+            "frames in a row the localizer must see the robot elsewhere to restart there",
+            &T::kidnap_frames),
+      real("kidnap_distance_m", "m", "elsewhere: this far from the pose and from its twin",
+           &T::kidnap_distance_m),
+      real("heading_evidence_cap", "log-odds",
+           "a heading reading moves the half's belief by at most this", &T::heading_evidence_cap),
+      real("max_log_odds", "log-odds", "the half's belief is held within this", &T::max_log_odds),
+  };
+  return fields;
+}
+
 Tracker::Tracker(const Localizer& localizer, TrackerOptions options, StartHalf start_half)
     : localizer_(localizer), options_(std::move(options)), start_half_(start_half) {
   options_.check();

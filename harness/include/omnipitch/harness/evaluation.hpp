@@ -59,6 +59,7 @@ struct EvalOptions {
   // with the scene's odometry and heading sensor, scored unfolded (see TrackSummary).
   bool track = false;
   StartHalf start_half = StartHalf::kOwn;
+  TrackerOptions tracker;  // track mode's (a sweep's tracker.NAME paths set them)
   SuccessThresholds right;
   // Called after each frame from the rendering thread: frames done, of total, seconds so far.
   std::function<void(int, int, double)> progress;

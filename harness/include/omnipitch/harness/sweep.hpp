@@ -62,12 +62,15 @@ struct SweepDefinition {
 };
 
 /// A study file (scenes/studies/*.json): {"scene": PATH, "params": ["PATH=FROM:TO:STEPS",
-/// ...], "frames": N (default 60)}, the scene's path relative to the study file.
+/// ...], "frames": N (default 60), "track": true or false (default)}, the scene's path
+/// relative to the study file. With "track" every point runs `eval --track`: the first N
+/// frames in order through the tracker, scored unfolded.
 struct SweepStudy {
   std::string scene_path;
   std::vector<SweepParam> params;
   std::vector<std::string> cameras;  // "cameras", relative to the study file
   int frames = 60;
+  bool track = false;
 };
 /// Throws SpecError naming the file and the field that is wrong.
 SweepStudy readSweepStudy(const std::string& path);

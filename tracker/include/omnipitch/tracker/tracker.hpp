@@ -32,6 +32,7 @@
 #include <Eigen/Core>
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "omnipitch/field/pose2.hpp"
@@ -95,6 +96,21 @@ struct TrackerOptions {
 
   void check() const;
 };
+
+/// A TrackerOptions field as a team sets it: `track --NAME` (its underscores as dashes), the
+/// sweep path `tracker.NAME`, and `eval --track`'s options through a sweep.
+struct TrackerOptionField {
+  std::string name, unit, help;
+  double TrackerOptions::*real = nullptr;
+  int TrackerOptions::*whole = nullptr;  // one of the two
+
+  double get(const TrackerOptions& options) const;
+  /// Sets it; a whole-number field refuses a fraction (InputError naming `name`). The range
+  /// is TrackerOptions::check()'s.
+  void set(TrackerOptions& options, double value) const;
+};
+/// Every field of TrackerOptions, in the order the struct declares them.
+const std::vector<TrackerOptionField>& trackerOptionFields();
 
 /// One pose the tracker holds, with the probability that it is the robot's.
 struct TrackHypothesis {
