@@ -200,7 +200,11 @@ void addScoreCommand(CLI::App& app, const CliIo& io, CliAction& action) {
       if (m.position_m.count)
         io.out << fmt::format(", position median {:.1f} / p95 {:.1f} cm, heading p95 {:.2f} deg",
                               100 * m.position_m.median, 100 * m.position_m.p95, m.heading_deg.p95);
-      if (r.unfolded) io.out << fmt::format(", right half {:.1f} %", 100 * r.right_half_share);
+      if (r.unfolded) {
+        io.out << fmt::format(", right half {:.1f} %", 100 * r.right_half_share);
+        if (r.half_unknown_share > 0)
+          io.out << fmt::format(" (the half unknown in {:.1f} %)", 100 * r.half_unknown_share);
+      }
       io.out << "\nreport: " << (std::filesystem::path(*out) / "report.md").string() << "\n";
       return kExitOk;
     };

@@ -61,6 +61,10 @@ Table<TrackRow> trackTable() {
       {"cov_xy_m2", pose([](const R& row) { return row.r.covariance(0, 1); }, 7)},
       {"half_probability",
        pose([](const R& row) { return row.r.hypotheses.front().probability; }, 4)},
+      {"half",
+       [](const R& row) {
+         return row.r.ok ? Cell::text(row.r.half_known ? "known" : "unknown") : Cell();
+       }},
       {"corrected", [](const R& row) { return Cell::flag(row.r.corrected); }},
       {"solved", [](const R& row) { return Cell::flag(row.r.solved); }},
       {"canny_device", [](const R& row) { return Cell::text(row.r.observation.device); }},

@@ -214,8 +214,10 @@ std::string halvesMarkdown(const EvalResult& r) {
     m << "\n## Over time\n\n"
       << "On the right half: " << fmt::format("{:.1f}", 100 * r.right_half_share)
       << " % of the frames, " << fmt::format("{:.1f}", 100 * t.right_half_share_after_1s)
-      << " % after the first second. Frames lost: " << t.frames_lost
-      << "; relocalized: " << t.relocalizations << ".\n\n";
+      << " % after the first second; on the wrong half "
+      << fmt::format("{:.1f}", 100 * r.wrong_half_share) << " %, the half unknown (neither "
+      << "right nor wrong) " << fmt::format("{:.1f}", 100 * r.half_unknown_share)
+      << " %. Frames lost: " << t.frames_lost << "; relocalized: " << t.relocalizations << ".\n\n";
     if (!t.kidnaps.empty()) {
       m << "| kidnap at frame | onto | frames to recovery |\n|---|---|---|\n";
       for (const KidnapRecovery& k : t.kidnaps) {
@@ -230,7 +232,9 @@ std::string halvesMarkdown(const EvalResult& r) {
     m << "![track](track.png)\n\n";
   } else if (r.unfolded) {
     m << "\nOn the right half: " << fmt::format("{:.1f}", 100 * r.right_half_share)
-      << " % of the frames.\n\n";
+      << " % of the frames; on the wrong half " << fmt::format("{:.1f}", 100 * r.wrong_half_share)
+      << " %, the half unknown (neither right nor wrong) "
+      << fmt::format("{:.1f}", 100 * r.half_unknown_share) << " %.\n\n";
   } else {
     m << "\nAbsolute errors (the pose ranked first, not folded): position "
       << stat(r.summary.absolute_position_m, 100, 1) << " cm, heading "

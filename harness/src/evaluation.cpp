@@ -107,6 +107,7 @@ void trackInto(Tracker& tracker, const cv::Mat& image, const std::optional<Pose2
     r->twin = t.field_from_robot.centerTwin();
     r->estimated_center_m = r->estimate.inverse() * Eigen::Vector2d::Zero();
     r->half_probability = t.hypotheses.front().probability;
+    r->half_known = t.half_known;
   }
   r->score = scoreFrame(r->truth, r->ok ? std::optional<Pose2>(r->estimate) : std::nullopt);
 }
@@ -132,7 +133,7 @@ TrackSummary trackSummary(const EvalResult& result, const Scene& scene) {
   const int first_second = static_cast<int>(std::lround(scene.fps));
   int right_late = 0, late = 0;
   for (const FrameRecord& r : result.records) {
-    const bool on_half = r.ok && !r.score.twin_nearer;
+    const bool on_half = r.ok && r.half_known && !r.score.twin_nearer;
     if (r.frame >= first_second) {
       ++late;
       right_late += on_half ? 1 : 0;
@@ -142,6 +143,7 @@ TrackSummary trackSummary(const EvalResult& result, const Scene& scene) {
   }
   const int n = static_cast<int>(result.records.size());
   t.right_half_share_after_1s = late ? static_cast<double>(right_late) / late : 0.0;
+
   std::vector<KidnapEvent> kidnaps = scene.kidnaps;
   std::sort(kidnaps.begin(), kidnaps.end(),
             [](const KidnapEvent& a, const KidnapEvent& b) { return a.frame < b.frame; });
@@ -319,9 +321,16 @@ void summarizeRecords(EvalResult* result) {
       kVisibilityEdges, [](const FrameRecord& f) { return f.circle_visible; }, &r.by_visibility);
   bins(
       kDistanceEdgesM, [](const FrameRecord& f) { return f.truth.t.norm(); }, &r.by_distance);
-  int right = 0;
-  for (const FrameRecord& f : r.records) right += f.ok && !f.score.twin_nearer ? 1 : 0;
-  r.right_half_share = r.records.empty() ? 0.0 : static_cast<double>(right) / r.records.size();
+  // A pose whose half the tracker does not know is neither right nor wrong.
+  int right = 0, wrong = 0, unknown = 0;
+  for (const FrameRecord& f : r.records) {
+    if (!f.ok) continue;
+    (!f.half_known ? unknown : f.score.twin_nearer ? wrong : right) += 1;
+  }
+  const double n = std::max<std::size_t>(r.records.size(), 1);
+  r.right_half_share = right / n;
+  r.wrong_half_share = wrong / n;
+  r.half_unknown_share = unknown / n;
 }
 
 void EvalOptions::check() const {
@@ -507,7 +516,11 @@ nlohmann::json summaryJson(const EvalResult& r) {
                                       : nlohmann::json()},
       {"wall_s", r.wall_s}};
   j["circle_visible"]["min_visibility"] = kVisibleCircle;
-  if (r.unfolded) j["right_half_share"] = r.right_half_share;
+  if (r.unfolded) {
+    j["right_half_share"] = r.right_half_share;
+    j["wrong_half_share"] = r.wrong_half_share;
+    j["half_unknown_share"] = r.half_unknown_share;
+  }
   if (r.track) {
     const TrackSummary& t = r.track_summary;
     nlohmann::json kidnaps = nlohmann::json::array();
@@ -520,6 +533,7 @@ nlohmann::json summaryJson(const EvalResult& r) {
     }
     j["track"] = {{"right_half_share", r.right_half_share},
                   {"right_half_share_after_1s", t.right_half_share_after_1s},
+
                   {"frames_lost", t.frames_lost},
                   {"relocalizations", t.relocalizations},
                   {"kidnaps", kidnaps},
@@ -583,6 +597,10 @@ std::string framesCsv(const EvalResult& r) {
        [](const F& f) { return f.status ? Cell::text(trackStatusText(*f.status)) : Cell(); }},
       {"half_probability",
        [](const F& f) { return f.status ? Cell(f.half_probability, 4) : Cell(); }},
+      {"half",
+       [](const F& f) {
+         return f.status && f.ok ? Cell::text(f.half_known ? "known" : "unknown") : Cell();
+       }},
       {"fit_inlier_fraction", [](const F& f) { return Cell(f.fit_inlier_fraction, 3); }},
       {"lines_beyond_field", [](const F& f) { return Cell::whole(f.lines_beyond); }},
       {"line_support", [](const F& f) { return Cell(f.line_support, 3); }},

@@ -113,6 +113,15 @@ EvalResult scoreEstimates(const ScoreOptions& options) {
                        est.number(line, cells[et], "theta_deg") * kRadPerDeg);
     r.twin = r.estimate.centerTwin();
     r.estimated_center_m = r.estimate.inverse() * Eigen::Vector2d::Zero();
+    // track's column: a pose whose half the tracker does not know counts neither right nor
+    // wrong.
+    if (const auto half = est.columns.find("half"); half != est.columns.end()) {
+      const std::string& h = cells[half->second];
+      if (h != "known" && h != "unknown")
+        throw InputError(est.path + ": line " + std::to_string(line) + ": column half: '" + h +
+                         "', expected known or unknown");
+      r.half_known = h == "known";
+    }
   }
   for (FrameRecord& r : result.records)
     r.score = scoreFrame(r.truth, r.ok ? std::optional<Pose2>(r.estimate) : std::nullopt);

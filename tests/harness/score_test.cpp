@@ -58,6 +58,23 @@ TEST_CASE("scoring a hand-made estimates file gives the errors it was made with"
   const EvalResult folded = scoreEstimates(o);
   CHECK(folded.summary.successes == 3);  // the twin counts, folded
   CHECK(folded.summary.position_m.max == Approx(0.3).margin(1e-9));
+
+  // track's half column: a pose whose half the tracker does not know is neither right nor
+  // wrong (frame 1 on the right half, frame 2 on the wrong one, both unknown).
+  o.folded = false;
+  o.estimates_csv = write(dir, "track.csv",
+                          "frame,x_m,y_m,theta_deg,half\n"
+                          "0,1.0,2.0,30.0,known\n"
+                          "1,-3.0,0.8,92.0,unknown\n"
+                          "2,-4.0,1.0,180.0,unknown\n"
+                          "3,,,,\n");
+  const EvalResult halves = scoreEstimates(o);
+  CHECK(halves.right_half_share == Approx(0.25));
+  CHECK(halves.wrong_half_share == Approx(0.0));
+  CHECK(halves.half_unknown_share == Approx(0.5));
+  o.estimates_csv = write(dir, "track_bad.csv", "frame,x_m,y_m,theta_deg,half\n0,1,2,30,maybe\n");
+  CHECK_THROWS_WITH(scoreEstimates(o), Contains("track_bad.csv: line 2: column half: 'maybe', "
+                                                "expected known or unknown"));
 }
 
 TEST_CASE("bad estimates files are one clear error naming the file and the line") {

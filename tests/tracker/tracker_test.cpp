@@ -158,6 +158,28 @@ TEST_CASE("a robot carried elsewhere is found again within 10 frames") {
   for (const Step& s : steps)
     relocalized = relocalized || s.result.status == TrackStatus::kRelocalized;
   CHECK(relocalized);
+  CHECK(steps.back().result.half_known);  // the heading sensor decided it
+}
+
+TEST_CASE("after a kidnap without a heading sensor the tracker says the half is unknown") {
+  std::vector<Pose2> truth(setup().scene.trajectory.begin(), setup().scene.trajectory.begin() + 20);
+  for (int i = 0; i < 15; ++i) truth.push_back(Pose2(3.0, 2.0, -60 * kDeg));
+  Tracker tracker(setup().localizer, TrackerOptions{}, StartHalf::kOwn);
+  const std::vector<Step> steps = run(tracker, truth, 20);
+  int restarted = -1;
+  for (int i = 0; i < static_cast<int>(steps.size()); ++i) {
+    const TrackResult& r = steps[static_cast<std::size_t>(i)].result;
+    if (r.status == TrackStatus::kRelocalized && restarted < 0) restarted = i;
+    INFO("frame " << i << ": " << trackStatusText(r.status) << ", half probability "
+                  << (r.ok ? r.hypotheses.front().probability : 0.0));
+    if (restarted < 0) {
+      CHECK(r.half_known);  // the start half, kept by continuity
+    } else {
+      CHECK_FALSE(r.half_known);  // 0.5: the pose and its twin alike
+      CHECK(r.hypotheses.front().probability == Approx(0.5));
+    }
+  }
+  CHECK(restarted > 20);
 }
 
 // [long]: the tracker runs under the sanitizers in "a robot carried elsewhere...".
@@ -208,7 +230,7 @@ TEST_CASE(
     if (f.whole != nullptr)
       CHECK_THROWS_WITH(f.set(o, before + 0.5), Catch::Contains("expected a whole number"));
   }
-  CHECK(names.size() == 19);  // every field of TrackerOptions (tracker.cpp asserts its size)
+  CHECK(names.size() == 20);  // every field of TrackerOptions (tracker.cpp asserts its size)
   CHECK_NOTHROW(o.check());
   // The tracker's page lists each as its flag and its sweep path.
   std::ifstream in(omnipitch::test::sourcePath("docs/tracker.md"));

@@ -75,6 +75,8 @@ void TrackerOptions::check() const {
   positive("kidnap_distance_m", kidnap_distance_m);
   positive("heading_evidence_cap", heading_evidence_cap);
   positive("max_log_odds", max_log_odds);
+  if (s.str().empty() && !(half_known_probability > 0.5 && half_known_probability < 1))
+    s << "'half_known_probability' = " << half_known_probability << ": expected (0.5, 1)";
   if (s.str().empty() && lost_frames < 1)
     s << "'lost_frames' = " << lost_frames << ": expected >= 1";
   if (s.str().empty() && kidnap_frames < 1)
@@ -102,7 +104,7 @@ void TrackerOptionField::set(TrackerOptions& options, double value) const {
 const std::vector<TrackerOptionField>& trackerOptionFields() {
   using T = TrackerOptions;
   // A field added to TrackerOptions is added here too: flags and sweep paths come from this.
-  static_assert(sizeof(T) == 17 * sizeof(double) + 2 * sizeof(int),
+  static_assert(sizeof(T) == 18 * sizeof(double) + 2 * sizeof(int),
                 "TrackerOptions changed: update trackerOptionFields()");
   const auto real = [](const char* name, const char* unit, const char* help, double T::*field) {
     return TrackerOptionField{name, unit, help, field, nullptr};
@@ -153,6 +155,9 @@ const std::vector<TrackerOptionField>& trackerOptionFields() {
       real("heading_evidence_cap", "log-odds",
            "a heading reading moves the half's belief by at most this", &T::heading_evidence_cap),
       real("max_log_odds", "log-odds", "the half's belief is held within this", &T::max_log_odds),
+      real("half_known_probability", "probability 0.5..1",
+           "the half is known when the pose is the robot's with this probability or more",
+           &T::half_known_probability),
   };
   return fields;
 }
@@ -262,6 +267,7 @@ TrackResult Tracker::result(TrackStatus status) const {
   out.covariance = cov_;
   const double p = 1.0 / (1.0 + std::exp(-log_odds_));
   out.hypotheses = {{pose_, p}, {pose_.centerTwin(), 1.0 - p}};
+  out.half_known = p >= options_.half_known_probability;
   return out;
 }
 

@@ -95,6 +95,7 @@ struct FrameRecord {
   // Track mode.
   std::optional<TrackStatus> status;
   double half_probability = 0;  // that the pose, not its twin, is the robot's
+  bool half_known = true;       // the tracker's half is not a guess (TrackResult::half_known)
 };
 
 /// A kidnap of the scene and when the track was right again: the first frame from which
@@ -111,7 +112,7 @@ struct KidnapRecovery {
 /// time EvalResult::localize_ms).
 struct TrackSummary {
   double right_half_share_after_1s = 0;  // of the frames after the first second: a pose on
-                                         // the robot's half
+                                         // the robot's half, the half known
   int frames_lost = 0;                   // with the status lost
   int relocalizations = 0;               // frames with the status relocalized
   std::vector<KidnapRecovery> kidnaps;
@@ -135,6 +136,10 @@ struct EvalResult {
   bool track = false;           // track mode: records in frame order, unfolded
   TrackSummary track_summary;
   double right_half_share = 0;  // frames with a pose on the robot's half, of all
+  // Of all frames (unfolded): a pose whose half the tracker says it does not know (`track`'s
+  // half column, FrameRecord::half_known), counted neither right nor wrong; and a pose on
+  // the wrong half, the half claimed known.
+  double half_unknown_share = 0, wrong_half_share = 0;
   std::string scene_path;
   std::string scene_name;     // the file's stem
   std::string canny_backend;  // "cpu" or "opencl"

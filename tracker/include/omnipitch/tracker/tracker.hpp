@@ -93,6 +93,9 @@ struct TrackerOptions {
   // evidence of a mirrored kidnap turns it within a few frames.
   double heading_evidence_cap = 2.0;
   double max_log_odds = 10.0;
+  // The half is known when the pose, not its twin, is the robot's with this probability or
+  // more (0.9: log-odds 2.2); after a kidnap without a heading reading it is 0.5, unknown.
+  double half_known_probability = 0.9;
 
   void check() const;
 };
@@ -125,11 +128,14 @@ struct TrackResult {
   Eigen::Matrix3d covariance  // of (x, y, theta) in m^2, m rad, rad^2
       = Eigen::Matrix3d::Zero();
   std::vector<TrackHypothesis> hypotheses;  // the pair, the chosen one first
-  bool corrected = false;                   // the field's lines corrected the pose this frame
-  bool solved = false;                      // the single-frame localizer's remaining stages ran
-  ModelFit fit;                             // of the correction, when there was one
-  Localization observation;                 // the localizer's stages on this frame
-  double track_ms = 0.0;  // prediction, fit, update (after the observation's stages)
+  // The chosen one's probability is half_known_probability or more: the tracker knows the
+  // half (a known start kept, or a heading sensor's evidence), rather than guessing it.
+  bool half_known = false;
+  bool corrected = false;    // the field's lines corrected the pose this frame
+  bool solved = false;       // the single-frame localizer's remaining stages ran
+  ModelFit fit;              // of the correction, when there was one
+  Localization observation;  // the localizer's stages on this frame
+  double track_ms = 0.0;     // prediction, fit, update (after the observation's stages)
 };
 
 class Tracker {
