@@ -176,6 +176,7 @@ int runCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   addTwinCommand(app, io, action);
   addLocalizeCommand(app, io, action);
   addTrackCommand(app, io, action);
+  addOdometryNoiseCommand(app, io, action);
   addEvalCommands(app, io, action);
   addSweepCommands(app, io, action);
   addCalibCommands(app, io, action);

@@ -83,6 +83,7 @@ void addRenderCommand(CLI::App& app, const CliIo& io, CliAction& action);
 void addTwinCommand(CLI::App& app, const CliIo& io, CliAction& action);
 void addLocalizeCommand(CLI::App& app, const CliIo& io, CliAction& action);
 void addTrackCommand(CLI::App& app, const CliIo& io, CliAction& action);
+void addOdometryNoiseCommand(CLI::App& app, const CliIo& io, CliAction& action);
 void addEvalCommands(CLI::App& app, const CliIo& io, CliAction& action);
 void addSweepCommands(CLI::App& app, const CliIo& io, CliAction& action);
 void addCalibCommands(CLI::App& app, const CliIo& io, CliAction& action);

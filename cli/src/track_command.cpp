@@ -14,6 +14,7 @@
 #include "omnipitch/cli/cli.hpp"
 #include "omnipitch/common/error.hpp"
 #include "omnipitch/common/units.hpp"
+#include "omnipitch/harness/odometry_noise.hpp"
 #include "omnipitch/harness/pose_csv.hpp"
 #include "omnipitch/harness/track_csv.hpp"
 #include "omnipitch/report/table.hpp"
@@ -171,6 +172,36 @@ void addTrackCommand(CLI::App& app, const CliIo& io, CliAction& action) {
     action = [&io, o] {
       o->tracker.check();  // before any frame is read
       return runTrack(*o, io);
+    };
+  });
+}
+
+void addOdometryNoiseCommand(CLI::App& app, const CliIo& io, CliAction& action) {
+  auto truth = std::make_shared<std::string>(), odometry = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand(
+      "odometry-noise",
+      "Fit the tracker's odometry noise to a recorded sequence with truth: prints track's "
+      "--odometry-* flags with the values that make the wheels' errors most likely");
+  cmd->add_option("--truth", *truth, "CSV frame,x_m,y_m,theta_deg: the true poses (render's)")
+      ->required();
+  cmd->add_option("--odometry", *odometry,
+                  "CSV frame,dx_m,dy_m,dtheta_deg: the readings, as track --odometry takes them")
+      ->required();
+  cmd->callback([&action, &io, truth, odometry] {
+    action = [&io, truth, odometry] {
+      const std::vector<Pose2> poses = readTruthCsv(*truth);
+      const OdometryNoiseFit f =
+          fitOdometryNoise(poses, readOdometryCsv(*odometry, static_cast<int>(poses.size())));
+      io.out << fmt::format(
+          "fitted on {} frames of {} against {} (the tracker's model, tracker/tracker.hpp):\n"
+          "  --odometry-sigma-m-per-m {:.4g} --odometry-sigma-rad-per-rad {:.4g} "
+          "--odometry-sigma-rad-per-m {:.4g} --odometry-floor-m {:.3g} --odometry-floor-rad "
+          "{:.3g}\n"
+          "systematic, fitted as noise above (the tracker has no state for them): the wheels "
+          "report {:.4f} times the true distance, the heading drifts {:+.3f} deg per metre\n",
+          f.frames, *odometry, *truth, f.sigma_m_per_m, f.sigma_rad_per_rad, f.sigma_rad_per_m,
+          f.floor_m, f.floor_rad, f.scale, f.drift_rad_per_m * kDegPerRad);
+      return kExitOk;
     };
   });
 }
