@@ -66,6 +66,11 @@ Table<TrackRow> trackTable() {
        [](const R& row) {
          return row.r.ok ? Cell::text(row.r.half_known ? "known" : "unknown") : Cell();
        }},
+      {"odometry_scale_x", pose([](const R& row) { return row.r.odometry_scale.x(); }, 4)},
+      {"odometry_scale_y", pose([](const R& row) { return row.r.odometry_scale.y(); }, 4)},
+      {"odometry_drift_deg_per_m",
+       pose([deg](const R& row) { return row.r.odometry_drift_rad_per_m * deg; }, 3)},
+      {"slipping", [](const R& row) { return Cell::flag(row.r.slipping); }},
       {"corrected", [](const R& row) { return Cell::flag(row.r.corrected); }},
       {"solved", [](const R& row) { return Cell::flag(row.r.solved); }},
       {"canny_device", [](const R& row) { return Cell::text(row.r.observation.device); }},

@@ -73,6 +73,21 @@ void writeTrackPlot(const EvalResult& r, const fs::path& dir) {
   Plot p(r.scene_name + ": unfolded position error against time (clipped at 1 m)", "frame", "m");
   p.add(tracking).add(relocalized).add(lost).add(none).add(kidnap).yRange(0, top * 1.05);
   writePlot((dir / "track.png").string(), p, 1100, 420);
+
+  // The odometry's calibration as the lines estimate it, and the frames of a slip.
+  PlotSeries scale_x{"scale along x", {}, plot_colors::kBlue, Style::kLine, 2};
+  PlotSeries scale_y{"scale along y", {}, plot_colors::kGreen, Style::kLine, 2};
+  PlotSeries slips{"slip seen", {}, plot_colors::kRed, Style::kDots, 3};
+  for (const FrameRecord& f : r.records) {
+    if (!f.ok) continue;
+    scale_x.points.emplace_back(f.frame, f.odometry_scale.x());
+    scale_y.points.emplace_back(f.frame, f.odometry_scale.y());
+    if (f.slipping) slips.points.emplace_back(f.frame, f.odometry_scale.x());
+  }
+  Plot o(r.scene_name + ": the odometry's scale (reported / true motion) the tracker estimates",
+         "frame", "scale");
+  o.add(scale_x).add(scale_y).add(slips);
+  writePlot((dir / "odometry.png").string(), o, 1100, 360);
 }
 
 // The field from above: true path, estimates, frames without a pose.
@@ -217,7 +232,11 @@ std::string halvesMarkdown(const EvalResult& r) {
       << " % after the first second; on the wrong half "
       << fmt::format("{:.1f}", 100 * r.wrong_half_share) << " %, the half unknown (neither "
       << "right nor wrong) " << fmt::format("{:.1f}", 100 * r.half_unknown_share)
-      << " %. Frames lost: " << t.frames_lost << "; relocalized: " << t.relocalizations << ".\n\n";
+      << " %. The odometry as the lines calibrate it, at the end: scale "
+      << fmt::format("{:.4f} / {:.4f} (x / y), drift {:+.3f} deg/m; slips seen in {} frames",
+                     t.odometry_scale.x(), t.odometry_scale.y(),
+                     t.odometry_drift_rad_per_m * kDegPerRad, t.frames_slipping)
+      << ". Frames lost: " << t.frames_lost << "; relocalized: " << t.relocalizations << ".\n\n";
     if (!t.kidnaps.empty()) {
       m << "| kidnap at frame | onto | frames to recovery |\n|---|---|---|\n";
       for (const KidnapRecovery& k : t.kidnaps) {
@@ -229,7 +248,7 @@ std::string halvesMarkdown(const EvalResult& r) {
       }
       m << "\n";
     }
-    m << "![track](track.png)\n\n";
+    m << "![track](track.png)\n\n![odometry](odometry.png)\n\n";
   } else if (r.unfolded) {
     m << "\nOn the right half: " << fmt::format("{:.1f}", 100 * r.right_half_share)
       << " % of the frames; on the wrong half " << fmt::format("{:.1f}", 100 * r.wrong_half_share)

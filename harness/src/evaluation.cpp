@@ -108,6 +108,9 @@ void trackInto(Tracker& tracker, const cv::Mat& image, const std::optional<Pose2
     r->estimated_center_m = r->estimate.inverse() * Eigen::Vector2d::Zero();
     r->half_probability = t.hypotheses.front().probability;
     r->half_known = t.half_known;
+    r->odometry_scale = t.odometry_scale;
+    r->odometry_drift_rad_per_m = t.odometry_drift_rad_per_m;
+    r->slipping = t.slipping;
   }
   r->score = scoreFrame(r->truth, r->ok ? std::optional<Pose2>(r->estimate) : std::nullopt);
 }
@@ -139,6 +142,11 @@ TrackSummary trackSummary(const EvalResult& result, const Scene& scene) {
       right_late += on_half ? 1 : 0;
     }
     t.frames_lost += r.status == TrackStatus::kLost ? 1 : 0;
+    t.frames_slipping += r.slipping ? 1 : 0;
+    if (r.ok) {
+      t.odometry_scale = r.odometry_scale;
+      t.odometry_drift_rad_per_m = r.odometry_drift_rad_per_m;
+    }
     t.relocalizations += r.status == TrackStatus::kRelocalized ? 1 : 0;
   }
   const int n = static_cast<int>(result.records.size());
@@ -537,7 +545,12 @@ nlohmann::json summaryJson(const EvalResult& r) {
                   {"frames_lost", t.frames_lost},
                   {"relocalizations", t.relocalizations},
                   {"kidnaps", kidnaps},
-                  {"tracker_ms", r.localize_ms}};
+                  {"tracker_ms", r.localize_ms},
+                  {"frames_slipping", t.frames_slipping},
+                  {"odometry",
+                   {{"scale_x", t.odometry_scale.x()},
+                    {"scale_y", t.odometry_scale.y()},
+                    {"drift_deg_per_m", t.odometry_drift_rad_per_m * kDegPerRad}}}};
   }
   j["by_visibility"] = nlohmann::json::array();
   for (const VisibilityBin& b : r.by_visibility) {
@@ -601,6 +614,15 @@ std::string framesCsv(const EvalResult& r) {
        [](const F& f) {
          return f.status && f.ok ? Cell::text(f.half_known ? "known" : "unknown") : Cell();
        }},
+      {"odometry_scale_x",
+       [](const F& f) { return f.status && f.ok ? Cell(f.odometry_scale.x(), 4) : Cell(); }},
+      {"odometry_scale_y",
+       [](const F& f) { return f.status && f.ok ? Cell(f.odometry_scale.y(), 4) : Cell(); }},
+      {"odometry_drift_deg_per_m",
+       [](const F& f) {
+         return f.status && f.ok ? Cell(f.odometry_drift_rad_per_m * kDegPerRad, 3) : Cell();
+       }},
+      {"slipping", [](const F& f) { return f.status ? Cell::flag(f.slipping) : Cell(); }},
       {"fit_inlier_fraction", [](const F& f) { return Cell(f.fit_inlier_fraction, 3); }},
       {"lines_beyond_field", [](const F& f) { return Cell::whole(f.lines_beyond); }},
       {"line_support", [](const F& f) { return Cell(f.line_support, 3); }},

@@ -102,12 +102,17 @@ std::string pointLabel(const nlohmann::json& definition, const SweepPointResult&
 std::string markdownText(const nlohmann::json& definition,
                          const std::vector<SweepPointResult>& points) {
   std::ostringstream m;
+  const bool track = definition.contains("inputs") && definition["inputs"].is_object() &&
+                     definition["inputs"].contains("track");
   m << "# Sweep of `" << definition["scene"].get<std::string>() << "`\n\n"
     << definition["frames"].get<int>()
-    << " frames per point, evenly spread over the trajectory. The renderer sees the swept "
-       "mirror; the localizer a calibration fitted to the mirror it assumes. Success: a pose "
-       "within the harness's thresholds; errors folded over the center symmetry, over the "
-       "frames with a pose.\n\n|";
+    << (track ? " frames per point, the first in order through the tracker (eval --track)."
+              : " frames per point, evenly spread over the trajectory.")
+    << " The renderer sees the swept mirror; the localizer a calibration fitted to the mirror "
+       "it assumes. Success: a pose within the harness's thresholds; errors "
+    << (track ? "of the pose itself (unfolded: a pose on the wrong half is metres off)"
+              : "folded over the center symmetry")
+    << ", over the frames with a pose.\n\n|";
   for (const std::string& n : paramNames(definition)) m << " " << n << " |";
   m << " success | with a pose | position median / p95 / worst (cm) | heading median / p95 (°) "
        "| calibration max error (cm) | xi | radial cm/px at 2 / 4 / 8 m |\n|";

@@ -46,6 +46,8 @@ constexpr double kTrackMaxPositionP95OccludedM = 0.10;
 // After the first second, on the right half in 99 % of the frames (alone, the single-frame
 // localizer names it in 65 %: it cannot tell).
 constexpr double kTrackMinRightHalf = 0.99;
+// The worst frame of a track through slipping wheels (the tracking issue's goal: 12 cm).
+constexpr double kTrackMaxPositionSlipM = 0.12;
 // A kidnapped robot is right again within a second (30 frames at 30 fps), also after the
 // mirrored kidnap when it has a heading sensor.
 constexpr int kTrackMaxFramesToRecovery = 30;

@@ -3,6 +3,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "accuracy_gates.hpp"
@@ -67,10 +69,25 @@ TEST_CASE("a kidnap and a mirrored kidnap (heading sensor on): right again withi
   }
 }
 
-TEST_CASE("bad odometry (10 % scale error, drift, slipping wheels): the right half is kept") {
-  const EvalResult r = track("scenes/tracking/bad_odometry.json", 150);
+TEST_CASE("bad odometry (10 % scale error, drift, slipping wheels): the lines calibrate it") {
+  // Its first 300 frames (23 m of travel), both slips among them (x1.6 for 15 frames from
+  // frame 40, x0.4 for 20 from frame 100).
+  const EvalResult r = track("scenes/tracking/bad_odometry.json", 300);
   CHECK(r.summary.with_pose == r.summary.frames);
   CHECK(r.track_summary.right_half_share_after_1s >= gates::kTrackMinRightHalf);
+  CHECK(r.summary.position_m.max <= gates::kTrackMaxPositionSlipM);
+  // The wheels report 1.1 times the true distance: the scale along x (the robot's way
+  // forward here) within 1 % of it from 10 m of travel (frame 150) on.
+  double worst = 0;
+  for (const FrameRecord& f : r.records) {
+    if (f.frame >= 150 && f.ok) worst = std::max(worst, std::abs(f.odometry_scale.x() - 1.1));
+  }
+  std::printf(
+      "  scale along x after 10 m: at most %.4f off 1.1; at the end %.4f / %.4f, drift "
+      "%.3f deg/m (true 0.5)\n",
+      worst, r.track_summary.odometry_scale.x(), r.track_summary.odometry_scale.y(),
+      r.track_summary.odometry_drift_rad_per_m * 180 / M_PI);
+  CHECK(worst <= 0.011);
 }
 
 TEST_CASE("3 m/s and 360 deg/s turns under a 10 ms exposure: the track holds through the blur") {

@@ -230,7 +230,7 @@ TEST_CASE(
     if (f.whole != nullptr)
       CHECK_THROWS_WITH(f.set(o, before + 0.5), Catch::Contains("expected a whole number"));
   }
-  CHECK(names.size() == 20);  // every field of TrackerOptions (tracker.cpp asserts its size)
+  CHECK(names.size() == 24);  // every field of TrackerOptions (tracker.cpp asserts its size)
   CHECK_NOTHROW(o.check());
   // The tracker's page lists each as its flag and its sweep path.
   std::ifstream in(omnipitch::test::sourcePath("docs/tracker.md"));

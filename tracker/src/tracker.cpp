@@ -19,10 +19,20 @@ double msSince(Clock::time_point t0) {
 }
 
 // The covariance of the twin (-x, -y, theta + pi) of a pose with covariance `cov`.
-Eigen::Matrix3d twinCovariance(const Eigen::Matrix3d& cov) {
-  const Eigen::Matrix3d j = Eigen::Vector3d(-1, -1, 1).asDiagonal();
-  return j * cov * j.transpose();
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+// The twin's covariance: x and y flip; the heading and the odometry's calibration (in the
+// robot's frame) do not.
+Matrix6d twinCovariance(const Matrix6d& cov) {
+  Vector6d j;
+  j << -1, -1, 1, 1, 1, 1;
+  return j.asDiagonal() * cov * j.asDiagonal();
 }
+
+// How fast the odometry's calibration may change: a random walk per square root of a metre
+// travelled (tyres wear, the floor changes).
+constexpr double kScaleWalkPerSqrtM = 0.002, kDriftWalkRadPerMPerSqrtM = 0.0005;
 
 // The difference measured - predicted as (dx, dy, dtheta), the angle wrapped.
 Eigen::Vector3d difference(const Pose2& measured, const Pose2& predicted) {
@@ -75,6 +85,12 @@ void TrackerOptions::check() const {
   positive("kidnap_distance_m", kidnap_distance_m);
   positive("heading_evidence_cap", heading_evidence_cap);
   positive("max_log_odds", max_log_odds);
+  non_negative("odometry_scale_sigma", odometry_scale_sigma);
+  non_negative("odometry_drift_sigma_rad_per_m", odometry_drift_sigma_rad_per_m);
+  positive("slip_mahalanobis", slip_mahalanobis);
+  non_negative("slip_sigma_m_per_m", slip_sigma_m_per_m);
+  if (s.str().empty() && !(odometry_scale_sigma <= 1))
+    s << "'odometry_scale_sigma' = " << odometry_scale_sigma << ": expected 0 .. 1";
   if (s.str().empty() && !(half_known_probability > 0.5 && half_known_probability < 1))
     s << "'half_known_probability' = " << half_known_probability << ": expected (0.5, 1)";
   if (s.str().empty() && lost_frames < 1)
@@ -104,7 +120,7 @@ void TrackerOptionField::set(TrackerOptions& options, double value) const {
 const std::vector<TrackerOptionField>& trackerOptionFields() {
   using T = TrackerOptions;
   // A field added to TrackerOptions is added here too: flags and sweep paths come from this.
-  static_assert(sizeof(T) == 18 * sizeof(double) + 2 * sizeof(int),
+  static_assert(sizeof(T) == 22 * sizeof(double) + 2 * sizeof(int),
                 "TrackerOptions changed: update trackerOptionFields()");
   const auto real = [](const char* name, const char* unit, const char* help, double T::*field) {
     return TrackerOptionField{name, unit, help, field, nullptr};
@@ -158,6 +174,21 @@ const std::vector<TrackerOptionField>& trackerOptionFields() {
       real("half_known_probability", "probability 0.5..1",
            "the half is known when the pose is the robot's with this probability or more",
            &T::half_known_probability),
+      real("odometry_scale_sigma", "factor",
+           "the odometry's scale along x and y, estimated from the lines from 1 with this "
+           "standard deviation (0: not estimated)",
+           &T::odometry_scale_sigma),
+      real("odometry_drift_sigma_rad_per_m", "rad per m",
+           "the heading's drift per metre, estimated from 0 with this standard deviation (0: "
+           "not estimated)",
+           &T::odometry_drift_sigma_rad_per_m),
+      real("slip_mahalanobis", "squared Mahalanobis distance, 3 degrees of freedom",
+           "a good fit this far from the prediction is a slip (5: 83 %): it corrects the "
+           "pose, not the calibration",
+           &T::slip_mahalanobis),
+      real("slip_sigma_m_per_m", "m per m",
+           "after a slip, the next prediction's translation noise per metre, at least",
+           &T::slip_sigma_m_per_m),
   };
   return fields;
 }
@@ -165,6 +196,8 @@ const std::vector<TrackerOptionField>& trackerOptionFields() {
 Tracker::Tracker(const Localizer& localizer, TrackerOptions options, StartHalf start_half)
     : localizer_(localizer), options_(std::move(options)), start_half_(start_half) {
   options_.check();
+  const double s = options_.odometry_scale_sigma, d = options_.odometry_drift_sigma_rad_per_m;
+  cov_.bottomRightCorner<3, 3>() = Eigen::Vector3d(s * s, s * s, d * d).asDiagonal();
 }
 
 Tracker::Tracker(const Localizer& localizer, const Pose2& initial, TrackerOptions options)
@@ -177,33 +210,53 @@ void Tracker::restart(const Pose2& pose, double log_odds) {
   pose_ = Pose2(pose.x(), pose.y(), wrapAngle(pose.theta));
   // Twice the fit's standard deviation: a fresh pose is less sure than a tracked one.
   const double sm = 2 * options_.fit_sigma_m, sr = 2 * options_.fit_sigma_rad;
-  cov_ = Eigen::Vector3d(sm * sm, sm * sm, sr * sr).asDiagonal();
+  // The pose afresh; the odometry's calibration is the same wheels' (a kidnap carries the
+  // robot, it does not change them).
+  cov_.topLeftCorner<3, 3>() = Eigen::Vector3d(sm * sm, sm * sm, sr * sr).asDiagonal();
+  cov_.topRightCorner<3, 3>().setZero();
+  cov_.bottomLeftCorner<3, 3>().setZero();
+  slipping_ = false;
   log_odds_ = std::clamp(log_odds, -options_.max_log_odds, options_.max_log_odds);
   frames_uncorrected_ = 0;
   frames_elsewhere_ = 0;
 }
 
 void Tracker::predict(const std::optional<Pose2>& odometry) {
-  const Pose2 d = odometry.value_or(Pose2());
+  const Pose2 reported = odometry.value_or(Pose2());
+  const double distance = reported.t.norm(), turn = std::abs(wrapAngle(reported.theta));
+  // The motion the calibrated odometry says.
+  const Pose2 d(odometry_k_.x() * reported.x(), odometry_k_.y() * reported.y(),
+                reported.theta - odometry_k_.z() * distance);
   const double c = std::cos(pose_.theta), s = std::sin(pose_.theta);
-  Eigen::Matrix3d f = Eigen::Matrix3d::Identity();
+  Matrix6d f = Matrix6d::Identity();
   f(0, 2) = -s * d.x() - c * d.y();
   f(1, 2) = c * d.x() - s * d.y();
+  f(0, 3) = c * reported.x();
+  f(1, 3) = s * reported.x();
+  f(0, 4) = -s * reported.y();
+  f(1, 4) = c * reported.y();
+  f(2, 5) = -distance;
   const Pose2 moved = pose_ * d;
   pose_ = Pose2(moved.x(), moved.y(), wrapAngle(moved.theta));
   double sigma_m = options_.no_odometry_sigma_m, sigma_rad = options_.no_odometry_sigma_rad;
   if (odometry) {
-    const double distance = d.t.norm(), turn = std::abs(wrapAngle(d.theta));
     sigma_m = std::max(options_.odometry_floor_m, options_.odometry_sigma_m_per_m * distance);
+    if (slipping_) sigma_m = std::max(sigma_m, options_.slip_sigma_m_per_m * distance);
     sigma_rad =
         std::max(options_.odometry_floor_rad, options_.odometry_sigma_rad_per_rad * turn +
                                                   options_.odometry_sigma_rad_per_m * distance);
   }
   // The translation noise is the same along every axis, so the frame it is drawn in does
-  // not matter.
-  const Eigen::Matrix3d q =
-      Eigen::Vector3d(sigma_m * sigma_m, sigma_m * sigma_m, sigma_rad * sigma_rad).asDiagonal();
-  cov_ = f * cov_ * f.transpose() + q;
+  // not matter. The calibration walks only where it is estimated.
+  const double walk_scale = options_.odometry_scale_sigma > 0 ? kScaleWalkPerSqrtM : 0.0;
+  const double walk_drift =
+      options_.odometry_drift_sigma_rad_per_m > 0 ? kDriftWalkRadPerMPerSqrtM : 0.0;
+  Vector6d q;
+  q << sigma_m * sigma_m, sigma_m * sigma_m, sigma_rad * sigma_rad,
+      walk_scale * walk_scale * distance, walk_scale * walk_scale * distance,
+      walk_drift * walk_drift * distance;
+  cov_ = f * cov_ * f.transpose();
+  cov_.diagonal() += q;
 }
 
 Eigen::Matrix3d Tracker::measurementCovariance(const ModelFit& fit) const {
@@ -229,18 +282,29 @@ Eigen::Matrix3d Tracker::measurementCovariance(const ModelFit& fit) const {
   return r;
 }
 
+double Tracker::mahalanobis(const Pose2& measured, const Eigen::Matrix3d& r) const {
+  const Eigen::Vector3d y = difference(measured, pose_);
+  return y.dot((cov_.topLeftCorner<3, 3>() + r).ldlt().solve(y));
+}
+
 bool Tracker::withinGate(const Pose2& measured, const Eigen::Matrix3d& r) const {
   const Eigen::Vector3d y = difference(measured, pose_);
   if (y.head<2>().norm() <= options_.gate_floor_m && std::abs(y.z()) <= options_.gate_floor_rad)
     return true;
-  return y.dot((cov_ + r).ldlt().solve(y)) <= options_.gate_mahalanobis;
+  return mahalanobis(measured, r) <= options_.gate_mahalanobis;
 }
 
-void Tracker::correct(const Pose2& measured, const Eigen::Matrix3d& r) {
-  const Eigen::Matrix3d k = cov_ * (cov_ + r).inverse();
-  const Eigen::Vector3d x = k * difference(measured, pose_);
-  pose_ = Pose2(pose_.x() + x.x(), pose_.y() + x.y(), wrapAngle(pose_.theta + x.z()));
-  const Eigen::Matrix3d p = (Eigen::Matrix3d::Identity() - k) * cov_;
+void Tracker::correct(const Pose2& measured, const Eigen::Matrix3d& r, bool calibrate) {
+  // The measurement is the pose: H = [I 0].
+  Eigen::Matrix<double, 6, 3> k = cov_.leftCols<3>() * (cov_.topLeftCorner<3, 3>() + r).inverse();
+  if (!calibrate) k.bottomRows<3>().setZero();  // the calibration left as it is
+  const Vector6d x = k * difference(measured, pose_);
+  pose_ = Pose2(pose_.x() + x(0), pose_.y() + x(1), wrapAngle(pose_.theta + x(2)));
+  odometry_k_ += x.tail<3>();
+  // Joseph's form: right for the gain with rows left out too.
+  Matrix6d ikh = Matrix6d::Identity();
+  ikh.leftCols<3>() -= k;
+  const Matrix6d p = ikh * cov_ * ikh.transpose() + k * r * k.transpose();
   cov_ = 0.5 * (p + p.transpose());
   frames_uncorrected_ = 0;
 }
@@ -264,7 +328,10 @@ TrackResult Tracker::result(TrackStatus status) const {
   out.ok = started_;
   if (!started_) return out;
   out.field_from_robot = pose_;
-  out.covariance = cov_;
+  out.covariance = cov_.topLeftCorner<3, 3>();
+  out.odometry_scale = Eigen::Vector2d(1.0 / odometry_k_.x(), 1.0 / odometry_k_.y());
+  out.odometry_drift_rad_per_m = odometry_k_.z();
+  out.slipping = slipping_;
   const double p = 1.0 / (1.0 + std::exp(-log_odds_));
   out.hypotheses = {{pose_, p}, {pose_.centerTwin(), 1.0 - p}};
   out.half_known = p >= options_.half_known_probability;
@@ -286,13 +353,21 @@ void Tracker::follow(Localization* observation, const std::optional<Pose2>& odom
   const std::vector<Eigen::Vector2d> points = samplePoints(seen.kept, lo.fit.sample_step_m);
   const ModelFit at_prediction = fitFieldModel(points, localizer_.grid(), pose_, lo.fit);
   const Eigen::Matrix3d r_prediction = measurementCovariance(at_prediction);
-  if (goodFit(at_prediction) && withinGate(at_prediction.field_from_robot, r_prediction)) {
-    correct(at_prediction.field_from_robot, r_prediction);
+  const bool good = goodFit(at_prediction);
+  // The wheels and the lines disagree beyond the noise: a slip.
+  const bool slip =
+      good && mahalanobis(at_prediction.field_from_robot, r_prediction) > options_.slip_mahalanobis;
+  if (good && withinGate(at_prediction.field_from_robot, r_prediction)) {
+    correct(at_prediction.field_from_robot, r_prediction, /*calibrate=*/!slip);
     step->fit = at_prediction;
     step->corrected = true;
-  } else if (goodFit(at_prediction)) {
-    cov_ *= options_.rejected_fit_inflation;
+  } else if (good) {
+    // The pose's uncertainty grows, and with it its correlation with the calibration.
+    Vector6d grow = Vector6d::Ones();
+    grow.head<3>().setConstant(std::sqrt(options_.rejected_fit_inflation));
+    cov_ = grow.asDiagonal() * cov_ * grow.asDiagonal();
   }
+  slipping_ = slip;
   // While the localizer has seen the robot elsewhere, it looks again every frame.
   if (!step->corrected || frames_elsewhere_ > 0) lookAgain(observation, at_prediction, step);
   if (!step->corrected) {

@@ -96,6 +96,10 @@ struct FrameRecord {
   std::optional<TrackStatus> status;
   double half_probability = 0;  // that the pose, not its twin, is the robot's
   bool half_known = true;       // the tracker's half is not a guess (TrackResult::half_known)
+  // The tracker's calibration of the odometry (TrackResult::odometry_scale, ...).
+  Eigen::Vector2d odometry_scale{1.0, 1.0};
+  double odometry_drift_rad_per_m = 0;
+  bool slipping = false;
 };
 
 /// A kidnap of the scene and when the track was right again: the first frame from which
@@ -114,7 +118,11 @@ struct TrackSummary {
   double right_half_share_after_1s = 0;  // of the frames after the first second: a pose on
                                          // the robot's half, the half known
   int frames_lost = 0;                   // with the status lost
-  int relocalizations = 0;               // frames with the status relocalized
+  int frames_slipping = 0;               // a slip seen (TrackResult::slipping)
+  // The odometry's calibration at the last frame with a pose (frames.csv: every frame's).
+  Eigen::Vector2d odometry_scale{1.0, 1.0};
+  double odometry_drift_rad_per_m = 0;
+  int relocalizations = 0;  // frames with the status relocalized
   std::vector<KidnapRecovery> kidnaps;
 };
 

@@ -4,17 +4,20 @@
 //
 // The field is symmetric about its center spot, so a pose P and its twin T(P) = (-x, -y,
 // theta + pi) see the same lines. The tracker therefore holds one pose pair: it tracks P
-// with an extended Kalman filter (state x, y, theta in the field frame) and carries a
-// belief in which of P and T(P) is the robot's, as log-odds. Per frame:
-//   1. predict: P composed with the odometry (robot frame motion since the last frame),
-//      its covariance grown with the distance and the turn;
+// with an extended Kalman filter (state x, y, theta in the field frame, and the odometry's
+// calibration: factors on its reported x and y motion and its heading drift per metre,
+// which the lines' corrections estimate through their correlation with the pose) and
+// carries a belief in which of P and T(P) is the robot's, as log-odds. Per frame:
+//   1. predict: P composed with the calibrated odometry (robot frame motion since the last
+//      frame), its covariance grown with the distance and the turn, and more after a slip;
 //   2. observe: the localizer's stages 1-5 (Canny to the noise filter) on the frame;
 //   3. correct: the model fit (Lauer, Lange and Riedmiller's fit of line points to the
 //      field model) started at the prediction, on every kept segment: no circle needed.
 //      A fit with enough points on the field, enough of them near a line and within the
 //      gate of the prediction is the measurement, its covariance shaped by how well the
 //      lines seen pin each direction down (along a lone line, not at all). T(P)'s fit is
-//      T of P's, so one fit serves the pair;
+//      T of P's, so one fit serves the pair. A fit far from the prediction is a slip: it
+//      corrects the pose, not the calibration, and widens the next prediction;
 //   4. the half: a heading reading moves the log-odds by how much better it matches P's
 //      heading than T(P)'s (capped per frame, so that one bad reading cannot flip it);
 //      without one, nothing moves it: continuity from a known start keeps the half;
@@ -96,6 +99,19 @@ struct TrackerOptions {
   // The half is known when the pose, not its twin, is the robot's with this probability or
   // more (0.9: log-odds 2.2); after a kidnap without a heading reading it is 0.5, unknown.
   double half_known_probability = 0.9;
+  // The odometry calibrated by the lines: the filter also estimates the factors that turn
+  // the reported motion along the robot's x and y into the true one, and the heading's drift
+  // per metre, starting from 1, 1 and 0 with these standard deviations (0: not estimated).
+  double odometry_scale_sigma = 0.1;
+  double odometry_drift_sigma_rad_per_m = 0.01;
+  // A slip: a good fit this far from the prediction (squared Mahalanobis distance, 3
+  // degrees of freedom: 5 is the 83 % quantile, 11.3 the 99 %) says the wheels and the lines
+  // disagree. That fit corrects the pose but not the odometry's calibration, and the next
+  // frame's prediction takes at least this translation noise per metre reported (2: the
+  // lines, not the wheels, say where the robot went). Chosen on the tracking scenes
+  // (docs/tracker.md): lower thresholds cut bad_odometry's slips, and cost match_like.
+  double slip_mahalanobis = 5.0;
+  double slip_sigma_m_per_m = 2.0;
 
   void check() const;
 };
@@ -131,6 +147,11 @@ struct TrackResult {
   // The chosen one's probability is half_known_probability or more: the tracker knows the
   // half (a known start kept, or a heading sensor's evidence), rather than guessing it.
   bool half_known = false;
+  // The odometry as the lines calibrate it: the wheels report this many times the true
+  // motion along the robot's x and y, and a heading that drifts this much per metre.
+  Eigen::Vector2d odometry_scale{1.0, 1.0};
+  double odometry_drift_rad_per_m = 0.0;
+  bool slipping = false;     // this frame's fit said the wheels slipped (slip_mahalanobis)
   bool corrected = false;    // the field's lines corrected the pose this frame
   bool solved = false;       // the single-frame localizer's remaining stages ran
   ModelFit fit;              // of the correction, when there was one
@@ -171,8 +192,11 @@ class Tracker {
   void predict(const std::optional<Pose2>& odometry);
   // The covariance of a fit's pose as a measurement (see fit_sigma_m).
   Eigen::Matrix3d measurementCovariance(const ModelFit& fit) const;
-  // The Kalman update with `measured` (a pose of P's half) of covariance `r`.
-  void correct(const Pose2& measured, const Eigen::Matrix3d& r);
+  // The Kalman update with `measured` (a pose of P's half) of covariance `r`; the
+  // odometry's calibration too unless `calibrate` is false (a slip).
+  void correct(const Pose2& measured, const Eigen::Matrix3d& r, bool calibrate = true);
+  // The squared Mahalanobis distance of `measured` from the prediction.
+  double mahalanobis(const Pose2& measured, const Eigen::Matrix3d& r) const;
   // Whether `measured` is within the gate of the prediction.
   bool withinGate(const Pose2& measured, const Eigen::Matrix3d& r) const;
   // Restarts the track at the localizer's pair.
@@ -185,7 +209,12 @@ class Tracker {
   StartHalf start_half_;
   bool started_ = false;
   Pose2 pose_;  // P
-  Eigen::Matrix3d cov_ = Eigen::Matrix3d::Zero();
+  // The odometry's calibration: factors on the reported x and y motion, and the heading's
+  // drift per metre reported (subtracted).
+  Eigen::Vector3d odometry_k_{1.0, 1.0, 0.0};
+  Eigen::Matrix<double, 6, 6> cov_ =  // of (x, y, theta, k_x, k_y, drift)
+      Eigen::Matrix<double, 6, 6>::Zero();
+  bool slipping_ = false;
   double log_odds_ = 0.0;  // of P against T(P)
   int frames_uncorrected_ = 0;
   int frames_elsewhere_ = 0;
