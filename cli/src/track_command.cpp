@@ -202,10 +202,12 @@ void addOdometryNoiseCommand(CLI::App& app, const CliIo& io, CliAction& action) 
           "  --odometry-sigma-m-per-m {:.4g} --odometry-sigma-rad-per-rad {:.4g} "
           "--odometry-sigma-rad-per-m {:.4g} --odometry-floor-m {:.3g} --odometry-floor-rad "
           "{:.3g}\n"
-          "systematic, fitted as noise above (the tracker has no state for them): the wheels "
-          "report {:.4f} times the true distance, the heading drifts {:+.3f} deg per metre\n",
+          "systematic, taken out before the noise (the tracker estimates it itself from the "
+          "lines: --odometry-scale-sigma, --odometry-drift-sigma-rad-per-m): the wheels "
+          "report {:.4f} / {:.4f} times the true motion along x / y, the heading drifts "
+          "{:+.3f} deg per metre\n",
           f.frames, *odometry, *truth, f.sigma_m_per_m, f.sigma_rad_per_rad, f.sigma_rad_per_m,
-          f.floor_m, f.floor_rad, f.scale, f.drift_rad_per_m * kDegPerRad);
+          f.floor_m, f.floor_rad, f.scale_x, f.scale_y, f.drift_rad_per_m * kDegPerRad);
       return kExitOk;
     };
   });

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "omnipitch/common/csv.hpp"
@@ -74,30 +75,43 @@ OdometryNoiseFit fitOdometryNoise(const std::vector<Pose2>& truth,
   if (truth.size() != odometry.size())
     throw InputError("odometry noise: " + std::to_string(odometry.size()) + " readings for " +
                      std::to_string(truth.size()) + " true poses");
-  std::vector<Step> steps;
-  OdometryNoiseFit fit;
-  double along = 0, squared = 0, drift_num = 0, drift_den = 0;
+  // The true and the reported motion of every frame with both.
+  std::vector<std::pair<Pose2, Pose2>> motions;
   for (std::size_t i = 1; i < truth.size(); ++i) {
-    if (!odometry[i]) continue;
-    const Pose2 d = truth[i - 1].inverse() * truth[i];
-    const Pose2& o = *odometry[i];
-    Step s;
-    s.distance = d.t.norm();
-    s.turn = std::abs(wrapAngle(d.theta));
-    s.error_m2 = (o.t - d.t).squaredNorm();
-    s.error_rad = wrapAngle(o.theta - d.theta);
-    steps.push_back(s);
-    along += o.t.dot(d.t);
-    squared += d.t.squaredNorm();
-    drift_num += s.error_rad * s.distance;
-    drift_den += s.distance * s.distance;
+    if (odometry[i]) motions.emplace_back(truth[i - 1].inverse() * truth[i], *odometry[i]);
   }
-  fit.frames = static_cast<int>(steps.size());
+  OdometryNoiseFit fit;
+  fit.frames = static_cast<int>(motions.size());
   if (fit.frames < 10)
     throw InputError("odometry noise: " + std::to_string(fit.frames) +
                      " frames with a reading and a true motion; expected 10 or more");
-  fit.scale = squared > 0 ? along / squared : 1.0;
+  // The systematic part first: per axis, reported = scale * true; the heading's error per
+  // metre reported.
+  double xx = 0, xt = 0, yy = 0, yt = 0, drift_num = 0, drift_den = 0;
+  for (const auto& [d, o] : motions) {
+    xx += o.x() * d.x();
+    xt += d.x() * d.x();
+    yy += o.y() * d.y();
+    yt += d.y() * d.y();
+    const double distance = o.t.norm();
+    drift_num += wrapAngle(o.theta - d.theta) * distance;
+    drift_den += distance * distance;
+  }
+  fit.scale_x = xt > 0 ? xx / xt : 1.0;
+  fit.scale_y = yt > 0 ? yy / yt : 1.0;
   fit.drift_rad_per_m = drift_den > 0 ? drift_num / drift_den : 0.0;
+  // What is left is the noise, against the motion as the tracker predicts it.
+  std::vector<Step> steps;
+  for (const auto& [d, o] : motions) {
+    const double distance = o.t.norm();
+    const Eigen::Vector2d corrected(o.x() / fit.scale_x, o.y() / fit.scale_y);
+    Step s;
+    s.distance = distance;
+    s.turn = std::abs(wrapAngle(o.theta));
+    s.error_m2 = (corrected - d.t).squaredNorm();
+    s.error_rad = wrapAngle(o.theta - fit.drift_rad_per_m * distance - d.theta);
+    steps.push_back(s);
+  }
 
   // Negative log-likelihood of Gaussian errors of variance v (translation: two axes).
   const auto translation = [&](const std::array<double, 2>& p) {

@@ -39,9 +39,9 @@ OdometryNoiseFit fitDrawn(const OdometryModel& model) {
   const OdometryNoiseFit f = fitOdometryNoise(path, odometry);
   std::printf(
       "%d frames: %.4f m/m, %.4f rad/rad, %.4f rad/m, floors %.5f m %.5f rad; scale "
-      "%.4f, drift %.3f deg/m\n",
+      "%.4f / %.4f, drift %.3f deg/m\n",
       f.frames, f.sigma_m_per_m, f.sigma_rad_per_rad, f.sigma_rad_per_m, f.floor_m, f.floor_rad,
-      f.scale, f.drift_rad_per_m * kDegPerRad);
+      f.scale_x, f.scale_y, f.drift_rad_per_m * kDegPerRad);
   return f;
 }
 
@@ -58,16 +58,22 @@ TEST_CASE("the odometry noise fit gives back the noise the readings were drawn w
   CHECK(f.sigma_rad_per_rad == Approx(0.03).epsilon(0.2));
   CHECK(f.sigma_rad_per_m == Approx(0.01).epsilon(0.2));
   CHECK(f.floor_m < 0.001);  // the model has none
-  CHECK(f.scale == Approx(1.0).margin(0.01));
+  CHECK(f.scale_x == Approx(1.0).margin(0.01));
+  CHECK(f.scale_y == Approx(1.0).margin(0.01));
   CHECK(std::abs(f.drift_rad_per_m * kDegPerRad) < 0.1);
 
-  // A 10 % scale error and 0.5 degrees per metre of drift: reported apart, and larger noise.
+  // A 10 % scale error and 0.5 degrees per metre of drift: found, taken out, and the same
+  // noise left.
   model.scale_error = 0.1;
   model.drift_deg_per_m = 0.5;
   const OdometryNoiseFit biased = fitDrawn(model);
-  CHECK(biased.scale == Approx(1.1).margin(0.01));
+  CHECK(biased.scale_x == Approx(1.1).margin(0.01));
+  CHECK(biased.scale_y == Approx(1.1).margin(0.01));
   CHECK(biased.drift_rad_per_m * kDegPerRad == Approx(0.5).margin(0.1));
-  CHECK(biased.sigma_m_per_m > 2 * f.sigma_m_per_m);
+  // The renderer draws 0.03 per true metre on the reported motion; taken back to the true
+  // scale and counted per metre reported, that is 0.03 / 1.1^2.
+  CHECK(biased.sigma_m_per_m == Approx(0.03 / (1.1 * 1.1)).epsilon(0.1));
+  CHECK(biased.sigma_rad_per_m == Approx(0.01 / 1.1).epsilon(0.2));
 }
 
 TEST_CASE("the odometry noise fit refuses too few frames and truth out of order") {

@@ -16,15 +16,16 @@ namespace omnipitch {
 /// max(floor_rad, sigma_rad_per_rad * turn + sigma_rad_per_m * distance). The fit is the
 /// maximum likelihood of the frames' errors under the smooth form of that model
 /// (sqrt(floor^2 + (...)^2) for the max), by a search of the parameters on a log grid
-/// refined twice. Systematic errors are errors too: the filter has to cover them, so they
-/// are fitted as noise, and reported apart.
+/// refined twice. The systematic errors come first and out: the scale of the reported
+/// motion along the robot's x and y and the heading's drift per metre, which the tracker
+/// estimates itself (TrackerOptions::odometry_scale_sigma); the noise is what is left.
 struct OdometryNoiseFit {
   int frames = 0;  // frames with a reading and a true motion
   double sigma_m_per_m = 0, sigma_rad_per_rad = 0, sigma_rad_per_m = 0;
   double floor_m = 0, floor_rad = 0;
-  // Systematic: the reported translation against the true one (least squares; 1.1: the
-  // wheels say 10 % too far) and the heading's drift per metre travelled.
-  double scale = 1, drift_rad_per_m = 0;
+  // Systematic (least squares): the reported motion over the true one along x and y (1.1:
+  // the wheels say 10 % too far) and the heading's drift per metre reported.
+  double scale_x = 1, scale_y = 1, drift_rad_per_m = 0;
 };
 
 /// `truth`: the true pose of each frame; `odometry`: each frame's reading (the motion since
