@@ -136,7 +136,12 @@ void checkJpeg(const Bytes& b, const Fail& fail) {
 void checkBmp(const Bytes& b, const Fail& fail) {
   if (b.size() < 26) fail("truncated, it ends inside its headers");
   const std::uint32_t offset = littleEndian32(b, 10), info = littleEndian32(b, 14);
-  if (info < 12 || 14 + std::size_t(info) > b.size()) fail("truncated, it ends inside its headers");
+  // The info header: OS/2's of 12 bytes, or one of 16 and more (Windows' 40, OS/2 2's up to
+  // 64, 108, 124) whose first 16 hold the size and the bit depth.
+  if (info != 12 && info < 16)
+    fail("damaged, its info header of " + std::to_string(info) +
+         " bytes is no BMP's (12, or 16 and more)");
+  if (14 + std::size_t(info) > b.size()) fail("truncated, it ends inside its headers");
   long long width, height;
   std::uint32_t bits, compression = 0;
   if (info == 12) {  // OS/2 BITMAPCOREHEADER

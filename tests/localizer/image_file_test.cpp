@@ -196,6 +196,11 @@ TEST_CASE("an image file cut short, damaged or of absurd size is refused, naming
       {"scan.jpg", corruptScan(jpg), "(a JPEG): damaged, its compressed pixels are corrupt"},
       {"cut.bmp", bmp.substr(0, bmp.size() / 2), "(a BMP): truncated, its 64x48 pixels need"},
       {"cut_header.bmp", bmp.substr(0, 20), "(a BMP): truncated, it ends inside its headers"},
+      // Found by fuzzing: an info header of 13 bytes, the file 27 long (its bit depth at
+      // bytes 28 and 29 was read past the end).
+      {"info13.bmp",
+       std::string("BM\xc6\x00\x01,,,,\x00\x36\xe1\x00\x24\x0d", 15) + std::string(12, '\0'),
+       "(a BMP): damaged, its info header of 13 bytes is no BMP's"},
   };
   for (const auto& c : cases) {
     INFO(c.name);
