@@ -18,12 +18,11 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-// The covariance of the twin (-x, -y, theta + pi) of a pose with covariance `cov`.
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
-// The twin's covariance: x and y flip; the heading and the odometry's calibration (in the
-// robot's frame) do not.
+// The covariance of the twin (-x, -y, theta + pi) of a state with covariance `cov`: x and y
+// flip; the heading and the odometry's calibration (in the robot's frame) do not.
 Matrix6d twinCovariance(const Matrix6d& cov) {
   Vector6d j;
   j << -1, -1, 1, 1, 1, 1;
