@@ -151,6 +151,16 @@ Setup greyFrame(const std::string& name, int width, int height) {
   };
 }
 
+// The CRC of the PNG chunk at byte `at` of `png` (its length, type, data, CRC) computed
+// again over its type and data: a chunk changed on purpose that still checks.
+void rewriteChunkCrc(std::string& png, std::size_t at) {
+  std::uint32_t length = 0;
+  for (int k = 0; k < 4; ++k) length = (length << 8) | std::uint8_t(png[at + k]);
+  const auto crc = static_cast<std::uint32_t>(
+      crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(&png[at + 4]), length + 4));
+  for (int k = 0; k < 4; ++k) png[at + 8 + length + k] = static_cast<char>(crc >> (24 - 8 * k));
+}
+
 // The lab's first frame, its bytes changed by `edit`, as `name`; and the same frame as JPEG.
 Setup labFrame(const std::string& name, std::function<void(std::string&)> edit, bool jpeg = false) {
   return [=](const fs::path& dir) {
@@ -446,16 +456,8 @@ TEST_CASE("bad input: images, masks and CSV files") {
                     [](std::string& b) {
                       // 300 bytes of the first IDAT's compressed data flipped, its CRC again.
                       const std::size_t at = b.find("IDAT") - 4;
-                      const std::uint32_t length = (std::uint32_t(std::uint8_t(b[at])) << 24) |
-                                                   (std::uint32_t(std::uint8_t(b[at + 1])) << 16) |
-                                                   (std::uint32_t(std::uint8_t(b[at + 2])) << 8) |
-                                                   std::uint8_t(b[at + 3]);
                       for (std::size_t k = 100; k < 400; ++k) b[at + 8 + k] ^= 0x5a;
-                      const auto crc = static_cast<std::uint32_t>(
-                          crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(&b[at + 4]),
-                                static_cast<uInt>(length + 4)));
-                      for (int k = 0; k < 4; ++k)
-                        b[at + 8 + length + k] = static_cast<char>(crc >> (24 - 8 * k));
+                      rewriteChunkCrc(b, at);
                     }),
            localize({"x.png"}), kData,
            "x.png: cannot read the image (a PNG): damaged, its compressed pixels do not decode"},
@@ -473,10 +475,7 @@ TEST_CASE("bad input: images, masks and CSV files") {
                     [](std::string& b) {
                       // IHDR's width and height, and its CRC over type and data again.
                       b.replace(16, 8, std::string("\x00\x00\xff\xff\x00\x00\xff\xff", 8));
-                      const auto crc = static_cast<std::uint32_t>(
-                          crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(&b[12]), 17));
-                      for (int k = 0; k < 4; ++k)
-                        b[29 + k] = static_cast<char>(crc >> (24 - 8 * k));
+                      rewriteChunkCrc(b, 8);
                     }),
            localize({"x.png"}), kData, "its header says 65535x65535 px, expected 1 to 16384"},
           // Frames that are not the calibration's: the carpet's is for 640x480.
