@@ -977,8 +977,9 @@ TEST_CASE("bad input: output paths") {
 // Not bad input, but the same contract: stderr holds the project's words only. Ceres logged
 // every step its linear solver could not take as a glog warning ("W20261224 07:13:35 ...
 // levenberg_marquardt_strategy.cc:115] Linear solver failure ..."): 46 lines on this
-// bootstrap at degree 12 (0 at 8).
-TEST_CASE("calib bootstrap's stderr holds its progress, and no library's log lines") {
+// bootstrap at degree 12 (0 at 8). [long]: the bootstrap runs under the sanitizers in the CLI's
+// "calib bootstrap at one degree..."; what it logs does not change under them.
+TEST_CASE("calib bootstrap's stderr holds its progress, and no library's log lines", "[long]") {
   const fs::path dir = omnipitch::test::scratchDir("bad_input/quiet_bootstrap");
   std::vector<std::string> args = {"calib", "bootstrap"};
   for (int i = 1; i <= 4; ++i)
@@ -986,7 +987,8 @@ TEST_CASE("calib bootstrap's stderr holds its progress, and no library's log lin
   const std::string ours = sourcePath("scenes/real/cnc-lab-2015/");
   args.insert(args.end(), {"--field", ours + "field.json", "--mask", ours + "mask.png", "--out",
                            "c.json", "--degree", "12"});
-  const Outcome o = runBinary(args, dir, "");
+  // A real run of seconds, not a bad input: a hang guard of minutes.
+  const Outcome o = omnipitch::test::finishBinary(omnipitch::test::startBinary(args, dir), 600);
   INFO(o.err);
   REQUIRE(o.code == 0);
   CHECK_THAT(o.err, Catch::Contains("refine: "));  // its own progress

@@ -714,38 +714,34 @@ TEST_CASE("calib rim prints and writes the library's mirror image, and refuses o
   CHECK_THAT(one.err, Contains("two frames"));
 }
 
-TEST_CASE(
-    "calib bootstrap calibrates the lab's frames without their calibration, and refuses too few") {
-  // The lab's four frames (three near the center circle, one 2 m off it), their mask, the
-  // field: no calibration. Against the carpet's calibration, which was fitted to the
-  // rings of a carpet laid around the robot. Measured: centers 0.7 px apart, the four
-  // poses within 1.0-3.4 cm of the carpet's (the issue's goal: 5 cm), floor distances
-  // within 1.7 cm out to 2.1 m, 4.4 cm at 2.6 m and 4.5 cm at 3.3 m of the carpet's (the
-  // goal: 3 cm out to 3 m, not met beyond 2.5 m; the carpet's and the team's table differ
-  // by up to 3.9 cm there).
-  const std::string real = test::sourcePath("data/real/cnc-lab-2015/");
-  const std::string ours = test::sourcePath("scenes/real/cnc-lab-2015/");
-  const auto dir = test::scratchDir("cli_calib_bootstrap");
-  const std::string out = (dir / "boot.json").string();
+namespace {
+
+// The lab's four frames (three near the center circle, one 2 m off it).
+std::vector<std::string> labFrames() {
   std::vector<std::string> frames;
   for (int i = 1; i <= 4; ++i)
-    frames.push_back(real + "log-image-000" + std::to_string(i) + ".png");
+    frames.push_back(
+        test::sourcePath("data/real/cnc-lab-2015/log-image-000" + std::to_string(i) + ".png"));
+  return frames;
+}
+
+// `calib bootstrap` on the lab's four frames, their mask and the field, writing
+// `dir`/boot.json (and `extra` flags); checks it ran and that the calibration it wrote has
+// the carpet's center within 3 px and its floor distances within 6 cm out to 3 m. The
+// carpet's calibration was fitted to the rings of a carpet laid around the robot.
+RadialCalibration bootstrapLab(const std::filesystem::path& dir,
+                               const std::vector<std::string>& extra) {
+  const std::string ours = test::sourcePath("scenes/real/cnc-lab-2015/");
+  const std::string out = (dir / "boot.json").string();
   std::vector<std::string> args = {"calib", "bootstrap"};
-  args.insert(args.end(), frames.begin(), frames.end());
-  args.insert(args.end(), {"--field", ours + "field.json", "--mask", ours + "mask.png", "--out",
-                           out, "--overlays", (dir / "overlays").string()});
+  for (const std::string& f : labFrames()) args.push_back(f);
+  args.insert(args.end(),
+              {"--field", ours + "field.json", "--mask", ours + "mask.png", "--out", out});
+  args.insert(args.end(), extra.begin(), extra.end());
   const Result r = run(args);
   INFO(r.out << r.err);
   REQUIRE(r.code == kExitOk);
-  CHECK_THAT(r.out, Contains("wrote " + out) && Contains("center sd") && Contains("<- kept"));
-  for (int i = 1; i <= 4; ++i) {
-    for (const char* kind : {"_omni.png", "_top.png"}) {
-      const std::filesystem::path picture =
-          dir / "overlays" / ("log-image-000" + std::to_string(i) + kind);
-      INFO(picture);
-      CHECK(!cv::imread(picture.string()).empty());
-    }
-  }
+  CHECK_THAT(r.out, Contains("wrote " + out) && Contains("center sd"));
   const RadialCalibration boot = RadialCalibration::load(out);
   const RadialCalibration carpet = RadialCalibration::load(ours + "calib-carpet.json");
   CHECK((boot.center() - carpet.center()).norm() < 3.0);
@@ -754,6 +750,59 @@ TEST_CASE(
     INFO(d << " m");
     CHECK(std::abs(*boot.distance(rho) - d) < 0.06);
   }
+  return boot;
+}
+
+}  // namespace
+
+// At one degree, the sanitizers' share of the bootstrap (the whole one, at every degree of
+// --degree auto, takes minutes under them: the case below). Measured at degree 8: centers
+// 0.7 px apart, floor distances within 1.7 cm to 2.1 m and 4.5 cm at 3.4 m of the carpet's.
+TEST_CASE(
+    "calib bootstrap at one degree calibrates the lab's frames, draws them, refuses too "
+    "few") {
+  const std::string ours = test::sourcePath("scenes/real/cnc-lab-2015/");
+  const auto dir = test::scratchDir("cli_calib_bootstrap_one_degree");
+  bootstrapLab(dir, {"--degree", "8", "--overlays", (dir / "overlays").string()});
+  for (int i = 1; i <= 4; ++i) {
+    for (const char* kind : {"_omni.png", "_top.png"}) {
+      const std::filesystem::path picture =
+          dir / "overlays" / ("log-image-000" + std::to_string(i) + kind);
+      INFO(picture);
+      CHECK(!cv::imread(picture.string()).empty());
+    }
+  }
+  const std::vector<std::string> frames = labFrames();
+  const std::string two = (dir / "two.json").string();
+  const Result few = run(
+      {"calib", "bootstrap", frames[0], frames[1], "--field", ours + "field.json", "--out", two});
+  CHECK(few.code == kExitFailure);
+  CHECK_THAT(few.err, Contains("3 frames or more"));
+  CHECK_FALSE(std::filesystem::exists(two));
+  const Result heights = run({"calib", "bootstrap", frames[0], frames[1], frames[2], "--field",
+                              ours + "field.json", "--out", two, "--heights", "1.2,0.4"});
+  CHECK(heights.code == kExitUsage);
+  CHECK_THAT(heights.err, Contains("--heights") && Contains("0 < LO < HI"));
+  CHECK_FALSE(std::filesystem::exists(two));
+  const Result degree = run({"calib", "bootstrap", frames[0], frames[1], frames[2], "--field",
+                             ours + "field.json", "--out", two, "--degree", "7.5"});
+  CHECK(degree.code == kExitUsage);
+  CHECK_THAT(degree.err, Contains("--degree") && Contains("auto or a whole number 2 .. 12"));
+  CHECK_FALSE(std::filesystem::exists(two));
+}
+
+// [long]: the bootstrap runs under the sanitizers in "calib bootstrap at one degree...".
+TEST_CASE("calib bootstrap calibrates the lab's frames without their calibration", "[long]") {
+  // The lab's frames, their mask, the field: no calibration. Measured: centers 0.7 px
+  // apart, the four poses within 1.0-3.4 cm of the carpet's (the issue's goal: 5 cm),
+  // floor distances within 1.7 cm out to 2.1 m, 4.4 cm at 2.6 m and 4.5 cm at 3.3 m of the
+  // carpet's (the goal: 3 cm out to 3 m, not met beyond 2.5 m; the carpet's and the team's
+  // table differ by up to 3.9 cm there).
+  const std::string ours = test::sourcePath("scenes/real/cnc-lab-2015/");
+  const auto dir = test::scratchDir("cli_calib_bootstrap");
+  const std::vector<std::string> frames = labFrames();
+  const RadialCalibration boot = bootstrapLab(dir, {});
+  const RadialCalibration carpet = RadialCalibration::load(ours + "calib-carpet.json");
   const nlohmann::json report = nlohmann::json::parse(std::ifstream(dir / "boot.report.json"));
   CHECK(report.at("refusal").get<std::string>().empty());
   // --degree auto (the default): the bootstrap at each degree, a higher one kept only where
@@ -807,23 +856,6 @@ TEST_CASE(
       CHECK_FALSE(wrong_field.localize(cv::imread(f, cv::IMREAD_COLOR)).estimate.ok);
     }
   }
-
-  const std::string two = (dir / "two.json").string();
-  const Result few = run(
-      {"calib", "bootstrap", frames[0], frames[1], "--field", ours + "field.json", "--out", two});
-  CHECK(few.code == kExitFailure);
-  CHECK_THAT(few.err, Contains("3 frames or more"));
-  CHECK_FALSE(std::filesystem::exists(two));
-  const Result heights = run({"calib", "bootstrap", frames[0], frames[1], frames[2], "--field",
-                              ours + "field.json", "--out", two, "--heights", "1.2,0.4"});
-  CHECK(heights.code == kExitUsage);
-  CHECK_THAT(heights.err, Contains("--heights") && Contains("0 < LO < HI"));
-  CHECK_FALSE(std::filesystem::exists(two));
-  const Result degree = run({"calib", "bootstrap", frames[0], frames[1], frames[2], "--field",
-                             ours + "field.json", "--out", two, "--degree", "7.5"});
-  CHECK(degree.code == kExitUsage);
-  CHECK_THAT(degree.err, Contains("--degree") && Contains("auto or a whole number 2 .. 12"));
-  CHECK_FALSE(std::filesystem::exists(two));
 }
 
 TEST_CASE("calib fit and compare write and print what the library computed") {
