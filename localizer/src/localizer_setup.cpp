@@ -11,7 +11,9 @@ LocalizerOptions calibratedOptions(const RadialCalibration& calibration, Localiz
   // Nor finer than a pixel, where the checks ask for it: the floor a pixel spans, from the
   // body (none there) to the reach.
   options.fit.floor_per_px_m.clear();
-  if (!(options.fit.inlier_px > 0) && !(options.fit.refine_inlier_px > 0)) return options;
+  if (!(options.fit.inlier_px > 0) && !(options.fit.refine_inlier_px > 0) &&
+      !(options.fit.weight_px > 0))
+    return options;
   const double farthest = calibration.distance(calibration.maxRadiusPx()).value_or(0.0);
   for (int k = 0; k * kFloorPerPxStepM <= farthest; ++k) {
     const std::optional<double> m = calibration.floorPerPixelM(k * kFloorPerPxStepM);

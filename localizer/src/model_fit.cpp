@@ -41,18 +41,34 @@ std::vector<double> squaredTolerances(const std::vector<Eigen::Vector2d>& points
   return tol2;
 }
 
+// Each point's weight in the refinement with weight_px set (ModelFitOptions::weight_px):
+// 1 / the larger of its tolerance squared (`tol2`) and weight_px pixels of the floor at its
+// range, squared. Empty when weight_px is 0: evaluate() then weighs by 1 / tol2.
+std::vector<double> refinementWeights(const std::vector<Eigen::Vector2d>& points,
+                                      const std::vector<double>& tol2, const ModelFitOptions& o) {
+  std::vector<double> weights;
+  if (!(o.weight_px > 0)) return weights;
+  weights.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double px = o.weight_px * o.floorPerPxAt(points[i].norm());
+    weights.push_back(1.0 / std::max(tol2[i], px * px));
+  }
+  return weights;
+}
+
 // Marks a point off the nearest-line grid in evaluate()'s squared distances.
 constexpr double kOffGrid = -1.0;
 
 // One pass over the points at `pose`: its score and, if asked, the Gauss-Newton normal
 // equations of the inliers' distances to their nearest centerline, each weighted by
-// 1 / tolerance^2 (`tol2`, squaredTolerances). The distance's gradient is the unit vector
-// n from the nearest centerline point to q = R p + t, so
-// d dist / d(t, theta) = (n, n . perp(q - t)). `d2_out`, if given: each point's squared
-// distance to its nearest centerline, kOffGrid off the grid.
+// 1 / tolerance^2 (`tol2`, squaredTolerances), or by `weights` (refinementWeights) when
+// given. The distance's gradient is the unit vector n from the nearest centerline point to
+// q = R p + t, so d dist / d(t, theta) = (n, n . perp(q - t)). `d2_out`, if given: each
+// point's squared distance to its nearest centerline, kOffGrid off the grid.
 Score evaluate(const std::vector<Eigen::Vector2d>& points, const std::vector<double>& tol2,
                const NearestLineGrid& model, const Pose2& pose, Eigen::Matrix3d* jtj,
-               Eigen::Vector3d* jtr, std::vector<double>* d2_out = nullptr) {
+               Eigen::Vector3d* jtr, std::vector<double>* d2_out = nullptr,
+               const std::vector<double>* weights = nullptr) {
   Score s;
   const PointMap to_field(pose);
   if (d2_out != nullptr) d2_out->resize(points.size());
@@ -77,7 +93,7 @@ Score evaluate(const std::vector<Eigen::Vector2d>& points, const std::vector<dou
     const Eigen::Vector2d n = v / d;
     const Eigen::Vector2d r = q - pose.t;
     const Eigen::Vector3d j(n.x(), n.y(), n.y() * r.x() - n.x() * r.y());
-    const double w = 1.0 / tol2[i];
+    const double w = weights != nullptr ? (*weights)[i] : 1.0 / tol2[i];
     *jtj += w * j * j.transpose();
     *jtr += w * j * d;
   }
@@ -109,6 +125,8 @@ void ModelFitOptions::check() const {
     s << "'inlier_px' = " << inlier_px << ": expected 0 .. 20";
   else if (!(refine_inlier_px >= 0 && refine_inlier_px <= 20))
     s << "'refine_inlier_px' = " << refine_inlier_px << ": expected 0 .. 20";
+  else if (!(weight_px >= 0 && weight_px <= 100))
+    s << "'weight_px' = " << weight_px << ": expected 0 .. 100";
   else if (std::any_of(floor_per_px_m.begin(), floor_per_px_m.end(),
                        [](double m) { return !(m >= 0 && m <= 10); }))
     s << "'floor_per_px_m': expected every entry 0 .. 10 m";
@@ -300,7 +318,8 @@ struct Refinement {
 // Gauss-Newton from `initial`, each pass on the inliers within `tol2`; the pose kept is
 // the best scored.
 Refinement gaussNewton(const std::vector<Eigen::Vector2d>& points, const std::vector<double>& tol2,
-                       const NearestLineGrid& model, const Pose2& initial, int passes) {
+                       const NearestLineGrid& model, const Pose2& initial, int passes,
+                       const std::vector<double>* weights = nullptr) {
   Refinement best;
   Pose2 pose = initial;
   std::vector<double> pass_d2;
@@ -308,7 +327,7 @@ Refinement gaussNewton(const std::vector<Eigen::Vector2d>& points, const std::ve
     Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
     Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
     const bool last = it + 1 == passes;
-    const Score s = evaluate(points, tol2, model, pose, &jtj, &jtr, &pass_d2);
+    const Score s = evaluate(points, tol2, model, pose, &jtj, &jtr, &pass_d2, weights);
     if (it == 0 || better(s, best.score)) {
       best.pose = pose;
       best.score = s;
@@ -346,7 +365,9 @@ ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const Nearest
     }
     start = gaussNewton(points, wide2, model, initial, passes).pose;
   }
-  const Refinement r = gaussNewton(points, tol2, model, start, passes);
+  const std::vector<double> weights = refinementWeights(points, tol2, options);
+  const Refinement r =
+      gaussNewton(points, tol2, model, start, passes, weights.empty() ? nullptr : &weights);
   ModelFit fit;
   fit.field_from_robot = Pose2(r.pose.x(), r.pose.y(), wrapAngle(r.pose.theta));
   fit.points = static_cast<int>(points.size());

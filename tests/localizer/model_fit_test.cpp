@@ -47,6 +47,15 @@ std::vector<HoughSegment> seenLines(const FieldModel& field, const Pose2& truth,
   return out;
 }
 
+// The floor a pixel spans coarsens from 1 cm at the robot to 40 cm at 8 m (an equiangular
+// mirror's 32.5 cm at 8 m, sweeps.md), every kFloorPerPxStepM.
+std::vector<double> coarseningFloor() {
+  std::vector<double> table;
+  for (int k = 0; k * kFloorPerPxStepM <= 8.0; ++k)
+    table.push_back(0.01 + 0.39 * std::pow(k * kFloorPerPxStepM / 8.0, 2));
+  return table;
+}
+
 }  // namespace
 
 TEST_CASE("the model fit pulls a perturbed pose back onto the field's lines") {
@@ -102,10 +111,8 @@ TEST_CASE("the evidence checks' tolerance is at least inlier_px of the floor a p
   ModelFitOptions o;
   o.inlier_px = 2;
   CHECK(o.evidenceToleranceM(8.0) == Approx(0.10 + 0.02 * 8));  // no table: the linear law
-  // A far floor coarsening from 1 cm a pixel at the robot to 40 cm at 8 m (an equiangular
-  // mirror's 32.5 cm at 8 m, sweeps.md): the pixels rule beyond where 2 px pass the law.
-  for (int k = 0; k * kFloorPerPxStepM <= 8.0; ++k)
-    o.floor_per_px_m.push_back(0.01 + 0.39 * std::pow(k * kFloorPerPxStepM / 8.0, 2));
+  // A far floor coarsening (coarseningFloor): the pixels rule beyond where 2 px pass the law.
+  o.floor_per_px_m = coarseningFloor();
   CHECK(o.floorPerPxAt(8.0) == Approx(0.40));
   CHECK(o.floorPerPxAt(12.0) == Approx(0.40));  // beyond the table: its last entry
   CHECK(o.floorPerPxAt(1e300) == Approx(0.40));
@@ -123,6 +130,41 @@ TEST_CASE("the evidence checks' tolerance is at least inlier_px of the floor a p
   CHECK(o.evidenceToleranceM(8.0) == Approx(2 * 0.40));
   o.refine_inlier_px = -1;
   CHECK_THROWS_WITH(o.check(), Catch::Contains("refine_inlier_px"));
+}
+
+TEST_CASE("weight_px weighs a point by the floor its pixels span, so far points pull less") {
+  // Every point beyond 4 m off by 8 cm, one way (in the robot frame): where a pixel spans
+  // decimetres, an edge found a fraction of a pixel off is that far off. Near the center
+  // circle, whose arcs and the halfway line pin both directions down within 4 m.
+  const FieldModel field = mslField();
+  const NearestLineGrid grid(field);
+  const Pose2 truth(0.6, -0.4, 0.7);
+  std::vector<Eigen::Vector2d> points = samplePoints(seenLines(field, truth, 8.0), 0.25);
+  for (Eigen::Vector2d& p : points)
+    if (p.norm() > 4.0) p += Eigen::Vector2d(0.08, 0.0);
+  ModelFitOptions o;
+  o.floor_per_px_m = coarseningFloor();
+  const ModelFit plain = fitFieldModel(points, grid, truth, o);
+  o.weight_px = 5;
+  const ModelFit weighted = fitFieldModel(points, grid, truth, o);
+  const double plain_off = (plain.field_from_robot.t - truth.t).norm();
+  const double weighted_off = (weighted.field_from_robot.t - truth.t).norm();
+  std::printf("far points 8 cm off: the pose %.2f cm off, weighted by pixels %.2f cm\n",
+              100 * plain_off, 100 * weighted_off);
+  CHECK(weighted_off < 0.5 * plain_off);
+  CHECK(weighted.inliers == plain.inliers);  // the tolerance, and so the inliers, unchanged
+  // Near the robot the tolerance rules (5 px of 1.6 cm is 8 cm < 12 cm at 1 m): with only
+  // near points, the weights are the tolerance's and the fit the same.
+  const std::vector<Eigen::Vector2d> near = samplePoints(seenLines(field, truth, 1.5), 0.25);
+  ModelFitOptions near_o;
+  near_o.floor_per_px_m = coarseningFloor();
+  const Pose2 start(truth.x() + 0.05, truth.y(), truth.theta);
+  const Pose2 a = fitFieldModel(near, grid, start, near_o).field_from_robot;
+  near_o.weight_px = 5;
+  const Pose2 b = fitFieldModel(near, grid, start, near_o).field_from_robot;
+  CHECK((a.t - b.t).norm() < 1e-9);
+  near_o.weight_px = 101;
+  CHECK_THROWS_WITH(near_o.check(), Catch::Contains("weight_px"));
 }
 
 TEST_CASE("the model fit keeps its pose among outliers and scores a wrong pose low") {

@@ -61,6 +61,13 @@ struct ModelFitOptions {
   // one of d = a tan(b rho) (39 cm a pixel at 8 m) the localizer with its own calibration and
   // inlier_px 2 alone is 11 cm off at the median. Sweep path fit.refine_inlier_px.
   double refine_inlier_px = 0.0;
+  // The refinement's weights: each inlier's 1 / tolerance^2, or 1 / (weight_px pixels of the
+  // floor at its range)^2 where that is less (a far line's edge is found a fraction of a
+  // pixel off, and a pixel there spans decimetres); the tolerance, and so the inliers and
+  // the scores, as they are. 0, off, by default: at 5 the four gated scenes' p95 falls by
+  // 0.1-0.8 cm and the heading's p95 rises by 0.01-0.03 deg (docs/localizer.md). Sweep
+  // path fit.weight_px.
+  double weight_px = 0.0;
   int iterations = 6;  // Gauss-Newton steps; each re-picks inliers and lines
   bool refine = true;  // false: score only, the pose stays as given
   // A hypothesis whose refined fit the localizer would refuse (too few of its points on
