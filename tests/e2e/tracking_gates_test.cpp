@@ -70,24 +70,37 @@ TEST_CASE("a kidnap and a mirrored kidnap (heading sensor on): right again withi
 }
 
 TEST_CASE("bad odometry (10 % scale error, drift, slipping wheels): the lines calibrate it") {
-  // Its first 300 frames (23 m of travel), both slips among them (x1.6 for 15 frames from
-  // frame 40, x0.4 for 20 from frame 100).
-  const EvalResult r = track("scenes/tracking/bad_odometry.json", 300);
+  // Its first 450 frames (28 m of travel), both slips among them (x1.6 for 15 frames from
+  // frame 40, x0.4 for 20 from frame 100). The robot drives forward only until frame 380
+  // (24 m), then sideways too.
+  const EvalResult r = track("scenes/tracking/bad_odometry.json", 450);
   CHECK(r.summary.with_pose == r.summary.frames);
   CHECK(r.track_summary.right_half_share_after_1s >= gates::kTrackMinRightHalf);
   CHECK(r.summary.position_m.max <= gates::kTrackMaxPositionSlipM);
-  // The wheels report 1.1 times the true distance: the scale along x (the robot's way
-  // forward here) within 1 % of it from 10 m of travel (frame 150) on.
-  double worst = 0;
-  for (const FrameRecord& f : r.records) {
-    if (f.frame >= 150 && f.ok) worst = std::max(worst, std::abs(f.odometry_scale.x() - 1.1));
+  // The wheels report 1.1 times the true distance along each of the robot's axes: the scale
+  // along x within 1 % of it from 10 m of travel (frame 150) on; along y, which no motion
+  // shows until the robot moves sideways, from its first 2 m of sideways travel on.
+  double worst_x = 0, worst_y = 0, sideways_m = 0;
+  int from_y = -1;
+  for (std::size_t i = 0; i < r.records.size(); ++i) {
+    const FrameRecord& f = r.records[i];
+    if (i > 0) {
+      const Pose2& before = r.records[i - 1].truth;
+      sideways_m += std::abs((before.inverse() * f.truth.t).y());
+    }
+    if (from_y < 0 && sideways_m >= 2.0) from_y = f.frame;
+    if (!f.ok) continue;
+    if (f.frame >= 150) worst_x = std::max(worst_x, std::abs(f.odometry_scale.x() - 1.1));
+    if (from_y >= 0) worst_y = std::max(worst_y, std::abs(f.odometry_scale.y() - 1.1));
   }
   std::printf(
-      "  scale along x after 10 m: at most %.4f off 1.1; at the end %.4f / %.4f, drift "
-      "%.3f deg/m (true 0.5)\n",
-      worst, r.track_summary.odometry_scale.x(), r.track_summary.odometry_scale.y(),
-      r.track_summary.odometry_drift_rad_per_m * 180 / M_PI);
-  CHECK(worst <= 0.011);
+      "  scale along x after 10 m: at most %.4f off 1.1; along y after 2 m sideways (frame %d): "
+      "%.4f; at the end %.4f / %.4f, drift %.3f deg/m (true 0.5)\n",
+      worst_x, from_y, worst_y, r.track_summary.odometry_scale.x(),
+      r.track_summary.odometry_scale.y(), r.track_summary.odometry_drift_rad_per_m * 180 / M_PI);
+  CHECK(worst_x <= 0.011);
+  REQUIRE(from_y >= 0);  // the robot moved sideways
+  CHECK(worst_y <= 0.011);
 }
 
 TEST_CASE("3 m/s and 360 deg/s turns under a 10 ms exposure: the track holds through the blur") {
