@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "accuracy_gates.hpp"
 #include "omnipitch/harness/evaluation.hpp"
@@ -33,6 +34,20 @@ EvalResult track(const std::string& scene, int frames) {
     std::printf("  kidnap at %d%s: right again after %d frames\n", k.frame,
                 k.mirrored ? " (mirrored)" : "", k.frames_to_recovery);
   return r;
+}
+
+// The true travel up to each record: in all, and along the robot's y (sideways).
+struct Travel {
+  double total_m = 0, sideways_m = 0;
+};
+std::vector<Travel> travelled(const std::vector<FrameRecord>& records) {
+  std::vector<Travel> out(records.size());
+  for (std::size_t i = 1; i < records.size(); ++i) {
+    const Eigen::Vector2d step = records[i - 1].truth.inverse() * records[i].truth.t;
+    out[i].total_m = out[i - 1].total_m + step.norm();
+    out[i].sideways_m = out[i - 1].sideways_m + std::abs(step.y());
+  }
+  return out;
 }
 
 }  // namespace
@@ -80,15 +95,12 @@ TEST_CASE("bad odometry (10 % scale error, drift, slipping wheels): the lines ca
   // The wheels report 1.1 times the true distance along each of the robot's axes: the scale
   // along x within 1 % of it from 10 m of travel (frame 150) on; along y, which no motion
   // shows until the robot moves sideways, from its first 2 m of sideways travel on.
-  double worst_x = 0, worst_y = 0, sideways_m = 0;
+  double worst_x = 0, worst_y = 0;
   int from_y = -1;
+  const std::vector<Travel> travel = travelled(r.records);
   for (std::size_t i = 0; i < r.records.size(); ++i) {
     const FrameRecord& f = r.records[i];
-    if (i > 0) {
-      const Pose2& before = r.records[i - 1].truth;
-      sideways_m += std::abs((before.inverse() * f.truth.t).y());
-    }
-    if (from_y < 0 && sideways_m >= 2.0) from_y = f.frame;
+    if (from_y < 0 && travel[i].sideways_m >= 2.0) from_y = f.frame;
     if (!f.ok) continue;
     if (f.frame >= 150) worst_x = std::max(worst_x, std::abs(f.odometry_scale.x() - 1.1));
     if (from_y >= 0) worst_y = std::max(worst_y, std::abs(f.odometry_scale.y() - 1.1));
@@ -101,6 +113,33 @@ TEST_CASE("bad odometry (10 % scale error, drift, slipping wheels): the lines ca
   CHECK(worst_x <= 0.011);
   REQUIRE(from_y >= 0);  // the robot moved sideways
   CHECK(worst_y <= 0.011);
+}
+
+TEST_CASE("bad odometry on a path no option was chosen on: the goals hold, the scales settle") {
+  // scenes/tracking/other_path.json (make_other_path.py): ten seeded waypoints, the robot
+  // moving sideways and backwards too, the wheels reporting 0.9 times the true motion,
+  // -0.5 deg/m of drift, slips of 1 s (x1.6 from frame 150, x0.4 from 400). All 922 frames.
+  const EvalResult r = track("scenes/tracking/other_path.json", 922);
+  REQUIRE(r.summary.frames == 922);
+  CHECK(r.summary.with_pose == r.summary.frames);
+  CHECK(r.track_summary.right_half_share_after_1s >= gates::kTrackMinRightHalf);
+  CHECK(r.summary.position_m.p95 <= gates::kTrackMaxPositionP95M);
+  CHECK(r.summary.position_m.max <= gates::kTrackMaxPositionSlipM);
+  // Both scales within 1 % of 0.9: along x from 10 m of travel on, along y from 20 m (the
+  // first slip, at 10 m, pushes it 1.9 % off for a while; measured: 0.86 % and 0.57 %).
+  double worst_x = 0, worst_y = 0;
+  const std::vector<Travel> travel = travelled(r.records);
+  for (std::size_t i = 0; i < r.records.size(); ++i) {
+    const FrameRecord& f = r.records[i];
+    if (!f.ok) continue;
+    if (travel[i].total_m >= 10) worst_x = std::max(worst_x, std::abs(f.odometry_scale.x() - 0.9));
+    if (travel[i].total_m >= 20) worst_y = std::max(worst_y, std::abs(f.odometry_scale.y() - 0.9));
+  }
+  std::printf("  scale along x after 10 m: at most %.4f off 0.9; along y after 20 m: %.4f\n",
+              worst_x, worst_y);
+  CHECK(worst_x <= 0.009);
+  CHECK(worst_y <= 0.009);
+  CHECK(r.track_summary.odometry_drift_rad_per_m * 180 / M_PI == Approx(-0.5).margin(0.1));
 }
 
 TEST_CASE("3 m/s and 360 deg/s turns under a 10 ms exposure: the track holds through the blur") {
