@@ -726,11 +726,12 @@ std::vector<std::string> labFrames() {
 }
 
 // `calib bootstrap` on the lab's four frames, their mask and the field, writing
-// `dir`/boot.json (and `extra` flags); checks it ran and that the calibration it wrote has
-// the carpet's center within 3 px and its floor distances within 6 cm out to 3 m. The
-// carpet's calibration was fitted to the rings of a carpet laid around the robot.
+// `dir`/boot.json (and `extra` flags); checks it ran, printed `printed` too ("": nothing
+// more), and that the calibration it wrote has the carpet's center within 3 px and its
+// floor distances within 6 cm out to 3 m. The carpet's calibration was fitted to the rings
+// of a carpet laid around the robot.
 RadialCalibration bootstrapLab(const std::filesystem::path& dir,
-                               const std::vector<std::string>& extra) {
+                               const std::vector<std::string>& extra, const std::string& printed) {
   const std::string ours = test::sourcePath("scenes/real/cnc-lab-2015/");
   const std::string out = (dir / "boot.json").string();
   std::vector<std::string> args = {"calib", "bootstrap"};
@@ -741,7 +742,7 @@ RadialCalibration bootstrapLab(const std::filesystem::path& dir,
   const Result r = run(args);
   INFO(r.out << r.err);
   REQUIRE(r.code == kExitOk);
-  CHECK_THAT(r.out, Contains("wrote " + out) && Contains("center sd"));
+  CHECK_THAT(r.out, Contains("wrote " + out) && Contains("center sd") && Contains(printed));
   const RadialCalibration boot = RadialCalibration::load(out);
   const RadialCalibration carpet = RadialCalibration::load(ours + "calib-carpet.json");
   CHECK((boot.center() - carpet.center()).norm() < 3.0);
@@ -763,7 +764,7 @@ TEST_CASE(
     "few") {
   const std::string ours = test::sourcePath("scenes/real/cnc-lab-2015/");
   const auto dir = test::scratchDir("cli_calib_bootstrap_one_degree");
-  bootstrapLab(dir, {"--degree", "8", "--overlays", (dir / "overlays").string()});
+  bootstrapLab(dir, {"--degree", "8", "--overlays", (dir / "overlays").string()}, "");
   for (int i = 1; i <= 4; ++i) {
     for (const char* kind : {"_omni.png", "_top.png"}) {
       const std::filesystem::path picture =
@@ -801,7 +802,7 @@ TEST_CASE("calib bootstrap calibrates the lab's frames without their calibration
   const std::string ours = test::sourcePath("scenes/real/cnc-lab-2015/");
   const auto dir = test::scratchDir("cli_calib_bootstrap");
   const std::vector<std::string> frames = labFrames();
-  const RadialCalibration boot = bootstrapLab(dir, {});
+  const RadialCalibration boot = bootstrapLab(dir, {}, "<- kept");  // the degrees tried
   const RadialCalibration carpet = RadialCalibration::load(ours + "calib-carpet.json");
   const nlohmann::json report = nlohmann::json::parse(std::ifstream(dir / "boot.report.json"));
   CHECK(report.at("refusal").get<std::string>().empty());
