@@ -135,6 +135,24 @@ TEST_CASE("on the standard path with noisy odometry the tracker keeps the right 
   CHECK(solved <= 3);  // the fit at the prediction does the work
 }
 
+TEST_CASE("a robot that never moves sideways learns its x scale and no y scale from the noise") {
+  // 12 m straight ahead along +x, facing +x: the wheels report 1.03 times the motion along
+  // x, and along y 3 mm of noise a frame and nothing else. The x scale is learned; along y
+  // nothing can be (any scale times no motion is no motion), so the estimate must stay at
+  // its start: a filter that took the noise for motion learns the scale that shrinks it
+  // away (1.05 here before the scale's Jacobian counted only the motion above the noise).
+  std::vector<Pose2> truth;
+  for (int i = 0; i < 180; ++i) truth.push_back(Pose2(-6.0 + 0.0667 * i, -3.0, 0.0));
+  Tracker tracker(setup().localizer, truth.front(), TrackerOptions{});
+  const std::vector<Step> steps = run(tracker, truth);
+  const Eigen::Vector2d scale = steps.back().result.odometry_scale;
+  std::printf("12 m straight ahead: odometry scale x %.4f (true 1.03), y %.4f (no motion)\n",
+              scale.x(), scale.y());
+  CHECK(std::abs(scale.x() - 1.03) <= 0.01);
+  CHECK(std::abs(scale.y() - 1.0) <= 0.01);
+  for (const Step& s : steps) CHECK(s.error.position_m <= 0.05);
+}
+
 TEST_CASE("a robot carried elsewhere is found again within 10 frames") {
   // 20 frames on the path, then carried to (3, 2) facing -60 degrees and left there.
   std::vector<Pose2> truth(setup().scene.trajectory.begin(), setup().scene.trajectory.begin() + 20);

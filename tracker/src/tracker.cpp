@@ -29,6 +29,10 @@ Matrix6d twinCovariance(const Matrix6d& cov) {
   return j.asDiagonal() * cov * j.asDiagonal();
 }
 
+// The motion along an axis that counts for its scale, in standard deviations of its noise
+// (Tracker::predict).
+constexpr double kMotionSigmas = 3.0;
+
 // How fast the odometry's calibration may change: a random walk per square root of a metre
 // travelled (tyres wear, the floor changes).
 constexpr double kScaleWalkPerSqrtM = 0.002, kDriftWalkRadPerMPerSqrtM = 0.0005;
@@ -227,13 +231,27 @@ void Tracker::predict(const std::optional<Pose2>& odometry) {
   const Pose2 d(odometry_k_.x() * reported.x(), odometry_k_.y() * reported.y(),
                 reported.theta - odometry_k_.z() * distance);
   const double c = std::cos(pose_.theta), s = std::sin(pose_.theta);
+  // A scale multiplies the motion the wheels made, not their noise. Along an axis the robot
+  // hardly moves on (sideways, for a robot that drives forward) the reported motion is
+  // noise, and that noise stays in the pose's error for the many frames the lines take to
+  // correct it: a Jacobian of the report correlates the two and learns the scale that
+  // shrinks the noise away (no sideways motion at all: y scale 1.05 after 12 m; the classic
+  // errors-in-variables bias). So the scale's columns count only motion clearly above the
+  // noise the odometry model gives an axis, kMotionSigmas standard deviations (a report of
+  // noise alone reaches it in 0.3 % of the frames), and from there on less that threshold's
+  // square over the motion, so that the column grows from 0 without a step.
+  const double threshold_m = kMotionSigmas * std::max(options_.odometry_floor_m,
+                                                      options_.odometry_sigma_m_per_m * distance);
+  const auto motion = [&](double m) {
+    return std::abs(m) > threshold_m ? m - threshold_m * threshold_m / m : 0.0;
+  };
   Matrix6d f = Matrix6d::Identity();
   f(0, 2) = -s * d.x() - c * d.y();
   f(1, 2) = c * d.x() - s * d.y();
-  f(0, 3) = c * reported.x();
-  f(1, 3) = s * reported.x();
-  f(0, 4) = -s * reported.y();
-  f(1, 4) = c * reported.y();
+  f(0, 3) = c * motion(reported.x());
+  f(1, 3) = s * motion(reported.x());
+  f(0, 4) = -s * motion(reported.y());
+  f(1, 4) = c * motion(reported.y());
   f(2, 5) = -distance;
   const Pose2 moved = pose_ * d;
   pose_ = Pose2(moved.x(), moved.y(), wrapAngle(moved.theta));
