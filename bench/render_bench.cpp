@@ -79,9 +79,13 @@ int main(int argc, char** argv) {
       total.push_back(ms);
     }
     const auto camera = omnipitch::sceneCamera(scene);
-    std::printf("scene %s: %d x %d, supersample %d, cube face %d px, %s\n", path.c_str(),
-                camera->width(), camera->height(), scene.supersample, renderer.cubeFacePx(),
-                renderer.glDescription().c_str());
+    std::printf("scene %s: %d x %d, supersample %d, %s\n", path.c_str(), camera->width(),
+                camera->height(), scene.supersample, renderer.glDescription().c_str());
+    // The faces' texels, columns by rows (+X, -X, +Y, -Y, +Z, -Z; 0 x 0 unused).
+    std::printf("cube faces at most %d px:", renderer.cubeFacePx());
+    for (const auto& [columns, rows] : renderer.cubeFaceTexels())
+      std::printf(" %d x %d", columns, rows);
+    std::printf("\n");
     std::printf("setup %.0f ms (ray table, geometry, shaders)\n", setup_ms);
     std::printf(
         "median over %zu frames: cube %.1f ms, warp %.1f ms, read-back %.1f ms, post %.1f ms, "

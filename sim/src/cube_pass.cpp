@@ -16,17 +16,6 @@
 namespace omnipitch {
 namespace {
 
-// Cube faces in GL order (+X, -X, +Y, -Y, +Z, -Z), as seen from the cube's center: the
-// view direction and up vector that make a rendered face match cubemap sampling.
-const std::array<std::pair<glm::vec3, glm::vec3>, 6> kCubeFaces = {{
-    {{1, 0, 0}, {0, -1, 0}},
-    {{-1, 0, 0}, {0, -1, 0}},
-    {{0, 1, 0}, {0, 0, 1}},
-    {{0, -1, 0}, {0, 0, -1}},
-    {{0, 0, 1}, {0, -1, 0}},
-    {{0, 0, -1}, {0, -1, 0}},
-}};
-
 Eigen::Matrix4d fromGlm(const glm::mat4& g) {
   Eigen::Matrix4f f;
   std::memcpy(f.data(), glm::value_ptr(g), sizeof(float) * 16);  // both column-major
@@ -35,12 +24,13 @@ Eigen::Matrix4d fromGlm(const glm::mat4& g) {
 
 }  // namespace
 
-CubePass::CubePass(const Scene& scene, double viewpoint_height_m, int face_px,
-                   const std::array<FaceUse, 6>& faces)
+CubePass::CubePass(const Scene& scene, double viewpoint_height_m, const SampleTables& tables)
     : lighting_(scene.lighting),
       viewpoint_height_m_(viewpoint_height_m),
-      face_px_(face_px),
-      faces_(faces),
+      layer_width_(tables.layerWidth()),
+      layer_height_(tables.layerHeight()),
+      axes_(tables.faceAxes()),
+      faces_(tables.faces()),
       program_(gl::buildProgram("objects", shaders::kObjectVertex, shaders::kObjectFragment)) {
   for (SceneObject& o : sceneObjects(scene)) {
     DrawItem item;
@@ -62,7 +52,6 @@ CubePass::CubePass(const Scene& scene, double viewpoint_height_m, int face_px,
     item.per_frame = std::move(o.per_frame);
     items_.push_back(std::move(item));
   }
-  glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
   // Objects are flat-shaded solids: supersampling anti-aliases their edges, so the cube
   // needs no mipmaps (which cost more than drawing it). The color is read at the nearest
   // texel, the one whose depth and id decided that the sample sees an object: a linear
@@ -70,7 +59,8 @@ CubePass::CubePass(const Scene& scene, double viewpoint_height_m, int face_px,
   // frame (the color is not cleared) but an earlier frame's or nothing, so a frame's
   // bytes would depend on the frames rendered before it, and edges would get a dark rim.
   const auto face = [&](GLenum format) {
-    return gl::makeTextureStorage(GL_TEXTURE_CUBE_MAP, format, face_px_, face_px_, GL_NEAREST);
+    return gl::makeTextureStorage(GL_TEXTURE_2D_ARRAY, format, layer_width_, layer_height_,
+                                  GL_NEAREST, 6);
   };
   color_ = face(GL_RGBA8);
   ids_ = face(GL_R16UI);
@@ -98,7 +88,6 @@ void CubePass::draw(const Pose2& field_from_robot, int frame_index, bool camera_
                     double frame_offset) {
   const GLenum buffers[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_.get());
-  glViewport(0, 0, face_px_, face_px_);
   const GLuint prog = program_.get();
   glUseProgram(prog);
   // The body's bake: the usual depth after a clear, and the next frame starts a cycle.
@@ -124,11 +113,13 @@ void CubePass::draw(const Pose2& field_from_robot, int frame_index, bool camera_
   for (int f = 0; f < 6; ++f) {
     const FaceUse& use = faces_[static_cast<std::size_t>(f)];
     if (!use.used) continue;
-    const GLenum face = GL_TEXTURE_CUBE_MAP_POSITIVE_X + static_cast<GLenum>(f);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, face, color_.get(), 0);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, face, ids_.get(), 0);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, face, depth_.get(), 0);
+    glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, color_.get(), 0, f);
+    glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, ids_.get(), 0, f);
+    glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, depth_.get(), 0, f);
     glDrawBuffers(2, buffers);
+    // The face's texels from the layer's corner: a 90 degree view in each direction over
+    // its own columns and rows (SampleTables sizes them; cubeFace maps a ray to them).
+    glViewport(0, 0, use.width, use.height);
     // Only the depth is cleared, and only at the start of a cycle of depth slices: the
     // warp reads color and id only where the depth says this frame drew something, and
     // only that texel (nearest, as the depth). The clear is whole-face: a scissored one
@@ -139,7 +130,9 @@ void CubePass::draw(const Pose2& field_from_robot, int frame_index, bool camera_
     }
     glEnable(GL_SCISSOR_TEST);
     glScissor(use.x0, use.y0, use.x1 - use.x0, use.y1 - use.y0);
-    const auto& [dir, up] = kCubeFaces[static_cast<std::size_t>(f)];
+    const CubeFaceAxes& axes = axes_[static_cast<std::size_t>(f)];
+    const glm::vec3 dir(axes.axis.x(), axes.axis.y(), axes.axis.z());
+    const glm::vec3 up(axes.up.x(), axes.up.y(), axes.up.z());
     glUniform3f(loc_axis, dir.x, dir.y, dir.z);
     const Eigen::Matrix4d clip_from_viewpoint = fromGlm(proj * glm::lookAt(glm::vec3(0), dir, up));
     for (const DrawItem& item : items_) {

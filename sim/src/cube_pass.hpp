@@ -1,8 +1,9 @@
 #pragma once
-// The renderer's cube pass: the scene's objects (scene_objects.hpp) drawn into a cube map
-// at the viewpoint, as color, surface id and depth, only inside the rectangle of each face
-// that the warp samples (SampleTables::faces). The warp reads the three at each sample's
-// ray; docs/renderer.md says how the passes fit together.
+// The renderer's cube pass: the scene's objects (scene_objects.hpp) drawn into a cube of
+// six faces at the viewpoint (cubeFaceAxes: each a layer of 2D array textures, square or
+// as many texels along each axis as its samples need), as color, surface id and depth, only inside
+// the rectangle of each face that the warp samples (SampleTables::faces). The warp reads
+// the three at each sample's ray; docs/renderer.md says how the passes fit together.
 
 #include <Eigen/Core>
 
@@ -26,8 +27,7 @@ class CubePass {
  public:
   /// Needs a current GL context; uploads the scene's meshes.
   /// The cube is drawn around (0, 0, viewpoint_height_m) in the robot frame.
-  CubePass(const Scene& scene, double viewpoint_height_m, int face_px,
-           const std::array<FaceUse, 6>& faces);
+  CubePass(const Scene& scene, double viewpoint_height_m, const SampleTables& tables);
 
   /// Draws the objects at the pose: those that move with the camera robot when
   /// `camera_body` (the warp's bake of the body), the others otherwise.
@@ -57,7 +57,8 @@ class CubePass {
 
   Lighting lighting_;
   double viewpoint_height_m_;
-  int face_px_;
+  int layer_width_, layer_height_;
+  std::array<CubeFaceAxes, 6> axes_;
   std::array<FaceUse, 6> faces_;
   gl::Program program_;
   std::vector<DrawItem> items_;
@@ -66,8 +67,8 @@ class CubePass {
   // The cube's depth is cleared once every kDepthSlices frames: frame k after a clear
   // draws its depth into slice [1 - (k + 1) / n, 1 - k / n) of the depth range, nearer
   // than every earlier frame's, so those neither hide this frame's objects nor count as
-  // objects (DEPTH_TO_DISTANCE). A full clear writes every texel of five 1920 px faces,
-  // about 8 ms a frame on llvmpipe.
+  // objects (DEPTH_TO_DISTANCE). A full clear writes every texel of the used layers,
+  // about 8 ms a frame on llvmpipe with five square 1920 px faces.
   int depth_slot_ = 0;
   float depth_base_ = 0.0f;
 };

@@ -103,10 +103,13 @@ Buffer makeBuffer() { return generate<Buffer>(current().glGenBuffers); }
 Framebuffer makeFramebuffer() { return generate<Framebuffer>(current().glGenFramebuffers); }
 VertexArray makeVertexArray() { return generate<VertexArray>(current().glGenVertexArrays); }
 
-Texture makeTextureStorage(GLenum target, GLenum format, int w, int h, GLint filter) {
+Texture makeTextureStorage(GLenum target, GLenum format, int w, int h, GLint filter, int layers) {
   Texture tex = makeTexture();
   glBindTexture(target, tex.get());
-  glTexStorage2D(target, 1, format, w, h);
+  if (target == GL_TEXTURE_2D_ARRAY)
+    glTexStorage3D(target, 1, format, w, h, layers);
+  else
+    glTexStorage2D(target, 1, format, w, h);
   glTexParameteri(target, GL_TEXTURE_MIN_FILTER, filter);
   glTexParameteri(target, GL_TEXTURE_MAG_FILTER, filter);
   return tex;

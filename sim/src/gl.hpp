@@ -41,6 +41,7 @@
   X(glEnableVertexAttribArray, PFNGLENABLEVERTEXATTRIBARRAYPROC) \
   X(glFinish, PFNGLFINISHPROC)                                   \
   X(glFramebufferTexture2D, PFNGLFRAMEBUFFERTEXTURE2DPROC)       \
+  X(glFramebufferTextureLayer, PFNGLFRAMEBUFFERTEXTURELAYERPROC) \
   X(glGenBuffers, PFNGLGENBUFFERSPROC)                           \
   X(glGenFramebuffers, PFNGLGENFRAMEBUFFERSPROC)                 \
   X(glGenTextures, PFNGLGENTEXTURESPROC)                         \
@@ -60,6 +61,7 @@
   X(glShaderSource, PFNGLSHADERSOURCEPROC)                       \
   X(glTexParameteri, PFNGLTEXPARAMETERIPROC)                     \
   X(glTexStorage2D, PFNGLTEXSTORAGE2DPROC)                       \
+  X(glTexStorage3D, PFNGLTEXSTORAGE3DPROC)                       \
   X(glTexSubImage2D, PFNGLTEXSUBIMAGE2DPROC)                     \
   X(glUniform1f, PFNGLUNIFORM1FPROC)                             \
   X(glUniform1i, PFNGLUNIFORM1IPROC)                             \
@@ -158,8 +160,9 @@ Texture makeTexture();
 Buffer makeBuffer();
 Framebuffer makeFramebuffer();
 VertexArray makeVertexArray();
-/// A bound texture of `target` (GL_TEXTURE_2D; GL_TEXTURE_CUBE_MAP, `w` x `h` a face)
+/// A bound texture of `target` (GL_TEXTURE_2D; GL_TEXTURE_2D_ARRAY, `layers` of `w` x `h`)
 /// holding one level of `format`, read at `filter` (minifying and magnifying).
-Texture makeTextureStorage(GLenum target, GLenum format, int w, int h, GLint filter);
+Texture makeTextureStorage(GLenum target, GLenum format, int w, int h, GLint filter,
+                           int layers = 1);
 
 }  // namespace omnipitch::gl

@@ -91,6 +91,7 @@ struct OmniRenderer::Impl {
   const CameraModel& camera;
   FieldModel field;
   int width, height, ss, face_px;
+  std::array<std::array<int, 2>, 6> face_texels{};
   std::optional<CubePass> cube;
   std::optional<WarpPass> warp;
   cv::Mat gain;  // sensorGain(), computed once
@@ -108,8 +109,12 @@ struct OmniRenderer::Impl {
         ss(s.supersample),
         face_px(s.cube_face_px > 0 ? s.cube_face_px : cubeFaceSizeFor(camera)) {
     checkViewpointAboveBody(scene, camera);
-    const SampleTables tables(camera, ss, face_px);
-    cube.emplace(scene, camera.viewpoint().z(), face_px, tables.faces());
+    const SampleTables tables(camera, ss, face_px, s.cube_faces == CubeFaces::kFitted);
+    for (std::size_t f = 0; f < 6; ++f) {
+      const FaceUse& use = tables.faces()[f];
+      if (use.used) face_texels[f] = {use.width, use.height};
+    }
+    cube.emplace(scene, camera.viewpoint().z(), tables);
     warp.emplace(scene, field, tables);
     warp->bakeBody(*cube);
     gain = sensorGain(scene.sensor, camera);
@@ -299,6 +304,10 @@ RenderedFrame OmniRenderer::render(const Pose2& field_from_robot, int frame_inde
 
 const RenderTiming& OmniRenderer::lastTiming() const { return impl_->timing; }
 int OmniRenderer::cubeFacePx() const { return impl_->face_px; }
+
+std::array<std::array<int, 2>, 6> OmniRenderer::cubeFaceTexels() const {
+  return impl_->face_texels;
+}
 std::string OmniRenderer::glDescription() const { return impl_->context.description(); }
 GlBackend OmniRenderer::glBackend() const { return impl_->context.backend(); }
 

@@ -8,50 +8,41 @@
 
 namespace omnipitch {
 
-int cubeFace(const Eigen::Vector3f& d, float* s, float* t) {
+const std::array<CubeFaceAxes, 6>& cubeFaceAxes(bool fitted) {
+  // right = axis x up, as glm::lookAt's camera x (CubePass draws each face so).
+  const auto faces = [](const std::array<Eigen::Vector3f, 6>& ups) {
+    const Eigen::Vector3f x = Eigen::Vector3f::UnitX(), y = Eigen::Vector3f::UnitY(),
+                          z = Eigen::Vector3f::UnitZ();
+    const std::array<Eigen::Vector3f, 6> axes = {x, -x, y, -y, z, -z};
+    std::array<CubeFaceAxes, 6> out;
+    for (std::size_t f = 0; f < 6; ++f) out[f] = {axes[f], axes[f].cross(ups[f]), ups[f]};
+    return out;
+  };
+  const Eigen::Vector3f y = Eigen::Vector3f::UnitY(), z = Eigen::Vector3f::UnitZ();
+  static const std::array<CubeFaceAxes, 6> cube_map = faces({-y, -y, z, -z, -y, -y});
+  static const std::array<CubeFaceAxes, 6> elevation_rows = faces({z, z, z, z, y, y});
+  return fitted ? elevation_rows : cube_map;
+}
+
+int cubeFace(const Eigen::Vector3f& d, bool fitted, float* s, float* t) {
   const Eigen::Vector3f a = d.cwiseAbs();
   int axis = 0;
   if (a.y() >= a.x() && a.y() >= a.z())
     axis = 1;
   else if (a.z() >= a.x() && a.z() >= a.y())
     axis = 2;
-  const bool negative = d[axis] < 0;
+  const int face = 2 * axis + (d[axis] < 0 ? 1 : 0);
+  const CubeFaceAxes& f = cubeFaceAxes(fitted)[static_cast<std::size_t>(face)];
   const float ma = a[axis];
-  float sc = 0, tc = 0;
-  switch (2 * axis + (negative ? 1 : 0)) {
-    case 0:
-      sc = -d.z();
-      tc = -d.y();
-      break;
-    case 1:
-      sc = d.z();
-      tc = -d.y();
-      break;
-    case 2:
-      sc = d.x();
-      tc = d.z();
-      break;
-    case 3:
-      sc = d.x();
-      tc = -d.z();
-      break;
-    case 4:
-      sc = d.x();
-      tc = -d.y();
-      break;
-    default:
-      sc = -d.x();
-      tc = -d.y();
-      break;
-  }
-  *s = 0.5f * (sc / ma + 1.0f);
-  *t = 0.5f * (tc / ma + 1.0f);
-  return 2 * axis + (negative ? 1 : 0);
+  *s = 0.5f * (d.dot(f.right) / ma + 1.0f);
+  *t = 0.5f * (d.dot(f.up) / ma + 1.0f);
+  return face;
 }
 
-SampleTables::SampleTables(const CameraModel& camera, int supersample, int face_px)
+SampleTables::SampleTables(const CameraModel& camera, int supersample, int face_px, bool fitted)
     : width_(camera.width() * supersample),
       height_(camera.height() * supersample),
+      fitted_(fitted),
       rays_(static_cast<std::size_t>(width_) * height_ * 4, 0.0f),
       floor_(static_cast<std::size_t>(width_) * height_ * 4, 0.0f) {
   const int sw = width_, sh = height_, ss = supersample;
@@ -59,6 +50,9 @@ SampleTables::SampleTables(const CameraModel& camera, int supersample, int face_
   std::vector<float>& ray_table = rays_;
   std::vector<Eigen::Vector2d> floor_points(static_cast<std::size_t>(sw) * sh);
   std::vector<float> floor_dist(static_cast<std::size_t>(sw) * sh, -1.0f);
+  // Each sample's face (-1: no mirror) and where on it, for the faces' sizes and rectangles.
+  std::vector<int> face_of(static_cast<std::size_t>(sw) * sh, -1);
+  std::vector<Eigen::Vector2f> face_st(static_cast<std::size_t>(sw) * sh);
   std::array<std::array<float, 4>, 6> box;
   for (auto& b : box) b = {1e9f, 1e9f, -1e9f, -1e9f};
   const Eigen::Vector3d viewpoint = camera.viewpoint();
@@ -86,7 +80,9 @@ SampleTables::SampleTables(const CameraModel& camera, int supersample, int face_
         floor_dist[k] = static_cast<float>((hit - viewpoint).norm());
       }
       float s = 0, t = 0;
-      auto& b = box[static_cast<std::size_t>(cubeFace(d, &s, &t))];
+      face_of[k] = cubeFace(d, fitted, &s, &t);
+      face_st[k] = {s, t};
+      auto& b = box[static_cast<std::size_t>(face_of[k])];
       b = {std::min(b[0], s), std::min(b[1], t), std::max(b[2], s), std::max(b[3], t)};
     }
   }
@@ -112,15 +108,45 @@ SampleTables::SampleTables(const CameraModel& camera, int supersample, int face_
       floor_table[4 * k + 3] = static_cast<float>(footprint);
     }
   }
+  // Each face's finest steps along s and t: per sample whose right and lower neighbours
+  // fall on its face too, the larger of the two steps along each (an image ring crosses
+  // the face's axes at any angle; one of the two steps follows each axis; a sample at the
+  // rim with one neighbour left would take its radial step for the azimuth's), the
+  // smallest of those over the face.
+  std::array<Eigen::Vector2f, 6> finest;
+  finest.fill(Eigen::Vector2f::Ones());
+  for (int j = 0; j + 1 < sh; ++j) {
+    for (int i = 0; i + 1 < sw; ++i) {
+      const std::size_t k = static_cast<std::size_t>(j) * sw + i;
+      const std::size_t right = k + 1, below = k + static_cast<std::size_t>(sw);
+      const int f = face_of[k];
+      if (f < 0 || face_of[right] != f || face_of[below] != f) continue;
+      const Eigen::Vector2f step = (face_st[right] - face_st[k])
+                                       .cwiseAbs()
+                                       .cwiseMax((face_st[below] - face_st[k]).cwiseAbs());
+      Eigen::Vector2f& m = finest[static_cast<std::size_t>(f)];
+      m = m.cwiseMin(step.cwiseMax(1e-6f));
+    }
+  }
+  constexpr double kStepTexels = 64.0;
+  const auto texels = [&](float finest_step) {
+    if (!fitted) return face_px;
+    const double need = kStepTexels * std::ceil(1.0 / finest_step / kStepTexels);
+    return static_cast<int>(std::min<double>(face_px, std::max(kStepTexels, need)));
+  };
   for (int f = 0; f < 6; ++f) {
     const auto& b = box[static_cast<std::size_t>(f)];
     FaceUse& u = faces_[static_cast<std::size_t>(f)];
     u.used = b[0] <= b[2];
     if (!u.used) continue;
-    u.x0 = std::max(0, static_cast<int>(std::floor(b[0] * face_px)) - kMarginTexels);
-    u.y0 = std::max(0, static_cast<int>(std::floor(b[1] * face_px)) - kMarginTexels);
-    u.x1 = std::min(face_px, static_cast<int>(std::ceil(b[2] * face_px)) + kMarginTexels);
-    u.y1 = std::min(face_px, static_cast<int>(std::ceil(b[3] * face_px)) + kMarginTexels);
+    u.width = texels(finest[static_cast<std::size_t>(f)].x());
+    u.height = texels(finest[static_cast<std::size_t>(f)].y());
+    layer_width_ = std::max(layer_width_, u.width);
+    layer_height_ = std::max(layer_height_, u.height);
+    u.x0 = std::max(0, static_cast<int>(std::floor(b[0] * u.width)) - kMarginTexels);
+    u.y0 = std::max(0, static_cast<int>(std::floor(b[1] * u.height)) - kMarginTexels);
+    u.x1 = std::min(u.width, static_cast<int>(std::ceil(b[2] * u.width)) + kMarginTexels);
+    u.y1 = std::min(u.height, static_cast<int>(std::ceil(b[3] * u.height)) + kMarginTexels);
   }
 }
 

@@ -448,6 +448,10 @@ Scene sceneFromJson(const nlohmann::json& json, const std::string& path) {
   if (shading != "analytic" && shading != "baked")
     r.fail("floor_shading", "expected \"analytic\" or \"baked\"");
   s.floor_shading = shading == "baked" ? FloorShading::kBaked : FloorShading::kAnalytic;
+  const std::string faces = r.string("cube_faces", "square");
+  if (faces != "square" && faces != "fitted")
+    r.fail("cube_faces", "expected \"square\" or \"fitted\"");
+  s.cube_faces = faces == "fitted" ? CubeFaces::kFitted : CubeFaces::kSquare;
   s.cube_face_px = r.integer("cube_face_px", 0);
   if (s.cube_face_px != 0 && (s.cube_face_px < 64 || s.cube_face_px > 4096)) {
     r.fail("cube_face_px", "expected 0 (automatic) or 64 .. 4096");

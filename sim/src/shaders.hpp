@@ -67,17 +67,37 @@ void main() {
 }
 )";
 
-// Distance from the viewpoint along unit direction `dir` of what the cube's depth holds,
-// or 1e9 where this frame drew nothing: a depth at or past the top of its slice is an
-// earlier frame's or the clear's. (Color and id are not cleared either; they count only
-// where the depth says this frame drew something.)
+// The cube's texel a direction falls on, as SampleTables' cubeFace(): the face of its
+// largest component (of a tie, the later axis), the column along the face's right and the
+// row along its up, of the face's own columns and rows (texel (0, 0) at the layer's
+// corner). The faces' axes and sizes are uniforms (WarpPass::setFaceUniforms).
+#define FACE_TEXEL                                                                        \
+  "uniform vec3 u_face_right[6];\n"                                                       \
+  "uniform vec3 u_face_up[6];\n"                                                          \
+  "uniform vec2 u_face_size[6];\n"                                                        \
+  "ivec3 faceTexel(vec3 d) {\n"                                                           \
+  "  vec3 a = abs(d);\n"                                                                  \
+  "  int axis = a.y >= a.x && a.y >= a.z ? 1 : (a.z >= a.x && a.z >= a.y ? 2 : 0);\n"     \
+  "  int f = 2 * axis + (d[axis] < 0.0 ? 1 : 0);\n"                                       \
+  "  // As llvmpipe's cube look-up rounds it: 0.5 / |ma| first, then s = sc ima + 0.5.\n" \
+  "  float ima = 0.5 / a[axis];\n"                                                        \
+  "  vec2 st = vec2(dot(d, u_face_right[f]), dot(d, u_face_up[f])) * ima + 0.5;\n"        \
+  "  ivec2 size = ivec2(u_face_size[f]);\n"                                               \
+  "  return ivec3(clamp(ivec2(floor(st * u_face_size[f])), ivec2(0), size - 1), f);\n"    \
+  "}\n"
+
+// Distance from the viewpoint along unit direction `dir` of what the cube's depth holds at
+// `texel` (faceTexel(dir)), or 1e9 where this frame drew nothing: a depth at or past the
+// top of its slice is an earlier frame's or the clear's. (Color and id are not cleared
+// either; they count only where the depth says this frame drew something.)
 #define DEPTH_TO_DISTANCE                                                      \
   DEPTH_SLICES_DEFINE                                                          \
-  "uniform samplerCube u_depth;\n"                                             \
+  FACE_TEXEL                                                                   \
+  "uniform sampler2DArray u_depth;\n"                                          \
   "uniform vec2 u_near_far;\n"                                                 \
   "uniform float u_depth_base;\n"                                              \
-  "float objectDistance(vec3 dir) {\n"                                         \
-  "  float d = texture(u_depth, dir).r;\n"                                     \
+  "float objectDistance(vec3 dir, ivec3 texel) {\n"                            \
+  "  float d = texelFetch(u_depth, texel, 0).r;\n"                             \
   "  if (d >= u_depth_base + 1.0 / float(DEPTH_SLICES)) return 1e9;\n"         \
   "  float axial = (d - u_depth_base) * float(DEPTH_SLICES) * u_near_far.y;\n" \
   "  vec3 a = abs(dir);\n"                                                     \
@@ -87,10 +107,11 @@ void main() {
 // The same from the usual perspective depth (near 0.02 m, far 400 m; 1: nothing drawn), as
 // the camera robot's body is drawn once.
 #define PERSPECTIVE_DEPTH_TO_DISTANCE                                    \
-  "uniform samplerCube u_depth;\n"                                       \
+  FACE_TEXEL                                                             \
+  "uniform sampler2DArray u_depth;\n"                                    \
   "uniform vec2 u_near_far;\n"                                           \
-  "float objectDistance(vec3 dir) {\n"                                   \
-  "  float d = texture(u_depth, dir).r;\n"                               \
+  "float objectDistance(vec3 dir, ivec3 texel) {\n"                      \
+  "  float d = texelFetch(u_depth, texel, 0).r;\n"                       \
   "  if (d >= 1.0) return 1e9;\n"                                        \
   "  float n = u_near_far.x, f = u_near_far.y;\n"                        \
   "  float z_eye = 2.0 * n * f / (f + n - (2.0 * d - 1.0) * (f - n));\n" \
@@ -107,18 +128,19 @@ void main() {
 inline constexpr const char* kBakeFragment = "#version 450 core\n" PERSPECTIVE_DEPTH_TO_DISTANCE R"(
 uniform sampler2D u_rays;
 uniform sampler2D u_floor;
-uniform samplerCube u_color;
-uniform usamplerCube u_ids;
+uniform sampler2DArray u_color;
+uniform usampler2DArray u_ids;
 layout(location = 0) out uvec4 o_sample;
 void main() {
   ivec2 px = ivec2(gl_FragCoord.xy);
   vec4 ray = texelFetch(u_rays, px, 0);
   vec4 fl = texelFetch(u_floor, px, 0);
   vec3 dir = ray.w > 0.5 ? ray.xyz : vec3(0.0, 0.0, -1.0);
-  float body = ray.w > 0.5 ? objectDistance(dir) : 1e9;
+  ivec3 texel = faceTexel(dir);
+  float body = ray.w > 0.5 ? objectDistance(dir, texel) : 1e9;
   bool floor_seen = fl.w > 0.0;
   if (body < 1e8 && (!floor_seen || body < fl.z)) {
-    o_sample = uvec4(packUnorm4x8(texture(u_color, dir)), texture(u_ids, dir).r, 0u,
+    o_sample = uvec4(packUnorm4x8(texelFetch(u_color, texel, 0)), texelFetch(u_ids, texel, 0).r, 0u,
                      floatBitsToUint(-1.0));
   } else {
     o_sample = uvec4(floatBitsToUint(fl.xyz), floatBitsToUint(floor_seen ? fl.w : -2.0));
@@ -156,7 +178,7 @@ void main() {
 // Each output sample. The floor is shaded here, exactly: the sample's floor point (fixed
 // in the robot frame, precomputed from the mirror model) is moved into the field frame
 // and the paint distance of the field's lines is evaluated there, anti-aliased over the
-// sample's footprint. Objects come from the cubemap and win where they are nearer than
+// sample's footprint. Objects come from the cube and win where they are nearer than
 // the floor along the ray.
 // Element counts the warp shader's uniform arrays hold; the renderer checks the field
 // against them (FieldLineTable). Every field in scenes/ has 17 segments, 5 or 7 arcs (a lab
@@ -181,8 +203,8 @@ uniform sampler2D u_rays;    // xyz: ray direction (robot frame); w: 1 where the
 uniform usampler2D u_samples;  // kBakeFragment's table: the own body's color and id, or the
                                // floor point (robot frame), its distance from the viewpoint
                                // and the sample's footprint on the floor (metres)
-uniform samplerCube u_color;
-uniform usamplerCube u_ids;
+uniform sampler2DArray u_color;
+uniform usampler2DArray u_ids;
 uniform vec2 u_field_t;      // field_from_robot
 uniform vec2 u_field_r;      // (cos theta, sin theta)
 uniform vec2 u_carpet_half;  // half extent of the carpet texture (field plus border)
@@ -274,11 +296,12 @@ void main() {
     o_id = fixed_part.y;
     return;
   }
-  // Color and id are fetched only where the depth holds an object (no mipmaps: level 0).
-  float object_distance = objectDistance(ray.xyz);
+  // Color and id are fetched only where the depth holds an object, from its texel.
+  ivec3 texel = faceTexel(ray.xyz);
+  float object_distance = objectDistance(ray.xyz, texel);
   bool object = object_distance < 1e8;
-  vec4 object_color = object ? textureLod(u_color, ray.xyz, 0.0) : vec4(0.0);
-  uint object_id = object ? textureLod(u_ids, ray.xyz, 0.0).r : 0u;
+  vec4 object_color = object ? texelFetch(u_color, texel, 0) : vec4(0.0);
+  uint object_id = object ? texelFetch(u_ids, texel, 0).r : 0u;
   if (fl.w <= 0.0 || object_distance < fl.z) {
     // An object, or nothing (the hall's walls are clutter; the clear color is the sky).
     o_color = object_id != 0u ? object_color : vec4(u_sky_color, 1.0);

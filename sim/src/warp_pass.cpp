@@ -1,6 +1,7 @@
 #include "warp_pass.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -33,11 +34,29 @@ enum Unit : GLint {
   kPaintIdsUnit = 9,
 };
 
+// The cube's faces as FACE_TEXEL reads them, into the current program `prog`.
+void setFaceUniforms(GLuint prog, const std::array<CubeFaceAxes, 6>& faces_axes,
+                     const std::array<FaceUse, 6>& faces) {
+  for (std::size_t f = 0; f < 6; ++f) {
+    const std::string at = "[" + std::to_string(f) + "]";
+    const CubeFaceAxes& axes = faces_axes[f];
+    glUniform3f(glGetUniformLocation(prog, ("u_face_right" + at).c_str()), axes.right.x(),
+                axes.right.y(), axes.right.z());
+    glUniform3f(glGetUniformLocation(prog, ("u_face_up" + at).c_str()), axes.up.x(), axes.up.y(),
+                axes.up.z());
+    // An unused face is never drawn; one texel keeps its look-ups inside the layer.
+    glUniform2f(glGetUniformLocation(prog, ("u_face_size" + at).c_str()),
+                float(std::max(1, faces[f].width)), float(std::max(1, faces[f].height)));
+  }
+}
+
 }  // namespace
 
 WarpPass::WarpPass(const Scene& scene, const FieldModel& field, const SampleTables& tables)
     : sw_(tables.width()),
       sh_(tables.height()),
+      face_axes_(tables.faceAxes()),
+      faces_(tables.faces()),
       warp_program_(
           gl::buildProgram("warp", shaders::kWarpDiskVertex,
                            shaders::warpFragment(scene.floor_shading == FloorShading::kBaked))),
@@ -67,6 +86,7 @@ WarpPass::WarpPass(const Scene& scene, const FieldModel& field, const SampleTabl
   id_readback_.resize(static_cast<std::size_t>(sw_) * sh_);
   setStaticUniforms(scene, field);
   const GLuint prog = warp_program_.get();
+  setFaceUniforms(prog, face_axes_, faces_);
   glUniform3f(glGetUniformLocation(prog, "u_disk"), float(tables.diskCenter().x()),
               float(tables.diskCenter().y()), float(tables.diskRadius()));
   glUniform2f(glGetUniformLocation(prog, "u_viewport"), float(sw_), float(sh_));
@@ -196,8 +216,8 @@ void WarpPass::uploadPaintDistance(const FieldModel& field, const FieldSpec& spe
 void WarpPass::bindInputs(const CubePass& cube) const {
   const std::pair<GLenum, GLuint> inputs[] = {
       {GL_TEXTURE_2D, rays_.get()},           {GL_TEXTURE_2D, floor_.get()},
-      {GL_TEXTURE_CUBE_MAP, cube.color()},    {GL_TEXTURE_CUBE_MAP, cube.ids()},
-      {GL_TEXTURE_CUBE_MAP, cube.depth()},    {GL_TEXTURE_2D, grid_.get()},
+      {GL_TEXTURE_2D_ARRAY, cube.color()},    {GL_TEXTURE_2D_ARRAY, cube.ids()},
+      {GL_TEXTURE_2D_ARRAY, cube.depth()},    {GL_TEXTURE_2D, grid_.get()},
       {GL_TEXTURE_2D, body_.get()},           {GL_TEXTURE_2D, carpet_.get()},
       {GL_TEXTURE_2D, paint_distance_.get()}, {GL_TEXTURE_2D, paint_ids_.get()}};
   static_assert(std::size(inputs) == kPaintIdsUnit + 1, "one input per unit, in unit order");
@@ -224,6 +244,7 @@ void WarpPass::bakeBody(CubePass& cube) {
   glUniform1i(glGetUniformLocation(prog, "u_ids"), kCubeIdsUnit);
   glUniform1i(glGetUniformLocation(prog, "u_depth"), kCubeDepthUnit);
   glUniform2f(glGetUniformLocation(prog, "u_near_far"), kCubeNearM, kCubeFarM);
+  setFaceUniforms(prog, face_axes_, faces_);
   bindInputs(cube);
   glBindVertexArray(empty_vao_.get());
   glDrawArrays(GL_TRIANGLES, 0, 3);

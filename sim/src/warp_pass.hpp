@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -50,6 +51,8 @@ class WarpPass {
   void bindInputs(const CubePass& cube) const;
 
   int sw_, sh_;
+  std::array<CubeFaceAxes, 6> face_axes_;  // the cube's (SampleTables::faceAxes)
+  std::array<FaceUse, 6> faces_;           // and their sizes (SampleTables::faces)
   gl::Program warp_program_, bake_program_;
   gl::Texture rays_, floor_, body_, grid_, carpet_, paint_distance_, paint_ids_;
   gl::Texture out_color_, out_ids_;

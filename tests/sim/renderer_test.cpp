@@ -9,8 +9,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <optional>
 
 #include "omnipitch/field/field_model.hpp"
@@ -532,23 +534,23 @@ TEST_CASE("the exposure's automatic instants follow the other robots' motion too
   CHECK(standing.lastTiming().instants == 1);
 }
 
-// floor_shading "baked" (PaintDistanceTexture): the floor as the analytic warp shades it, judged by
-// the bars for a new floor (the issue "Speed by design"): the line masks agree on 99.5 % of the
-// line pixels or more, the mean grey difference is 1.5 levels or less, circle_visible within 0.01.
-// Measured on 60 frames each of standard, occlusion/stress_drive, robustness/lab_like and
-// lab6x4: 99.99-100.00 %, 0.000-0.001 levels and 0.000 (docs/renderer.md).
-TEST_CASE("the baked paint distance renders the analytic warp's floor", "[gl]") {
+// Two renderers of one scene, one of them changed in how it draws (`change`), judged by the
+// bars for a new image (the issue "Speed by design"): the line masks agree on 99.5 % of the
+// line pixels or more, the mean grey difference is 1.5 levels or less, circle_visible within
+// 0.01, over frames 0, 150, 300 and 450 of standard.json and lab6x4.json.
+namespace {
+void checkRendersAlike(const std::function<void(Scene*)>& change) {
   for (const char* path : {"scenes/standard.json", "scenes/lab6x4.json"}) {
     Scene scene = loadScene(test::sourcePath(path));
-    OmniRenderer analytic(scene);
-    scene.floor_shading = FloorShading::kBaked;
-    OmniRenderer baked(scene);
+    OmniRenderer before(scene);
+    change(&scene);
+    OmniRenderer after(scene);
     long line_pixels = 0, agree = 0;
     double grey = 0, circle_difference = 0;
     for (const int i : {0, 150, 300, 450}) {
       const Pose2& pose =
           scene.trajectory.at(static_cast<std::size_t>(i) % scene.trajectory.size());
-      const RenderedFrame a = analytic.render(pose, i), b = baked.render(pose, i);
+      const RenderedFrame a = before.render(pose, i), b = after.render(pose, i);
       line_pixels += cv::countNonZero(a.line_mask);
       agree += cv::countNonZero(a.line_mask & b.line_mask);
       cv::Mat ga, gb, d;
@@ -566,4 +568,27 @@ TEST_CASE("the baked paint distance renders the analytic warp's floor", "[gl]") 
     CHECK(grey <= 1.5);
     CHECK(circle_difference <= 0.01);
   }
+}
+}  // namespace
+
+// floor_shading "baked" (PaintDistanceTexture): the floor as the analytic warp shades it.
+// Measured on 60 frames each of standard, occlusion/stress_drive, robustness/lab_like and
+// lab6x4: 99.99-100.00 %, 0.000-0.001 levels and 0.000 (docs/renderer.md).
+TEST_CASE("the baked paint distance renders the analytic warp's floor", "[gl]") {
+  checkRendersAlike([](Scene* s) { s->floor_shading = FloorShading::kBaked; });
+}
+
+// cube_faces "fitted": each face as many texels as its samples need (768 x 1792 at the sides
+// for the default mirror instead of 1920 x 1920) draws the objects as the square faces do,
+// their edges moved by under a texel. Measured on the four scenes above: 99.79-99.90 % of the
+// line pixels alike, 0.033-0.045 levels, circle_visible within 0.008 (docs/renderer.md).
+TEST_CASE("fitted cube faces render what the square faces do", "[gl]") {
+  checkRendersAlike([](Scene* s) { s->cube_faces = CubeFaces::kFitted; });
+  Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
+  scene.cube_faces = CubeFaces::kFitted;
+  const OmniRenderer fitted(scene);
+  CHECK(fitted.cubeFaceTexels()[0] == std::array<int, 2>{768, 1792});
+  CHECK(fitted.cubeFaceTexels()[4] == std::array<int, 2>{0, 0});  // nothing above
+  CHECK(OmniRenderer(loadScene(test::sourcePath("scenes/standard.json"))).cubeFaceTexels()[0] ==
+        std::array<int, 2>{1920, 1920});
 }

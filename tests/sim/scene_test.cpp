@@ -172,6 +172,12 @@ TEST_CASE("bad scene files get one error naming the file and the field") {
     REQUIRE_THROWS_WITH(loadScene(path),
                         Contains("floor_shading") && Contains("\"analytic\" or \"baked\""));
   }
+  SECTION("cube faces that are not a kind") {
+    const std::string path =
+        variant("faces", [](nlohmann::json& j) { j["cube_faces"] = "narrow"; });
+    REQUIRE_THROWS_WITH(loadScene(path),
+                        Contains("cube_faces") && Contains("\"square\" or \"fitted\""));
+  }
   SECTION("a clutter shape that is not one") {
     const std::string path =
         variant("shape", [](nlohmann::json& j) { j["clutter"][0]["shape"] = "dancing"; });

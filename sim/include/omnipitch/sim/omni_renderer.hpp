@@ -5,13 +5,14 @@
 // and, where the ray goes down, its exact floor point in the robot frame
 // (`CameraModel::backProject`: the hyperbolic mirror in closed form or by exact
 // reflection, any mirror of revolution by exact reflection, or a team's calibration).
-// 1. Objects (robots, goals, ball, clutter) are drawn into a cubemap at the mirror's
+// 1. Objects (robots, goals, ball, clutter) are drawn into a cube at the mirror's
 //    viewpoint: color, surface id, depth. Only the cube faces and face areas the rays use
-//    are drawn. The camera robot's own body does not move in the robot frame: it is drawn
-//    once and baked, with each sample's floor point, into one per-sample table. The depth
-//    is cleared once every 8 frames; each frame draws into its own slice of the depth
-//    range, nearer than the earlier ones', so that what they left neither hides nor
-//    counts (the distance read back is exact in every slice).
+//    are drawn, each face with as many texels along each axis as its samples need (the
+//    side faces' rows in elevation, finer than their columns in azimuth). The camera robot's own
+//    body does not move in the robot frame: it is drawn once and baked, with each sample's floor
+//    point, into one per-sample table. The depth is cleared once every 8 frames; each frame draws
+//    into its own slice of the depth range, nearer than the earlier ones', so that what they left
+//    neither hides nor counts (the distance read back is exact in every slice).
 // 2. A warp pass shades each sample. Where the floor is nearer than any object along the
 //    ray, the floor point is moved into the field frame by the pose and the field's lines
 //    are evaluated there analytically (paint distance of every nearby line element,
@@ -19,7 +20,7 @@
 //    anti-aliased at any distance, and a sample shows a line when paint reaches into its
 //    cell. Otherwise the sample shows the object (or the own body).
 //    With a non-ideal mounting the floor is still exact; objects are sampled from the
-//    viewpoint's cubemap, a parallax of at most the rays' distance from the viewpoint
+//    viewpoint's cube, a parallax of at most the rays' distance from the viewpoint
 //    (sub-millimetre for the mountings a what-if study sweeps; for a mirror that is not
 //    central, CameraModel::viewpointSpreadM() says it). Only a polygon around the
 //    mirror's disk is shaded; the samples outside it keep the color they were cleared to.
@@ -40,6 +41,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <array>
 #include <memory>
 #include <optional>
 
@@ -83,7 +85,11 @@ class OmniRenderer {
                        bool keep_sample_ids = false);
 
   const RenderTiming& lastTiming() const;
+  /// The cube's faces at most (scene.cube_face_px, else cubeFaceSizeFor), texels a side.
   int cubeFacePx() const;
+  /// Each face's texels, columns by rows, in the order +X, -X, +Y, -Y, +Z, -Z of the robot
+  /// frame (the side faces' rows in elevation); 0 x 0 for a face no sample sees.
+  std::array<std::array<int, 2>, 6> cubeFaceTexels() const;
   /// The GL implementation in use, for logs.
   std::string glDescription() const;
   GlBackend glBackend() const;

@@ -124,6 +124,12 @@ struct SceneCameraSpec {
 /// holds it back).
 enum class FloorShading { kAnalytic, kBaked };
 
+/// How large the cube's faces are: all square at cube_face_px, in the cube map's orientation
+/// (the default), or each as many columns and rows as its own samples need, the side faces
+/// with their rows in elevation (768 x 1792 at the sides for the default mirror: the cube
+/// pass twice as fast; not yet the default, docs/renderer.md says what holds it back).
+enum class CubeFaces { kSquare, kFitted };
+
 struct Scene {
   std::string source;  // the scene file, for messages
   std::string field_path;
@@ -155,6 +161,7 @@ struct Scene {
   int supersample = 1;   // rays per pixel along each axis (lines are anti-aliased analytically)
   int cube_face_px = 0;  // 0: chosen from the mirror
   FloorShading floor_shading = FloorShading::kAnalytic;
+  CubeFaces cube_faces = CubeFaces::kSquare;
   std::uint64_t seed = 1;
 };
 
