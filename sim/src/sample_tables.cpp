@@ -148,6 +148,9 @@ SampleTables::SampleTables(const CameraModel& camera, int supersample, int face_
     u.x1 = std::min(u.width, static_cast<int>(std::ceil(b[2] * u.width)) + kMarginTexels);
     u.y1 = std::min(u.height, static_cast<int>(std::ceil(b[3] * u.height)) + kMarginTexels);
   }
+  // A camera whose samples see no mirror still gets layers GL can make (nothing drawn).
+  layer_width_ = std::max(layer_width_, static_cast<int>(kStepTexels));
+  layer_height_ = std::max(layer_height_, static_cast<int>(kStepTexels));
 }
 
 }  // namespace omnipitch
