@@ -238,8 +238,8 @@ void Tracker::predict(const std::optional<Pose2>& odometry) {
   // shrinks the noise away (no sideways motion at all: y scale 1.05 after 12 m; the classic
   // errors-in-variables bias). So the scale's columns count only motion clearly above the
   // noise the odometry model gives an axis, kMotionSigmas standard deviations (a report of
-  // noise alone reaches it in 0.3 % of the frames), and from there on less that threshold's
-  // square over the motion, so that the column grows from 0 without a step.
+  // the model's noise alone reaches it in 0.3 % of the frames), and from there on less that
+  // threshold's square over the motion, so that the column grows from 0 without a step.
   const double threshold_m = kMotionSigmas * std::max(options_.odometry_floor_m,
                                                       options_.odometry_sigma_m_per_m * distance);
   const auto motion = [&](double m) {
