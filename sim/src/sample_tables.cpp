@@ -115,7 +115,7 @@ SampleTables::SampleTables(const CameraModel& camera, int supersample, int face_
   // smallest of those over the face.
   std::array<Eigen::Vector2f, 6> finest;
   finest.fill(Eigen::Vector2f::Ones());
-  for (int j = 0; j + 1 < sh; ++j) {
+  for (int j = 0; fitted && j + 1 < sh; ++j) {
     for (int i = 0; i + 1 < sw; ++i) {
       const std::size_t k = static_cast<std::size_t>(j) * sw + i;
       const std::size_t right = k + 1, below = k + static_cast<std::size_t>(sw);

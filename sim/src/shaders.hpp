@@ -67,10 +67,10 @@ void main() {
 }
 )";
 
-// The cube's texel a direction falls on, as SampleTables' cubeFace(): the face of its
-// largest component (of a tie, the later axis), the column along the face's right and the
-// row along its up, of the face's own columns and rows (texel (0, 0) at the layer's
-// corner). The faces' axes and sizes are uniforms (WarpPass::setFaceUniforms).
+// The cube's texel a direction falls on, as SampleTables' cubeFace() up to rounding: the face of
+// its largest component (of a tie, the later axis), the column along the face's right and the row
+// along its up, of the face's own columns and rows (texel (0, 0) at the layer's corner). The faces'
+// axes and sizes are uniforms (WarpPass::setFaceUniforms).
 #define FACE_TEXEL                                                                        \
   "uniform vec3 u_face_right[6];\n"                                                       \
   "uniform vec3 u_face_up[6];\n"                                                          \

@@ -7,8 +7,9 @@
 // reflection, any mirror of revolution by exact reflection, or a team's calibration).
 // 1. Objects (robots, goals, ball, clutter) are drawn into a cube at the mirror's
 //    viewpoint: color, surface id, depth. Only the cube faces and face areas the rays use
-//    are drawn, each face with as many texels along each axis as its samples need (the
-//    side faces' rows in elevation, finer than their columns in azimuth). The camera robot's own
+//    are drawn; the faces are square, or (scene.cube_faces fitted) as many texels along
+//    each axis as their samples need (the side faces' rows in elevation, finer than their
+//    columns in azimuth). The camera robot's own
 //    body does not move in the robot frame: it is drawn once and baked, with each sample's floor
 //    point, into one per-sample table. The depth is cleared once every 8 frames; each frame draws
 //    into its own slice of the depth range, nearer than the earlier ones', so that what they left
