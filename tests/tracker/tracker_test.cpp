@@ -27,16 +27,15 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 // The standard scene, its renderer and a localizer with the camera's own calibration.
+// Each test case holds its own, so the renderer and its GL context end inside the test, as
+// in every other test that renders: a renderer kept in a static until exit tears Mesa's
+// threads down while LeakSanitizer stops the process for its leak check, and its tracer
+// crashed on that (twice in one CI run under the sanitizers, after both tests had passed).
 struct Setup {
   Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
   OmniRenderer renderer{scene};
   Localizer localizer = sceneLocalizer(scene, sceneCalibration(scene));
 };
-
-Setup& setup() {
-  static Setup s;
-  return s;
-}
 
 // Odometry from the true motion: a 3 % scale error, 3 mm and 0.1 degrees of noise a frame
 // (at 2 m/s and 30 frames/s a frame moves 6.7 cm).
@@ -61,14 +60,14 @@ struct Step {
 
 // Runs the tracker over `truth` (one pose a frame), the odometry following the poses
 // except across `carried_at` (a kidnap: the wheels did not turn).
-std::vector<Step> run(Tracker& tracker, const std::vector<Pose2>& truth, int carried_at = -1,
-                      double heading_sigma_rad = 0.0) {
+std::vector<Step> run(Setup& setup, Tracker& tracker, const std::vector<Pose2>& truth,
+                      int carried_at = -1, double heading_sigma_rad = 0.0) {
   NoisyOdometry odometry(7);
   std::mt19937_64 rng(11);
   std::normal_distribution<double> n(0.0, 1.0);
   std::vector<Step> steps;
   for (std::size_t i = 0; i < truth.size(); ++i) {
-    const RenderedFrame frame = setup().renderer.render(truth[i], static_cast<int>(i));
+    const RenderedFrame frame = setup.renderer.render(truth[i], static_cast<int>(i));
     std::optional<Pose2> odo;
     if (i > 0) odo = static_cast<int>(i) == carried_at ? Pose2() : odometry(truth[i - 1], truth[i]);
     std::optional<HeadingReading> heading;
@@ -105,15 +104,16 @@ TEST_CASE("tracker options are checked and statuses have stable names") {
 
 // [long]: the tracker runs under the sanitizers in "a robot carried elsewhere...".
 TEST_CASE("on the standard path with noisy odometry the tracker keeps the right half", "[long]") {
+  Setup setup;
   // The first 2 s of the standard path (from (-9, -5) along the touch line), started on
   // the own half: every frame a pose, unfolded errors p95 within issue 13's gates (5 cm,
   // 0.5 degrees; the single-frame localizer's folded p95 on the demo: 7.1 cm, 0.26
   // degrees) and none beyond 10 cm or 1 degree.
   constexpr double kP95M = 0.05, kP95Deg = 0.5, kMaxM = 0.10, kMaxDeg = 1.0;
-  const std::vector<Pose2> truth(setup().scene.trajectory.begin(),
-                                 setup().scene.trajectory.begin() + 60);
-  Tracker tracker(setup().localizer, TrackerOptions{}, StartHalf::kOwn);
-  const std::vector<Step> steps = run(tracker, truth);
+  const std::vector<Pose2> truth(setup.scene.trajectory.begin(),
+                                 setup.scene.trajectory.begin() + 60);
+  Tracker tracker(setup.localizer, TrackerOptions{}, StartHalf::kOwn);
+  const std::vector<Step> steps = run(setup, tracker, truth);
   int solved = 0;
   std::vector<double> m, deg;
   for (const Step& s : steps) {
@@ -135,7 +135,11 @@ TEST_CASE("on the standard path with noisy odometry the tracker keeps the right 
   CHECK(solved <= 3);  // the fit at the prediction does the work
 }
 
-TEST_CASE("a robot that never moves sideways learns its x scale and no y scale from the noise") {
+// [long]: 180 rendered frames (a minute under the sanitizers, which run the tracker in the
+// kidnap tests).
+TEST_CASE("a robot that never moves sideways learns its x scale and no y scale from the noise",
+          "[long]") {
+  Setup setup;
   // 12 m straight ahead along +x, facing +x: the wheels report 1.03 times the motion along
   // x, and along y 3 mm of noise a frame and nothing else. The x scale is learned; along y
   // nothing can be (any scale times no motion is no motion), so the estimate must stay at
@@ -143,8 +147,8 @@ TEST_CASE("a robot that never moves sideways learns its x scale and no y scale f
   // away (1.05 here before the scale's Jacobian counted only the motion above the noise).
   std::vector<Pose2> truth;
   for (int i = 0; i < 180; ++i) truth.push_back(Pose2(-6.0 + 0.0667 * i, -3.0, 0.0));
-  Tracker tracker(setup().localizer, truth.front(), TrackerOptions{});
-  const std::vector<Step> steps = run(tracker, truth);
+  Tracker tracker(setup.localizer, truth.front(), TrackerOptions{});
+  const std::vector<Step> steps = run(setup, tracker, truth);
   const Eigen::Vector2d scale = steps.back().result.odometry_scale;
   std::printf("12 m straight ahead: odometry scale x %.4f (true 1.03), y %.4f (no motion)\n",
               scale.x(), scale.y());
@@ -154,13 +158,14 @@ TEST_CASE("a robot that never moves sideways learns its x scale and no y scale f
 }
 
 TEST_CASE("a robot carried elsewhere is found again within 10 frames") {
+  Setup setup;
   // 20 frames on the path, then carried to (3, 2) facing -60 degrees and left there.
-  std::vector<Pose2> truth(setup().scene.trajectory.begin(), setup().scene.trajectory.begin() + 20);
+  std::vector<Pose2> truth(setup.scene.trajectory.begin(), setup.scene.trajectory.begin() + 20);
   const Pose2 there(3.0, 2.0, -60 * kDeg);
   for (int i = 0; i < 20; ++i) truth.push_back(there);
-  Tracker tracker(setup().localizer, TrackerOptions{}, StartHalf::kOwn);
+  Tracker tracker(setup.localizer, TrackerOptions{}, StartHalf::kOwn);
   // With a heading sensor (5 degrees): the half after the kidnap is decided by it.
-  const std::vector<Step> steps = run(tracker, truth, 20, 5 * kDeg);
+  const std::vector<Step> steps = run(setup, tracker, truth, 20, 5 * kDeg);
   int recovered_at = -1;
   for (int i = 20; i < static_cast<int>(steps.size()); ++i) {
     const bool right =
@@ -180,10 +185,11 @@ TEST_CASE("a robot carried elsewhere is found again within 10 frames") {
 }
 
 TEST_CASE("after a kidnap without a heading sensor the tracker says the half is unknown") {
-  std::vector<Pose2> truth(setup().scene.trajectory.begin(), setup().scene.trajectory.begin() + 20);
+  Setup setup;
+  std::vector<Pose2> truth(setup.scene.trajectory.begin(), setup.scene.trajectory.begin() + 20);
   for (int i = 0; i < 15; ++i) truth.push_back(Pose2(3.0, 2.0, -60 * kDeg));
-  Tracker tracker(setup().localizer, TrackerOptions{}, StartHalf::kOwn);
-  const std::vector<Step> steps = run(tracker, truth, 20);
+  Tracker tracker(setup.localizer, TrackerOptions{}, StartHalf::kOwn);
+  const std::vector<Step> steps = run(setup, tracker, truth, 20);
   int restarted = -1;
   for (int i = 0; i < static_cast<int>(steps.size()); ++i) {
     const TrackResult& r = steps[static_cast<std::size_t>(i)].result;
@@ -202,16 +208,17 @@ TEST_CASE("after a kidnap without a heading sensor the tracker says the half is 
 
 // [long]: the tracker runs under the sanitizers in "a robot carried elsewhere...".
 TEST_CASE("the mirrored kidnap is seen through the heading sensor alone", "[long]") {
+  Setup setup;
   // Carried onto the twin pose: the image is the same; only the heading tells.
-  std::vector<Pose2> truth(setup().scene.trajectory.begin(), setup().scene.trajectory.begin() + 20);
+  std::vector<Pose2> truth(setup.scene.trajectory.begin(), setup.scene.trajectory.begin() + 20);
   const Pose2 twin = truth.back().centerTwin();
   // How far the pose the tracker held is from the robot once it stands on the twin.
   const double twin_distance_m = (truth.back().t - twin.t).norm();
   REQUIRE(twin_distance_m > 0.5);
   for (int i = 0; i < 15; ++i) truth.push_back(twin);
   for (const double sigma_deg : {5.0, 0.0}) {
-    Tracker tracker(setup().localizer, TrackerOptions{}, StartHalf::kOwn);
-    const std::vector<Step> steps = run(tracker, truth, 20, sigma_deg * kDeg);
+    Tracker tracker(setup.localizer, TrackerOptions{}, StartHalf::kOwn);
+    const std::vector<Step> steps = run(setup, tracker, truth, 20, sigma_deg * kDeg);
     const PoseErrors last = steps.back().error;
     std::printf("mirrored kidnap, heading sensor %s: last frame %.2f m, %.1f deg off\n",
                 sigma_deg > 0 ? "on" : "off", last.position_m, last.heading_deg);
