@@ -99,6 +99,9 @@ TEST_CASE("tracker options are checked and statuses have stable names") {
   o = {};
   o.lost_frames = 0;
   CHECK_THROWS_WITH(o.check(), Catch::Contains("lost_frames"));
+  o = {};
+  o.exposure_frames = 1.5;  // a shutter open longer than the frame interval
+  CHECK_THROWS_WITH(o.check(), Catch::Contains("exposure_frames") && Catch::Contains("0 .. 1"));
   CHECK(std::string(trackStatusText(TrackStatus::kRelocalized)) == "relocalized");
 }
 
@@ -255,7 +258,7 @@ TEST_CASE(
     if (f.whole != nullptr)
       CHECK_THROWS_WITH(f.set(o, before + 0.5), Catch::Contains("expected a whole number"));
   }
-  CHECK(names.size() == 24);  // every field of TrackerOptions (tracker.cpp asserts its size)
+  CHECK(names.size() == 25);  // every field of TrackerOptions (tracker.cpp asserts its size)
   CHECK_NOTHROW(o.check());
   // The tracker's page lists each as its flag and its sweep path.
   std::ifstream in(omnipitch::test::sourcePath("docs/tracker.md"));

@@ -91,6 +91,8 @@ void TrackerOptions::check() const {
   non_negative("odometry_scale_sigma", odometry_scale_sigma);
   non_negative("odometry_drift_sigma_rad_per_m", odometry_drift_sigma_rad_per_m);
   positive("slip_mahalanobis", slip_mahalanobis);
+  if (s.str().empty() && !(exposure_frames >= 0 && exposure_frames <= 1))
+    s << "'exposure_frames' = " << exposure_frames << ": expected 0 .. 1";
   non_negative("slip_sigma_m_per_m", slip_sigma_m_per_m);
   if (s.str().empty() && !(odometry_scale_sigma <= 1))
     s << "'odometry_scale_sigma' = " << odometry_scale_sigma << ": expected 0 .. 1";
@@ -123,7 +125,7 @@ void TrackerOptionField::set(TrackerOptions& options, double value) const {
 const std::vector<TrackerOptionField>& trackerOptionFields() {
   using T = TrackerOptions;
   // A field added to TrackerOptions is added here too: flags and sweep paths come from this.
-  static_assert(sizeof(T) == 22 * sizeof(double) + 2 * sizeof(int),
+  static_assert(sizeof(T) == 23 * sizeof(double) + 2 * sizeof(int),
                 "TrackerOptions changed: update trackerOptionFields()");
   const auto real = [](const char* name, const char* unit, const char* help, double T::*field) {
     return TrackerOptionField{name, unit, help, field, nullptr};
@@ -192,6 +194,10 @@ const std::vector<TrackerOptionField>& trackerOptionFields() {
       real("slip_sigma_m_per_m", "m per m",
            "after a slip, the next prediction's translation noise per metre, at least",
            &T::slip_sigma_m_per_m),
+      real("exposure_frames", "frame intervals 0..1",
+           "the shutter's open time times the frame rate: the fit at the prediction is made "
+           "from the exposure's start and end and their middle taken (0: an instant)",
+           &T::exposure_frames),
   };
   return fields;
 }
@@ -253,6 +259,7 @@ void Tracker::predict(const std::optional<Pose2>& odometry) {
   f(0, 4) = -s * motion(reported.y());
   f(1, 4) = c * motion(reported.y());
   f(2, 5) = -distance;
+  motion_ = odometry ? d : Pose2();
   const Pose2 moved = pose_ * d;
   pose_ = Pose2(moved.x(), moved.y(), wrapAngle(moved.theta));
   double sigma_m = options_.no_odometry_sigma_m, sigma_rad = options_.no_odometry_sigma_rad;
@@ -360,6 +367,26 @@ bool Tracker::goodFit(const ModelFit& f) const {
          f.on_field_inlier_fraction >= options_.min_inlier_fraction;
 }
 
+ModelFit Tracker::fitAtPrediction(const std::vector<Eigen::Vector2d>& points, bool moved) const {
+  const ModelFitOptions& fit = localizer_.options().fit;
+  const double h = options_.exposure_frames / 2;
+  if (h > 0 && moved) {
+    // The motion from the exposure's middle (the frame's instant) to its end: that share of
+    // the frame's motion.
+    const Pose2 half(h * motion_.x(), h * motion_.y(), h * motion_.theta);
+    const ModelFit start = fitFieldModel(points, localizer_.grid(), pose_ * half.inverse(), fit);
+    const ModelFit end = fitFieldModel(points, localizer_.grid(), pose_ * half, fit);
+    if (goodFit(start) && goodFit(end)) {
+      // The better fit's evidence, at the middle of the two poses.
+      ModelFit middle =
+          start.on_field_inlier_fraction >= end.on_field_inlier_fraction ? start : end;
+      middle.field_from_robot = interpolate(start.field_from_robot, end.field_from_robot, 0.5);
+      return middle;
+    }
+  }
+  return fitFieldModel(points, localizer_.grid(), pose_, fit);
+}
+
 void Tracker::follow(Localization* observation, const std::optional<Pose2>& odometry, Step* step) {
   const LocalizerOptions& lo = localizer_.options();
   predict(odometry);
@@ -368,7 +395,7 @@ void Tracker::follow(Localization* observation, const std::optional<Pose2>& odom
   HoughSegments seen = observation->hough;
   if (lo.model_fit && lo.near_lines) admitNearLines(&seen, localizer_.grid(), pose_, lo.fit);
   const std::vector<Eigen::Vector2d> points = samplePoints(seen.kept, lo.fit.sample_step_m);
-  const ModelFit at_prediction = fitFieldModel(points, localizer_.grid(), pose_, lo.fit);
+  const ModelFit at_prediction = fitAtPrediction(points, odometry.has_value());
   const Eigen::Matrix3d r_prediction = measurementCovariance(at_prediction);
   const bool good = goodFit(at_prediction);
   // The wheels and the lines disagree beyond the noise: a slip.

@@ -112,6 +112,14 @@ struct TrackerOptions {
   // (docs/tracker.md): lower thresholds cut bad_odometry's slips, and cost match_like.
   double slip_mahalanobis = 5.0;
   double slip_sigma_m_per_m = 2.0;
+  // The shutter's open time as a share of the frame interval (exposure time times frame
+  // rate, 0 .. 1; 0: an instant). A frame taken while the robot turns fast is smeared: a
+  // line's image becomes a band whose two edges are the line at the exposure's start and
+  // at its end, and a fit from the prediction settles on the edges of one of them, half
+  // the exposure's turn off (scenes/tracking/fast_turns.json: 2 degrees, at 360 deg/s and
+  // 10 ms). With an exposure the fit at the prediction starts from the poses the motion
+  // reaches at the exposure's start and end, and their fits' middle is the measurement.
+  double exposure_frames = 0.0;
 
   void check() const;
 };
@@ -189,6 +197,9 @@ class Tracker {
   // No track yet: the localizer's pose starts one, on the start half.
   void start(Localization* observation, Step* step);
   bool goodFit(const ModelFit& fit) const;
+  // The model fit of `points` at the prediction; with an exposure (exposure_frames) and a
+  // motion, the middle of the fits from the exposure's start and end where both are good.
+  ModelFit fitAtPrediction(const std::vector<Eigen::Vector2d>& points, bool moved) const;
   void predict(const std::optional<Pose2>& odometry);
   // The covariance of a fit's pose as a measurement (see fit_sigma_m).
   Eigen::Matrix3d measurementCovariance(const ModelFit& fit) const;
@@ -208,7 +219,8 @@ class Tracker {
   TrackerOptions options_;
   StartHalf start_half_;
   bool started_ = false;
-  Pose2 pose_;  // P
+  Pose2 pose_;    // P
+  Pose2 motion_;  // the last prediction's motion, calibrated (none without odometry)
   // The odometry's calibration: factors on the reported x and y motion, and the heading's
   // drift per metre reported (subtracted).
   Eigen::Vector3d odometry_k_{1.0, 1.0, 0.0};
