@@ -444,11 +444,11 @@ Scene sceneFromJson(const nlohmann::json& json, const std::string& path) {
   s.supersample = r.integer("supersample", s.supersample);
   if (s.supersample < 1 || s.supersample > 4)
     r.fail("supersample", "expected 1 .. 4 rays per pixel and axis");
-  const std::string shading = r.string("floor_shading", "analytic");
+  const std::string shading = r.string("floor_shading", "baked");
   if (shading != "analytic" && shading != "baked")
     r.fail("floor_shading", "expected \"analytic\" or \"baked\"");
   s.floor_shading = shading == "baked" ? FloorShading::kBaked : FloorShading::kAnalytic;
-  const std::string faces = r.string("cube_faces", "square");
+  const std::string faces = r.string("cube_faces", "fitted");
   if (faces != "square" && faces != "fitted")
     r.fail("cube_faces", "expected \"square\" or \"fitted\"");
   s.cube_faces = faces == "fitted" ? CubeFaces::kFitted : CubeFaces::kSquare;

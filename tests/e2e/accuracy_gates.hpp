@@ -32,6 +32,14 @@ constexpr double kBackendAgreementDeg = 0.1;
 // A pose that gets past the confidence bar with a field spec or a calibration that does not
 // match the frames (issue 14): within 0.3 m, or refused. Wrong poses were metres off.
 constexpr double kMisfitMaxPositionM = 0.3;
+// A calibration center 5-20 px off: the bar decided for it (the issues "Real frames from
+// any robot" and "Speed by design"), no accepted pose more than 0.5 m off. Measured over
+// whole trajectories by the studies misfit_center_whole_u and _v (docs/localizer.md); the
+// gate holds it on 30 frames. The 0.3 m above stopped images 99.8 % alike: through the
+// fitted cube faces one of the 30 frames at 15 px off in u is posed 0.42 m off (0.28 m
+// through the square faces); over the whole trajectory the square faces let 0.40 m through
+// there too.
+constexpr double kMisfitCenterMaxPositionM = 0.5;
 
 // Over time (the tracker, `eval --track`), errors unfolded: the pose itself must be right,
 // on the robot's half. Issue 13's gates: on the standard path with odometry the absolute

@@ -68,6 +68,11 @@ TEST_CASE(
         localizingObserver([&](std::size_t i) { return images[i]; }, scene.field, setup);
     RefineOptions options;
     options.fit_tilt = c.tilt;
+    // The tilt takes a third round: its first round's calibration, fitted on poses 0.2-4.9 m
+    // off, localized 3 of the 8 frames 16-20 cm off with 65-74 % of their points near a line
+    // (the bar 75 %), so the last round of two left them out; the second's localizes every
+    // frame within 5 cm, 92-100 % near a line.
+    if (c.tilt) options.rounds = 3;
     options.viewpoint_height_m = nominal.mirror.viewpoint_height_m;  // as the robot's drawings say
     const RefineResult r =
         refineCalibration(start, NearestLineGrid(FieldModel(scene.field)), names, observe, options);

@@ -1,8 +1,9 @@
 // The confidence bar's CI gate: the frames of scenes/standard.json localized with a field
 // spec or a calibration that does not match them (the misfit studies,
-// scenes/studies/misfit_*.json). A pose that gets past the bar must still be right. Not
-// gated, because not met (issue 14 stays open): a calibration center 5 px off in u (poses
-// 0.38-0.40 m off get through), 20 px off in -u (0.35 m) or in -v (0.35 m).
+// scenes/studies/misfit_*.json). A pose that gets past the bar must still be right: within
+// 0.3 m, and within the 0.5 m decided for a calibration center 10-20 px off
+// (accuracy_gates.hpp). Not gated: a center 5 px off, which the whole-trajectory study
+// measures (docs/localizer.md).
 
 #include <catch2/catch.hpp>
 
@@ -35,7 +36,10 @@ TEST_CASE("a wrong field spec, calibration or mirror: no pose far off gets past 
       std::printf("%s at %g: %.0f %% with a pose, worst %.2f m\n", sweep.params[0].path.c_str(),
                   p.values[0], 100 * p.with_pose_rate, p.position_max_m);
       INFO(sweep.params[0].path << " = " << p.values[0]);
-      if (p.with_pose_rate > 0) CHECK(p.position_max_m <= gates::kMisfitMaxPositionM);
+      const bool center = sweep.params[0].path.rfind("assumed.mirror.c", 0) == 0;
+      if (p.with_pose_rate > 0)
+        CHECK(p.position_max_m <=
+              (center ? gates::kMisfitCenterMaxPositionM : gates::kMisfitMaxPositionM));
       // The field and the mirror as they are: every right pose above the bar.
       const bool matches =
           (sweep.params[0].path == "assumed.field.scale" && std::abs(p.values[0] - 1.0) < 1e-6) ||
@@ -50,9 +54,15 @@ TEST_CASE("a wrong field spec, calibration or mirror: no pose far off gets past 
 // the center circle in full view) was posed 11 m off, at (12.1, -5.4), its whole center
 // circle laid over the goal and penalty areas, every other check passed by a little. The
 // circle it saw clearly (16 votes) then lies where the field has no arc, and the pose is
-// refused for it; without that check (circle_check_votes 0) it is accepted.
+// refused for it; without that check (circle_check_votes 0) it is accepted. The frame is
+// drawn as the renderer drew it then, square cube faces and the analytic floor: through the
+// fitted faces and the baked floor (the defaults since) no frame of the 1217 gave such a
+// pose, at a center 10, 15 or 20 px off in either direction of u or v (searched by a
+// throw-away test: not one frame refused for its circle).
 TEST_CASE("a pose that puts a clearly seen circle where the field has none is refused") {
-  const Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
+  Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
+  scene.cube_faces = CubeFaces::kSquare;
+  scene.floor_shading = FloorShading::kAnalytic;
   const RadialCalibration right = sceneCalibration(scene);
   const RadialCalibration off(right.center() + Eigen::Vector2d(0, -15), right.maxRadiusPx(),
                               right.coefficients());

@@ -534,14 +534,16 @@ TEST_CASE("the exposure's automatic instants follow the other robots' motion too
   CHECK(standing.lastTiming().instants == 1);
 }
 
-// Two renderers of one scene, one of them changed in how it draws (`change`), judged by the
-// bars for a new image (the issue "Speed by design"): the line masks agree on 99.5 % of the
-// line pixels or more, the mean grey difference is 1.5 levels or less, circle_visible within
-// 0.01, over frames 0, 150, 300 and 450 of standard.json and lab6x4.json.
+// Two renderers of one scene, drawing it as `reference` sets and as `change` sets, judged by
+// the bars for a new image (the issue "Speed by design"): the line masks agree on 99.5 % of
+// the line pixels or more, the mean grey difference is 1.5 levels or less, circle_visible
+// within 0.01, over frames 0, 150, 300 and 450 of standard.json and lab6x4.json.
 namespace {
-void checkRendersAlike(const std::function<void(Scene*)>& change) {
+void checkRendersAlike(const std::function<void(Scene*)>& reference,
+                       const std::function<void(Scene*)>& change) {
   for (const char* path : {"scenes/standard.json", "scenes/lab6x4.json"}) {
     Scene scene = loadScene(test::sourcePath(path));
+    reference(&scene);
     OmniRenderer before(scene);
     change(&scene);
     OmniRenderer after(scene);
@@ -575,7 +577,8 @@ void checkRendersAlike(const std::function<void(Scene*)>& change) {
 // Measured on 60 frames each of standard, occlusion/stress_drive, robustness/lab_like and
 // lab6x4: 99.99-100.00 %, 0.000-0.001 levels and 0.000 (docs/renderer.md).
 TEST_CASE("the baked paint distance renders the analytic warp's floor", "[gl]") {
-  checkRendersAlike([](Scene* s) { s->floor_shading = FloorShading::kBaked; });
+  checkRendersAlike([](Scene* s) { s->floor_shading = FloorShading::kAnalytic; },
+                    [](Scene* s) { s->floor_shading = FloorShading::kBaked; });
 }
 
 // cube_faces "fitted": each face as many texels as its samples need (768 x 1792 at the sides
@@ -583,12 +586,13 @@ TEST_CASE("the baked paint distance renders the analytic warp's floor", "[gl]") 
 // their edges moved by under a texel. Measured on the four scenes above: 99.79-99.90 % of the
 // line pixels alike, 0.033-0.045 levels, circle_visible within 0.008 (docs/renderer.md).
 TEST_CASE("fitted cube faces render what the square faces do", "[gl]") {
-  checkRendersAlike([](Scene* s) { s->cube_faces = CubeFaces::kFitted; });
+  checkRendersAlike([](Scene* s) { s->cube_faces = CubeFaces::kSquare; },
+                    [](Scene* s) { s->cube_faces = CubeFaces::kFitted; });
   Scene scene = loadScene(test::sourcePath("scenes/standard.json"));
   scene.cube_faces = CubeFaces::kFitted;
   const OmniRenderer fitted(scene);
   CHECK(fitted.cubeFaceTexels()[0] == std::array<int, 2>{768, 1792});
   CHECK(fitted.cubeFaceTexels()[4] == std::array<int, 2>{0, 0});  // nothing above
-  CHECK(OmniRenderer(loadScene(test::sourcePath("scenes/standard.json"))).cubeFaceTexels()[0] ==
-        std::array<int, 2>{1920, 1920});
+  scene.cube_faces = CubeFaces::kSquare;
+  CHECK(OmniRenderer(scene).cubeFaceTexels()[0] == std::array<int, 2>{1920, 1920});
 }

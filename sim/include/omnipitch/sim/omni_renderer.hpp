@@ -7,19 +7,20 @@
 // reflection, any mirror of revolution by exact reflection, or a team's calibration).
 // 1. Objects (robots, goals, ball, clutter) are drawn into a cube at the mirror's
 //    viewpoint: color, surface id, depth. Only the cube faces and face areas the rays use
-//    are drawn; the faces are square, or (scene.cube_faces fitted) as many texels along
-//    each axis as their samples need (the side faces' rows in elevation, finer than their
-//    columns in azimuth). The camera robot's own
+//    are drawn; each face has as many texels along each axis as its samples need
+//    (scene.cube_faces fitted, the default: the side faces' rows in elevation, finer than
+//    their columns in azimuth), or all are square (square). The camera robot's own
 //    body does not move in the robot frame: it is drawn once and baked, with each sample's floor
 //    point, into one per-sample table. The depth is cleared once every 8 frames; each frame draws
 //    into its own slice of the depth range, nearer than the earlier ones', so that what they left
 //    neither hides nor counts (the distance read back is exact in every slice).
 // 2. A warp pass shades each sample. Where the floor is nearer than any object along the
-//    ray, the floor point is moved into the field frame by the pose and the field's lines
-//    are evaluated there analytically (paint distance of every nearby line element,
-//    box-filtered over the sample's footprint on the floor): lines are exact and
-//    anti-aliased at any distance, and a sample shows a line when paint reaches into its
-//    cell. Otherwise the sample shows the object (or the own body).
+//    ray, the floor point is moved into the field frame by the pose and the paint's
+//    coverage over the sample's footprint on the floor is evaluated there, from the
+//    paint's distance: read from a table baked once per scene (scene.floor_shading baked,
+//    the default) or of every nearby line element (analytic, the exact reference). Lines
+//    are anti-aliased at any distance, and a sample shows a line when paint reaches into
+//    its cell. Otherwise the sample shows the object (or the own body).
 //    With a non-ideal mounting the floor is still exact; objects are sampled from the
 //    viewpoint's cube, a parallax of at most the rays' distance from the viewpoint
 //    (sub-millimetre for the mountings a what-if study sweeps; for a mirror that is not

@@ -160,8 +160,8 @@ struct Scene {
   SensorEffects sensor;
   int supersample = 1;   // rays per pixel along each axis (lines are anti-aliased analytically)
   int cube_face_px = 0;  // 0: chosen from the mirror
-  FloorShading floor_shading = FloorShading::kAnalytic;
-  CubeFaces cube_faces = CubeFaces::kSquare;
+  FloorShading floor_shading = FloorShading::kBaked;
+  CubeFaces cube_faces = CubeFaces::kFitted;
   std::uint64_t seed = 1;
 };
 
