@@ -37,8 +37,8 @@ constexpr double kMisfitMaxPositionM = 0.3;
 // whole trajectories by the studies misfit_center_whole_u and _v (docs/localizer.md); the
 // gate holds it on 30 frames. The 0.3 m above stopped images 99.8 % alike: through the
 // fitted cube faces one of the 30 frames at 15 px off in u is posed 0.42 m off (0.28 m
-// through the square faces); over the whole trajectory the square faces let 0.40 m through
-// there too.
+// through the square faces); over the whole trajectory 0.42 m gets through there with the
+// fitted faces and the baked floor, 0.40 m with the square faces and the analytic floor.
 constexpr double kMisfitCenterMaxPositionM = 0.5;
 
 // Over time (the tracker, `eval --track`), errors unfolded: the pose itself must be right,
