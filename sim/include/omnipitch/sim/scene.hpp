@@ -119,15 +119,15 @@ struct SceneCameraSpec {
 };
 
 /// How the warp shades the floor's lines: the paint distance of each line element of the
-/// sample's cell, or the nearest paint's distance baked once per scene and read back
-/// (PaintDistanceTexture; the same floor, not yet the default: docs/renderer.md says what
-/// holds it back).
+/// sample's cell (the exact reference), or the nearest paint's distance baked once per scene
+/// and read back (PaintDistanceTexture, the default: the same floor, its warp faster;
+/// docs/renderer.md).
 enum class FloorShading { kAnalytic, kBaked };
 
 /// How large the cube's faces are: all square at cube_face_px, in the cube map's orientation
-/// (the default), or each as many columns and rows as its own samples need, the side faces
-/// with their rows in elevation (768 x 1792 at the sides for the default mirror: the cube
-/// pass twice as fast; not yet the default, docs/renderer.md says what holds it back).
+/// (the cube map's bytes), or each as many columns and rows as its own samples need, the side
+/// faces with their rows in elevation (the default: 768 x 1792 at the sides for the default
+/// mirror, the cube pass twice as fast; docs/renderer.md).
 enum class CubeFaces { kSquare, kFitted };
 
 struct Scene {
