@@ -175,11 +175,12 @@ void main() {
 }
 )";
 
-// Each output sample. The floor is shaded here, exactly: the sample's floor point (fixed
-// in the robot frame, precomputed from the mirror model) is moved into the field frame
-// and the paint distance of the field's lines is evaluated there, anti-aliased over the
-// sample's footprint. Objects come from the cube and win where they are nearer than
-// the floor along the ray.
+// Each output sample. The floor is shaded here: the sample's floor point (fixed in the
+// robot frame, precomputed from the mirror model) is moved into the field frame and the
+// paint's distance there (of the field's line elements, or read from the baked table with
+// floor_shading baked) gives its coverage, anti-aliased over the sample's footprint.
+// Objects come from the cube and win where they are nearer than the floor along the ray.
+//
 // Element counts the warp shader's uniform arrays hold; the renderer checks the field
 // against them (FieldLineTable). Every field in scenes/ has 17 segments, 5 or 7 arcs (a lab
 // field's penalty arcs) and 3 disks: room for fields with more markings, and all of them

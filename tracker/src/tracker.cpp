@@ -367,9 +367,10 @@ bool Tracker::goodFit(const ModelFit& f) const {
          f.on_field_inlier_fraction >= options_.min_inlier_fraction;
 }
 
-ModelFit Tracker::fitAtPrediction(const std::vector<Eigen::Vector2d>& points, bool moved) const {
+ModelFit Tracker::fitAtPrediction(const std::vector<Eigen::Vector2d>& points) const {
   const ModelFitOptions& fit = localizer_.options().fit;
   const double h = options_.exposure_frames / 2;
+  const bool moved = motion_.t.squaredNorm() > 0 || motion_.theta != 0;
   if (h > 0 && moved) {
     // The motion from the exposure's middle (the frame's instant) to its end: that share of
     // the frame's motion.
@@ -395,7 +396,7 @@ void Tracker::follow(Localization* observation, const std::optional<Pose2>& odom
   HoughSegments seen = observation->hough;
   if (lo.model_fit && lo.near_lines) admitNearLines(&seen, localizer_.grid(), pose_, lo.fit);
   const std::vector<Eigen::Vector2d> points = samplePoints(seen.kept, lo.fit.sample_step_m);
-  const ModelFit at_prediction = fitAtPrediction(points, odometry.has_value());
+  const ModelFit at_prediction = fitAtPrediction(points);
   const Eigen::Matrix3d r_prediction = measurementCovariance(at_prediction);
   const bool good = goodFit(at_prediction);
   // The wheels and the lines disagree beyond the noise: a slip.

@@ -197,9 +197,10 @@ class Tracker {
   // No track yet: the localizer's pose starts one, on the start half.
   void start(Localization* observation, Step* step);
   bool goodFit(const ModelFit& fit) const;
-  // The model fit of `points` at the prediction; with an exposure (exposure_frames) and a
-  // motion, the middle of the fits from the exposure's start and end where both are good.
-  ModelFit fitAtPrediction(const std::vector<Eigen::Vector2d>& points, bool moved) const;
+  // The model fit of `points` at the prediction; with an exposure (exposure_frames) and the
+  // last prediction's motion (motion_), the middle of the fits from the exposure's start
+  // and end where both are good.
+  ModelFit fitAtPrediction(const std::vector<Eigen::Vector2d>& points) const;
   void predict(const std::optional<Pose2>& odometry);
   // The covariance of a fit's pose as a measurement (see fit_sigma_m).
   Eigen::Matrix3d measurementCovariance(const ModelFit& fit) const;
