@@ -16,6 +16,20 @@ OMNIPITCH_SANITIZER_PACKAGES=(clang-14 libclang-rt-14-dev)
 # The one-node Slurm cluster of scripts/slurm-local.
 OMNIPITCH_SLURM_PACKAGES=(slurm-wlm munge)
 
+# The sanitizers' run-time options for the sanitizer build's tests and the fuzzers.
+# intercept_tls_get_addr=0: clang 14's runtime (like every one up to LLVM 16) takes a
+# dynamic TLS block that happens to start 16 bytes past a page for a glibc 2.19 block and
+# reads a size and start from the two words before it; LeakSanitizer's tracer then scans
+# that garbage range at exit and dies ("Tracer caught signal 11") after every assertion
+# passed. Mesa's drivers hold dynamic TLS, so it struck tests that render, one in a few
+# hundred at random (CI, twice). Without the interceptor no dynamic TLS block is scanned;
+# the leak check of the heap and of every thread's stack and static TLS stays.
+sanitizer_env() {
+  export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:intercept_tls_get_addr=0
+  export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  export LSAN_OPTIONS="suppressions=$PWD/.ci/lsan.supp:print_suppressions=0"
+}
+
 log() { printf '== %s\n' "$*" >&2; }
 
 # Installs the packages of OMNIPITCH_PACKAGES that are not installed yet; nothing when all are.
