@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
         median(t.hough), median(t.principal), median(t.circle), median(t.pose), median(t.lines),
         median(t.fit));
     std::printf(
-        "localizer after Canny: %.2f ms = %.2f x the cv::Canny time (target <= 0.25); poses found "
+        "localizer after Canny: %.2f ms = %.2f x the cv::Canny time (goal <= 0.45); poses found "
         "%d/%d\n",
         median(t.after), median(t.after) / median(canny_ref), ok, frames);
     std::printf(

@@ -198,14 +198,13 @@ std::vector<Pose2> Localizer::poseHypotheses(Localization* r, std::size_t* from_
 }
 
 std::size_t Localizer::fitBest(Localization* r, const std::vector<Pose2>& poses,
-                               std::size_t from_circle, double floor_grey) const {
+                               std::size_t from_circle, double floor_grey, bool* weighed) const {
   // Score them all on a coarse sampling, refine the best few on the fine one.
   const std::vector<Eigen::Vector2d> coarse_points =
       samplePoints(r->hough.kept, options_.fit.coarse_sample_step_m);
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    r->hypotheses.push_back(
-        {poses[i], i < from_circle, countInliers(coarse_points, grid_, poses[i], options_.fit)});
-  }
+  const std::vector<int> coarse_inliers = countInliers(coarse_points, grid_, poses, options_.fit);
+  for (std::size_t i = 0; i < poses.size(); ++i)
+    r->hypotheses.push_back({poses[i], i < from_circle, coarse_inliers[i]});
   std::stable_sort(r->hypotheses.begin(), r->hypotheses.end(), [](const auto& a, const auto& b) {
     return a.coarse_inliers > b.coarse_inliers;
   });
@@ -215,7 +214,7 @@ std::size_t Localizer::fitBest(Localization* r, const std::vector<Pose2>& poses,
       r->hypotheses.size(),
       static_cast<std::size_t>(options_.fit.refined_hypotheses + options_.fit.fallback_hypotheses));
   std::size_t refined = 0;
-  bool judged = false;  // r->estimate is r->fit's
+  bool judged = false;  // r->estimate, r->support and r->beyond are r->fit's
   for (std::size_t k = 0; k < most; ++k) {
     // A runner-up far behind on the coarse score is not worth refining.
     if (k > 0 && r->hypotheses[k].coarse_inliers <
@@ -250,10 +249,13 @@ std::size_t Localizer::fitBest(Localization* r, const std::vector<Pose2>& poses,
   }
   if (refined > 0 && options_.near_lines) {
     r->near_lines = admitNearLines(&r->hough, grid_, r->fit.field_from_robot, options_.fit);
-    if (r->near_lines > 0)
+    if (r->near_lines > 0) {
       r->fit = fitFieldModel(samplePoints(r->hough.kept, options_.fit.sample_step_m), grid_,
                              r->fit.field_from_robot, options_.fit);
+      judged = false;
+    }
   }
+  *weighed = judged;
   return refined;
 }
 
@@ -266,8 +268,9 @@ void Localizer::chooseByModelFit(Localization* r) const {
   const std::vector<Pose2> poses = poseHypotheses(r, &from_circle);
   const auto t0 = Clock::now();
   const double floor_grey = poses.empty() ? 0.0 : medianFloorGrey(r->frame, detector_.mask());
-  const std::size_t refined = fitBest(r, poses, from_circle, floor_grey);
-  if (refined > 0) weighEvidence(r, floor_grey);
+  bool weighed = false;
+  const std::size_t refined = fitBest(r, poses, from_circle, floor_grey, &weighed);
+  if (refined > 0 && !weighed) weighEvidence(r, floor_grey);
   r->ms.fit = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   if (refined == 0) {
     r->estimate.failure = PoseFailure::kNoHypothesis;

@@ -72,30 +72,41 @@ Score evaluate(const std::vector<Eigen::Vector2d>& points, const std::vector<dou
   Score s;
   const PointMap to_field(pose);
   if (d2_out != nullptr) d2_out->resize(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector2d q = to_field(points[i]);
-    // Off the grid a point is metres from every line: an outlier, not worth the search.
-    const std::optional<Eigen::Vector2d> nearest = model.nearestOnGrid(q);
-    if (!nearest) {
-      s.cost += 1.0;
-      if (d2_out != nullptr) (*d2_out)[i] = kOffGrid;
-      continue;
+  // In blocks: every point's cell first, then the measures (NearestLineGrid::cellEntry).
+  constexpr std::size_t kBlock = 32;
+  Eigen::Vector2d field[kBlock];
+  std::uint64_t cells[kBlock];
+  for (std::size_t begin = 0; begin < points.size(); begin += kBlock) {
+    const std::size_t n = std::min(kBlock, points.size() - begin);
+    for (std::size_t k = 0; k < n; ++k) {
+      field[k] = to_field(points[begin + k]);
+      cells[k] = model.cellEntry(field[k]);
     }
-    const Eigen::Vector2d v = q - *nearest;
-    const double d2 = v.squaredNorm();
-    if (d2_out != nullptr) (*d2_out)[i] = d2;
-    s.cost += std::min(d2 / tol2[i], 1.0);
-    if (d2 > tol2[i]) continue;
-    ++s.inliers;
-    s.inlier_ss += d2;
-    if (jtj == nullptr || d2 < 1e-24) continue;
-    const double d = std::sqrt(d2);
-    const Eigen::Vector2d n = v / d;
-    const Eigen::Vector2d r = q - pose.t;
-    const Eigen::Vector3d j(n.x(), n.y(), n.y() * r.x() - n.x() * r.y());
-    const double w = weights != nullptr ? (*weights)[i] : 1.0 / tol2[i];
-    *jtj += w * j * j.transpose();
-    *jtr += w * j * d;
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t i = begin + k;
+      // Off the grid a point is metres from every line: an outlier, not worth the search.
+      if (cells[k] == NearestLineGrid::kOffGridEntry) {
+        s.cost += 1.0;
+        if (d2_out != nullptr) (*d2_out)[i] = kOffGrid;
+        continue;
+      }
+      const Eigen::Vector2d& q = field[k];
+      const Eigen::Vector2d v = q - model.nearestInCell(cells[k], q);
+      const double d2 = v.squaredNorm();
+      if (d2_out != nullptr) (*d2_out)[i] = d2;
+      s.cost += std::min(d2 / tol2[i], 1.0);
+      if (d2 > tol2[i]) continue;
+      ++s.inliers;
+      s.inlier_ss += d2;
+      if (jtj == nullptr || d2 < 1e-24) continue;
+      const double d = std::sqrt(d2);
+      const Eigen::Vector2d nv = v / d;
+      const Eigen::Vector2d r = q - pose.t;
+      const Eigen::Vector3d j(nv.x(), nv.y(), nv.y() * r.x() - nv.x() * r.y());
+      const double w = weights != nullptr ? (*weights)[i] : 1.0 / tol2[i];
+      *jtj += w * j * j.transpose();
+      *jtr += w * j * d;
+    }
   }
   return s;
 }
@@ -299,10 +310,15 @@ std::vector<Eigen::Vector2d> samplePoints(const std::vector<HoughSegment>& kept,
   return points;
 }
 
-int countInliers(const std::vector<Eigen::Vector2d>& points, const NearestLineGrid& model,
-                 const Pose2& pose, const ModelFitOptions& options) {
-  return evaluate(points, squaredTolerances(points, options), model, pose, nullptr, nullptr)
-      .inliers;
+std::vector<int> countInliers(const std::vector<Eigen::Vector2d>& points,
+                              const NearestLineGrid& model, const std::vector<Pose2>& poses,
+                              const ModelFitOptions& options) {
+  const std::vector<double> tol2 = squaredTolerances(points, options);
+  std::vector<int> counts;
+  counts.reserve(poses.size());
+  for (const Pose2& pose : poses)
+    counts.push_back(evaluate(points, tol2, model, pose, nullptr, nullptr).inliers);
+  return counts;
 }
 
 namespace {
@@ -392,11 +408,11 @@ ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const Nearest
   fit.on_field_inlier_fraction =
       d.empty() ? 0.0 : static_cast<double>(on_field_inliers) / static_cast<double>(d.size());
   if (!d.empty()) {
-    std::sort(d.begin(), d.end());
-    fit.median_distance_m = quantileOfSorted(d, 0.5);
-    fit.p90_distance_m = quantileOfSorted(d, 0.9);
-    fit.within_15cm = static_cast<double>(std::upper_bound(d.begin(), d.end(), 0.15) - d.begin()) /
-                      static_cast<double>(d.size());
+    fit.median_distance_m = quantile(d, 0.5);
+    fit.p90_distance_m = quantile(d, 0.9);
+    fit.within_15cm =
+        static_cast<double>(std::count_if(d.begin(), d.end(), [](double m) { return m <= 0.15; })) /
+        static_cast<double>(d.size());
   }
   return fit;
 }

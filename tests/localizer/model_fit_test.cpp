@@ -80,7 +80,7 @@ TEST_CASE("the model fit pulls a perturbed pose back onto the field's lines") {
   const ModelFit scored = fitFieldModel(points, grid, start, score_only);
   CHECK((scored.field_from_robot.t - start.t).norm() < 1e-12);
   CHECK(scored.median_distance_m > 0.03);
-  CHECK(countInliers(points, grid, truth, o) == fit.points);
+  CHECK(countInliers(points, grid, {truth}, o) == std::vector<int>{fit.points});
 }
 
 TEST_CASE("a start beyond the tolerance is drawn in by the wider first refinement") {
@@ -184,8 +184,11 @@ TEST_CASE("the model fit keeps its pose among outliers and scores a wrong pose l
   CHECK(std::abs(wrapAngle(fit.field_from_robot.theta - truth.theta)) < 0.2 * M_PI / 180);
   CHECK(fit.inlier_fraction > 0.7);
   // A metre off, most points miss the lines.
-  const int wrong = countInliers(points, grid, Pose2(truth.x() + 1.0, truth.y(), truth.theta), o);
-  CHECK(wrong < fit.inliers / 2);
+  // Scored together with the truth, each pose is scored as alone.
+  const std::vector<int> counts =
+      countInliers(points, grid, {Pose2(truth.x() + 1.0, truth.y(), truth.theta), truth}, o);
+  CHECK(counts[0] < fit.inliers / 2);
+  CHECK(counts[1] == countInliers(points, grid, {truth}, o)[0]);
 }
 
 TEST_CASE("the straight lines alone give a hypothesis at the pose") {

@@ -31,11 +31,25 @@ class NearestLineGrid {
   /// The nearest point of any line's centerline: FieldModel::nearestCenterlinePoint.
   Eigen::Vector2d nearestCenterlinePoint(const Eigen::Vector2d& p_in_field) const;
   /// The same for a point on the grid, none for one off it: covers() and the query in one.
-  /// Inline: the model fit asks it some ten thousand times a frame.
   std::optional<Eigen::Vector2d> nearestOnGrid(const Eigen::Vector2d& p_in_field) const {
+    const std::uint64_t entry = cellEntry(p_in_field);
+    if (entry == kOffGridEntry) return std::nullopt;
+    return nearestInCell(entry, p_in_field);
+  }
+  /// nearestOnGrid in two steps, for many points: what the grid holds for a point's cell
+  /// (kOffGridEntry off the grid), then the nearest point among that cell's candidates. A
+  /// caller that looks up a batch of points' cells before it measures any lets the
+  /// lookups' cache misses overlap: the model fit's points fall in cells all over a grid
+  /// of 200 kB that the frame's Canny has evicted, and one at a time they made the
+  /// hypotheses' scoring 3 times slower than on a warm grid. Inline: the model fit asks
+  /// them some ten thousand times a frame.
+  static constexpr std::uint64_t kOffGridEntry = ~std::uint64_t{0};
+  std::uint64_t cellEntry(const Eigen::Vector2d& p_in_field) const {
     const std::ptrdiff_t cell = cellOf(p_in_field);
-    if (cell < 0) return std::nullopt;
-    const std::uint32_t word = cells_[static_cast<std::size_t>(cell)];
+    return cell < 0 ? kOffGridEntry : cells_[static_cast<std::size_t>(cell)];
+  }
+  Eigen::Vector2d nearestInCell(std::uint64_t entry, const Eigen::Vector2d& p_in_field) const {
+    const std::uint32_t word = static_cast<std::uint32_t>(entry);
     const std::uint32_t count = word >> 24;
     const std::uint8_t* more = count > kInline ? &overflow_[word & 0xffffffu] : nullptr;
     Eigen::Vector2d best = p_in_field;

@@ -170,9 +170,10 @@ class Localizer {
   std::vector<Pose2> poseHypotheses(Localization* r, std::size_t* from_circle) const;
   // Scores `poses` coarsely into r->hypotheses and refines the best few into r->fit, more
   // while the best would be refused; how many were refined (0: none to refine).
-  // `floor_grey`: medianFloorGrey of the frame, for weighEvidence.
+  // `floor_grey`: medianFloorGrey of the frame, for weighEvidence. `*weighed`: whether
+  // r->support and r->beyond are already r->fit's (weighed for a runner-up's turn).
   std::size_t fitBest(Localization* r, const std::vector<Pose2>& poses, std::size_t from_circle,
-                      double floor_grey) const;
+                      double floor_grey, bool* weighed) const;
   // The evidence about r->fit beyond its own points: r->support and r->beyond.
   void weighEvidence(Localization* r, double floor_grey) const;
   // The fitted pose taken or refused by the evidence checks, into r->estimate.

@@ -197,9 +197,10 @@ LineSupport lineSupport(const std::vector<ModelLinePoint>& model_points,
 std::vector<Eigen::Vector2d> samplePoints(const std::vector<HoughSegment>& kept,
                                           double sample_step_m);
 
-/// The number of `points` (robot frame) near a line at `pose`: the score alone.
-int countInliers(const std::vector<Eigen::Vector2d>& points, const NearestLineGrid& model,
-                 const Pose2& pose, const ModelFitOptions& options);
+/// The number of `points` (robot frame) near a line at each of `poses`: the score alone.
+std::vector<int> countInliers(const std::vector<Eigen::Vector2d>& points,
+                              const NearestLineGrid& model, const std::vector<Pose2>& poses,
+                              const ModelFitOptions& options);
 
 /// Scores `initial` on `points` (robot frame) and, if asked, refines it; with `capture_m`
 /// > 0, from where a refinement at tolerances capture_m wider takes `initial`.
