@@ -40,8 +40,8 @@ class NearestLineGrid {
   /// (kOffGridEntry off the grid), then the nearest point among that cell's candidates. A
   /// caller that looks up a batch of points' cells before it measures any lets the
   /// lookups' cache misses overlap: the model fit's points fall in cells all over a grid
-  /// of 200 kB that the frame's Canny has evicted, and one at a time they made the
-  /// hypotheses' scoring 3 times slower than on a warm grid. Inline: the model fit asks
+  /// (240 kB for an MSL field) that the frame's Canny has evicted, and one at a time they
+  /// made the hypotheses' scoring 3 times slower than on a warm grid. Inline: the model fit asks
   /// them some ten thousand times a frame.
   static constexpr std::uint64_t kOffGridEntry = ~std::uint64_t{0};
   std::uint64_t cellEntry(const Eigen::Vector2d& p_in_field) const {
