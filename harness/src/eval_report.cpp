@@ -233,7 +233,7 @@ std::string halvesMarkdown(const EvalResult& r) {
       << fmt::format("{:.1f}", 100 * r.wrong_half_share) << " %, the half unknown (neither "
       << "right nor wrong) " << fmt::format("{:.1f}", 100 * r.half_unknown_share)
       << " %. The odometry as the lines calibrate it, at the end: scale "
-      << fmt::format("{:.4f} / {:.4f} (x / y), drift {:+.3f} deg/m; slips seen in {} frames",
+      << fmt::format("{:.4f} / {:.4f} (x / y), drift {:+.3f} deg/m; {} frames in a slip",
                      t.odometry_scale.x(), t.odometry_scale.y(),
                      t.odometry_drift_rad_per_m * kDegPerRad, t.frames_slipping)
       << ". Frames lost: " << t.frames_lost << "; relocalized: " << t.relocalizations << ".\n\n";

@@ -125,8 +125,8 @@ TEST_CASE("bad odometry on a path no option was chosen on: the goals hold, the s
   CHECK(r.track_summary.right_half_share_after_1s >= gates::kTrackMinRightHalf);
   CHECK(r.summary.position_m.p95 <= gates::kTrackMaxPositionP95M);
   CHECK(r.summary.position_m.max <= gates::kTrackMaxPositionSlipM);
-  // Both scales within 1 % of 0.9: along x from 10 m of travel on, along y from 20 m (the
-  // first slip, at 10 m, pushes it 1.9 % off for a while; measured: 0.86 % and 0.57 %).
+  // Both scales within 1 % of 0.9: along x from 10 m of travel on, along y from 20 m (it
+  // sits 1.0-1.6 % off until 15 m, docs/tracker.md; measured: 0.52 % and 0.47 %).
   double worst_x = 0, worst_y = 0;
   const std::vector<Travel> travel = travelled(r.records);
   for (std::size_t i = 0; i < r.records.size(); ++i) {

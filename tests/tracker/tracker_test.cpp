@@ -100,6 +100,12 @@ TEST_CASE("tracker options are checked and statuses have stable names") {
   o.lost_frames = 0;
   CHECK_THROWS_WITH(o.check(), Catch::Contains("lost_frames"));
   o = {};
+  o.slip_hold_frames = 0;  // a slip lasts its own frame at least
+  CHECK_THROWS_WITH(o.check(), Catch::Contains("slip_hold_frames") && Catch::Contains(">= 1"));
+  o = {};
+  o.slip_rollback_frames = -1;
+  CHECK_THROWS_WITH(o.check(), Catch::Contains("slip_rollback_frames"));
+  o = {};
   o.exposure_frames = 1.5;  // a shutter open longer than the frame interval
   CHECK_THROWS_WITH(o.check(), Catch::Contains("exposure_frames") && Catch::Contains("0 .. 1"));
   CHECK(std::string(trackStatusText(TrackStatus::kRelocalized)) == "relocalized");
@@ -158,6 +164,60 @@ TEST_CASE("a robot that never moves sideways learns its x scale and no y scale f
   CHECK(std::abs(scale.x() - 1.03) <= 0.01);
   CHECK(std::abs(scale.y() - 1.0) <= 0.01);
   for (const Step& s : steps) CHECK(s.error.position_m <= 0.05);
+}
+
+TEST_CASE("a slip does not drag the odometry's calibration", "[long]") {
+  Setup setup;
+  // 12 m straight ahead along +x, the wheels reporting 1.03 times the motion, and from
+  // frame 120 (8 m out) 0.4 times that for 15 frames (the wheels lose their grip: they
+  // report less than the robot moved). The x scale is still learning upwards there, toward
+  // 1.03 (the test above); the slip drags it down.
+  // Two trackers on the same frames: the default slip (it lasts slip_hold_frames, and what the
+  // calibration learned just before it was seen is undone) and a slip of its fit's frame
+  // alone, with nothing undone.
+  std::vector<Pose2> truth;
+  for (int i = 0; i < 180; ++i) truth.push_back(Pose2(-6.0 + 0.0667 * i, -3.0, 0.0));
+  TrackerOptions brief;
+  brief.slip_hold_frames = 1;
+  brief.slip_rollback_frames = 0;
+  Tracker tracker(setup.localizer, truth.front(), TrackerOptions{});
+  Tracker brief_tracker(setup.localizer, truth.front(), brief);
+  NoisyOdometry odometry(7);
+  constexpr int kSlipFrom = 120, kSlipFrames = 15;
+  double before = 0, brief_before = 0, moved = 0, brief_moved = 0, worst_m = 0;
+  int slip_frames = 0;
+  for (int i = 0; i < static_cast<int>(truth.size()); ++i) {
+    const RenderedFrame frame = setup.renderer.render(truth[i], i);
+    std::optional<Pose2> odo;
+    if (i > 0) {
+      odo = odometry(truth[i - 1], truth[i]);
+      if (i >= kSlipFrom && i < kSlipFrom + kSlipFrames)
+        *odo = Pose2(0.4 * odo->x(), 0.4 * odo->y(), odo->theta);
+    }
+    const TrackResult r = tracker.track(frame.image, odo);
+    const TrackResult b = brief_tracker.track(frame.image, odo);
+    REQUIRE(r.ok);
+    REQUIRE(b.ok);
+    worst_m = std::max(worst_m, poseErrors(r.field_from_robot, truth[i]).position_m);
+    if (i == kSlipFrom - 1) {
+      before = r.odometry_scale.x();
+      brief_before = b.odometry_scale.x();
+    }
+    if (i >= kSlipFrom) {
+      moved = std::max(moved, before - r.odometry_scale.x());
+      brief_moved = std::max(brief_moved, brief_before - b.odometry_scale.x());
+      slip_frames += r.slipping ? 1 : 0;
+    }
+  }
+  std::printf(
+      "a slip x0.4 for 15 frames at 8 m: the x scale %.4f before it (true 1.03), at most %.4f "
+      "below that after it (a slip of one frame, nothing undone: %.4f before, %.4f below); %d "
+      "slip frames; position error at most %.3f m\n",
+      before, moved, brief_before, brief_moved, slip_frames, worst_m);
+  CHECK(moved <= 0.002);  // 0.2 % of the scale
+  CHECK(moved < brief_moved);
+  CHECK(slip_frames >= kSlipFrames);
+  CHECK(worst_m <= 0.12);
 }
 
 TEST_CASE("a robot carried elsewhere is found again within 10 frames") {
@@ -258,7 +318,7 @@ TEST_CASE(
     if (f.whole != nullptr)
       CHECK_THROWS_WITH(f.set(o, before + 0.5), Catch::Contains("expected a whole number"));
   }
-  CHECK(names.size() == 25);  // every field of TrackerOptions (tracker.cpp asserts its size)
+  CHECK(names.size() == 27);  // every field of TrackerOptions (tracker.cpp asserts its size)
   CHECK_NOTHROW(o.check());
   // The tracker's page lists each as its flag and its sweep path.
   std::ifstream in(omnipitch::test::sourcePath("docs/tracker.md"));

@@ -102,6 +102,10 @@ void TrackerOptions::check() const {
     s << "'lost_frames' = " << lost_frames << ": expected >= 1";
   if (s.str().empty() && kidnap_frames < 1)
     s << "'kidnap_frames' = " << kidnap_frames << ": expected >= 1";
+  if (s.str().empty() && slip_hold_frames < 1)
+    s << "'slip_hold_frames' = " << slip_hold_frames << ": expected >= 1";
+  if (s.str().empty() && slip_rollback_frames < 0)
+    s << "'slip_rollback_frames' = " << slip_rollback_frames << ": expected >= 0";
   if (!s.str().empty()) throw InputError("tracker option " + s.str());
 }
 
@@ -125,7 +129,7 @@ void TrackerOptionField::set(TrackerOptions& options, double value) const {
 const std::vector<TrackerOptionField>& trackerOptionFields() {
   using T = TrackerOptions;
   // A field added to TrackerOptions is added here too: flags and sweep paths come from this.
-  static_assert(sizeof(T) == 23 * sizeof(double) + 2 * sizeof(int),
+  static_assert(sizeof(T) == 23 * sizeof(double) + 4 * sizeof(int),
                 "TrackerOptions changed: update trackerOptionFields()");
   const auto real = [](const char* name, const char* unit, const char* help, double T::*field) {
     return TrackerOptionField{name, unit, help, field, nullptr};
@@ -192,8 +196,13 @@ const std::vector<TrackerOptionField>& trackerOptionFields() {
            "pose, not the calibration",
            &T::slip_mahalanobis),
       real("slip_sigma_m_per_m", "m per m",
-           "after a slip, the next prediction's translation noise per metre, at least",
-           &T::slip_sigma_m_per_m),
+           "a slip's predictions: translation noise per metre, at least", &T::slip_sigma_m_per_m),
+      whole("slip_hold_frames", "frames",
+            "a slip lasts this many frames from the last fit that said so (1: that frame alone)",
+            &T::slip_hold_frames),
+      whole("slip_rollback_frames", "frames",
+            "what the calibration learned in this many frames before a slip was seen is undone",
+            &T::slip_rollback_frames),
       real("exposure_frames", "frame intervals 0..1",
            "the shutter's open time times the frame rate: the fit at the prediction is made "
            "from the exposure's start and end and their middle taken (0: an instant)",
@@ -224,7 +233,9 @@ void Tracker::restart(const Pose2& pose, double log_odds) {
   cov_.topLeftCorner<3, 3>() = Eigen::Vector3d(sm * sm, sm * sm, sr * sr).asDiagonal();
   cov_.topRightCorner<3, 3>().setZero();
   cov_.bottomLeftCorner<3, 3>().setZero();
+  slip_frames_left_ = 0;
   slipping_ = false;
+  calibration_history_.clear();
   log_odds_ = std::clamp(log_odds, -options_.max_log_odds, options_.max_log_odds);
   frames_uncorrected_ = 0;
   frames_elsewhere_ = 0;
@@ -262,10 +273,10 @@ void Tracker::predict(const std::optional<Pose2>& odometry) {
   motion_ = odometry ? d : Pose2();
   const Pose2 moved = pose_ * d;
   pose_ = Pose2(moved.x(), moved.y(), wrapAngle(moved.theta));
+  reported_distance_m_ = distance;
   double sigma_m = options_.no_odometry_sigma_m, sigma_rad = options_.no_odometry_sigma_rad;
   if (odometry) {
-    sigma_m = std::max(options_.odometry_floor_m, options_.odometry_sigma_m_per_m * distance);
-    if (slipping_) sigma_m = std::max(sigma_m, options_.slip_sigma_m_per_m * distance);
+    sigma_m = translationSigma(distance, slipping_);
     sigma_rad =
         std::max(options_.odometry_floor_rad, options_.odometry_sigma_rad_per_rad * turn +
                                                   options_.odometry_sigma_rad_per_m * distance);
@@ -281,6 +292,29 @@ void Tracker::predict(const std::optional<Pose2>& odometry) {
       walk_drift * walk_drift * distance;
   cov_ = f * cov_ * f.transpose();
   cov_.diagonal() += q;
+}
+
+double Tracker::translationSigma(double distance_m, bool slip) const {
+  const double sigma =
+      std::max(options_.odometry_floor_m, options_.odometry_sigma_m_per_m * distance_m);
+  return slip ? std::max(sigma, options_.slip_sigma_m_per_m * distance_m) : sigma;
+}
+
+void Tracker::beginSlip() {
+  if (options_.slip_rollback_frames > 0 && !calibration_history_.empty()) {
+    // The calibration before the slip's first frames, and no correlation of the pose with
+    // it: what correlation there is, those frames built.
+    odometry_k_ = calibration_history_.front().k;
+    cov_.bottomRightCorner<3, 3>() = calibration_history_.front().cov;
+    cov_.topRightCorner<3, 3>().setZero();
+    cov_.bottomLeftCorner<3, 3>().setZero();
+  }
+  // This frame's prediction as a slip's would have been: its fit moves the pose all the
+  // way, instead of a part of it that the next prediction then starts from.
+  const double normal = translationSigma(reported_distance_m_, false);
+  const double slip = translationSigma(reported_distance_m_, true);
+  cov_(0, 0) += slip * slip - normal * normal;
+  cov_(1, 1) += slip * slip - normal * normal;
 }
 
 Eigen::Matrix3d Tracker::measurementCovariance(const ModelFit& fit) const {
@@ -390,6 +424,11 @@ ModelFit Tracker::fitAtPrediction(const std::vector<Eigen::Vector2d>& points) co
 
 void Tracker::follow(Localization* observation, const std::optional<Pose2>& odometry, Step* step) {
   const LocalizerOptions& lo = localizer_.options();
+  if (options_.slip_rollback_frames > 0) {
+    calibration_history_.push_back({odometry_k_, cov_.bottomRightCorner<3, 3>()});
+    const auto kept = static_cast<std::size_t>(options_.slip_rollback_frames) + 1;
+    if (calibration_history_.size() > kept) calibration_history_.pop_front();
+  }
   predict(odometry);
   // Lines through or near the robot that lie on a line at the prediction count too; a
   // copy, so that the localizer below starts from what the noise filter kept.
@@ -399,11 +438,14 @@ void Tracker::follow(Localization* observation, const std::optional<Pose2>& odom
   const ModelFit at_prediction = fitAtPrediction(points);
   const Eigen::Matrix3d r_prediction = measurementCovariance(at_prediction);
   const bool good = goodFit(at_prediction);
-  // The wheels and the lines disagree beyond the noise: a slip.
+  // The wheels and the lines disagree beyond the noise: a slip, beginning or going on.
   const bool slip =
       good && mahalanobis(at_prediction.field_from_robot, r_prediction) > options_.slip_mahalanobis;
+  if (slip && !slipping_ && odometry) beginSlip();
+  if (slip) slip_frames_left_ = options_.slip_hold_frames;
+  const bool in_slip = slip_frames_left_ > 0;
   if (good && withinGate(at_prediction.field_from_robot, r_prediction)) {
-    correct(at_prediction.field_from_robot, r_prediction, /*calibrate=*/!slip);
+    correct(at_prediction.field_from_robot, r_prediction, /*calibrate=*/!in_slip);
     step->fit = at_prediction;
     step->corrected = true;
   } else if (good) {
@@ -412,7 +454,8 @@ void Tracker::follow(Localization* observation, const std::optional<Pose2>& odom
     grow.head<3>().setConstant(std::sqrt(options_.rejected_fit_inflation));
     cov_ = grow.asDiagonal() * cov_ * grow.asDiagonal();
   }
-  slipping_ = slip;
+  slipping_ = in_slip;
+  if (slip_frames_left_ > 0) --slip_frames_left_;
   // While the localizer has seen the robot elsewhere, it looks again every frame.
   if (!step->corrected || frames_elsewhere_ > 0) lookAgain(observation, at_prediction, step);
   if (!step->corrected) {

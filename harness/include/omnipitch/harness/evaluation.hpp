@@ -118,7 +118,7 @@ struct TrackSummary {
   double right_half_share_after_1s = 0;  // of the frames after the first second: a pose on
                                          // the robot's half, the half known
   int frames_lost = 0;                   // with the status lost
-  int frames_slipping = 0;               // a slip seen (TrackResult::slipping)
+  int frames_slipping = 0;               // a slip's frames (TrackResult::slipping)
   // The odometry's calibration at the last frame with a pose (frames.csv: every frame's).
   Eigen::Vector2d odometry_scale{1.0, 1.0};
   double odometry_drift_rad_per_m = 0;

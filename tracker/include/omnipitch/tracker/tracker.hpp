@@ -16,8 +16,9 @@
 //      A fit with enough points on the field, enough of them near a line and within the
 //      gate of the prediction is the measurement, its covariance shaped by how well the
 //      lines seen pin each direction down (along a lone line, not at all). T(P)'s fit is
-//      T of P's, so one fit serves the pair. A fit far from the prediction is a slip: it
-//      corrects the pose, not the calibration, and widens the next prediction;
+//      T of P's, so one fit serves the pair. A fit far from the prediction says the wheels
+//      slip: for the slip's frames the fits correct the pose, not the calibration, the
+//      predictions are wide, and what the calibration learned just before is undone;
 //   4. the half: a heading reading moves the log-odds by how much better it matches P's
 //      heading than T(P)'s (capped per frame, so that one bad reading cannot flip it);
 //      without one, nothing moves it: continuity from a known start keeps the half;
@@ -34,6 +35,7 @@
 
 #include <Eigen/Core>
 
+#include <deque>
 #include <optional>
 #include <string>
 #include <vector>
@@ -106,12 +108,21 @@ struct TrackerOptions {
   double odometry_drift_sigma_rad_per_m = 0.01;
   // A slip: a good fit this far from the prediction (squared Mahalanobis distance, 3
   // degrees of freedom: 5 is the 83 % quantile, 11.3 the 99 %) says the wheels and the lines
-  // disagree. That fit corrects the pose but not the odometry's calibration, and the next
-  // frame's prediction takes at least this translation noise per metre reported (2: the
-  // lines, not the wheels, say where the robot went). Chosen on the tracking scenes
-  // (docs/tracker.md): lower thresholds cut bad_odometry's slips, and cost match_like.
+  // disagree. A slip's predictions take at least this translation noise per metre reported
+  // (2: the lines, not the wheels, say where the robot went), and its fits correct the pose
+  // but not the odometry's calibration. Chosen on the tracking scenes (docs/tracker.md):
+  // lower thresholds cut bad_odometry's slips, and cost match_like.
   double slip_mahalanobis = 5.0;
   double slip_sigma_m_per_m = 2.0;
+  // A slip lasts: this many frames from the last fit that said so (1: that frame alone)
+  // are the slip's, and the prediction after each. Wheels slip for a second or so, and
+  // only one fit in a few says so (a slip's prediction is wide, so the next fit agrees
+  // with it); the frames between, calibrating, learned the slip (scenes/tracking/
+  // other_path.json: a slip of 1 s took its y scale from 0.911 to 0.917 with 1).
+  int slip_hold_frames = 16;
+  // The fit that first says slip comes a frame or two after the wheels began to: what the
+  // calibration learned in this many frames before it is undone (0: nothing is).
+  int slip_rollback_frames = 2;
   // The shutter's open time as a share of the frame interval (exposure time times frame
   // rate, 0 .. 1; 0: an instant). A frame taken while the robot turns fast is smeared: a
   // line's image becomes a band whose two edges are the line at the exposure's start and
@@ -159,7 +170,7 @@ struct TrackResult {
   // motion along the robot's x and y, and a heading that drifts this much per metre.
   Eigen::Vector2d odometry_scale{1.0, 1.0};
   double odometry_drift_rad_per_m = 0.0;
-  bool slipping = false;     // this frame's fit said the wheels slipped (slip_mahalanobis)
+  bool slipping = false;     // a slip's frame: a fit said so within slip_hold_frames
   bool corrected = false;    // the field's lines corrected the pose this frame
   bool solved = false;       // the single-frame localizer's remaining stages ran
   ModelFit fit;              // of the correction, when there was one
@@ -211,6 +222,11 @@ class Tracker {
   double mahalanobis(const Pose2& measured, const Eigen::Matrix3d& r) const;
   // Whether `measured` is within the gate of the prediction.
   bool withinGate(const Pose2& measured, const Eigen::Matrix3d& r) const;
+  // The translation noise of a prediction over `distance_m` reported, in a slip or not.
+  double translationSigma(double distance_m, bool slip) const;
+  // A slip begins at this frame: the calibration as it was slip_rollback_frames frames ago,
+  // and this prediction as wide as a slip's.
+  void beginSlip();
   // Restarts the track at the localizer's pair.
   void restart(const Pose2& pose, double log_odds);
   void weighHalf(const HeadingReading& heading);
@@ -227,7 +243,18 @@ class Tracker {
   Eigen::Vector3d odometry_k_{1.0, 1.0, 0.0};
   Eigen::Matrix<double, 6, 6> cov_ =  // of (x, y, theta, k_x, k_y, drift)
       Eigen::Matrix<double, 6, 6>::Zero();
+  // The frames of the slip still to come, this one included (slip_hold_frames), and whether
+  // the last frame was a slip's (then this prediction took the slip's noise).
+  int slip_frames_left_ = 0;
   bool slipping_ = false;
+  double reported_distance_m_ = 0.0;  // the last prediction's odometry, how far it went
+  // The calibration (odometry_k_ and its covariance) before each of the last
+  // slip_rollback_frames + 1 predictions, the oldest first.
+  struct Calibration {
+    Eigen::Vector3d k;
+    Eigen::Matrix3d cov;
+  };
+  std::deque<Calibration> calibration_history_;
   double log_odds_ = 0.0;  // of P against T(P)
   int frames_uncorrected_ = 0;
   int frames_elsewhere_ = 0;
