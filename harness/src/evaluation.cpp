@@ -378,6 +378,13 @@ Localizer sceneLocalizer(const Scene& scene, const RadialCalibration& calibratio
   return makeLocalizer(calibration, options.assumed_field.value_or(scene.field), setup);
 }
 
+TrackerOptions trackingOptions(const Scene& scene, const EvalOptions& options) {
+  TrackerOptions tracking = options.tracker;
+  if (!options.tracker_exposure_given)
+    tracking.exposure_frames = std::min(1.0, scene.sensor.exposure_s * scene.fps);
+  return tracking;
+}
+
 EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
   options.check();
   const auto start = Clock::now();
@@ -427,13 +434,8 @@ EvalResult evaluateScene(const Scene& scene_in, const EvalOptions& options) {
           ? simulateHeading(scene.trajectory, *scene.heading_sensor, scene.seed)
           : std::vector<double>{};
   std::optional<Tracker> tracker;
-  if (options.track) {
-    // The camera's shutter, as a team knows its own: the scene's, unless one is given.
-    TrackerOptions tracking = options.tracker;
-    if (tracking.exposure_frames == 0)
-      tracking.exposure_frames = std::min(1.0, scene.sensor.exposure_s * scene.fps);
-    tracker.emplace(localizer, tracking, options.start_half);
-  }
+  if (options.track)
+    tracker.emplace(localizer, trackingOptions(scene, options), options.start_half);
   // The center check's frames: about twice as many as it fits, evenly spread.
   const bool check = options.check_center && !options.track;
   const std::size_t stride = std::max<std::size_t>(1, n / (2 * kCenterCheckMaxFrames));

@@ -346,6 +346,7 @@ PointSetup setupPoint(const SweepDefinition& sweep, const SweepPoint& point) {
                          "\"track\": true in the study)");
       field->set(eval.tracker, v);
       eval.tracker.check();
+      if (field->real == &TrackerOptions::exposure_frames) eval.tracker_exposure_given = true;
     } else {
       std::string known;
       for (const std::string& p : sweepPaths()) known += (known.empty() ? "" : ", ") + p;

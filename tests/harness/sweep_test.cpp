@@ -301,6 +301,21 @@ TEST_CASE("a tracking sweep sets the tracker's options: a filter that trusts the
   CHECK_THROWS_WITH(runSweep(s, 0, 1, {}), Contains("'lost_frames' = 0: expected >= 1"));
 }
 
+TEST_CASE("a tracking sweep's exposure is the one given, 0 included; else the scene's shutter") {
+  SweepDefinition s;
+  s.scene_path = test::sourcePath("scenes/tracking/fast_turns.json");  // 10 ms at 30 frames/s
+  s.eval.track = true;
+  s.params = {parseSweepParam("tracker.exposure_frames=0:0.5:2")};
+  const std::vector<SweepPoint> points = sweepPoints(s);
+  REQUIRE(points.size() == 2);
+  const PointSetup instant = setupPoint(s, points[0]), half = setupPoint(s, points[1]);
+  CHECK(trackingOptions(instant.scene, instant.eval).exposure_frames == 0.0);
+  CHECK(trackingOptions(half.scene, half.eval).exposure_frames == 0.5);
+  s.params = {parseSweepParam("tracker.fit_sigma_m=0.03:0.06:2")};
+  const PointSetup other = setupPoint(s, sweepPoints(s)[0]);
+  CHECK(trackingOptions(other.scene, other.eval).exposure_frames == Approx(0.3));
+}
+
 TEST_CASE("a shard with no points says so, and a point reports its frames as it goes") {
   SweepDefinition s = sweepOf("calib.degree=3:4:2");
   s.frames = 2;

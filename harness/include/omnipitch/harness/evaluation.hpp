@@ -60,6 +60,9 @@ struct EvalOptions {
   bool track = false;
   StartHalf start_half = StartHalf::kOwn;
   TrackerOptions tracker;  // track mode's (a sweep's tracker.NAME paths set them)
+  // Whether tracker.exposure_frames was given (a sweep's path), 0 included; if not, the
+  // tracker takes the scene's shutter, as a team knows its own camera (trackingOptions).
+  bool tracker_exposure_given = false;
   SuccessThresholds right;
   // Called after each frame from the rendering thread: frames done, of total, seconds so far.
   std::function<void(int, int, double)> progress;
@@ -189,6 +192,11 @@ RadialCalibration sceneCalibration(const Scene& scene, const EvalOptions& option
 /// through options.mask_path, with options.localizer (makeLocalizer).
 Localizer sceneLocalizer(const Scene& scene, const RadialCalibration& calibration,
                          const EvalOptions& options = {});
+
+/// Track mode's tracker options for `scene`: options.tracker, its exposure_frames the
+/// scene's shutter (exposure time times frame rate, at most 1) unless
+/// options.tracker_exposure_given.
+TrackerOptions trackingOptions(const Scene& scene, const EvalOptions& options);
 
 /// Throws SpecError (scene, calibration) or InputError (rendering).
 EvalResult evaluateScene(const std::string& scene_path, const EvalOptions& options);
