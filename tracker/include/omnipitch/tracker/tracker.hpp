@@ -115,7 +115,7 @@ struct TrackerOptions {
   double slip_mahalanobis = 5.0;
   double slip_sigma_m_per_m = 2.0;
   // A slip lasts: this many frames from the last fit that said so (1: that frame alone)
-  // are the slip's, and the prediction after each. Wheels slip for a second or so, and
+  // are the slip's, and so is the prediction after each. Wheels slip for a second or so, and
   // only one fit in a few says so (a slip's prediction is wide, so the next fit agrees
   // with it); the frames between, calibrating, learned the slip (scenes/tracking/
   // other_path.json: a slip of 1 s took its y scale from 0.911 to 0.917 with 1).
