@@ -273,7 +273,6 @@ void Tracker::predict(const std::optional<Pose2>& odometry) {
   motion_ = odometry ? d : Pose2();
   const Pose2 moved = pose_ * d;
   pose_ = Pose2(moved.x(), moved.y(), wrapAngle(moved.theta));
-  reported_distance_m_ = distance;
   double sigma_m = options_.no_odometry_sigma_m, sigma_rad = options_.no_odometry_sigma_rad;
   if (odometry) {
     sigma_m = translationSigma(distance, slipping_);
@@ -300,7 +299,7 @@ double Tracker::translationSigma(double distance_m, bool slip) const {
   return slip ? std::max(sigma, options_.slip_sigma_m_per_m * distance_m) : sigma;
 }
 
-void Tracker::beginSlip() {
+void Tracker::beginSlip(double distance_m) {
   if (options_.slip_rollback_frames > 0 && !calibration_history_.empty()) {
     // The calibration before the slip's first frames, and no correlation of the pose with
     // it: what correlation there is, those frames built.
@@ -311,8 +310,8 @@ void Tracker::beginSlip() {
   }
   // This frame's prediction as a slip's would have been: its fit moves the pose all the
   // way, instead of a part of it that the next prediction then starts from.
-  const double normal = translationSigma(reported_distance_m_, false);
-  const double slip = translationSigma(reported_distance_m_, true);
+  const double normal = translationSigma(distance_m, false);
+  const double slip = translationSigma(distance_m, true);
   cov_(0, 0) += slip * slip - normal * normal;
   cov_(1, 1) += slip * slip - normal * normal;
 }
@@ -441,7 +440,7 @@ void Tracker::follow(Localization* observation, const std::optional<Pose2>& odom
   // The wheels and the lines disagree beyond the noise: a slip, beginning or going on.
   const bool slip =
       good && mahalanobis(at_prediction.field_from_robot, r_prediction) > options_.slip_mahalanobis;
-  if (slip && !slipping_ && odometry) beginSlip();
+  if (slip && !slipping_ && odometry) beginSlip(odometry->t.norm());
   if (slip) slip_frames_left_ = options_.slip_hold_frames;
   const bool in_slip = slip_frames_left_ > 0;
   if (good && withinGate(at_prediction.field_from_robot, r_prediction)) {

@@ -224,9 +224,9 @@ class Tracker {
   bool withinGate(const Pose2& measured, const Eigen::Matrix3d& r) const;
   // The translation noise of a prediction over `distance_m` reported, in a slip or not.
   double translationSigma(double distance_m, bool slip) const;
-  // A slip begins at this frame: the calibration as it was slip_rollback_frames frames ago,
-  // and this prediction as wide as a slip's.
-  void beginSlip();
+  // A slip begins at this frame, whose odometry reported `distance_m`: the calibration as it
+  // was slip_rollback_frames frames ago, and this prediction as wide as a slip's.
+  void beginSlip(double distance_m);
   // Restarts the track at the localizer's pair.
   void restart(const Pose2& pose, double log_odds);
   void weighHalf(const HeadingReading& heading);
@@ -247,7 +247,6 @@ class Tracker {
   // the last frame was a slip's (then this prediction took the slip's noise).
   int slip_frames_left_ = 0;
   bool slipping_ = false;
-  double reported_distance_m_ = 0.0;  // the last prediction's odometry, how far it went
   // The calibration (odometry_k_ and its covariance) before each of the last
   // slip_rollback_frames + 1 predictions, the oldest first.
   struct Calibration {
