@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <tuple>
 #include <utility>
 
@@ -153,8 +154,9 @@ std::vector<RadialLaw> shapeGrid(RadialLawFamily family, double rim_px, const Bo
 
 // Step 3's score of a calibration: every frame localized at it.
 LawCandidate fieldScore(const LawCandidate& shape, const CalibrationFit& fit,
-                        const std::vector<FrameEdges>& frames, const FieldSpec& field,
-                        const cv::Mat& mask, const LocalizerOptions& options) {
+                        const std::vector<FrameEdges>& frames,
+                        const std::shared_ptr<const NearestLineGrid>& field, const cv::Mat& mask,
+                        const LocalizerOptions& options) {
   LawCandidate c = shape;
   const Rectifier rectifier = Rectifier::fromCalibration(fit.calibration);
   const Localizer localizer(rectifier, field, mask, calibratedOptions(fit.calibration, options));
@@ -242,8 +244,8 @@ RadialLaw climb(const RadialLaw& start, int evaluations, double min_height_m, do
 // that does not grow out to the rim scores nothing). On a tangent-law camera 12 of 12
 // frames posed at its B and A, none with B 2 % off at any A of a 5 % grid.
 LawCandidate polish(const LawCandidate& start, const std::vector<FrameEdges>& edges,
-                    const MirrorImage& mirror, const FieldSpec& field, const cv::Mat& mask,
-                    const BootstrapOptions& options) {
+                    const MirrorImage& mirror, const std::shared_ptr<const NearestLineGrid>& field,
+                    const cv::Mat& mask, const BootstrapOptions& options) {
   const auto scored = [&](const RadialLaw& law) {
     LawCandidate c = start;
     c.law = law;
@@ -303,7 +305,8 @@ std::vector<LawCandidate> rankShapes(const std::vector<FrameEdges>& edges,
 // Step 3: the best shapes at every scale, on the field, best first.
 std::vector<LawCandidate> rankScales(const std::vector<LawCandidate>& shapes,
                                      const std::vector<FrameEdges>& edges,
-                                     const MirrorImage& mirror, const FieldSpec& field,
+                                     const MirrorImage& mirror,
+                                     const std::shared_ptr<const NearestLineGrid>& field,
                                      const cv::Mat& mask, const BootstrapOptions& options,
                                      const std::function<void(const std::string&)>& say) {
   std::vector<LawCandidate> scaled;
@@ -389,8 +392,10 @@ BootstrapResult bootstrapAtDegree(const std::vector<cv::Mat>& frames,
 
   const cv::Mat mask = bootstrapMask(frames.front().size(), result.mirror, options);
   const std::vector<FrameEdges> edges = frameEdges(frames, mask, options.localizer);
+  // One grid for the hundreds of localizers steps 3 and 4 make, one per law they try.
+  const auto grid = std::make_shared<const NearestLineGrid>(FieldModel(field));
   result.shapes = rankShapes(edges, result.mirror, options, say);
-  result.scaled = rankScales(result.shapes, edges, result.mirror, field, mask, options, say);
+  result.scaled = rankScales(result.shapes, edges, result.mirror, grid, mask, options, say);
   if (result.scaled.empty() || result.scaled.front().field_score <= 0) {
     result.refusal = "no radial law tried gives any frame a pose on the field";
     return result;
@@ -403,7 +408,7 @@ BootstrapResult bootstrapAtDegree(const std::vector<cv::Mat>& frames,
                  p.start.family == c.law.family;
         }))
       continue;
-    LawCandidate p = polish(c, edges, result.mirror, field, mask, options);
+    LawCandidate p = polish(c, edges, result.mirror, grid, mask, options);
     p.start = c.law;
     say(printed("polished: %s (score %.2f, %d posed) -> %s (score %.2f, %d posed)",
                 c.law.describe().c_str(), c.field_score, c.posed, p.law.describe().c_str(),
@@ -436,11 +441,10 @@ BootstrapResult bootstrapAtDegree(const std::vector<cv::Mat>& frames,
         say("refine: " + names[i] + ": " + seen);
       });
   result.start = start;
-  const FieldModel model(field);  // the grid refers to it
   RefineOptions refine = options.refine;
   refine.refused_in_last_round = true;  // the result is judged below (refusalOf)
-  result.refined = refineCalibration(start, NearestLineGrid(model), names, observe, refine);
-  result.frames = framesAt(makeLocalizer(result.refined->calibration, field, setup), frames, names);
+  result.refined = refineCalibration(start, *grid, names, observe, refine);
+  result.frames = framesAt(makeLocalizer(result.refined->calibration, grid, setup), frames, names);
   result.refusal = refusalOf(*result.refined, result.frames);
   return result;
 }

@@ -14,14 +14,19 @@ RefineObserver localizingObserver(std::function<cv::Mat(std::size_t)> frame, con
   // shared state, made once per calibration rather than once per frame.
   struct State {
     std::function<cv::Mat(std::size_t)> frame;
-    FieldSpec field;
+    std::shared_ptr<const NearestLineGrid> field;  // made once: it depends on the field alone
     LocalizerSetup setup;
     LocalizationHeard heard;
     std::optional<RadialCalibration> calibration;
     std::optional<Localizer> localizer;
   };
-  auto state = std::make_shared<State>(
-      State{std::move(frame), field, std::move(setup), std::move(heard), {}, {}});
+  auto state =
+      std::make_shared<State>(State{std::move(frame),
+                                    std::make_shared<const NearestLineGrid>(FieldModel(field)),
+                                    std::move(setup),
+                                    std::move(heard),
+                                    {},
+                                    {}});
   return [state](std::size_t i, const RadialCalibration& c) -> std::optional<RefineFrame> {
     const cv::Mat image = state->frame(i);
     if (!state->calibration || !(*state->calibration == c)) {

@@ -60,6 +60,12 @@ LocalizerOptions withField(LocalizerOptions o, const FieldSpec& field) {
   return o;
 }
 
+// The field `grid` was made for; InputError for no grid.
+const FieldSpec& specOf(const std::shared_ptr<const NearestLineGrid>& grid) {
+  if (!grid) throw InputError("localizer: no field grid given");
+  return grid->model().spec();
+}
+
 }  // namespace
 
 std::vector<Eigen::Vector2d> keptEdgePixels(const Localization& observation) {
@@ -97,12 +103,16 @@ cv::Mat searchMask(const RadialCalibration& calibration, cv::Size size, double r
 
 Localizer::Localizer(Rectifier rectifier, const FieldSpec& field, cv::Mat search_mask,
                      LocalizerOptions options)
+    : Localizer(std::move(rectifier), std::make_shared<const NearestLineGrid>(FieldModel(field)),
+                std::move(search_mask), std::move(options)) {}
+
+Localizer::Localizer(Rectifier rectifier, std::shared_ptr<const NearestLineGrid> field,
+                     cv::Mat search_mask, LocalizerOptions options)
     : rectifier_(std::move(rectifier)),
-      options_(withField(std::move(options), field)),
-      model_(field),
-      grid_(model_),
+      options_(withField(std::move(options), specOf(field))),
+      grid_(std::move(field)),
       detector_(options_.canny, std::move(search_mask)),
-      model_points_(modelLinePoints(model_, options_.fit.support_step_m)) {
+      model_points_(modelLinePoints(grid_->model(), options_.fit.support_step_m)) {
   options_.check();
 }
 
@@ -191,7 +201,7 @@ std::vector<Pose2> Localizer::poseHypotheses(Localization* r, std::size_t* from_
   });
   *from_circle = poses.size();
   const std::vector<Pose2> from_lines = timed(&r->ms.lines, [&] {
-    return lineHypotheses(r->hough.kept, r->principal, model_, options_.lines);
+    return lineHypotheses(r->hough.kept, r->principal, grid_->model(), options_.lines);
   });
   poses.insert(poses.end(), from_lines.begin(), from_lines.end());
   return poses;
@@ -202,7 +212,7 @@ std::size_t Localizer::fitBest(Localization* r, const std::vector<Pose2>& poses,
   // Score them all on a coarse sampling, refine the best few on the fine one.
   const std::vector<Eigen::Vector2d> coarse_points =
       samplePoints(r->hough.kept, options_.fit.coarse_sample_step_m);
-  const std::vector<int> coarse_inliers = countInliers(coarse_points, grid_, poses, options_.fit);
+  const std::vector<int> coarse_inliers = countInliers(coarse_points, *grid_, poses, options_.fit);
   for (std::size_t i = 0; i < poses.size(); ++i)
     r->hypotheses.push_back({poses[i], i < from_circle, coarse_inliers[i]});
   std::stable_sort(r->hypotheses.begin(), r->hypotheses.end(), [](const auto& a, const auto& b) {
@@ -231,10 +241,10 @@ std::size_t Localizer::fitBest(Localization* r, const std::vector<Pose2>& poses,
       if (r->estimate.ok) break;
     }
     const Pose2& start = r->hypotheses[k].field_from_robot;
-    ModelFit fit = fitFieldModel(points, grid_, start, options_.fit);
+    ModelFit fit = fitFieldModel(points, *grid_, start, options_.fit);
     if (!fieldFits(fit) && options_.fit.hypothesis_capture_m > 0) {
       ModelFit captured =
-          fitFieldModel(points, grid_, start, options_.fit, options_.fit.hypothesis_capture_m);
+          fitFieldModel(points, *grid_, start, options_.fit, options_.fit.hypothesis_capture_m);
       if (netScore(captured) > netScore(fit)) fit = std::move(captured);
     }
     ++refined;
@@ -248,9 +258,9 @@ std::size_t Localizer::fitBest(Localization* r, const std::vector<Pose2>& poses,
     judged = false;
   }
   if (refined > 0 && options_.near_lines) {
-    r->near_lines = admitNearLines(&r->hough, grid_, r->fit.field_from_robot, options_.fit);
+    r->near_lines = admitNearLines(&r->hough, *grid_, r->fit.field_from_robot, options_.fit);
     if (r->near_lines > 0) {
-      r->fit = fitFieldModel(samplePoints(r->hough.kept, options_.fit.sample_step_m), grid_,
+      r->fit = fitFieldModel(samplePoints(r->hough.kept, options_.fit.sample_step_m), *grid_,
                              r->fit.field_from_robot, options_.fit);
       judged = false;
     }
@@ -284,7 +294,7 @@ void Localizer::weighEvidence(Localization* r, double floor_grey) const {
       model_points_, r->hough.kept, r->fit.field_from_robot,
       [&](const Eigen::Vector2d& p) { return inClearView(r->frame, floor_grey, p); },
       options_.hough.min_line_distance_m, options_.fit);
-  r->beyond = linesBeyondField(r->hough.kept, grid_, r->fit.field_from_robot, options_.fit);
+  r->beyond = linesBeyondField(r->hough.kept, *grid_, r->fit.field_from_robot, options_.fit);
 }
 
 bool Localizer::fieldFits(const ModelFit& fit) const {
@@ -298,7 +308,8 @@ bool Localizer::circleOnModel(const Localization& r) const {
       options_.circle.radius_tolerance_m >= kCircleCheckMaxTolerance * options_.circle.radius_m)
     return true;
   const Eigen::Vector2d center = r.fit.field_from_robot * r.circle.center_m;
-  return std::any_of(model_.elements().begin(), model_.elements().end(), [&](const LineElement& e) {
+  const FieldModel& model = grid_->model();
+  return std::any_of(model.elements().begin(), model.elements().end(), [&](const LineElement& e) {
     const Arc* arc = std::get_if<Arc>(&e.shape);
     return arc &&
            std::abs(arc->radius_m - options_.circle.radius_m) <=
@@ -317,7 +328,7 @@ void Localizer::judgeFit(Localization* r) const {
   // A robot stands on its field's surroundings: with a calibration center 20 px off, one
   // frame of standard.json in 1217 fitted the field's lines 1.7 m beyond a goal line (its
   // run-off 1.5 m) and passed every other check (its confidence 0.91).
-  const bool on_surroundings = withinSurroundings(model_.spec(), r->fit.field_from_robot.t);
+  const bool on_surroundings = withinSurroundings(grid_->model().spec(), r->fit.field_from_robot.t);
   const bool field_fits = fieldFits(r->fit);
   const bool nothing_beyond = confidence >= options_.min_inlier_fraction;
   const bool lines_seen = r->support.share >= options_.min_line_support;

@@ -1,6 +1,7 @@
 #include "omnipitch/localizer/localizer_setup.hpp"
 
 #include <algorithm>
+#include <utility>
 
 #include "omnipitch/localizer/search_mask.hpp"
 
@@ -24,7 +25,13 @@ LocalizerOptions calibratedOptions(const RadialCalibration& calibration, Localiz
 
 Localizer makeLocalizer(const RadialCalibration& calibration, const FieldSpec& field,
                         const LocalizerSetup& setup) {
-  return Localizer(Rectifier::fromCalibration(calibration), field,
+  return makeLocalizer(calibration, std::make_shared<const NearestLineGrid>(FieldModel(field)),
+                       setup);
+}
+
+Localizer makeLocalizer(const RadialCalibration& calibration,
+                        std::shared_ptr<const NearestLineGrid> field, const LocalizerSetup& setup) {
+  return Localizer(Rectifier::fromCalibration(calibration), std::move(field),
                    calibrationSearchMask(calibration, setup.image_size, setup.rim_px,
                                          setup.body_radius_m, setup.mask_path),
                    calibratedOptions(calibration, setup.options));

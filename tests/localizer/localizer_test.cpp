@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -101,6 +102,17 @@ TEST_CASE("the localizer finds the pose behind frames drawn through its calibrat
   REQUIRE(split.estimate.ok);
   CHECK(split.estimate.field_from_robot.t == r.estimate.field_from_robot.t);
   CHECK(split.estimate.field_from_robot.theta == r.estimate.field_from_robot.theta);
+
+  // One grid shared by two localizers of the field: the pose of its own grid, to the bit.
+  const auto grid = std::make_shared<const NearestLineGrid>(FieldModel(drawnBench().field));
+  const Localizer first = makeLocalizer(drawnBench().calibration, grid, drawnBench().setup());
+  const Localizer second = makeLocalizer(drawnBench().calibration, grid, drawnBench().setup());
+  CHECK(&first.grid() == &second.grid());
+  const Localization shared = second.localize(frame);
+  REQUIRE(shared.estimate.ok);
+  CHECK(shared.estimate.field_from_robot.t == r.estimate.field_from_robot.t);
+  CHECK(shared.estimate.field_from_robot.theta == r.estimate.field_from_robot.theta);
+  CHECK(shared.estimate.confidence == r.estimate.confidence);
 }
 
 TEST_CASE(
@@ -124,4 +136,6 @@ TEST_CASE("the localizer's options are checked when it is made") {
   setup.mask_path = "/no/such/mask.png";
   CHECK_THROWS_WITH(makeLocalizer(drawnBench().calibration, drawnBench().field, setup),
                     Catch::Matchers::Contains("/no/such/mask.png"));
+  CHECK_THROWS_WITH(makeLocalizer(drawnBench().calibration, nullptr, drawnBench().setup()),
+                    Catch::Matchers::Contains("no field grid"));
 }

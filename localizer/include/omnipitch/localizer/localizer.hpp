@@ -10,10 +10,12 @@
 #include <opencv2/core.hpp>
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "omnipitch/field/field_spec.hpp"
+#include "omnipitch/field/nearest_line_grid.hpp"
 #include "omnipitch/localizer/center_circle.hpp"
 #include "omnipitch/localizer/edge_chains.hpp"
 #include "omnipitch/localizer/edge_detector.hpp"
@@ -146,6 +148,12 @@ class Localizer {
   /// `search_mask`: CV_8U, non-zero in the mirror's useful annulus (empty: everywhere).
   Localizer(Rectifier rectifier, const FieldSpec& field, cv::Mat search_mask,
             LocalizerOptions options = {});
+  /// The same on a field's nearest-line grid made beforehand. A grid depends on the field
+  /// alone and takes longer to make than the rest of a localizer (20 ms for an MSL field):
+  /// whoever makes a localizer per calibration it tries (the bootstrap, the refinement)
+  /// makes the grid once and shares it. Throws InputError for a null grid.
+  Localizer(Rectifier rectifier, std::shared_ptr<const NearestLineGrid> field, cv::Mat search_mask,
+            LocalizerOptions options = {});
 
   /// observe() then solve(): the pose of one frame from scratch.
   Localization localize(const cv::Mat& frame) const;
@@ -158,7 +166,7 @@ class Localizer {
 
   const LocalizerOptions& options() const { return options_; }
   /// The field's nearest-line grid the model fit scores on.
-  const NearestLineGrid& grid() const { return grid_; }
+  const NearestLineGrid& grid() const { return *grid_; }
   /// Where it searches a frame (CV_8U, non-zero searched; empty: everywhere).
   const cv::Mat& searchMask() const { return detector_.mask(); }
 
@@ -192,8 +200,7 @@ class Localizer {
 
   Rectifier rectifier_;
   LocalizerOptions options_;
-  FieldModel model_;
-  NearestLineGrid grid_;
+  std::shared_ptr<const NearestLineGrid> grid_;  // never null
   EdgeDetector detector_;
   std::vector<ModelLinePoint> model_points_;
 };

@@ -6,6 +6,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -34,5 +35,8 @@ LocalizerOptions calibratedOptions(const RadialCalibration& calibration, Localiz
 /// mask that cannot be read or has another size, and for options out of range.
 Localizer makeLocalizer(const RadialCalibration& calibration, const FieldSpec& field,
                         const LocalizerSetup& setup);
+/// The same on a field's grid made beforehand (the Localizer constructor that shares one).
+Localizer makeLocalizer(const RadialCalibration& calibration,
+                        std::shared_ptr<const NearestLineGrid> field, const LocalizerSetup& setup);
 
 }  // namespace omnipitch
