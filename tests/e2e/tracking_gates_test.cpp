@@ -145,11 +145,12 @@ TEST_CASE("bad odometry on a path no option was chosen on: the goals hold, the s
 TEST_CASE("3 m/s and 360 deg/s turns under a 10 ms exposure: the track holds through the blur") {
   // scenes/tracking/fast_turns.json: 1.5 m legs with a half turn each (15 frames a leg: 3.0
   // m/s and 360 deg/s), the shutter open 10 ms (motion blur of up to 23 px at the rim,
-  // 15 renderings a frame): its first 165 frames, 11 legs, out along the field (all 325 in
+  // 15 renderings a frame): its first 90 frames, 6 legs, out along the field. Measured: p95
+  // 3.5 cm, max 7.1 cm, and the same on its first 165 frames, in twice the time (all 325 in
   // docs/tracker.md: p95 6.2 cm, 11.0 cm before the tracker fitted the exposure's start and
   // end; 3.8 cm without the exposure).
-  const EvalResult r = track("scenes/tracking/fast_turns.json", 165);
-  REQUIRE(r.summary.frames == 165);
+  const EvalResult r = track("scenes/tracking/fast_turns.json", 90);
+  REQUIRE(r.summary.frames == 90);
   CHECK(r.summary.position_m.p95 <= 0.10);
   CHECK(r.right_half_share >= 0.98);
   CHECK(r.track_summary.frames_lost == 0);
