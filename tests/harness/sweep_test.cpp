@@ -441,7 +441,13 @@ TEST_CASE(
   REQUIRE(resumed.size() == 3);
   REQUIRE_FALSE(lines.empty());
   CHECK_THAT(lines.front(), Contains("1 of the shard's 3 points done, 2 to run"));
-  CHECK(lines.size() == 3);  // that line, and one per point run
+  // That line and one per point run; a point that runs 10 s or more (a loaded machine,
+  // the sanitizers) also logs its progress, which is not counted.
+  const auto progress = [](const std::string& line) {
+    return line.find(" frames/s") != std::string::npos;
+  };
+  CHECK(std::count_if(lines.begin(), lines.end(),
+                      [&](const std::string& l) { return !progress(l); }) == 3);
   CHECK(resumed[0].wall_s == points[0]["wall_s"].get<double>());  // kept, not run again
   CHECK(withoutTiming(readText((cut / "sweep.csv").string())) ==
         withoutTiming(readText((dir / "whole" / "sweep.csv").string())));
