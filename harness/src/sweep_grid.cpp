@@ -69,6 +69,7 @@ const std::map<std::string, LocalizerKnob>& localizerKnobs() {
       {"fit.calibration_sd_factor", knob(&L::fit, &ModelFitOptions::calibration_sd_factor)},
       {"fit.inlier_px", knob(&L::fit, &ModelFitOptions::inlier_px)},
       {"fit.refine_inlier_px", knob(&L::fit, &ModelFitOptions::refine_inlier_px)},
+      {"fit.edge_share", knob(&L::fit, &ModelFitOptions::edge_share)},
       {"fit.weight_px", knob(&L::fit, &ModelFitOptions::weight_px)},
       {"fit.iterations", knob(&L::fit, &ModelFitOptions::iterations)},
       {"min_inlier_fraction", knob(&L::min_inlier_fraction)},

@@ -63,12 +63,13 @@ constexpr double kOffGrid = -1.0;
 // equations of the inliers' distances to their nearest centerline, each weighted by
 // 1 / tolerance^2 (`tol2`, squaredTolerances), or by `weights` (refinementWeights) when
 // given. The distance's gradient is the unit vector n from the nearest centerline point to
-// q = R p + t, so d dist / d(t, theta) = (n, n . perp(q - t)). `d2_out`, if given: each
-// point's squared distance to its nearest centerline, kOffGrid off the grid.
+// q = R p + t, so d dist / d(t, theta) = (n, n . perp(q - t)); the residual is the distance
+// less `edge_m` (ModelFitOptions::edge_share), the paint's edge from its centerline. `d2_out`, if
+// given: each point's squared distance to its nearest centerline, kOffGrid off the grid.
 Score evaluate(const std::vector<Eigen::Vector2d>& points, const std::vector<double>& tol2,
                const NearestLineGrid& model, const Pose2& pose, Eigen::Matrix3d* jtj,
                Eigen::Vector3d* jtr, std::vector<double>* d2_out = nullptr,
-               const std::vector<double>* weights = nullptr) {
+               const std::vector<double>* weights = nullptr, double edge_m = 0.0) {
   Score s;
   const PointMap to_field(pose);
   if (d2_out != nullptr) d2_out->resize(points.size());
@@ -105,7 +106,7 @@ Score evaluate(const std::vector<Eigen::Vector2d>& points, const std::vector<dou
       const Eigen::Vector3d j(nv.x(), nv.y(), nv.y() * r.x() - nv.x() * r.y());
       const double w = weights != nullptr ? (*weights)[i] : 1.0 / tol2[i];
       *jtj += w * j * j.transpose();
-      *jtr += w * j * d;
+      *jtr += w * j * (d - edge_m);
     }
   }
   return s;
@@ -138,6 +139,8 @@ void ModelFitOptions::check() const {
     s << "'refine_inlier_px' = " << refine_inlier_px << ": expected 0 .. 20";
   else if (!(weight_px >= 0 && weight_px <= 100))
     s << "'weight_px' = " << weight_px << ": expected 0 .. 100";
+  else if (!(edge_share >= 0 && edge_share <= 1))
+    s << "'edge_share' = " << edge_share << ": expected 0 .. 1";
   else if (std::any_of(floor_per_px_m.begin(), floor_per_px_m.end(),
                        [](double m) { return !(m >= 0 && m <= 10); }))
     s << "'floor_per_px_m': expected every entry 0 .. 10 m";
@@ -335,7 +338,7 @@ struct Refinement {
 // the best scored.
 Refinement gaussNewton(const std::vector<Eigen::Vector2d>& points, const std::vector<double>& tol2,
                        const NearestLineGrid& model, const Pose2& initial, int passes,
-                       const std::vector<double>* weights = nullptr) {
+                       const std::vector<double>* weights = nullptr, double edge_m = 0.0) {
   Refinement best;
   Pose2 pose = initial;
   std::vector<double> pass_d2;
@@ -343,7 +346,7 @@ Refinement gaussNewton(const std::vector<Eigen::Vector2d>& points, const std::ve
     Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
     Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
     const bool last = it + 1 == passes;
-    const Score s = evaluate(points, tol2, model, pose, &jtj, &jtr, &pass_d2, weights);
+    const Score s = evaluate(points, tol2, model, pose, &jtj, &jtr, &pass_d2, weights, edge_m);
     if (it == 0 || better(s, best.score)) {
       best.pose = pose;
       best.score = s;
@@ -382,8 +385,9 @@ ModelFit fitFieldModel(const std::vector<Eigen::Vector2d>& points, const Nearest
     start = gaussNewton(points, wide2, model, initial, passes).pose;
   }
   const std::vector<double> weights = refinementWeights(points, tol2, options);
+  const double edge_m = options.edge_share * model.model().spec().line_width_m / 2;
   const Refinement r =
-      gaussNewton(points, tol2, model, start, passes, weights.empty() ? nullptr : &weights);
+      gaussNewton(points, tol2, model, start, passes, weights.empty() ? nullptr : &weights, edge_m);
   ModelFit fit;
   fit.field_from_robot = Pose2(r.pose.x(), r.pose.y(), wrapAngle(r.pose.theta));
   fit.points = static_cast<int>(points.size());

@@ -167,6 +167,46 @@ TEST_CASE("weight_px weighs a point by the floor its pixels span, so far points 
   CHECK_THROWS_WITH(near_o.check(), Catch::Contains("weight_px"));
 }
 
+TEST_CASE("edge_share fits a point to its paint's edge, so a line whose one edge is seen holds") {
+  // Canny finds a line's two paint edges, half its width from its centerline on either
+  // side. Within 4 m both are seen here; beyond, only the edge that faces the robot (a far
+  // line's other edge lost, or hidden), which pulls a fit to the centerlines toward it.
+  const FieldModel field = mslField();
+  const NearestLineGrid grid(field);
+  const Pose2 truth(-6.3, 2.1, 0.7);
+  const double half = field.spec().line_width_m / 2;
+  std::vector<Eigen::Vector2d> points;
+  for (const Eigen::Vector2d& p : samplePoints(seenLines(field, truth, 7.0), 0.25)) {
+    const Eigen::Vector2d q = truth * p;
+    // The line's normal at q, toward the robot's side.
+    const Eigen::Vector2d toward = q + 0.02 * (truth.t - q).normalized();
+    const Eigen::Vector2d n = (toward - grid.nearestCenterlinePoint(toward)).normalized();
+    const Pose2 robot_from_field = truth.inverse();
+    points.push_back(robot_from_field * (q + half * n));
+    if (p.norm() <= 4.0) points.push_back(robot_from_field * (q - half * n));
+  }
+  ModelFitOptions o;  // edge_share 0 by default: to the centerlines
+  const double centerline_off =
+      (fitFieldModel(points, grid, truth, o).field_from_robot.t - truth.t).norm();
+  // Half the half-width (the share the sweeps favour): about half the pull.
+  o.edge_share = 0.5;
+  const double half_off =
+      (fitFieldModel(points, grid, truth, o).field_from_robot.t - truth.t).norm();
+  CHECK(half_off < 0.6 * centerline_off);
+  o.edge_share = 1;
+  const ModelFit fit = fitFieldModel(points, grid, truth, o);
+  const double edge_off = (fit.field_from_robot.t - truth.t).norm();
+  std::printf(
+      "far lines' robot-facing edges alone: the pose %.2f cm off, %.2f cm at edge_share 0.5, "
+      "%.2f cm fitted to the edges\n",
+      100 * centerline_off, 100 * half_off, 100 * edge_off);
+  CHECK(centerline_off > 0.02);  // a third of the half-width or more
+  CHECK(edge_off < 0.005);
+  CHECK(std::abs(wrapAngle(fit.field_from_robot.theta - truth.theta)) < 0.1 * M_PI / 180);
+  o.edge_share = 1.5;
+  CHECK_THROWS_WITH(o.check(), Catch::Contains("edge_share"));
+}
+
 TEST_CASE("the model fit keeps its pose among outliers and scores a wrong pose low") {
   const FieldModel field = mslField();
   const NearestLineGrid grid(field);
