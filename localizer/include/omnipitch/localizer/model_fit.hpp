@@ -74,8 +74,9 @@ struct ModelFitOptions {
   // a line half hidden) the residual to the centerline pulls the pose toward it by up to
   // half a line's width. The inliers, the tolerances and the scores measure from the
   // centerline as before. 0, off, by default: at 0.5 every median, p95 and worst frame of
-  // six rendered scenes falls (docs/localizer.md), but the bootstraps, a refinement and a
-  // circle check of the suite fail; more lets a few frames fit worse. Sweep path
+  // seven rendered scenes falls (docs/localizer.md), but through cameras whose far floor
+  // spans decimetres a pixel the bootstrap fits worse (a line a pixel wide has its edges
+  // where the blur puts them); more than 0.5 lets a few frames fit far worse. Sweep path
   // fit.edge_share.
   double edge_share = 0.0;
   int iterations = 6;  // Gauss-Newton steps; each re-picks inliers and lines
