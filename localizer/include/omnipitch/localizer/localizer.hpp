@@ -149,7 +149,7 @@ class Localizer {
   Localizer(Rectifier rectifier, const FieldSpec& field, cv::Mat search_mask,
             LocalizerOptions options = {});
   /// The same on a field's nearest-line grid made beforehand. A grid depends on the field
-  /// alone and takes longer to make than the rest of a localizer (20 ms for an MSL field):
+  /// alone and takes longer to make than the rest of a localizer (13 ms for an MSL field):
   /// whoever makes a localizer per calibration it tries (the bootstrap, the refinement)
   /// makes the grid once and shares it. Throws InputError for a null grid.
   Localizer(Rectifier rectifier, std::shared_ptr<const NearestLineGrid> field, cv::Mat search_mask,

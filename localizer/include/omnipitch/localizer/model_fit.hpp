@@ -72,8 +72,8 @@ struct ModelFitOptions {
   // share of half the paint's width (0 .. 1). The points lie on the paint's edges, which
   // Canny finds, not on its centerline: where one edge of a line alone is seen (a far line,
   // a line half hidden) the residual to the centerline pulls the pose toward it by up to
-  // half a line's width. The inliers, the tolerances and the scores measure from the
-  // centerline as before. 0, off, by default: at 0.5 every median, p95 and worst frame of
+  // half a line's width. The inliers, the tolerances, the scores and the capture's wider
+  // first refinement (hypothesis_capture_m) measure from the centerline as before. 0, off, by default: at 0.5 every median, p95 and worst frame of
   // seven rendered scenes falls (docs/localizer.md), but through cameras whose far floor
   // spans decimetres a pixel the bootstrap fits worse (a line a pixel wide has its edges
   // where the blur puts them); more than 0.5 lets a few frames fit far worse. Sweep path
