@@ -68,16 +68,16 @@ struct ModelFitOptions {
   // 0.1-0.8 cm and the heading's p95 rises by 0.01-0.03 deg (docs/localizer.md). Sweep
   // path fit.weight_px.
   double weight_px = 0.0;
-  // The refinement's residual: a point's distance from its line's centerline less this
-  // share of half the paint's width (0 .. 1). The points lie on the paint's edges, which
-  // Canny finds, not on its centerline: where one edge of a line alone is seen (a far line,
-  // a line half hidden) the residual to the centerline pulls the pose toward it by up to
-  // half a line's width. The inliers, the tolerances, the scores and the capture's wider
-  // first refinement (hypothesis_capture_m) measure from the centerline as before. 0, off, by default: at 0.5 every median, p95 and worst frame of
-  // seven rendered scenes falls (docs/localizer.md), but through cameras whose far floor
-  // spans decimetres a pixel the bootstrap fits worse (a line a pixel wide has its edges
-  // where the blur puts them); more than 0.5 lets a few frames fit far worse. Sweep path
-  // fit.edge_share.
+  // The refinement's residual: a point's distance from its line's centerline less this share
+  // of half the paint's width (0 .. 1). The points lie on the paint's edges, which Canny
+  // finds, not on its centerline: where one edge of a line alone is seen (a far line, a line
+  // half hidden) the residual to the centerline pulls the pose toward it by up to half a
+  // line's width. The inliers, the tolerances, the scores and the capture's wider first
+  // refinement (hypothesis_capture_m) measure from the centerline as before. 0, off, by
+  // default: at 0.5 every median, p95 and worst frame of eight rendered scenes falls
+  // (docs/localizer.md), but through cameras whose far floor spans decimetres a pixel the
+  // bootstrap fits worse (a line a pixel wide has its edges where the blur puts them); more
+  // than 0.5 lets a few frames fit far worse. Sweep path fit.edge_share.
   double edge_share = 0.0;
   int iterations = 6;  // Gauss-Newton steps; each re-picks inliers and lines
   bool refine = true;  // false: score only, the pose stays as given
