@@ -175,13 +175,13 @@ TEST_CASE("edge_share fits a point to its paint's edge, so a line whose one edge
   const NearestLineGrid grid(field);
   const Pose2 truth(-6.3, 2.1, 0.7);
   const double half = field.spec().line_width_m / 2;
+  const Pose2 robot_from_field = truth.inverse();
   std::vector<Eigen::Vector2d> points;
   for (const Eigen::Vector2d& p : samplePoints(seenLines(field, truth, 7.0), 0.25)) {
     const Eigen::Vector2d q = truth * p;
     // The line's normal at q, toward the robot's side.
     const Eigen::Vector2d toward = q + 0.02 * (truth.t - q).normalized();
     const Eigen::Vector2d n = (toward - grid.nearestCenterlinePoint(toward)).normalized();
-    const Pose2 robot_from_field = truth.inverse();
     points.push_back(robot_from_field * (q + half * n));
     if (p.norm() <= 4.0) points.push_back(robot_from_field * (q - half * n));
   }
